@@ -34,9 +34,12 @@ NLOPT_LIBS   := $(shell $(PKG_CONFIG) --libs nlopt 2>/dev/null || echo -lnlopt)
 CMOCKA_LIBS  := $(shell $(PKG_CONFIG) --libs cmocka 2>/dev/null || echo -lcmocka)
 # SUNDIALS ships no pkg-config file on Debian: override on other systems.
 SUNDIALS_LIBS ?= -lsundials_kinsol -lsundials_nvecserial \
-                 -lsundials_sunlinsolklu -lsundials_sunmatrixsparse -lklu
+                 -lsundials_sunlinsolklu -lsundials_sunlinsolspgmr \
+                 -lsundials_sunmatrixsparse -lklu
+# SuiteSparse's Cholesky, for the pressure Laplacian of networks.
+CHOLMOD_LIBS ?= -lcholmod
 
-LIBS = $(GSL_LIBS) $(NLOPT_LIBS) $(SUNDIALS_LIBS) -fopenmp -lm
+LIBS = $(GSL_LIBS) $(NLOPT_LIBS) $(SUNDIALS_LIBS) $(CHOLMOD_LIBS) -fopenmp -lm
 
 LIB_SRC   := $(sort $(wildcard src/core/*.c src/rheo/*.c src/net/*.c src/lbm/*.c src/fit/*.c))
 TOOL_SRC  := $(sort $(wildcard src/tools/hct-*.c))

@@ -34,6 +34,7 @@
  * networks.
  */
 #include "net/network_solve.h"
+#include "net/laplace.h"
 #include "core/solve.h"
 #include "core/status.h"
 
@@ -56,9 +57,16 @@
 
 #define PI 3.14159265358979323846
 
-/* Above this many unknowns the automatic method tries the fixed point
- * first, with Anderson depth 2 instead of 5. */
+/* Above this many unknowns the automatic method starts with the fixed
+ * point, with Anderson depth 2 instead of 5. */
 #define FP_FIRST_UNKNOWNS 100000
+
+/* Newton iterations of the automatic method's first attempt. */
+#define NEWTON_FIRST_MAXITER 20
+
+/* Above this many unknowns the automatic linear solver is GMRES with the
+ * block preconditioner instead of KLU on the whole Jacobian. */
+#define GMRES_UNKNOWNS FP_FIRST_UNKNOWNS
 
 struct dual {
 	double v;
@@ -92,11 +100,19 @@ struct hct_netsolver {
 	/* SUNDIALS objects. */
 	SUNContext ctx;
 	void *kmem, *kfp;
-	N_Vector u, uscale, fscale, constr, h, hscale, lx, lb;
-	SUNMatrix J, A;
-	SUNLinearSolver LSK, LSG, LSA;
-	sunindextype *arowptr, *acolidx;
-	size_t annz;
+	N_Vector u, uscale, fscale, h, hscale, gx, gb;
+	SUNMatrix J;
+	SUNLinearSolver LSK, LSG, LSP;
+	bool use_gmres;              /* GMRES with the block preconditioner (else KLU) */
+	/* The pressure Laplacian (fixed point, preconditioner). */
+	struct hct_laplace *lap;
+	double *nb, *npbc;           /* per node: right-hand side, pressures */
+	/* Block preconditioner: hematocrit rows by node, in flow order. */
+	double shift;                /* added to the hematocrit diagonal */
+	size_t *gptr, *gseg, *gmark; /* outflow groups: node order, segments */
+	double *gmat, *grhs;         /* dense block of one group */
+	double *ptmp;                /* n scratch */
+	long lin_iters;
 	double *sens;
 	/* Results. */
 	double *p_out, *q_out, *hd_out, *ht_out, *eta_out;
@@ -118,8 +134,7 @@ struct hct_netsolve_opts hct_netsolve_default(void)
 		.fp_maxiter = 2000,
 		.maa = -1,
 		.method = HCT_NETSOLVE_AUTO,
-		.linsol = HCT_NETSOLVE_KLU,
-		.gmres_lag = 10,
+		.linsol = HCT_NETSOLVE_LSAUTO,
 		.hd_cap = 0.999,
 	};
 }
@@ -135,7 +150,7 @@ int hct_netsolve_check(const struct hct_netsolve_opts *o)
 		return hct_error(HCT_EINVAL, "mean cell volume %g fL must be positive", o->mcv);
 	if (!(o->tol >= 1e-15 && o->tol <= 0.1))
 		return hct_error(HCT_EINVAL, "solver tolerance %g is not in [1e-15, 0.1]", o->tol);
-	if (o->maxiter < 1 || o->fp_maxiter < 1 || o->gmres_lag < 1)
+	if (o->maxiter < 1 || o->fp_maxiter < 1)
 		return hct_error(HCT_EINVAL, "iteration limits must be positive");
 	if (o->maa < -1)
 		return hct_error(HCT_EINVAL, "Anderson depth %ld is neither -1 (automatic) nor "
@@ -190,8 +205,12 @@ static void d_div(struct dual *out, const struct dual *a, const struct dual *c, 
 
 /* ---- the law ------------------------------------------------------------ */
 
-/* Q_T/Q_0 of segment k at H_d = h (clamped into [0, cap]) and its
- * derivative in H_d (0 where clamped); the tube hematocrit in *ht. */
+/* Q_T/Q_0 of segment k at H_d = h and its derivative in H_d; the tube
+ * hematocrit in *ht.  Above the cap the law sees the cap (derivative 0).
+ * Below 0, where only Newton and Anderson iterates go (a solution has
+ * H >= 0), the law is continued linearly from H = 0: plasma-skimmed
+ * segments sit at H = 0 exactly, and a clamp there would put a kink in
+ * the residual at every one of them. */
 static int seg_law(const struct hct_netsolver *s, size_t k, double h, double *qt, double *dqt,
 		   double *ht)
 {
@@ -206,8 +225,17 @@ static int seg_law(const struct hct_netsolver *s, size_t k, double h, double *qt
 	if (st)
 		return hct_error_prefix(st, "segment %ld (D = %g um, H_d = %g): ",
 					s->net->seg[k].id, s->net->seg[k].d, hc);
+	double d = law->type->var == HCT_VAR_HD ? v.dqt : v.dqt / v.dhd;
+	double dht = law->type->var == HCT_VAR_HD ? v.dht : 1 / v.dhd;
+	if (h < 0) {
+		*qt = v.qt + h * d;
+		*dqt = d;
+		if (ht)
+			*ht = v.ht + h * dht;
+		return HCT_OK;
+	}
 	*qt = v.qt;
-	*dqt = hc != h ? 0 : law->type->var == HCT_VAR_HD ? v.dqt : v.dqt / v.dhd;
+	*dqt = hc != h ? 0 : d;
 	if (ht)
 		*ht = v.ht;
 	return HCT_OK;
@@ -572,66 +600,12 @@ static int build_pattern(struct hct_netsolver *s)
 	return HCT_OK;
 }
 
-/* The pressure (Laplacian) pattern for the linear flow problem. */
-static int build_apattern(struct hct_netsolver *s)
-{
-	const struct hct_network *net = s->net;
-	struct colbuf b = {0};
-	size_t *mark = malloc(s->N * sizeof *mark);
-	int st = HCT_OK;
-	s->arowptr = malloc((s->N + 1) * sizeof *s->arowptr);
-	if (!mark || !s->arowptr) {
-		free(mark);
-		return hct_error(HCT_ENOMEM, "out of memory for the flow matrix");
-	}
-	for (size_t i = 0; i < s->N; i++)
-		mark[i] = SIZE_MAX;
-	for (size_t r = 0; r < s->N && !st; r++) {
-		size_t start = b.n;
-		s->arowptr[r] = (sunindextype)start;
-		st = add_col(&b, mark, r, r);
-		if (net->node[r].bc != HCT_BC_PRESSURE)
-			for (size_t k = net->adj_ptr[r]; k < net->adj_ptr[r + 1] && !st; k++) {
-				size_t t = net->adj[k];
-				size_t j = net->seg[t].from == r ? net->seg[t].to : net->seg[t].from;
-				st = add_col(&b, mark, r, j);
-			}
-		if (!st)
-			qsort(b.v + start, b.n - start, sizeof *b.v, cmp_idx);
-	}
-	free(mark);
-	if (st) {
-		free(b.v);
-		return st;
-	}
-	s->arowptr[s->N] = (sunindextype)b.n;
-	s->acolidx = b.v;
-	s->annz = b.n;
-	return HCT_OK;
-}
-
-static double *apos(struct hct_netsolver *s, double *val, size_t row, size_t col)
-{
-	sunindextype lo = s->arowptr[row], hi = s->arowptr[row + 1];
-	while (lo < hi) {
-		sunindextype m = lo + (hi - lo) / 2;
-		if (s->acolidx[m] < (sunindextype)col)
-			lo = m + 1;
-		else
-			hi = m;
-	}
-	return &val[lo];
-}
-
-/* Pressures of the linear flow problem at hematocrits H into p. */
+/* Pressures of the linear flow problem at hematocrits H into p (CHOLMOD
+ * on the pressure Laplacian); the conductances are left in s->G. */
 static int solve_pressure(struct hct_netsolver *s, const double *H, double *p)
 {
 	const struct hct_network *net = s->net;
-	double *val = SUNSparseMatrix_Data(s->A), *rhs = N_VGetArrayPointer(s->lb);
 	int st;
-	memcpy(SUNSparseMatrix_IndexPointers(s->A), s->arowptr, (s->N + 1) * sizeof *s->arowptr);
-	memcpy(SUNSparseMatrix_IndexValues(s->A), s->acolidx, s->annz * sizeof *s->acolidx);
-	memset(val, 0, s->annz * sizeof *val);
 	for (size_t k = 0; k < s->S; k++) {
 		double qt, dqt;
 		if ((st = seg_law(s, k, H[k], &qt, &dqt, NULL)))
@@ -640,30 +614,239 @@ static int solve_pressure(struct hct_netsolver *s, const double *H, double *p)
 	}
 	for (size_t i = 0; i < s->N; i++) {
 		const struct hct_net_node *nd = &net->node[i];
-		if (nd->bc == HCT_BC_PRESSURE) {
-			*apos(s, val, i, i) = 1;
-			rhs[i] = nd->value;
-			continue;
-		}
-		rhs[i] = nd->bc == HCT_BC_FLOW ? nd->value : 0;
-		for (size_t k = net->adj_ptr[i]; k < net->adj_ptr[i + 1]; k++) {
-			size_t t = net->adj[k];
-			size_t j = net->seg[t].from == i ? net->seg[t].to : net->seg[t].from;
-			/* sum_j G (p_i - p_j) = q_i: outflow = boundary inflow */
-			*apos(s, val, i, i) += s->G[t];
-			*apos(s, val, i, j) -= s->G[t];
-		}
+		s->nb[i] = nd->bc == HCT_BC_FLOW ? nd->value : 0;
+		s->npbc[i] = nd->value;
 	}
-	if (SUNLinSolSetup(s->LSA, s->A) != 0)
-		return hct_error(HCT_EUNSTABLE, "the linear flow problem is singular (KLU)");
-	if (SUNLinSolSolve(s->LSA, s->A, s->lx, s->lb, 0) != 0)
-		return hct_error(HCT_EUNSTABLE, "the linear flow problem could not be solved (KLU)");
-	memcpy(p, N_VGetArrayPointer(s->lx), s->N * sizeof *p);
+	if ((st = hct_laplace_factor(s->lap, s->G)) ||
+	    (st = hct_laplace_solve(s->lap, s->nb, s->npbc, p)))
+		return hct_error_prefix(st, "the linear flow problem: ");
 	for (size_t i = 0; i < s->N; i++)
 		if (!isfinite(p[i]))
 			return hct_error(HCT_EUNSTABLE, "the linear flow problem is singular: "
 					 "pressure at node %ld is not finite", net->node[i].id);
 	return HCT_OK;
+}
+
+/* ---- block preconditioner and GMRES ---------------------------------------
+ *
+ * J = [A B; C D] in (pressures, hematocrits).  A = -L(G) is the pressure
+ * Laplacian (identity rows at pressure nodes); the hematocrit rows of the
+ * outflows of a node depend on the hematocrits of that node's segments
+ * only, so D is block lower triangular when the nodes are taken in order
+ * of decreasing pressure (blood runs downhill), with one small block per
+ * node (its outflows).  The preconditioner is the inverse of
+ *     P = [A 0; C D_L + shift I]
+ * (D_L: the blocks and what lies below them in that order): one CHOLMOD
+ * solve for the pressures, then a forward sweep over the nodes, each a
+ * dense solve of at most (degree - 1) unknowns.  P misses only B, the
+ * change of conductance with hematocrit: the feedback that makes the
+ * fixed point slow is what GMRES has left to resolve.
+ */
+
+static int cmp_pkey(const void *a, const void *b);
+
+/* After jacobian() at the current iterate: factor A, order the groups. */
+static int prec_setup(struct hct_netsolver *s, const double *u, double shift)
+{
+	const struct hct_network *net = s->net;
+	int st;
+	s->shift = shift;
+	if ((st = hct_laplace_factor(s->lap, s->G)))
+		return st;
+	for (size_t r = 0; r < s->N; r++)
+		s->order[r] = (struct pkey){u[r], r};
+	qsort(s->order, s->N, sizeof *s->order, cmp_pkey);
+	size_t m = 0;
+	for (size_t r = 0; r < s->N; r++) {
+		size_t i = s->order[r].i;
+		s->gptr[r] = m;
+		for (size_t k = net->adj_ptr[i]; k < net->adj_ptr[i + 1]; k++) {
+			size_t t = net->adj[k];
+			/* the node whose rule writes row t (as in node_rule) */
+			bool from = net->seg[t].from == i;
+			double f = from ? s->Q[t] : -s->Q[t];
+			if (f > 0 || (f == 0 && from))
+				s->gseg[m++] = t;
+		}
+	}
+	s->gptr[s->N] = m;
+	return m == s->S ? HCT_OK : hct_error(HCT_EUNSTABLE, "preconditioner: %zu of %zu "
+					      "hematocrit rows placed", m, s->S);
+}
+
+/* z = P^-1 r (may alias). */
+static int prec_solve(struct hct_netsolver *s, const double *r, double *z)
+{
+	const double *val = SUNSparseMatrix_Data(s->J);
+	const size_t N = s->N;
+	double *x = s->ptmp;
+	int st;
+	for (size_t i = 0; i < N; i++)
+		s->nb[i] = -r[i];  /* A = -L: -L x = r */
+	if ((st = hct_laplace_solve(s->lap, s->nb, r, x)))
+		return st;
+	for (size_t k = 0; k < s->S; k++)
+		x[N + k] = 0;
+	for (size_t g = 0; g < N; g++) {
+		size_t b0 = s->gptr[g], m = s->gptr[g + 1] - b0;
+		if (!m)
+			continue;
+		for (size_t j = 0; j < m; j++)
+			s->gmark[s->gseg[b0 + j]] = j + 1;
+		for (size_t j = 0; j < m; j++) {
+			size_t row = N + s->gseg[b0 + j];
+			double *Mj = s->gmat + j * m, rhs = r[row];
+			for (size_t q = 0; q < m; q++)
+				Mj[q] = 0;
+			Mj[j] = s->shift;
+			for (sunindextype e = s->rowptr[row]; e < s->rowptr[row + 1]; e++) {
+				size_t c = (size_t)s->colidx[e];
+				size_t in = c >= N ? s->gmark[c - N] : 0;
+				if (in)
+					Mj[in - 1] += val[e];
+				else
+					rhs -= val[e] * x[c];
+			}
+			s->grhs[j] = rhs;
+		}
+		for (size_t j = 0; j < m; j++)
+			s->gmark[s->gseg[b0 + j]] = 0;
+		/* Gaussian elimination with partial pivoting. */
+		double *M = s->gmat, *y = s->grhs;
+		for (size_t c = 0; c < m; c++) {
+			size_t piv = c;
+			for (size_t q = c + 1; q < m; q++)
+				if (fabs(M[q * m + c]) > fabs(M[piv * m + c]))
+					piv = q;
+			if (M[piv * m + c] == 0)
+				return hct_error(HCT_EUNSTABLE, "preconditioner: singular hematocrit "
+						 "block at node %ld", s->net->node[s->order[g].i].id);
+			if (piv != c) {
+				for (size_t q = 0; q < m; q++) {
+					double t = M[c * m + q];
+					M[c * m + q] = M[piv * m + q];
+					M[piv * m + q] = t;
+				}
+				double t = y[c];
+				y[c] = y[piv];
+				y[piv] = t;
+			}
+			for (size_t q = c + 1; q < m; q++) {
+				double f = M[q * m + c] / M[c * m + c];
+				for (size_t w = c; w < m; w++)
+					M[q * m + w] -= f * M[c * m + w];
+				y[q] -= f * y[c];
+			}
+		}
+		for (size_t c = m; c-- > 0;) {
+			double v = y[c];
+			for (size_t w = c + 1; w < m; w++)
+				v -= M[c * m + w] * y[w];
+			y[c] = v / M[c * m + c];
+			x[N + s->gseg[b0 + c]] = y[c];
+		}
+	}
+	memcpy(z, x, s->n * sizeof *z);
+	return HCT_OK;
+}
+
+/* z = (J + shift on the hematocrit rows) v */
+static void jtimes(const struct hct_netsolver *s, const double *v, double *z)
+{
+	const double *val = SUNSparseMatrix_Data(s->J);
+	for (size_t r = 0; r < s->n; r++) {
+		double acc = r >= s->N ? s->shift * v[r] : 0;
+		for (sunindextype e = s->rowptr[r]; e < s->rowptr[r + 1]; e++)
+			acc += val[e] * v[s->colidx[e]];
+		z[r] = acc;
+	}
+}
+
+static int gm_atimes(void *data, N_Vector v, N_Vector z)
+{
+	jtimes(data, N_VGetArrayPointer(v), N_VGetArrayPointer(z));
+	return 0;
+}
+
+static int gm_psolve(void *data, N_Vector r, N_Vector z, realtype tol, int lr)
+{
+	struct hct_netsolver *s = data;
+	int st = prec_solve(s, N_VGetArrayPointer(r), N_VGetArrayPointer(z));
+	if (st && !s->status)
+		s->status = st;
+	return st ? -1 : 0;
+}
+
+/* GMRES: relative tolerance of the sensitivity solve (the derivative of
+ * the delivery that the optimiser uses). */
+#define SENS_RTOL 1e-10
+
+/* GMRES iterations of one solve, and restarts. */
+#define GM_MAXL 60
+#define GM_RESTARTS 4
+
+/* x = (J + shift)^-1 b to a relative tolerance rtol of the scaled
+ * residual, with J, the preconditioner (prec_setup) and the scales
+ * current.  A solve that only reduces the residual is accepted (an
+ * inexact step); none at all is an error. */
+static int gm_solve(struct hct_netsolver *s, const double *b, double *x, double rtol,
+		    bool strict)
+{
+	const double *fs = N_VGetArrayPointer(s->fscale);
+	double *bv = N_VGetArrayPointer(s->gb), *xv = N_VGetArrayPointer(s->gx), bn = 0;
+	for (size_t r = 0; r < s->n; r++) {
+		bv[r] = b[r];
+		xv[r] = 0;
+		bn += b[r] * fs[r] * b[r] * fs[r];
+	}
+	s->status = HCT_OK;
+	int f = SUNLinSolSolve(s->LSP, NULL, s->gx, s->gb, rtol * sqrt(bn));
+	s->lin_iters += SUNLinSolNumIters(s->LSP);
+	if (s->status)
+		return s->status;
+	if (f != SUNLS_SUCCESS && (strict || f != SUNLS_RES_REDUCED))
+		return hct_error(HCT_ENOCONV, "GMRES did not reach relative residual %g in %d "
+				 "iterations (SUNDIALS flag %d)", rtol, GM_MAXL * (GM_RESTARTS + 1), f);
+	memcpy(x, xv, s->n * sizeof *x);
+	return HCT_OK;
+}
+
+/* The Jacobian at u (values into s->J) and its linear solver, with shift
+ * on the hematocrit diagonal: KLU factors it, GMRES sets up P. */
+static int lin_setup(struct hct_netsolver *s, const double *u, double shift, double *dhr)
+{
+	int st;
+	double *val = SUNSparseMatrix_Data(s->J);
+	memcpy(SUNSparseMatrix_IndexPointers(s->J), s->rowptr, (s->n + 1) * sizeof *s->rowptr);
+	memcpy(SUNSparseMatrix_IndexValues(s->J), s->colidx, s->nnz * sizeof *s->colidx);
+	if ((st = jacobian(s, u, val, dhr)))
+		return st;
+	if (s->use_gmres)
+		return prec_setup(s, u, shift);
+	s->shift = 0;
+	if (shift != 0)
+		for (size_t r = s->N; r < s->n; r++)
+			*jpos(s, val, r, r) += shift;
+	if (SUNLinSolSetup(s->LSK, s->J))
+		return hct_error(HCT_EUNSTABLE, "the Jacobian is singular (KLU)");
+	return HCT_OK;
+}
+
+/* x = (J + shift)^-1 b after lin_setup; GMRES to relative tolerance rtol
+ * (strict: or fail). */
+static int lin_solve(struct hct_netsolver *s, const double *b, double *x, double rtol,
+		     bool strict)
+{
+	if (s->use_gmres)
+		return gm_solve(s, b, x, rtol, strict);
+	N_Vector xv = N_VMake_Serial((sunindextype)s->n, x, s->ctx);
+	N_Vector bv = N_VMake_Serial((sunindextype)s->n, (double *)b, s->ctx);
+	int f = !xv || !bv ? -1 : SUNLinSolSolve(s->LSK, s->J, xv, bv, 0);
+	if (xv)
+		N_VDestroy(xv);
+	if (bv)
+		N_VDestroy(bv);
+	return f ? hct_error(HCT_EUNSTABLE, "the Jacobian is singular (KLU)") : HCT_OK;
 }
 
 /* ---- KINSOL callbacks --------------------------------------------------- */
@@ -692,16 +875,20 @@ static int kin_jac(N_Vector u, N_Vector fu, SUNMatrix J, void *data, N_Vector t1
 static int kin_psetup(N_Vector u, N_Vector us, N_Vector f, N_Vector fs, void *data)
 {
 	struct hct_netsolver *s = data;
-	int r = kin_jac(u, f, s->J, data, NULL, NULL);
-	if (r)
-		return r;
-	return SUNLinSolSetup(s->LSK, s->J) ? 1 : 0;
+	return cb_status(s, lin_setup(s, N_VGetArrayPointer(u), 0, NULL));
 }
 
 static int kin_psolve(N_Vector u, N_Vector us, N_Vector f, N_Vector fs, N_Vector v, void *data)
 {
 	struct hct_netsolver *s = data;
-	return SUNLinSolSolve(s->LSK, s->J, v, v, 0) ? 1 : 0;
+	double *x = N_VGetArrayPointer(v);
+	return cb_status(s, prec_solve(s, x, x));
+}
+
+static int kin_jtimes(N_Vector v, N_Vector jv, N_Vector u, booleantype *new_u, void *data)
+{
+	jtimes(data, N_VGetArrayPointer(v), N_VGetArrayPointer(jv));
+	return 0;
 }
 
 static int cmp_pkey(const void *a, const void *b)
@@ -785,14 +972,11 @@ void hct_netsolver_free(struct hct_netsolver *s)
 		SUNLinSolFree(s->LSK);
 	if (s->LSG)
 		SUNLinSolFree(s->LSG);
-	if (s->LSA)
-		SUNLinSolFree(s->LSA);
+	if (s->LSP)
+		SUNLinSolFree(s->LSP);
 	if (s->J)
 		SUNMatDestroy(s->J);
-	if (s->A)
-		SUNMatDestroy(s->A);
-	N_Vector *vs[] = {&s->u, &s->uscale, &s->fscale, &s->constr, &s->h, &s->hscale, &s->lx,
-			  &s->lb};
+	N_Vector *vs[] = {&s->u, &s->uscale, &s->fscale, &s->h, &s->hscale, &s->gx, &s->gb};
 	for (size_t k = 0; k < sizeof vs / sizeof *vs; k++)
 		if (*vs[k])
 			N_VDestroy(*vs[k]);
@@ -807,8 +991,15 @@ void hct_netsolver_free(struct hct_netsolver *s)
 	free(s->Ht);
 	free(s->rowptr);
 	free(s->colidx);
-	free(s->arowptr);
-	free(s->acolidx);
+	hct_laplace_free(s->lap);
+	free(s->nb);
+	free(s->npbc);
+	free(s->gptr);
+	free(s->gseg);
+	free(s->gmark);
+	free(s->gmat);
+	free(s->grhs);
+	free(s->ptmp);
 	free(s->tmp);
 	free(s->pool);
 	free(s->isout);
@@ -864,9 +1055,18 @@ int hct_netsolver_alloc(const struct hct_network *net, const struct hct_netsolve
 	s->isout = malloc(net->maxdeg + 1);
 	s->olist = malloc((net->maxdeg + 1) * sizeof *s->olist);
 	s->order = malloc(N * sizeof *s->order);
+	s->nb = malloc(N * sizeof *s->nb);
+	s->npbc = malloc(N * sizeof *s->npbc);
+	s->gptr = malloc((N + 1) * sizeof *s->gptr);
+	s->gseg = malloc((S ? S : 1) * sizeof *s->gseg);
+	s->gmark = calloc(S ? S : 1, sizeof *s->gmark);
+	s->gmat = malloc((net->maxdeg + 1) * (net->maxdeg + 1) * sizeof *s->gmat);
+	s->grhs = malloc((net->maxdeg + 1) * sizeof *s->grhs);
+	s->ptmp = malloc(n * sizeof *s->ptmp);
 	if (!s->c || !s->dlaw || !s->hcap || !s->G || !s->dG || !s->Q || !s->Ht || !s->sens ||
 	    !s->p_out || !s->q_out || !s->hd_out || !s->ht_out || !s->eta_out || !s->tmp ||
-	    !s->pool || !s->isout || !s->olist || !s->order) {
+	    !s->pool || !s->isout || !s->olist || !s->order || !s->nb || !s->npbc || !s->gptr ||
+	    !s->gseg || !s->gmark || !s->gmat || !s->grhs || !s->ptmp) {
 		hct_netsolver_free(s);
 		return hct_error(HCT_ENOMEM, "out of memory for the network solver (%zu unknowns)",
 				 n);
@@ -909,7 +1109,9 @@ int hct_netsolver_alloc(const struct hct_network *net, const struct hct_netsolve
 			return st;
 		}
 	}
-	if ((st = build_pattern(s)) || (st = build_apattern(s))) {
+	s->use_gmres = o->linsol == HCT_NETSOLVE_GMRES ||
+		       (o->linsol == HCT_NETSOLVE_LSAUTO && n > GMRES_UNKNOWNS);
+	if ((st = build_pattern(s)) || (st = hct_laplace_alloc(net, &s->lap))) {
 		hct_netsolver_free(s);
 		return st;
 	}
@@ -920,52 +1122,54 @@ int hct_netsolver_alloc(const struct hct_network *net, const struct hct_netsolve
 	s->u = N_VNew_Serial((sunindextype)n, s->ctx);
 	s->uscale = N_VNew_Serial((sunindextype)n, s->ctx);
 	s->fscale = N_VNew_Serial((sunindextype)n, s->ctx);
-	s->constr = N_VNew_Serial((sunindextype)n, s->ctx);
+	s->gx = N_VNew_Serial((sunindextype)n, s->ctx);
+	s->gb = N_VNew_Serial((sunindextype)n, s->ctx);
 	s->h = N_VNew_Serial((sunindextype)S, s->ctx);
 	s->hscale = N_VNew_Serial((sunindextype)S, s->ctx);
-	s->lx = N_VNew_Serial((sunindextype)N, s->ctx);
-	s->lb = N_VNew_Serial((sunindextype)N, s->ctx);
 	s->J = SUNSparseMatrix((sunindextype)n, (sunindextype)n, (sunindextype)s->nnz, CSR_MAT,
 			       s->ctx);
-	s->A = SUNSparseMatrix((sunindextype)N, (sunindextype)N, (sunindextype)s->annz, CSR_MAT,
-			       s->ctx);
-	if (!s->u || !s->uscale || !s->fscale || !s->constr || !s->h || !s->hscale || !s->lx ||
-	    !s->lb || !s->J || !s->A) {
+	if (!s->u || !s->uscale || !s->fscale || !s->gx || !s->gb || !s->h || !s->hscale ||
+	    !s->J) {
 		hct_netsolver_free(s);
 		return hct_error(HCT_ENOMEM, "out of memory for SUNDIALS vectors (%zu unknowns, "
 				 "%zu Jacobian entries)", n, s->nnz);
 	}
 	memcpy(SUNSparseMatrix_IndexPointers(s->J), s->rowptr, (n + 1) * sizeof *s->rowptr);
 	memcpy(SUNSparseMatrix_IndexValues(s->J), s->colidx, s->nnz * sizeof *s->colidx);
-	memcpy(SUNSparseMatrix_IndexPointers(s->A), s->arowptr, (N + 1) * sizeof *s->arowptr);
-	memcpy(SUNSparseMatrix_IndexValues(s->A), s->acolidx, s->annz * sizeof *s->acolidx);
-	s->LSK = SUNLinSol_KLU(s->u, s->J, s->ctx);
-	s->LSA = SUNLinSol_KLU(s->lx, s->A, s->ctx);
-	/* AMD: on honeycomb meshes of 3e4 segments it halves the LU fill and
-	 * the factorisation time of KLU's default COLAMD (measured). */
-	if (s->LSK && s->LSA) {
+	if (s->use_gmres) {
+		s->LSG = SUNLinSol_SPGMR(s->u, SUN_PREC_RIGHT, GM_MAXL, s->ctx);
+		s->LSP = SUNLinSol_SPGMR(s->u, SUN_PREC_RIGHT, GM_MAXL, s->ctx);
+		if (s->LSG && s->LSP &&
+		    (SUNLinSol_SPGMRSetMaxRestarts(s->LSG, GM_RESTARTS) ||
+		     SUNLinSol_SPGMRSetMaxRestarts(s->LSP, GM_RESTARTS) ||
+		     SUNLinSolSetATimes(s->LSP, s, gm_atimes) ||
+		     SUNLinSolSetPreconditioner(s->LSP, s, NULL, gm_psolve) ||
+		     SUNLinSolSetScalingVectors(s->LSP, s->fscale, s->uscale) ||
+		     SUNLinSolInitialize(s->LSP))) {
+			hct_netsolver_free(s);
+			return hct_error(HCT_ENOMEM, "SUNDIALS: cannot set up GMRES");
+		}
+	} else if ((s->LSK = SUNLinSol_KLU(s->u, s->J, s->ctx)))
+		/* AMD: on honeycomb meshes of 3e4 segments it halves the LU fill
+		 * and the factorisation time of KLU's default COLAMD (measured). */
 		SUNLinSol_KLUSetOrdering(s->LSK, 0);
-		SUNLinSol_KLUSetOrdering(s->LSA, 0);
-	}
-	if (o->linsol == HCT_NETSOLVE_GMRES)
-		s->LSG = SUNLinSol_SPGMR(s->u, SUN_PREC_RIGHT, 50, s->ctx);
-	if (!s->LSK || !s->LSA || (o->linsol == HCT_NETSOLVE_GMRES && !s->LSG)) {
+	if (s->use_gmres ? !s->LSG || !s->LSP : !s->LSK) {
 		hct_netsolver_free(s);
 		return hct_error(HCT_ENOMEM, "SUNDIALS: no linear solver");
 	}
-	double *cv = N_VGetArrayPointer(s->constr);
-	for (size_t i = 0; i < n; i++)
-		cv[i] = i < N ? 0 : 1;  /* H >= 0 */
-	/* Newton. */
+	/* Newton.  No H >= 0 constraint: plasma-skimmed segments sit at
+	 * H = 0, and KINSOL's constraint cuts every step that would move one
+	 * below it to nothing (the step stalls at the first iteration on
+	 * honeycomb meshes); the law is continued below 0 instead (seg_law),
+	 * and a solution is non-negative by itself. */
 	if (!(s->kmem = KINCreate(s->ctx)) || KINInit(s->kmem, kin_fn, s->u) ||
 	    KINSetUserData(s->kmem, s) || KINSetErrHandlerFn(s->kmem, kin_err, s) ||
-	    KINSetConstraints(s->kmem, s->constr) || KINSetFuncNormTol(s->kmem, o->tol) ||
-	    KINSetScaledStepTol(s->kmem, o->tol * 1e-3) ||
+	    KINSetFuncNormTol(s->kmem, o->tol) || KINSetScaledStepTol(s->kmem, o->tol * 1e-3) ||
 	    KINSetNumMaxIters(s->kmem, o->maxiter)) {
 		hct_netsolver_free(s);
 		return hct_error(HCT_ENOMEM, "KINSOL: cannot set up the Newton solver");
 	}
-	if (o->linsol == HCT_NETSOLVE_KLU) {
+	if (!s->use_gmres) {
 		if (KINSetLinearSolver(s->kmem, s->LSK, s->J) || KINSetJacFn(s->kmem, kin_jac) ||
 		    KINSetMaxSetupCalls(s->kmem, 1)) {
 			hct_netsolver_free(s);
@@ -973,7 +1177,7 @@ int hct_netsolver_alloc(const struct hct_network *net, const struct hct_netsolve
 		}
 	} else if (KINSetLinearSolver(s->kmem, s->LSG, NULL) ||
 		   KINSetPreconditioner(s->kmem, kin_psetup, kin_psolve) ||
-		   KINSetMaxSetupCalls(s->kmem, o->gmres_lag)) {
+		   KINSetJacTimesVecFn(s->kmem, kin_jtimes) || KINSetMaxSetupCalls(s->kmem, 1)) {
 		hct_netsolver_free(s);
 		return hct_error(HCT_ENOMEM, "KINSOL: cannot attach GMRES");
 	}
@@ -1314,6 +1518,110 @@ done:
 	return st;
 }
 
+/* The Anderson fixed point from the initial guess, then Newton from
+ * there unless it already meets the tolerance. */
+static int fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
+{
+	double *u = N_VGetArrayPointer(s->u), norm;
+	size_t where;
+	int st, flag;
+	*ok = false;
+	if ((st = initial_guess(s)) || (st = eval_flows(s, u, u + s->N)))
+		return st;
+	set_scales(s);
+	if ((st = run_fp(s, sol, &flag)) || (st = eval_flows(s, u, u + s->N)))
+		return st;
+	if (flag < 0)
+		return HCT_OK;
+	set_scales(s);
+	if ((st = residual_norm(s, &norm, &where)))
+		return st;
+	if (norm <= s->o.tol)
+		return *ok = true, HCT_OK;
+	return newton_ok(s, sol, s->o.tol, s->o.maxiter, ok);
+}
+
+/* Pseudo-transient continuation (Kelley & Keyes 1998): Newton steps on
+ *     (J + I_H / dt) du = -F
+ * with I_H the identity on the hematocrit rows, i.e. implicit Euler steps
+ * of the relaxation dH/dt = rule(H) - H with the flows kept in balance.
+ * Small dt follows the relaxation (robust where Newton's line search
+ * stalls at the kinks of flow reversal and of the cut-offs of phase
+ * separation), large dt is Newton.  dt by switched evolution relaxation
+ * on the RMS of the scaled residual: dt *= min(4, |F_prev| / |F|).  On
+ * honeycombs of 3e3 segments that no other method solved, 13-63 steps
+ * (measured; the max-norm as the SER norm needed up to 764). */
+#define PTC_MAXITER 1000
+#define PTC_STALL 10
+/* GMRES's relative tolerance in a step: inexact steps make the path
+ * erratic (3e4 segments: rtol 1e-2, 1e-3, 1e-4 took 24, 521, 99 steps),
+ * near-exact ones follow the exact steps of KLU (measured). */
+#define PTC_RTOL 1e-8
+
+static int run_ptc(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
+{
+	double *u = N_VGetArrayPointer(s->u), *fs = N_VGetArrayPointer(s->fscale);
+	double *F = malloc(2 * s->n * sizeof *F), *du = F + s->n;
+	double dt = 1, fprev = -1, best = INFINITY;
+	long since = 0;
+	int st = HCT_OK;
+	*ok = false;
+	if (!F)
+		return hct_error(HCT_ENOMEM, "out of memory for the continuation");
+	sol->used_ptc = true;
+	const long lin0 = s->lin_iters;
+	for (long it = 0; it <= PTC_MAXITER; it++) {
+		if ((st = residual(s, u, F)))
+			break;
+		double fmax_ = 0, f2 = 0;
+		for (size_t r = 0; r < s->n; r++) {
+			double v = F[r] * fs[r];
+			fmax_ = fmax(fmax_, fabs(v));
+			f2 += v * v;
+		}
+		f2 = sqrt(f2 / (double)s->n);
+		if (!isfinite(f2))
+			break;
+		if (fmax_ <= s->o.tol) {
+			*ok = true;
+			break;
+		}
+		/* Newton's regime (large dt) without progress: the residual has
+		 * reached its round-off floor above tol. */
+		if (fmax_ < 0.99 * best) {
+			best = fmax_;
+			since = 0;
+		} else if (++since > PTC_STALL && dt > 1e6)
+			break;
+		if (it == PTC_MAXITER)
+			break;
+		if (fprev > 0)
+			dt = fmin(1e12, dt * fmin(4, fprev / f2));
+		fprev = f2;
+		for (size_t r = 0; r < s->n; r++)
+			F[r] = -F[r];
+		if ((st = lin_setup(s, u, 1 / dt, NULL)) ||
+		    (st = lin_solve(s, F, du, PTC_RTOL, false)))
+			break;
+		for (size_t r = 0; r < s->n; r++)
+			u[r] += du[r];
+		sol->ptc_iters++;
+		sol->jevals++;
+	}
+	sol->fevals += sol->ptc_iters + 1;
+	sol->lin_iters += s->lin_iters - lin0;
+	free(F);
+	/* A hematocrit of zero may come back as -1e-20: project. */
+	for (size_t k = 0; k < s->S; k++)
+		if (u[s->N + k] < 0)
+			u[s->N + k] = 0;
+	/* A step into a law's or the phase separation's domain error, or a
+	 * singular system, ends the continuation unconverged. */
+	if (st == HCT_EDOMAIN || st == HCT_EUNSTABLE || st == HCT_ENOCONV)
+		st = HCT_OK;
+	return st;
+}
+
 /* Contract in network_solve.h. */
 int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *sol)
 {
@@ -1341,53 +1649,36 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 		return st;
 	set_scales(s);
 	bool ok = false;
-	/* Large networks start with the fixed point: its LU is of the pressure
-	 * Laplacian only, ten times cheaper than that of the full Jacobian at
-	 * 1e5 segments (measured on meshes), and Newton stalls there anyway. */
-	const bool fp_first = s->o.method == HCT_NETSOLVE_AUTO && s->n > FP_FIRST_UNKNOWNS &&
+	const enum hct_netsolve_method m = s->o.method;
+	/* Large networks start with the fixed point: its factorisation is of
+	 * the pressure Laplacian only (CHOLMOD), where a Newton or
+	 * pseudo-transient step factors the whole Jacobian (KLU: 11 s at 1e5
+	 * segments, measured). */
+	const bool fp_first = m == HCT_NETSOLVE_AUTO && s->n > FP_FIRST_UNKNOWNS &&
 			      !s->have_solution;
 	sol->fp_first = fp_first;
-	if (s->o.method != HCT_NETSOLVE_FIXEDPOINT && !fp_first) {
-		st = run_newton(s, sol, &flag);
-		if (st && st != HCT_EDOMAIN && st != HCT_EUNSTABLE)
-			return st;
-		if (!st && flag >= 0 && !(st = residual_norm(s, &norm, &where)) && norm <= s->o.tol)
-			ok = true;
-		if (st && st != HCT_EDOMAIN && st != HCT_EUNSTABLE)
+	if (fp_first && (st = fixed_point(s, sol, &ok)))
+		return st;
+	if (!ok && !fp_first && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_NEWTON)) {
+		/* Automatic: a short Newton first, which solves trees and real
+		 * networks in a few steps (the rat mesentery in 5) and gives up
+		 * early where it stalls (meshes). */
+		long maxit = m == HCT_NETSOLVE_AUTO ? NEWTON_FIRST_MAXITER : s->o.maxiter;
+		if ((st = newton_ok(s, sol, s->o.tol, maxit, &ok)))
 			return st;
 	}
-	if (!ok && s->o.method != HCT_NETSOLVE_NEWTON) {
-		/* Fixed point from the initial guess, then Newton from there. */
-		if ((st = initial_guess(s)) || (st = eval_flows(s, N_VGetArrayPointer(s->u),
-								 N_VGetArrayPointer(s->u) + s->N)))
-			return st;
-		set_scales(s);
-		if ((st = run_fp(s, sol, &flag)))
+	if (!ok && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_PTC)) {
+		if ((st = initial_guess(s)))
 			return st;
 		if ((st = eval_flows(s, N_VGetArrayPointer(s->u), N_VGetArrayPointer(s->u) + s->N)))
 			return st;
-		if (flag >= 0) {
-			/* The fixed point may already meet the tolerance: then the
-			 * polish (a factorisation of the full Jacobian) is not needed. */
-			set_scales(s);
-			if ((st = residual_norm(s, &norm, &where)))
-				return st;
-			if (norm <= s->o.tol)
-				ok = true;
-		}
-		if (flag >= 0 && !ok) {
-			if ((st = run_newton(s, sol, &flag)))
-				return st;
-			if (flag >= 0 && !(st = residual_norm(s, &norm, &where)) && norm <= s->o.tol)
-				ok = true;
-			if (st)
-				return st;
-		}
-	}
-	if (!ok && fp_first) {
-		if ((st = initial_guess(s)) || (st = newton_ok(s, sol, s->o.tol, s->o.maxiter, &ok)))
+		set_scales(s);
+		if ((st = run_ptc(s, sol, &ok)))
 			return st;
 	}
+	if (!ok && !fp_first && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_FIXEDPOINT) &&
+	    (st = fixed_point(s, sol, &ok)))
+		return st;
 	if (!ok && s->o.method == HCT_NETSOLVE_AUTO && s->o.phasesep != HCT_PHASESEP_NONE) {
 		if ((st = run_continuation(s, sol, &ok)))
 			return st;
@@ -1459,6 +1750,11 @@ int hct_netsolver_plasma_inflow(const struct hct_network *net,
 	return st;
 }
 
+const char *hct_netsolver_linear_solver(const struct hct_netsolver *s)
+{
+	return s->use_gmres ? "gmres" : "klu";
+}
+
 /* Contract in network_solve.h. */
 int hct_netsolver_guess(struct hct_netsolver *s, const double *hd, double hr)
 {
@@ -1513,20 +1809,11 @@ int hct_netsolver_delivery(struct hct_netsolver *s, double hr, double *delivery,
 		free(du);
 		return hct_error(HCT_ENOMEM, "out of memory for the sensitivity");
 	}
-	memcpy(SUNSparseMatrix_IndexPointers(s->J), s->rowptr, (s->n + 1) * sizeof *s->rowptr);
-	memcpy(SUNSparseMatrix_IndexValues(s->J), s->colidx, s->nnz * sizeof *s->colidx);
-	st = jacobian(s, u, SUNSparseMatrix_Data(s->J), du);
-	if (!st) {
+	if (!(st = lin_setup(s, u, 0, du))) {
 		for (size_t r = 0; r < s->n; r++)
 			rhs[r] = -du[r];
-		N_Vector x = N_VMake_Serial((sunindextype)s->n, du, s->ctx);
-		N_Vector b = N_VMake_Serial((sunindextype)s->n, rhs, s->ctx);
-		if (!x || !b || SUNLinSolSetup(s->LSK, s->J) || SUNLinSolSolve(s->LSK, s->J, x, b, 0))
-			st = hct_error(HCT_EUNSTABLE, "the sensitivity system is singular (KLU)");
-		if (x)
-			N_VDestroy(x);
-		if (b)
-			N_VDestroy(b);
+		if ((st = lin_solve(s, rhs, du, SENS_RTOL, true)))
+			hct_error_prefix(st, "the sensitivity system: ");
 	}
 	free(rhs);
 	if (st) {

@@ -47,14 +47,19 @@
 #include "rheo/law.h"
 
 enum hct_netsolve_method {
-	HCT_NETSOLVE_AUTO,       /* Newton, fixed point if Newton fails */
+	HCT_NETSOLVE_AUTO,       /* Newton, then pseudo-transient continuation,
+	                            then the fixed point, then continuation in
+	                            the phase separation */
 	HCT_NETSOLVE_NEWTON,
+	HCT_NETSOLVE_PTC,        /* pseudo-transient continuation */
 	HCT_NETSOLVE_FIXEDPOINT  /* Anderson fixed point, then Newton polish */
 };
 
 enum hct_netsolve_linsol {
+	HCT_NETSOLVE_LSAUTO,     /* KLU up to 1e5 unknowns, GMRES above */
 	HCT_NETSOLVE_KLU,        /* sparse LU of the exact Jacobian, every step */
-	HCT_NETSOLVE_GMRES       /* GMRES preconditioned by a lagged KLU factor */
+	HCT_NETSOLVE_GMRES       /* GMRES, block preconditioner (CHOLMOD for the
+	                            pressures, a sweep for the hematocrits) */
 };
 
 struct hct_netsolve_opts {
@@ -69,7 +74,6 @@ struct hct_netsolve_opts {
 	                              unknowns, 2 above) */
 	enum hct_netsolve_method method;
 	enum hct_netsolve_linsol linsol;
-	long gmres_lag;            /* GMRES: iterations per preconditioner (10) */
 	double hd_cap;             /* the law sees min(H_d, hd_cap) (0.999) */
 };
 
@@ -92,6 +96,8 @@ struct hct_netsol {
 	long continuation_steps;
 	bool used_fp;             /* the fixed point was needed */
 	bool fp_first;            /* tried first (large network, automatic method) */
+	bool used_ptc;            /* pseudo-transient continuation was needed */
+	long ptc_iters;
 	size_t nzero;             /* segments with zero flow */
 	size_t first_zero;        /* the first of them */
 	size_t nreversed;         /* segments whose flow runs to -> from */
@@ -111,6 +117,10 @@ void hct_netsolver_free(struct hct_netsolver *s);
  * any) is the initial guess.  HCT_ENOCONV when no method converges: the
  * message names the largest residual and its node or segment. */
 int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *sol);
+
+/* "klu" or "gmres": the linear solver in use (the automatic choice
+ * depends on the size). */
+const char *hct_netsolver_linear_solver(const struct hct_netsolver *s);
 
 /* Start the next solve from hematocrits hd[] (one per segment) and the
  * pressures of the linear flow problem they give (hr as in solve). */

@@ -80,9 +80,12 @@ static void help(void)
 	      "      --hr-min H, --hr-max H  interval of --optimum (0.01, 0.95)\n\n"
 	      "Solver:\n"
 	      "      --tol TOL              scaled residual (relative conservation) (1e-10)\n"
-	      "      --method auto|newton|fixedpoint   (default auto: Newton, then Anderson\n"
-	      "                             fixed point if Newton fails)\n"
-	      "      --linear-solver klu|gmres   (default klu)\n"
+	      "      --method auto|newton|ptc|fixedpoint   (default auto: Newton, then\n"
+	      "                             pseudo-transient continuation, then the\n"
+	      "                             Anderson fixed point, each if the last fails)\n"
+	      "      --linear-solver auto|klu|gmres   KLU on the Jacobian, or GMRES with a\n"
+	      "                             block preconditioner (CHOLMOD on the pressures)\n"
+	      "                             (default auto: klu up to 1e5 unknowns)\n"
 	      "      --maxiter N            Newton iterations (100)\n"
 	      "      --anderson M           Anderson depth of the fixed point\n"
 	      "                             (default 5; 2 above 1e5 unknowns)\n"
@@ -213,19 +216,24 @@ static int finish(struct opts *o)
 			o->so.method = HCT_NETSOLVE_AUTO;
 		else if (!strcmp(o->method, "newton"))
 			o->so.method = HCT_NETSOLVE_NEWTON;
+		else if (!strcmp(o->method, "ptc"))
+			o->so.method = HCT_NETSOLVE_PTC;
 		else if (!strcmp(o->method, "fixedpoint"))
 			o->so.method = HCT_NETSOLVE_FIXEDPOINT;
 		else
-			return usage("--method: unknown method '%s' (auto, newton, fixedpoint)",
+			return usage("--method: unknown method '%s' (auto, newton, ptc, fixedpoint)",
 				     o->method);
 	}
 	if (o->linsol) {
-		if (!strcmp(o->linsol, "klu"))
+		if (!strcmp(o->linsol, "auto"))
+			o->so.linsol = HCT_NETSOLVE_LSAUTO;
+		else if (!strcmp(o->linsol, "klu"))
 			o->so.linsol = HCT_NETSOLVE_KLU;
 		else if (!strcmp(o->linsol, "gmres"))
 			o->so.linsol = HCT_NETSOLVE_GMRES;
+
 		else
-			return usage("--linear-solver: unknown solver '%s' (klu, gmres)", o->linsol);
+			return usage("--linear-solver: unknown solver '%s' (auto, klu, gmres)", o->linsol);
 	}
 	if (o->optimum && o->hr_arg)
 		return usage("--optimum and --hr print different tables: give one");
@@ -255,7 +263,8 @@ static double now(void)
 }
 
 static void describe(const struct opts *o, const struct hct_network *net,
-		     const struct hct_netread_info *info, struct hct_table *t)
+		     const struct hct_netread_info *info, const struct hct_netsolver *sv,
+		     struct hct_table *t)
 {
 	hct_table_comment(t, PROG " " HCT_VERSION " (general network)");
 	if (o->file)
@@ -287,8 +296,9 @@ static void describe(const struct opts *o, const struct hct_network *net,
 			  cbrt(92.0 / o->so.mcv), hct_phasesep_name(o->so.phasesep));
 	hct_table_comment(t, "solver: tol = %.3g, method = %s, linear solver = %s", o->so.tol,
 			  o->so.method == HCT_NETSOLVE_AUTO ? "auto" :
-			  o->so.method == HCT_NETSOLVE_NEWTON ? "newton" : "fixedpoint",
-			  o->so.linsol == HCT_NETSOLVE_KLU ? "klu" : "gmres");
+			  o->so.method == HCT_NETSOLVE_NEWTON ? "newton" :
+			  o->so.method == HCT_NETSOLVE_PTC ? "ptc" : "fixedpoint",
+			  hct_netsolver_linear_solver(sv));
 	hct_table_comment(t, "units: D, L um; Q %s; p, dP %s; v mm/s; tau_w dyn/cm^2",
 			  net->flow_name, net->pressure_name);
 }
@@ -296,11 +306,12 @@ static void describe(const struct opts *o, const struct hct_network *net,
 static void stats(const struct hct_network *net, const struct hct_netsol *s, double secs,
 		  bool autom, struct hct_table *t)
 {
-	hct_table_comment(t, "solve: %ld Newton iterations, %ld fixed-point iterations%s, %ld "
-			  "residual and %ld Jacobian evaluations, %ld linear iterations, %.3g s",
-			  s->newton_iters, s->fp_iters,
+	hct_table_comment(t, "solve: %ld Newton iterations, %ld pseudo-transient steps, %ld "
+			  "fixed-point iterations%s, %ld residual and %ld Jacobian evaluations, %ld "
+			  "linear iterations, %.3g s", s->newton_iters, s->ptc_iters, s->fp_iters,
 			  s->fp_first ? " (fixed point first: a large network)" :
-			  s->used_fp && autom ? " (Newton failed first)" : "",
+			  autom && s->used_fp ? " (Newton and pseudo-transient failed first)" :
+			  autom && s->used_ptc ? " (Newton failed first)" : "",
 			  s->fevals, s->jevals, s->lin_iters, secs);
 	if (s->used_continuation)
 		hct_table_comment(t, "continuation in the phase separation: %ld steps",
@@ -513,7 +524,7 @@ int hct_network_file_main(int argc, char **argv)
 		return fail(1);
 	}
 	hct_table_init(&t, m);
-	describe(&o, &net, &info, &t);
+	describe(&o, &net, &info, sv, &t);
 	double t0 = now();
 	if (o.optimum || o.hr_arg)
 		st = delivery_tables(&o, sv, &net, &t);

@@ -115,8 +115,8 @@ static void test_mesh_conservation(void **state)
 	struct hct_netsolver *sv;
 	struct hct_netsol s;
 	g.segments = 3000;
-	/* Random honeycombs need not have a reachable steady state with
-	 * phase separation (seeds 4, 5, 6 of 1..7 do not converge): these do. */
+	/* Newton and the fixed point both converge on these two (on seeds 4,
+	 * 5, 6 only the pseudo-transient continuation does: test_mesh_ptc). */
 	const enum hct_phasesep kind[2] = {HCT_PHASESEP_NONE, HCT_PHASESEP_PRIES2005};
 	const unsigned long long seed[2] = {7, 1};
 	for (int ps = 0; ps < 2; ps++) {
@@ -148,6 +148,49 @@ static void test_mesh_conservation(void **state)
 			assert_close(f.hd[k], s.hd[k], 1e-9);
 		}
 		hct_netsolver_free(sf);
+		hct_netsolver_free(sv);
+		hct_network_free(&net);
+	}
+}
+
+/* Honeycombs on which Newton (line search), the Anderson fixed point and
+ * the continuation in the phase separation all fail: the pseudo-transient
+ * continuation reaches a steady state, and the automatic method finds it;
+ * GMRES with the block preconditioner takes the same steps as KLU. */
+static void test_mesh_ptc(void **state)
+{
+	struct hct_netgen_mesh g = hct_netgen_mesh_default();
+	g.segments = 3000;
+	for (unsigned long long seed = 4; seed <= 6; seed++) {
+		struct hct_network net;
+		struct hct_netsolver *sv, *sg;
+		struct hct_netsol s, t;
+		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
+		o.tol = 1e-10;  /* seed 4 floors at 1.03e-11 (test_mesh_conservation) */
+		g.seed = seed;
+		assert_ok(hct_netgen_mesh(&g, &net));
+		assert_ok(hct_network_check(&net, true));
+		assert_ok(hct_netsolver_alloc(&net, &o, &sv));
+		assert_ok(hct_netsolver_solve(sv, NAN, &s));
+		assert_true(s.used_ptc && !s.used_fp);
+		check_conservation(&net, &s, 0, 1e-10);
+		assert_rel(s.rbc_in, s.rbc_out, 1e-10);
+		for (size_t k = 0; k < net.nseg; k++)
+			assert_true(s.hd[k] >= 0 && s.hd[k] < 1);
+		if (seed == 4) {
+			o.method = HCT_NETSOLVE_PTC;
+			o.linsol = HCT_NETSOLVE_GMRES;
+			assert_ok(hct_netsolver_alloc(&net, &o, &sg));
+			assert_string_equal(hct_netsolver_linear_solver(sg), "gmres");
+			assert_ok(hct_netsolver_solve(sg, NAN, &t));
+			assert_int_equal(t.newton_iters, 0);
+			assert_true(t.lin_iters > 0);
+			for (size_t k = 0; k < net.nseg; k++) {
+				assert_close(t.q[k], s.q[k], 1e-9 * s.q_in);
+				assert_close(t.hd[k], s.hd[k], 1e-9);
+			}
+			hct_netsolver_free(sg);
+		}
 		hct_netsolver_free(sv);
 		hct_network_free(&net);
 	}
@@ -471,6 +514,7 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_tree_closed_form),
 		cmocka_unit_test(test_mesh_conservation),
+		cmocka_unit_test(test_mesh_ptc),
 		cmocka_unit_test(test_flow_reversal),
 		cmocka_unit_test(test_successive_bifurcations),
 		cmocka_unit_test(test_delivery_derivative),

@@ -1,0 +1,224 @@
+/* laplace.c — the reduced pressure Laplacian and its CHOLMOD factor
+ * (laplace.h).
+ *
+ * Storage: the lower triangle of L_FF in compressed columns (CHOLMOD's
+ * stype -1), rows sorted in each column, the diagonal first.  Every
+ * segment knows where its conductance goes (its off-diagonal entry, or
+ * the free end's right-hand side when the other end is a pressure node),
+ * so assembly is one pass over the segments with no search.
+ */
+#include "net/laplace.h"
+#include "core/status.h"
+
+#include <suitesparse/cholmod.h>
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct hct_laplace {
+	const struct hct_network *net;
+	size_t N, S, nf;
+	SuiteSparse_long *fidx;  /* free index of each node, -1 at pressure nodes */
+	SuiteSparse_long *opos;  /* value position of each segment's entry, or -1 */
+	SuiteSparse_long *dpos;  /* value position of each free node's diagonal */
+	cholmod_common c;
+	cholmod_sparse *A;
+	cholmod_factor *F;
+	cholmod_dense *B, *X, *Y, *E;
+	const double *G;         /* conductances of the last factorisation */
+	bool started, factored;
+};
+
+static int cmp_long(const void *a, const void *b)
+{
+	SuiteSparse_long x = *(const SuiteSparse_long *)a, y = *(const SuiteSparse_long *)b;
+	return (x > y) - (x < y);
+}
+
+void hct_laplace_free(struct hct_laplace *L)
+{
+	if (!L)
+		return;
+	if (L->started) {
+		cholmod_l_free_sparse(&L->A, &L->c);
+		cholmod_l_free_factor(&L->F, &L->c);
+		cholmod_l_free_dense(&L->B, &L->c);
+		cholmod_l_free_dense(&L->X, &L->c);
+		cholmod_l_free_dense(&L->Y, &L->c);
+		cholmod_l_free_dense(&L->E, &L->c);
+		cholmod_l_finish(&L->c);
+	}
+	free(L->fidx);
+	free(L->opos);
+	free(L->dpos);
+	free(L);
+}
+
+/* Other end of segment t seen from node i. */
+static size_t other(const struct hct_network *net, size_t t, size_t i)
+{
+	return net->seg[t].from == i ? net->seg[t].to : net->seg[t].from;
+}
+
+static int build(struct hct_laplace *L)
+{
+	const struct hct_network *net = L->net;
+	SuiteSparse_long *Ap = L->A->p, *Ai = L->A->i;
+	SuiteSparse_long nz = 0;
+	for (size_t i = 0; i < L->N; i++) {
+		SuiteSparse_long j = L->fidx[i];
+		if (j < 0)
+			continue;
+		Ap[j] = nz;
+		L->dpos[j] = nz;
+		Ai[nz++] = j;
+		SuiteSparse_long start = nz;
+		for (size_t k = net->adj_ptr[i]; k < net->adj_ptr[i + 1]; k++) {
+			SuiteSparse_long r = L->fidx[other(net, net->adj[k], i)];
+			if (r > j)
+				Ai[nz++] = r;
+		}
+		qsort(Ai + start, (size_t)(nz - start), sizeof *Ai, cmp_long);
+		SuiteSparse_long w = start;  /* parallel segments: one entry */
+		for (SuiteSparse_long q = start; q < nz; q++)
+			if (q == start || Ai[q] != Ai[w - 1])
+				Ai[w++] = Ai[q];
+		nz = w;
+	}
+	Ap[L->nf] = nz;
+	for (size_t t = 0; t < L->S; t++) {
+		SuiteSparse_long a = L->fidx[net->seg[t].from], b = L->fidx[net->seg[t].to];
+		L->opos[t] = -1;
+		if (a < 0 || b < 0)
+			continue;
+		SuiteSparse_long col = a < b ? a : b, row = a < b ? b : a;
+		for (SuiteSparse_long q = Ap[col] + 1; q < Ap[col + 1]; q++)
+			if (Ai[q] == row) {
+				L->opos[t] = q;
+				break;
+			}
+	}
+	return HCT_OK;
+}
+
+/* Contract in laplace.h. */
+int hct_laplace_alloc(const struct hct_network *net, struct hct_laplace **out)
+{
+	struct hct_laplace *L;
+	*out = NULL;
+	if (!net->adj_ptr)
+		return hct_error(HCT_EINVAL, "pressure Laplacian: the network has not been checked");
+	if (!(L = calloc(1, sizeof *L)))
+		return hct_error(HCT_ENOMEM, "out of memory for the pressure Laplacian");
+	L->net = net;
+	L->N = net->nnode;
+	L->S = net->nseg;
+	L->fidx = malloc(L->N * sizeof *L->fidx);
+	L->opos = malloc((L->S ? L->S : 1) * sizeof *L->opos);
+	L->dpos = malloc((L->N ? L->N : 1) * sizeof *L->dpos);
+	if (!L->fidx || !L->opos || !L->dpos) {
+		hct_laplace_free(L);
+		return hct_error(HCT_ENOMEM, "out of memory for the pressure Laplacian");
+	}
+	for (size_t i = 0; i < L->N; i++)
+		L->fidx[i] = net->node[i].bc == HCT_BC_PRESSURE ? -1 : (SuiteSparse_long)L->nf++;
+	cholmod_l_start(&L->c);
+	L->started = true;
+	/* The library never prints: CHOLMOD reports through c.status. */
+	L->c.print = 0;
+	L->c.error_handler = NULL;
+	size_t nf = L->nf ? L->nf : 1, nzmax = L->nf + L->S;
+	L->A = cholmod_l_allocate_sparse(nf, nf, nzmax ? nzmax : 1, 1, 1, -1, CHOLMOD_REAL, &L->c);
+	L->B = cholmod_l_zeros(nf, 1, CHOLMOD_REAL, &L->c);
+	if (!L->A || !L->B) {
+		hct_laplace_free(L);
+		return hct_error(HCT_ENOMEM, "out of memory for the pressure Laplacian (%zu free "
+				 "nodes)", L->nf);
+	}
+	if (L->nf == 0)  /* every node has its pressure: nothing to factor */
+		return *out = L, HCT_OK;
+	build(L);
+	L->F = cholmod_l_analyze(L->A, &L->c);
+	if (!L->F) {
+		int st = L->c.status == CHOLMOD_OUT_OF_MEMORY ? HCT_ENOMEM : HCT_EUNSTABLE;
+		hct_laplace_free(L);
+		return hct_error(st, "CHOLMOD: the analysis of the pressure Laplacian failed "
+				 "(status %d)", st);
+	}
+	*out = L;
+	return HCT_OK;
+}
+
+/* Contract in laplace.h. */
+int hct_laplace_factor(struct hct_laplace *L, const double *G)
+{
+	const struct hct_network *net = L->net;
+	L->factored = false;
+	L->G = G;
+	if (L->nf == 0)
+		return L->factored = true, HCT_OK;
+	double *Ax = L->A->x;
+	memset(Ax, 0, (size_t)((SuiteSparse_long *)L->A->p)[L->nf] * sizeof *Ax);
+	for (size_t t = 0; t < L->S; t++) {
+		double g = G[t];
+		if (!(g > 0) || !isfinite(g))
+			return hct_error(HCT_EUNSTABLE, "pressure Laplacian: segment %ld has "
+					 "conductance %g", net->seg[t].id, g);
+		SuiteSparse_long a = L->fidx[net->seg[t].from], b = L->fidx[net->seg[t].to];
+		if (a >= 0)
+			Ax[L->dpos[a]] += g;
+		if (b >= 0)
+			Ax[L->dpos[b]] += g;
+		if (L->opos[t] >= 0)
+			Ax[L->opos[t]] -= g;
+	}
+	if (!cholmod_l_factorize(L->A, L->F, &L->c) || L->c.status != CHOLMOD_OK) {
+		int st = L->c.status == CHOLMOD_OUT_OF_MEMORY ? HCT_ENOMEM : HCT_EUNSTABLE;
+		return hct_error(st, "CHOLMOD: the pressure Laplacian is not positive definite "
+				 "(status %d, column %ld)", L->c.status, (long)L->F->minor);
+	}
+	L->factored = true;
+	return HCT_OK;
+}
+
+/* Contract in laplace.h. */
+int hct_laplace_solve(struct hct_laplace *L, const double *b, const double *pbc, double *p)
+{
+	const struct hct_network *net = L->net;
+	if (!L->factored)
+		return hct_error(HCT_EINVAL, "pressure Laplacian: solve before a factorisation");
+	double *rhs = L->B->x;
+	for (size_t i = 0; i < L->N; i++) {
+		if (L->fidx[i] >= 0)
+			rhs[L->fidx[i]] = b[i];
+		else
+			p[i] = pbc[i];
+	}
+	if (L->nf == 0)
+		return HCT_OK;
+	for (size_t t = 0; t < L->S; t++) {
+		SuiteSparse_long a = L->fidx[net->seg[t].from], c = L->fidx[net->seg[t].to];
+		if (a >= 0 && c < 0)
+			rhs[a] += L->G[t] * pbc[net->seg[t].to];
+		else if (c >= 0 && a < 0)
+			rhs[c] += L->G[t] * pbc[net->seg[t].from];
+	}
+	if (!cholmod_l_solve2(CHOLMOD_A, L->F, L->B, NULL, &L->X, NULL, &L->Y, &L->E, &L->c))
+		return hct_error(L->c.status == CHOLMOD_OUT_OF_MEMORY ? HCT_ENOMEM : HCT_EUNSTABLE,
+				 "CHOLMOD: the pressure solve failed (status %d)", L->c.status);
+	const double *x = L->X->x;
+	for (size_t i = 0; i < L->N; i++)
+		if (L->fidx[i] >= 0)
+			p[i] = x[L->fidx[i]];
+	return HCT_OK;
+}
+
+double hct_laplace_factor_nnz(const struct hct_laplace *L)
+{
+	if (!L->F)
+		return 0;
+	if (L->F->is_super)
+		return (double)L->F->xsize;
+	return L->F->nzmax ? (double)L->F->nzmax : 0;
+}

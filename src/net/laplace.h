@@ -1,0 +1,38 @@
+/* laplace.h — the pressure Laplacian of a network and its Cholesky factor.
+ *
+ * For conductances G_t > 0 of the segments, the flow problem of the
+ * network is, at every node i without a pressure condition,
+ *     (L p)_i = sum_{t at i} G_t (p_i - p_j(t)) = b_i,
+ * and p_i = P_i at the pressure nodes.  Moving the known pressures to the
+ * right-hand side leaves L_FF p_F = b_F + sum_{t: j(t) in P} G_t P_j over
+ * the free nodes F: symmetric positive definite when every part of the
+ * network touches a pressure node (hct_network_check).  It is factored by
+ * CHOLMOD (supernodal, with the fill-reducing ordering chosen once from
+ * the pattern), so that a change of conductances costs one numeric
+ * factorisation and a solve two triangular sweeps.
+ */
+#ifndef HCT_NET_LAPLACE_H
+#define HCT_NET_LAPLACE_H
+
+#include "net/network.h"
+
+#include <stddef.h>
+
+struct hct_laplace;
+
+/* Pattern and symbolic analysis for net (checked); net must outlive it. */
+int hct_laplace_alloc(const struct hct_network *net, struct hct_laplace **out);
+void hct_laplace_free(struct hct_laplace *L);
+
+/* Numeric factorisation at conductances G[S] (all positive and finite). */
+int hct_laplace_factor(struct hct_laplace *L, const double *G);
+
+/* p[N] solving the system of the last factorisation: b[i] at free nodes,
+ * p[i] = pbc[i] at pressure nodes (b, pbc: N entries; the entries of the
+ * other kind are not read).  p may alias neither. */
+int hct_laplace_solve(struct hct_laplace *L, const double *b, const double *pbc, double *p);
+
+/* Entries of the factor (for the benchmark's statistics). */
+double hct_laplace_factor_nnz(const struct hct_laplace *L);
+
+#endif

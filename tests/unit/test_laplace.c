@@ -1,0 +1,111 @@
+/* test_laplace.c — the CHOLMOD pressure Laplacian against hand-solved
+ * resistor networks: series and parallel conductances, parallel segments
+ * between the same two free nodes (one matrix entry), prescribed flows,
+ * refactorisation at new conductances, and a network with no free node. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <string.h>
+
+#include "core/status.h"
+#include "net/laplace.h"
+#include "net/network.h"
+#include "../testutil.h"
+
+/* 0 (p = 10) -- a -- 1 == b, c (parallel) == 2 -- d -- 3 (p = 0), and a
+ * flow q into node 1. */
+static void chain(struct hct_network *net)
+{
+	hct_network_init(net);
+	for (int i = 0; i < 4; i++)
+		assert_ok(hct_network_add_node(net, i + 1, NULL));
+	assert_ok(hct_network_add_segment(net, 1, 0, 1, 10, 100, NULL));
+	assert_ok(hct_network_add_segment(net, 2, 1, 2, 10, 100, NULL));
+	assert_ok(hct_network_add_segment(net, 3, 2, 1, 10, 100, NULL));
+	assert_ok(hct_network_add_segment(net, 4, 2, 3, 10, 100, NULL));
+	net->node[0].bc = HCT_BC_PRESSURE;
+	net->node[0].value = 10;
+	net->node[0].hd = 0.4;
+	net->node[3].bc = HCT_BC_PRESSURE;
+	net->node[3].value = 0;
+	net->node[3].hd = 0.4;
+	assert_ok(hct_network_check(net, true));
+}
+
+static void test_series_parallel(void **state)
+{
+	struct hct_network net;
+	struct hct_laplace *L;
+	chain(&net);
+	assert_ok(hct_laplace_alloc(&net, &L));
+	const double pbc[4] = {10, NAN, NAN, 0};
+	double b[4] = {0, 0, 0, 0}, p[4];
+	/* G = 1, 2 + 3 in parallel, 0.5: resistances 1, 0.2, 2 in series */
+	const double G1[4] = {1, 2, 3, 0.5};
+	assert_ok(hct_laplace_factor(L, G1));
+	assert_ok(hct_laplace_solve(L, b, pbc, p));
+	double q = 10 / (1 + 0.2 + 2);
+	assert_close(p[0], 10, 0);
+	assert_close(p[3], 0, 0);
+	assert_close(p[1], 10 - q * 1, 1e-14);
+	assert_close(p[2], 2 * q, 1e-14);
+	/* a flow of 3.2 into node 1: superposition with the same factor */
+	b[1] = 3.2;
+	assert_ok(hct_laplace_solve(L, b, pbc, p));
+	/* node 1 sees 1 | (0.2 + 2) to the fixed pressures */
+	double r = 1.0 * 2.2 / 3.2, dp1 = 3.2 * r;
+	assert_close(p[1], 10 - q + dp1, 1e-13);
+	assert_close(p[2], 2 * q + dp1 * 2 / 2.2, 1e-13);
+	/* refactor at new conductances */
+	const double G2[4] = {4, 1, 1, 4};
+	b[1] = 0;
+	assert_ok(hct_laplace_factor(L, G2));
+	assert_ok(hct_laplace_solve(L, b, pbc, p));
+	q = 10 / (0.25 + 0.5 + 0.25);
+	assert_close(p[1], 10 - 0.25 * q, 1e-14);
+	assert_close(p[2], 0.25 * q, 1e-14);
+	/* a conductance that is not positive is refused, naming the segment */
+	const double G3[4] = {1, 0, 1, 1};
+	assert_int_equal(hct_laplace_factor(L, G3), HCT_EUNSTABLE);
+	assert_non_null(strstr(hct_errmsg(), "segment 2"));
+	assert_int_equal(hct_laplace_solve(L, b, pbc, p), HCT_EINVAL);
+	hct_laplace_free(L);
+	hct_network_free(&net);
+}
+
+static void test_no_free_node(void **state)
+{
+	struct hct_network net;
+	struct hct_laplace *L;
+	hct_network_init(&net);
+	assert_ok(hct_network_add_node(&net, 1, NULL));
+	assert_ok(hct_network_add_node(&net, 2, NULL));
+	assert_ok(hct_network_add_segment(&net, 1, 0, 1, 10, 100, NULL));
+	for (int i = 0; i < 2; i++) {
+		net.node[i].bc = HCT_BC_PRESSURE;
+		net.node[i].value = 5 - i;
+		net.node[i].hd = 0.4;
+	}
+	assert_ok(hct_network_check(&net, true));
+	assert_ok(hct_laplace_alloc(&net, &L));
+	const double G[1] = {1}, b[2] = {0, 0}, pbc[2] = {5, 4};
+	double p[2];
+	assert_ok(hct_laplace_factor(L, G));
+	assert_ok(hct_laplace_solve(L, b, pbc, p));
+	assert_close(p[0], 5, 0);
+	assert_close(p[1], 4, 0);
+	hct_laplace_free(L);
+	hct_network_free(&net);
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_series_parallel),
+		cmocka_unit_test(test_no_free_node),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
