@@ -139,12 +139,26 @@ int hct_laplace_alloc(const struct hct_network *net, struct hct_laplace **out)
 	if (L->nf == 0)  /* every node has its pressure: nothing to factor */
 		return *out = L, HCT_OK;
 	build(L);
+	/* Simplicial, nested dissection (CHOLMOD's NESDIS: METIS and CAMD),
+	 * AMD where CHOLMOD was built without METIS.  On the 1e5-segment
+	 * honeycomb (6.7e4 free nodes; tests/bench/bench_laplace.c, medians
+	 * of 7): simplicial NESDIS 1.24e6 entries in the factor, 53 ms a
+	 * factorisation; simplicial AMD 1.37e6, 67 ms; supernodal NESDIS (the
+	 * default; Debian's reference BLAS) 2.4e6, 193 ms. */
+	L->c.supernodal = CHOLMOD_SIMPLICIAL;
+	L->c.nmethods = 1;
+	L->c.method[0].ordering = CHOLMOD_NESDIS;
 	L->F = cholmod_l_analyze(L->A, &L->c);
+	if (!L->F && L->c.status == CHOLMOD_INVALID) {
+		L->c.method[0].ordering = CHOLMOD_AMD;
+		L->F = cholmod_l_analyze(L->A, &L->c);
+	}
 	if (!L->F) {
-		int st = L->c.status == CHOLMOD_OUT_OF_MEMORY ? HCT_ENOMEM : HCT_EUNSTABLE;
+		int cs = L->c.status;
+		int st = cs == CHOLMOD_OUT_OF_MEMORY ? HCT_ENOMEM : HCT_EUNSTABLE;
 		hct_laplace_free(L);
 		return hct_error(st, "CHOLMOD: the analysis of the pressure Laplacian failed "
-				 "(status %d)", st);
+				 "(status %d)", cs);
 	}
 	*out = L;
 	return HCT_OK;

@@ -100,7 +100,7 @@ struct hct_netsolver {
 	/* SUNDIALS objects. */
 	SUNContext ctx;
 	void *kmem, *kfp;
-	N_Vector u, uscale, fscale, h, hscale, gx, gb;
+	N_Vector u, uscale, fscale, constr, h, hscale, gx, gb;
 	SUNMatrix J;
 	SUNLinearSolver LSK, LSG, LSP;
 	bool use_gmres;              /* GMRES with the block preconditioner (else KLU) */
@@ -958,6 +958,16 @@ static void kin_err(int code, const char *module, const char *function, char *ms
 		snprintf(s->kinmsg, sizeof s->kinmsg, "%s: %s", function, msg);
 }
 
+/* H >= 0 on (a copy in KINSOL) or off (all entries 0: no constraint;
+ * KINSOL 6.4 double-frees after KINSetConstraints(NULL)). */
+static int set_constraints(struct hct_netsolver *s, bool on)
+{
+	double *cv = N_VGetArrayPointer(s->constr);
+	for (size_t i = 0; i < s->n; i++)
+		cv[i] = on && i >= s->N ? 1 : 0;
+	return KINSetConstraints(s->kmem, s->constr);
+}
+
 /* ---- allocation ------------------------------------------------------------ */
 
 void hct_netsolver_free(struct hct_netsolver *s)
@@ -976,7 +986,8 @@ void hct_netsolver_free(struct hct_netsolver *s)
 		SUNLinSolFree(s->LSP);
 	if (s->J)
 		SUNMatDestroy(s->J);
-	N_Vector *vs[] = {&s->u, &s->uscale, &s->fscale, &s->h, &s->hscale, &s->gx, &s->gb};
+	N_Vector *vs[] = {&s->u,  &s->uscale, &s->fscale, &s->constr,
+			  &s->h,  &s->hscale, &s->gx,     &s->gb};
 	for (size_t k = 0; k < sizeof vs / sizeof *vs; k++)
 		if (*vs[k])
 			N_VDestroy(*vs[k]);
@@ -1124,12 +1135,13 @@ int hct_netsolver_alloc(const struct hct_network *net, const struct hct_netsolve
 	s->fscale = N_VNew_Serial((sunindextype)n, s->ctx);
 	s->gx = N_VNew_Serial((sunindextype)n, s->ctx);
 	s->gb = N_VNew_Serial((sunindextype)n, s->ctx);
+	s->constr = N_VNew_Serial((sunindextype)n, s->ctx);
 	s->h = N_VNew_Serial((sunindextype)S, s->ctx);
 	s->hscale = N_VNew_Serial((sunindextype)S, s->ctx);
 	s->J = SUNSparseMatrix((sunindextype)n, (sunindextype)n, (sunindextype)s->nnz, CSR_MAT,
 			       s->ctx);
-	if (!s->u || !s->uscale || !s->fscale || !s->gx || !s->gb || !s->h || !s->hscale ||
-	    !s->J) {
+	if (!s->u || !s->uscale || !s->fscale || !s->gx || !s->gb || !s->constr || !s->h ||
+	    !s->hscale || !s->J) {
 		hct_netsolver_free(s);
 		return hct_error(HCT_ENOMEM, "out of memory for SUNDIALS vectors (%zu unknowns, "
 				 "%zu Jacobian entries)", n, s->nnz);
@@ -1157,14 +1169,18 @@ int hct_netsolver_alloc(const struct hct_network *net, const struct hct_netsolve
 		hct_netsolver_free(s);
 		return hct_error(HCT_ENOMEM, "SUNDIALS: no linear solver");
 	}
-	/* Newton.  No H >= 0 constraint: plasma-skimmed segments sit at
-	 * H = 0, and KINSOL's constraint cuts every step that would move one
-	 * below it to nothing (the step stalls at the first iteration on
-	 * honeycomb meshes); the law is continued below 0 instead (seg_law),
-	 * and a solution is non-negative by itself. */
+	/* Newton.  The H >= 0 constraint is set for the first attempt only:
+	 * it keeps Newton out of the non-physical region (on a 1e3-segment
+	 * honeycomb: 10 iterations with it, none converging without), but
+	 * plasma-skimmed segments sit at H = 0 and the constraint cuts every
+	 * step that would move one below to nothing, so on larger meshes that
+	 * attempt stops at once; every later Newton runs without it, on the
+	 * law continued below 0 (seg_law); a solution is non-negative by
+	 * itself. */
 	if (!(s->kmem = KINCreate(s->ctx)) || KINInit(s->kmem, kin_fn, s->u) ||
 	    KINSetUserData(s->kmem, s) || KINSetErrHandlerFn(s->kmem, kin_err, s) ||
-	    KINSetFuncNormTol(s->kmem, o->tol) || KINSetScaledStepTol(s->kmem, o->tol * 1e-3) ||
+	    set_constraints(s, false) || KINSetFuncNormTol(s->kmem, o->tol) ||
+	    KINSetScaledStepTol(s->kmem, o->tol * 1e-3) ||
 	    KINSetNumMaxIters(s->kmem, o->maxiter)) {
 		hct_netsolver_free(s);
 		return hct_error(HCT_ENOMEM, "KINSOL: cannot set up the Newton solver");
@@ -1310,7 +1326,7 @@ static int run_newton(struct hct_netsolver *s, struct hct_netsol *sol, int *flag
 	KINGetNumFuncEvals(s->kmem, &nfe);
 	KINGetNumBacktrackOps(s->kmem, &nbt);
 	KINGetNumLinIters(s->kmem, &nli);
-	if (s->o.linsol == HCT_NETSOLVE_KLU)
+	if (!s->use_gmres)
 		KINGetNumJacEvals(s->kmem, &nje);
 	else
 		KINGetNumPrecEvals(s->kmem, &nje);
@@ -1660,13 +1676,22 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	if (fp_first && (st = fixed_point(s, sol, &ok)))
 		return st;
 	if (!ok && !fp_first && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_NEWTON)) {
-		/* Automatic: a short Newton first, which solves trees and real
-		 * networks in a few steps (the rat mesentery in 5) and gives up
-		 * early where it stalls (meshes). */
+		/* A Newton first, which solves trees and real networks in a few
+		 * steps (the rat mesentery in 5) and on meshes gives up at once. */
 		long maxit = m == HCT_NETSOLVE_AUTO ? NEWTON_FIRST_MAXITER : s->o.maxiter;
-		if ((st = newton_ok(s, sol, s->o.tol, maxit, &ok)))
+		set_constraints(s, true);
+		st = newton_ok(s, sol, s->o.tol, maxit, &ok);
+		set_constraints(s, false);
+		if (st)
 			return st;
 	}
+	/* Where it stalls, the fixed point (fast where it converges: 85
+	 * iterations, 0.7 s at 1e4 segments, against 51 pseudo-transient steps
+	 * and 7 s), then the pseudo-transient continuation (which converges
+	 * where the fixed point wanders: 3e3-segment meshes, seeds 4-6). */
+	if (!ok && !fp_first && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_FIXEDPOINT) &&
+	    (st = fixed_point(s, sol, &ok)))
+		return st;
 	if (!ok && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_PTC)) {
 		if ((st = initial_guess(s)))
 			return st;
@@ -1676,9 +1701,6 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 		if ((st = run_ptc(s, sol, &ok)))
 			return st;
 	}
-	if (!ok && !fp_first && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_FIXEDPOINT) &&
-	    (st = fixed_point(s, sol, &ok)))
-		return st;
 	if (!ok && s->o.method == HCT_NETSOLVE_AUTO && s->o.phasesep != HCT_PHASESEP_NONE) {
 		if ((st = run_continuation(s, sol, &ok)))
 			return st;

@@ -310,8 +310,8 @@ static void stats(const struct hct_network *net, const struct hct_netsol *s, dou
 			  "fixed-point iterations%s, %ld residual and %ld Jacobian evaluations, %ld "
 			  "linear iterations, %.3g s", s->newton_iters, s->ptc_iters, s->fp_iters,
 			  s->fp_first ? " (fixed point first: a large network)" :
-			  autom && s->used_fp ? " (Newton and pseudo-transient failed first)" :
-			  autom && s->used_ptc ? " (Newton failed first)" : "",
+			  autom && s->used_ptc ? " (Newton and the fixed point failed first)" :
+			  autom && s->used_fp ? " (Newton failed first)" : "",
 			  s->fevals, s->jevals, s->lin_iters, secs);
 	if (s->used_continuation)
 		hct_table_comment(t, "continuation in the phase separation: %ld steps",

@@ -37,26 +37,31 @@ for tol in 1e-2 1e-3 1e-4 1e-6 1e-8 1e-10 1e-11; do
 done
 
 echo "== scaling: honeycomb meshes, D 10-30 um log-uniform, tol 1e-10 (pries2005 unless noted)"
-printf '%9s %9s %8s %7s %8s %9s %8s  %s\n' segments unknowns newton fp wall_s solve_s rss_MB method
-# n:phase-separation:method; the last rows are the linear algebra alone
-sizes="1000:pries2005:auto 3000:pries2005:auto 10000:pries2005:auto 30000:pries2005:auto
-	100000:none:newton 100000:none:auto"
-[ -n "$HCT_BENCH_BIG" ] && sizes="$sizes 100000:pries2005:auto 1000000:none:auto"
+printf '%9s %4s %9s %6s %5s %6s %8s %8s %7s  %s\n' segments seed unknowns newton ptc fp wall_s \
+	solve_s rss_MB method
+# segments:seed:phase-separation; seeds 4-6 at 3000 are meshes that only
+# the pseudo-transient continuation solves
+sizes="1000:1:pries2005 3000:1:pries2005 3000:4:pries2005 3000:5:pries2005 3000:6:pries2005
+	10000:1:pries2005 10000:2:pries2005 30000:1:pries2005 100000:1:none"
+[ -n "$HCT_BENCH_BIG" ] && sizes="$sizes 100000:1:pries2005 1000000:1:none"
 for spec in $sizes; do
-	n=${spec%%:*} ps=${spec#*:} m=${ps#*:} ps=${ps%%:*}
-	/usr/bin/time -f '%e %M' -o "$TMP/time" "$N" --generate mesh --segments $n --dmin 10 --dmax 30 \
-		--phase-separation $ps --method $m --solve >"$TMP/m" 2>"$TMP/err" ||
-		{ echo "$n $ps $m: $(cat "$TMP/err")"; continue; }
+	n=${spec%%:*} seed=${spec#*:} ps=${seed#*:} seed=${seed%%:*}
+	/usr/bin/time -f '%e %M' -o "$TMP/time" "$N" --generate mesh --segments $n --seed $seed \
+		--dmin 10 --dmax 30 --phase-separation $ps --solve >"$TMP/m" 2>"$TMP/err" ||
+		{ echo "$n seed $seed $ps: $(cat "$TMP/err")"; continue; }
 	segs=$(sed -n 's/^# \([0-9]*\) nodes, \([0-9]*\) segments.*/\1 \2/p' "$TMP/m")
 	set -- $segs
 	nodes=$1 nseg=$2
 	line=$(solve_line "$TMP/m")
 	newton=$(echo "$line" | sed 's/^\([0-9]*\) Newton.*/\1/')
+	ptc=$(echo "$line" | sed 's/.*, \([0-9]*\) pseudo-transient.*/\1/')
 	fp=$(echo "$line" | sed 's/.*, \([0-9]*\) fixed-point.*/\1/')
 	secs=$(echo "$line" | sed 's/.*iterations, \([0-9.e-]*\) s$/\1/')
-	method=$m
-	echo "$line" | grep -q 'Newton failed' && method="$m: Newton failed, fixed point"
+	method=$(echo "$line" | sed -n 's/.*(\([^)]*\)).*/\1/p')
 	set -- $(cat "$TMP/time")
-	printf '%9s %9s %8s %7s %8s %9s %8.0f  %s, %s\n' $nseg $((nseg + nodes)) $newton $fp $1 $secs \
-		$(echo "$2 / 1024" | bc -l) "$method" $ps
+	printf '%9s %4s %9s %6s %5s %6s %8s %8s %7.0f  %s%s\n' $nseg $seed $((nseg + nodes)) $newton \
+		$ptc $fp $1 $secs $(echo "$2 / 1024" | bc -l) $ps "${method:+, $method}"
 done
+
+echo "== the pressure Laplacian (CHOLMOD, simplicial, nested dissection), medians of 7"
+"$HCT_BENCH/bench_laplace" 1000 10000 100000

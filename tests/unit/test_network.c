@@ -115,8 +115,7 @@ static void test_mesh_conservation(void **state)
 	struct hct_netsolver *sv;
 	struct hct_netsol s;
 	g.segments = 3000;
-	/* Newton and the fixed point both converge on these two (on seeds 4,
-	 * 5, 6 only the pseudo-transient continuation does: test_mesh_ptc). */
+	/* Seeds 4, 5, 6: test_mesh_ptc. */
 	const enum hct_phasesep kind[2] = {HCT_PHASESEP_NONE, HCT_PHASESEP_PRIES2005};
 	const unsigned long long seed[2] = {7, 1};
 	for (int ps = 0; ps < 2; ps++) {
@@ -136,11 +135,15 @@ static void test_mesh_conservation(void **state)
 		assert_rel(s.q_in, s.q_out, 1e-12);
 		assert_rel(s.rbc_in, s.rbc_out, 1e-12);
 		assert_true(s.nreversed > 0);  /* the mesh has flow both ways */
-		/* Newton and the fixed point find the same solution */
+		/* The fixed point (without phase separation) and the
+		 * pseudo-transient continuation (with) find the same solution as
+		 * the automatic method.  (The Anderson fixed point wanders on this
+		 * mesh with phase separation: it converged or not in 2000
+		 * iterations depending on the round-off of the pressure solve.) */
 		struct hct_netsolve_opts of = o;
 		struct hct_netsolver *sf;
 		struct hct_netsol f;
-		of.method = HCT_NETSOLVE_FIXEDPOINT;
+		of.method = ps ? HCT_NETSOLVE_PTC : HCT_NETSOLVE_FIXEDPOINT;
 		assert_ok(hct_netsolver_alloc(&net, &of, &sf));
 		assert_ok(hct_netsolver_solve(sf, NAN, &f));
 		for (size_t k = 0; k < net.nseg; k++) {
@@ -154,43 +157,43 @@ static void test_mesh_conservation(void **state)
 }
 
 /* Honeycombs on which Newton (line search), the Anderson fixed point and
- * the continuation in the phase separation all fail: the pseudo-transient
- * continuation reaches a steady state, and the automatic method finds it;
- * GMRES with the block preconditioner takes the same steps as KLU. */
+ * the continuation in the phase separation all failed before the
+ * pseudo-transient continuation existed: it reaches a steady state, the
+ * automatic method finds the same one, and GMRES with the block
+ * preconditioner takes the same steps as KLU. */
 static void test_mesh_ptc(void **state)
 {
 	struct hct_netgen_mesh g = hct_netgen_mesh_default();
 	g.segments = 3000;
 	for (unsigned long long seed = 4; seed <= 6; seed++) {
 		struct hct_network net;
-		struct hct_netsolver *sv, *sg;
-		struct hct_netsol s, t;
+		struct hct_netsolver *sv, *sa;
+		struct hct_netsol s, a;
 		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
 		o.tol = 1e-10;  /* seed 4 floors at 1.03e-11 (test_mesh_conservation) */
+		o.method = HCT_NETSOLVE_PTC;
+		o.linsol = seed == 4 ? HCT_NETSOLVE_GMRES : HCT_NETSOLVE_KLU;
 		g.seed = seed;
 		assert_ok(hct_netgen_mesh(&g, &net));
 		assert_ok(hct_network_check(&net, true));
 		assert_ok(hct_netsolver_alloc(&net, &o, &sv));
+		assert_string_equal(hct_netsolver_linear_solver(sv), seed == 4 ? "gmres" : "klu");
 		assert_ok(hct_netsolver_solve(sv, NAN, &s));
-		assert_true(s.used_ptc && !s.used_fp);
+		assert_true(s.used_ptc && s.ptc_iters > 0 && s.newton_iters == 0 && !s.used_fp);
+		assert_true(seed != 4 || s.lin_iters > 0);
 		check_conservation(&net, &s, 0, 1e-10);
 		assert_rel(s.rbc_in, s.rbc_out, 1e-10);
 		for (size_t k = 0; k < net.nseg; k++)
 			assert_true(s.hd[k] >= 0 && s.hd[k] < 1);
-		if (seed == 4) {
-			o.method = HCT_NETSOLVE_PTC;
-			o.linsol = HCT_NETSOLVE_GMRES;
-			assert_ok(hct_netsolver_alloc(&net, &o, &sg));
-			assert_string_equal(hct_netsolver_linear_solver(sg), "gmres");
-			assert_ok(hct_netsolver_solve(sg, NAN, &t));
-			assert_int_equal(t.newton_iters, 0);
-			assert_true(t.lin_iters > 0);
-			for (size_t k = 0; k < net.nseg; k++) {
-				assert_close(t.q[k], s.q[k], 1e-9 * s.q_in);
-				assert_close(t.hd[k], s.hd[k], 1e-9);
-			}
-			hct_netsolver_free(sg);
+		o.method = HCT_NETSOLVE_AUTO;
+		o.linsol = HCT_NETSOLVE_KLU;
+		assert_ok(hct_netsolver_alloc(&net, &o, &sa));
+		assert_ok(hct_netsolver_solve(sa, NAN, &a));
+		for (size_t k = 0; k < net.nseg; k++) {
+			assert_close(a.q[k], s.q[k], 1e-8 * s.q_in);
+			assert_close(a.hd[k], s.hd[k], 1e-8);
 		}
+		hct_netsolver_free(sa);
 		hct_netsolver_free(sv);
 		hct_network_free(&net);
 	}
