@@ -36,18 +36,19 @@ for tol in 1e-2 1e-3 1e-4 1e-6 1e-8 1e-10 1e-11; do
 	printf '%8s %s %s\n' $tol "$err" "$(solve_line "$TMP/o" | sed 's/, [0-9]* residual.*iterations, / /')"
 done
 
-echo "== scaling: honeycomb meshes, D 10-30 um log-uniform, tol 1e-10 (pries2005 unless noted)"
-printf '%9s %4s %9s %6s %5s %6s %8s %8s %7s  %s\n' segments seed unknowns newton ptc fp wall_s \
-	solve_s rss_MB method
-# segments:seed:phase-separation; seeds 4-6 at 3000 are meshes that only
-# the pseudo-transient continuation solves
-sizes="1000:1:pries2005 3000:1:pries2005 3000:4:pries2005 3000:5:pries2005 3000:6:pries2005
-	10000:1:pries2005 10000:2:pries2005 30000:1:pries2005 100000:1:none"
-[ -n "$HCT_BENCH_BIG" ] && sizes="$sizes 100000:1:pries2005 1000000:1:none"
+echo "== scaling: honeycomb meshes, D DMIN-30 um log-uniform, tol 1e-10"
+printf '%9s %4s %4s %9s %6s %5s %6s %8s %8s %7s  %s\n' segments seed dmin unknowns newton ptc fp \
+	wall_s solve_s rss_MB method
+# segments:seed:dmin:phase-separation; seed 6 at 3000 with D 6-30 is a
+# mesh on which only the pseudo-transient continuation converges
+sizes="1000:1:10:pries2005 3000:1:10:pries2005 3000:6:6:pries2005 10000:1:10:pries2005
+	10000:2:10:pries2005 30000:1:10:pries2005 100000:1:10:none"
+[ -n "$HCT_BENCH_BIG" ] && sizes="$sizes 100000:1:10:pries2005 1000000:1:10:none"
 for spec in $sizes; do
-	n=${spec%%:*} seed=${spec#*:} ps=${seed#*:} seed=${seed%%:*}
+	set -- $(echo "$spec" | tr : ' ')
+	n=$1 seed=$2 dmin=$3 ps=$4
 	/usr/bin/time -f '%e %M' -o "$TMP/time" "$N" --generate mesh --segments $n --seed $seed \
-		--dmin 10 --dmax 30 --phase-separation $ps --solve >"$TMP/m" 2>"$TMP/err" ||
+		--dmin $dmin --dmax 30 --phase-separation $ps --solve >"$TMP/m" 2>"$TMP/err" ||
 		{ echo "$n seed $seed $ps: $(cat "$TMP/err")"; continue; }
 	segs=$(sed -n 's/^# \([0-9]*\) nodes, \([0-9]*\) segments.*/\1 \2/p' "$TMP/m")
 	set -- $segs
@@ -59,8 +60,9 @@ for spec in $sizes; do
 	secs=$(echo "$line" | sed 's/.*iterations, \([0-9.e-]*\) s$/\1/')
 	method=$(echo "$line" | sed -n 's/.*(\([^)]*\)).*/\1/p')
 	set -- $(cat "$TMP/time")
-	printf '%9s %4s %9s %6s %5s %6s %8s %8s %7.0f  %s%s\n' $nseg $seed $((nseg + nodes)) $newton \
-		$ptc $fp $1 $secs $(echo "$2 / 1024" | bc -l) $ps "${method:+, $method}"
+	printf '%9s %4s %4s %9s %6s %5s %6s %8s %8s %7.0f  %s%s\n' $nseg $seed $dmin \
+		$((nseg + nodes)) $newton $ptc $fp $1 $secs $(echo "$2 / 1024" | bc -l) $ps \
+		"${method:+, $method}"
 done
 
 echo "== the pressure Laplacian (CHOLMOD, simplicial, nested dissection), medians of 7"

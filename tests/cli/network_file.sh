@@ -108,11 +108,32 @@ t_usage $T --generate mesh --segments 5
 t_grep 'segments' "$T_ERR"
 t_usage $T --generate tree --segments 100
 t_usage $T --file "$DATA" --method magic
+t_grep "unknown method 'magic' \(auto, newton, ptc, fixedpoint\)" "$T_ERR"
 t_usage $T --file "$DATA" --linear-solver lu
+t_grep "unknown solver 'lu' \(auto, klu, gmres\)" "$T_ERR"
 t_usage $T --file "$DATA" extra
 t_exit 0 $T --file "$DATA" --help
 t_grep '^Usage: hct-network --file NET' "$T_OUT"
 
+# every method and linear solver reaches the same rat-mesentery solution;
+# the header names the solver in use (auto: klu at this size)
+t_exit 0 $T --file "$DATA" $NF --quiet
+t_grep '^# solver: tol = 1e-10, method = auto, linear solver = klu$' "$T_OUT"
+printf '%s\n' "$T_OUT" | grep -v '^#' >"$T_TMP/ref"
+for m in newton ptc fixedpoint; do
+	for ls in klu gmres; do
+		t_exit 0 $T --file "$DATA" $NF --quiet --method $m --linear-solver $ls
+		t_grep "^# solver: tol = 1e-10, method = $m, linear solver = $ls\$" "$T_OUT"
+		[ $m != ptc ] || t_grep ' 0 Newton iterations, [1-9][0-9]* pseudo-transient steps' "$T_OUT"
+		printf '%s\n' "$T_OUT" | grep -v '^#' >"$T_TMP/got"
+		t_ok "$m/$ls: the same flows and hematocrits to 1e-6" awk -v f="$T_TMP/ref" '
+			{ getline r < f; split(r, a); d = $6 - a[6]; h = $7 - a[7]
+			  q = a[6] < 0 ? -a[6] : a[6]
+			  if (d < 0) d = -d; if (h < 0) h = -h
+			  if (d > 1e-6 * (q + 1) || h > 1e-6) bad = 1; n++ }
+			END { exit bad || n != 1130 }' "$T_TMP/got"
+	done
+done
 # a failed computation: exit 1, nothing on stdout
 t_exit 1 $T --file "$DATA" $NF --maxiter 1 --method newton
 t_ok "failed solve prints nothing" [ -z "$T_OUT" ]
