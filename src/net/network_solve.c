@@ -61,6 +61,12 @@
  * point, with Anderson depth 2 instead of 5. */
 #define FP_FIRST_UNKNOWNS 100000
 
+/* The fixed point hands over to a Newton of at most FP_NEWTON_MAXITER
+ * iterations when no hematocrit changes by more than FP_HANDOVER in a
+ * step (fixed_point). */
+#define FP_HANDOVER 1e-6
+#define FP_NEWTON_MAXITER 10
+
 /* Newton iterations of the automatic method's first attempt. */
 #define NEWTON_FIRST_MAXITER 20
 
@@ -1545,8 +1551,33 @@ static int fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok
 	if ((st = initial_guess(s)) || (st = eval_flows(s, u, u + s->N)))
 		return st;
 	set_scales(s);
-	if ((st = run_fp(s, sol, &flag)) || (st = eval_flows(s, u, u + s->N)))
+	/* Near a solution the fixed point converges linearly and slowly (0.7
+	 * a step on a 1e4-segment mesh), Newton quadratically: the fixed
+	 * point runs to FP_HANDOVER, Newton from there; if Newton fails, the
+	 * fixed point goes on to the tolerance from where it stopped. */
+	double hand = fmax(s->o.tol, FP_HANDOVER);
+	KINSetFuncNormTol(s->kfp, hand);
+	st = run_fp(s, sol, &flag);
+	KINSetFuncNormTol(s->kfp, s->o.tol);
+	if (st || (st = eval_flows(s, u, u + s->N)))
 		return st;
+	if (flag >= 0 && hand > s->o.tol) {
+		double *save = malloc(s->n * sizeof *save);
+		if (!save)
+			return hct_error(HCT_ENOMEM, "out of memory for the fixed point");
+		memcpy(save, u, s->n * sizeof *save);
+		if (!(st = newton_ok(s, sol, s->o.tol, FP_NEWTON_MAXITER, ok)) && !*ok) {
+			memcpy(u, save, s->n * sizeof *save);
+			if (!(st = eval_flows(s, u, u + s->N))) {
+				set_scales(s);
+				if (!(st = run_fp(s, sol, &flag)))
+					st = eval_flows(s, u, u + s->N);
+			}
+		}
+		free(save);
+		if (st || *ok)
+			return st;
+	}
 	if (flag < 0)
 		return HCT_OK;
 	set_scales(s);
