@@ -1462,12 +1462,15 @@ static int no_convergence(struct hct_netsolver *s, const struct hct_netsol *sol,
 		id = s->net->seg[r - s->N].id;
 		what = "hematocrit rule";
 	}
-	return hct_error(HCT_ENOCONV, "the network solve did not converge (%s; %ld Newton, "
-			 "%ld fixed-point iterations): largest scaled residual %.3g > %g at %s %ld "
-			 "(%s)%s%s", KINGetReturnFlagName(flag) ? KINGetReturnFlagName(flag) : "?",
-			 sol->newton_iters, sol->fp_iters, norm, s->o.tol,
-			 r < s->N ? "node" : "segment", id, what, s->kinmsg[0] ? "; KINSOL: " : "",
-			 s->kinmsg);
+	char *fname = KINGetReturnFlagName(flag);  /* malloc'd by KINSOL */
+	st = hct_error(HCT_ENOCONV, "the network solve did not converge (%ld Newton, %ld "
+		       "fixed-point iterations, %ld pseudo-transient, %ld continuation steps; "
+		       "last KINSOL flag %s): largest scaled residual %.3g > %g at %s %ld (%s)%s%s",
+		       sol->newton_iters, sol->fp_iters, sol->ptc_iters, sol->continuation_steps,
+		       fname ? fname : "?", norm, s->o.tol, r < s->N ? "node" : "segment", id,
+		       what, s->kinmsg[0] ? "; KINSOL: " : "", s->kinmsg);
+	free(fname);
+	return st;
 }
 
 /* Newton iterations of one continuation step: a step that needs more is
@@ -1633,12 +1636,13 @@ static int run_ptc(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
 			*ok = true;
 			break;
 		}
-		/* Newton's regime (large dt) without progress: the residual has
-		 * reached its round-off floor above tol. */
+		/* No progress in Newton's regime (large dt), or for long: the
+		 * residual has reached its round-off floor above tol, or the
+		 * path circles. */
 		if (fmax_ < 0.99 * best) {
 			best = fmax_;
 			since = 0;
-		} else if (++since > PTC_STALL && dt > 1e6)
+		} else if ((++since > PTC_STALL && dt > 1e3) || since > 20 * PTC_STALL)
 			break;
 		if (it == PTC_MAXITER)
 			break;
