@@ -26,7 +26,8 @@ struct hct_laplace {
 	cholmod_sparse *A;
 	cholmod_factor *F;
 	cholmod_dense *B, *X, *Y, *E;
-	const double *G;         /* conductances of the last factorisation */
+	double *G;               /* conductances of the last factorisation (a copy:
+	                            the caller's array may change before a solve) */
 	bool started, factored;
 };
 
@@ -52,6 +53,7 @@ void hct_laplace_free(struct hct_laplace *L)
 	free(L->fidx);
 	free(L->opos);
 	free(L->dpos);
+	free(L->G);
 	free(L);
 }
 
@@ -117,7 +119,8 @@ int hct_laplace_alloc(const struct hct_network *net, struct hct_laplace **out)
 	L->fidx = malloc(L->N * sizeof *L->fidx);
 	L->opos = malloc((L->S ? L->S : 1) * sizeof *L->opos);
 	L->dpos = malloc((L->N ? L->N : 1) * sizeof *L->dpos);
-	if (!L->fidx || !L->opos || !L->dpos) {
+	L->G = malloc((L->S ? L->S : 1) * sizeof *L->G);
+	if (!L->fidx || !L->opos || !L->dpos || !L->G) {
 		hct_laplace_free(L);
 		return hct_error(HCT_ENOMEM, "out of memory for the pressure Laplacian");
 	}
@@ -169,7 +172,7 @@ int hct_laplace_factor(struct hct_laplace *L, const double *G)
 {
 	const struct hct_network *net = L->net;
 	L->factored = false;
-	L->G = G;
+	memcpy(L->G, G, L->S * sizeof *G);
 	if (L->nf == 0)
 		return L->factored = true, HCT_OK;
 	double *Ax = L->A->x;
