@@ -199,6 +199,61 @@ static void test_mesh_ptc(void **state)
 	}
 }
 
+/* A viscosity independent of the hematocrit: the conductances do not
+ * depend on H, the Jacobian's block B = dF_p/dH vanishes, and the block
+ * preconditioner [A 0; C D] is the Jacobian itself.  GMRES must then
+ * converge in one iteration per Newton step, and Newton (the flows fixed
+ * by the pressures alone) in few steps: a wrong sign, order or block in
+ * the preconditioner shows as more iterations. */
+static int flat_domain(const void *params, double D, struct hct_interval *iv)
+{
+	*iv = (struct hct_interval){0, 1, false, true};
+	return HCT_OK;
+}
+
+static int flat_eval(const void *params, double D, double x, struct hct_vessel *v)
+{
+	*v = (struct hct_vessel){.ht = x, .hd = x, .qt = 0.5, .dht = 1, .dhd = 1, .dqt = 0};
+	return HCT_OK;
+}
+
+static const struct hct_law_type flat_law = {
+	.name = "flat", .var = HCT_VAR_HD, .fit_dmin = NAN, .fit_dmax = NAN,
+	.domain = flat_domain, .eval = flat_eval};
+
+static void test_block_preconditioner_exact(void **state)
+{
+	struct hct_netgen_mesh g = hct_netgen_mesh_default();
+	struct hct_network net;
+	struct hct_netsolver *sv, *sk;
+	struct hct_netsol s, k;
+	struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
+	o.law = (struct hct_law){&flat_law, NULL};
+	o.method = HCT_NETSOLVE_NEWTON;
+	o.linsol = HCT_NETSOLVE_GMRES;
+	o.tol = 1e-11;
+	g.segments = 3000;
+	g.seed = 6;
+	assert_ok(hct_netgen_mesh(&g, &net));
+	assert_ok(hct_network_check(&net, true));
+	assert_ok(hct_netsolver_alloc(&net, &o, &sv));
+	assert_ok(hct_netsolver_solve(sv, NAN, &s));
+	assert_true(s.newton_iters >= 1 && s.newton_iters <= 4);
+	assert_int_equal(s.lin_iters, s.newton_iters);
+	check_conservation(&net, &s, 0, 1e-11);
+	/* the same solution as KLU on the whole Jacobian */
+	o.linsol = HCT_NETSOLVE_KLU;
+	assert_ok(hct_netsolver_alloc(&net, &o, &sk));
+	assert_ok(hct_netsolver_solve(sk, NAN, &k));
+	for (size_t t = 0; t < net.nseg; t++) {
+		assert_close(k.q[t], s.q[t], 1e-10 * s.q_in);
+		assert_close(k.hd[t], s.hd[t], 1e-10);
+	}
+	hct_netsolver_free(sk);
+	hct_netsolver_free(sv);
+	hct_network_free(&net);
+}
+
 /* A loop 1 -> 3 -> 4 <- 2 with a bridge 3 - 4 and outlet 5.  At a uniform
  * hematocrit the wider inlet 2 drives the bridge flow 4 -> 3; with a
  * dilute inlet 1 and a concentrated inlet 2 it runs 3 -> 4. */
@@ -518,6 +573,7 @@ int main(void)
 		cmocka_unit_test(test_tree_closed_form),
 		cmocka_unit_test(test_mesh_conservation),
 		cmocka_unit_test(test_mesh_ptc),
+		cmocka_unit_test(test_block_preconditioner_exact),
 		cmocka_unit_test(test_flow_reversal),
 		cmocka_unit_test(test_successive_bifurcations),
 		cmocka_unit_test(test_delivery_derivative),
