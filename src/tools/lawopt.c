@@ -235,8 +235,8 @@ void hct_lawopt_describe(const struct hct_lawopt *lo, struct hct_table *t)
 void hct_lawopt_help(FILE *f)
 {
 	char names[256];
-	fprintf(f, "  -l, --law NAME[,NAME...]   viscosity law of every vessel: %s\n",
-		names_list(names, sizeof names));
+	fprintf(f, "  -l, --law NAME[,NAME...]   viscosity law of every vessel:\n"
+		   "                             %s\n", names_list(names, sizeof names));
 	fputs("      --fahraeus 1992|2005   Fahraeus relation of the Pries laws: constants of\n"
 	      "                             Pries et al. 1992 (default) or Pries & Secomb 2005\n"
 	      "  -g, --geometry tube|slit   two-fluid vessel geometry (default tube)\n"
