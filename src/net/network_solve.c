@@ -649,6 +649,43 @@ static int solve_pressure(struct hct_netsolver *s, const double *H, double *p)
  * fixed point slow is what GMRES has left to resolve.
  */
 
+/* y = M^-1 y for a dense m x m M (row-major, overwritten): Gaussian
+ * elimination with partial pivoting; nonzero when M is singular. */
+static int dense_solve(double *M, double *y, size_t m)
+{
+	for (size_t c = 0; c < m; c++) {
+		size_t piv = c;
+		for (size_t q = c + 1; q < m; q++)
+			if (fabs(M[q * m + c]) > fabs(M[piv * m + c]))
+				piv = q;
+		if (M[piv * m + c] == 0)
+			return -1;
+		if (piv != c) {
+			for (size_t q = 0; q < m; q++) {
+				double t = M[c * m + q];
+				M[c * m + q] = M[piv * m + q];
+				M[piv * m + q] = t;
+			}
+			double t = y[c];
+			y[c] = y[piv];
+			y[piv] = t;
+		}
+		for (size_t q = c + 1; q < m; q++) {
+			double f = M[q * m + c] / M[c * m + c];
+			for (size_t w = c; w < m; w++)
+				M[q * m + w] -= f * M[c * m + w];
+			y[q] -= f * y[c];
+		}
+	}
+	for (size_t c = m; c-- > 0;) {
+		double v = y[c];
+		for (size_t w = c + 1; w < m; w++)
+			v -= M[c * m + w] * y[w];
+		y[c] = v / M[c * m + c];
+	}
+	return 0;
+}
+
 static int cmp_pkey(const void *a, const void *b);
 
 /* After jacobian() at the current iterate: factor A, order the groups. */
@@ -717,40 +754,11 @@ static int prec_solve(struct hct_netsolver *s, const double *r, double *z)
 		}
 		for (size_t j = 0; j < m; j++)
 			s->gmark[s->gseg[b0 + j]] = 0;
-		/* Gaussian elimination with partial pivoting. */
-		double *M = s->gmat, *y = s->grhs;
-		for (size_t c = 0; c < m; c++) {
-			size_t piv = c;
-			for (size_t q = c + 1; q < m; q++)
-				if (fabs(M[q * m + c]) > fabs(M[piv * m + c]))
-					piv = q;
-			if (M[piv * m + c] == 0)
-				return hct_error(HCT_EUNSTABLE, "preconditioner: singular hematocrit "
-						 "block at node %ld", s->net->node[s->order[g].i].id);
-			if (piv != c) {
-				for (size_t q = 0; q < m; q++) {
-					double t = M[c * m + q];
-					M[c * m + q] = M[piv * m + q];
-					M[piv * m + q] = t;
-				}
-				double t = y[c];
-				y[c] = y[piv];
-				y[piv] = t;
-			}
-			for (size_t q = c + 1; q < m; q++) {
-				double f = M[q * m + c] / M[c * m + c];
-				for (size_t w = c; w < m; w++)
-					M[q * m + w] -= f * M[c * m + w];
-				y[q] -= f * y[c];
-			}
-		}
-		for (size_t c = m; c-- > 0;) {
-			double v = y[c];
-			for (size_t w = c + 1; w < m; w++)
-				v -= M[c * m + w] * y[w];
-			y[c] = v / M[c * m + c];
-			x[N + s->gseg[b0 + c]] = y[c];
-		}
+		if (dense_solve(s->gmat, s->grhs, m))
+			return hct_error(HCT_EUNSTABLE, "preconditioner: singular hematocrit "
+					 "block at node %ld", s->net->node[s->order[g].i].id);
+		for (size_t c = 0; c < m; c++)
+			x[N + s->gseg[b0 + c]] = s->grhs[c];
 	}
 	memcpy(z, x, s->n * sizeof *z);
 	return HCT_OK;
@@ -910,6 +918,73 @@ static int cmp_pkey(const void *a, const void *b)
  * been updated before the node, and one sweep carries the hematocrits
  * from the inlets to the outlets (a Gauss-Seidel sweep that is exact for
  * fixed flows).  H is updated in place. */
+/* Newton iterations of a node's local split (sweep). */
+#define LOCAL_MAXITER 8
+
+/* The outflow hematocrits of a diverging node i at its pressures p, with
+ * the outflows' conductances following their own hematocrits: solve
+ *     H_o = rule_o(|Q|),  Q_o = G_o(H_o) (p_a - p_b)
+ * for the outflows o by Newton (the block of D at node i).  Near a
+ * cut-off of phase separation the split is steep, and with the flows
+ * held fixed the fixed point overshoots there and circles (a child's
+ * hematocrit, its viscosity and its flow fraction chase one another):
+ * solved locally, the sweep lands on the split consistent with the
+ * child's viscosity.  At a solution of the network the flows are
+ * consistent already, so the fixed points are the same.  Measured on
+ * honeycombs (D 10-30 um, fixed-point iterations without -> with):
+ * 3e4 segments 709 -> 49 (16.3 -> 3.1 s), 1e4 seed 2 732 -> 182; D 6-30,
+ * 3e3 segments, seed 6: no convergence in 2000 -> 143. */
+static int local_split(struct hct_netsolver *s, size_t i, const double *p, double *H)
+{
+	const struct hct_network *net = s->net;
+	const size_t b0 = net->adj_ptr[i];
+	double *M = s->gmat, *y = s->grhs;
+	size_t m;
+	double bin;
+	int st;
+	for (int it = 0; it < LOCAL_MAXITER; it++) {
+		if ((st = node_rule(s, i, H, true, &m, &bin)))
+			return st;
+		double rmax = 0;
+		for (size_t j = 0; j < m; j++) {
+			size_t kj = s->olist[j], tj = net->adj[b0 + kj];
+			double qt, dqt;
+			if ((st = seg_law(s, tj, H[tj], &qt, &dqt, NULL)))
+				return st;
+			s->dG[tj] = s->c[tj] * dqt;
+			y[j] = -(H[tj] - s->out[kj].v);
+			rmax = fmax(rmax, fabs(y[j]));
+		}
+		if (rmax <= 1e-15)
+			break;
+		for (size_t j = 0; j < m; j++) {
+			size_t kj = s->olist[j];
+			for (size_t q = 0; q < m; q++) {
+				size_t kq = s->olist[q], tq = net->adj[b0 + kq];
+				double dq = s->dG[tq] * fabs(p[net->seg[tq].from] - p[net->seg[tq].to]);
+				M[j * m + q] = (j == q) - s->out[kj].d[2 * kq] * dq -
+					       s->out[kj].d[2 * kq + 1];
+			}
+		}
+		if (dense_solve(M, y, m))
+			break;  /* singular: keep the plain assignment below */
+		for (size_t j = 0; j < m; j++) {
+			size_t tj = net->adj[b0 + s->olist[j]];
+			double qt, dqt;
+			H[tj] += y[j];
+			if ((st = seg_law(s, tj, H[tj], &qt, &dqt, NULL)))
+				return st;
+			s->G[tj] = s->c[tj] * qt;
+			s->Q[tj] = s->G[tj] * (p[net->seg[tj].from] - p[net->seg[tj].to]);
+		}
+	}
+	if ((st = node_rule(s, i, H, false, &m, &bin)))
+		return st;
+	for (size_t j = 0; j < m; j++)
+		H[net->adj[b0 + s->olist[j]]] = s->out[s->olist[j]].v;
+	return HCT_OK;
+}
+
 static int sweep(struct hct_netsolver *s, const double *p, double *H)
 {
 	const struct hct_network *net = s->net;
@@ -930,6 +1005,11 @@ static int sweep(struct hct_netsolver *s, const double *p, double *H)
 		double bin;
 		if ((st = node_rule(s, i, H, false, &m, &bin)))
 			return st;
+		if (m > 1 && s->o.phasesep != HCT_PHASESEP_NONE) {
+			if ((st = local_split(s, i, p, H)))
+				return st;
+			continue;
+		}
 		for (size_t j = 0; j < m; j++) {
 			size_t k = s->olist[j], t = net->adj[net->adj_ptr[i] + k];
 			H[t] = s->out[k].v;
@@ -1387,13 +1467,13 @@ static int fill_solution(struct hct_netsolver *s, struct hct_netsol *sol)
 	sol->first_zero = SIZE_MAX;
 	for (size_t k = 0; k < s->S; k++) {
 		s->eta_out[k] = s->c[k] / s->G[k];
-		if (s->Q[k] < 0)
-			sol->nreversed++;
+		/* zero to round-off: counted as zero, in neither direction */
 		if (fabs(s->Q[k]) <= 1e-14 * s->qscale) {
 			if (!sol->nzero)
 				sol->first_zero = k;
 			sol->nzero++;
-		}
+		} else if (s->Q[k] < 0)
+			sol->nreversed++;
 		if (!(H[k] >= 0 && H[k] < 1))
 			return hct_error(HCT_EDOMAIN, "segment %ld: the solution has discharge "
 					 "hematocrit %g, outside [0, 1) (phase separation at too high "

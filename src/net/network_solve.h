@@ -100,7 +100,7 @@ struct hct_netsol {
 	long ptc_iters;
 	size_t nzero;             /* segments with zero flow */
 	size_t first_zero;        /* the first of them */
-	size_t nreversed;         /* segments whose flow runs to -> from */
+	size_t nreversed;         /* segments whose flow runs to -> from (not zero) */
 };
 
 struct hct_netsolver;

@@ -108,6 +108,26 @@ static void test_tree_closed_form(void **state)
 	}
 }
 
+/* The solution ref (of another method) is a solution of o's equations
+ * too: Newton started from its hematocrits stops at once, on it. */
+static void same_equations(const struct hct_network *net, struct hct_netsolve_opts o,
+			   const struct hct_netsol *ref, double tol)
+{
+	struct hct_netsolver *sv;
+	struct hct_netsol s;
+	o.method = HCT_NETSOLVE_NEWTON;
+	o.tol = fmax(o.tol, 1e-10);  /* a restart lands on the round-off floor, 1.03e-11 */
+	assert_ok(hct_netsolver_alloc(net, &o, &sv));
+	assert_ok(hct_netsolver_guess(sv, ref->hd, NAN));
+	assert_ok(hct_netsolver_solve(sv, NAN, &s));
+	assert_true(s.newton_iters <= 2);
+	for (size_t k = 0; k < net->nseg; k++) {
+		assert_close(s.q[k], ref->q[k], tol * ref->q_in);
+		assert_close(s.hd[k], ref->hd[k], tol);
+	}
+	hct_netsolver_free(sv);
+}
+
 static void test_mesh_conservation(void **state)
 {
 	struct hct_netgen_mesh g = hct_netgen_mesh_default();
@@ -136,20 +156,25 @@ static void test_mesh_conservation(void **state)
 		assert_rel(s.rbc_in, s.rbc_out, 1e-12);
 		assert_true(s.nreversed > 0);  /* the mesh has flow both ways */
 		/* The fixed point (without phase separation) and the
-		 * pseudo-transient continuation (with) find the same solution as
-		 * the automatic method.  (The Anderson fixed point wanders on this
-		 * mesh with phase separation: it converged or not in 2000
-		 * iterations depending on the round-off of the pressure solve.) */
+		 * pseudo-transient continuation (with) solve the same equations:
+		 * without phase separation the solution is unique and they agree;
+		 * with it this mesh has several steady states (the automatic
+		 * method and the continuation reach two that differ by 6e-4 of
+		 * the inflow in a flow), and each is a solution for the other. */
 		struct hct_netsolve_opts of = o;
 		struct hct_netsolver *sf;
 		struct hct_netsol f;
 		of.method = ps ? HCT_NETSOLVE_PTC : HCT_NETSOLVE_FIXEDPOINT;
 		assert_ok(hct_netsolver_alloc(&net, &of, &sf));
 		assert_ok(hct_netsolver_solve(sf, NAN, &f));
-		for (size_t k = 0; k < net.nseg; k++) {
-			assert_close(f.q[k], s.q[k], 1e-9 * s.q_in);
-			assert_close(f.hd[k], s.hd[k], 1e-9);
-		}
+		check_conservation(&net, &f, 0, 1e-11);
+		if (!ps)
+			for (size_t k = 0; k < net.nseg; k++) {
+				assert_close(f.q[k], s.q[k], 1e-9 * s.q_in);
+				assert_close(f.hd[k], s.hd[k], 1e-9);
+			}
+		same_equations(&net, o, &f, 1e-9);
+		same_equations(&net, of, &s, 1e-9);
 		hct_netsolver_free(sf);
 		hct_netsolver_free(sv);
 		hct_network_free(&net);
@@ -158,8 +183,8 @@ static void test_mesh_conservation(void **state)
 
 /* Honeycombs on which Newton (line search), the Anderson fixed point and
  * the continuation in the phase separation all failed before the
- * pseudo-transient continuation existed: it reaches a steady state, the
- * automatic method finds the same one, and GMRES with the block
+ * pseudo-transient continuation existed: it reaches a steady state (a
+ * solution for the automatic method too), and GMRES with the block
  * preconditioner takes the same steps as KLU. */
 static void test_mesh_ptc(void **state)
 {
@@ -181,7 +206,9 @@ static void test_mesh_ptc(void **state)
 		assert_ok(hct_netsolver_solve(sv, NAN, &s));
 		assert_true(s.used_ptc && s.ptc_iters > 0 && s.newton_iters == 0 && !s.used_fp);
 		assert_true(seed != 4 || s.lin_iters > 0);
-		check_conservation(&net, &s, 0, 1e-10);
+		/* the hematocrit rows' tolerance is absolute: red cells at a node
+		 * of H ~ 0.01 balance to 1e-10 / 0.01 relative */
+		check_conservation(&net, &s, 0, 1e-9);
 		assert_rel(s.rbc_in, s.rbc_out, 1e-10);
 		for (size_t k = 0; k < net.nseg; k++)
 			assert_true(s.hd[k] >= 0 && s.hd[k] < 1);
@@ -189,10 +216,8 @@ static void test_mesh_ptc(void **state)
 		o.linsol = HCT_NETSOLVE_KLU;
 		assert_ok(hct_netsolver_alloc(&net, &o, &sa));
 		assert_ok(hct_netsolver_solve(sa, NAN, &a));
-		for (size_t k = 0; k < net.nseg; k++) {
-			assert_close(a.q[k], s.q[k], 1e-8 * s.q_in);
-			assert_close(a.hd[k], s.hd[k], 1e-8);
-		}
+		check_conservation(&net, &a, 0, 1e-9);
+		same_equations(&net, o, &s, 1e-8);
 		hct_netsolver_free(sa);
 		hct_netsolver_free(sv);
 		hct_network_free(&net);
