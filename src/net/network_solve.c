@@ -125,6 +125,7 @@ struct hct_netsolver {
 	bool have_solution;
 	double qscale, pscale;
 	long fp_evals;
+	bool plain_split;            /* sweep: the split at fixed flows (fallback) */
 	char kinmsg[512];
 };
 
@@ -1005,7 +1006,7 @@ static int sweep(struct hct_netsolver *s, const double *p, double *H)
 		double bin;
 		if ((st = node_rule(s, i, H, false, &m, &bin)))
 			return st;
-		if (m > 1 && s->o.phasesep != HCT_PHASESEP_NONE) {
+		if (m > 1 && s->o.phasesep != HCT_PHASESEP_NONE && !s->plain_split) {
 			if ((st = local_split(s, i, p, H)))
 				return st;
 			continue;
@@ -1671,6 +1672,21 @@ static int fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok
 	return newton_ok(s, sol, s->o.tol, s->o.maxiter, ok);
 }
 
+/* The fixed point with the local split, and if it fails, with the split
+ * at fixed flows: the local split removes the circling that stalls it on
+ * most meshes measured (3e3-3e4 segments), but on a 1e5-segment mesh the
+ * plain one converged (1886 iterations, 197 s) where it did not. */
+static int fixed_points(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
+{
+	int st = fixed_point(s, sol, ok);
+	if (st || *ok || s->o.phasesep == HCT_PHASESEP_NONE)
+		return st;
+	s->plain_split = true;
+	st = fixed_point(s, sol, ok);
+	s->plain_split = false;
+	return st;
+}
+
 /* Pseudo-transient continuation (Kelley & Keyes 1998): Newton steps on
  *     (J + I_H / dt) du = -F
  * with I_H the identity on the hematocrit rows, i.e. implicit Euler steps
@@ -1788,7 +1804,7 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	const bool fp_first = m == HCT_NETSOLVE_AUTO && s->n > FP_FIRST_UNKNOWNS &&
 			      !s->have_solution;
 	sol->fp_first = fp_first;
-	if (fp_first && (st = fixed_point(s, sol, &ok)))
+	if (fp_first && (st = fixed_points(s, sol, &ok)))
 		return st;
 	if (!ok && !fp_first && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_NEWTON)) {
 		/* A Newton first, which solves trees and real networks in a few
@@ -1805,7 +1821,7 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	 * and 7 s), then the pseudo-transient continuation (which converges
 	 * where the fixed point wanders: 3e3-segment meshes, seeds 4-6). */
 	if (!ok && !fp_first && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_FIXEDPOINT) &&
-	    (st = fixed_point(s, sol, &ok)))
+	    (st = fixed_points(s, sol, &ok)))
 		return st;
 	if (!ok && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_PTC)) {
 		if ((st = initial_guess(s)))
