@@ -22,16 +22,16 @@
  * done once and flow reversal never changes the pattern.
  *
  * Linear solver.  KLU (AMD ordering) on the exact Jacobian every Newton
- * step (the default), or GMRES preconditioned by a KLU factor refreshed
- * every few steps; the benchmark compares them (on the rat mesentery KLU
- * takes 0.013 s, GMRES 0.030 s).
+ * step (the default up to 1e5 unknowns), or GMRES with the block
+ * preconditioner below (CHOLMOD for the pressures, a downstream sweep for
+ * the hematocrits).
  *
  * Fixed point.  G(H): the linear flow problem at the viscosities of H
- * (KLU on the pressure Laplacian), then the node rules swept in order of
- * decreasing pressure, so that each node sees the updated hematocrits of
- * its inflows; Anderson acceleration (KINSOL KIN_FP).  Its LU is much
- * smaller than the Jacobian's, which is why it goes first on large
- * networks.
+ * (CHOLMOD on the pressure Laplacian, laplace.h), then the node rules
+ * swept in order of decreasing pressure, so that each node sees the
+ * updated hematocrits of its inflows (local_split); Anderson acceleration
+ * (KINSOL KIN_FP).  Its factorisation is much smaller than the
+ * Jacobian's, which is why it goes first on large networks.
  */
 #include "net/network_solve.h"
 #include "net/laplace.h"
@@ -949,10 +949,13 @@ static int local_split(struct hct_netsolver *s, size_t i, const double *p, doubl
 		double rmax = 0;
 		for (size_t j = 0; j < m; j++) {
 			size_t kj = s->olist[j], tj = net->adj[b0 + kj];
+			/* the fixed point's pressure solve set G, not dG; later
+			 * iterations set both below */
 			double qt, dqt;
-			if ((st = seg_law(s, tj, H[tj], &qt, &dqt, NULL)))
+			if (it == 0 && (st = seg_law(s, tj, H[tj], &qt, &dqt, NULL)))
 				return st;
-			s->dG[tj] = s->c[tj] * dqt;
+			if (it == 0)
+				s->dG[tj] = s->c[tj] * dqt;
 			y[j] = -(H[tj] - s->out[kj].v);
 			rmax = fmax(rmax, fabs(y[j]));
 		}
@@ -976,6 +979,7 @@ static int local_split(struct hct_netsolver *s, size_t i, const double *p, doubl
 			if ((st = seg_law(s, tj, H[tj], &qt, &dqt, NULL)))
 				return st;
 			s->G[tj] = s->c[tj] * qt;
+			s->dG[tj] = s->c[tj] * dqt;
 			s->Q[tj] = s->G[tj] * (p[net->seg[tj].from] - p[net->seg[tj].to]);
 		}
 	}

@@ -29,15 +29,19 @@
  * counts as leaving its from-node.
  *
  * The Jacobian is exact (forward-mode derivatives of the node rules) and
- * sparse; Newton's method with a line search (KINSOL, KLU) solves the
- * system.  Phase separation makes it non-smooth (cut-offs, flow direction
- * switching the upstream node), so if Newton fails: an Anderson-
- * accelerated fixed point on the hematocrits (solve the linear flow
- * problem, apply the rules), polished by Newton; and if that fails too, a
- * continuation in the strength of phase separation, FQE_lambda =
- * (1 - lambda) FQB + lambda FQE from lambda = 0 (no separation) to 1,
- * Newton at each step.  Above 1e5 unknowns the fixed point goes first:
- * its LU is of the pressure Laplacian only.
+ * sparse; Newton's method with a line search (KINSOL; KLU, or GMRES with
+ * a block preconditioner) solves the system.  Phase separation makes it
+ * non-smooth (cut-offs, flow direction switching the upstream node), so
+ * the automatic method goes on, each step only if the last failed: an
+ * Anderson-accelerated fixed point on the hematocrits (solve the linear
+ * flow problem by CHOLMOD, apply the rules, each split with its
+ * outflows' own viscosities; then the same with the split at fixed
+ * flows), handing over to Newton near convergence; pseudo-transient
+ * continuation (Newton steps on J + I_H/dt); a continuation in the
+ * strength of phase separation, FQE_lambda = (1 - lambda) FQB + lambda
+ * FQE from lambda = 0 (no separation) to 1, Newton at each step.  Above
+ * 1e5 unknowns the fixed point goes first: its factorisation is of the
+ * pressure Laplacian only.
  */
 #ifndef HCT_NETWORK_SOLVE_H
 #define HCT_NETWORK_SOLVE_H
@@ -137,7 +141,8 @@ int hct_netsolver_plasma_inflow(const struct hct_network *net,
 
 /* Red-cell delivery D(hr) = red-cell inflow of the network at common
  * inflow hematocrit hr, and dD/dhr from the sensitivity system
- * J du/dhr = -dF/dhr at the solution (exact Jacobian, one KLU solve). */
+ * J du/dhr = -dF/dhr at the solution (exact Jacobian; KLU, or GMRES to
+ * a relative residual of 1e-10). */
 int hct_netsolver_delivery(struct hct_netsolver *s, double hr, double *delivery,
 			   double *ddelivery, struct hct_netsol *sol);
 
