@@ -28,6 +28,7 @@ struct hct_laplace {
 	cholmod_dense *B, *X, *Y, *E;
 	double *G;               /* conductances of the last factorisation (a copy:
 	                            the caller's array may change before a solve) */
+	double *cg;              /* conjugate gradients: 4 nf */
 	bool started, factored;
 };
 
@@ -54,6 +55,7 @@ void hct_laplace_free(struct hct_laplace *L)
 	free(L->opos);
 	free(L->dpos);
 	free(L->G);
+	free(L->cg);
 	free(L);
 }
 
@@ -120,7 +122,8 @@ int hct_laplace_alloc(const struct hct_network *net, struct hct_laplace **out)
 	L->opos = malloc((L->S ? L->S : 1) * sizeof *L->opos);
 	L->dpos = malloc((L->N ? L->N : 1) * sizeof *L->dpos);
 	L->G = malloc((L->S ? L->S : 1) * sizeof *L->G);
-	if (!L->fidx || !L->opos || !L->dpos || !L->G) {
+	L->cg = malloc((4 * L->N + 1) * sizeof *L->cg);
+	if (!L->fidx || !L->opos || !L->dpos || !L->G || !L->cg) {
 		hct_laplace_free(L);
 		return hct_error(HCT_ENOMEM, "out of memory for the pressure Laplacian");
 	}
@@ -199,35 +202,128 @@ int hct_laplace_factor(struct hct_laplace *L, const double *G)
 	return HCT_OK;
 }
 
-/* Contract in laplace.h. */
-int hct_laplace_solve(struct hct_laplace *L, const double *b, const double *pbc, double *p)
+/* The reduced right-hand side at conductances G into rhs[nf]; the
+ * pressure nodes' entries of p set. */
+static void reduced_rhs(const struct hct_laplace *L, const double *G, const double *b,
+			const double *pbc, double *rhs, double *p)
 {
 	const struct hct_network *net = L->net;
-	if (!L->factored)
-		return hct_error(HCT_EINVAL, "pressure Laplacian: solve before a factorisation");
-	double *rhs = L->B->x;
 	for (size_t i = 0; i < L->N; i++) {
 		if (L->fidx[i] >= 0)
 			rhs[L->fidx[i]] = b[i];
 		else
 			p[i] = pbc[i];
 	}
-	if (L->nf == 0)
-		return HCT_OK;
 	for (size_t t = 0; t < L->S; t++) {
 		SuiteSparse_long a = L->fidx[net->seg[t].from], c = L->fidx[net->seg[t].to];
 		if (a >= 0 && c < 0)
-			rhs[a] += L->G[t] * pbc[net->seg[t].to];
+			rhs[a] += G[t] * pbc[net->seg[t].to];
 		else if (c >= 0 && a < 0)
-			rhs[c] += L->G[t] * pbc[net->seg[t].from];
+			rhs[c] += G[t] * pbc[net->seg[t].from];
 	}
+}
+
+/* x = F^-1 L->B (the factor's solve); the result stays in L->X. */
+static int factor_solve(struct hct_laplace *L)
+{
 	if (!cholmod_l_solve2(CHOLMOD_A, L->F, L->B, NULL, &L->X, NULL, &L->Y, &L->E, &L->c))
 		return hct_error(L->c.status == CHOLMOD_OUT_OF_MEMORY ? HCT_ENOMEM : HCT_EUNSTABLE,
 				 "CHOLMOD: the pressure solve failed (status %d)", L->c.status);
-	const double *x = L->X->x;
+	return HCT_OK;
+}
+
+static void scatter(const struct hct_laplace *L, const double *x, double *p)
+{
 	for (size_t i = 0; i < L->N; i++)
 		if (L->fidx[i] >= 0)
 			p[i] = x[L->fidx[i]];
+}
+
+/* Contract in laplace.h. */
+int hct_laplace_solve(struct hct_laplace *L, const double *b, const double *pbc, double *p)
+{
+	int st;
+	if (!L->factored)
+		return hct_error(HCT_EINVAL, "pressure Laplacian: solve before a factorisation");
+	reduced_rhs(L, L->G, b, pbc, L->B->x, p);
+	if (L->nf == 0)
+		return HCT_OK;
+	if ((st = factor_solve(L)))
+		return st;
+	scatter(L, L->X->x, p);
+	return HCT_OK;
+}
+
+/* y = L_FF(G) x over the free nodes. */
+static void lap_times(const struct hct_laplace *L, const double *G, const double *x, double *y)
+{
+	const struct hct_network *net = L->net;
+	memset(y, 0, L->nf * sizeof *y);
+	for (size_t t = 0; t < L->S; t++) {
+		SuiteSparse_long a = L->fidx[net->seg[t].from], c = L->fidx[net->seg[t].to];
+		double xa = a >= 0 ? x[a] : 0, xc = c >= 0 ? x[c] : 0, f = G[t] * (xa - xc);
+		if (a >= 0)
+			y[a] += f;
+		if (c >= 0)
+			y[c] -= f;
+	}
+}
+
+static double dot(const double *x, const double *y, size_t n)
+{
+	double s = 0;
+	for (size_t i = 0; i < n; i++)
+		s += x[i] * y[i];
+	return s;
+}
+
+/* Contract in laplace.h. */
+int hct_laplace_solve_cg(struct hct_laplace *L, const double *G, const double *b,
+			 const double *pbc, double *p, double rtol, int maxit, int *iters)
+{
+	const size_t n = L->nf;
+	int st;
+	*iters = 0;
+	if (!L->factored)
+		return hct_error(HCT_EINVAL, "pressure Laplacian: solve before a factorisation");
+	double *rhs = L->cg, *x = rhs + n, *r = x + n, *d = r + n, *B = L->B->x;
+	reduced_rhs(L, G, b, pbc, rhs, p);
+	if (n == 0)
+		return HCT_OK;
+	memcpy(B, rhs, n * sizeof *B);
+	if ((st = factor_solve(L)))
+		return st;
+	memcpy(x, L->X->x, n * sizeof *x);
+	lap_times(L, G, x, r);
+	for (size_t i = 0; i < n; i++)
+		r[i] = rhs[i] - r[i];
+	const double stop = rtol * sqrt(dot(rhs, rhs, n));
+	double rz = 0;
+	while (sqrt(dot(r, r, n)) > stop) {
+		if (*iters == maxit)
+			return hct_error(HCT_ENOCONV, "pressure Laplacian: conjugate gradients did "
+					 "not reach %g in %d iterations", rtol, maxit);
+		memcpy(B, r, n * sizeof *B);
+		if ((st = factor_solve(L)))
+			return st;
+		const double *z = L->X->x;
+		double rz1 = dot(r, z, n), beta = *iters ? rz1 / rz : 0;
+		for (size_t i = 0; i < n; i++)
+			d[i] = z[i] + beta * d[i];
+		rz = rz1;
+		double *q = B;  /* free again: the solve has read it */
+		lap_times(L, G, d, q);
+		double alpha = rz / dot(d, q, n);
+		if (!isfinite(alpha))
+			return hct_error(HCT_EUNSTABLE, "pressure Laplacian: conjugate gradients "
+					 "broke down");
+		for (size_t i = 0; i < n; i++) {
+			x[i] += alpha * d[i];
+			r[i] -= alpha * q[i];
+		}
+		++*iters;
+	}
+	scatter(L, x, p);
 	return HCT_OK;
 }
 

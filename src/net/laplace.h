@@ -7,7 +7,7 @@
  * right-hand side leaves L_FF p_F = b_F + sum_{t: j(t) in P} G_t P_j over
  * the free nodes F: symmetric positive definite when every part of the
  * network touches a pressure node (hct_network_check).  It is factored by
- * CHOLMOD (supernodal, with the fill-reducing ordering chosen once from
+ * CHOLMOD (simplicial, with the fill-reducing ordering chosen once from
  * the pattern), so that a change of conductances costs one numeric
  * factorisation and a solve two triangular sweeps.
  */
@@ -31,6 +31,17 @@ int hct_laplace_factor(struct hct_laplace *L, const double *G);
  * p[i] = pbc[i] at pressure nodes (b, pbc: N entries; the entries of the
  * other kind are not read).  p may alias neither. */
 int hct_laplace_solve(struct hct_laplace *L, const double *b, const double *pbc, double *p);
+
+/* The same system at conductances G (not those of the last
+ * factorisation) by conjugate gradients preconditioned with the last
+ * factorisation, from its solution as the first iterate: to a relative
+ * residual rtol (2-norm over the free nodes) in at most maxit
+ * iterations, the count into *iters.  HCT_ENOCONV when it does not get
+ * there: the caller factors G instead.  When G is close to the factored
+ * conductances (a fixed point near convergence) a few iterations, of one
+ * solve each, replace a factorisation. */
+int hct_laplace_solve_cg(struct hct_laplace *L, const double *G, const double *b,
+			 const double *pbc, double *p, double rtol, int maxit, int *iters);
 
 /* Entries of the factor (for the benchmark's statistics). */
 double hct_laplace_factor_nnz(const struct hct_laplace *L);

@@ -126,6 +126,9 @@ struct hct_netsolver {
 	double qscale, pscale;
 	long fp_evals;
 	bool plain_split;            /* sweep: the split at fixed flows (fallback) */
+	bool factored;               /* the Laplacian has a factorisation */
+	bool cg_refactor;            /* the last CG failed: factor next time */
+	long factorisations, cg_iters; /* of the Laplacian, in the fixed point */
 	char kinmsg[512];
 };
 
@@ -607,9 +610,22 @@ static int build_pattern(struct hct_netsolver *s)
 	return HCT_OK;
 }
 
+/* The fixed point's pressure solves: conjugate gradients preconditioned
+ * with the last factorisation of the Laplacian, to this relative
+ * residual in at most this many iterations, else a factorisation (and
+ * the next solve factors at once).  Near convergence the conductances
+ * move on a few segments only, a perturbation of low rank that the
+ * iterations resolve: on the 1e5-segment honeycomb (seed 2) 96
+ * factorisations became 22 and 411 iterations of one solve each, 13.5 ->
+ * 10.8 s for the whole solve. */
+#define CG_RTOL 1e-13
+#define CG_MAXIT 6
+
 /* Pressures of the linear flow problem at hematocrits H into p (CHOLMOD
- * on the pressure Laplacian); the conductances are left in s->G. */
-static int solve_pressure(struct hct_netsolver *s, const double *H, double *p)
+ * on the pressure Laplacian); the conductances are left in s->G.  With
+ * lagged, by conjugate gradients on the last factorisation when they
+ * converge fast (hct_laplace_solve_cg). */
+static int solve_pressure_lag(struct hct_netsolver *s, const double *H, double *p, bool lagged)
 {
 	const struct hct_network *net = s->net;
 	int st;
@@ -624,14 +640,34 @@ static int solve_pressure(struct hct_netsolver *s, const double *H, double *p)
 		s->nb[i] = nd->bc == HCT_BC_FLOW ? nd->value : 0;
 		s->npbc[i] = nd->value;
 	}
-	if ((st = hct_laplace_factor(s->lap, s->G)) ||
-	    (st = hct_laplace_solve(s->lap, s->nb, s->npbc, p)))
-		return hct_error_prefix(st, "the linear flow problem: ");
+	if (lagged && s->factored && !s->cg_refactor) {
+		int it;
+		st = hct_laplace_solve_cg(s->lap, s->G, s->nb, s->npbc, p, CG_RTOL, CG_MAXIT, &it);
+		s->cg_iters += it;
+		if (st != HCT_ENOCONV && st != HCT_OK)
+			return hct_error_prefix(st, "the linear flow problem: ");
+		s->cg_refactor = st == HCT_ENOCONV;
+	} else {
+		s->cg_refactor = false;
+		st = HCT_ENOCONV;
+	}
+	if (st == HCT_ENOCONV) {
+		if ((st = hct_laplace_factor(s->lap, s->G)) ||
+		    (st = hct_laplace_solve(s->lap, s->nb, s->npbc, p)))
+			return hct_error_prefix(st, "the linear flow problem: ");
+		s->factored = true;
+		s->factorisations++;
+	}
 	for (size_t i = 0; i < s->N; i++)
 		if (!isfinite(p[i]))
 			return hct_error(HCT_EUNSTABLE, "the linear flow problem is singular: "
 					 "pressure at node %ld is not finite", net->node[i].id);
 	return HCT_OK;
+}
+
+static int solve_pressure(struct hct_netsolver *s, const double *H, double *p)
+{
+	return solve_pressure_lag(s, H, p, false);
 }
 
 /* ---- block preconditioner and GMRES ---------------------------------------
@@ -697,6 +733,7 @@ static int prec_setup(struct hct_netsolver *s, const double *u, double shift)
 	s->shift = shift;
 	if ((st = hct_laplace_factor(s->lap, s->G)))
 		return st;
+	s->factored = true;
 	for (size_t r = 0; r < s->N; r++)
 		s->order[r] = (struct pkey){u[r], r};
 	qsort(s->order, s->N, sizeof *s->order, cmp_pkey);
@@ -1032,7 +1069,7 @@ static int kin_fp(N_Vector hv, N_Vector gv, void *data)
 	double *g = N_VGetArrayPointer(gv), *u = N_VGetArrayPointer(s->u);
 	int st;
 	s->fp_evals++;
-	if ((st = solve_pressure(s, H, u)))
+	if ((st = solve_pressure_lag(s, H, u, true)))
 		return cb_status(s, st);
 	/* solve_pressure left the conductances of H in s->G: the sweep needs
 	 * only the flows, not the law again (a tenth of an iteration). */
@@ -1437,7 +1474,10 @@ static int run_fp(struct hct_netsolver *s, struct hct_netsol *sol, int *flag)
 	s->status = HCT_OK;
 	memcpy(N_VGetArrayPointer(s->h), u + s->N, s->S * sizeof *u);
 	s->fp_evals = 0;
+	const long f0 = s->factorisations, c0 = s->cg_iters;
 	*flag = KINSol(s->kfp, s->h, KIN_FP, s->hscale, s->hscale);
+	sol->fp_factorisations += s->factorisations - f0;
+	sol->fp_cg_iters += s->cg_iters - c0;
 	KINGetNumNonlinSolvIters(s->kfp, &nni);
 	sol->fp_iters += nni;
 	sol->fevals += s->fp_evals;
@@ -1462,6 +1502,12 @@ static int fill_solution(struct hct_netsolver *s, struct hct_netsol *sol)
 	double *u = N_VGetArrayPointer(s->u);
 	const double *p = u, *H = u + s->N;
 	int st;
+	/* A plasma-skimmed segment's hematocrit is zero to the tolerance of
+	 * its (absolute) row: Newton may leave it at -1e-38 (seen after the
+	 * fixed point's hand-over on a 1e4-segment mesh). */
+	for (size_t k = 0; k < s->S; k++)
+		if (u[s->N + k] < 0 && u[s->N + k] >= -s->o.tol)
+			u[s->N + k] = 0;
 	if ((st = eval_flows(s, p, H)))
 		return st;
 	memcpy(s->p_out, p, s->N * sizeof *p);

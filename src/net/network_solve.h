@@ -99,6 +99,8 @@ struct hct_netsol {
 	bool used_continuation;   /* Newton needed the continuation */
 	long continuation_steps;
 	bool used_fp;             /* the fixed point was needed */
+	long fp_factorisations;   /* its factorisations of the pressure Laplacian */
+	long fp_cg_iters;         /* its conjugate-gradient iterations on them */
 	bool fp_first;            /* tried first (large network, automatic method) */
 	bool used_ptc;            /* pseudo-transient continuation was needed */
 	long ptc_iters;

@@ -313,6 +313,10 @@ static void stats(const struct hct_network *net, const struct hct_netsol *s, dou
 			  autom && s->used_ptc ? " (Newton and the fixed point failed first)" :
 			  autom && s->used_fp ? " (Newton failed first)" : "",
 			  s->fevals, s->jevals, s->lin_iters, secs);
+	if (s->used_fp)
+		hct_table_comment(t, "fixed point: %ld factorisations of the pressure Laplacian, %ld "
+				  "conjugate-gradient iterations on them", s->fp_factorisations,
+				  s->fp_cg_iters);
 	if (s->used_continuation)
 		hct_table_comment(t, "continuation in the phase separation: %ld steps",
 				  s->continuation_steps);

@@ -125,6 +125,11 @@ for m in newton ptc fixedpoint; do
 		t_exit 0 $T --file "$DATA" $NF --quiet --method $m --linear-solver $ls
 		t_grep "^# solver: tol = 1e-10, method = $m, linear solver = $ls\$" "$T_OUT"
 		[ $m != ptc ] || t_grep ' 0 Newton iterations, [1-9][0-9]* pseudo-transient steps' "$T_OUT"
+		# the fixed point counts its pressure factorisations and the
+		# conjugate-gradient solves on a lagged one
+		[ $m != fixedpoint ] || t_grep '^# fixed point: [1-9][0-9]* factorisations of the pressure Laplacian, [0-9]+ conjugate-gradient iterations on them$' "$T_OUT"
+		printf '%s\n' "$T_OUT" | grep '^#' >"$T_TMP/head"
+		[ $m = fixedpoint ] || t_ok "$m: no fixed-point line" sh -c "! grep -q '^# fixed point' '$T_TMP/head'"
 		printf '%s\n' "$T_OUT" | grep -v '^#' >"$T_TMP/got"
 		t_ok "$m/$ls: the same flows and hematocrits to 1e-6" awk -v f="$T_TMP/ref" '
 			{ getline r < f; split(r, a); d = $6 - a[6]; h = $7 - a[7]
