@@ -35,7 +35,7 @@ CMOCKA_LIBS  := $(shell $(PKG_CONFIG) --libs cmocka 2>/dev/null || echo -lcmocka
 # SUNDIALS ships no pkg-config file on Debian: override on other systems.
 SUNDIALS_LIBS ?= -lsundials_kinsol -lsundials_nvecserial \
                  -lsundials_sunlinsolklu -lsundials_sunlinsolspgmr \
-                 -lsundials_sunmatrixsparse -lklu
+                 -lsundials_sunmatrixsparse -lklu -lamd
 # SuiteSparse's Cholesky, for the pressure Laplacian of networks.
 CHOLMOD_LIBS ?= -lcholmod
 

@@ -45,6 +45,8 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 /* sunlinsol_klu.h includes <klu.h>, which Debian keeps in suitesparse/. */
 #include <suitesparse/klu.h>
+#include <suitesparse/amd.h>
+#include <suitesparse/cholmod.h>
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 
@@ -66,6 +68,12 @@
  * step (fixed_point). */
 #define FP_HANDOVER 1e-6
 #define FP_NEWTON_MAXITER 10
+
+/* Above this many unknowns KLU orders by nested dissection, below by AMD
+ * (METIS costs more than it saves: the rat mesentery's 2.2e3 unknowns,
+ * 4 Newton steps, 12.5 -> 21 ms; the crossover at about 5e3, measured on
+ * honeycombs with the pseudo-transient continuation). */
+#define KLU_ND_UNKNOWNS 8000
 
 /* Newton iterations of the automatic method's first attempt. */
 #define NEWTON_FIRST_MAXITER 20
@@ -901,6 +909,43 @@ static int lin_solve(struct hct_netsolver *s, const double *b, double *x, double
 	return f ? hct_error(HCT_EUNSTABLE, "the Jacobian is singular (KLU)") : HCT_OK;
 }
 
+/* KLU's ordering (its user function): nested dissection of the pattern
+ * of A + A^T by METIS through CHOLMOD, AMD where CHOLMOD has no METIS.
+ * Honeycombs, pries2005 (measured, AMD -> this): 1e5 segments without
+ * phase separation, one Newton step 13 -> 5.6 s, 768 -> 502 MB; 3e4
+ * segments, pseudo-transient steps 0.44 -> 0.24 s each.  Returns 0 on
+ * failure (KLU's convention), else 1. */
+static SuiteSparse_long klu_nd_order(SuiteSparse_long n, SuiteSparse_long *Ap,
+				     SuiteSparse_long *Ai, SuiteSparse_long *Perm,
+				     klu_l_common *kc)
+{
+	(void)kc;
+	cholmod_common c;
+	cholmod_l_start(&c);
+	c.print = 0;
+	c.error_handler = NULL;
+	cholmod_sparse A = {
+		.nrow = (size_t)n, .ncol = (size_t)n, .nzmax = (size_t)Ap[n], .p = Ap, .i = Ai,
+		.stype = 0, .itype = CHOLMOD_LONG, .xtype = CHOLMOD_PATTERN,
+		.dtype = CHOLMOD_DOUBLE, .sorted = 0, .packed = 1,
+	};
+	double one[2] = {1, 0};
+	cholmod_sparse *At = cholmod_l_transpose(&A, 0, &c), *S = NULL;
+	if (At)
+		S = cholmod_l_add(&A, At, one, one, 0, 1, &c);
+	int ok = 0;
+	if (S) {
+		S->stype = 1;
+		ok = cholmod_l_metis(S, NULL, 0, 1, Perm, &c);
+	}
+	cholmod_l_free_sparse(&At, &c);
+	cholmod_l_free_sparse(&S, &c);
+	cholmod_l_finish(&c);
+	if (!ok)
+		ok = amd_l_order(n, Ap, Ai, Perm, NULL, NULL) >= AMD_OK;
+	return ok ? 1 : 0;
+}
+
 /* ---- KINSOL callbacks --------------------------------------------------- */
 
 static int cb_status(struct hct_netsolver *s, int st)
@@ -1289,10 +1334,17 @@ int hct_netsolver_alloc(const struct hct_network *net, const struct hct_netsolve
 			hct_netsolver_free(s);
 			return hct_error(HCT_ENOMEM, "SUNDIALS: cannot set up GMRES");
 		}
-	} else if ((s->LSK = SUNLinSol_KLU(s->u, s->J, s->ctx)))
-		/* AMD: on honeycomb meshes of 3e4 segments it halves the LU fill
-		 * and the factorisation time of KLU's default COLAMD (measured). */
+	} else if ((s->LSK = SUNLinSol_KLU(s->u, s->J, s->ctx))) {
+		/* AMD halves the fill and the time of KLU's default COLAMD on
+		 * honeycombs; nested dissection (klu_nd_order) does better above
+		 * KLU_ND_UNKNOWNS */
 		SUNLinSol_KLUSetOrdering(s->LSK, 0);
+		if (n > KLU_ND_UNKNOWNS) {
+			klu_l_common *kc = SUNLinSol_KLUGetCommon(s->LSK);
+			kc->ordering = 3;
+			kc->user_order = klu_nd_order;
+		}
+	}
 	if (s->use_gmres ? !s->LSG || !s->LSP : !s->LSK) {
 		hct_netsolver_free(s);
 		return hct_error(HCT_ENOMEM, "SUNDIALS: no linear solver");
