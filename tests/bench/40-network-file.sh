@@ -43,7 +43,8 @@ printf '%9s %4s %4s %9s %6s %5s %6s %8s %8s %7s  %s\n' segments seed dmin unknow
 # mesh on which only the pseudo-transient continuation converges
 sizes="1000:1:10:pries2005 3000:1:10:pries2005 3000:6:6:pries2005 10000:1:10:pries2005
 	10000:2:10:pries2005 30000:1:10:pries2005 100000:1:10:none"
-[ -n "$HCT_BENCH_BIG" ] && sizes="$sizes 100000:1:10:pries2005 1000000:1:10:none"
+[ -n "$HCT_BENCH_BIG" ] && sizes="$sizes 100000:1:10:pries2005 100000:2:10:pries2005
+	100000:3:10:pries2005 1000000:1:10:none"
 for spec in $sizes; do
 	set -- $(echo "$spec" | tr : ' ')
 	n=$1 seed=$2 dmin=$3 ps=$4
@@ -57,7 +58,7 @@ for spec in $sizes; do
 	newton=$(echo "$line" | sed 's/^\([0-9]*\) Newton.*/\1/')
 	ptc=$(echo "$line" | sed 's/.*, \([0-9]*\) pseudo-transient.*/\1/')
 	fp=$(echo "$line" | sed 's/.*, \([0-9]*\) fixed-point.*/\1/')
-	secs=$(echo "$line" | sed 's/.*iterations, \([0-9.e-]*\) s$/\1/')
+	secs=$(echo "$line" | sed 's/.*iterations, \([0-9.e+-]*\) s$/\1/')
 	method=$(echo "$line" | sed -n 's/.*(\([^)]*\)).*/\1/p')
 	set -- $(cat "$TMP/time")
 	printf '%9s %4s %4s %9s %6s %5s %6s %8s %8s %7.0f  %s%s\n' $nseg $seed $dmin \
