@@ -131,12 +131,25 @@ uninstall:
 	for m in $(MANPAGES); do s=$${m##*.}; \
 	  rm -f $(DESTDIR)$(MANDIR)/man$$s/$$(basename $$m); done
 
+# Reads of uninitialised memory, which the sanitizers do not see, under
+# valgrind's memcheck: every unit and hard test but the slow ones (a
+# product with uninitialised garbage times 0 broke a CG solve once, and
+# only on some machines).
+MEMCHECK_SKIP = test_network
+memcheck: $(TESTS)
+	@n=0; for t in $(TESTS); do \
+	  case " $(MEMCHECK_SKIP) " in *" $${t##*/} "*) continue;; esac; \
+	  valgrind -q --error-exitcode=9 $$t >/dev/null 2>$(BUILD)/memcheck.log || \
+	    { cat $(BUILD)/memcheck.log; echo "memcheck FAILED: $$t"; exit 1; }; \
+	  n=$$((n + 1)); done; echo "memcheck: $$n tests clean"
+
 clean:
 	rm -rf build build-san
 
 # ---- dependencies (Debian 12) ---------------------------------------------
 DEBIAN_PKGS = build-essential pkg-config libgsl-dev libnlopt-dev \
-              libsundials-dev libsuitesparse-dev libcmocka-dev gnuplot-nox mandoc
+              libsundials-dev libsuitesparse-dev libcmocka-dev gnuplot-nox mandoc \
+              valgrind
 
 deps:
 	@missing=$$(for p in $(DEBIAN_PKGS); do \

@@ -307,9 +307,12 @@ int hct_laplace_solve_cg(struct hct_laplace *L, const double *G, const double *b
 		if ((st = factor_solve(L)))
 			return st;
 		const double *z = L->X->x;
-		double rz1 = dot(r, z, n), beta = *iters ? rz1 / rz : 0;
-		for (size_t i = 0; i < n; i++)
-			d[i] = z[i] + beta * d[i];
+		double rz1 = dot(r, z, n);
+		if (*iters == 0)  /* d is not set yet: not even 0 x d */
+			memcpy(d, z, n * sizeof *d);
+		else
+			for (size_t i = 0; i < n; i++)
+				d[i] = z[i] + rz1 / rz * d[i];
 		rz = rz1;
 		double *q = B;  /* free again: the solve has read it */
 		lap_times(L, G, d, q);
