@@ -630,9 +630,9 @@ static int build_pattern(struct hct_netsolver *s)
 #define CG_MAXIT 6
 
 /* Pressures of the linear flow problem at hematocrits H into p (CHOLMOD
- * on the pressure Laplacian); the conductances are left in s->G.  With
- * lagged, by conjugate gradients on the last factorisation when they
- * converge fast (hct_laplace_solve_cg). */
+ * on the pressure Laplacian); the conductances and their derivatives
+ * are left in s->G, s->dG.  With lagged, by conjugate gradients on the
+ * last factorisation when they converge fast (hct_laplace_solve_cg). */
 static int solve_pressure_lag(struct hct_netsolver *s, const double *H, double *p, bool lagged)
 {
 	const struct hct_network *net = s->net;
@@ -642,6 +642,7 @@ static int solve_pressure_lag(struct hct_netsolver *s, const double *H, double *
 		if ((st = seg_law(s, k, H[k], &qt, &dqt, NULL)))
 			return st;
 		s->G[k] = s->c[k] * qt;
+		s->dG[k] = s->c[k] * dqt;  /* for the sweep's local split */
 	}
 	for (size_t i = 0; i < s->N; i++) {
 		const struct hct_net_node *nd = &net->node[i];
@@ -1030,14 +1031,9 @@ static int local_split(struct hct_netsolver *s, size_t i, const double *p, doubl
 			return st;
 		double rmax = 0;
 		for (size_t j = 0; j < m; j++) {
+			/* G and dG: the fixed point's pressure solve set them at
+			 * H, later iterations below */
 			size_t kj = s->olist[j], tj = net->adj[b0 + kj];
-			/* the fixed point's pressure solve set G, not dG; later
-			 * iterations set both below */
-			double qt, dqt;
-			if (it == 0 && (st = seg_law(s, tj, H[tj], &qt, &dqt, NULL)))
-				return st;
-			if (it == 0)
-				s->dG[tj] = s->c[tj] * dqt;
 			y[j] = -(H[tj] - s->out[kj].v);
 			rmax = fmax(rmax, fabs(y[j]));
 		}
