@@ -97,6 +97,7 @@ struct hct_netsolver {
 	struct hct_netsolve_opts o;
 	size_t N, S, n;
 	double *c, *dlaw, *hcap;     /* per segment */
+	double *aux;                 /* per segment: the law's prepare(), or NULL */
 	double *G, *dG, *Q, *Ht;     /* per segment, at the last evaluation */
 	double hr;                   /* common inflow hematocrit or NAN */
 	double lambda;               /* continuation in the phase separation, 1 */
@@ -236,7 +237,9 @@ static int seg_law(const struct hct_netsolver *s, size_t k, double h, double *qt
 	double hc = h < 0 ? 0 : h > s->hcap[k] ? s->hcap[k] : h;
 	struct hct_vessel v;
 	int st;
-	if (law->type->var == HCT_VAR_HD)
+	if (s->aux)
+		st = law->type->eval_aux(law->params, s->aux + k * HCT_LAW_AUX, hc, &v);
+	else if (law->type->var == HCT_VAR_HD)
 		st = law->type->eval(law->params, s->dlaw[k], hc, &v);
 	else
 		st = hct_law_at(law, s->dlaw[k], HCT_VAR_HD, hc, 1e-14, &v);
@@ -1165,6 +1168,7 @@ void hct_netsolver_free(struct hct_netsolver *s)
 	free(s->c);
 	free(s->dlaw);
 	free(s->hcap);
+	free(s->aux);
 	free(s->G);
 	free(s->dG);
 	free(s->Q);
@@ -1288,6 +1292,21 @@ int hct_netsolver_alloc(const struct hct_network *net, const struct hct_netsolve
 			hct_netsolver_free(s);
 			return st;
 		}
+	}
+	/* The law's diameter-only part once per segment: a third of the law's
+	 * cost in the fixed point (1e5-segment honeycomb, in vivo 1994). */
+	if (o->law.type->prepare && o->law.type->eval_aux && o->law.type->var == HCT_VAR_HD) {
+		if (!(s->aux = malloc((S ? S : 1) * HCT_LAW_AUX * sizeof *s->aux))) {
+			hct_netsolver_free(s);
+			return hct_error(HCT_ENOMEM, "out of memory for the network solver");
+		}
+		for (size_t k = 0; k < S; k++)
+			if ((st = o->law.type->prepare(o->law.params, s->dlaw[k],
+						       s->aux + k * HCT_LAW_AUX))) {
+				hct_error_prefix(st, "segment %ld: ", net->seg[k].id);
+				hct_netsolver_free(s);
+				return st;
+			}
 	}
 	s->use_gmres = o->linsol == HCT_NETSOLVE_GMRES ||
 		       (o->linsol == HCT_NETSOLVE_LSAUTO && n > GMRES_UNKNOWNS);

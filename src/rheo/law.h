@@ -65,7 +65,16 @@ struct hct_law_type {
 	 * its admissible interval), when the law has it in closed form; NULL
 	 * to have hct_law_at() solve for it. */
 	int (*invert)(const void *params, double D, double y, double *x);
+	/* Optional, for callers that evaluate one vessel many times (the
+	 * network solver): prepare() puts what eval needs of D alone into aux
+	 * (HCT_LAW_AUX doubles; the domain's errors come from here), and
+	 * eval_aux(params, aux, x, v) is then eval(params, D, x, v), bit for
+	 * bit.  NULL when the law has no such split. */
+	int (*prepare)(const void *params, double D, double *aux);
+	int (*eval_aux)(const void *params, const double *aux, double x, struct hct_vessel *v);
 };
+
+#define HCT_LAW_AUX 8
 
 struct hct_law {
 	const struct hct_law_type *type;

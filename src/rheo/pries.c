@@ -217,34 +217,81 @@ static int domain(enum kind k, const struct hct_pries_params *p, double D,
 	return HCT_OK;
 }
 
-static int eval(enum kind k, const struct hct_pries_params *p, double D, double hd,
-		struct hct_vessel *v)
+/* What a law needs of D alone (HCT_LAW_AUX doubles): [0] D, [1] the
+ * supremum of H_d, [2] the Fahraeus excess y, [3] C, [4] g(C, log 0.55),
+ * [5] eta_0.45 - 1 (the 2005 law: all three of its in vitro law at
+ * D - 2 W_ph), [6] (D/(D - W))^2 (1994) or W_peak (2005), [7] W_as (2005). */
+static int prepare(enum kind k, const struct hct_pries_params *p, double D, double *aux)
 {
 	struct hct_interval iv;
-	double eta, deta, dht;
 	int st = domain(k, p, D, &iv);
 	if (st)
 		return st;
-	if (!(hd >= 0 && hd < iv.hi))
+	const double Dv = k == VIVO2005 ? D - 2 * hct_pries_w_ph(D) : D;
+	aux[0] = D;
+	aux[1] = iv.hi;
+	aux[2] = hct_fahraeus_excess(p->fahraeus, D);
+	aux[3] = hct_pries_c(Dv);
+	aux[4] = g(aux[3], log1p(-0.45));
+	aux[5] = (k == VIVO1994 ? hct_pries_eta45_vivo(Dv) : hct_pries_eta45_vitro(Dv)) - 1;
+	aux[6] = aux[7] = 0;
+	if (k == VIVO1994) {
+		double r = D / (D - p->w);
+		aux[6] = r * r;
+	} else if (k == VIVO2005) {
+		aux[6] = hct_pries_w_peak(D);
+		aux[7] = hct_pries_w_as(D);
+	}
+	return HCT_OK;
+}
+
+/* The state at H_d = hd from prepare()'s aux: the arithmetic of
+ * hct_pries_eta_vitro, _vivo1994, _vivo2005 and hct_fahraeus_ht, in the
+ * same order, so that the results are theirs bit for bit. */
+static int eval_aux(enum kind k, const double *aux, double hd, struct hct_vessel *v)
+{
+	if (!(hd >= 0 && hd < aux[1]))
 		return hct_error(HCT_EDOMAIN, "H_d = %.10g outside [0, %.10g) at D = %.10g", hd,
-				 iv.hi, D);
+				 aux[1], aux[0]);
+	const double C = aux[3], L = log1p(-hd), g45 = aux[4], kk = aux[5];
+	const double dF = -exp((C - 1) * L) / g45, F = g(C, L) / g45;
+	double eta, deta;
 	switch (k) {
 	case VITRO:
-		eta = hct_pries_eta_vitro(D, hd, &deta);
+		deta = kk * dF;
+		eta = 1 + kk * F;
 		break;
-	case VIVO1994:
-		eta = hct_pries_eta_vivo1994(D, hd, p->w, &deta);
+	case VIVO1994: {
+		const double r2 = aux[6];
+		deta = kk * dF * r2 * r2;
+		eta = (1 + kk * F * r2) * r2;
 		break;
-	default:
-		eta = hct_pries_eta_vivo2005(D, hd, &deta);
+	}
+	default: {
+		const double D = aux[0], wpk = aux[6];
+		const double d_eff = D - 2 * (aux[7] + wpk * (1 + ESL_EHD * hd));
+		const double dv = kk * dF, ev = 1 + kk * F;
+		const double q = D / d_eff, q4 = (q * q) * (q * q);
+		deta = q4 * (dv + ev * 8 * wpk * ESL_EHD / d_eff);
+		eta = ev * q4;
 		break;
+	}
 	}
 	/* eta >= 1 (F >= 0, eta_0.45 > 1, every scale factor >= 1) and finite
 	 * below packing: (1 - H_d)^C is at most eps^-1.19, C(D) >= -1.183. */
-	const double ht = hct_fahraeus_ht(p->fahraeus, D, hd, &dht);
+	const double y = aux[2];
+	const double ht = hd * (1 + y * (1 - hd)), dht = 1 + y * (1 - 2 * hd);
 	const double qt = 1 / eta;
 	*v = (struct hct_vessel){ht, hd, qt, dht, 1.0, -(deta * qt) * qt};
 	return HCT_OK;
+}
+
+static int eval(enum kind k, const struct hct_pries_params *p, double D, double hd,
+		struct hct_vessel *v)
+{
+	double aux[HCT_LAW_AUX];
+	int st = prepare(k, p, D, aux);
+	return st ? st : eval_aux(k, aux, hd, v);
 }
 
 static int vitro_domain(const void *p, double D, struct hct_interval *iv)
@@ -257,6 +304,16 @@ static int vitro_eval(const void *p, double D, double hd, struct hct_vessel *v)
 	return eval(VITRO, p, D, hd, v);
 }
 
+static int vitro_prepare(const void *p, double D, double *aux)
+{
+	return prepare(VITRO, p, D, aux);
+}
+
+static int vitro_eval_aux(const void *p, const double *aux, double hd, struct hct_vessel *v)
+{
+	return eval_aux(VITRO, aux, hd, v);
+}
+
 static int vivo1994_domain(const void *p, double D, struct hct_interval *iv)
 {
 	return domain(VIVO1994, p, D, iv);
@@ -267,6 +324,16 @@ static int vivo1994_eval(const void *p, double D, double hd, struct hct_vessel *
 	return eval(VIVO1994, p, D, hd, v);
 }
 
+static int vivo1994_prepare(const void *p, double D, double *aux)
+{
+	return prepare(VIVO1994, p, D, aux);
+}
+
+static int vivo1994_eval_aux(const void *p, const double *aux, double hd, struct hct_vessel *v)
+{
+	return eval_aux(VIVO1994, aux, hd, v);
+}
+
 static int vivo2005_domain(const void *p, double D, struct hct_interval *iv)
 {
 	return domain(VIVO2005, p, D, iv);
@@ -275,6 +342,16 @@ static int vivo2005_domain(const void *p, double D, struct hct_interval *iv)
 static int vivo2005_eval(const void *p, double D, double hd, struct hct_vessel *v)
 {
 	return eval(VIVO2005, p, D, hd, v);
+}
+
+static int vivo2005_prepare(const void *p, double D, double *aux)
+{
+	return prepare(VIVO2005, p, D, aux);
+}
+
+static int vivo2005_eval_aux(const void *p, const double *aux, double hd, struct hct_vessel *v)
+{
+	return eval_aux(VIVO2005, aux, hd, v);
 }
 
 /* H_d of a tube hematocrit: the Fåhræus relation has a closed-form
@@ -301,6 +378,8 @@ const struct hct_law_type hct_law_vitro = {
 	.domain = vitro_domain,
 	.eval = vitro_eval,
 	.invert = pries_invert,
+	.prepare = vitro_prepare,
+	.eval_aux = vitro_eval_aux,
 };
 
 const struct hct_law_type hct_law_vivo1994 = {
@@ -311,6 +390,8 @@ const struct hct_law_type hct_law_vivo1994 = {
 	.domain = vivo1994_domain,
 	.eval = vivo1994_eval,
 	.invert = pries_invert,
+	.prepare = vivo1994_prepare,
+	.eval_aux = vivo1994_eval_aux,
 };
 
 const struct hct_law_type hct_law_vivo2005 = {
@@ -321,6 +402,8 @@ const struct hct_law_type hct_law_vivo2005 = {
 	.domain = vivo2005_domain,
 	.eval = vivo2005_eval,
 	.invert = pries_invert,
+	.prepare = vivo2005_prepare,
+	.eval_aux = vivo2005_eval_aux,
 };
 
 const struct hct_law_type *hct_pries_law(const char *name)

@@ -20,3 +20,8 @@ for args in "--optimum --reservoir 0.45 --diameter 5:2000:1000:log" \
 	echo "== whole process: hct-pries $args"
 	echo "median of 21 runs: $t ms (process start floor, /bin/true: $f ms)"
 done
+
+# One law evaluation at 1e5 vessels: eval(D, H_d) against eval_aux after
+# prepare() once per vessel (the network solver's way), medians of 7.
+echo "== one evaluation of each Pries law, ns (bench_law)"
+"$HCT_BENCH/bench_law"

@@ -14,7 +14,8 @@
  *
  * with derivatives by mpmath.diff and optima by mpmath.findroot on
  * eta - H deta/dH = 0 (the zero of d(H/eta)/dH).  The inputs are
- * "high-entropy" (7.3, 23.85, 151.2, 0.2385 ...).
+ * "high-entropy" (7.3, 23.85, 151.2, 0.2385 ...).  The laws' prepared
+ * form (prepare + eval_aux) must give the formulas' results bit for bit.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -75,6 +76,10 @@ static const double ref_ht[][8] = {
 };
 
 #define N(a) (sizeof(a) / sizeof((a)[0]))
+
+/* Where C(D) switches between its two forms (pries.c) and its sign is
+ * near: both branches of the prepared law. */
+#define C_SWITCH_D 8.2540418526
 
 static void test_diameter_functions(void **state)
 {
@@ -246,6 +251,56 @@ static void test_domains(void **state)
 	assert_int_equal(hct_law_at(&vitro, 23.85, HCT_VAR_HT, 1.0, 1e-12, &v), HCT_EDOMAIN);
 }
 
+/* prepare() once per vessel, then eval_aux(): the formula functions'
+ * results bit for bit (so the network solver's iterates do not depend on
+ * the split), and eval's errors. */
+static void test_prepared(void **state)
+{
+	const struct hct_law_type *types[] = {&hct_law_vitro, &hct_law_vivo1994,
+					      &hct_law_vivo2005};
+	const double ds[] = {1.5, 4.137, 7.3, 8.05, C_SWITCH_D, 8.26, 23.85, 151.2, 1e4};
+	const double hs[] = {0, 0.2385, 0.6173, 0.7391};
+	double aux[HCT_LAW_AUX];
+	(void)state;
+	for (int f = 0; f < 2; f++) {
+		struct hct_pries_params p = hct_pries_default();
+		p.fahraeus = f ? HCT_FAHRAEUS_2005 : HCT_FAHRAEUS_1992;
+		for (size_t l = 0; l < N(types); l++)
+			for (size_t i = 0; i < N(ds); i++) {
+				const double D = ds[i];
+				assert_ok(types[l]->prepare(&p, D, aux));
+				double top = hct_fahraeus_hdmax(p.fahraeus, D);
+				for (size_t j = 0; j <= N(hs); j++) {
+					double h = j < N(hs) ? hs[j] : nextafter(top, 0), eta, deta, dht;
+					struct hct_vessel v, w;
+					if (!(h < top))
+						continue;
+					assert_ok(types[l]->eval_aux(&p, aux, h, &v));
+					assert_ok(types[l]->eval(&p, D, h, &w));
+					assert_memory_equal(&v, &w, sizeof v);
+					eta = l == 0 ? hct_pries_eta_vitro(D, h, &deta)
+					      : l == 1 ? hct_pries_eta_vivo1994(D, h, p.w, &deta)
+						       : hct_pries_eta_vivo2005(D, h, &deta);
+					double ht = hct_fahraeus_ht(p.fahraeus, D, h, &dht);
+					assert_true(v.qt == 1 / eta);
+					assert_true(v.dqt == -(deta * v.qt) * v.qt);
+					assert_true(v.ht == ht && v.dht == dht && v.hd == h);
+				}
+				struct hct_vessel v;
+				assert_int_equal(types[l]->eval_aux(&p, aux, top, &v), HCT_EDOMAIN);
+				assert_non_null(strstr(hct_errmsg(), "outside [0, "));
+				assert_int_equal(types[l]->eval_aux(&p, aux, -0.1, &v), HCT_EDOMAIN);
+				assert_int_equal(types[l]->eval_aux(&p, aux, NAN, &v), HCT_EDOMAIN);
+			}
+	}
+	struct hct_pries_params p = hct_pries_default();
+	assert_int_equal(hct_law_vivo1994.prepare(&p, 1.1, aux), HCT_EDOMAIN);
+	assert_non_null(strstr(hct_errmsg(), "D = 1.1 <= W = 1.1 um"));
+	assert_int_equal(hct_law_vitro.prepare(&p, 0, aux), HCT_EINVAL);
+	p.w = -1;
+	assert_int_equal(hct_law_vivo1994.prepare(&p, 23.85, aux), HCT_EINVAL);
+}
+
 /* The plain formulas answer NAN outside their domain and never fail. */
 static void test_formula_domains(void **state)
 {
@@ -298,6 +353,7 @@ int main(void)
 		cmocka_unit_test(test_domains),
 		cmocka_unit_test(test_formula_domains),
 		cmocka_unit_test(test_crossing),
+		cmocka_unit_test(test_prepared),
 	};
 	gsl_set_error_handler_off();
 	return cmocka_run_group_tests(tests, NULL, NULL);
