@@ -78,6 +78,11 @@ double hct_fahraeus_ht(enum hct_fahraeus f, double D, double hd, double *dht)
 			*dht = NAN;
 		return NAN;
 	}
+	return hct_fahraeus_ht_excess(y, hd, dht);
+}
+
+double hct_fahraeus_ht_excess(double y, double hd, double *dht)
+{
 	if (dht)
 		*dht = 1 + y * (1 - 2 * hd);
 	return hd * (1 + y * (1 - hd));

@@ -112,6 +112,15 @@ static double g(double C, double L)
 	return C == 0 ? L : expm1(C * L) / C;
 }
 
+/* F and dF/dH_d from C and g(C, log 0.55). */
+static double shape_c(double C, double g45, double hd, double *dF)
+{
+	const double L = log1p(-hd);
+	if (dF)
+		*dF = -exp((C - 1) * L) / g45;
+	return g(C, L) / g45;
+}
+
 double hct_pries_shape(double D, double hd, double *dF)
 {
 	if (bad(D, hd)) {
@@ -119,32 +128,38 @@ double hct_pries_shape(double D, double hd, double *dF)
 			*dF = NAN;
 		return NAN;
 	}
-	const double C = hct_pries_c(D), L = log1p(-hd), g45 = g(C, log1p(-0.45));
-	if (dF)
-		*dF = -exp((C - 1) * L) / g45;
-	return g(C, L) / g45;
+	const double C = hct_pries_c(D);
+	return shape_c(C, g(C, log1p(-0.45)), hd, dF);
+}
+
+enum kind { VITRO, VIVO1994, VIVO2005 };
+
+static void d_part(enum kind k, double w, double D, double *aux);
+static double eta_aux(enum kind k, const double *aux, double hd, double *deta);
+
+static double nan_eta(double *deta)
+{
+	if (deta)
+		*deta = NAN;
+	return NAN;
 }
 
 double hct_pries_eta_vitro(double D, double hd, double *deta)
 {
-	double dF, F = hct_pries_shape(D, hd, &dF), k = hct_pries_eta45_vitro(D) - 1;
-	if (deta)
-		*deta = k * dF;
-	return 1 + k * F;
+	double aux[HCT_LAW_AUX];
+	if (bad(D, hd))
+		return nan_eta(deta);
+	d_part(VITRO, 0, D, aux);
+	return eta_aux(VITRO, aux, hd, deta);
 }
 
 double hct_pries_eta_vivo1994(double D, double hd, double w, double *deta)
 {
-	if (!(w >= 0) || !isfinite(w) || !(D > w)) {
-		if (deta)
-			*deta = NAN;
-		return NAN;
-	}
-	double dF, F = hct_pries_shape(D, hd, &dF), k = hct_pries_eta45_vivo(D) - 1;
-	double r = D / (D - w), r2 = r * r;
-	if (deta)
-		*deta = k * dF * r2 * r2;
-	return (1 + k * F * r2) * r2;
+	double aux[HCT_LAW_AUX];
+	if (!(w >= 0) || !isfinite(w) || !(D > w) || bad(D, hd))
+		return nan_eta(deta);
+	d_part(VIVO1994, w, D, aux);
+	return eta_aux(VIVO1994, aux, hd, deta);
 }
 
 double hct_pries_w_as(double D)
@@ -182,25 +197,68 @@ double hct_pries_w_eff(double D, double hd)
 
 double hct_pries_eta_vivo2005(double D, double hd, double *deta)
 {
-	if (bad(D, hd)) {
-		if (deta)
-			*deta = NAN;
-		return NAN;
+	double aux[HCT_LAW_AUX];
+	if (bad(D, hd))
+		return nan_eta(deta);
+	d_part(VIVO2005, 0, D, aux);
+	return eta_aux(VIVO2005, aux, hd, deta);
+}
+
+/* What the viscosity of a law needs of D alone, in aux[0] and aux[3..7]
+ * (the layout of prepare() below): D, C, g(C, log 0.55), eta_0.45 - 1
+ * (the 2005 law: all three of its in vitro law at D - 2 W_ph), and
+ * (D/(D - W))^2 (1994) or W_peak, W_as (2005).  No checks. */
+static void d_part(enum kind k, double w, double D, double *aux)
+{
+	const double Dv = k == VIVO2005 ? D - 2 * hct_pries_w_ph(D) : D;
+	aux[0] = D;
+	aux[3] = hct_pries_c(Dv);
+	aux[4] = g(aux[3], log1p(-0.45));
+	aux[5] = (k == VIVO1994 ? hct_pries_eta45_vivo(Dv) : hct_pries_eta45_vitro(Dv)) - 1;
+	aux[6] = aux[7] = 0;
+	if (k == VIVO1994) {
+		double r = D / (D - w);
+		aux[6] = r * r;
+	} else if (k == VIVO2005) {
+		aux[6] = hct_pries_w_peak(D);
+		aux[7] = hct_pries_w_as(D);
 	}
-	const double wpk = hct_pries_w_peak(D);
-	const double d_ph = D - 2 * hct_pries_w_ph(D);
-	const double d_eff = D - 2 * hct_pries_w_eff(D, hd);
-	double dv, ev = hct_pries_eta_vitro(d_ph, hd, &dv);
-	double q = D / d_eff, q4 = (q * q) * (q * q);
-	/* d/dH (D/D_eff)^4 = (D/D_eff)^4 * 8 W_peak E_HD / D_eff */
+}
+
+/* eta and d eta/dH_d at hd from d_part(): the formulas of pries.h (the
+ * 2005 layer W_eff = W_as + W_peak (1 + E_HD H_d); d/dH (D/D_eff)^4 =
+ * (D/D_eff)^4 8 W_peak E_HD / D_eff). */
+static double eta_aux(enum kind k, const double *aux, double hd, double *deta)
+{
+	const double kk = aux[5];
+	double dF, F = shape_c(aux[3], aux[4], hd, &dF), eta, de;
+	switch (k) {
+	case VITRO:
+		de = kk * dF;
+		eta = 1 + kk * F;
+		break;
+	case VIVO1994: {
+		const double r2 = aux[6];
+		de = kk * dF * r2 * r2;
+		eta = (1 + kk * F * r2) * r2;
+		break;
+	}
+	default: {
+		const double D = aux[0], wpk = aux[6];
+		const double d_eff = D - 2 * (aux[7] + wpk * (1 + ESL_EHD * hd));
+		const double dv = kk * dF, ev = 1 + kk * F;
+		const double q = D / d_eff, q4 = (q * q) * (q * q);
+		de = q4 * (dv + ev * 8 * wpk * ESL_EHD / d_eff);
+		eta = ev * q4;
+		break;
+	}
+	}
 	if (deta)
-		*deta = q4 * (dv + ev * 8 * wpk * ESL_EHD / d_eff);
-	return ev * q4;
+		*deta = de;
+	return eta;
 }
 
 /* ---- the three laws ------------------------------------------------------ */
-
-enum kind { VITRO, VIVO1994, VIVO2005 };
 
 static int domain(enum kind k, const struct hct_pries_params *p, double D,
 		  struct hct_interval *iv)
@@ -217,70 +275,32 @@ static int domain(enum kind k, const struct hct_pries_params *p, double D,
 	return HCT_OK;
 }
 
-/* What a law needs of D alone (HCT_LAW_AUX doubles): [0] D, [1] the
- * supremum of H_d, [2] the Fahraeus excess y, [3] C, [4] g(C, log 0.55),
- * [5] eta_0.45 - 1 (the 2005 law: all three of its in vitro law at
- * D - 2 W_ph), [6] (D/(D - W))^2 (1994) or W_peak (2005), [7] W_as (2005). */
+/* What a law needs of D alone (HCT_LAW_AUX doubles): d_part()'s, and
+ * [1] the supremum of H_d, [2] the Fahraeus excess at D. */
 static int prepare(enum kind k, const struct hct_pries_params *p, double D, double *aux)
 {
 	struct hct_interval iv;
 	int st = domain(k, p, D, &iv);
 	if (st)
 		return st;
-	const double Dv = k == VIVO2005 ? D - 2 * hct_pries_w_ph(D) : D;
-	aux[0] = D;
+	d_part(k, p->w, D, aux);
 	aux[1] = iv.hi;
 	aux[2] = hct_fahraeus_excess(p->fahraeus, D);
-	aux[3] = hct_pries_c(Dv);
-	aux[4] = g(aux[3], log1p(-0.45));
-	aux[5] = (k == VIVO1994 ? hct_pries_eta45_vivo(Dv) : hct_pries_eta45_vitro(Dv)) - 1;
-	aux[6] = aux[7] = 0;
-	if (k == VIVO1994) {
-		double r = D / (D - p->w);
-		aux[6] = r * r;
-	} else if (k == VIVO2005) {
-		aux[6] = hct_pries_w_peak(D);
-		aux[7] = hct_pries_w_as(D);
-	}
 	return HCT_OK;
 }
 
-/* The state at H_d = hd from prepare()'s aux: the arithmetic of
- * hct_pries_eta_vitro, _vivo1994, _vivo2005 and hct_fahraeus_ht, in the
- * same order, so that the results are theirs bit for bit. */
+/* The state at H_d = hd from prepare()'s aux: the formula functions'
+ * code, so the results are theirs bit for bit. */
 static int eval_aux(enum kind k, const double *aux, double hd, struct hct_vessel *v)
 {
 	if (!(hd >= 0 && hd < aux[1]))
 		return hct_error(HCT_EDOMAIN, "H_d = %.10g outside [0, %.10g) at D = %.10g", hd,
 				 aux[1], aux[0]);
-	const double C = aux[3], L = log1p(-hd), g45 = aux[4], kk = aux[5];
-	const double dF = -exp((C - 1) * L) / g45, F = g(C, L) / g45;
-	double eta, deta;
-	switch (k) {
-	case VITRO:
-		deta = kk * dF;
-		eta = 1 + kk * F;
-		break;
-	case VIVO1994: {
-		const double r2 = aux[6];
-		deta = kk * dF * r2 * r2;
-		eta = (1 + kk * F * r2) * r2;
-		break;
-	}
-	default: {
-		const double D = aux[0], wpk = aux[6];
-		const double d_eff = D - 2 * (aux[7] + wpk * (1 + ESL_EHD * hd));
-		const double dv = kk * dF, ev = 1 + kk * F;
-		const double q = D / d_eff, q4 = (q * q) * (q * q);
-		deta = q4 * (dv + ev * 8 * wpk * ESL_EHD / d_eff);
-		eta = ev * q4;
-		break;
-	}
-	}
+	double deta, dht;
+	const double eta = eta_aux(k, aux, hd, &deta);
 	/* eta >= 1 (F >= 0, eta_0.45 > 1, every scale factor >= 1) and finite
 	 * below packing: (1 - H_d)^C is at most eps^-1.19, C(D) >= -1.183. */
-	const double y = aux[2];
-	const double ht = hd * (1 + y * (1 - hd)), dht = 1 + y * (1 - 2 * hd);
+	const double ht = hct_fahraeus_ht_excess(aux[2], hd, &dht);
 	const double qt = 1 / eta;
 	*v = (struct hct_vessel){ht, hd, qt, dht, 1.0, -(deta * qt) * qt};
 	return HCT_OK;

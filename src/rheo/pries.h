@@ -64,6 +64,8 @@ double hct_fahraeus_excess(enum hct_fahraeus f, double D);
 /* H_t(H_d), and dH_t/dH_d in *dht; here and in the inverse H = 1, the
  * supremum, is accepted too. */
 double hct_fahraeus_ht(enum hct_fahraeus f, double D, double hd, double *dht);
+/* The same from the excess y = x - 1 of the vessel (no checks). */
+double hct_fahraeus_ht_excess(double y, double hd, double *dht);
 /* H_d(H_t), H_t in [0, 1]: the inverse, in a form stable for every D. */
 double hct_fahraeus_hd(enum hct_fahraeus f, double D, double ht);
 /* The supremum of admissible H_d: 1, or 1/(x - 1) where x > 2. */
