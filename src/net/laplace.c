@@ -330,6 +330,11 @@ int hct_laplace_solve_cg(struct hct_laplace *L, const double *G, const double *b
 	return HCT_OK;
 }
 
+bool hct_laplace_factored(const struct hct_laplace *L)
+{
+	return L->factored;
+}
+
 double hct_laplace_factor_nnz(const struct hct_laplace *L)
 {
 	if (!L->F)

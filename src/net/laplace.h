@@ -16,6 +16,7 @@
 
 #include "net/network.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 
 struct hct_laplace;
@@ -42,6 +43,9 @@ int hct_laplace_solve(struct hct_laplace *L, const double *b, const double *pbc,
  * solve each, replace a factorisation. */
 int hct_laplace_solve_cg(struct hct_laplace *L, const double *G, const double *b,
 			 const double *pbc, double *p, double rtol, int maxit, int *iters);
+
+/* Whether the last factorisation succeeded (solves are possible). */
+bool hct_laplace_factored(const struct hct_laplace *L);
 
 /* Entries of the factor (for the benchmark's statistics). */
 double hct_laplace_factor_nnz(const struct hct_laplace *L);

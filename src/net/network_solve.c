@@ -135,7 +135,6 @@ struct hct_netsolver {
 	double qscale, pscale;
 	long fp_evals;
 	bool plain_split;            /* sweep: the split at fixed flows (fallback) */
-	bool factored;               /* the Laplacian has a factorisation */
 	bool cg_refactor;            /* the last CG failed: factor next time */
 	long factorisations, cg_iters; /* of the Laplacian, in the fixed point */
 	char kinmsg[512];
@@ -652,7 +651,7 @@ static int solve_pressure_lag(struct hct_netsolver *s, const double *H, double *
 		s->nb[i] = nd->bc == HCT_BC_FLOW ? nd->value : 0;
 		s->npbc[i] = nd->value;
 	}
-	if (lagged && s->factored && !s->cg_refactor) {
+	if (lagged && hct_laplace_factored(s->lap) && !s->cg_refactor) {
 		int it;
 		st = hct_laplace_solve_cg(s->lap, s->G, s->nb, s->npbc, p, CG_RTOL, CG_MAXIT, &it);
 		s->cg_iters += it;
@@ -667,7 +666,6 @@ static int solve_pressure_lag(struct hct_netsolver *s, const double *H, double *
 		if ((st = hct_laplace_factor(s->lap, s->G)) ||
 		    (st = hct_laplace_solve(s->lap, s->nb, s->npbc, p)))
 			return hct_error_prefix(st, "the linear flow problem: ");
-		s->factored = true;
 		s->factorisations++;
 	}
 	for (size_t i = 0; i < s->N; i++)
@@ -745,7 +743,6 @@ static int prec_setup(struct hct_netsolver *s, const double *u, double shift)
 	s->shift = shift;
 	if ((st = hct_laplace_factor(s->lap, s->G)))
 		return st;
-	s->factored = true;
 	for (size_t r = 0; r < s->N; r++)
 		s->order[r] = (struct pkey){u[r], r};
 	qsort(s->order, s->N, sizeof *s->order, cmp_pkey);

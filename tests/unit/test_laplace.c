@@ -51,7 +51,9 @@ static void test_series_parallel(void **state)
 	double b[4] = {0, 0, 0, 0}, p[4];
 	/* G = 1, 2 + 3 in parallel, 0.5: resistances 1, 0.2, 2 in series */
 	const double G1[4] = {1, 2, 3, 0.5};
+	assert_false(hct_laplace_factored(L));
 	assert_ok(hct_laplace_factor(L, G1));
+	assert_true(hct_laplace_factored(L));
 	assert_ok(hct_laplace_solve(L, b, pbc, p));
 	double q = 10 / (1 + 0.2 + 2);
 	assert_close(p[0], 10, 0);
@@ -76,6 +78,7 @@ static void test_series_parallel(void **state)
 	/* a conductance that is not positive is refused, naming the segment */
 	const double G3[4] = {1, 0, 1, 1};
 	assert_int_equal(hct_laplace_factor(L, G3), HCT_EUNSTABLE);
+	assert_false(hct_laplace_factored(L));  /* the old factor is gone too */
 	assert_non_null(strstr(hct_errmsg(), "segment 2"));
 	assert_int_equal(hct_laplace_solve(L, b, pbc, p), HCT_EINVAL);
 	hct_laplace_free(L);
