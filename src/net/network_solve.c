@@ -261,18 +261,25 @@ static int seg_law(const struct hct_netsolver *s, size_t k, double h, double *qt
 	return HCT_OK;
 }
 
+/* G, dG, Q and H_t of segment k at (p, H). */
+static int eval_flow(struct hct_netsolver *s, size_t k, const double *p, const double *H)
+{
+	const struct hct_net_segment *sg = &s->net->seg[k];
+	double qt, dqt;
+	int st = seg_law(s, k, H[k], &qt, &dqt, &s->Ht[k]);
+	if (st)
+		return st;
+	s->G[k] = s->c[k] * qt;
+	s->dG[k] = s->c[k] * dqt;
+	s->Q[k] = s->G[k] * (p[sg->from] - p[sg->to]);
+	return HCT_OK;
+}
+
 static int eval_flows(struct hct_netsolver *s, const double *p, const double *H)
 {
-	const struct hct_net_segment *seg = s->net->seg;
 	int st = HCT_OK;
-	for (size_t k = 0; k < s->S; k++) {
-		double qt, dqt;
-		if ((st = seg_law(s, k, H[k], &qt, &dqt, &s->Ht[k])))
-			return st;
-		s->G[k] = s->c[k] * qt;
-		s->dG[k] = s->c[k] * dqt;
-		s->Q[k] = s->G[k] * (p[seg[k].from] - p[seg[k].to]);
-	}
+	for (size_t k = 0; k < s->S && !st; k++)
+		st = eval_flow(s, k, p, H);
 	return st;
 }
 
@@ -424,36 +431,48 @@ static int node_rule(struct hct_netsolver *s, size_t i, const double *H, bool gr
 
 /* ---- residual and Jacobian ---------------------------------------------- */
 
-static int residual(struct hct_netsolver *s, const double *u, double *F)
+/* The residual row of node i (flows current). */
+static double res_node(const struct hct_netsolver *s, size_t i, const double *p)
 {
 	const struct hct_network *net = s->net;
+	const struct hct_net_node *nd = &net->node[i];
+	if (nd->bc == HCT_BC_PRESSURE)
+		return p[i] - nd->value;
+	double sum = nd->bc == HCT_BC_FLOW ? nd->value : 0;
+	for (size_t k = net->adj_ptr[i]; k < net->adj_ptr[i + 1]; k++) {
+		size_t t = net->adj[k];
+		sum += net->seg[t].to == i ? s->Q[t] : -s->Q[t];
+	}
+	return sum;
+}
+
+/* The rows of the outflows of node i: H_t - rule_i(t) (flows current). */
+static int res_rules(struct hct_netsolver *s, size_t i, const double *H, double *F)
+{
+	const struct hct_network *net = s->net;
+	size_t m;
+	double bin;
+	int st = node_rule(s, i, H, false, &m, &bin);
+	if (st)
+		return st;
+	for (size_t j = 0; j < m; j++) {
+		size_t k = s->olist[j], t = net->adj[net->adj_ptr[i] + k];
+		F[s->N + t] = H[t] - s->out[k].v;
+	}
+	return HCT_OK;
+}
+
+static int residual(struct hct_netsolver *s, const double *u, double *F)
+{
 	const double *p = u, *H = u + s->N;
 	int st;
 	if ((st = eval_flows(s, p, H)))
 		return st;
-	for (size_t i = 0; i < s->N; i++) {
-		const struct hct_net_node *nd = &net->node[i];
-		if (nd->bc == HCT_BC_PRESSURE) {
-			F[i] = p[i] - nd->value;
-			continue;
-		}
-		double sum = nd->bc == HCT_BC_FLOW ? nd->value : 0;
-		for (size_t k = net->adj_ptr[i]; k < net->adj_ptr[i + 1]; k++) {
-			size_t t = net->adj[k];
-			sum += net->seg[t].to == i ? s->Q[t] : -s->Q[t];
-		}
-		F[i] = sum;
-	}
-	for (size_t i = 0; i < s->N; i++) {
-		size_t m;
-		double bin;
-		if ((st = node_rule(s, i, H, false, &m, &bin)))
+	for (size_t i = 0; i < s->N; i++)
+		F[i] = res_node(s, i, p);
+	for (size_t i = 0; i < s->N; i++)
+		if ((st = res_rules(s, i, H, F)))
 			return st;
-		for (size_t j = 0; j < m; j++) {
-			size_t k = s->olist[j], t = net->adj[net->adj_ptr[i] + k];
-			F[s->N + t] = H[t] - s->out[k].v;
-		}
-	}
 	return HCT_OK;
 }
 
@@ -483,9 +502,54 @@ static void add_absq(struct hct_netsolver *s, double *val, size_t row, size_t t,
 
 /* The Jacobian at u into val (CSR values of the fixed pattern); flows
  * are re-evaluated at u.  dhr (may be NULL) gets dF/dhr. */
-static int jacobian(struct hct_netsolver *s, const double *u, double *val, double *dhr)
+/* Row i of the Jacobian, added into val (flows current). */
+static void jac_node(struct hct_netsolver *s, size_t i, const double *p, double *val)
 {
 	const struct hct_network *net = s->net;
+	if (net->node[i].bc == HCT_BC_PRESSURE) {
+		*jpos(s, val, i, i) = 1;
+		return;
+	}
+	for (size_t k = net->adj_ptr[i]; k < net->adj_ptr[i + 1]; k++) {
+		size_t t = net->adj[k];
+		const struct hct_net_segment *sg = &net->seg[t];
+		double w = sg->to == i ? 1 : -1;
+		*jpos(s, val, i, sg->from) += w * s->G[t];
+		*jpos(s, val, i, sg->to) -= w * s->G[t];
+		*jpos(s, val, i, s->N + t) += w * s->dG[t] * (p[sg->from] - p[sg->to]);
+	}
+}
+
+/* The rows of the outflows of node i, added into val; their dF/dhr into
+ * dhr (may be NULL). */
+static int jac_rules(struct hct_netsolver *s, size_t i, const double *p, const double *H,
+		     double *val, double *dhr)
+{
+	const struct hct_network *net = s->net;
+	size_t m, b0 = net->adj_ptr[i], deg = net->adj_ptr[i + 1] - b0;
+	double bin;
+	int st = node_rule(s, i, H, true, &m, &bin);
+	if (st)
+		return st;
+	for (size_t j = 0; j < m; j++) {
+		size_t k = s->olist[j], t = net->adj[b0 + k], row = s->N + t;
+		const double *d = s->out[k].d;
+		*jpos(s, val, row, row) += 1;
+		for (size_t kk = 0; kk < deg; kk++) {
+			size_t tt = net->adj[b0 + kk];
+			if (d[2 * kk] != 0)
+				add_absq(s, val, row, tt, p, -d[2 * kk]);
+			if (d[2 * kk + 1] != 0)
+				*jpos(s, val, row, s->N + tt) -= d[2 * kk + 1];
+		}
+		if (dhr && !isnan(s->hr))
+			dhr[row] = -d[2 * deg];
+	}
+	return HCT_OK;
+}
+
+static int jacobian(struct hct_netsolver *s, const double *u, double *val, double *dhr)
+{
 	const double *p = u, *H = u + s->N;
 	int st;
 	if ((st = eval_flows(s, p, H)))
@@ -493,40 +557,11 @@ static int jacobian(struct hct_netsolver *s, const double *u, double *val, doubl
 	memset(val, 0, s->nnz * sizeof *val);
 	if (dhr)
 		memset(dhr, 0, s->n * sizeof *dhr);
-	for (size_t i = 0; i < s->N; i++) {
-		if (net->node[i].bc == HCT_BC_PRESSURE) {
-			*jpos(s, val, i, i) = 1;
-			continue;
-		}
-		for (size_t k = net->adj_ptr[i]; k < net->adj_ptr[i + 1]; k++) {
-			size_t t = net->adj[k];
-			const struct hct_net_segment *sg = &net->seg[t];
-			double w = sg->to == i ? 1 : -1;
-			*jpos(s, val, i, sg->from) += w * s->G[t];
-			*jpos(s, val, i, sg->to) -= w * s->G[t];
-			*jpos(s, val, i, s->N + t) += w * s->dG[t] * (p[sg->from] - p[sg->to]);
-		}
-	}
-	for (size_t i = 0; i < s->N; i++) {
-		size_t m, b0 = net->adj_ptr[i], deg = net->adj_ptr[i + 1] - b0;
-		double bin;
-		if ((st = node_rule(s, i, H, true, &m, &bin)))
+	for (size_t i = 0; i < s->N; i++)
+		jac_node(s, i, p, val);
+	for (size_t i = 0; i < s->N; i++)
+		if ((st = jac_rules(s, i, p, H, val, dhr)))
 			return st;
-		for (size_t j = 0; j < m; j++) {
-			size_t k = s->olist[j], t = net->adj[b0 + k], row = s->N + t;
-			const double *d = s->out[k].d;
-			*jpos(s, val, row, row) += 1;
-			for (size_t kk = 0; kk < deg; kk++) {
-				size_t tt = net->adj[b0 + kk];
-				if (d[2 * kk] != 0)
-					add_absq(s, val, row, tt, p, -d[2 * kk]);
-				if (d[2 * kk + 1] != 0)
-					*jpos(s, val, row, s->N + tt) -= d[2 * kk + 1];
-			}
-			if (dhr && !isnan(s->hr))
-				dhr[row] = -d[2 * deg];
-		}
-	}
 	return HCT_OK;
 }
 
