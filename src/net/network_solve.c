@@ -35,6 +35,7 @@
  */
 #include "net/network_solve.h"
 #include "net/laplace.h"
+#include "net/subptc.h"
 #include "core/solve.h"
 #include "core/status.h"
 
@@ -58,6 +59,10 @@
 #include <string.h>
 
 #define PI 3.14159265358979323846
+
+/* Largest radius of a local relaxation (opts.relax_radius), in segments:
+ * a region of 50 segments' radius is some 1e4 unknowns on a honeycomb. */
+#define RELAX_MAXRADIUS 50
 
 /* Above this many unknowns the automatic method starts with the fixed
  * point, with Anderson depth 2 instead of 5. */
@@ -137,6 +142,24 @@ struct hct_netsolver {
 	bool plain_split;            /* sweep: the split at fixed flows (fallback) */
 	bool cg_refactor;            /* the last CG failed: factor next time */
 	long factorisations, cg_iters; /* of the Laplacian, in the fixed point */
+	/* Local relaxation of stalled spots (relax_*): the watch in the fixed
+	 * point, and the region, allocated at the first stall. */
+	bool stalled;                /* the watch stopped KINSOL */
+	double st_ref;               /* largest change when progress was last seen */
+	long st_since;               /* evaluations since */
+	double *st_H;                /* S: the iterate where it stalled */
+	unsigned char *st_bad;       /* S: its segments that change most */
+	struct hct_subptc *sub;
+	long *rdist;                 /* N: graph distance from the stall, or -1 */
+	size_t *rnode;               /* N: nodes of the region, by distance */
+	size_t nrin, nrall;          /* of them within the radius, and one more */
+	size_t *ridx;                /* n: the region's unknowns */
+	unsigned char *rshift;       /* n: hematocrit unknown (pseudo-time) */
+	size_t nridx;
+	size_t *rseg;                /* S: segments whose flows the region needs */
+	size_t nrseg;
+	unsigned char *rmark;        /* S: bit 1 an unknown, bit 2 in rseg */
+	long relax_solves, relax_steps, relax_converged;
 	char kinmsg[512];
 };
 
@@ -154,6 +177,7 @@ struct hct_netsolve_opts hct_netsolve_default(void)
 		.method = HCT_NETSOLVE_AUTO,
 		.linsol = HCT_NETSOLVE_LSAUTO,
 		.hd_cap = 0.999,
+		.relax_radius = 4,
 	};
 }
 
@@ -175,6 +199,9 @@ int hct_netsolve_check(const struct hct_netsolve_opts *o)
 				 ">= 0", o->maa);
 	if (!(o->hd_cap > 0 && o->hd_cap < 1))
 		return hct_error(HCT_EINVAL, "hematocrit cap %g is not in (0, 1)", o->hd_cap);
+	if (o->relax_radius < 0 || o->relax_radius > RELAX_MAXRADIUS)
+		return hct_error(HCT_EINVAL, "relaxation radius %ld is not in [0, %d]",
+				 o->relax_radius, RELAX_MAXRADIUS);
 	return HCT_OK;
 }
 
@@ -1136,6 +1163,222 @@ static int sweep(struct hct_netsolver *s, const double *p, double *H)
 	return HCT_OK;
 }
 
+/* ---- local relaxation of stalled spots ------------------------------------
+ *
+ * On meshes the fixed point spends most of its iterations with the
+ * residual confined to a few segments: a daughter vessel at the cut-off of
+ * phase separation, whose hematocrit, viscosity and flow chase one
+ * another through a loop of the mesh, while the rest has converged.  The
+ * steady state there often has the flow of that vessel reversed; Anderson
+ * mixing keeps pulling the iterate back to the near-solution on the side
+ * it started.  Measured on a 1e4-segment honeycomb (seed 2): for 250 of
+ * its 309 iterations one segment changed by more than 1e-2, and its flow
+ * reversed in the solution.
+ *
+ * The fixed point therefore watches its own progress (relax_watch): when
+ * the largest change of a hematocrit has not fallen tenfold in
+ * RELAX_WINDOW iterations and the segments changing by more than a tenth
+ * of it are few, it stops, and the network within opts.relax_radius
+ * segments of them is relaxed to its own steady state with the rest held fixed:
+ * pseudo-transient continuation of the full equations on that region
+ * (subptc.h), i.e. implicit Euler in the relaxation dH/dt = rule(H) - H
+ * with the flows in balance, which follows a flow through its reversal.
+ * Then the fixed point goes on from there, with a fresh Anderson history.
+ */
+#define RELAX_WINDOW 25
+#define RELAX_MAXBAD 256
+#define RELAX_MAXSTEPS 100
+
+/* After each evaluation of the fixed point: true to stop it (stalled, or
+ * out of memory with s->status set). */
+static bool relax_watch(struct hct_netsolver *s, const double *H, const double *g)
+{
+	double mx = 0;
+	for (size_t k = 0; k < s->S; k++)
+		mx = fmax(mx, fabs(g[k] - H[k]));
+	if (mx < 0.1 * s->st_ref) {
+		s->st_ref = mx;
+		s->st_since = 0;
+		return false;
+	}
+	if (++s->st_since < RELAX_WINDOW)
+		return false;
+	s->st_since = 0;
+	s->st_ref = mx;
+	size_t nbad = 0;
+	for (size_t k = 0; k < s->S; k++)
+		nbad += fabs(g[k] - H[k]) > 0.1 * mx;
+	if (nbad > RELAX_MAXBAD)
+		return false;  /* not a spot: let Anderson go on */
+	if (!s->st_H) {
+		s->st_H = malloc(s->S * sizeof *s->st_H);
+		s->st_bad = malloc(s->S);
+		s->rdist = malloc(s->N * sizeof *s->rdist);
+		s->rnode = malloc(s->N * sizeof *s->rnode);
+		s->ridx = malloc(s->n * sizeof *s->ridx);
+		s->rshift = malloc(s->n);
+		s->rseg = malloc(s->S * sizeof *s->rseg);
+		s->rmark = calloc(s->S, 1);
+		int st = !s->st_H || !s->st_bad || !s->rdist || !s->rnode || !s->ridx ||
+				 !s->rshift || !s->rseg || !s->rmark
+			 ? hct_error(HCT_ENOMEM, "out of memory for the local relaxation")
+			 : hct_subptc_alloc(s->n, s->nnz, &s->sub);
+		if (st) {
+			cb_status(s, st);
+			return true;
+		}
+		for (size_t i = 0; i < s->N; i++)
+			s->rdist[i] = -1;
+	}
+	for (size_t k = 0; k < s->S; k++)
+		s->st_bad[k] = fabs(g[k] - H[k]) > 0.1 * mx;
+	memcpy(s->st_H, H, s->S * sizeof *H);
+	s->stalled = true;
+	return true;
+}
+
+/* The region around the segments marked in st_bad: nodes within
+ * opts.relax_radius (their pressures are unknowns), the segments incident to
+ * them (hematocrits), and for the rules of those segments the nodes one
+ * further and every segment incident to the lot (flows). */
+static void relax_region(struct hct_netsolver *s)
+{
+	const struct hct_network *net = s->net;
+	size_t head = 0, tail = 0;
+	for (size_t k = 0; k < s->S; k++) {
+		if (!s->st_bad[k])
+			continue;
+		size_t e[2] = {net->seg[k].from, net->seg[k].to};
+		for (int j = 0; j < 2; j++)
+			if (s->rdist[e[j]] < 0) {
+				s->rdist[e[j]] = 0;
+				s->rnode[tail++] = e[j];
+			}
+	}
+	while (head < tail) {
+		size_t i = s->rnode[head++];
+		if (s->rdist[i] > s->o.relax_radius)
+			continue;
+		for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++) {
+			const struct hct_net_segment *sg = &net->seg[net->adj[b]];
+			size_t o = sg->from == i ? sg->to : sg->from;
+			if (s->rdist[o] < 0) {
+				s->rdist[o] = s->rdist[i] + 1;
+				s->rnode[tail++] = o;
+			}
+		}
+	}
+	/* Breadth-first: distances are nondecreasing along rnode. */
+	s->nrall = tail;
+	s->nrin = 0;
+	while (s->nrin < tail && s->rdist[s->rnode[s->nrin]] <= s->o.relax_radius)
+		s->nrin++;
+	s->nridx = s->nrseg = 0;
+	for (size_t r = 0; r < s->nrin; r++) {
+		s->ridx[s->nridx] = s->rnode[r];
+		s->rshift[s->nridx++] = 0;
+	}
+	for (size_t r = 0; r < s->nrall; r++) {
+		size_t i = s->rnode[r];
+		for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++) {
+			size_t t = net->adj[b];
+			if (r < s->nrin && !(s->rmark[t] & 1)) {
+				s->rmark[t] |= 1;
+				s->ridx[s->nridx] = s->N + t;
+				s->rshift[s->nridx++] = 1;
+			}
+			if (!(s->rmark[t] & 2)) {
+				s->rmark[t] |= 2;
+				s->rseg[s->nrseg++] = t;
+			}
+		}
+	}
+}
+
+static void relax_region_clear(struct hct_netsolver *s)
+{
+	for (size_t r = 0; r < s->nrall; r++)
+		s->rdist[s->rnode[r]] = -1;
+	for (size_t q = 0; q < s->nrseg; q++)
+		s->rmark[s->rseg[q]] = 0;
+}
+
+static int relax_residual(void *ctx, const double *u, double *F)
+{
+	struct hct_netsolver *s = ctx;
+	const double *p = u, *H = u + s->N;
+	int st;
+	for (size_t q = 0; q < s->nrseg; q++)
+		if ((st = eval_flow(s, s->rseg[q], p, H)))
+			return st;
+	for (size_t r = 0; r < s->nrin; r++)
+		F[s->rnode[r]] = res_node(s, s->rnode[r], p);
+	for (size_t r = 0; r < s->nrall; r++)
+		if ((st = res_rules(s, s->rnode[r], H, F)))
+			return st;
+	return HCT_OK;
+}
+
+static void zero_row(const struct hct_netsolver *s, double *val, size_t row)
+{
+	for (sunindextype q = s->rowptr[row]; q < s->rowptr[row + 1]; q++)
+		val[q] = 0;
+}
+
+static int relax_jacobian(void *ctx, const double *u, double *val)
+{
+	struct hct_netsolver *s = ctx;
+	const double *p = u, *H = u + s->N;
+	int st;
+	for (size_t q = 0; q < s->nrseg; q++) {
+		if ((st = eval_flow(s, s->rseg[q], p, H)))
+			return st;
+		zero_row(s, val, s->N + s->rseg[q]);
+	}
+	for (size_t r = 0; r < s->nrin; r++) {
+		zero_row(s, val, s->rnode[r]);
+		jac_node(s, s->rnode[r], p, val);
+	}
+	for (size_t r = 0; r < s->nrall; r++)
+		if ((st = jac_rules(s, s->rnode[r], p, H, val, NULL)))
+			return st;
+	return HCT_OK;
+}
+
+/* Relax the region of the stall at s->st_H; the result into s->h. */
+static int relax(struct hct_netsolver *s)
+{
+	double *u = N_VGetArrayPointer(s->u), *H = u + s->N;
+	int st;
+	for (size_t k = 0; k < s->S; k++)
+		H[k] = s->st_H[k] < 0 ? 0 : s->st_H[k];
+	if ((st = solve_pressure(s, H, u)))
+		return st;
+	relax_region(s);
+	const struct hct_subptc_problem pb = {
+		.n = s->n, .rowptr = s->rowptr, .colidx = s->colidx,
+		.fscale = N_VGetArrayPointer(s->fscale),
+		.residual = relax_residual, .jacobian = relax_jacobian, .ctx = s};
+	const struct hct_subptc_opts o = {
+		.dt0 = 1, .dt_min = 1, .tol = s->o.tol, .maxsteps = RELAX_MAXSTEPS};
+	struct hct_subptc_stats rs;
+	st = hct_subptc_solve(s->sub, &pb, s->ridx, s->rshift, s->nridx, u, &o, &rs);
+	relax_region_clear(s);
+	/* A step into a law's domain error or a singular block ends the
+	 * relaxation at its best iterate, which the fixed point takes up. */
+	if (st == HCT_EDOMAIN || st == HCT_EUNSTABLE)
+		st = HCT_OK;
+	if (st)
+		return st;
+	s->relax_solves++;
+	s->relax_steps += rs.steps;
+	s->relax_converged += rs.converged;
+	double *h = N_VGetArrayPointer(s->h);
+	for (size_t k = 0; k < s->S; k++)
+		h[k] = H[k] < 0 ? 0 : H[k];
+	return HCT_OK;
+}
+
 /* Fixed point on the hematocrits: the linear flow problem at the
  * viscosities of H, then one ordered sweep of the rules. */
 static int kin_fp(N_Vector hv, N_Vector gv, void *data)
@@ -1152,7 +1395,11 @@ static int kin_fp(N_Vector hv, N_Vector gv, void *data)
 	for (size_t k = 0; k < s->S; k++)
 		s->Q[k] = s->G[k] * (u[s->net->seg[k].from] - u[s->net->seg[k].to]);
 	memcpy(g, H, s->S * sizeof *g);
-	return cb_status(s, sweep(s, u, g));
+	if ((st = sweep(s, u, g)))
+		return cb_status(s, st);
+	if (s->o.relax_radius > 0 && s->o.phasesep != HCT_PHASESEP_NONE && relax_watch(s, H, g))
+		return -1;  /* stalled (or out of memory: s->status) */
+	return 0;
 }
 
 static void kin_err(int code, const char *module, const char *function, char *msg, void *data)
@@ -1227,6 +1474,15 @@ void hct_netsolver_free(struct hct_netsolver *s)
 	free(s->hd_out);
 	free(s->ht_out);
 	free(s->eta_out);
+	free(s->st_H);
+	free(s->st_bad);
+	hct_subptc_free(s->sub);
+	free(s->rdist);
+	free(s->rnode);
+	free(s->ridx);
+	free(s->rshift);
+	free(s->rseg);
+	free(s->rmark);
 	free(s);
 }
 
@@ -1569,16 +1825,40 @@ static int run_fp(struct hct_netsolver *s, struct hct_netsol *sol, int *flag)
 {
 	long nni = 0;
 	double *u = N_VGetArrayPointer(s->u);
-	int st;
+	int st = HCT_OK;
 	s->status = HCT_OK;
 	memcpy(N_VGetArrayPointer(s->h), u + s->N, s->S * sizeof *u);
 	s->fp_evals = 0;
 	const long f0 = s->factorisations, c0 = s->cg_iters;
-	*flag = KINSol(s->kfp, s->h, KIN_FP, s->hscale, s->hscale);
+	const long r0 = s->relax_solves, rs0 = s->relax_steps, rc0 = s->relax_converged;
+	long left = s->o.fp_maxiter;
+	for (;;) {
+		s->stalled = false;
+		s->st_ref = INFINITY;
+		s->st_since = 0;
+		KINSetNumMaxIters(s->kfp, left);
+		*flag = KINSol(s->kfp, s->h, KIN_FP, s->hscale, s->hscale);
+		KINGetNumNonlinSolvIters(s->kfp, &nni);
+		sol->fp_iters += nni;
+		left -= nni;
+		if (!s->stalled || s->status)
+			break;
+		s->kinmsg[0] = 0;  /* KINSOL's note of the stop we asked for */
+		if ((st = relax(s)))
+			break;
+		if (left <= 0) {
+			*flag = KIN_MAXITER_REACHED;
+			break;
+		}
+	}
+	KINSetNumMaxIters(s->kfp, s->o.fp_maxiter);
+	sol->relax_solves += s->relax_solves - r0;
+	sol->relax_steps += s->relax_steps - rs0;
+	sol->relax_converged += s->relax_converged - rc0;
 	sol->fp_factorisations += s->factorisations - f0;
 	sol->fp_cg_iters += s->cg_iters - c0;
-	KINGetNumNonlinSolvIters(s->kfp, &nni);
-	sol->fp_iters += nni;
+	if (st)
+		return st;
 	sol->fevals += s->fp_evals;
 	sol->used_fp = true;
 	if (s->status)

@@ -79,6 +79,9 @@ struct hct_netsolve_opts {
 	enum hct_netsolve_method method;
 	enum hct_netsolve_linsol linsol;
 	double hd_cap;             /* the law sees min(H_d, hd_cap) (0.999) */
+	long relax_radius;         /* the fixed point's local relaxation of a
+	                              stalled spot: the region's radius in
+	                              segments (4); 0: none.  Up to 50. */
 };
 
 struct hct_netsolve_opts hct_netsolve_default(void);
@@ -101,6 +104,9 @@ struct hct_netsol {
 	bool used_fp;             /* the fixed point was needed */
 	long fp_factorisations;   /* its factorisations of the pressure Laplacian */
 	long fp_cg_iters;         /* its conjugate-gradient iterations on them */
+	long relax_solves;        /* its local relaxations of stalled spots */
+	long relax_steps;         /* their pseudo-transient steps */
+	long relax_converged;     /* those that reached the tolerance */
 	bool fp_first;            /* tried first (large network, automatic method) */
 	bool used_ptc;            /* pseudo-transient continuation was needed */
 	long ptc_iters;

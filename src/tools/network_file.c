@@ -89,6 +89,9 @@ static void help(void)
 	      "      --maxiter N            Newton iterations (100)\n"
 	      "      --anderson M           Anderson depth of the fixed point\n"
 	      "                             (default 5; 2 above 1e5 unknowns)\n"
+	      "      --relax-radius R       the fixed point relaxes a stalled spot on its\n"
+	      "                             own, within R segments of it (default 4;\n"
+	      "                             0: never)\n"
 	      "  -q, --quiet                no warnings on stderr\n"
 	      "  -h, --help                 this help\n"
 	      "  -V, --version              version\n\n"
@@ -102,7 +105,7 @@ enum {
 	O_A = 'a', O_B = 'b',
 	O_FORMAT = 3000, O_GENERATE, O_SOLVE, O_D1, O_L1, O_LEVELS, O_SEGMENTS, O_DMIN, O_DMAX,
 	O_LENGTH, O_SEED, O_PIN, O_POUT, O_HD, O_PLASMA, O_MCV, O_PS, O_NODES, O_HRMIN, O_HRMAX,
-	O_TOL, O_METHOD, O_LINSOL, O_MAXITER, O_MAA,
+	O_TOL, O_METHOD, O_LINSOL, O_MAXITER, O_MAA, O_RELAX,
 };
 
 struct opts {
@@ -183,6 +186,7 @@ static int option(struct opts *o, int c, const char *arg)
 	case O_TOL: r = number("--tol", arg, 1e-15, 0.1, false, &o->so.tol); break;
 	case O_MAXITER: r = integer("--maxiter", arg, 1, 100000, &o->so.maxiter); break;
 	case O_MAA: r = integer("--anderson", arg, 0, 100, &o->so.maa); break;
+	case O_RELAX: r = integer("--relax-radius", arg, 0, 50, &o->so.relax_radius); break;
 	default: return -1;
 	}
 	return r;
@@ -315,8 +319,10 @@ static void stats(const struct hct_network *net, const struct hct_netsol *s, dou
 			  s->fevals, s->jevals, s->lin_iters, secs);
 	if (s->used_fp)
 		hct_table_comment(t, "fixed point: %ld factorisations of the pressure Laplacian, %ld "
-				  "conjugate-gradient iterations on them", s->fp_factorisations,
-				  s->fp_cg_iters);
+				  "conjugate-gradient iterations on them; %ld local relaxations of "
+				  "stalled spots (%ld converged), %ld pseudo-transient steps in them",
+				  s->fp_factorisations, s->fp_cg_iters, s->relax_solves,
+				  s->relax_converged, s->relax_steps);
 	if (s->used_continuation)
 		hct_table_comment(t, "continuation in the phase separation: %ld steps",
 				  s->continuation_steps);
@@ -438,6 +444,7 @@ int hct_network_file_main(int argc, char **argv)
 		{"linear-solver", required_argument, NULL, O_LINSOL},
 		{"maxiter", required_argument, NULL, O_MAXITER},
 		{"anderson", required_argument, NULL, O_MAA},
+		{"relax-radius", required_argument, NULL, O_RELAX},
 		{"quiet", no_argument, NULL, O_QUIET},
 		{"help", no_argument, NULL, O_HELP},
 		{"version", no_argument, NULL, O_VERSION},

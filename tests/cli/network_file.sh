@@ -111,7 +111,23 @@ t_usage $T --file "$DATA" --method magic
 t_grep "unknown method 'magic' \(auto, newton, ptc, fixedpoint\)" "$T_ERR"
 t_usage $T --file "$DATA" --linear-solver lu
 t_grep "unknown solver 'lu' \(auto, klu, gmres\)" "$T_ERR"
+t_usage $T --file "$DATA" --relax-radius 51
+t_grep "relax-radius: '51' must be an integer in 0\.\.50" "$T_ERR"
+t_usage $T --file "$DATA" --relax-radius -1
 t_usage $T --file "$DATA" extra
+# the fixed point's local relaxation, on and off (3e3 segments, D 6-30,
+# seed 6: one relaxation, and without it four times the iterations)
+for r in 4 0; do
+	t_exit 0 $T --generate mesh --segments 3000 --dmin 6 --seed 6 --solve --method fixedpoint --relax-radius $r
+	fp=$(printf '%s\n' "$T_OUT" | sed -n 's/^# solve: .*, \([0-9]*\) fixed-point iterations.*/\1/p')
+	if [ $r = 4 ]; then
+		t_grep '^# fixed point: .*; [1-9][0-9]* local relaxations of stalled spots \([1-9][0-9]* converged\)' "$T_OUT"
+		fp_on=$fp
+	else
+		t_grep '^# fixed point: .*; 0 local relaxations of stalled spots \(0 converged\), 0 pseudo-transient steps in them$' "$T_OUT"
+		t_ok "the relaxation halves the fixed point ($fp_on against $fp iterations)" test $((2 * fp_on)) -lt "$fp"
+	fi
+done
 t_exit 0 $T --file "$DATA" --help
 t_grep '^Usage: hct-network --file NET' "$T_OUT"
 
@@ -125,9 +141,10 @@ for m in newton ptc fixedpoint; do
 		t_exit 0 $T --file "$DATA" $NF --quiet --method $m --linear-solver $ls
 		t_grep "^# solver: tol = 1e-10, method = $m, linear solver = $ls\$" "$T_OUT"
 		[ $m != ptc ] || t_grep ' 0 Newton iterations, [1-9][0-9]* pseudo-transient steps' "$T_OUT"
-		# the fixed point counts its pressure factorisations and the
-		# conjugate-gradient solves on a lagged one
-		[ $m != fixedpoint ] || t_grep '^# fixed point: [1-9][0-9]* factorisations of the pressure Laplacian, [0-9]+ conjugate-gradient iterations on them$' "$T_OUT"
+		# the fixed point counts its pressure factorisations, the
+		# conjugate-gradient solves on a lagged one and its local
+		# relaxations
+		[ $m != fixedpoint ] || t_grep '^# fixed point: [1-9][0-9]* factorisations of the pressure Laplacian, [0-9]+ conjugate-gradient iterations on them; [0-9]+ local relaxations of stalled spots \([0-9]+ converged\), [0-9]+ pseudo-transient steps in them$' "$T_OUT"
 		printf '%s\n' "$T_OUT" | grep '^#' >"$T_TMP/head"
 		[ $m = fixedpoint ] || t_ok "$m: no fixed-point line" sh -c "! grep -q '^# fixed point' '$T_TMP/head'"
 		printf '%s\n' "$T_OUT" | grep -v '^#' >"$T_TMP/got"

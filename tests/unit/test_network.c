@@ -224,6 +224,46 @@ static void test_mesh_ptc(void **state)
 	}
 }
 
+/* A honeycomb (3e3 segments, D 6-30 um, seed 6) on which the fixed point
+ * stalls at one spot: without the local relaxation it takes 196
+ * iterations, with it 47 (one relaxation of 22 steps, measured).  Both
+ * reach a steady state; the test fails if the relaxation is not tried,
+ * does not converge, or does not shorten the fixed point by half. */
+static void test_mesh_relaxation(void **state)
+{
+	struct hct_netgen_mesh g = hct_netgen_mesh_default();
+	struct hct_network net;
+	g.segments = 3000;
+	g.dmin = 6;
+	g.seed = 6;
+	assert_ok(hct_netgen_mesh(&g, &net));
+	assert_ok(hct_network_check(&net, true));
+	long iters[2];
+	for (int on = 0; on < 2; on++) {
+		struct hct_netsolver *sv;
+		struct hct_netsol s;
+		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
+		o.tol = 1e-10;
+		o.method = HCT_NETSOLVE_FIXEDPOINT;
+		o.relax_radius = on ? 4 : 0;
+		assert_ok(hct_netsolver_alloc(&net, &o, &sv));
+		assert_ok(hct_netsolver_solve(sv, NAN, &s));
+		check_conservation(&net, &s, 0, 1e-9);
+		assert_rel(s.rbc_in, s.rbc_out, 1e-10);
+		for (size_t k = 0; k < net.nseg; k++)
+			assert_true(s.hd[k] >= 0 && s.hd[k] < 1);
+		if (on)
+			assert_true(s.relax_solves >= 1 && s.relax_converged >= 1 &&
+				    s.relax_steps >= s.relax_solves);
+		else
+			assert_true(s.relax_solves == 0 && s.relax_steps == 0);
+		iters[on] = s.fp_iters;
+		hct_netsolver_free(sv);
+	}
+	assert_true(2 * iters[1] < iters[0]);
+	hct_network_free(&net);
+}
+
 /* A viscosity independent of the hematocrit: the conductances do not
  * depend on H, the Jacobian's block B = dF_p/dH vanishes, and the block
  * preconditioner [A 0; C D] is the Jacobian itself.  GMRES must then
@@ -494,6 +534,19 @@ static void test_validation(void **state)
 	o.maa = -2;
 	assert_int_equal(hct_netsolve_check(&o), HCT_EINVAL);
 	assert_non_null(strstr(hct_errmsg(), "Anderson depth -2"));
+	/* the relaxation radius: 4 by default, 0 (off) to 50 */
+	o = opts(HCT_PHASESEP_NONE);
+	assert_int_equal(o.relax_radius, 4);
+	o.relax_radius = 0;
+	assert_ok(hct_netsolve_check(&o));
+	o.relax_radius = 50;
+	assert_ok(hct_netsolve_check(&o));
+	for (int k = 0; k < 2; k++) {
+		o.relax_radius = k ? 51 : -1;
+		assert_int_equal(hct_netsolve_check(&o), HCT_EINVAL);
+		assert_non_null(strstr(hct_errmsg(), k ? "relaxation radius 51 is not in [0, 50]"
+						       : "relaxation radius -1"));
+	}
 }
 
 static int read_text(const char *text, struct hct_network *net, struct hct_netread_info *info)
@@ -598,6 +651,7 @@ int main(void)
 		cmocka_unit_test(test_tree_closed_form),
 		cmocka_unit_test(test_mesh_conservation),
 		cmocka_unit_test(test_mesh_ptc),
+		cmocka_unit_test(test_mesh_relaxation),
 		cmocka_unit_test(test_block_preconditioner_exact),
 		cmocka_unit_test(test_flow_reversal),
 		cmocka_unit_test(test_successive_bifurcations),

@@ -1,0 +1,246 @@
+/* subptc.c — pseudo-transient continuation on a subset of the unknowns
+ * (equations in subptc.h).
+ *
+ * The block J_RR is gathered from the caller's CSR rows into a local CSR
+ * matrix, which KLU takes as the CSC matrix of J_RR^T: klu_tsolve then
+ * solves with J_RR itself, with no transpose built.  The symbolic
+ * analysis is done once per subset (its pattern is the caller's, fixed);
+ * the numeric factorisation every step, since the values change sign
+ * where a flow reverses and old pivots would not do.
+ */
+#include "net/subptc.h"
+#include "core/status.h"
+
+#include <suitesparse/klu.h>
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct hct_subptc {
+	size_t n;
+	double *F, *val;  /* n, nnz: the callbacks' rows */
+	long *lidx;       /* n: local index of a global unknown, or -1 */
+	/* per subset, capacity cap (unknowns) and ecap (entries) */
+	size_t cap, ecap;
+	int *Ap, *Ai, *diag;
+	size_t *src;      /* global pattern position of each local entry */
+	double *Ax, *rhs, *best;
+};
+
+int hct_subptc_alloc(size_t n, size_t nnz, struct hct_subptc **out)
+{
+	struct hct_subptc *w = calloc(1, sizeof *w);
+	*out = NULL;
+	if (!w || !(w->F = malloc(n * sizeof *w->F)) ||
+	    !(w->val = malloc((nnz ? nnz : 1) * sizeof *w->val)) ||
+	    !(w->lidx = malloc(n * sizeof *w->lidx))) {
+		hct_subptc_free(w);
+		return hct_error(HCT_ENOMEM, "out of memory for the local relaxation");
+	}
+	w->n = n;
+	for (size_t r = 0; r < n; r++)
+		w->lidx[r] = -1;
+	*out = w;
+	return HCT_OK;
+}
+
+static void free_subset(struct hct_subptc *w)
+{
+	free(w->Ap);
+	free(w->Ai);
+	free(w->diag);
+	free(w->src);
+	free(w->Ax);
+	free(w->rhs);
+	free(w->best);
+	w->Ap = w->Ai = w->diag = NULL;
+	w->src = NULL;
+	w->Ax = w->rhs = w->best = NULL;
+	w->cap = w->ecap = 0;
+}
+
+void hct_subptc_free(struct hct_subptc *w)
+{
+	if (!w)
+		return;
+	free_subset(w);
+	free(w->F);
+	free(w->val);
+	free(w->lidx);
+	free(w);
+}
+
+/* Buffers for m unknowns and e entries. */
+static int reserve(struct hct_subptc *w, size_t m, size_t e)
+{
+	if (m > w->cap) {
+		int *ap = realloc(w->Ap, (m + 1) * sizeof *ap);
+		if (ap)
+			w->Ap = ap;
+		int *dg = realloc(w->diag, m * sizeof *dg);
+		if (dg)
+			w->diag = dg;
+		double *r = realloc(w->rhs, m * sizeof *r);
+		if (r)
+			w->rhs = r;
+		double *b = realloc(w->best, m * sizeof *b);
+		if (b)
+			w->best = b;
+		if (!ap || !dg || !r || !b)
+			return hct_error(HCT_ENOMEM, "out of memory for the local relaxation");
+		w->cap = m;
+	}
+	if (e > w->ecap) {
+		int *ai = realloc(w->Ai, e * sizeof *ai);
+		if (ai)
+			w->Ai = ai;
+		size_t *sr = realloc(w->src, e * sizeof *sr);
+		if (sr)
+			w->src = sr;
+		double *ax = realloc(w->Ax, e * sizeof *ax);
+		if (ax)
+			w->Ax = ax;
+		if (!ai || !sr || !ax)
+			return hct_error(HCT_ENOMEM, "out of memory for the local relaxation");
+		w->ecap = e;
+	}
+	return HCT_OK;
+}
+
+/* The local pattern of J_RR: rows in subset order, columns sorted. */
+static int gather_pattern(struct hct_subptc *w, const struct hct_subptc_problem *pb,
+			  const size_t *idx, size_t m)
+{
+	size_t e = 0;
+	int st;
+	for (size_t a = 0; a < m; a++)
+		for (sunindextype q = pb->rowptr[idx[a]]; q < pb->rowptr[idx[a] + 1]; q++)
+			e += w->lidx[pb->colidx[q]] >= 0;
+	if ((st = reserve(w, m, e)))
+		return st;
+	e = 0;
+	for (size_t a = 0; a < m; a++) {
+		w->Ap[a] = (int)e;
+		w->diag[a] = -1;
+		for (sunindextype q = pb->rowptr[idx[a]]; q < pb->rowptr[idx[a] + 1]; q++) {
+			long c = w->lidx[pb->colidx[q]];
+			if (c < 0)
+				continue;
+			/* insertion into the sorted row */
+			size_t z = e++;
+			while (z > (size_t)w->Ap[a] && w->Ai[z - 1] > c) {
+				w->Ai[z] = w->Ai[z - 1];
+				w->src[z] = w->src[z - 1];
+				z--;
+			}
+			w->Ai[z] = (int)c;
+			w->src[z] = (size_t)q;
+		}
+		for (size_t z = (size_t)w->Ap[a]; z < e; z++)
+			if (w->Ai[z] == (int)a)
+				w->diag[a] = (int)z;
+	}
+	w->Ap[m] = (int)e;
+	return HCT_OK;
+}
+
+/* Max-norm and RMS of the scaled residual over the subset. */
+static void norms(const struct hct_subptc *w, const struct hct_subptc_problem *pb,
+		  const size_t *idx, size_t m, double *fmax_, double *frms)
+{
+	double mx = 0, s2 = 0;
+	for (size_t a = 0; a < m; a++) {
+		double v = w->F[idx[a]] * pb->fscale[idx[a]];
+		if (!(fabs(v) <= mx))
+			mx = fabs(v);  /* NaN propagates */
+		s2 += v * v;
+	}
+	*fmax_ = mx;
+	*frms = sqrt(s2 / (double)m);
+}
+
+/* Contract in subptc.h. */
+int hct_subptc_solve(struct hct_subptc *w, const struct hct_subptc_problem *pb,
+		     const size_t *idx, const unsigned char *shifted, size_t m, double *u,
+		     const struct hct_subptc_opts *o, struct hct_subptc_stats *stats)
+{
+	klu_common common;
+	klu_symbolic *sym = NULL;
+	klu_numeric *num = NULL;
+	int st = HCT_OK;
+	double dt = o->dt0, fprev = -1, best = INFINITY;
+
+	memset(stats, 0, sizeof *stats);
+	stats->f0 = NAN;
+	if (m == 0)
+		return HCT_OK;
+	if (pb->n != w->n || m > (size_t)INT32_MAX)
+		return hct_error(HCT_EINVAL, "local relaxation: %zu unknowns of %zu", m, pb->n);
+	for (size_t a = 0; a < m; a++)
+		w->lidx[idx[a]] = (long)a;
+	if ((st = gather_pattern(w, pb, idx, m)))
+		goto done;
+	klu_defaults(&common);
+	if (!(sym = klu_analyze((int)m, w->Ap, w->Ai, &common))) {
+		st = hct_error(HCT_ENOMEM, "local relaxation: KLU analysis failed (status %d)",
+			       common.status);
+		goto done;
+	}
+	for (size_t a = 0; a < m; a++)
+		w->best[a] = u[idx[a]];
+	for (int it = 0;; it++) {
+		double fm, f2;
+		if ((st = pb->residual(pb->ctx, u, w->F)))
+			break;
+		norms(w, pb, idx, m, &fm, &f2);
+		if (it == 0)
+			stats->f0 = fm;
+		if (!isfinite(fm))
+			break;
+		if (fm < best) {
+			best = fm;
+			for (size_t a = 0; a < m; a++)
+				w->best[a] = u[idx[a]];
+		}
+		if (fm <= o->tol) {
+			stats->converged = true;
+			break;
+		}
+		if (it == o->maxsteps)
+			break;
+		if (fprev > 0)
+			dt = fmax(o->dt_min, fmin(1e12, dt * fmin(4, fprev / f2)));
+		fprev = f2;
+		if ((st = pb->jacobian(pb->ctx, u, w->val)))
+			break;
+		for (size_t a = 0; a < m; a++) {
+			for (int z = w->Ap[a]; z < w->Ap[a + 1]; z++)
+				w->Ax[z] = w->val[w->src[z]];
+			if (shifted[a] && w->diag[a] >= 0)
+				w->Ax[w->diag[a]] += 1 / dt;
+			w->rhs[a] = -w->F[idx[a]];
+		}
+		if (num)
+			klu_free_numeric(&num, &common);
+		if (!(num = klu_factor(w->Ap, w->Ai, w->Ax, sym, &common)) ||
+		    common.status != KLU_OK ||
+		    !klu_tsolve(sym, num, (int)m, 1, w->rhs, &common))
+			break;  /* singular: the best iterate stands */
+		for (size_t a = 0; a < m; a++)
+			u[idx[a]] += w->rhs[a];
+		stats->steps++;
+	}
+	for (size_t a = 0; a < m; a++)
+		u[idx[a]] = w->best[a];
+	stats->f = best;
+done:
+	if (num)
+		klu_free_numeric(&num, &common);
+	if (sym)
+		klu_free_symbolic(&sym, &common);
+	for (size_t a = 0; a < m; a++)
+		w->lidx[idx[a]] = -1;
+	return st;
+}
