@@ -148,7 +148,9 @@ struct hct_netsolver {
 	double st_ref;               /* largest change when progress was last seen */
 	long st_since;               /* evaluations since */
 	double *st_H;                /* S: the iterate where it stalled */
-	unsigned char *st_bad;       /* S: its segments that change most */
+	unsigned char *r_seed;       /* S: the segments of every stall so far */
+	bool r_active;               /* the region is built: eliminated in G */
+	double r_dt;                 /* its pseudo-time step where the last solve ended */
 	struct hct_subptc *sub;
 	long *rdist;                 /* N: graph distance from the stall, or -1 */
 	size_t *rnode;               /* N: nodes of the region, by distance */
@@ -1179,15 +1181,37 @@ static int sweep(struct hct_netsolver *s, const double *p, double *H)
  * the largest change of a hematocrit has not fallen tenfold in
  * RELAX_WINDOW iterations and the segments changing by more than a tenth
  * of it are few, it stops, and the network within opts.relax_radius
- * segments of them is relaxed to its own steady state with the rest held fixed:
- * pseudo-transient continuation of the full equations on that region
- * (subptc.h), i.e. implicit Euler in the relaxation dH/dt = rule(H) - H
- * with the flows in balance, which follows a flow through its reversal.
- * Then the fixed point goes on from there, with a fresh Anderson history.
+ * segments of them is relaxed to its own steady state with the rest held
+ * fixed: pseudo-transient continuation of the full equations on that
+ * region (subptc.h), i.e. implicit Euler in the relaxation
+ * dH/dt = rule(H) - H with the flows in balance, which follows a flow
+ * through its reversal.
+ *
+ * Relaxed once, such a spot is driven off again by the rest of the
+ * network (at 1e5 segments, seed 3: the same spot stalled every 26
+ * iterations for 1500).  So from then on it is eliminated (nonlinear
+ * elimination, subptc.h): every evaluation of the fixed point ends with
+ * the region solved at the new surroundings, and the fixed point runs on
+ * the rest, where the map is tame.  A fixed point of that map is a
+ * solution of the whole system: the region's pressures solve the same
+ * linear equations as the global ones, at the same conductances and
+ * boundary.  Later stalls add their spots to the region; the Anderson
+ * history starts afresh each time, since the map has changed.
  */
 #define RELAX_WINDOW 25
 #define RELAX_MAXBAD 256
 #define RELAX_MAXSTEPS 100
+
+static void relax_region(struct hct_netsolver *s);
+static void relax_region_clear(struct hct_netsolver *s);
+
+/* Most unknowns the eliminated region may have (a spot more is left to
+ * Anderson): a tenth of the system, and at least what a few spots of the
+ * default radius take on a small network. */
+static size_t relax_maxunknowns(const struct hct_netsolver *s)
+{
+	return s->n / 10 > 4096 ? s->n / 10 : 4096;
+}
 
 /* After each evaluation of the fixed point: true to stop it (stalled, or
  * out of memory with s->status set). */
@@ -1212,14 +1236,14 @@ static bool relax_watch(struct hct_netsolver *s, const double *H, const double *
 		return false;  /* not a spot: let Anderson go on */
 	if (!s->st_H) {
 		s->st_H = malloc(s->S * sizeof *s->st_H);
-		s->st_bad = malloc(s->S);
+		s->r_seed = calloc(s->S, 1);
 		s->rdist = malloc(s->N * sizeof *s->rdist);
 		s->rnode = malloc(s->N * sizeof *s->rnode);
 		s->ridx = malloc(s->n * sizeof *s->ridx);
 		s->rshift = malloc(s->n);
 		s->rseg = malloc(s->S * sizeof *s->rseg);
 		s->rmark = calloc(s->S, 1);
-		int st = !s->st_H || !s->st_bad || !s->rdist || !s->rnode || !s->ridx ||
+		int st = !s->st_H || !s->r_seed || !s->rdist || !s->rnode || !s->ridx ||
 				 !s->rshift || !s->rseg || !s->rmark
 			 ? hct_error(HCT_ENOMEM, "out of memory for the local relaxation")
 			 : hct_subptc_alloc(s->n, s->nnz, &s->sub);
@@ -1230,14 +1254,26 @@ static bool relax_watch(struct hct_netsolver *s, const double *H, const double *
 		for (size_t i = 0; i < s->N; i++)
 			s->rdist[i] = -1;
 	}
+	/* The spot joins the region (bit 2 marks the new seeds), unless the
+	 * region would grow too large. */
 	for (size_t k = 0; k < s->S; k++)
-		s->st_bad[k] = fabs(g[k] - H[k]) > 0.1 * mx;
+		if (fabs(g[k] - H[k]) > 0.1 * mx && !s->r_seed[k])
+			s->r_seed[k] = 2;
+	relax_region(s);
+	bool fits = s->nridx <= relax_maxunknowns(s);
+	for (size_t k = 0; k < s->S; k++)
+		if (s->r_seed[k] == 2)
+			s->r_seed[k] = fits;
+	if (!fits) {
+		relax_region(s);
+		return false;
+	}
 	memcpy(s->st_H, H, s->S * sizeof *H);
 	s->stalled = true;
 	return true;
 }
 
-/* The region around the segments marked in st_bad: nodes within
+/* The region around the segments marked in r_seed: nodes within
  * opts.relax_radius (their pressures are unknowns), the segments incident to
  * them (hematocrits), and for the rules of those segments the nodes one
  * further and every segment incident to the lot (flows). */
@@ -1245,8 +1281,9 @@ static void relax_region(struct hct_netsolver *s)
 {
 	const struct hct_network *net = s->net;
 	size_t head = 0, tail = 0;
+	relax_region_clear(s);
 	for (size_t k = 0; k < s->S; k++) {
-		if (!s->st_bad[k])
+		if (!s->r_seed[k])
 			continue;
 		size_t e[2] = {net->seg[k].from, net->seg[k].to};
 		for (int j = 0; j < 2; j++)
@@ -1293,14 +1330,27 @@ static void relax_region(struct hct_netsolver *s)
 			}
 		}
 	}
+	s->r_active = s->nridx > 0;
 }
 
 static void relax_region_clear(struct hct_netsolver *s)
 {
+	if (!s->r_active)
+		return;
 	for (size_t r = 0; r < s->nrall; r++)
 		s->rdist[s->rnode[r]] = -1;
 	for (size_t q = 0; q < s->nrseg; q++)
 		s->rmark[s->rseg[q]] = 0;
+	s->nrall = s->nrin = s->nridx = s->nrseg = 0;
+	s->r_active = false;
+}
+
+/* No region: the next solve starts without one. */
+static void relax_reset(struct hct_netsolver *s)
+{
+	relax_region_clear(s);
+	if (s->r_seed)
+		memset(s->r_seed, 0, s->S);
 }
 
 static int relax_residual(void *ctx, const double *u, double *F)
@@ -1345,37 +1395,70 @@ static int relax_jacobian(void *ctx, const double *u, double *val)
 	return HCT_OK;
 }
 
-/* Relax the region of the stall at s->st_H; the result into s->h. */
-static int relax(struct hct_netsolver *s)
+/* Solve the region's equations at u (pressures and hematocrits), the
+ * rest held fixed; u updated to the best iterate. */
+static int relax_solve(struct hct_netsolver *s, double *u, double dt0,
+		       struct hct_subptc_stats *rs)
 {
-	double *u = N_VGetArrayPointer(s->u), *H = u + s->N;
-	int st;
-	for (size_t k = 0; k < s->S; k++)
-		H[k] = s->st_H[k] < 0 ? 0 : s->st_H[k];
-	if ((st = solve_pressure(s, H, u)))
-		return st;
-	relax_region(s);
 	const struct hct_subptc_problem pb = {
 		.n = s->n, .rowptr = s->rowptr, .colidx = s->colidx,
 		.fscale = N_VGetArrayPointer(s->fscale),
 		.residual = relax_residual, .jacobian = relax_jacobian, .ctx = s};
 	const struct hct_subptc_opts o = {
-		.dt0 = 1, .dt_min = 1, .tol = s->o.tol, .maxsteps = RELAX_MAXSTEPS};
-	struct hct_subptc_stats rs;
-	st = hct_subptc_solve(s->sub, &pb, s->ridx, s->rshift, s->nridx, u, &o, &rs);
-	relax_region_clear(s);
+		.dt0 = dt0, .dt_min = 1, .tol = s->o.tol, .maxsteps = RELAX_MAXSTEPS};
+	int st = hct_subptc_solve(s->sub, &pb, s->ridx, s->rshift, s->nridx, u, &o, rs);
+	s->relax_steps += rs->steps;
+	s->r_dt = rs->dt;
 	/* A step into a law's domain error or a singular block ends the
 	 * relaxation at its best iterate, which the fixed point takes up. */
-	if (st == HCT_EDOMAIN || st == HCT_EUNSTABLE)
-		st = HCT_OK;
-	if (st)
+	return st == HCT_EDOMAIN || st == HCT_EUNSTABLE ? HCT_OK : st;
+}
+
+/* Relax the region, grown by the stall at s->st_H; the result into s->h. */
+static int relax(struct hct_netsolver *s)
+{
+	double *u = N_VGetArrayPointer(s->u), *H = u + s->N;
+	struct hct_subptc_stats rs;
+	int st;
+	for (size_t k = 0; k < s->S; k++)
+		H[k] = s->st_H[k] < 0 ? 0 : s->st_H[k];
+	if ((st = solve_pressure(s, H, u)) || (st = relax_solve(s, u, 1, &rs)))
 		return st;
 	s->relax_solves++;
-	s->relax_steps += rs.steps;
 	s->relax_converged += rs.converged;
 	double *h = N_VGetArrayPointer(s->h);
 	for (size_t k = 0; k < s->S; k++)
 		h[k] = H[k] < 0 ? 0 : H[k];
+	return HCT_OK;
+}
+
+/* The region eliminated from the fixed point's map G(Hin): its equations
+ * solved at the pressures of Hin (u) with the rest at the swept
+ * hematocrits g, the region's hematocrits into g.  The solve starts from
+ * the region's part of Hin, which Anderson made of earlier solutions of
+ * the region, and at the pseudo-time step where the last one ended
+ * (Newton's, if it converged): from one evaluation to the next the
+ * surroundings change little.  Measured at 1e5 segments, seed 3: from g
+ * at dt = 1, 2019 steps in 170 evaluations; from Hin at the last step,
+ * 574 in 213 (the same time: the region is a few thousand unknowns). */
+static int relax_eliminate(struct hct_netsolver *s, const double *Hin, double *u, double *g)
+{
+	struct hct_subptc_stats rs;
+	double *H = u + s->N;
+	memcpy(H, g, s->S * sizeof *g);
+	for (size_t a = 0; a < s->nridx; a++)
+		if (s->ridx[a] >= s->N) {
+			size_t k = s->ridx[a] - s->N;
+			H[k] = Hin[k] < 0 ? 0 : Hin[k];
+		}
+	int st = relax_solve(s, u, s->r_dt, &rs);
+	if (st)
+		return st;
+	for (size_t a = 0; a < s->nridx; a++)
+		if (s->ridx[a] >= s->N) {
+			size_t k = s->ridx[a] - s->N;
+			g[k] = H[k] < 0 ? 0 : H[k];
+		}
 	return HCT_OK;
 }
 
@@ -1395,7 +1478,7 @@ static int kin_fp(N_Vector hv, N_Vector gv, void *data)
 	for (size_t k = 0; k < s->S; k++)
 		s->Q[k] = s->G[k] * (u[s->net->seg[k].from] - u[s->net->seg[k].to]);
 	memcpy(g, H, s->S * sizeof *g);
-	if ((st = sweep(s, u, g)))
+	if ((st = sweep(s, u, g)) || (s->r_active && (st = relax_eliminate(s, H, u, g))))
 		return cb_status(s, st);
 	if (s->o.relax_radius > 0 && s->o.phasesep != HCT_PHASESEP_NONE && relax_watch(s, H, g))
 		return -1;  /* stalled (or out of memory: s->status) */
@@ -1475,7 +1558,7 @@ void hct_netsolver_free(struct hct_netsolver *s)
 	free(s->ht_out);
 	free(s->eta_out);
 	free(s->st_H);
-	free(s->st_bad);
+	free(s->r_seed);
 	hct_subptc_free(s->sub);
 	free(s->rdist);
 	free(s->rnode);
@@ -2219,6 +2302,7 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	s->hr = hr;
 	s->kinmsg[0] = 0;
 	s->status = HCT_OK;
+	relax_reset(s);
 	if (!s->have_solution && (st = initial_guess(s)))
 		return st;
 	if ((st = eval_flows(s, N_VGetArrayPointer(s->u), N_VGetArrayPointer(s->u) + s->N)))

@@ -174,10 +174,14 @@ int hct_subptc_solve(struct hct_subptc *w, const struct hct_subptc_problem *pb,
 
 	memset(stats, 0, sizeof *stats);
 	stats->f0 = NAN;
+	stats->dt = dt;
 	if (m == 0)
 		return HCT_OK;
 	if (pb->n != w->n || m > (size_t)INT32_MAX)
 		return hct_error(HCT_EINVAL, "local relaxation: %zu unknowns of %zu", m, pb->n);
+	if (!(o->dt0 > 0) || !(o->dt_min > 0) || o->maxsteps < 0)
+		return hct_error(HCT_EINVAL, "local relaxation: steps dt0 = %g, dt_min = %g must be "
+				 "positive", o->dt0, o->dt_min);
 	for (size_t a = 0; a < m; a++)
 		w->lidx[idx[a]] = (long)a;
 	if ((st = gather_pattern(w, pb, idx, m)))
@@ -235,6 +239,7 @@ int hct_subptc_solve(struct hct_subptc *w, const struct hct_subptc_problem *pb,
 	for (size_t a = 0; a < m; a++)
 		u[idx[a]] = w->best[a];
 	stats->f = best;
+	stats->dt = dt;
 done:
 	if (num)
 		klu_free_numeric(&num, &common);

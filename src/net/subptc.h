@@ -52,6 +52,8 @@ struct hct_subptc_opts {
 struct hct_subptc_stats {
 	int steps;
 	double f0, f;    /* scaled max-norm over the subset, first and result */
+	double dt;       /* the step the next one would have taken: the start
+	                    of a solve from nearby */
 	bool converged;
 };
 

@@ -87,6 +87,9 @@ static void test_chain_subset(void **state)
 	assert_true(st.converged);
 	assert_true(fabs(chain_row(u, 4)) <= 1e-13 && fabs(chain_row(u, 5)) <= 1e-13);
 	assert_memory_equal(u, u1, 4 * sizeof *u);
+	/* a step that is not positive is refused */
+	const struct hct_subptc_opts bad = {0, 1, 1e-13, 100};
+	assert_int_equal(hct_subptc_solve(w, &pb, idx2, sh2, 2, u, &bad, &st), HCT_EINVAL);
 	/* an empty subset is nothing to do */
 	assert_ok(hct_subptc_solve(w, &pb, idx2, sh2, 0, u, &o, &st));
 	assert_true(st.steps == 0 && !st.converged);
