@@ -150,17 +150,24 @@ struct hct_netsolver {
 	double *st_H;                /* S: the iterate where it stalled */
 	unsigned char *r_seed;       /* S: the segments of every stall so far */
 	bool r_active;               /* the region is built: eliminated in G */
-	double r_dt;                 /* its pseudo-time step where the last solve ended */
+	long r_radius;               /* its radius (opts.relax_radius and up) */
 	struct hct_subptc *sub;
 	long *rdist;                 /* N: graph distance from the stall, or -1 */
-	size_t *rnode;               /* N: nodes of the region, by distance */
-	size_t nrin, nrall;          /* of them within the radius, and one more */
-	size_t *ridx;                /* n: the region's unknowns */
+	long *rcomp;                 /* N: connected part of the region, or -1 */
+	size_t *rnode, *rtmp;        /* N: nodes of the region, by part */
+	size_t nrall;
+	size_t *ridx;                /* n: the region's unknowns, by part */
 	unsigned char *rshift;       /* n: hematocrit unknown (pseudo-time) */
 	size_t nridx;
-	size_t *rseg;                /* S: segments whose flows the region needs */
+	size_t *rseg;                /* S: segments whose flows it needs, by part */
 	size_t nrseg;
 	unsigned char *rmark;        /* S: bit 1 an unknown, bit 2 in rseg */
+	/* Part c: nodes rnode[cnode[c]..cnode[c+1]), the first cin[c] within
+	 * the radius; unknowns ridx[cidx[c]..], flows rseg[cseg[c]..]; its
+	 * pseudo-time step cdt[c].  Parts share no unknown and no row. */
+	size_t ncomp, ccap;
+	size_t *cnode, *cin, *cidx, *cseg;
+	double *cdt;
 	long relax_solves, relax_steps, relax_converged;
 	char kinmsg[512];
 };
@@ -1195,14 +1202,23 @@ static int sweep(struct hct_netsolver *s, const double *p, double *H)
  * the rest, where the map is tame.  A fixed point of that map is a
  * solution of the whole system: the region's pressures solve the same
  * linear equations as the global ones, at the same conductances and
- * boundary.  Later stalls add their spots to the region; the Anderson
- * history starts afresh each time, since the map has changed.
+ * boundary.  Later stalls add their spots to the region, and a stall
+ * inside it (its boundary drives it) widens the region by two segments;
+ * the Anderson history starts afresh each time, since the map has
+ * changed.
+ *
+ * Window and size, measured (fixed-point iterations of 1e5-segment
+ * honeycombs, seeds 1, 2, 3): a window of 25 iterations and spots of at
+ * most 256 segments, 118, 85, 213; a window of 10, 77, 80, 293; with the
+ * widening, 77, 80, 209; with spots of up to 1024 segments, 77, 80, 146.
+ * On 1e4 seeds 1-10 the window of 10 takes 32-89 iterations where 25
+ * took 31-99.
  */
-#define RELAX_WINDOW 25
-#define RELAX_MAXBAD 256
+#define RELAX_WINDOW 10
+#define RELAX_MAXBAD 1024
 #define RELAX_MAXSTEPS 100
 
-static void relax_region(struct hct_netsolver *s);
+static int relax_region(struct hct_netsolver *s);
 static void relax_region_clear(struct hct_netsolver *s);
 
 /* Most unknowns the eliminated region may have (a spot more is left to
@@ -1238,13 +1254,15 @@ static bool relax_watch(struct hct_netsolver *s, const double *H, const double *
 		s->st_H = malloc(s->S * sizeof *s->st_H);
 		s->r_seed = calloc(s->S, 1);
 		s->rdist = malloc(s->N * sizeof *s->rdist);
+		s->rcomp = malloc(s->N * sizeof *s->rcomp);
 		s->rnode = malloc(s->N * sizeof *s->rnode);
+		s->rtmp = malloc(s->N * sizeof *s->rtmp);
 		s->ridx = malloc(s->n * sizeof *s->ridx);
 		s->rshift = malloc(s->n);
 		s->rseg = malloc(s->S * sizeof *s->rseg);
 		s->rmark = calloc(s->S, 1);
-		int st = !s->st_H || !s->r_seed || !s->rdist || !s->rnode || !s->ridx ||
-				 !s->rshift || !s->rseg || !s->rmark
+		int st = !s->st_H || !s->r_seed || !s->rdist || !s->rcomp || !s->rnode ||
+				 !s->rtmp || !s->ridx || !s->rshift || !s->rseg || !s->rmark
 			 ? hct_error(HCT_ENOMEM, "out of memory for the local relaxation")
 			 : hct_subptc_alloc(s->n, s->nnz, &s->sub);
 		if (st) {
@@ -1252,34 +1270,72 @@ static bool relax_watch(struct hct_netsolver *s, const double *H, const double *
 			return true;
 		}
 		for (size_t i = 0; i < s->N; i++)
-			s->rdist[i] = -1;
+			s->rdist[i] = s->rcomp[i] = -1;
 	}
-	/* The spot joins the region (bit 2 marks the new seeds), unless the
-	 * region would grow too large. */
+	/* The spot joins the region (2 marks the new seeds), unless the
+	 * region would grow too large.  A spot inside the region already is
+	 * one its boundary drives: the region grows by two segments all
+	 * round. */
+	size_t nnew = 0;
 	for (size_t k = 0; k < s->S; k++)
-		if (fabs(g[k] - H[k]) > 0.1 * mx && !s->r_seed[k])
+		if (fabs(g[k] - H[k]) > 0.1 * mx && !s->r_seed[k]) {
 			s->r_seed[k] = 2;
-	relax_region(s);
-	bool fits = s->nridx <= relax_maxunknowns(s);
+			nnew++;
+		}
+	const long r0 = s->r_radius;
+	if (!nnew)
+		s->r_radius = r0 + 2 <= RELAX_MAXRADIUS ? r0 + 2 : r0;
+	if (!nnew && s->r_radius == r0)
+		return false;
+	int st = relax_region(s);
+	bool fits = !st && s->nridx <= relax_maxunknowns(s);
 	for (size_t k = 0; k < s->S; k++)
 		if (s->r_seed[k] == 2)
 			s->r_seed[k] = fits;
-	if (!fits) {
-		relax_region(s);
-		return false;
+	if (!fits)
+		s->r_radius = r0;
+	if (!fits && (st || (st = relax_region(s)))) {
+		cb_status(s, st);
+		return true;
 	}
+	if (!fits)
+		return false;
 	memcpy(s->st_H, H, s->S * sizeof *H);
 	s->stalled = true;
 	return true;
 }
 
+/* Room for n parts. */
+static int relax_parts(struct hct_netsolver *s, size_t n)
+{
+	if (n <= s->ccap)
+		return HCT_OK;
+	size_t **a[4] = {&s->cnode, &s->cin, &s->cidx, &s->cseg};
+	for (int j = 0; j < 4; j++) {
+		size_t *p = realloc(*a[j], (n + 1) * sizeof *p);
+		if (!p)
+			return hct_error(HCT_ENOMEM, "out of memory for the local relaxation");
+		*a[j] = p;
+	}
+	double *d = realloc(s->cdt, (n + 1) * sizeof *d);
+	if (!d)
+		return hct_error(HCT_ENOMEM, "out of memory for the local relaxation");
+	s->cdt = d;
+	s->ccap = n;
+	return HCT_OK;
+}
+
 /* The region around the segments marked in r_seed: nodes within
- * opts.relax_radius (their pressures are unknowns), the segments incident to
- * them (hematocrits), and for the rules of those segments the nodes one
- * further and every segment incident to the lot (flows). */
-static void relax_region(struct hct_netsolver *s)
+ * opts.relax_radius (their pressures are unknowns), the segments incident
+ * to them (hematocrits), and for the rules of those segments the nodes
+ * one further and every segment incident to the lot (flows).  Its
+ * connected parts (over all of these nodes) share no unknown and no row:
+ * each is solved on its own, and one that is already solved costs one
+ * evaluation of its residual. */
+static int relax_region(struct hct_netsolver *s)
 {
 	const struct hct_network *net = s->net;
+	const long R = s->r_radius;
 	size_t head = 0, tail = 0;
 	relax_region_clear(s);
 	for (size_t k = 0; k < s->S; k++) {
@@ -1294,7 +1350,7 @@ static void relax_region(struct hct_netsolver *s)
 	}
 	while (head < tail) {
 		size_t i = s->rnode[head++];
-		if (s->rdist[i] > s->o.relax_radius)
+		if (s->rdist[i] > R)
 			continue;
 		for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++) {
 			const struct hct_net_segment *sg = &net->seg[net->adj[b]];
@@ -1305,32 +1361,75 @@ static void relax_region(struct hct_netsolver *s)
 			}
 		}
 	}
-	/* Breadth-first: distances are nondecreasing along rnode. */
 	s->nrall = tail;
-	s->nrin = 0;
-	while (s->nrin < tail && s->rdist[s->rnode[s->nrin]] <= s->o.relax_radius)
-		s->nrin++;
-	s->nridx = s->nrseg = 0;
-	for (size_t r = 0; r < s->nrin; r++) {
-		s->ridx[s->nridx] = s->rnode[r];
-		s->rshift[s->nridx++] = 0;
-	}
-	for (size_t r = 0; r < s->nrall; r++) {
-		size_t i = s->rnode[r];
-		for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++) {
-			size_t t = net->adj[b];
-			if (r < s->nrin && !(s->rmark[t] & 1)) {
-				s->rmark[t] |= 1;
-				s->ridx[s->nridx] = s->N + t;
-				s->rshift[s->nridx++] = 1;
+	s->r_active = tail > 0;
+	int st = relax_parts(s, tail);
+	if (st)
+		return st;
+	/* The parts, breadth-first over the region's nodes into rtmp, each
+	 * with its nodes within the radius first. */
+	size_t pos = 0;
+	s->ncomp = 0;
+	for (size_t r = 0; r < tail; r++) {
+		if (s->rcomp[s->rnode[r]] >= 0)
+			continue;
+		const size_t c = s->ncomp++, start = pos;
+		s->rcomp[s->rnode[r]] = (long)c;
+		s->rtmp[pos++] = s->rnode[r];
+		for (size_t h = start; h < pos; h++) {
+			size_t i = s->rtmp[h];
+			for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++) {
+				const struct hct_net_segment *sg = &net->seg[net->adj[b]];
+				size_t o = sg->from == i ? sg->to : sg->from;
+				if (s->rdist[o] >= 0 && s->rcomp[o] < 0) {
+					s->rcomp[o] = (long)c;
+					s->rtmp[pos++] = o;
+				}
 			}
-			if (!(s->rmark[t] & 2)) {
-				s->rmark[t] |= 2;
-				s->rseg[s->nrseg++] = t;
+		}
+		size_t in = start;
+		for (size_t h = start; h < pos; h++)
+			if (s->rdist[s->rtmp[h]] <= R) {
+				size_t t = s->rtmp[in];
+				s->rtmp[in++] = s->rtmp[h];
+				s->rtmp[h] = t;
+			}
+		s->cnode[c] = start;
+		s->cin[c] = in - start;
+	}
+	s->cnode[s->ncomp] = pos;
+	size_t *t = s->rnode;
+	s->rnode = s->rtmp;
+	s->rtmp = t;
+	s->nridx = s->nrseg = 0;
+	for (size_t c = 0; c < s->ncomp; c++) {
+		s->cidx[c] = s->nridx;
+		s->cseg[c] = s->nrseg;
+		s->cdt[c] = 1;
+		for (size_t r = s->cnode[c]; r < s->cnode[c] + s->cin[c]; r++) {
+			s->ridx[s->nridx] = s->rnode[r];
+			s->rshift[s->nridx++] = 0;
+		}
+		for (size_t r = s->cnode[c]; r < s->cnode[c + 1]; r++) {
+			const bool inner = r < s->cnode[c] + s->cin[c];
+			size_t i = s->rnode[r];
+			for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++) {
+				size_t k = net->adj[b];
+				if (inner && !(s->rmark[k] & 1)) {
+					s->rmark[k] |= 1;
+					s->ridx[s->nridx] = s->N + k;
+					s->rshift[s->nridx++] = 1;
+				}
+				if (!(s->rmark[k] & 2)) {
+					s->rmark[k] |= 2;
+					s->rseg[s->nrseg++] = k;
+				}
 			}
 		}
 	}
-	s->r_active = s->nridx > 0;
+	s->cidx[s->ncomp] = s->nridx;
+	s->cseg[s->ncomp] = s->nrseg;
+	return HCT_OK;
 }
 
 static void relax_region_clear(struct hct_netsolver *s)
@@ -1338,10 +1437,10 @@ static void relax_region_clear(struct hct_netsolver *s)
 	if (!s->r_active)
 		return;
 	for (size_t r = 0; r < s->nrall; r++)
-		s->rdist[s->rnode[r]] = -1;
+		s->rdist[s->rnode[r]] = s->rcomp[s->rnode[r]] = -1;
 	for (size_t q = 0; q < s->nrseg; q++)
 		s->rmark[s->rseg[q]] = 0;
-	s->nrall = s->nrin = s->nridx = s->nrseg = 0;
+	s->nrall = s->nridx = s->nrseg = s->ncomp = 0;
 	s->r_active = false;
 }
 
@@ -1349,21 +1448,30 @@ static void relax_region_clear(struct hct_netsolver *s)
 static void relax_reset(struct hct_netsolver *s)
 {
 	relax_region_clear(s);
+	s->r_radius = s->o.relax_radius;
 	if (s->r_seed)
 		memset(s->r_seed, 0, s->S);
 }
 
+/* One part of the region, the context of the callbacks. */
+struct relax_part {
+	struct hct_netsolver *s;
+	size_t c;
+};
+
 static int relax_residual(void *ctx, const double *u, double *F)
 {
-	struct hct_netsolver *s = ctx;
+	const struct relax_part *pt = ctx;
+	struct hct_netsolver *s = pt->s;
+	const size_t c = pt->c, n0 = s->cnode[c];
 	const double *p = u, *H = u + s->N;
 	int st;
-	for (size_t q = 0; q < s->nrseg; q++)
+	for (size_t q = s->cseg[c]; q < s->cseg[c + 1]; q++)
 		if ((st = eval_flow(s, s->rseg[q], p, H)))
 			return st;
-	for (size_t r = 0; r < s->nrin; r++)
+	for (size_t r = n0; r < n0 + s->cin[c]; r++)
 		F[s->rnode[r]] = res_node(s, s->rnode[r], p);
-	for (size_t r = 0; r < s->nrall; r++)
+	for (size_t r = n0; r < s->cnode[c + 1]; r++)
 		if ((st = res_rules(s, s->rnode[r], H, F)))
 			return st;
 	return HCT_OK;
@@ -1377,55 +1485,70 @@ static void zero_row(const struct hct_netsolver *s, double *val, size_t row)
 
 static int relax_jacobian(void *ctx, const double *u, double *val)
 {
-	struct hct_netsolver *s = ctx;
+	const struct relax_part *pt = ctx;
+	struct hct_netsolver *s = pt->s;
+	const size_t c = pt->c, n0 = s->cnode[c];
 	const double *p = u, *H = u + s->N;
 	int st;
-	for (size_t q = 0; q < s->nrseg; q++) {
+	for (size_t q = s->cseg[c]; q < s->cseg[c + 1]; q++) {
 		if ((st = eval_flow(s, s->rseg[q], p, H)))
 			return st;
 		zero_row(s, val, s->N + s->rseg[q]);
 	}
-	for (size_t r = 0; r < s->nrin; r++) {
+	for (size_t r = n0; r < n0 + s->cin[c]; r++) {
 		zero_row(s, val, s->rnode[r]);
 		jac_node(s, s->rnode[r], p, val);
 	}
-	for (size_t r = 0; r < s->nrall; r++)
+	for (size_t r = n0; r < s->cnode[c + 1]; r++)
 		if ((st = jac_rules(s, s->rnode[r], p, H, val, NULL)))
 			return st;
 	return HCT_OK;
 }
 
 /* Solve the region's equations at u (pressures and hematocrits), the
- * rest held fixed; u updated to the best iterate. */
-static int relax_solve(struct hct_netsolver *s, double *u, double dt0,
-		       struct hct_subptc_stats *rs)
+ * rest held fixed, part by part, each from pseudo-time step 1 or (warm)
+ * where its last solve ended; u updated to the best iterates.  *all:
+ * every part reached the tolerance. */
+static int relax_solve(struct hct_netsolver *s, double *u, bool warm, bool *all)
 {
+	struct relax_part pt = {s, 0};
 	const struct hct_subptc_problem pb = {
 		.n = s->n, .rowptr = s->rowptr, .colidx = s->colidx,
 		.fscale = N_VGetArrayPointer(s->fscale),
-		.residual = relax_residual, .jacobian = relax_jacobian, .ctx = s};
-	const struct hct_subptc_opts o = {
-		.dt0 = dt0, .dt_min = 1, .tol = s->o.tol, .maxsteps = RELAX_MAXSTEPS};
-	int st = hct_subptc_solve(s->sub, &pb, s->ridx, s->rshift, s->nridx, u, &o, rs);
-	s->relax_steps += rs->steps;
-	s->r_dt = rs->dt;
-	/* A step into a law's domain error or a singular block ends the
-	 * relaxation at its best iterate, which the fixed point takes up. */
-	return st == HCT_EDOMAIN || st == HCT_EUNSTABLE ? HCT_OK : st;
+		.residual = relax_residual, .jacobian = relax_jacobian, .ctx = &pt};
+	*all = true;
+	for (size_t c = 0; c < s->ncomp; c++) {
+		const struct hct_subptc_opts o = {
+			.dt0 = warm ? s->cdt[c] : 1, .dt_min = 1, .tol = s->o.tol,
+			.maxsteps = RELAX_MAXSTEPS};
+		struct hct_subptc_stats rs;
+		pt.c = c;
+		int st = hct_subptc_solve(s->sub, &pb, s->ridx + s->cidx[c], s->rshift + s->cidx[c],
+					  s->cidx[c + 1] - s->cidx[c], u, &o, &rs);
+		s->relax_steps += rs.steps;
+		s->cdt[c] = rs.dt;
+		*all = *all && rs.converged;
+		/* A step into a law's domain error or a singular block ends
+		 * the part's relaxation at its best iterate, which the fixed
+		 * point takes up. */
+		if (st && st != HCT_EDOMAIN && st != HCT_EUNSTABLE)
+			return st;
+	}
+	return HCT_OK;
 }
 
 /* Relax the region, grown by the stall at s->st_H; the result into s->h. */
 static int relax(struct hct_netsolver *s)
 {
 	double *u = N_VGetArrayPointer(s->u), *H = u + s->N;
-	struct hct_subptc_stats rs;
+	bool all;
 	int st;
 	for (size_t k = 0; k < s->S; k++)
 		H[k] = s->st_H[k] < 0 ? 0 : s->st_H[k];
-	if ((st = solve_pressure(s, H, u)) || (st = relax_solve(s, u, 1, &rs)))
+	if ((st = solve_pressure(s, H, u)) || (st = relax_solve(s, u, false, &all)))
 		return st;
 	s->relax_solves++;
-	s->relax_converged += rs.converged;
+	s->relax_converged += all;
 	double *h = N_VGetArrayPointer(s->h);
 	for (size_t k = 0; k < s->S; k++)
 		h[k] = H[k] < 0 ? 0 : H[k];
@@ -1443,15 +1566,15 @@ static int relax(struct hct_netsolver *s)
  * 574 in 213 (the same time: the region is a few thousand unknowns). */
 static int relax_eliminate(struct hct_netsolver *s, const double *Hin, double *u, double *g)
 {
-	struct hct_subptc_stats rs;
 	double *H = u + s->N;
+	bool all;
 	memcpy(H, g, s->S * sizeof *g);
 	for (size_t a = 0; a < s->nridx; a++)
 		if (s->ridx[a] >= s->N) {
 			size_t k = s->ridx[a] - s->N;
 			H[k] = Hin[k] < 0 ? 0 : Hin[k];
 		}
-	int st = relax_solve(s, u, s->r_dt, &rs);
+	int st = relax_solve(s, u, true, &all);
 	if (st)
 		return st;
 	for (size_t a = 0; a < s->nridx; a++)
@@ -1561,7 +1684,14 @@ void hct_netsolver_free(struct hct_netsolver *s)
 	free(s->r_seed);
 	hct_subptc_free(s->sub);
 	free(s->rdist);
+	free(s->rcomp);
 	free(s->rnode);
+	free(s->rtmp);
+	free(s->cnode);
+	free(s->cin);
+	free(s->cidx);
+	free(s->cseg);
+	free(s->cdt);
 	free(s->ridx);
 	free(s->rshift);
 	free(s->rseg);

@@ -226,8 +226,8 @@ static void test_mesh_ptc(void **state)
 
 /* A honeycomb (3e3 segments, D 6-30 um, seed 6) on which the fixed point
  * stalls at one spot: without the local relaxation it takes 196
- * iterations, with it 46 (one relaxation, then the spot eliminated from
- * the map: 48 pseudo-transient steps in all, measured).  Both reach a
+ * iterations, with it 30 (one relaxation, then the spot eliminated from
+ * the map: 113 pseudo-transient steps in all, measured).  Both reach a
  * steady state; the test fails if the relaxation is not tried, does not
  * converge, or does not shorten the fixed point by half. */
 static void test_mesh_relaxation(void **state)
