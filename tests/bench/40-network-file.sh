@@ -37,8 +37,8 @@ for tol in 1e-2 1e-3 1e-4 1e-6 1e-8 1e-10 1e-11; do
 done
 
 echo "== scaling: honeycomb meshes, D DMIN-30 um log-uniform, tol 1e-10"
-printf '%9s %4s %4s %9s %6s %5s %6s %8s %8s %7s  %s\n' segments seed dmin unknowns newton ptc fp \
-	wall_s solve_s rss_MB method
+printf '%9s %4s %4s %9s %6s %5s %6s %5s %8s %8s %7s  %s\n' segments seed dmin unknowns newton ptc fp \
+	relax wall_s solve_s rss_MB method
 # segments:seed:dmin:phase-separation; seed 6 at 3000 with D 6-30 is a
 # mesh on which only the pseudo-transient continuation converges
 sizes="1000:1:10:pries2005 3000:1:10:pries2005 3000:6:6:pries2005 10000:1:10:pries2005
@@ -60,10 +60,12 @@ for spec in $sizes; do
 	fp=$(echo "$line" | sed 's/.*, \([0-9]*\) fixed-point.*/\1/')
 	secs=$(echo "$line" | sed 's/.*iterations, \([0-9.e+-]*\) s$/\1/')
 	method=$(echo "$line" | sed -n 's/.*(\([^)]*\)).*/\1/p')
+	# the fixed point's local relaxations of stalled spots (0 without it)
+	relax=$(sed -n 's/^# fixed point: .*; \([0-9]*\) local relaxations.*/\1/p' "$TMP/m")
 	set -- $(cat "$TMP/time")
-	printf '%9s %4s %4s %9s %6s %5s %6s %8s %8s %7.0f  %s%s\n' $nseg $seed $dmin \
-		$((nseg + nodes)) $newton $ptc $fp $1 $secs $(echo "$2 / 1024" | bc -l) $ps \
-		"${method:+, $method}"
+	printf '%9s %4s %4s %9s %6s %5s %6s %5s %8s %8s %7.0f  %s%s\n' $nseg $seed $dmin \
+		$((nseg + nodes)) $newton $ptc $fp "${relax:-0}" $1 $secs $(echo "$2 / 1024" | bc -l) \
+		$ps "${method:+, $method}"
 done
 
 echo "== the pressure Laplacian (CHOLMOD, simplicial, nested dissection), medians of 7"
