@@ -1097,9 +1097,11 @@ static int local_split(struct hct_netsolver *s, size_t i, const double *p, doubl
 	size_t m;
 	double bin;
 	int st;
+	bool fresh = false;  /* s->out holds the rule at the current H */
 	for (int it = 0; it < LOCAL_MAXITER; it++) {
 		if ((st = node_rule(s, i, H, true, &m, &bin)))
 			return st;
+		fresh = true;
 		double rmax = 0;
 		for (size_t j = 0; j < m; j++) {
 			/* G and dG: the fixed point's pressure solve set them at
@@ -1121,6 +1123,7 @@ static int local_split(struct hct_netsolver *s, size_t i, const double *p, doubl
 		}
 		if (dense_solve(M, y, m))
 			break;  /* singular: keep the plain assignment below */
+		fresh = false;
 		for (size_t j = 0; j < m; j++) {
 			size_t tj = net->adj[b0 + s->olist[j]];
 			double qt, dqt;
@@ -1132,11 +1135,29 @@ static int local_split(struct hct_netsolver *s, size_t i, const double *p, doubl
 			s->Q[tj] = s->G[tj] * (p[net->seg[tj].from] - p[net->seg[tj].to]);
 		}
 	}
-	if ((st = node_rule(s, i, H, false, &m, &bin)))
+	/* The values of the rule with gradients are those without: evaluate
+	 * again only if H moved since (a third of the sweep's rule
+	 * evaluations at 1e5 segments). */
+	if (!fresh && (st = node_rule(s, i, H, false, &m, &bin)))
 		return st;
 	for (size_t j = 0; j < m; j++)
 		H[net->adj[b0 + s->olist[j]]] = s->out[s->olist[j]].v;
 	return HCT_OK;
+}
+
+/* The number of outflows of node i at the current flows, as node_rule
+ * counts them. */
+static size_t nout_of(const struct hct_netsolver *s, size_t i)
+{
+	const struct hct_network *net = s->net;
+	size_t m = 0;
+	for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++) {
+		size_t t = net->adj[b];
+		bool from = net->seg[t].from == i;
+		double f = from ? s->Q[t] : -s->Q[t];
+		m += f > 0 || (f == 0 && from);
+	}
+	return m;
 }
 
 static int sweep(struct hct_netsolver *s, const double *p, double *H)
@@ -1157,13 +1178,13 @@ static int sweep(struct hct_netsolver *s, const double *p, double *H)
 	for (size_t r = 0; r < s->N; r++) {
 		size_t i = s->order[r].i, m;
 		double bin;
-		if ((st = node_rule(s, i, H, false, &m, &bin)))
-			return st;
-		if (m > 1 && s->o.phasesep != HCT_PHASESEP_NONE && !s->plain_split) {
+		if (s->o.phasesep != HCT_PHASESEP_NONE && !s->plain_split && nout_of(s, i) > 1) {
 			if ((st = local_split(s, i, p, H)))
 				return st;
 			continue;
 		}
+		if ((st = node_rule(s, i, H, false, &m, &bin)))
+			return st;
 		for (size_t j = 0; j < m; j++) {
 			size_t k = s->olist[j], t = net->adj[net->adj_ptr[i] + k];
 			H[t] = s->out[k].v;
