@@ -1250,6 +1250,33 @@ static size_t relax_maxunknowns(const struct hct_netsolver *s)
 	return s->n / 10 > 4096 ? s->n / 10 : 4096;
 }
 
+/* The arrays of the relaxation, at the first stall: those missing (an
+ * earlier attempt may have failed half-way), the workspace last, so that
+ * s->sub says they are all there. */
+static int relax_alloc(struct hct_netsolver *s)
+{
+#define RELAX_GET(p, count, init)                                              \
+	do {                                                                   \
+		if (!(p) && !((p) = init((count), sizeof *(p))))               \
+			return hct_error(HCT_ENOMEM, "out of memory for the local " \
+					 "relaxation");                        \
+	} while (0)
+	RELAX_GET(s->st_H, s->S, calloc);
+	RELAX_GET(s->r_seed, s->S, calloc);
+	RELAX_GET(s->rdist, s->N, calloc);
+	RELAX_GET(s->rcomp, s->N, calloc);
+	RELAX_GET(s->rnode, s->N, calloc);
+	RELAX_GET(s->rtmp, s->N, calloc);
+	RELAX_GET(s->ridx, s->n, calloc);
+	RELAX_GET(s->rshift, s->n, calloc);
+	RELAX_GET(s->rseg, s->S, calloc);
+	RELAX_GET(s->rmark, s->S, calloc);
+#undef RELAX_GET
+	for (size_t i = 0; i < s->N; i++)
+		s->rdist[i] = s->rcomp[i] = -1;
+	return hct_subptc_alloc(s->n, s->nnz, &s->sub);
+}
+
 /* After each evaluation of the fixed point: true to stop it (stalled, or
  * out of memory with s->status set). */
 static bool relax_watch(struct hct_netsolver *s, const double *H, const double *g)
@@ -1269,29 +1296,12 @@ static bool relax_watch(struct hct_netsolver *s, const double *H, const double *
 	size_t nbad = 0;
 	for (size_t k = 0; k < s->S; k++)
 		nbad += fabs(g[k] - H[k]) > 0.1 * mx;
-	if (nbad > RELAX_MAXBAD)
-		return false;  /* not a spot: let Anderson go on */
-	if (!s->st_H) {
-		s->st_H = malloc(s->S * sizeof *s->st_H);
-		s->r_seed = calloc(s->S, 1);
-		s->rdist = malloc(s->N * sizeof *s->rdist);
-		s->rcomp = malloc(s->N * sizeof *s->rcomp);
-		s->rnode = malloc(s->N * sizeof *s->rnode);
-		s->rtmp = malloc(s->N * sizeof *s->rtmp);
-		s->ridx = malloc(s->n * sizeof *s->ridx);
-		s->rshift = malloc(s->n);
-		s->rseg = malloc(s->S * sizeof *s->rseg);
-		s->rmark = calloc(s->S, 1);
-		int st = !s->st_H || !s->r_seed || !s->rdist || !s->rcomp || !s->rnode ||
-				 !s->rtmp || !s->ridx || !s->rshift || !s->rseg || !s->rmark
-			 ? hct_error(HCT_ENOMEM, "out of memory for the local relaxation")
-			 : hct_subptc_alloc(s->n, s->nnz, &s->sub);
-		if (st) {
-			cb_status(s, st);
-			return true;
-		}
-		for (size_t i = 0; i < s->N; i++)
-			s->rdist[i] = s->rcomp[i] = -1;
+	if (nbad == 0 || nbad > RELAX_MAXBAD)
+		return false;  /* nothing to relax, or not a spot: let Anderson go on */
+	int st;
+	if (!s->sub && (st = relax_alloc(s))) {
+		cb_status(s, st);
+		return true;
 	}
 	/* The spot joins the region (2 marks the new seeds), unless the
 	 * region would grow too large.  A spot inside the region already is
@@ -1304,11 +1314,11 @@ static bool relax_watch(struct hct_netsolver *s, const double *H, const double *
 			nnew++;
 		}
 	const long r0 = s->r_radius;
-	if (!nnew)
+	if (!nnew && s->r_active)
 		s->r_radius = r0 + 2 <= RELAX_MAXRADIUS ? r0 + 2 : r0;
 	if (!nnew && s->r_radius == r0)
 		return false;
-	int st = relax_region(s);
+	st = relax_region(s);
 	bool fits = !st && s->nridx <= relax_maxunknowns(s);
 	for (size_t k = 0; k < s->S; k++)
 		if (s->r_seed[k] == 2)
