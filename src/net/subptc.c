@@ -184,14 +184,9 @@ int hct_subptc_solve(struct hct_subptc *w, const struct hct_subptc_problem *pb,
 				 "positive", o->dt0, o->dt_min);
 	for (size_t a = 0; a < m; a++)
 		w->lidx[idx[a]] = (long)a;
-	if ((st = gather_pattern(w, pb, idx, m)))
+	if ((st = reserve(w, m, 0)))
 		goto done;
 	klu_defaults(&common);
-	if (!(sym = klu_analyze((int)m, w->Ap, w->Ai, &common))) {
-		st = hct_error(HCT_ENOMEM, "local relaxation: KLU analysis failed (status %d)",
-			       common.status);
-		goto done;
-	}
 	for (size_t a = 0; a < m; a++)
 		w->best[a] = u[idx[a]];
 	for (int it = 0;; it++) {
@@ -217,6 +212,17 @@ int hct_subptc_solve(struct hct_subptc *w, const struct hct_subptc_problem *pb,
 		if (fprev > 0)
 			dt = fmax(o->dt_min, fmin(1e12, dt * fmin(4, fprev / f2)));
 		fprev = f2;
+		/* The pattern and its analysis only once a step is needed: a
+		 * subset already at its solution costs one residual. */
+		if (!sym) {
+			if ((st = gather_pattern(w, pb, idx, m)))
+				break;
+			if (!(sym = klu_analyze((int)m, w->Ap, w->Ai, &common))) {
+				st = hct_error(HCT_ENOMEM, "local relaxation: KLU analysis failed "
+					       "(status %d)", common.status);
+				break;
+			}
+		}
 		if ((st = pb->jacobian(pb->ctx, u, w->val)))
 			break;
 		for (size_t a = 0; a < m; a++) {
