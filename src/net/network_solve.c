@@ -31,11 +31,11 @@
  * swept in order of decreasing pressure, so that each node sees the
  * updated hematocrits of its inflows (local_split); Anderson acceleration
  * (KINSOL KIN_FP).  Its factorisation is much smaller than the
- * Jacobian's, which is why it goes first on large networks.
+ * Jacobian's, which is why it goes first on large networks.  Where it
+ * stalls on a few segments, the region around them is relaxed on its own
+ * and from then on eliminated from the map (netrelax.c).
  */
-#include "net/network_solve.h"
-#include "net/laplace.h"
-#include "net/subptc.h"
+#include "net/netsolver_impl.h"
 #include "core/solve.h"
 #include "core/status.h"
 
@@ -60,10 +60,6 @@
 
 #define PI 3.14159265358979323846
 
-/* Largest radius of a local relaxation (opts.relax_radius), in segments:
- * a region of 50 segments' radius is some 1e4 unknowns on a honeycomb. */
-#define RELAX_MAXRADIUS 50
-
 /* Above this many unknowns the automatic method starts with the fixed
  * point, with Anderson depth 2 instead of 5. */
 #define FP_FIRST_UNKNOWNS 100000
@@ -86,91 +82,6 @@
 /* Above this many unknowns the automatic linear solver is GMRES with the
  * block preconditioner instead of KLU on the whole Jacobian. */
 #define GMRES_UNKNOWNS FP_FIRST_UNKNOWNS
-
-struct dual {
-	double v;
-	double *d;
-};
-
-struct pkey {
-	double p;
-	size_t i;
-};
-
-struct hct_netsolver {
-	const struct hct_network *net;
-	struct hct_netsolve_opts o;
-	size_t N, S, n;
-	double *c, *dlaw, *hcap;     /* per segment */
-	double *aux;                 /* per segment: the law's prepare(), or NULL */
-	double *G, *dG, *Q, *Ht;     /* per segment, at the last evaluation */
-	double hr;                   /* common inflow hematocrit or NAN */
-	double lambda;               /* continuation in the phase separation, 1 */
-	int status;                  /* first failure inside a callback */
-	/* Jacobian pattern, CSR. */
-	sunindextype *rowptr, *colidx;
-	size_t nnz;
-	/* Node-rule workspace. */
-	size_t maxK;
-	struct dual *tmp, *out;
-	double *pool;
-	unsigned char *isout;
-	size_t *olist;
-	struct pkey *order;
-	/* SUNDIALS objects. */
-	SUNContext ctx;
-	void *kmem, *kfp;
-	N_Vector u, uscale, fscale, constr, h, hscale, gx, gb;
-	SUNMatrix J;
-	SUNLinearSolver LSK, LSG, LSP;
-	bool use_gmres;              /* GMRES with the block preconditioner (else KLU) */
-	/* The pressure Laplacian (fixed point, preconditioner). */
-	struct hct_laplace *lap;
-	double *nb, *npbc;           /* per node: right-hand side, pressures */
-	/* Block preconditioner: hematocrit rows by node, in flow order. */
-	double shift;                /* added to the hematocrit diagonal */
-	size_t *gptr, *gseg, *gmark; /* outflow groups: node order, segments */
-	double *gmat, *grhs;         /* dense block of one group */
-	double *ptmp;                /* n scratch */
-	long lin_iters;
-	double *sens;
-	/* Results. */
-	double *p_out, *q_out, *hd_out, *ht_out, *eta_out;
-	bool have_solution;
-	double qscale, pscale;
-	long fp_evals;
-	bool plain_split;            /* sweep: the split at fixed flows (fallback) */
-	bool cg_refactor;            /* the last CG failed: factor next time */
-	long factorisations, cg_iters; /* of the Laplacian, in the fixed point */
-	/* Local relaxation of stalled spots (relax_*): the watch in the fixed
-	 * point, and the region, allocated at the first stall. */
-	bool stalled;                /* the watch stopped KINSOL */
-	double st_ref;               /* largest change when progress was last seen */
-	long st_since;               /* evaluations since */
-	double *st_H;                /* S: the iterate where it stalled */
-	unsigned char *r_seed;       /* S: the segments of every stall so far */
-	bool r_active;               /* the region is built: eliminated in G */
-	long r_radius;               /* its radius (opts.relax_radius and up) */
-	struct hct_subptc *sub;
-	long *rdist;                 /* N: graph distance from the stall, or -1 */
-	long *rcomp;                 /* N: connected part of the region, or -1 */
-	size_t *rnode, *rtmp;        /* N: nodes of the region, by part */
-	size_t nrall;
-	size_t *ridx;                /* n: the region's unknowns, by part */
-	unsigned char *rshift;       /* n: hematocrit unknown (pseudo-time) */
-	size_t nridx;
-	size_t *rseg;                /* S: segments whose flows it needs, by part */
-	size_t nrseg;
-	unsigned char *rmark;        /* S: bit 1 an unknown, bit 2 in rseg */
-	/* Part c: nodes rnode[cnode[c]..cnode[c+1]), the first cin[c] within
-	 * the radius; unknowns ridx[cidx[c]..], flows rseg[cseg[c]..]; its
-	 * pseudo-time step cdt[c].  Parts share no unknown and no row. */
-	size_t ncomp, ccap;
-	size_t *cnode, *cin, *cidx, *cseg;
-	double *cdt;
-	long relax_solves, relax_steps, relax_converged;
-	char kinmsg[512];
-};
 
 struct hct_netsolve_opts hct_netsolve_default(void)
 {
@@ -208,9 +119,9 @@ int hct_netsolve_check(const struct hct_netsolve_opts *o)
 				 ">= 0", o->maa);
 	if (!(o->hd_cap > 0 && o->hd_cap < 1))
 		return hct_error(HCT_EINVAL, "hematocrit cap %g is not in (0, 1)", o->hd_cap);
-	if (o->relax_radius < 0 || o->relax_radius > RELAX_MAXRADIUS)
+	if (o->relax_radius < 0 || o->relax_radius > HCT_NETRELAX_MAXRADIUS)
 		return hct_error(HCT_EINVAL, "relaxation radius %ld is not in [0, %d]",
-				 o->relax_radius, RELAX_MAXRADIUS);
+				 o->relax_radius, HCT_NETRELAX_MAXRADIUS);
 	return HCT_OK;
 }
 
@@ -298,7 +209,7 @@ static int seg_law(const struct hct_netsolver *s, size_t k, double h, double *qt
 }
 
 /* G, dG, Q and H_t of segment k at (p, H). */
-static int eval_flow(struct hct_netsolver *s, size_t k, const double *p, const double *H)
+int hct_netsolver_eval_flow(struct hct_netsolver *s, size_t k, const double *p, const double *H)
 {
 	const struct hct_net_segment *sg = &s->net->seg[k];
 	double qt, dqt;
@@ -315,7 +226,7 @@ static int eval_flows(struct hct_netsolver *s, const double *p, const double *H)
 {
 	int st = HCT_OK;
 	for (size_t k = 0; k < s->S && !st; k++)
-		st = eval_flow(s, k, p, H);
+		st = hct_netsolver_eval_flow(s, k, p, H);
 	return st;
 }
 
@@ -468,7 +379,7 @@ static int node_rule(struct hct_netsolver *s, size_t i, const double *H, bool gr
 /* ---- residual and Jacobian ---------------------------------------------- */
 
 /* The residual row of node i (flows current). */
-static double res_node(const struct hct_netsolver *s, size_t i, const double *p)
+double hct_netsolver_res_node(const struct hct_netsolver *s, size_t i, const double *p)
 {
 	const struct hct_network *net = s->net;
 	const struct hct_net_node *nd = &net->node[i];
@@ -483,7 +394,7 @@ static double res_node(const struct hct_netsolver *s, size_t i, const double *p)
 }
 
 /* The rows of the outflows of node i: H_t - rule_i(t) (flows current). */
-static int res_rules(struct hct_netsolver *s, size_t i, const double *H, double *F)
+int hct_netsolver_res_rules(struct hct_netsolver *s, size_t i, const double *H, double *F)
 {
 	const struct hct_network *net = s->net;
 	size_t m;
@@ -505,9 +416,9 @@ static int residual(struct hct_netsolver *s, const double *u, double *F)
 	if ((st = eval_flows(s, p, H)))
 		return st;
 	for (size_t i = 0; i < s->N; i++)
-		F[i] = res_node(s, i, p);
+		F[i] = hct_netsolver_res_node(s, i, p);
 	for (size_t i = 0; i < s->N; i++)
-		if ((st = res_rules(s, i, H, F)))
+		if ((st = hct_netsolver_res_rules(s, i, H, F)))
 			return st;
 	return HCT_OK;
 }
@@ -539,7 +450,7 @@ static void add_absq(struct hct_netsolver *s, double *val, size_t row, size_t t,
 /* The Jacobian at u into val (CSR values of the fixed pattern); flows
  * are re-evaluated at u.  dhr (may be NULL) gets dF/dhr. */
 /* Row i of the Jacobian, added into val (flows current). */
-static void jac_node(struct hct_netsolver *s, size_t i, const double *p, double *val)
+void hct_netsolver_jac_node(struct hct_netsolver *s, size_t i, const double *p, double *val)
 {
 	const struct hct_network *net = s->net;
 	if (net->node[i].bc == HCT_BC_PRESSURE) {
@@ -558,7 +469,7 @@ static void jac_node(struct hct_netsolver *s, size_t i, const double *p, double 
 
 /* The rows of the outflows of node i, added into val; their dF/dhr into
  * dhr (may be NULL). */
-static int jac_rules(struct hct_netsolver *s, size_t i, const double *p, const double *H,
+int hct_netsolver_jac_rules(struct hct_netsolver *s, size_t i, const double *p, const double *H,
 		     double *val, double *dhr)
 {
 	const struct hct_network *net = s->net;
@@ -594,9 +505,9 @@ static int jacobian(struct hct_netsolver *s, const double *u, double *val, doubl
 	if (dhr)
 		memset(dhr, 0, s->n * sizeof *dhr);
 	for (size_t i = 0; i < s->N; i++)
-		jac_node(s, i, p, val);
+		hct_netsolver_jac_node(s, i, p, val);
 	for (size_t i = 0; i < s->N; i++)
-		if ((st = jac_rules(s, i, p, H, val, dhr)))
+		if ((st = hct_netsolver_jac_rules(s, i, p, H, val, dhr)))
 			return st;
 	return HCT_OK;
 }
@@ -746,7 +657,7 @@ static int solve_pressure_lag(struct hct_netsolver *s, const double *H, double *
 	return HCT_OK;
 }
 
-static int solve_pressure(struct hct_netsolver *s, const double *H, double *p)
+int hct_netsolver_solve_pressure(struct hct_netsolver *s, const double *H, double *p)
 {
 	return solve_pressure_lag(s, H, p, false);
 }
@@ -1020,7 +931,7 @@ static SuiteSparse_long klu_nd_order(SuiteSparse_long n, SuiteSparse_long *Ap,
 
 /* ---- KINSOL callbacks --------------------------------------------------- */
 
-static int cb_status(struct hct_netsolver *s, int st)
+int hct_netsolver_cb_status(struct hct_netsolver *s, int st)
 {
 	if (st && !s->status)
 		s->status = st;
@@ -1030,7 +941,7 @@ static int cb_status(struct hct_netsolver *s, int st)
 static int kin_fn(N_Vector u, N_Vector f, void *data)
 {
 	struct hct_netsolver *s = data;
-	return cb_status(s, residual(s, N_VGetArrayPointer(u), N_VGetArrayPointer(f)));
+	return hct_netsolver_cb_status(s, residual(s, N_VGetArrayPointer(u), N_VGetArrayPointer(f)));
 }
 
 static int kin_jac(N_Vector u, N_Vector fu, SUNMatrix J, void *data, N_Vector t1, N_Vector t2)
@@ -1038,20 +949,21 @@ static int kin_jac(N_Vector u, N_Vector fu, SUNMatrix J, void *data, N_Vector t1
 	struct hct_netsolver *s = data;
 	memcpy(SUNSparseMatrix_IndexPointers(J), s->rowptr, (s->n + 1) * sizeof *s->rowptr);
 	memcpy(SUNSparseMatrix_IndexValues(J), s->colidx, s->nnz * sizeof *s->colidx);
-	return cb_status(s, jacobian(s, N_VGetArrayPointer(u), SUNSparseMatrix_Data(J), NULL));
+	return hct_netsolver_cb_status(s, jacobian(s, N_VGetArrayPointer(u), SUNSparseMatrix_Data(J),
+						   NULL));
 }
 
 static int kin_psetup(N_Vector u, N_Vector us, N_Vector f, N_Vector fs, void *data)
 {
 	struct hct_netsolver *s = data;
-	return cb_status(s, lin_setup(s, N_VGetArrayPointer(u), 0, NULL));
+	return hct_netsolver_cb_status(s, lin_setup(s, N_VGetArrayPointer(u), 0, NULL));
 }
 
 static int kin_psolve(N_Vector u, N_Vector us, N_Vector f, N_Vector fs, N_Vector v, void *data)
 {
 	struct hct_netsolver *s = data;
 	double *x = N_VGetArrayPointer(v);
-	return cb_status(s, prec_solve(s, x, x));
+	return hct_netsolver_cb_status(s, prec_solve(s, x, x));
 }
 
 static int kin_jtimes(N_Vector v, N_Vector jv, N_Vector u, booleantype *new_u, void *data)
@@ -1193,429 +1105,6 @@ static int sweep(struct hct_netsolver *s, const double *p, double *H)
 	return HCT_OK;
 }
 
-/* ---- local relaxation of stalled spots ------------------------------------
- *
- * On meshes the fixed point spends most of its iterations with the
- * residual confined to a few segments: a daughter vessel at the cut-off of
- * phase separation, whose hematocrit, viscosity and flow chase one
- * another through a loop of the mesh, while the rest has converged.  The
- * steady state there often has the flow of that vessel reversed; Anderson
- * mixing keeps pulling the iterate back to the near-solution on the side
- * it started.  Measured on a 1e4-segment honeycomb (seed 2): for 250 of
- * its 309 iterations one segment changed by more than 1e-2, and its flow
- * reversed in the solution.
- *
- * The fixed point therefore watches its own progress (relax_watch): when
- * the largest change of a hematocrit has not fallen tenfold in
- * RELAX_WINDOW iterations and the segments changing by more than a tenth
- * of it are few, it stops, and the network within opts.relax_radius
- * segments of them is relaxed to its own steady state with the rest held
- * fixed: pseudo-transient continuation of the full equations on that
- * region (subptc.h), i.e. implicit Euler in the relaxation
- * dH/dt = rule(H) - H with the flows in balance, which follows a flow
- * through its reversal.
- *
- * Relaxed once, such a spot is driven off again by the rest of the
- * network (at 1e5 segments, seed 3: the same spot stalled every 26
- * iterations for 1500).  So from then on it is eliminated (nonlinear
- * elimination, subptc.h): every evaluation of the fixed point ends with
- * the region solved at the new surroundings, and the fixed point runs on
- * the rest, where the map is tame.  A fixed point of that map is a
- * solution of the whole system: the region's pressures solve the same
- * linear equations as the global ones, at the same conductances and
- * boundary.  Later stalls add their spots to the region, and a stall
- * inside it (its boundary drives it) widens the region by two segments;
- * the Anderson history starts afresh each time, since the map has
- * changed.
- *
- * Window and size, measured (fixed-point iterations of 1e5-segment
- * honeycombs, seeds 1, 2, 3): a window of 25 iterations and spots of at
- * most 256 segments, 118, 85, 213; a window of 10, 77, 80, 293; with the
- * widening, 77, 80, 209; with spots of up to 1024 segments, 77, 80, 146.
- * On 1e4 seeds 1-10 the window of 10 takes 32-89 iterations where 25
- * took 31-99.
- */
-#define RELAX_WINDOW 10
-#define RELAX_MAXBAD 1024
-#define RELAX_MAXSTEPS 100
-
-static int relax_region(struct hct_netsolver *s);
-static void relax_region_clear(struct hct_netsolver *s);
-
-/* Most unknowns the eliminated region may have (a spot more is left to
- * Anderson): a tenth of the system, and at least what a few spots of the
- * default radius take on a small network. */
-static size_t relax_maxunknowns(const struct hct_netsolver *s)
-{
-	return s->n / 10 > 4096 ? s->n / 10 : 4096;
-}
-
-/* The arrays of the relaxation, at the first stall: those missing (an
- * earlier attempt may have failed half-way), the workspace last, so that
- * s->sub says they are all there. */
-static int relax_alloc(struct hct_netsolver *s)
-{
-#define RELAX_GET(p, count, init)                                              \
-	do {                                                                   \
-		if (!(p) && !((p) = init((count), sizeof *(p))))               \
-			return hct_error(HCT_ENOMEM, "out of memory for the local " \
-					 "relaxation");                        \
-	} while (0)
-	RELAX_GET(s->st_H, s->S, calloc);
-	RELAX_GET(s->r_seed, s->S, calloc);
-	RELAX_GET(s->rdist, s->N, calloc);
-	RELAX_GET(s->rcomp, s->N, calloc);
-	RELAX_GET(s->rnode, s->N, calloc);
-	RELAX_GET(s->rtmp, s->N, calloc);
-	RELAX_GET(s->ridx, s->n, calloc);
-	RELAX_GET(s->rshift, s->n, calloc);
-	RELAX_GET(s->rseg, s->S, calloc);
-	RELAX_GET(s->rmark, s->S, calloc);
-#undef RELAX_GET
-	for (size_t i = 0; i < s->N; i++)
-		s->rdist[i] = s->rcomp[i] = -1;
-	return hct_subptc_alloc(s->n, s->nnz, &s->sub);
-}
-
-/* After each evaluation of the fixed point: true to stop it (stalled, or
- * out of memory with s->status set). */
-static bool relax_watch(struct hct_netsolver *s, const double *H, const double *g)
-{
-	double mx = 0;
-	for (size_t k = 0; k < s->S; k++)
-		mx = fmax(mx, fabs(g[k] - H[k]));
-	if (mx < 0.1 * s->st_ref) {
-		s->st_ref = mx;
-		s->st_since = 0;
-		return false;
-	}
-	if (++s->st_since < RELAX_WINDOW)
-		return false;
-	s->st_since = 0;
-	s->st_ref = mx;
-	size_t nbad = 0;
-	for (size_t k = 0; k < s->S; k++)
-		nbad += fabs(g[k] - H[k]) > 0.1 * mx;
-	if (nbad == 0 || nbad > RELAX_MAXBAD)
-		return false;  /* nothing to relax, or not a spot: let Anderson go on */
-	int st;
-	if (!s->sub && (st = relax_alloc(s))) {
-		cb_status(s, st);
-		return true;
-	}
-	/* The spot joins the region (2 marks the new seeds), unless the
-	 * region would grow too large.  A spot inside the region already is
-	 * one its boundary drives: the region grows by two segments all
-	 * round. */
-	size_t nnew = 0;
-	for (size_t k = 0; k < s->S; k++)
-		if (fabs(g[k] - H[k]) > 0.1 * mx && !s->r_seed[k]) {
-			s->r_seed[k] = 2;
-			nnew++;
-		}
-	const long r0 = s->r_radius;
-	if (!nnew && s->r_active)
-		s->r_radius = r0 + 2 <= RELAX_MAXRADIUS ? r0 + 2 : r0;
-	if (!nnew && s->r_radius == r0)
-		return false;
-	st = relax_region(s);
-	bool fits = !st && s->nridx <= relax_maxunknowns(s);
-	for (size_t k = 0; k < s->S; k++)
-		if (s->r_seed[k] == 2)
-			s->r_seed[k] = fits;
-	if (!fits)
-		s->r_radius = r0;
-	if (!fits && (st || (st = relax_region(s)))) {
-		cb_status(s, st);
-		return true;
-	}
-	if (!fits)
-		return false;
-	memcpy(s->st_H, H, s->S * sizeof *H);
-	s->stalled = true;
-	return true;
-}
-
-/* Room for n parts. */
-static int relax_parts(struct hct_netsolver *s, size_t n)
-{
-	if (n <= s->ccap)
-		return HCT_OK;
-	size_t **a[4] = {&s->cnode, &s->cin, &s->cidx, &s->cseg};
-	for (int j = 0; j < 4; j++) {
-		size_t *p = realloc(*a[j], (n + 1) * sizeof *p);
-		if (!p)
-			return hct_error(HCT_ENOMEM, "out of memory for the local relaxation");
-		*a[j] = p;
-	}
-	double *d = realloc(s->cdt, (n + 1) * sizeof *d);
-	if (!d)
-		return hct_error(HCT_ENOMEM, "out of memory for the local relaxation");
-	s->cdt = d;
-	s->ccap = n;
-	return HCT_OK;
-}
-
-/* The region around the segments marked in r_seed: nodes within
- * opts.relax_radius (their pressures are unknowns), the segments incident
- * to them (hematocrits), and for the rules of those segments the nodes
- * one further and every segment incident to the lot (flows).  Its
- * connected parts (over all of these nodes) share no unknown and no row:
- * each is solved on its own, and one that is already solved costs one
- * evaluation of its residual. */
-static int relax_region(struct hct_netsolver *s)
-{
-	const struct hct_network *net = s->net;
-	const long R = s->r_radius;
-	size_t head = 0, tail = 0;
-	relax_region_clear(s);
-	for (size_t k = 0; k < s->S; k++) {
-		if (!s->r_seed[k])
-			continue;
-		size_t e[2] = {net->seg[k].from, net->seg[k].to};
-		for (int j = 0; j < 2; j++)
-			if (s->rdist[e[j]] < 0) {
-				s->rdist[e[j]] = 0;
-				s->rnode[tail++] = e[j];
-			}
-	}
-	while (head < tail) {
-		size_t i = s->rnode[head++];
-		if (s->rdist[i] > R)
-			continue;
-		for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++) {
-			const struct hct_net_segment *sg = &net->seg[net->adj[b]];
-			size_t o = sg->from == i ? sg->to : sg->from;
-			if (s->rdist[o] < 0) {
-				s->rdist[o] = s->rdist[i] + 1;
-				s->rnode[tail++] = o;
-			}
-		}
-	}
-	s->nrall = tail;
-	s->r_active = tail > 0;
-	int st = relax_parts(s, tail);
-	if (st)
-		return st;
-	/* The parts, breadth-first over the region's nodes into rtmp, each
-	 * with its nodes within the radius first. */
-	size_t pos = 0;
-	s->ncomp = 0;
-	for (size_t r = 0; r < tail; r++) {
-		if (s->rcomp[s->rnode[r]] >= 0)
-			continue;
-		const size_t c = s->ncomp++, start = pos;
-		s->rcomp[s->rnode[r]] = (long)c;
-		s->rtmp[pos++] = s->rnode[r];
-		for (size_t h = start; h < pos; h++) {
-			size_t i = s->rtmp[h];
-			for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++) {
-				const struct hct_net_segment *sg = &net->seg[net->adj[b]];
-				size_t o = sg->from == i ? sg->to : sg->from;
-				if (s->rdist[o] >= 0 && s->rcomp[o] < 0) {
-					s->rcomp[o] = (long)c;
-					s->rtmp[pos++] = o;
-				}
-			}
-		}
-		size_t in = start;
-		for (size_t h = start; h < pos; h++)
-			if (s->rdist[s->rtmp[h]] <= R) {
-				size_t t = s->rtmp[in];
-				s->rtmp[in++] = s->rtmp[h];
-				s->rtmp[h] = t;
-			}
-		s->cnode[c] = start;
-		s->cin[c] = in - start;
-	}
-	s->cnode[s->ncomp] = pos;
-	size_t *t = s->rnode;
-	s->rnode = s->rtmp;
-	s->rtmp = t;
-	s->nridx = s->nrseg = 0;
-	for (size_t c = 0; c < s->ncomp; c++) {
-		s->cidx[c] = s->nridx;
-		s->cseg[c] = s->nrseg;
-		s->cdt[c] = 1;
-		for (size_t r = s->cnode[c]; r < s->cnode[c] + s->cin[c]; r++) {
-			s->ridx[s->nridx] = s->rnode[r];
-			s->rshift[s->nridx++] = 0;
-		}
-		for (size_t r = s->cnode[c]; r < s->cnode[c + 1]; r++) {
-			const bool inner = r < s->cnode[c] + s->cin[c];
-			size_t i = s->rnode[r];
-			for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++) {
-				size_t k = net->adj[b];
-				if (inner && !(s->rmark[k] & 1)) {
-					s->rmark[k] |= 1;
-					s->ridx[s->nridx] = s->N + k;
-					s->rshift[s->nridx++] = 1;
-				}
-				if (!(s->rmark[k] & 2)) {
-					s->rmark[k] |= 2;
-					s->rseg[s->nrseg++] = k;
-				}
-			}
-		}
-	}
-	s->cidx[s->ncomp] = s->nridx;
-	s->cseg[s->ncomp] = s->nrseg;
-	return HCT_OK;
-}
-
-static void relax_region_clear(struct hct_netsolver *s)
-{
-	if (!s->r_active)
-		return;
-	for (size_t r = 0; r < s->nrall; r++)
-		s->rdist[s->rnode[r]] = s->rcomp[s->rnode[r]] = -1;
-	for (size_t q = 0; q < s->nrseg; q++)
-		s->rmark[s->rseg[q]] = 0;
-	s->nrall = s->nridx = s->nrseg = s->ncomp = 0;
-	s->r_active = false;
-}
-
-/* No region: the next solve starts without one. */
-static void relax_reset(struct hct_netsolver *s)
-{
-	relax_region_clear(s);
-	s->r_radius = s->o.relax_radius;
-	if (s->r_seed)
-		memset(s->r_seed, 0, s->S);
-}
-
-/* One part of the region, the context of the callbacks. */
-struct relax_part {
-	struct hct_netsolver *s;
-	size_t c;
-};
-
-static int relax_residual(void *ctx, const double *u, double *F)
-{
-	const struct relax_part *pt = ctx;
-	struct hct_netsolver *s = pt->s;
-	const size_t c = pt->c, n0 = s->cnode[c];
-	const double *p = u, *H = u + s->N;
-	int st;
-	for (size_t q = s->cseg[c]; q < s->cseg[c + 1]; q++)
-		if ((st = eval_flow(s, s->rseg[q], p, H)))
-			return st;
-	for (size_t r = n0; r < n0 + s->cin[c]; r++)
-		F[s->rnode[r]] = res_node(s, s->rnode[r], p);
-	for (size_t r = n0; r < s->cnode[c + 1]; r++)
-		if ((st = res_rules(s, s->rnode[r], H, F)))
-			return st;
-	return HCT_OK;
-}
-
-static void zero_row(const struct hct_netsolver *s, double *val, size_t row)
-{
-	for (sunindextype q = s->rowptr[row]; q < s->rowptr[row + 1]; q++)
-		val[q] = 0;
-}
-
-static int relax_jacobian(void *ctx, const double *u, double *val)
-{
-	const struct relax_part *pt = ctx;
-	struct hct_netsolver *s = pt->s;
-	const size_t c = pt->c, n0 = s->cnode[c];
-	const double *p = u, *H = u + s->N;
-	int st;
-	for (size_t q = s->cseg[c]; q < s->cseg[c + 1]; q++) {
-		if ((st = eval_flow(s, s->rseg[q], p, H)))
-			return st;
-		zero_row(s, val, s->N + s->rseg[q]);
-	}
-	for (size_t r = n0; r < n0 + s->cin[c]; r++) {
-		zero_row(s, val, s->rnode[r]);
-		jac_node(s, s->rnode[r], p, val);
-	}
-	for (size_t r = n0; r < s->cnode[c + 1]; r++)
-		if ((st = jac_rules(s, s->rnode[r], p, H, val, NULL)))
-			return st;
-	return HCT_OK;
-}
-
-/* Solve the region's equations at u (pressures and hematocrits), the
- * rest held fixed, part by part, each from pseudo-time step 1 or (warm)
- * where its last solve ended; u updated to the best iterates.  *all:
- * every part reached the tolerance. */
-static int relax_solve(struct hct_netsolver *s, double *u, bool warm, bool *all)
-{
-	struct relax_part pt = {s, 0};
-	const struct hct_subptc_problem pb = {
-		.n = s->n, .rowptr = s->rowptr, .colidx = s->colidx,
-		.fscale = N_VGetArrayPointer(s->fscale),
-		.residual = relax_residual, .jacobian = relax_jacobian, .ctx = &pt};
-	*all = true;
-	for (size_t c = 0; c < s->ncomp; c++) {
-		const struct hct_subptc_opts o = {
-			.dt0 = warm ? s->cdt[c] : 1, .dt_min = 1, .tol = s->o.tol,
-			.maxsteps = RELAX_MAXSTEPS};
-		struct hct_subptc_stats rs;
-		pt.c = c;
-		int st = hct_subptc_solve(s->sub, &pb, s->ridx + s->cidx[c], s->rshift + s->cidx[c],
-					  s->cidx[c + 1] - s->cidx[c], u, &o, &rs);
-		s->relax_steps += rs.steps;
-		s->cdt[c] = rs.dt;
-		*all = *all && rs.converged;
-		/* A step into a law's domain error or a singular block ends
-		 * the part's relaxation at its best iterate, which the fixed
-		 * point takes up. */
-		if (st && st != HCT_EDOMAIN && st != HCT_EUNSTABLE)
-			return st;
-	}
-	return HCT_OK;
-}
-
-/* Relax the region, grown by the stall at s->st_H; the result into s->h. */
-static int relax(struct hct_netsolver *s)
-{
-	double *u = N_VGetArrayPointer(s->u), *H = u + s->N;
-	bool all;
-	int st;
-	for (size_t k = 0; k < s->S; k++)
-		H[k] = s->st_H[k] < 0 ? 0 : s->st_H[k];
-	if ((st = solve_pressure(s, H, u)) || (st = relax_solve(s, u, false, &all)))
-		return st;
-	s->relax_solves++;
-	s->relax_converged += all;
-	double *h = N_VGetArrayPointer(s->h);
-	for (size_t k = 0; k < s->S; k++)
-		h[k] = H[k] < 0 ? 0 : H[k];
-	return HCT_OK;
-}
-
-/* The region eliminated from the fixed point's map G(Hin): its equations
- * solved at the pressures of Hin (u) with the rest at the swept
- * hematocrits g, the region's hematocrits into g.  The solve starts from
- * the region's part of Hin, which Anderson made of earlier solutions of
- * the region, and at the pseudo-time step where the last one ended
- * (Newton's, if it converged): from one evaluation to the next the
- * surroundings change little.  Measured at 1e5 segments, seed 3: from g
- * at dt = 1, 2019 steps in 170 evaluations; from Hin at the last step,
- * 574 in 213 (the same time: the region is a few thousand unknowns). */
-static int relax_eliminate(struct hct_netsolver *s, const double *Hin, double *u, double *g)
-{
-	double *H = u + s->N;
-	bool all;
-	memcpy(H, g, s->S * sizeof *g);
-	for (size_t a = 0; a < s->nridx; a++)
-		if (s->ridx[a] >= s->N) {
-			size_t k = s->ridx[a] - s->N;
-			H[k] = Hin[k] < 0 ? 0 : Hin[k];
-		}
-	int st = relax_solve(s, u, true, &all);
-	if (st)
-		return st;
-	for (size_t a = 0; a < s->nridx; a++)
-		if (s->ridx[a] >= s->N) {
-			size_t k = s->ridx[a] - s->N;
-			g[k] = H[k] < 0 ? 0 : H[k];
-		}
-	return HCT_OK;
-}
-
 /* Fixed point on the hematocrits: the linear flow problem at the
  * viscosities of H, then one ordered sweep of the rules. */
 static int kin_fp(N_Vector hv, N_Vector gv, void *data)
@@ -1626,15 +1115,15 @@ static int kin_fp(N_Vector hv, N_Vector gv, void *data)
 	int st;
 	s->fp_evals++;
 	if ((st = solve_pressure_lag(s, H, u, true)))
-		return cb_status(s, st);
+		return hct_netsolver_cb_status(s, st);
 	/* solve_pressure left the conductances of H in s->G: the sweep needs
 	 * only the flows, not the law again (a tenth of an iteration). */
 	for (size_t k = 0; k < s->S; k++)
 		s->Q[k] = s->G[k] * (u[s->net->seg[k].from] - u[s->net->seg[k].to]);
 	memcpy(g, H, s->S * sizeof *g);
-	if ((st = sweep(s, u, g)) || (s->r_active && (st = relax_eliminate(s, H, u, g))))
-		return cb_status(s, st);
-	if (s->o.relax_radius > 0 && s->o.phasesep != HCT_PHASESEP_NONE && relax_watch(s, H, g))
+	if ((st = sweep(s, u, g)) || (s->r_active && (st = hct_netrelax_eliminate(s, H, u, g))))
+		return hct_netsolver_cb_status(s, st);
+	if (s->o.relax_radius > 0 && s->o.phasesep != HCT_PHASESEP_NONE && hct_netrelax_watch(s, H, g))
 		return -1;  /* stalled (or out of memory: s->status) */
 	return 0;
 }
@@ -1711,22 +1200,7 @@ void hct_netsolver_free(struct hct_netsolver *s)
 	free(s->hd_out);
 	free(s->ht_out);
 	free(s->eta_out);
-	free(s->st_H);
-	free(s->r_seed);
-	hct_subptc_free(s->sub);
-	free(s->rdist);
-	free(s->rcomp);
-	free(s->rnode);
-	free(s->rtmp);
-	free(s->cnode);
-	free(s->cin);
-	free(s->cidx);
-	free(s->cseg);
-	free(s->cdt);
-	free(s->ridx);
-	free(s->rshift);
-	free(s->rseg);
-	free(s->rmark);
+	hct_netrelax_free(s);
 	free(s);
 }
 
@@ -1980,12 +1454,12 @@ static int initial_guess(struct hct_netsolver *s)
 	}
 	for (size_t k = 0; k < s->S; k++)
 		u[s->N + k] = h0;
-	if ((st = solve_pressure(s, u + s->N, u)) || (st = eval_flows(s, u, u + s->N)))
+	if ((st = hct_netsolver_solve_pressure(s, u + s->N, u)) || (st = eval_flows(s, u, u + s->N)))
 		return st;
 	/* Hematocrits consistent with these flows, then the flows of those
 	 * hematocrits: two steps of the fixed point. */
 	for (int pass = 0; pass < 2; pass++)
-		if ((st = sweep(s, u, u + s->N)) || (st = solve_pressure(s, u + s->N, u)) ||
+		if ((st = sweep(s, u, u + s->N)) || (st = hct_netsolver_solve_pressure(s, u + s->N, u)) ||
 		    (st = eval_flows(s, u, u + s->N)))
 			return st;
 	return HCT_OK;
@@ -2088,7 +1562,7 @@ static int run_fp(struct hct_netsolver *s, struct hct_netsol *sol, int *flag)
 		if (!s->stalled || s->status)
 			break;
 		s->kinmsg[0] = 0;  /* KINSOL's note of the stop we asked for */
-		if ((st = relax(s)))
+		if ((st = hct_netrelax_run(s)))
 			break;
 		if (left <= 0) {
 			*flag = KIN_MAXITER_REACHED;
@@ -2114,7 +1588,7 @@ static int run_fp(struct hct_netsolver *s, struct hct_netsol *sol, int *flag)
 	for (size_t k = 0; k < s->S; k++)
 		if (u[s->N + k] < 0)
 			u[s->N + k] = 0;
-	if ((st = solve_pressure(s, u + s->N, u)))
+	if ((st = hct_netsolver_solve_pressure(s, u + s->N, u)))
 		return st;
 	return HCT_OK;
 }
@@ -2463,7 +1937,7 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	s->hr = hr;
 	s->kinmsg[0] = 0;
 	s->status = HCT_OK;
-	relax_reset(s);
+	hct_netrelax_reset(s);
 	if (!s->have_solution && (st = initial_guess(s)))
 		return st;
 	if ((st = eval_flows(s, N_VGetArrayPointer(s->u), N_VGetArrayPointer(s->u) + s->N)))
@@ -2593,7 +2067,7 @@ int hct_netsolver_guess(struct hct_netsolver *s, const double *hd, double hr)
 					 s->net->seg[k].id, hd[k]);
 		u[s->N + k] = hd[k];
 	}
-	int st = solve_pressure(s, u + s->N, u);
+	int st = hct_netsolver_solve_pressure(s, u + s->N, u);
 	s->have_solution = st == HCT_OK;
 	return st;
 }

@@ -1,0 +1,144 @@
+/* netsolver_impl.h — the network solver's state, and the pieces of the
+ * solver that its modules share: network_solve.c (the solver) and
+ * netrelax.c (the fixed point's local relaxation of stalled spots).
+ * Internal to src/net: tools and tests use network_solve.h. */
+#ifndef HCT_NETSOLVER_IMPL_H
+#define HCT_NETSOLVER_IMPL_H
+
+#include "net/laplace.h"
+#include "net/network_solve.h"
+#include "net/subptc.h"
+
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+
+#include <stdbool.h>
+#include <stddef.h>
+
+/* Largest radius of a local relaxation (opts.relax_radius), in segments:
+ * a region of 50 segments' radius is some 1e4 unknowns on a honeycomb. */
+#define HCT_NETRELAX_MAXRADIUS 50
+
+struct dual {
+	double v;
+	double *d;
+};
+
+struct pkey {
+	double p;
+	size_t i;
+};
+
+struct hct_netsolver {
+	const struct hct_network *net;
+	struct hct_netsolve_opts o;
+	size_t N, S, n;
+	double *c, *dlaw, *hcap;     /* per segment */
+	double *aux;                 /* per segment: the law's prepare(), or NULL */
+	double *G, *dG, *Q, *Ht;     /* per segment, at the last evaluation */
+	double hr;                   /* common inflow hematocrit or NAN */
+	double lambda;               /* continuation in the phase separation, 1 */
+	int status;                  /* first failure inside a callback */
+	/* Jacobian pattern, CSR. */
+	sunindextype *rowptr, *colidx;
+	size_t nnz;
+	/* Node-rule workspace. */
+	size_t maxK;
+	struct dual *tmp, *out;
+	double *pool;
+	unsigned char *isout;
+	size_t *olist;
+	struct pkey *order;
+	/* SUNDIALS objects. */
+	SUNContext ctx;
+	void *kmem, *kfp;
+	N_Vector u, uscale, fscale, constr, h, hscale, gx, gb;
+	SUNMatrix J;
+	SUNLinearSolver LSK, LSG, LSP;
+	bool use_gmres;              /* GMRES with the block preconditioner (else KLU) */
+	/* The pressure Laplacian (fixed point, preconditioner). */
+	struct hct_laplace *lap;
+	double *nb, *npbc;           /* per node: right-hand side, pressures */
+	/* Block preconditioner: hematocrit rows by node, in flow order. */
+	double shift;                /* added to the hematocrit diagonal */
+	size_t *gptr, *gseg, *gmark; /* outflow groups: node order, segments */
+	double *gmat, *grhs;         /* dense block of one group */
+	double *ptmp;                /* n scratch */
+	long lin_iters;
+	double *sens;
+	/* Results. */
+	double *p_out, *q_out, *hd_out, *ht_out, *eta_out;
+	bool have_solution;
+	double qscale, pscale;
+	long fp_evals;
+	bool plain_split;            /* sweep: the split at fixed flows (fallback) */
+	bool cg_refactor;            /* the last CG failed: factor next time */
+	long factorisations, cg_iters; /* of the Laplacian, in the fixed point */
+	/* The fixed point's local relaxation of stalled spots (netrelax.c):
+	 * the watch, and the region, allocated at the first stall. */
+	bool stalled;                /* the watch stopped KINSOL */
+	double st_ref;               /* largest change when progress was last seen */
+	long st_since;               /* evaluations since */
+	double *st_H;                /* S: the iterate where it stalled */
+	unsigned char *r_seed;       /* S: the segments of every stall so far */
+	bool r_active;               /* the region is built: eliminated in G */
+	long r_radius;               /* its radius (opts.relax_radius and up) */
+	struct hct_subptc *sub;
+	long *rdist;                 /* N: graph distance from the stall, or -1 */
+	long *rcomp;                 /* N: connected part of the region, or -1 */
+	size_t *rnode, *rtmp;        /* N: nodes of the region, by part */
+	size_t nrall;
+	size_t *ridx;                /* n: the region's unknowns, by part */
+	unsigned char *rshift;       /* n: hematocrit unknown (pseudo-time) */
+	size_t nridx;
+	size_t *rseg;                /* S: segments whose flows it needs, by part */
+	size_t nrseg;
+	unsigned char *rmark;        /* S: bit 1 an unknown, bit 2 in rseg */
+	/* Part c: nodes rnode[cnode[c]..cnode[c+1]), the first cin[c] within
+	 * the radius; unknowns ridx[cidx[c]..], flows rseg[cseg[c]..]; its
+	 * pseudo-time step cdt[c].  Parts share no unknown and no row. */
+	size_t ncomp, ccap;
+	size_t *cnode, *cin, *cidx, *cseg;
+	double *cdt;
+	long relax_solves, relax_steps, relax_converged;
+	char kinmsg[512];
+};
+
+/* ---- network_solve.c ------------------------------------------------------ */
+
+/* G, dG, Q and H_t of segment k at (p, H). */
+int hct_netsolver_eval_flow(struct hct_netsolver *s, size_t k, const double *p, const double *H);
+/* The residual row of node i (flows current). */
+double hct_netsolver_res_node(const struct hct_netsolver *s, size_t i, const double *p);
+/* The rows of the outflows of node i, H_t - rule_i(t) (flows current). */
+int hct_netsolver_res_rules(struct hct_netsolver *s, size_t i, const double *H, double *F);
+/* Row i of the Jacobian, added into val (flows current). */
+void hct_netsolver_jac_node(struct hct_netsolver *s, size_t i, const double *p, double *val);
+/* The rows of the outflows of node i, added into val; dF/dhr into dhr
+ * (may be NULL). */
+int hct_netsolver_jac_rules(struct hct_netsolver *s, size_t i, const double *p, const double *H,
+			    double *val, double *dhr);
+/* The linear flow problem at the viscosities of H (a new factorisation). */
+int hct_netsolver_solve_pressure(struct hct_netsolver *s, const double *H, double *p);
+/* A failure inside a KINSOL callback: kept in s->status, -1 for KINSOL. */
+int hct_netsolver_cb_status(struct hct_netsolver *s, int st);
+
+/* ---- netrelax.c ----------------------------------------------------------- */
+
+/* After each evaluation H -> g of the fixed point: true to stop it
+ * (stalled: s->stalled, the iterate in s->st_H; or out of memory, with
+ * s->status set). */
+bool hct_netrelax_watch(struct hct_netsolver *s, const double *H, const double *g);
+/* Relax the region, grown by the stall at s->st_H; the result into s->h. */
+int hct_netrelax_run(struct hct_netsolver *s);
+/* The region eliminated from the fixed point's map G(Hin): solved at the
+ * pressures in u, the region's hematocrits into g. */
+int hct_netrelax_eliminate(struct hct_netsolver *s, const double *Hin, double *u, double *g);
+/* No region: the next solve starts without one. */
+void hct_netrelax_reset(struct hct_netsolver *s);
+/* Free what the relaxation allocated. */
+void hct_netrelax_free(struct hct_netsolver *s);
+
+#endif
