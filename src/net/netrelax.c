@@ -51,6 +51,7 @@
 #define RELAX_WINDOW 10
 #define RELAX_MAXBAD 1024
 #define RELAX_MAXSTEPS 100
+#define RELAX_MINSTEPS 5
 
 static int relax_region(struct hct_netsolver *s);
 static void relax_region_clear(struct hct_netsolver *s);
@@ -161,9 +162,13 @@ static int relax_parts(struct hct_netsolver *s, size_t n)
 		*a[j] = p;
 	}
 	double *d = realloc(s->cdt, (n + 1) * sizeof *d);
-	if (!d)
+	if (d)
+		s->cdt = d;
+	int *b = realloc(s->cmax, (n + 1) * sizeof *b);
+	if (b)
+		s->cmax = b;
+	if (!d || !b)
 		return hct_error(HCT_ENOMEM, "out of memory for the local relaxation");
-	s->cdt = d;
 	s->ccap = n;
 	return HCT_OK;
 }
@@ -249,6 +254,7 @@ static int relax_region(struct hct_netsolver *s)
 		s->cidx[c] = s->nridx;
 		s->cseg[c] = s->nrseg;
 		s->cdt[c] = 1;
+		s->cmax[c] = RELAX_MAXSTEPS;
 		for (size_t r = s->cnode[c]; r < s->cnode[c] + s->cin[c]; r++) {
 			s->ridx[s->nridx] = s->rnode[r];
 			s->rshift[s->nridx++] = 0;
@@ -363,7 +369,7 @@ static int relax_solve(struct hct_netsolver *s, double *u, bool warm, bool *all)
 	for (size_t c = 0; c < s->ncomp; c++) {
 		const struct hct_subptc_opts o = {
 			.dt0 = warm ? s->cdt[c] : 1, .dt_min = 1, .tol = s->o.tol,
-			.maxsteps = RELAX_MAXSTEPS};
+			.maxsteps = warm ? s->cmax[c] : RELAX_MAXSTEPS};
 		struct hct_subptc_stats rs;
 		pt.c = c;
 		int st = hct_subptc_solve(s->sub, &pb, s->ridx + s->cidx[c], s->rshift + s->cidx[c],
@@ -371,6 +377,13 @@ static int relax_solve(struct hct_netsolver *s, double *u, bool warm, bool *all)
 		s->relax_steps += rs.steps;
 		s->cdt[c] = rs.dt;
 		*all = *all && rs.converged;
+		/* A part that does not reach the tolerance (its surroundings
+		 * admit no steady state of it near the last) gets half the
+		 * steps next time, down to RELAX_MINSTEPS: it still moves
+		 * towards one, but no longer costs 100 steps an evaluation. */
+		if (warm)
+			s->cmax[c] = rs.converged ? RELAX_MAXSTEPS
+				   : s->cmax[c] / 2 > RELAX_MINSTEPS ? s->cmax[c] / 2 : RELAX_MINSTEPS;
 		/* A step into a law's domain error or a singular block ends
 		 * the part's relaxation at its best iterate, which the fixed
 		 * point takes up. */
@@ -443,6 +456,7 @@ void hct_netrelax_free(struct hct_netsolver *s)
 	free(s->cidx);
 	free(s->cseg);
 	free(s->cdt);
+	free(s->cmax);
 	free(s->ridx);
 	free(s->rshift);
 	free(s->rseg);

@@ -98,10 +98,12 @@ struct hct_netsolver {
 	unsigned char *rmark;        /* S: bit 1 an unknown, bit 2 in rseg */
 	/* Part c: nodes rnode[cnode[c]..cnode[c+1]), the first cin[c] within
 	 * the radius; unknowns ridx[cidx[c]..], flows rseg[cseg[c]..]; its
-	 * pseudo-time step cdt[c].  Parts share no unknown and no row. */
+	 * pseudo-time step cdt[c] and step budget cmax[c].  Parts share no
+	 * unknown and no row. */
 	size_t ncomp, ccap;
 	size_t *cnode, *cin, *cidx, *cseg;
 	double *cdt;
+	int *cmax;
 	long relax_solves, relax_steps, relax_converged;
 	char kinmsg[512];
 };
