@@ -253,10 +253,13 @@ static void test_mesh_relaxation(void **state)
 		assert_rel(s.rbc_in, s.rbc_out, 1e-10);
 		for (size_t k = 0; k < net.nseg; k++)
 			assert_true(s.hd[k] >= 0 && s.hd[k] < 1);
-		if (on)
+		if (on) {
 			assert_true(s.relax_solves >= 1 && s.relax_converged >= 1 &&
 				    s.relax_steps >= s.relax_solves);
-		else
+			/* a fixed point of the map with the region eliminated is
+			 * a solution of the whole system: Newton from it stops */
+			same_equations(&net, o, &s, 1e-8);
+		} else
 			assert_true(s.relax_solves == 0 && s.relax_steps == 0);
 		iters[on] = s.fp_iters;
 		hct_netsolver_free(sv);
