@@ -232,12 +232,21 @@ int hct_subptc_solve(struct hct_subptc *w, const struct hct_subptc_problem *pb,
 				w->Ax[w->diag[a]] += 1 / dt;
 			w->rhs[a] = -w->F[idx[a]];
 		}
-		if (num)
-			klu_free_numeric(&num, &common);
-		if (!(num = klu_factor(w->Ap, w->Ai, w->Ax, sym, &common)) ||
-		    common.status != KLU_OK ||
-		    !klu_tsolve(sym, num, (int)m, 1, w->rhs, &common))
-			break;  /* singular: the best iterate stands */
+		/* A new step keeps the last pivot order (klu_refactor) while
+		 * the pivots stay sound: reciprocal condition above 1e-8 by
+		 * klu_rcond; else, or if it fails, a fresh factorisation. */
+		bool ok = num && klu_refactor(w->Ap, w->Ai, w->Ax, sym, num, &common) &&
+			  common.status == KLU_OK && klu_rcond(sym, num, &common) &&
+			  common.rcond > 1e-8;
+		if (!ok) {
+			if (num)
+				klu_free_numeric(&num, &common);
+			if (!(num = klu_factor(w->Ap, w->Ai, w->Ax, sym, &common)) ||
+			    common.status != KLU_OK)
+				break;  /* singular: the best iterate stands */
+		}
+		if (!klu_tsolve(sym, num, (int)m, 1, w->rhs, &common))
+			break;
 		for (size_t a = 0; a < m; a++)
 			u[idx[a]] += w->rhs[a];
 		stats->steps++;
