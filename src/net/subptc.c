@@ -4,9 +4,11 @@
  * The block J_RR is gathered from the caller's CSR rows into a local CSR
  * matrix, which KLU takes as the CSC matrix of J_RR^T: klu_tsolve then
  * solves with J_RR itself, with no transpose built.  The symbolic
- * analysis is done once per subset (its pattern is the caller's, fixed);
- * the numeric factorisation every step, since the values change sign
- * where a flow reverses and old pivots would not do.
+ * analysis is done once per subset, at its first step (its pattern is
+ * the caller's, fixed; a subset already solved needs none); the numeric
+ * factorisation of later steps reuses the pivot order while its
+ * reciprocal condition stays above 1e-8, since the values change, and
+ * change sign where a flow reverses.
  */
 #include "net/subptc.h"
 #include "core/status.h"
