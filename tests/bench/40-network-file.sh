@@ -2,7 +2,9 @@
 # mesentery solve (median of 11), KLU against GMRES, accuracy against time
 # (solver tolerance against the flow error relative to a 1e-12 solve), and
 # a scaling table of honeycomb meshes with Pries 2005 phase separation
-# (iterations, time, peak memory).  HCT_BENCH_BIG=1 adds 1e6 segments.
+# (iterations, time, peak memory), and the fixed point with and without
+# its local relaxation.  HCT_BENCH_BIG=1 adds three meshes of 1e5
+# segments with phase separation and 1e6 without.
 set -e
 . "$(dirname "$0")/timing.inc"
 N="$HCT_BIN/hct-network"
@@ -66,6 +68,24 @@ for spec in $sizes; do
 	printf '%9s %4s %4s %9s %6s %5s %6s %5s %8s %8s %7.0f  %s%s\n' $nseg $seed $dmin \
 		$((nseg + nodes)) $newton $ptc $fp "${relax:-0}" $1 $secs $(echo "$2 / 1024" | bc -l) \
 		$ps "${method:+, $method}"
+done
+
+# The fixed point's local relaxation of stalled spots against none
+# (--relax-radius 0, the solver without it), on two meshes where the
+# fixed point stalls.
+echo "== the fixed point with and without its local relaxation (--method fixedpoint)"
+printf '%9s %4s %4s %6s %6s %5s %7s %8s\n' segments seed dmin radius fp relax steps solve_s
+for spec in 3000:6:6 10000:2:10; do
+	set -- $(echo "$spec" | tr : ' ')
+	for r in 4 0; do
+		"$N" --generate mesh --segments $1 --seed $2 --dmin $3 --dmax 30 --method fixedpoint \
+			--relax-radius $r --solve >"$TMP/m"
+		line=$(solve_line "$TMP/m")
+		fp=$(echo "$line" | sed 's/.*, \([0-9]*\) fixed-point.*/\1/')
+		secs=$(echo "$line" | sed 's/.*iterations, \([0-9.e+-]*\) s$/\1/')
+		set -- $1 $2 $3 $(sed -n 's/^# fixed point: .*; \([0-9]*\) local relaxations.*, \([0-9]*\) pseudo-transient steps in them$/\1 \2/p' "$TMP/m")
+		printf '%9s %4s %4s %6s %6s %5s %7s %8s\n' $1 $2 $3 $r $fp $4 $5 $secs
+	done
 done
 
 echo "== the pressure Laplacian (CHOLMOD, simplicial, nested dissection), medians of 7"
