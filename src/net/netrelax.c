@@ -42,6 +42,7 @@
  * took 31-99.
  */
 #include "net/netsolver_impl.h"
+#include "core/mem.h"
 #include "core/status.h"
 
 #include <math.h>
@@ -152,23 +153,17 @@ bool hct_netrelax_watch(struct hct_netsolver *s, const double *H, const double *
 /* Room for n parts. */
 static int relax_parts(struct hct_netsolver *s, size_t n)
 {
+	static const char what[] = "the local relaxation";
+	int st;
 	if (n <= s->ccap)
 		return HCT_OK;
-	size_t **a[4] = {&s->cnode, &s->cin, &s->cidx, &s->cseg};
-	for (int j = 0; j < 4; j++) {
-		size_t *p = realloc(*a[j], (n + 1) * sizeof *p);
-		if (!p)
-			return hct_error(HCT_ENOMEM, "out of memory for the local relaxation");
-		*a[j] = p;
-	}
-	double *d = realloc(s->cdt, (n + 1) * sizeof *d);
-	if (d)
-		s->cdt = d;
-	int *b = realloc(s->cmax, (n + 1) * sizeof *b);
-	if (b)
-		s->cmax = b;
-	if (!d || !b)
-		return hct_error(HCT_ENOMEM, "out of memory for the local relaxation");
+	if ((st = hct_mem_resize((void **)&s->cnode, n + 1, sizeof *s->cnode, what)) ||
+	    (st = hct_mem_resize((void **)&s->cin, n + 1, sizeof *s->cin, what)) ||
+	    (st = hct_mem_resize((void **)&s->cidx, n + 1, sizeof *s->cidx, what)) ||
+	    (st = hct_mem_resize((void **)&s->cseg, n + 1, sizeof *s->cseg, what)) ||
+	    (st = hct_mem_resize((void **)&s->cdt, n + 1, sizeof *s->cdt, what)) ||
+	    (st = hct_mem_resize((void **)&s->cmax, n + 1, sizeof *s->cmax, what)))
+		return st;
 	s->ccap = n;
 	return HCT_OK;
 }

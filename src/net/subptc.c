@@ -11,6 +11,7 @@
  * change sign where a flow reverses.
  */
 #include "net/subptc.h"
+#include "core/mem.h"
 #include "core/status.h"
 
 #include <suitesparse/klu.h>
@@ -77,35 +78,21 @@ void hct_subptc_free(struct hct_subptc *w)
 /* Buffers for m unknowns and e entries. */
 static int reserve(struct hct_subptc *w, size_t m, size_t e)
 {
+	static const char what[] = "the local relaxation";
+	int st = HCT_OK;
 	if (m > w->cap) {
-		int *ap = realloc(w->Ap, (m + 1) * sizeof *ap);
-		if (ap)
-			w->Ap = ap;
-		int *dg = realloc(w->diag, m * sizeof *dg);
-		if (dg)
-			w->diag = dg;
-		double *r = realloc(w->rhs, m * sizeof *r);
-		if (r)
-			w->rhs = r;
-		double *b = realloc(w->best, m * sizeof *b);
-		if (b)
-			w->best = b;
-		if (!ap || !dg || !r || !b)
-			return hct_error(HCT_ENOMEM, "out of memory for the local relaxation");
+		if ((st = hct_mem_resize((void **)&w->Ap, m + 1, sizeof *w->Ap, what)) ||
+		    (st = hct_mem_resize((void **)&w->diag, m, sizeof *w->diag, what)) ||
+		    (st = hct_mem_resize((void **)&w->rhs, m, sizeof *w->rhs, what)) ||
+		    (st = hct_mem_resize((void **)&w->best, m, sizeof *w->best, what)))
+			return st;
 		w->cap = m;
 	}
 	if (e > w->ecap) {
-		int *ai = realloc(w->Ai, e * sizeof *ai);
-		if (ai)
-			w->Ai = ai;
-		size_t *sr = realloc(w->src, e * sizeof *sr);
-		if (sr)
-			w->src = sr;
-		double *ax = realloc(w->Ax, e * sizeof *ax);
-		if (ax)
-			w->Ax = ax;
-		if (!ai || !sr || !ax)
-			return hct_error(HCT_ENOMEM, "out of memory for the local relaxation");
+		if ((st = hct_mem_resize((void **)&w->Ai, e, sizeof *w->Ai, what)) ||
+		    (st = hct_mem_resize((void **)&w->src, e, sizeof *w->src, what)) ||
+		    (st = hct_mem_resize((void **)&w->Ax, e, sizeof *w->Ax, what)))
+			return st;
 		w->ecap = e;
 	}
 	return HCT_OK;

@@ -5,10 +5,12 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/mem.h"
 #include "core/parse.h"
 #include "core/status.h"
 #include "core/table.h"
@@ -177,12 +179,30 @@ static void test_status(void **state)
 	assert_string_equal(hct_errmsg(), "");
 }
 
+/* Arrays resized in place: contents kept; an overflowing size refused
+ * with the array untouched. */
+static void test_resize(void **state)
+{
+	int *a = NULL;
+	assert_ok(hct_mem_resize((void **)&a, 3, sizeof *a, "test"));
+	a[0] = 1, a[1] = 2, a[2] = 3;
+	assert_ok(hct_mem_resize((void **)&a, 1000, sizeof *a, "test"));
+	assert_true(a[0] == 1 && a[1] == 2 && a[2] == 3);
+	int *keep = a;
+	assert_int_equal(hct_mem_resize((void **)&a, SIZE_MAX / 2, sizeof *a, "the test array"),
+			 HCT_ENOMEM);
+	assert_true(a == keep && a[2] == 3);
+	assert_non_null(strstr(hct_errmsg(), "the test array"));
+	free(a);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_numbers), cmocka_unit_test(test_bounds),
 		cmocka_unit_test(test_lists),   cmocka_unit_test(test_table),
 		cmocka_unit_test(test_table_buffered), cmocka_unit_test(test_status),
+		cmocka_unit_test(test_resize),
 	};
 	return cmocka_run_group_tests_name("core", tests, NULL, NULL);
 }
