@@ -128,7 +128,7 @@ bool hct_netrelax_watch(struct hct_netsolver *s, const double *H, const double *
 			nnew++;
 		}
 	const long r0 = s->r_radius;
-	if (!nnew && s->r_active)
+	if (!nnew && hct_netrelax_active(s))
 		s->r_radius = r0 + 2 <= HCT_NETRELAX_MAXRADIUS ? r0 + 2 : r0;
 	if (!nnew && s->r_radius == r0)
 		return false;
@@ -205,7 +205,6 @@ static int relax_region(struct hct_netsolver *s)
 		}
 	}
 	s->nrall = tail;
-	s->r_active = tail > 0;
 	int st = relax_parts(s, tail);
 	if (st)
 		return st;
@@ -278,14 +277,13 @@ static int relax_region(struct hct_netsolver *s)
 
 static void relax_region_clear(struct hct_netsolver *s)
 {
-	if (!s->r_active)
+	if (!hct_netrelax_active(s))
 		return;
 	for (size_t r = 0; r < s->nrall; r++)
 		s->rdist[s->rnode[r]] = s->rcomp[s->rnode[r]] = -1;
 	for (size_t q = 0; q < s->nrseg; q++)
 		s->rmark[s->rseg[q]] = 0;
 	s->nrall = s->nridx = s->nrseg = s->ncomp = 0;
-	s->r_active = false;
 }
 
 /* Contract in netsolver_impl.h. */

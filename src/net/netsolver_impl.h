@@ -83,13 +83,12 @@ struct hct_netsolver {
 	long st_since;               /* evaluations since */
 	double *st_H;                /* S: the iterate where it stalled */
 	unsigned char *r_seed;       /* S: the segments of every stall so far */
-	bool r_active;               /* the region is built: eliminated in G */
 	long r_radius;               /* its radius (opts.relax_radius and up) */
 	struct hct_subptc *sub;
 	long *rdist;                 /* N: graph distance from the stall, or -1 */
 	long *rcomp;                 /* N: connected part of the region, or -1 */
 	size_t *rnode, *rtmp;        /* N: nodes of the region, by part */
-	size_t nrall;
+	size_t nrall;                /* 0: no region (none is eliminated in G) */
 	size_t *ridx;                /* n: the region's unknowns, by part */
 	unsigned char *rshift;       /* n: hematocrit unknown (pseudo-time) */
 	size_t nridx;
@@ -140,6 +139,11 @@ int hct_netrelax_run(struct hct_netsolver *s);
 int hct_netrelax_eliminate(struct hct_netsolver *s, const double *Hin, double *u, double *g);
 /* No region: the next solve starts without one. */
 void hct_netrelax_reset(struct hct_netsolver *s);
+/* A region is built, and eliminated in every evaluation. */
+static inline bool hct_netrelax_active(const struct hct_netsolver *s)
+{
+	return s->nrall > 0;
+}
 /* Free what the relaxation allocated. */
 void hct_netrelax_free(struct hct_netsolver *s);
 

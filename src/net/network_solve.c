@@ -237,6 +237,15 @@ static double hbc_of(const struct hct_netsolver *s, size_t i)
 	return isnan(s->hr) ? s->net->node[i].hd : s->hr;
 }
 
+/* Segment t leaves node i at the current flows: the rule of i writes
+ * its row.  A segment with Q = 0 leaves its from-node. */
+static bool leaves(const struct hct_netsolver *s, size_t i, size_t t)
+{
+	bool from = s->net->seg[t].from == i;
+	double f = from ? s->Q[t] : -s->Q[t];
+	return f > 0 || (f == 0 && from);
+}
+
 /* The hematocrit rule of node i: s->out[k] for every incident segment k
  * with s->isout[k] set, with gradients over the 2 deg + 1 local variables
  * (|Q| of segment k at 2k, its H at 2k+1, the boundary hematocrit at
@@ -257,9 +266,7 @@ static int node_rule(struct hct_netsolver *s, size_t i, const double *H, bool gr
 
 	for (size_t k = 0; k < deg; k++) {
 		size_t t = net->adj[b0 + k];
-		bool from = net->seg[t].from == i;
-		double f = from ? s->Q[t] : -s->Q[t];
-		s->isout[k] = f > 0 || (f == 0 && from);
+		s->isout[k] = leaves(s, i, t);
 		if (s->isout[k])
 			s->olist[m++] = k;
 		else {
@@ -734,10 +741,7 @@ static int prec_setup(struct hct_netsolver *s, const double *u, double shift)
 		s->gptr[r] = m;
 		for (size_t k = net->adj_ptr[i]; k < net->adj_ptr[i + 1]; k++) {
 			size_t t = net->adj[k];
-			/* the node whose rule writes row t (as in node_rule) */
-			bool from = net->seg[t].from == i;
-			double f = from ? s->Q[t] : -s->Q[t];
-			if (f > 0 || (f == 0 && from))
+			if (leaves(s, i, t))  /* node i's rule writes row t */
 				s->gseg[m++] = t;
 		}
 	}
@@ -1063,12 +1067,8 @@ static size_t nout_of(const struct hct_netsolver *s, size_t i)
 {
 	const struct hct_network *net = s->net;
 	size_t m = 0;
-	for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++) {
-		size_t t = net->adj[b];
-		bool from = net->seg[t].from == i;
-		double f = from ? s->Q[t] : -s->Q[t];
-		m += f > 0 || (f == 0 && from);
-	}
+	for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++)
+		m += leaves(s, i, net->adj[b]);
 	return m;
 }
 
@@ -1121,7 +1121,7 @@ static int kin_fp(N_Vector hv, N_Vector gv, void *data)
 	for (size_t k = 0; k < s->S; k++)
 		s->Q[k] = s->G[k] * (u[s->net->seg[k].from] - u[s->net->seg[k].to]);
 	memcpy(g, H, s->S * sizeof *g);
-	if ((st = sweep(s, u, g)) || (s->r_active && (st = hct_netrelax_eliminate(s, H, u, g))))
+	if ((st = sweep(s, u, g)) || (hct_netrelax_active(s) && (st = hct_netrelax_eliminate(s, H, u, g))))
 		return hct_netsolver_cb_status(s, st);
 	if (s->o.relax_radius > 0 && s->o.phasesep != HCT_PHASESEP_NONE && hct_netrelax_watch(s, H, g))
 		return -1;  /* stalled (or out of memory: s->status) */
