@@ -16,6 +16,7 @@
 #include "net/network_solve.h"
 #include "rheo/pries.h"
 #include "../testutil.h"
+#include "../nettest.h"
 
 static void test_relaxation_small(void **state)
 {
@@ -23,8 +24,8 @@ static void test_relaxation_small(void **state)
 	struct hct_pries_params pp = hct_pries_default();
 	struct hct_netsolve_opts o = hct_netsolve_default();
 	struct hct_network net;
-	struct hct_netsolver *sv, *sn;
-	struct hct_netsol s, n;
+	struct hct_netsolver *sv;
+	struct hct_netsol s;
 	g.segments = 1000;
 	g.dmin = 6;
 	g.seed = 3;
@@ -41,17 +42,9 @@ static void test_relaxation_small(void **state)
 	assert_rel(s.rbc_in, s.rbc_out, 1e-10);
 	for (size_t k = 0; k < net.nseg; k++)
 		assert_true(s.hd[k] >= 0 && s.hd[k] < 1);
+	check_conservation(&net, &s, 0, 1e-9);
 	/* Newton from it stops at once, on the same solution */
-	o.method = HCT_NETSOLVE_NEWTON;
-	assert_ok(hct_netsolver_alloc(&net, &o, &sn));
-	assert_ok(hct_netsolver_guess(sn, s.hd, NAN));
-	assert_ok(hct_netsolver_solve(sn, NAN, &n));
-	assert_true(n.newton_iters <= 2);
-	for (size_t k = 0; k < net.nseg; k++) {
-		assert_close(n.q[k], s.q[k], 1e-8 * s.q_in);
-		assert_close(n.hd[k], s.hd[k], 1e-8);
-	}
-	hct_netsolver_free(sn);
+	same_equations(&net, o, &s, 1e-8);
 	hct_netsolver_free(sv);
 	hct_network_free(&net);
 }
