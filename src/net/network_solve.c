@@ -69,6 +69,14 @@
  * step (fixed_point). */
 #define FP_HANDOVER 1e-6
 #define FP_NEWTON_MAXITER 10
+/* The forcing term of that Newton's GMRES: a constant relative tolerance,
+ * since it starts in the quadratic basin, where Eisenstat and Walker's
+ * first choice (KINSOL's default) starts loose and takes four steps.
+ * 1e5-segment honeycombs, seeds 1, 2, 3 (measured, time of the Newton):
+ * the default 4, 4, 4 steps, 1.78, 1.25, 2.13 s; 1e-2: 2, 2, 2 steps,
+ * 1.23, 0.83, 1.45 s; 1e-4: 2, 1, 1 steps, 1.48, 0.75, 1.54 s; 1e-6:
+ * 1, 1 steps, 1.54, 1.01 s (seeds 1, 2). */
+#define FP_NEWTON_ETA 1e-2
 
 /* Above this many unknowns KLU orders by nested dissection, below by AMD
  * (METIS costs more than it saves: the rat mesentery's 2.2e3 unknowns,
@@ -1797,7 +1805,11 @@ static int fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok
 		if (!save)
 			return hct_error(HCT_ENOMEM, "out of memory for the fixed point");
 		memcpy(save, u, s->n * sizeof *save);
-		if (!(st = newton_ok(s, sol, s->o.tol, FP_NEWTON_MAXITER, ok)) && !*ok) {
+		KINSetEtaForm(s->kmem, KIN_ETACONSTANT);
+		KINSetEtaConstValue(s->kmem, FP_NEWTON_ETA);
+		st = newton_ok(s, sol, s->o.tol, FP_NEWTON_MAXITER, ok);
+		KINSetEtaForm(s->kmem, KIN_ETACHOICE1);
+		if (!st && !*ok) {
 			memcpy(u, save, s->n * sizeof *save);
 			if (!(st = eval_flows(s, u, u + s->N))) {
 				set_scales(s);
