@@ -6,12 +6,19 @@
  * segment knows where its conductance goes (its off-diagonal entry, or
  * the free end's right-hand side when the other end is a pressure node),
  * so assembly is one pass over the segments with no search.
- */
+ *
+ * Indices are int (CHOLMOD's int interface): the factor's solves are
+ * memory-bound, and 4-byte row indices make them faster than the long
+ * interface's 8-byte ones (1e5-segment honeycomb, bench_laplace, one run
+ * of both: a solve 3.67 -> 2.75 ms, a factorisation 50.7 -> 46.2 ms; the
+ * same factor and results to the bit).  The size of A is checked against
+ * INT_MAX, and the analysis reports a factor that would not fit. */
 #include "net/laplace.h"
 #include "core/status.h"
 
 #include <suitesparse/cholmod.h>
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,9 +26,9 @@
 struct hct_laplace {
 	const struct hct_network *net;
 	size_t N, S, nf;
-	SuiteSparse_long *fidx;  /* free index of each node, -1 at pressure nodes */
-	SuiteSparse_long *opos;  /* value position of each segment's entry, or -1 */
-	SuiteSparse_long *dpos;  /* value position of each free node's diagonal */
+	int *fidx;               /* free index of each node, -1 at pressure nodes */
+	int *opos;               /* value position of each segment's entry, or -1 */
+	int *dpos;               /* value position of each free node's diagonal */
 	cholmod_common c;
 	cholmod_sparse *A;
 	cholmod_factor *F;
@@ -32,9 +39,9 @@ struct hct_laplace {
 	bool started, factored;
 };
 
-static int cmp_long(const void *a, const void *b)
+static int cmp_int(const void *a, const void *b)
 {
-	SuiteSparse_long x = *(const SuiteSparse_long *)a, y = *(const SuiteSparse_long *)b;
+	int x = *(const int *)a, y = *(const int *)b;
 	return (x > y) - (x < y);
 }
 
@@ -43,13 +50,13 @@ void hct_laplace_free(struct hct_laplace *L)
 	if (!L)
 		return;
 	if (L->started) {
-		cholmod_l_free_sparse(&L->A, &L->c);
-		cholmod_l_free_factor(&L->F, &L->c);
-		cholmod_l_free_dense(&L->B, &L->c);
-		cholmod_l_free_dense(&L->X, &L->c);
-		cholmod_l_free_dense(&L->Y, &L->c);
-		cholmod_l_free_dense(&L->E, &L->c);
-		cholmod_l_finish(&L->c);
+		cholmod_free_sparse(&L->A, &L->c);
+		cholmod_free_factor(&L->F, &L->c);
+		cholmod_free_dense(&L->B, &L->c);
+		cholmod_free_dense(&L->X, &L->c);
+		cholmod_free_dense(&L->Y, &L->c);
+		cholmod_free_dense(&L->E, &L->c);
+		cholmod_finish(&L->c);
 	}
 	free(L->fidx);
 	free(L->opos);
@@ -68,36 +75,36 @@ static size_t other(const struct hct_network *net, size_t t, size_t i)
 static int build(struct hct_laplace *L)
 {
 	const struct hct_network *net = L->net;
-	SuiteSparse_long *Ap = L->A->p, *Ai = L->A->i;
-	SuiteSparse_long nz = 0;
+	int *Ap = L->A->p, *Ai = L->A->i;
+	int nz = 0;
 	for (size_t i = 0; i < L->N; i++) {
-		SuiteSparse_long j = L->fidx[i];
+		int j = L->fidx[i];
 		if (j < 0)
 			continue;
 		Ap[j] = nz;
 		L->dpos[j] = nz;
 		Ai[nz++] = j;
-		SuiteSparse_long start = nz;
+		int start = nz;
 		for (size_t k = net->adj_ptr[i]; k < net->adj_ptr[i + 1]; k++) {
-			SuiteSparse_long r = L->fidx[other(net, net->adj[k], i)];
+			int r = L->fidx[other(net, net->adj[k], i)];
 			if (r > j)
 				Ai[nz++] = r;
 		}
-		qsort(Ai + start, (size_t)(nz - start), sizeof *Ai, cmp_long);
-		SuiteSparse_long w = start;  /* parallel segments: one entry */
-		for (SuiteSparse_long q = start; q < nz; q++)
+		qsort(Ai + start, (size_t)(nz - start), sizeof *Ai, cmp_int);
+		int w = start;  /* parallel segments: one entry */
+		for (int q = start; q < nz; q++)
 			if (q == start || Ai[q] != Ai[w - 1])
 				Ai[w++] = Ai[q];
 		nz = w;
 	}
 	Ap[L->nf] = nz;
 	for (size_t t = 0; t < L->S; t++) {
-		SuiteSparse_long a = L->fidx[net->seg[t].from], b = L->fidx[net->seg[t].to];
+		int a = L->fidx[net->seg[t].from], b = L->fidx[net->seg[t].to];
 		L->opos[t] = -1;
 		if (a < 0 || b < 0)
 			continue;
-		SuiteSparse_long col = a < b ? a : b, row = a < b ? b : a;
-		for (SuiteSparse_long q = Ap[col] + 1; q < Ap[col + 1]; q++)
+		int col = a < b ? a : b, row = a < b ? b : a;
+		for (int q = Ap[col] + 1; q < Ap[col + 1]; q++)
 			if (Ai[q] == row) {
 				L->opos[t] = q;
 				break;
@@ -127,16 +134,21 @@ int hct_laplace_alloc(const struct hct_network *net, struct hct_laplace **out)
 		hct_laplace_free(L);
 		return hct_error(HCT_ENOMEM, "out of memory for the pressure Laplacian");
 	}
+	if (L->N > INT_MAX || L->S > INT_MAX || L->N + L->S > INT_MAX) {
+		hct_laplace_free(L);
+		return hct_error(HCT_ENOMEM, "pressure Laplacian: %zu nodes and %zu segments "
+				 "exceed CHOLMOD's int indices", net->nnode, net->nseg);
+	}
 	for (size_t i = 0; i < L->N; i++)
-		L->fidx[i] = net->node[i].bc == HCT_BC_PRESSURE ? -1 : (SuiteSparse_long)L->nf++;
-	cholmod_l_start(&L->c);
+		L->fidx[i] = net->node[i].bc == HCT_BC_PRESSURE ? -1 : (int)L->nf++;
+	cholmod_start(&L->c);
 	L->started = true;
 	/* The library never prints: CHOLMOD reports through c.status. */
 	L->c.print = 0;
 	L->c.error_handler = NULL;
 	size_t nf = L->nf ? L->nf : 1, nzmax = L->nf + L->S;
-	L->A = cholmod_l_allocate_sparse(nf, nf, nzmax ? nzmax : 1, 1, 1, -1, CHOLMOD_REAL, &L->c);
-	L->B = cholmod_l_zeros(nf, 1, CHOLMOD_REAL, &L->c);
+	L->A = cholmod_allocate_sparse(nf, nf, nzmax ? nzmax : 1, 1, 1, -1, CHOLMOD_REAL, &L->c);
+	L->B = cholmod_zeros(nf, 1, CHOLMOD_REAL, &L->c);
 	if (!L->A || !L->B) {
 		hct_laplace_free(L);
 		return hct_error(HCT_ENOMEM, "out of memory for the pressure Laplacian (%zu free "
@@ -154,10 +166,10 @@ int hct_laplace_alloc(const struct hct_network *net, struct hct_laplace **out)
 	L->c.supernodal = CHOLMOD_SIMPLICIAL;
 	L->c.nmethods = 1;
 	L->c.method[0].ordering = CHOLMOD_NESDIS;
-	L->F = cholmod_l_analyze(L->A, &L->c);
+	L->F = cholmod_analyze(L->A, &L->c);
 	if (!L->F && L->c.status == CHOLMOD_INVALID) {
 		L->c.method[0].ordering = CHOLMOD_AMD;
-		L->F = cholmod_l_analyze(L->A, &L->c);
+		L->F = cholmod_analyze(L->A, &L->c);
 	}
 	if (!L->F) {
 		int cs = L->c.status;
@@ -179,13 +191,13 @@ int hct_laplace_factor(struct hct_laplace *L, const double *G)
 	if (L->nf == 0)
 		return L->factored = true, HCT_OK;
 	double *Ax = L->A->x;
-	memset(Ax, 0, (size_t)((SuiteSparse_long *)L->A->p)[L->nf] * sizeof *Ax);
+	memset(Ax, 0, (size_t)((int *)L->A->p)[L->nf] * sizeof *Ax);
 	for (size_t t = 0; t < L->S; t++) {
 		double g = G[t];
 		if (!(g > 0) || !isfinite(g))
 			return hct_error(HCT_EUNSTABLE, "pressure Laplacian: segment %ld has "
 					 "conductance %g", net->seg[t].id, g);
-		SuiteSparse_long a = L->fidx[net->seg[t].from], b = L->fidx[net->seg[t].to];
+		int a = L->fidx[net->seg[t].from], b = L->fidx[net->seg[t].to];
 		if (a >= 0)
 			Ax[L->dpos[a]] += g;
 		if (b >= 0)
@@ -193,7 +205,7 @@ int hct_laplace_factor(struct hct_laplace *L, const double *G)
 		if (L->opos[t] >= 0)
 			Ax[L->opos[t]] -= g;
 	}
-	if (!cholmod_l_factorize(L->A, L->F, &L->c) || L->c.status != CHOLMOD_OK) {
+	if (!cholmod_factorize(L->A, L->F, &L->c) || L->c.status != CHOLMOD_OK) {
 		int st = L->c.status == CHOLMOD_OUT_OF_MEMORY ? HCT_ENOMEM : HCT_EUNSTABLE;
 		return hct_error(st, "CHOLMOD: the pressure Laplacian is not positive definite "
 				 "(status %d, column %ld)", L->c.status, (long)L->F->minor);
@@ -215,7 +227,7 @@ static void reduced_rhs(const struct hct_laplace *L, const double *G, const doub
 			p[i] = pbc[i];
 	}
 	for (size_t t = 0; t < L->S; t++) {
-		SuiteSparse_long a = L->fidx[net->seg[t].from], c = L->fidx[net->seg[t].to];
+		int a = L->fidx[net->seg[t].from], c = L->fidx[net->seg[t].to];
 		if (a >= 0 && c < 0)
 			rhs[a] += G[t] * pbc[net->seg[t].to];
 		else if (c >= 0 && a < 0)
@@ -226,7 +238,7 @@ static void reduced_rhs(const struct hct_laplace *L, const double *G, const doub
 /* x = F^-1 L->B (the factor's solve); the result stays in L->X. */
 static int factor_solve(struct hct_laplace *L)
 {
-	if (!cholmod_l_solve2(CHOLMOD_A, L->F, L->B, NULL, &L->X, NULL, &L->Y, &L->E, &L->c))
+	if (!cholmod_solve2(CHOLMOD_A, L->F, L->B, NULL, &L->X, NULL, &L->Y, &L->E, &L->c))
 		return hct_error(L->c.status == CHOLMOD_OUT_OF_MEMORY ? HCT_ENOMEM : HCT_EUNSTABLE,
 				 "CHOLMOD: the pressure solve failed (status %d)", L->c.status);
 	return HCT_OK;
@@ -260,7 +272,7 @@ static void lap_times(const struct hct_laplace *L, const double *G, const double
 	const struct hct_network *net = L->net;
 	memset(y, 0, L->nf * sizeof *y);
 	for (size_t t = 0; t < L->S; t++) {
-		SuiteSparse_long a = L->fidx[net->seg[t].from], c = L->fidx[net->seg[t].to];
+		int a = L->fidx[net->seg[t].from], c = L->fidx[net->seg[t].to];
 		double xa = a >= 0 ? x[a] : 0, xc = c >= 0 ? x[c] : 0, f = G[t] * (xa - xc);
 		if (a >= 0)
 			y[a] += f;
