@@ -730,7 +730,45 @@ static int dense_solve(double *M, double *y, size_t m)
 	return 0;
 }
 
-static int cmp_pkey(const void *a, const void *b);
+static int cmp_pkey(const void *a, const void *b)
+{
+	const struct pkey *x = a, *y = b;
+	if (x->p != y->p)
+		return x->p < y->p ? 1 : -1;  /* decreasing pressure */
+	return (x->i > y->i) - (x->i < y->i);
+}
+
+/* Moves an insertion sort may make, per node, before order_by_pressure
+ * hands over to qsort. */
+#define ORDER_MOVES 4
+
+/* s->order: the nodes by decreasing pressure p (ties by index).  The last
+ * order, at new pressures, is usually sorted or nearly so (the pressures
+ * move little from one evaluation to the next): an insertion sort
+ * repairs it in linear time, and qsort takes over if it is far out.  The
+ * order is total, so the result is the same either way.  Measured at 1e5
+ * segments (seed 3), qsort on every unsorted order was 2 % of the fixed
+ * point. */
+static void order_by_pressure(struct hct_netsolver *s, const double *p)
+{
+	struct pkey *a = s->order;
+	size_t budget = ORDER_MOVES * s->N;
+	for (size_t r = 0; r < s->N; r++)
+		a[r].p = p[a[r].i];
+	for (size_t r = 1; r < s->N; r++) {
+		struct pkey x = a[r];
+		size_t q = r;
+		for (; q > 0 && cmp_pkey(&a[q - 1], &x) > 0; q--) {
+			if (!budget--) {
+				a[q] = x;
+				qsort(a, s->N, sizeof *a, cmp_pkey);
+				return;
+			}
+			a[q] = a[q - 1];
+		}
+		a[q] = x;
+	}
+}
 
 /* After jacobian() at the current iterate: factor A, order the groups. */
 static int prec_setup(struct hct_netsolver *s, const double *u, double shift)
@@ -740,9 +778,7 @@ static int prec_setup(struct hct_netsolver *s, const double *u, double shift)
 	s->shift = shift;
 	if ((st = hct_laplace_factor(s->lap, s->G)))
 		return st;
-	for (size_t r = 0; r < s->N; r++)
-		s->order[r] = (struct pkey){u[r], r};
-	qsort(s->order, s->N, sizeof *s->order, cmp_pkey);
+	order_by_pressure(s, u);
 	size_t m = 0;
 	for (size_t r = 0; r < s->N; r++) {
 		size_t i = s->order[r].i;
@@ -984,14 +1020,6 @@ static int kin_jtimes(N_Vector v, N_Vector jv, N_Vector u, booleantype *new_u, v
 	return 0;
 }
 
-static int cmp_pkey(const void *a, const void *b)
-{
-	const struct pkey *x = a, *y = b;
-	if (x->p != y->p)
-		return x->p < y->p ? 1 : -1;  /* decreasing pressure */
-	return (x->i > y->i) - (x->i < y->i);
-}
-
 /* Apply the node rules at the current flows (s->Q) in the order of
  * decreasing pressure: blood runs downhill, so every inflow of a node has
  * been updated before the node, and one sweep carries the hematocrits
@@ -1084,17 +1112,7 @@ static int sweep(struct hct_netsolver *s, const double *p, double *H)
 {
 	const struct hct_network *net = s->net;
 	int st;
-	/* The last order, at the new pressures, is usually still sorted (the
-	 * pressures move little from one iteration to the next): check it
-	 * before sorting.  The order is total, so the result is the same. */
-	bool sorted = true;
-	for (size_t r = 0; r < s->N; r++) {
-		s->order[r].p = p[s->order[r].i];
-		if (r && sorted && cmp_pkey(&s->order[r - 1], &s->order[r]) > 0)
-			sorted = false;
-	}
-	if (!sorted)
-		qsort(s->order, s->N, sizeof *s->order, cmp_pkey);
+	order_by_pressure(s, p);
 	for (size_t r = 0; r < s->N; r++) {
 		size_t i = s->order[r].i, m;
 		double bin;
