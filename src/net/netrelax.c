@@ -162,7 +162,8 @@ static int relax_parts(struct hct_netsolver *s, size_t n)
 	    (st = hct_mem_resize((void **)&s->cidx, n + 1, sizeof *s->cidx, what)) ||
 	    (st = hct_mem_resize((void **)&s->cseg, n + 1, sizeof *s->cseg, what)) ||
 	    (st = hct_mem_resize((void **)&s->cdt, n + 1, sizeof *s->cdt, what)) ||
-	    (st = hct_mem_resize((void **)&s->cmax, n + 1, sizeof *s->cmax, what)))
+	    (st = hct_mem_resize((void **)&s->cmax, n + 1, sizeof *s->cmax, what)) ||
+	    (st = hct_mem_resize((void **)&s->ckeep, n + 1, sizeof *s->ckeep, what)))
 		return st;
 	s->ccap = n;
 	return HCT_OK;
@@ -249,6 +250,7 @@ static int relax_region(struct hct_netsolver *s)
 		s->cseg[c] = s->nrseg;
 		s->cdt[c] = 1;
 		s->cmax[c] = RELAX_MAXSTEPS;
+		s->ckeep[c] = NULL;
 		for (size_t r = s->cnode[c]; r < s->cnode[c] + s->cin[c]; r++) {
 			s->ridx[s->nridx] = s->rnode[r];
 			s->rshift[s->nridx++] = 0;
@@ -283,6 +285,10 @@ static void relax_region_clear(struct hct_netsolver *s)
 		s->rdist[s->rnode[r]] = s->rcomp[s->rnode[r]] = -1;
 	for (size_t q = 0; q < s->nrseg; q++)
 		s->rmark[s->rseg[q]] = 0;
+	for (size_t c = 0; c < s->ncomp; c++) {
+		hct_subptc_part_free(s->ckeep[c]);
+		s->ckeep[c] = NULL;
+	}
 	s->nrall = s->nridx = s->nrseg = s->ncomp = 0;
 }
 
@@ -362,7 +368,7 @@ static int relax_solve(struct hct_netsolver *s, double *u, bool warm, bool *all)
 	for (size_t c = 0; c < s->ncomp; c++) {
 		const struct hct_subptc_opts o = {
 			.dt0 = warm ? s->cdt[c] : 1, .dt_min = 1, .tol = s->o.tol,
-			.maxsteps = warm ? s->cmax[c] : RELAX_MAXSTEPS};
+			.maxsteps = warm ? s->cmax[c] : RELAX_MAXSTEPS, .keep = &s->ckeep[c]};
 		struct hct_subptc_stats rs;
 		pt.c = c;
 		int st = hct_subptc_solve(s->sub, &pb, s->ridx + s->cidx[c], s->rshift + s->cidx[c],
@@ -437,6 +443,7 @@ int hct_netrelax_eliminate(struct hct_netsolver *s, const double *Hin, double *u
 /* Contract in netsolver_impl.h. */
 void hct_netrelax_free(struct hct_netsolver *s)
 {
+	relax_region_clear(s);
 	free(s->st_H);
 	free(s->r_seed);
 	hct_subptc_free(s->sub);
@@ -450,6 +457,7 @@ void hct_netrelax_free(struct hct_netsolver *s)
 	free(s->cseg);
 	free(s->cdt);
 	free(s->cmax);
+	free(s->ckeep);
 	free(s->ridx);
 	free(s->rshift);
 	free(s->rseg);

@@ -103,6 +103,7 @@ struct hct_netsolver {
 	size_t *cnode, *cin, *cidx, *cseg;
 	double *cdt;
 	int *cmax;
+	struct hct_subptc_part **ckeep;  /* its pattern and factors, kept */
 	long relax_solves, relax_steps, relax_converged;
 	char kinmsg[512];
 };

@@ -5,10 +5,13 @@
  * matrix, which KLU takes as the CSC matrix of J_RR^T: klu_tsolve then
  * solves with J_RR itself, with no transpose built.  The symbolic
  * analysis is done once per subset, at its first step (its pattern is
- * the caller's, fixed; a subset already solved needs none); the numeric
- * factorisation of later steps reuses the pivot order while its
- * reciprocal condition stays above 1e-8, since the values change, and
- * change sign where a flow reverses.
+ * the caller's, fixed; a subset already solved needs none), and kept with
+ * the subset's last factorisation when the caller keeps the part
+ * (opts.keep): the nonlinear elimination solves the same subsets at every
+ * evaluation of its fixed point.  The numeric factorisation of later
+ * steps reuses the pivot order while its reciprocal condition stays
+ * above 1e-8, since the values change, and change sign where a flow
+ * reverses.
  */
 #include "net/subptc.h"
 #include "core/mem.h"
@@ -21,15 +24,22 @@
 #include <stdlib.h>
 #include <string.h>
 
+struct hct_subptc_part {
+	size_t m, e;              /* unknowns and entries of J_RR; m = 0: no pattern */
+	int *Ap, *Ai, *diag;      /* its CSR pattern, the diagonal's position or -1 */
+	size_t *src;              /* global pattern position of each local entry */
+	klu_symbolic *sym;
+	klu_numeric *num;
+};
+
 struct hct_subptc {
 	size_t n;
 	double *F, *val;  /* n, nnz: the callbacks' rows */
 	long *lidx;       /* n: local index of a global unknown, or -1 */
 	/* per subset, capacity cap (unknowns) and ecap (entries) */
 	size_t cap, ecap;
-	int *Ap, *Ai, *diag;
-	size_t *src;      /* global pattern position of each local entry */
 	double *Ax, *rhs, *best;
+	struct hct_subptc_part tmp;  /* the part of a solve that keeps none */
 };
 
 int hct_subptc_alloc(size_t n, size_t nnz, struct hct_subptc **out)
@@ -49,89 +59,113 @@ int hct_subptc_alloc(size_t n, size_t nnz, struct hct_subptc **out)
 	return HCT_OK;
 }
 
-static void free_subset(struct hct_subptc *w)
+/* KLU's objects of a part (its pattern stays). */
+static void part_release(struct hct_subptc_part *p)
 {
-	free(w->Ap);
-	free(w->Ai);
-	free(w->diag);
-	free(w->src);
-	free(w->Ax);
-	free(w->rhs);
-	free(w->best);
-	w->Ap = w->Ai = w->diag = NULL;
-	w->src = NULL;
-	w->Ax = w->rhs = w->best = NULL;
-	w->cap = w->ecap = 0;
+	klu_common c;
+	klu_defaults(&c);
+	if (p->num)
+		klu_free_numeric(&p->num, &c);
+	if (p->sym)
+		klu_free_symbolic(&p->sym, &c);
+}
+
+static void part_clear(struct hct_subptc_part *p)
+{
+	part_release(p);
+	free(p->Ap);
+	free(p->Ai);
+	free(p->diag);
+	free(p->src);
+	*p = (struct hct_subptc_part){0};
+}
+
+void hct_subptc_part_free(struct hct_subptc_part *p)
+{
+	if (!p)
+		return;
+	part_clear(p);
+	free(p);
 }
 
 void hct_subptc_free(struct hct_subptc *w)
 {
 	if (!w)
 		return;
-	free_subset(w);
+	part_clear(&w->tmp);
+	free(w->Ax);
+	free(w->rhs);
+	free(w->best);
 	free(w->F);
 	free(w->val);
 	free(w->lidx);
 	free(w);
 }
 
-/* Buffers for m unknowns and e entries. */
+/* Value buffers for m unknowns and e entries. */
 static int reserve(struct hct_subptc *w, size_t m, size_t e)
 {
 	static const char what[] = "the local relaxation";
 	int st = HCT_OK;
 	if (m > w->cap) {
-		if ((st = hct_mem_resize((void **)&w->Ap, m + 1, sizeof *w->Ap, what)) ||
-		    (st = hct_mem_resize((void **)&w->diag, m, sizeof *w->diag, what)) ||
-		    (st = hct_mem_resize((void **)&w->rhs, m, sizeof *w->rhs, what)) ||
+		if ((st = hct_mem_resize((void **)&w->rhs, m, sizeof *w->rhs, what)) ||
 		    (st = hct_mem_resize((void **)&w->best, m, sizeof *w->best, what)))
 			return st;
 		w->cap = m;
 	}
 	if (e > w->ecap) {
-		if ((st = hct_mem_resize((void **)&w->Ai, e, sizeof *w->Ai, what)) ||
-		    (st = hct_mem_resize((void **)&w->src, e, sizeof *w->src, what)) ||
-		    (st = hct_mem_resize((void **)&w->Ax, e, sizeof *w->Ax, what)))
+		if ((st = hct_mem_resize((void **)&w->Ax, e, sizeof *w->Ax, what)))
 			return st;
 		w->ecap = e;
 	}
 	return HCT_OK;
 }
 
-/* The local pattern of J_RR: rows in subset order, columns sorted. */
+/* The local pattern of J_RR into part p: rows in subset order, columns
+ * sorted. */
 static int gather_pattern(struct hct_subptc *w, const struct hct_subptc_problem *pb,
-			  const size_t *idx, size_t m)
+			  const size_t *idx, size_t m, struct hct_subptc_part *p)
 {
+	static const char what[] = "the local relaxation";
 	size_t e = 0;
 	int st;
 	for (size_t a = 0; a < m; a++)
 		for (sunindextype q = pb->rowptr[idx[a]]; q < pb->rowptr[idx[a] + 1]; q++)
 			e += w->lidx[pb->colidx[q]] >= 0;
-	if ((st = reserve(w, m, e)))
+	if (e > (size_t)INT32_MAX)
+		return hct_error(HCT_EINVAL, "local relaxation: %zu entries exceed KLU's int "
+				 "indices", e);
+	if ((st = reserve(w, m, e)) ||
+	    (st = hct_mem_resize((void **)&p->Ap, m + 1, sizeof *p->Ap, what)) ||
+	    (st = hct_mem_resize((void **)&p->diag, m, sizeof *p->diag, what)) ||
+	    (st = hct_mem_resize((void **)&p->Ai, e ? e : 1, sizeof *p->Ai, what)) ||
+	    (st = hct_mem_resize((void **)&p->src, e ? e : 1, sizeof *p->src, what)))
 		return st;
 	e = 0;
 	for (size_t a = 0; a < m; a++) {
-		w->Ap[a] = (int)e;
-		w->diag[a] = -1;
+		p->Ap[a] = (int)e;
+		p->diag[a] = -1;
 		for (sunindextype q = pb->rowptr[idx[a]]; q < pb->rowptr[idx[a] + 1]; q++) {
 			long c = w->lidx[pb->colidx[q]];
 			if (c < 0)
 				continue;
 			/* insertion into the sorted row */
 			size_t z = e++;
-			while (z > (size_t)w->Ap[a] && w->Ai[z - 1] > c) {
-				w->Ai[z] = w->Ai[z - 1];
-				w->src[z] = w->src[z - 1];
+			while (z > (size_t)p->Ap[a] && p->Ai[z - 1] > c) {
+				p->Ai[z] = p->Ai[z - 1];
+				p->src[z] = p->src[z - 1];
 				z--;
 			}
-			w->Ai[z] = (int)c;
-			w->src[z] = (size_t)q;
+			p->Ai[z] = (int)c;
+			p->src[z] = (size_t)q;
 		}
-		for (size_t z = (size_t)w->Ap[a]; z < e; z++)
-			if (w->Ai[z] == (int)a)
-				w->diag[a] = (int)z;
+		for (size_t z = (size_t)p->Ap[a]; z < e; z++)
+			if (p->Ai[z] == (int)a)
+				p->diag[a] = (int)z;
 	}
-	w->Ap[m] = (int)e;
+	p->Ap[m] = (int)e;
+	p->m = m;
+	p->e = e;
 	return HCT_OK;
 }
 
@@ -156,8 +190,7 @@ int hct_subptc_solve(struct hct_subptc *w, const struct hct_subptc_problem *pb,
 		     const struct hct_subptc_opts *o, struct hct_subptc_stats *stats)
 {
 	klu_common common;
-	klu_symbolic *sym = NULL;
-	klu_numeric *num = NULL;
+	struct hct_subptc_part *p = &w->tmp;
 	int st = HCT_OK;
 	double dt = o->dt0, fprev = -1, best = INFINITY;
 
@@ -171,9 +204,18 @@ int hct_subptc_solve(struct hct_subptc *w, const struct hct_subptc_problem *pb,
 	if (!(o->dt0 > 0) || !(o->dt_min > 0) || o->maxsteps < 0)
 		return hct_error(HCT_EINVAL, "local relaxation: steps dt0 = %g, dt_min = %g must be "
 				 "positive", o->dt0, o->dt_min);
+	if (o->keep && *o->keep && (*o->keep)->m && (*o->keep)->m != m)
+		return hct_error(HCT_EINVAL, "local relaxation: a kept part of %zu unknowns "
+				 "given %zu", (*o->keep)->m, m);
+	if (o->keep && !*o->keep && !(*o->keep = calloc(1, sizeof **o->keep)))
+		return hct_error(HCT_ENOMEM, "out of memory for the local relaxation");
+	if (o->keep)
+		p = *o->keep;
+	else
+		p->m = 0;  /* the last subset's pattern is not this one's */
 	for (size_t a = 0; a < m; a++)
 		w->lidx[idx[a]] = (long)a;
-	if ((st = reserve(w, m, 0)))
+	if ((st = reserve(w, m, p->e)))
 		goto done;
 	klu_defaults(&common);
 	for (size_t a = 0; a < m; a++)
@@ -203,38 +245,43 @@ int hct_subptc_solve(struct hct_subptc *w, const struct hct_subptc_problem *pb,
 		fprev = f2;
 		/* The pattern and its analysis only once a step is needed: a
 		 * subset already at its solution costs one residual. */
-		if (!sym) {
-			if ((st = gather_pattern(w, pb, idx, m)))
+		if (!p->sym) {
+			if (!p->m && (st = gather_pattern(w, pb, idx, m, p)))
 				break;
-			if (!(sym = klu_analyze((int)m, w->Ap, w->Ai, &common))) {
+			if (!(p->sym = klu_analyze((int)m, p->Ap, p->Ai, &common))) {
 				st = hct_error(HCT_ENOMEM, "local relaxation: KLU analysis failed "
 					       "(status %d)", common.status);
 				break;
 			}
+			stats->analyses++;
 		}
 		if ((st = pb->jacobian(pb->ctx, u, w->val)))
 			break;
 		for (size_t a = 0; a < m; a++) {
-			for (int z = w->Ap[a]; z < w->Ap[a + 1]; z++)
-				w->Ax[z] = w->val[w->src[z]];
-			if (shifted[a] && w->diag[a] >= 0)
-				w->Ax[w->diag[a]] += 1 / dt;
+			for (int z = p->Ap[a]; z < p->Ap[a + 1]; z++)
+				w->Ax[z] = w->val[p->src[z]];
+			if (shifted[a] && p->diag[a] >= 0)
+				w->Ax[p->diag[a]] += 1 / dt;
 			w->rhs[a] = -w->F[idx[a]];
 		}
 		/* A new step keeps the last pivot order (klu_refactor) while
 		 * the pivots stay sound: reciprocal condition above 1e-8 by
 		 * klu_rcond; else, or if it fails, a fresh factorisation. */
-		bool ok = num && klu_refactor(w->Ap, w->Ai, w->Ax, sym, num, &common) &&
-			  common.status == KLU_OK && klu_rcond(sym, num, &common) &&
+		bool ok = p->num && klu_refactor(p->Ap, p->Ai, w->Ax, p->sym, p->num, &common) &&
+			  common.status == KLU_OK && klu_rcond(p->sym, p->num, &common) &&
 			  common.rcond > 1e-8;
 		if (!ok) {
-			if (num)
-				klu_free_numeric(&num, &common);
-			if (!(num = klu_factor(w->Ap, w->Ai, w->Ax, sym, &common)) ||
-			    common.status != KLU_OK)
+			if (p->num)
+				klu_free_numeric(&p->num, &common);
+			stats->factorisations++;
+			p->num = klu_factor(p->Ap, p->Ai, w->Ax, p->sym, &common);
+			if (!p->num || common.status != KLU_OK) {
+				if (p->num)
+					klu_free_numeric(&p->num, &common);
 				break;  /* singular: the best iterate stands */
+			}
 		}
-		if (!klu_tsolve(sym, num, (int)m, 1, w->rhs, &common))
+		if (!klu_tsolve(p->sym, p->num, (int)m, 1, w->rhs, &common))
 			break;
 		for (size_t a = 0; a < m; a++)
 			u[idx[a]] += w->rhs[a];
@@ -245,10 +292,8 @@ int hct_subptc_solve(struct hct_subptc *w, const struct hct_subptc_problem *pb,
 	stats->f = best;
 	stats->dt = dt;
 done:
-	if (num)
-		klu_free_numeric(&num, &common);
-	if (sym)
-		klu_free_symbolic(&sym, &common);
+	if (!o->keep)
+		part_release(p);
 	for (size_t a = 0; a < m; a++)
 		w->lidx[idx[a]] = -1;
 	return st;

@@ -42,15 +42,26 @@ struct hct_subptc_problem {
 	void *ctx;
 };
 
+/* What one subset keeps from one solve to the next: its pattern, KLU's
+ * analysis and its last factorisation (whose pivot order the next solve
+ * tries first).  Made by the first solve that is given it, for that
+ * subset only; freed by hct_subptc_part_free. */
+struct hct_subptc_part;
+
 struct hct_subptc_opts {
 	double dt0;      /* first step */
 	double dt_min;   /* floor of the step */
 	double tol;      /* max-norm of the scaled residual over the subset */
 	int maxsteps;
+	/* Where the subset's part is kept between solves (*keep NULL: made
+	 * here), or NULL: nothing is kept. */
+	struct hct_subptc_part **keep;
 };
 
 struct hct_subptc_stats {
 	int steps;
+	int analyses;        /* symbolic analyses (0 or 1) */
+	int factorisations;  /* fresh numeric factorisations (else refactored) */
 	double f0, f;    /* scaled max-norm over the subset, first and result */
 	double dt;       /* the step the next one would have taken: the start
 	                    of a solve from nearby */
@@ -63,11 +74,14 @@ struct hct_subptc;
  * per-subset buffers grow on demand. */
 int hct_subptc_alloc(size_t n, size_t nnz, struct hct_subptc **out);
 void hct_subptc_free(struct hct_subptc *w);
+void hct_subptc_part_free(struct hct_subptc_part *p);
 
 /* Solve for u[idx[0..m-1]] (distinct indices; shifted[a] marks the rows
  * that get D = 1), u updated in place to the best iterate.  Callback
  * failures are returned as they are (u then holds the best iterate so
- * far); HCT_OK otherwise, converged or not (see stats). */
+ * far); HCT_OK otherwise, converged or not (see stats).  A kept part
+ * (o->keep) must come back with the same subset: one of another size is
+ * refused (HCT_EINVAL). */
 int hct_subptc_solve(struct hct_subptc *w, const struct hct_subptc_problem *pb,
 		     const size_t *idx, const unsigned char *shifted, size_t m, double *u,
 		     const struct hct_subptc_opts *o, struct hct_subptc_stats *st);

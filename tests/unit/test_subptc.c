@@ -2,7 +2,7 @@
  * unknowns: the subset's equations solved to the tolerance with the rest
  * untouched, the pseudo-time step that converges where Newton's diverges,
  * a singular Jacobian and a failing callback ending the solve at its best
- * iterate. */
+ * iterate, and a part kept from one solve to the next. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -69,7 +69,7 @@ static void test_chain_subset(void **state)
 	const unsigned char sh[3] = {1, 0, 1};
 	double u[NCHAIN] = {0.3, 0, 0, 0, 0, -0.7}, u0[NCHAIN];
 	memcpy(u0, u, sizeof u);
-	const struct hct_subptc_opts o = {1, 1, 1e-13, 100};
+	const struct hct_subptc_opts o = {1, 1, 1e-13, 100, NULL};
 	struct hct_subptc_stats st;
 	assert_ok(hct_subptc_solve(w, &pb, idx, sh, 3, u, &o, &st));
 	assert_true(st.converged && st.steps > 0 && st.f <= 1e-13 && st.f0 > 1);
@@ -88,11 +88,56 @@ static void test_chain_subset(void **state)
 	assert_true(fabs(chain_row(u, 4)) <= 1e-13 && fabs(chain_row(u, 5)) <= 1e-13);
 	assert_memory_equal(u, u1, 4 * sizeof *u);
 	/* a step that is not positive is refused */
-	const struct hct_subptc_opts bad = {0, 1, 1e-13, 100};
+	const struct hct_subptc_opts bad = {0, 1, 1e-13, 100, NULL};
 	assert_int_equal(hct_subptc_solve(w, &pb, idx2, sh2, 2, u, &bad, &st), HCT_EINVAL);
 	/* an empty subset is nothing to do */
 	assert_ok(hct_subptc_solve(w, &pb, idx2, sh2, 0, u, &o, &st));
 	assert_true(st.steps == 0 && !st.converged);
+	hct_subptc_free(w);
+}
+
+/* A kept part: the second solve of the subset, from elsewhere, reuses
+ * the pattern and analysis (none made) and the last factorisation's
+ * pivots (none fresh), and reaches the same solution; the same part for
+ * a subset of another size is refused. */
+static void test_kept_part(void **state)
+{
+	static const double fs[NCHAIN] = {1, 1, 1, 1, 1, 1};
+	int calls = 0;
+	chain_pattern();
+	struct hct_subptc *w;
+	struct hct_subptc_part *keep = NULL;
+	assert_ok(hct_subptc_alloc(NCHAIN, (size_t)chain_ptr[NCHAIN], &w));
+	const struct hct_subptc_problem pb = {NCHAIN, chain_ptr, chain_col, fs, chain_res,
+					      chain_jac, &calls};
+	const size_t idx[4] = {1, 2, 3, 4};
+	const unsigned char sh[4] = {1, 1, 1, 1};
+	const struct hct_subptc_opts o = {1, 1, 1e-13, 100, &keep};
+	struct hct_subptc_stats st;
+	double u[NCHAIN] = {0.3, 0, 0, 0, 0, -0.7}, ref[NCHAIN];
+	assert_ok(hct_subptc_solve(w, &pb, idx, sh, 4, u, &o, &st));
+	assert_non_null(keep);
+	assert_true(st.converged && st.analyses == 1 && st.factorisations >= 1);
+	memcpy(ref, u, sizeof u);
+	/* from elsewhere: the same equations and pivots */
+	for (int a = 0; a < 4; a++)
+		u[idx[a]] += 0.05 * (a + 1);
+	assert_ok(hct_subptc_solve(w, &pb, idx, sh, 4, u, &o, &st));
+	assert_true(st.converged && st.steps > 0);
+	assert_int_equal(st.analyses, 0);
+	assert_int_equal(st.factorisations, 0);
+	for (int r = 0; r < NCHAIN; r++)
+		assert_close(u[r], ref[r], 1e-12);
+	/* another subset with the same workspace keeps none and is unharmed */
+	const size_t idx2[2] = {4, 5};
+	const unsigned char sh2[2] = {1, 1};
+	const struct hct_subptc_opts o2 = {1, 1, 1e-13, 100, NULL};
+	assert_ok(hct_subptc_solve(w, &pb, idx2, sh2, 2, u, &o2, &st));
+	assert_true(st.converged && st.analyses == 1);
+	/* the kept part given a subset of another size */
+	assert_int_equal(hct_subptc_solve(w, &pb, idx2, sh2, 2, u, &o, &st), HCT_EINVAL);
+	hct_subptc_part_free(keep);
+	hct_subptc_part_free(NULL);
 	hct_subptc_free(w);
 }
 
@@ -132,7 +177,7 @@ static void test_pseudo_time(void **state)
 	/* Newton (dt = 1e12) on atan from 10 diverges: the result is the
 	 * best iterate, the start */
 	double u = 10;
-	struct hct_subptc_opts o = {1e12, 1e12, 1e-14, 50};
+	struct hct_subptc_opts o = {1e12, 1e12, 1e-14, 50, NULL};
 	assert_ok(hct_subptc_solve(w, &pb, idx, sh, 1, &u, &o, &st));
 	assert_false(st.converged);
 	assert_true(u == 10 && st.f == atan(10.0));
@@ -155,7 +200,7 @@ static void test_singular_and_failure(void **state)
 	struct hct_subptc_stats st;
 	/* unshifted row, J = 0 at the start: singular, no step taken */
 	double u = 0;
-	const struct hct_subptc_opts o = {1, 1, 1e-14, 50};
+	const struct hct_subptc_opts o = {1, 1, 1e-14, 50, NULL};
 	assert_ok(hct_subptc_solve(w, &pb, idx, unshifted, 1, &u, &o, &st));
 	assert_true(!st.converged && st.steps == 0 && u == 0 && st.f == 1);
 	/* a callback's failure is returned; u holds the best iterate so far:
@@ -173,6 +218,7 @@ int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_chain_subset),
+		cmocka_unit_test(test_kept_part),
 		cmocka_unit_test(test_pseudo_time),
 		cmocka_unit_test(test_singular_and_failure),
 	};
