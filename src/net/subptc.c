@@ -283,6 +283,15 @@ int hct_subptc_solve(struct hct_subptc *w, const struct hct_subptc_problem *pb,
 		}
 		if (!klu_tsolve(p->sym, p->num, (int)m, 1, w->rhs, &common))
 			break;
+		/* A nearly singular block (a pivot KLU does not see as zero)
+		 * can give a step that overflows: it is not taken, and the best
+		 * iterate stands, as for a singular one.  Measured: a 1e5-segment
+		 * honeycomb's relaxation passed -nan hematocrits to the rules. */
+		bool finite = true;
+		for (size_t a = 0; a < m && finite; a++)
+			finite = isfinite(w->rhs[a]);
+		if (!finite)
+			break;
 		for (size_t a = 0; a < m; a++)
 			u[idx[a]] += w->rhs[a];
 		stats->steps++;

@@ -142,7 +142,9 @@ static void test_kept_part(void **state)
 }
 
 /* One unknown; F = atan(u) (kind 0), u^2 + 1 (kind 1: no root, J = 0 at
- * 0), or atan(u) failing with HCT_EDOMAIN on the third evaluation (2). */
+ * 0), atan(u) failing with HCT_EDOMAIN on the third evaluation (2), or
+ * 1 + 1e-320 u (3: a subnormal J, whose step overflows), refusing a u
+ * that is not finite as the network's rules do. */
 static const sunindextype one_ptr[2] = {0, 1}, one_col[1] = {0};
 struct one {
 	int kind, calls;
@@ -153,6 +155,12 @@ static int one_res(void *ctx, const double *u, double *F)
 	struct one *p = ctx;
 	if (p->kind == 2 && ++p->calls == 3)
 		return hct_error(HCT_EDOMAIN, "test: out of the domain");
+	if (p->kind == 3) {
+		if (!isfinite(u[0]))
+			return hct_error(HCT_EINVAL, "test: u = %g", u[0]);
+		F[0] = 1 + 1e-320 * u[0];
+		return HCT_OK;
+	}
 	F[0] = p->kind == 1 ? u[0] * u[0] + 1 : atan(u[0]);
 	return HCT_OK;
 }
@@ -160,7 +168,7 @@ static int one_res(void *ctx, const double *u, double *F)
 static int one_jac(void *ctx, const double *u, double *val)
 {
 	const struct one *p = ctx;
-	val[0] = p->kind == 1 ? 2 * u[0] : 1 / (1 + u[0] * u[0]);
+	val[0] = p->kind == 3 ? 1e-320 : p->kind == 1 ? 2 * u[0] : 1 / (1 + u[0] * u[0]);
 	return HCT_OK;
 }
 
@@ -211,6 +219,13 @@ static void test_singular_and_failure(void **state)
 	assert_int_equal(hct_subptc_solve(w, &pb, idx, sh, 1, &u, &o, &st), HCT_EDOMAIN);
 	assert_int_equal(st.steps, 2);
 	assert_close(u, 10 - atan(10.0) / (1.0 / 101 + 1), 1e-14);
+	/* a step that is not finite is not taken: the solve ends at the best
+	 * iterate (the start), where taking it would pass u = -inf to the
+	 * callback */
+	p.kind = 3;
+	u = 0;
+	assert_ok(hct_subptc_solve(w, &pb, idx, unshifted, 1, &u, &o, &st));
+	assert_true(!st.converged && st.steps == 0 && u == 0 && st.f == 1);
 	hct_subptc_free(w);
 }
 
