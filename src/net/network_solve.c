@@ -325,6 +325,13 @@ static int node_rule(struct hct_netsolver *s, size_t i, const double *H, bool gr
 		d_div(Hcur, Rin, Bin, K);
 	else
 		d_const(Hcur, 0, K);
+	/* Only a diverging iterate (a step of Newton's, or of a local
+	 * relaxation) gets here with flows that overflow: an instability,
+	 * which those solvers answer by a shorter step or their best
+	 * iterate, not an error of the rule's input. */
+	if (!isfinite(Hcur->v))
+		return hct_error(HCT_EUNSTABLE, "node %ld: inflow hematocrit %g (inflow %g): the "
+				 "iterate diverged", nd->id, Hcur->v, Bin->v);
 	if (m == 1 || s->o.phasesep == HCT_PHASESEP_NONE) {
 		for (size_t j = 0; j < m; j++)
 			d_copy(&s->out[s->olist[j]], Hcur, K);
