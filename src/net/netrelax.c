@@ -39,7 +39,10 @@
  * most 256 segments, 118, 85, 213; a window of 10, 77, 80, 293; with the
  * widening, 77, 80, 209; with spots of up to 1024 segments, 77, 80, 146.
  * On 1e4 seeds 1-10 the window of 10 takes 32-89 iterations where 25
- * took 31-99.
+ * took 31-99.  A window of 8 (with the handover at 1e-5, network_solve.c)
+ * took fewer again: 1e5 seeds 1-12 873 iterations against 1142 with 10;
+ * 1e4 seeds 1-10, 384 against 430 (the ten meshes together); 6, 7, 9
+ * and 12 took more than 8 on seeds 1-7 (696, 582, 510, 732 against 475).
  */
 #include "net/netsolver_impl.h"
 #include "core/mem.h"
@@ -49,7 +52,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define RELAX_WINDOW 10
+#define RELAX_WINDOW 8
 #define RELAX_MAXBAD 1024
 #define RELAX_MAXSTEPS 100
 #define RELAX_MINSTEPS 5
@@ -379,10 +382,13 @@ static int relax_solve(struct hct_netsolver *s, double *u, bool warm, bool *all)
 		/* A part that does not reach the tolerance (its surroundings
 		 * admit no steady state of it near the last) gets half the
 		 * steps next time, down to RELAX_MINSTEPS: it still moves
-		 * towards one, but no longer costs 100 steps an evaluation. */
-		if (warm)
-			s->cmax[c] = rs.converged ? RELAX_MAXSTEPS
-				   : s->cmax[c] / 2 > RELAX_MINSTEPS ? s->cmax[c] / 2 : RELAX_MINSTEPS;
+		 * towards one, but no longer costs 100 steps an evaluation.
+		 * One that does, in an elimination or a relaxation, gets the
+		 * full budget back. */
+		if (rs.converged)
+			s->cmax[c] = RELAX_MAXSTEPS;
+		else if (warm)
+			s->cmax[c] = s->cmax[c] / 2 > RELAX_MINSTEPS ? s->cmax[c] / 2 : RELAX_MINSTEPS;
 		/* A step into a law's domain error or a singular block ends
 		 * the part's relaxation at its best iterate, which the fixed
 		 * point takes up. */
@@ -404,6 +410,7 @@ int hct_netrelax_run(struct hct_netsolver *s)
 		return st;
 	s->relax_solves++;
 	s->relax_converged += all;
+	s->r_all = all;
 	double *h = N_VGetArrayPointer(s->h);
 	for (size_t k = 0; k < s->S; k++)
 		h[k] = H[k] < 0 ? 0 : H[k];
@@ -432,6 +439,7 @@ int hct_netrelax_eliminate(struct hct_netsolver *s, const double *Hin, double *u
 	int st = relax_solve(s, u, true, &all);
 	if (st)
 		return st;
+	s->r_all = all;
 	for (size_t a = 0; a < s->nridx; a++)
 		if (s->ridx[a] >= s->N) {
 			size_t k = s->ridx[a] - s->N;

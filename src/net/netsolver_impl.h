@@ -104,6 +104,8 @@ struct hct_netsolver {
 	double *cdt;
 	int *cmax;
 	struct hct_subptc_part **ckeep;  /* its pattern and factors, kept */
+	bool r_all;                  /* every part reached the tolerance in the
+	                                last elimination */
 	long relax_solves, relax_steps, relax_converged;
 	char kinmsg[512];
 };
@@ -144,6 +146,12 @@ void hct_netrelax_reset(struct hct_netsolver *s);
 static inline bool hct_netrelax_active(const struct hct_netsolver *s)
 {
 	return s->nrall > 0;
+}
+/* A region is eliminated and a part of it missed the tolerance in the
+ * last evaluation: a fixed point of the map is then not a solution. */
+static inline bool hct_netrelax_unsettled(const struct hct_netsolver *s)
+{
+	return hct_netrelax_active(s) && !s->r_all;
 }
 /* Free what the relaxation allocated. */
 void hct_netrelax_free(struct hct_netsolver *s);

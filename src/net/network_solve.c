@@ -66,9 +66,16 @@
 
 /* The fixed point hands over to a Newton of at most FP_NEWTON_MAXITER
  * iterations when no hematocrit changes by more than FP_HANDOVER in a
- * step (fixed_point). */
-#define FP_HANDOVER 1e-6
-#define FP_NEWTON_MAXITER 10
+ * step (fixed_point).  On 1e5-segment honeycombs (seeds 1-20) a Newton
+ * from there converged in 2 or 3 steps or not at all; 10 steps were
+ * spent where it failed.  With the relaxation's window (netrelax.c),
+ * measured in fixed-point iterations: seeds 1-12, handover 1e-6 and a
+ * window of 10, 1219 (seeds 9 and 10 some 55 s each); the same with
+ * the false fixed points below left at once, 1142; 1e-5 and 8, 873
+ * (at most 105 a mesh).  Seeds 13-20, 1e-5 and 10: 752 (seed 13 110
+ * s); 1e-5 and 8: 632.  A window of 8 at 1e-6 failed on seed 10. */
+#define FP_HANDOVER 1e-5
+#define FP_NEWTON_MAXITER 5
 /* The forcing term of that Newton's GMRES: a constant relative tolerance,
  * since it starts in the quadratic basin, where Eisenstat and Walker's
  * first choice (KINSOL's default) starts loose and takes four steps.
@@ -1834,6 +1841,19 @@ static int fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok
 		KINSetEtaConstValue(s->kmem, FP_NEWTON_ETA);
 		st = newton_ok(s, sol, s->o.tol, FP_NEWTON_MAXITER, ok);
 		KINSetEtaForm(s->kmem, KIN_ETACHOICE1);
+		/* A part of the eliminated region missed its tolerance: the
+		 * map returns its best iterate, which can stand still where
+		 * the part has no steady state, so the fixed point's
+		 * convergence is not a solution.  If Newton fails from there,
+		 * going on from the same point ends at the same false fixed
+		 * point, and the Newton after it fails too (1e5 segments,
+		 * seeds 9 and 10: 59 and 33 more iterations, 25 and 32 Newton
+		 * steps, 17 and 19 s); the fixed point with the plain split
+		 * (fixed_points) starts afresh instead, and solved both. */
+		if (!st && !*ok && !s->plain_split && hct_netrelax_unsettled(s)) {
+			free(save);
+			return HCT_OK;
+		}
 		if (!st && !*ok) {
 			memcpy(u, save, s->n * sizeof *save);
 			if (!(st = eval_flows(s, u, u + s->N))) {
@@ -1853,7 +1873,10 @@ static int fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok
 		return st;
 	if (norm <= s->o.tol)
 		return *ok = true, HCT_OK;
-	return newton_ok(s, sol, s->o.tol, s->o.maxiter, ok);
+	/* From a false fixed point (above) Newton needs no more than the
+	 * handover's steps to fail. */
+	return newton_ok(s, sol, s->o.tol,
+			 hct_netrelax_unsettled(s) ? FP_NEWTON_MAXITER : s->o.maxiter, ok);
 }
 
 /* The fixed point with the local split, and if it fails, with the split
