@@ -9,9 +9,10 @@
  *
  * Indices are int (CHOLMOD's int interface): the factor's solves are
  * memory-bound, and 4-byte row indices make them faster than the long
- * interface's 8-byte ones (1e5-segment honeycomb, bench_laplace, one run
- * of both: a solve 3.67 -> 2.75 ms, a factorisation 50.7 -> 46.2 ms; the
- * same factor and results to the bit).  The size of A is checked against
+ * interface's 8-byte ones (1e5-segment honeycomb, bench_laplace, two
+ * runs of each alternating: a solve 3.56, 3.78 -> 2.68, 2.83 ms, a
+ * factorisation 50.2, 51.2 -> 46.0, 46.5 ms; the same factor and results
+ * to the bit).  The size of A is checked against
  * INT_MAX, and the analysis reports a factor that would not fit. */
 #include "net/laplace.h"
 #include "core/status.h"
