@@ -67,8 +67,8 @@
 /* The fixed point hands over to a Newton of at most FP_NEWTON_MAXITER
  * iterations when no hematocrit changes by more than FP_HANDOVER in a
  * step (fixed_point).  On 1e5-segment honeycombs (seeds 1-20) a Newton
- * from there converged in 2 or 3 steps or not at all; 10 steps were
- * spent where it failed.  With the relaxation's window (netrelax.c),
+ * from there that converged took at most 5 steps, mostly 2 or 3; where
+ * it failed, the earlier cap of 10 was spent in full.  With the relaxation's window (netrelax.c),
  * measured in fixed-point iterations: seeds 1-12, handover 1e-6 and a
  * window of 10, 1219 (seeds 9 and 10 some 55 s each); the same with
  * the false fixed points below left at once, 1142; 1e-5 and 8, 873
