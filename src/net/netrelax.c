@@ -153,20 +153,14 @@ bool hct_netrelax_watch(struct hct_netsolver *s, const double *H, const double *
 	return true;
 }
 
-/* Room for n parts. */
+/* Room for n parts (and the sentinel part n). */
 static int relax_parts(struct hct_netsolver *s, size_t n)
 {
-	static const char what[] = "the local relaxation";
 	int st;
 	if (n <= s->ccap)
 		return HCT_OK;
-	if ((st = hct_mem_resize((void **)&s->cnode, n + 1, sizeof *s->cnode, what)) ||
-	    (st = hct_mem_resize((void **)&s->cin, n + 1, sizeof *s->cin, what)) ||
-	    (st = hct_mem_resize((void **)&s->cidx, n + 1, sizeof *s->cidx, what)) ||
-	    (st = hct_mem_resize((void **)&s->cseg, n + 1, sizeof *s->cseg, what)) ||
-	    (st = hct_mem_resize((void **)&s->cdt, n + 1, sizeof *s->cdt, what)) ||
-	    (st = hct_mem_resize((void **)&s->cmax, n + 1, sizeof *s->cmax, what)) ||
-	    (st = hct_mem_resize((void **)&s->ckeep, n + 1, sizeof *s->ckeep, what)))
+	if ((st = hct_mem_resize((void **)&s->part, n + 1, sizeof *s->part,
+				 "the local relaxation")))
 		return st;
 	s->ccap = n;
 	return HCT_OK;
@@ -240,26 +234,26 @@ static int relax_region(struct hct_netsolver *s)
 				s->rtmp[in++] = s->rtmp[h];
 				s->rtmp[h] = t;
 			}
-		s->cnode[c] = start;
-		s->cin[c] = in - start;
+		s->part[c].node = start;
+		s->part[c].in = in - start;
 	}
-	s->cnode[s->ncomp] = pos;
+	s->part[s->ncomp].node = pos;
 	size_t *t = s->rnode;
 	s->rnode = s->rtmp;
 	s->rtmp = t;
 	s->nridx = s->nrseg = 0;
 	for (size_t c = 0; c < s->ncomp; c++) {
-		s->cidx[c] = s->nridx;
-		s->cseg[c] = s->nrseg;
-		s->cdt[c] = 1;
-		s->cmax[c] = RELAX_MAXSTEPS;
-		s->ckeep[c] = NULL;
-		for (size_t r = s->cnode[c]; r < s->cnode[c] + s->cin[c]; r++) {
+		s->part[c].idx = s->nridx;
+		s->part[c].seg = s->nrseg;
+		s->part[c].dt = 1;
+		s->part[c].max = RELAX_MAXSTEPS;
+		s->part[c].keep = NULL;
+		for (size_t r = s->part[c].node; r < s->part[c].node + s->part[c].in; r++) {
 			s->ridx[s->nridx] = s->rnode[r];
 			s->rshift[s->nridx++] = 0;
 		}
-		for (size_t r = s->cnode[c]; r < s->cnode[c + 1]; r++) {
-			const bool inner = r < s->cnode[c] + s->cin[c];
+		for (size_t r = s->part[c].node; r < s->part[c + 1].node; r++) {
+			const bool inner = r < s->part[c].node + s->part[c].in;
 			size_t i = s->rnode[r];
 			for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++) {
 				size_t k = net->adj[b];
@@ -275,8 +269,8 @@ static int relax_region(struct hct_netsolver *s)
 			}
 		}
 	}
-	s->cidx[s->ncomp] = s->nridx;
-	s->cseg[s->ncomp] = s->nrseg;
+	s->part[s->ncomp].idx = s->nridx;
+	s->part[s->ncomp].seg = s->nrseg;
 	return HCT_OK;
 }
 
@@ -289,8 +283,8 @@ static void relax_region_clear(struct hct_netsolver *s)
 	for (size_t q = 0; q < s->nrseg; q++)
 		s->rmark[s->rseg[q]] = 0;
 	for (size_t c = 0; c < s->ncomp; c++) {
-		hct_subptc_part_free(s->ckeep[c]);
-		s->ckeep[c] = NULL;
+		hct_subptc_part_free(s->part[c].keep);
+		s->part[c].keep = NULL;
 	}
 	s->nrall = s->nridx = s->nrseg = s->ncomp = 0;
 }
@@ -314,15 +308,15 @@ static int relax_residual(void *ctx, const double *u, double *F)
 {
 	const struct relax_part *pt = ctx;
 	struct hct_netsolver *s = pt->s;
-	const size_t c = pt->c, n0 = s->cnode[c];
+	const size_t c = pt->c, n0 = s->part[c].node;
 	const double *p = u, *H = u + s->N;
 	int st;
-	for (size_t q = s->cseg[c]; q < s->cseg[c + 1]; q++)
+	for (size_t q = s->part[c].seg; q < s->part[c + 1].seg; q++)
 		if ((st = hct_netsolver_eval_flow(s, s->rseg[q], p, H)))
 			return st;
-	for (size_t r = n0; r < n0 + s->cin[c]; r++)
+	for (size_t r = n0; r < n0 + s->part[c].in; r++)
 		F[s->rnode[r]] = hct_netsolver_res_node(s, s->rnode[r], p);
-	for (size_t r = n0; r < s->cnode[c + 1]; r++)
+	for (size_t r = n0; r < s->part[c + 1].node; r++)
 		if ((st = hct_netsolver_res_rules(s, s->rnode[r], H, F)))
 			return st;
 	return HCT_OK;
@@ -338,19 +332,19 @@ static int relax_jacobian(void *ctx, const double *u, double *val)
 {
 	const struct relax_part *pt = ctx;
 	struct hct_netsolver *s = pt->s;
-	const size_t c = pt->c, n0 = s->cnode[c];
+	const size_t c = pt->c, n0 = s->part[c].node;
 	const double *p = u, *H = u + s->N;
 	int st;
-	for (size_t q = s->cseg[c]; q < s->cseg[c + 1]; q++) {
+	for (size_t q = s->part[c].seg; q < s->part[c + 1].seg; q++) {
 		if ((st = hct_netsolver_eval_flow(s, s->rseg[q], p, H)))
 			return st;
 		zero_row(s, val, s->N + s->rseg[q]);
 	}
-	for (size_t r = n0; r < n0 + s->cin[c]; r++) {
+	for (size_t r = n0; r < n0 + s->part[c].in; r++) {
 		zero_row(s, val, s->rnode[r]);
 		hct_netsolver_jac_node(s, s->rnode[r], p, val);
 	}
-	for (size_t r = n0; r < s->cnode[c + 1]; r++)
+	for (size_t r = n0; r < s->part[c + 1].node; r++)
 		if ((st = hct_netsolver_jac_rules(s, s->rnode[r], p, H, val, NULL)))
 			return st;
 	return HCT_OK;
@@ -370,14 +364,16 @@ static int relax_solve(struct hct_netsolver *s, double *u, bool warm, bool *all)
 	*all = true;
 	for (size_t c = 0; c < s->ncomp; c++) {
 		const struct hct_subptc_opts o = {
-			.dt0 = warm ? s->cdt[c] : 1, .dt_min = 1, .tol = s->o.tol,
-			.maxsteps = warm ? s->cmax[c] : RELAX_MAXSTEPS, .keep = &s->ckeep[c]};
+			.dt0 = warm ? s->part[c].dt : 1, .dt_min = 1, .tol = s->o.tol,
+			.maxsteps = warm ? s->part[c].max : RELAX_MAXSTEPS,
+			.keep = &s->part[c].keep};
 		struct hct_subptc_stats rs;
 		pt.c = c;
-		int st = hct_subptc_solve(s->sub, &pb, s->ridx + s->cidx[c], s->rshift + s->cidx[c],
-					  s->cidx[c + 1] - s->cidx[c], u, &o, &rs);
+		const size_t a0 = s->part[c].idx;
+		int st = hct_subptc_solve(s->sub, &pb, s->ridx + a0, s->rshift + a0,
+					  s->part[c + 1].idx - a0, u, &o, &rs);
 		s->relax_steps += rs.steps;
-		s->cdt[c] = rs.dt;
+		s->part[c].dt = rs.dt;
 		*all = *all && rs.converged;
 		/* A part that does not reach the tolerance (its surroundings
 		 * admit no steady state of it near the last) gets half the
@@ -386,9 +382,10 @@ static int relax_solve(struct hct_netsolver *s, double *u, bool warm, bool *all)
 		 * One that does, in an elimination or a relaxation, gets the
 		 * full budget back. */
 		if (rs.converged)
-			s->cmax[c] = RELAX_MAXSTEPS;
+			s->part[c].max = RELAX_MAXSTEPS;
 		else if (warm)
-			s->cmax[c] = s->cmax[c] / 2 > RELAX_MINSTEPS ? s->cmax[c] / 2 : RELAX_MINSTEPS;
+			s->part[c].max = s->part[c].max / 2 > RELAX_MINSTEPS ? s->part[c].max / 2
+									     : RELAX_MINSTEPS;
 		/* A step into a law's domain error or a singular block ends
 		 * the part's relaxation at its best iterate, which the fixed
 		 * point takes up. */
@@ -459,13 +456,7 @@ void hct_netrelax_free(struct hct_netsolver *s)
 	free(s->rcomp);
 	free(s->rnode);
 	free(s->rtmp);
-	free(s->cnode);
-	free(s->cin);
-	free(s->cidx);
-	free(s->cseg);
-	free(s->cdt);
-	free(s->cmax);
-	free(s->ckeep);
+	free(s->part);
 	free(s->ridx);
 	free(s->rshift);
 	free(s->rseg);

@@ -31,6 +31,18 @@ struct pkey {
 	size_t i;
 };
 
+/* One connected part c of the relaxation's region: nodes
+ * rnode[node..part[c + 1].node), the first `in` of them within the
+ * radius; unknowns ridx[idx..part[c + 1].idx), flows
+ * rseg[seg..part[c + 1].seg); its pseudo-time step, step budget, and what
+ * its solves keep. */
+struct netrelax_part {
+	size_t node, in, idx, seg;
+	double dt;
+	int max;
+	struct hct_subptc_part *keep;
+};
+
 struct hct_netsolver {
 	const struct hct_network *net;
 	struct hct_netsolve_opts o;
@@ -95,15 +107,11 @@ struct hct_netsolver {
 	size_t *rseg;                /* S: segments whose flows it needs, by part */
 	size_t nrseg;
 	unsigned char *rmark;        /* S: bit 1 an unknown, bit 2 in rseg */
-	/* Part c: nodes rnode[cnode[c]..cnode[c+1]), the first cin[c] within
-	 * the radius; unknowns ridx[cidx[c]..], flows rseg[cseg[c]..]; its
-	 * pseudo-time step cdt[c] and step budget cmax[c].  Parts share no
+	/* The region's connected parts, part[0..ncomp) and a sentinel
+	 * part[ncomp] whose node, idx and seg end the last.  Parts share no
 	 * unknown and no row. */
 	size_t ncomp, ccap;
-	size_t *cnode, *cin, *cidx, *cseg;
-	double *cdt;
-	int *cmax;
-	struct hct_subptc_part **ckeep;  /* its pattern and factors, kept */
+	struct netrelax_part *part;
 	bool r_all;                  /* every part reached the tolerance in the
 	                                last elimination */
 	long relax_solves, relax_steps, relax_converged;
