@@ -24,22 +24,32 @@
 #include "../testutil.h"
 #include "../nettest.h"
 
-static void test_relaxation_small(void **state)
+static struct hct_pries_params pp;
+
+/* A 1000-segment honeycomb of D dmin-30 um and its solver, with the in
+ * vivo 1994 law; o is completed with the law. */
+static void mesh_solver(double dmin, unsigned long long seed, struct hct_netsolve_opts *o,
+			struct hct_network *net, struct hct_netsolver **sv)
 {
 	struct hct_netgen_mesh g = hct_netgen_mesh_default();
-	struct hct_pries_params pp = hct_pries_default();
+	pp = hct_pries_default();
+	g.segments = 1000;
+	g.dmin = dmin;
+	g.seed = seed;
+	o->law = (struct hct_law){&hct_law_vivo1994, &pp};
+	assert_ok(hct_netgen_mesh(&g, net));
+	assert_ok(hct_network_check(net, true));
+	assert_ok(hct_netsolver_alloc(net, o, sv));
+}
+
+static void test_relaxation_small(void **state)
+{
 	struct hct_netsolve_opts o = hct_netsolve_default();
 	struct hct_network net;
 	struct hct_netsolver *sv;
 	struct hct_netsol s;
-	g.segments = 1000;
-	g.dmin = 6;
-	g.seed = 3;
-	o.law = (struct hct_law){&hct_law_vivo1994, &pp};
 	o.method = HCT_NETSOLVE_FIXEDPOINT;
-	assert_ok(hct_netgen_mesh(&g, &net));
-	assert_ok(hct_network_check(&net, true));
-	assert_ok(hct_netsolver_alloc(&net, &o, &sv));
+	mesh_solver(6, 3, &o, &net, &sv);
 	assert_ok(hct_netsolver_solve(sv, NAN, &s));
 	/* measured: one relaxation, 96 pseudo-transient steps in all */
 	assert_true(s.used_fp && s.relax_solves >= 1 && s.relax_converged >= 1);
@@ -60,16 +70,11 @@ static void test_relaxation_small(void **state)
  * the -nan parent hematocrit as bad input (HCT_EINVAL), ending the solve. */
 static void test_diverged_iterate(void **state)
 {
-	struct hct_netgen_mesh g = hct_netgen_mesh_default();
-	struct hct_pries_params pp = hct_pries_default();
 	struct hct_netsolve_opts o = hct_netsolve_default();
 	struct hct_network net;
 	struct hct_netsolver *sv;
-	g.segments = 1000;
-	o.law = (struct hct_law){&hct_law_vivo1994, &pp};
-	assert_ok(hct_netgen_mesh(&g, &net));
-	assert_ok(hct_network_check(&net, true));
-	assert_ok(hct_netsolver_alloc(&net, &o, &sv));
+	const struct hct_netgen_mesh g0 = hct_netgen_mesh_default();
+	mesh_solver(g0.dmin, g0.seed, &o, &net, &sv);
 	double *hd = malloc(net.nseg * sizeof *hd), *F = calloc(sv->n, sizeof *F);
 	assert_non_null(hd);
 	assert_non_null(F);
