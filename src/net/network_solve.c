@@ -1832,6 +1832,23 @@ static int fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok
 	KINSetFuncNormTol(s->kfp, s->o.tol);
 	if (st || (st = eval_flows(s, u, u + s->N)))
 		return st;
+	/* A part of the eliminated region missed its tolerance: the map
+	 * returns its best iterate, which can stand still where the part has
+	 * no steady state, so the fixed point's convergence is not a
+	 * solution.  Going on from there ends at the same false fixed point,
+	 * and the Newton after it fails (1e5 segments, seeds 9 and 10: 59
+	 * and 33 more iterations, 25 and 32 Newton steps, 17 and 19 s); the
+	 * fixed point with the plain split (fixed_points) starts afresh
+	 * instead, and solved every such mesh measured.  Newton is not tried
+	 * first: of the five 1e5 meshes of seeds 1-20 that ended at such a
+	 * point, it failed from four in its 5 steps (seeds 9, 10, 17, 19) and
+	 * converged from one (seed 16, where the plain split then costs 44
+	 * iterations more); on the 1e4 meshes of seeds 1-40 (D from 6 or 10
+	 * um) it failed from two of three.  Solve times without the Newton,
+	 * seeds 9, 10, 17, 19: 14.1, 13.6, 14.2, 13.9 -> 10.5, 11.5, 11.0,
+	 * 11.0 s; seed 16: 13.5 -> 14.9 s. */
+	if (flag >= 0 && hand > s->o.tol && !s->plain_split && hct_netrelax_unsettled(s))
+		return HCT_OK;
 	if (flag >= 0 && hand > s->o.tol) {
 		double *save = malloc(s->n * sizeof *save);
 		if (!save)
@@ -1841,19 +1858,6 @@ static int fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok
 		KINSetEtaConstValue(s->kmem, FP_NEWTON_ETA);
 		st = newton_ok(s, sol, s->o.tol, FP_NEWTON_MAXITER, ok);
 		KINSetEtaForm(s->kmem, KIN_ETACHOICE1);
-		/* A part of the eliminated region missed its tolerance: the
-		 * map returns its best iterate, which can stand still where
-		 * the part has no steady state, so the fixed point's
-		 * convergence is not a solution.  If Newton fails from there,
-		 * going on from the same point ends at the same false fixed
-		 * point, and the Newton after it fails too (1e5 segments,
-		 * seeds 9 and 10: 59 and 33 more iterations, 25 and 32 Newton
-		 * steps, 17 and 19 s); the fixed point with the plain split
-		 * (fixed_points) starts afresh instead, and solved both. */
-		if (!st && !*ok && !s->plain_split && hct_netrelax_unsettled(s)) {
-			free(save);
-			return HCT_OK;
-		}
 		if (!st && !*ok) {
 			memcpy(u, save, s->n * sizeof *save);
 			if (!(st = eval_flows(s, u, u + s->N))) {
