@@ -31,6 +31,8 @@ struct pkey {
 	size_t i;
 };
 
+struct rule_ws;  /* network_solve.c */
+
 /* One connected part c of the relaxation's region: nodes
  * rnode[node..part[c + 1].node), the first `in` of them within the
  * radius; unknowns ridx[idx..part[c + 1].idx), flows
@@ -56,13 +58,20 @@ struct hct_netsolver {
 	/* Jacobian pattern, CSR. */
 	sunindextype *rowptr, *colidx;
 	size_t nnz;
-	/* Node-rule workspace. */
+	/* Node-rule workspaces: ws[0] for every caller, ws[1 .. nws) for the
+	 * other threads of the sweep. */
 	size_t maxK;
-	struct dual *tmp, *out;
-	double *pool;
-	unsigned char *isout;
-	size_t *olist;
+	struct rule_ws *ws;
+	int nws;
 	struct pkey *order;
+	/* The sweep's levels (network_solve.c, sweep_levels): level l of
+	 * nlev is lnode[lptr[l] .. lptr[l + 1]); lflag bit 1: more than one
+	 * outflow, bit 2: placed; ldir: the flow directions they were built
+	 * for (1: from -> to), valid while lvalid.  Allocated when nws > 1. */
+	size_t *lev, *lptr, *lnode, nlev;
+	unsigned char *lflag, *ldir;
+	bool lvalid;
+	long sweeps, par_sweeps;
 	/* SUNDIALS objects. */
 	SUNContext ctx;
 	void *kmem, *kfp;

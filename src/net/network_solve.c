@@ -53,6 +53,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <omp.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -137,6 +138,9 @@ int hct_netsolve_check(const struct hct_netsolve_opts *o)
 	if (o->relax_radius < 0 || o->relax_radius > HCT_NETRELAX_MAXRADIUS)
 		return hct_error(HCT_EINVAL, "relaxation radius %ld is not in [0, %d]",
 				 o->relax_radius, HCT_NETRELAX_MAXRADIUS);
+	if (o->threads < 0 || o->threads > HCT_NETSOLVE_MAXTHREADS)
+		return hct_error(HCT_EINVAL, "thread count %d is not in [0, %d]", o->threads,
+				 HCT_NETSOLVE_MAXTHREADS);
 	return HCT_OK;
 }
 
@@ -261,29 +265,43 @@ static bool leaves(const struct hct_netsolver *s, size_t i, size_t t)
 	return f > 0 || (f == 0 && from);
 }
 
-/* The hematocrit rule of node i: s->out[k] for every incident segment k
- * with s->isout[k] set, with gradients over the 2 deg + 1 local variables
+/* The node rules' scratch, one per thread of the sweep: 11 temporaries
+ * and one output per incident segment (duals over maxK variables), the
+ * outflow marks and list, and a local split's dense block. */
+struct rule_ws {
+	struct dual *tmp, *out;
+	double *pool;
+	unsigned char *isout;
+	size_t *olist;
+	double *mat, *rhs;
+	int st;                      /* the sweep: first failure, its position, */
+	size_t pos;                  /* and its message */
+	char msg[512];
+};
+
+/* The hematocrit rule of node i: w->out[k] for every incident segment k
+ * with w->isout[k] set, with gradients over the 2 deg + 1 local variables
  * (|Q| of segment k at 2k, its H at 2k+1, the boundary hematocrit at
  * 2 deg) when grad.  Flows (s->Q) must be current.  The count of
  * outflows goes to *nout, the boundary inflow to *bin. */
-static int node_rule(struct hct_netsolver *s, size_t i, const double *H, bool grad,
-		     size_t *nout, double *bin)
+static int node_rule(const struct hct_netsolver *s, struct rule_ws *w, size_t i, const double *H,
+		     bool grad, size_t *nout, double *bin)
 {
 	const struct hct_network *net = s->net;
 	const struct hct_net_node *nd = &net->node[i];
 	const size_t b0 = net->adj_ptr[i], deg = net->adj_ptr[i + 1] - b0;
 	const size_t K = grad ? 2 * deg + 1 : 0;
-	struct dual *Bbc = &s->tmp[0], *Bin = &s->tmp[1], *Rin = &s->tmp[2], *Hcur = &s->tmp[3],
-		    *Qrest = &s->tmp[4], *P = &s->tmp[5], *FQB = &s->tmp[6], *FQBc = &s->tmp[7],
-		    *FQE = &s->tmp[8], *FQEc = &s->tmp[9], *Qa = &s->tmp[10];
+	struct dual *Bbc = &w->tmp[0], *Bin = &w->tmp[1], *Rin = &w->tmp[2], *Hcur = &w->tmp[3],
+		    *Qrest = &w->tmp[4], *P = &w->tmp[5], *FQB = &w->tmp[6], *FQBc = &w->tmp[7],
+		    *FQE = &w->tmp[8], *FQEc = &w->tmp[9], *Qa = &w->tmp[10];
 	size_t m = 0, nin = 0;
 	double dF = 0, dmax = 0;
 
 	for (size_t k = 0; k < deg; k++) {
 		size_t t = net->adj[b0 + k];
-		s->isout[k] = leaves(s, i, t);
-		if (s->isout[k])
-			s->olist[m++] = k;
+		w->isout[k] = leaves(s, i, t);
+		if (w->isout[k])
+			w->olist[m++] = k;
 		else {
 			nin++;
 			dF = fmax(dF, net->seg[t].d);
@@ -297,7 +315,7 @@ static int node_rule(struct hct_netsolver *s, size_t i, const double *H, bool gr
 		Bbc->v = nd->value;
 	else if (nd->bc == HCT_BC_PRESSURE) {
 		for (size_t k = 0; k < deg; k++) {
-			double q = fabs(s->Q[net->adj[b0 + k]]), sg = s->isout[k] ? 1 : -1;
+			double q = fabs(s->Q[net->adj[b0 + k]]), sg = w->isout[k] ? 1 : -1;
 			Bbc->v += sg * q;
 			if (K)
 				Bbc->d[2 * k] = sg;
@@ -316,7 +334,7 @@ static int node_rule(struct hct_netsolver *s, size_t i, const double *H, bool gr
 	if (K)
 		Rin->d[2 * deg] = Bbc->v;
 	for (size_t k = 0; k < deg; k++) {
-		if (s->isout[k])
+		if (w->isout[k])
 			continue;
 		size_t t = net->adj[b0 + k];
 		double q = fabs(s->Q[t]);
@@ -341,16 +359,16 @@ static int node_rule(struct hct_netsolver *s, size_t i, const double *H, bool gr
 				 "iterate diverged", nd->id, Hcur->v, Bin->v);
 	if (m == 1 || s->o.phasesep == HCT_PHASESEP_NONE) {
 		for (size_t j = 0; j < m; j++)
-			d_copy(&s->out[s->olist[j]], Hcur, K);
+			d_copy(&w->out[w->olist[j]], Hcur, K);
 		return HCT_OK;
 	}
 	double dpar = nin ? dF : dmax;
 	for (size_t j = 0; j + 1 < m; j++) {
-		size_t ka = s->olist[j], ta = net->adj[b0 + ka];
+		size_t ka = w->olist[j], ta = net->adj[b0 + ka];
 		double db2 = 0;
 		d_const(Qrest, 0, K);
 		for (size_t jj = j + 1; jj < m; jj++) {
-			size_t kb = s->olist[jj], tb = net->adj[b0 + kb];
+			size_t kb = w->olist[jj], tb = net->adj[b0 + kb];
 			db2 += net->seg[tb].d * net->seg[tb].d;
 			Qrest->v += fabs(s->Q[tb]);
 			if (K)
@@ -362,7 +380,7 @@ static int node_rule(struct hct_netsolver *s, size_t i, const double *H, bool gr
 			Qa->d[2 * ka] = 1;
 		d_copy(P, Qrest, K);
 		d_axpy(P, 1, Qa, K);
-		struct dual *Ha = &s->out[ka];
+		struct dual *Ha = &w->out[ka];
 		if (!(P->v > 0)) {
 			d_copy(Ha, Hcur, K);
 			dpar = db;
@@ -401,7 +419,7 @@ static int node_rule(struct hct_netsolver *s, size_t i, const double *H, bool gr
 			d_muldiv(Hcur, Hcur, FQEc, FQBc, K);
 		dpar = db;
 	}
-	d_copy(&s->out[s->olist[m - 1]], Hcur, K);
+	d_copy(&w->out[w->olist[m - 1]], Hcur, K);
 	return HCT_OK;
 }
 
@@ -426,14 +444,15 @@ double hct_netsolver_res_node(const struct hct_netsolver *s, size_t i, const dou
 int hct_netsolver_res_rules(struct hct_netsolver *s, size_t i, const double *H, double *F)
 {
 	const struct hct_network *net = s->net;
+	struct rule_ws *w = s->ws;
 	size_t m;
 	double bin;
-	int st = node_rule(s, i, H, false, &m, &bin);
+	int st = node_rule(s, w, i, H, false, &m, &bin);
 	if (st)
 		return st;
 	for (size_t j = 0; j < m; j++) {
-		size_t k = s->olist[j], t = net->adj[net->adj_ptr[i] + k];
-		F[s->N + t] = H[t] - s->out[k].v;
+		size_t k = w->olist[j], t = net->adj[net->adj_ptr[i] + k];
+		F[s->N + t] = H[t] - w->out[k].v;
 	}
 	return HCT_OK;
 }
@@ -503,13 +522,14 @@ int hct_netsolver_jac_rules(struct hct_netsolver *s, size_t i, const double *p, 
 {
 	const struct hct_network *net = s->net;
 	size_t m, b0 = net->adj_ptr[i], deg = net->adj_ptr[i + 1] - b0;
+	struct rule_ws *w = s->ws;
 	double bin;
-	int st = node_rule(s, i, H, true, &m, &bin);
+	int st = node_rule(s, w, i, H, true, &m, &bin);
 	if (st)
 		return st;
 	for (size_t j = 0; j < m; j++) {
-		size_t k = s->olist[j], t = net->adj[b0 + k], row = s->N + t;
-		const double *d = s->out[k].d;
+		size_t k = w->olist[j], t = net->adj[b0 + k], row = s->N + t;
+		const double *d = w->out[k].d;
 		*jpos(s, val, row, row) += 1;
 		for (size_t kk = 0; kk < deg; kk++) {
 			size_t tt = net->adj[b0 + kk];
@@ -642,6 +662,33 @@ static int build_pattern(struct hct_netsolver *s)
 #define CG_RTOL 1e-13
 #define CG_MAXIT 6
 
+/* The conductances of H and their derivatives into s->G, s->dG, on the
+ * sweep's threads.  A law that fails reports its first segment, as one
+ * thread would. */
+static int eval_conductances(struct hct_netsolver *s, const double *H)
+{
+	size_t bad = SIZE_MAX;
+	int bst = HCT_OK;
+	char msg[512] = "";
+#pragma omp parallel for schedule(static) num_threads(s->nws) if (s->nws > 1)
+	for (size_t k = 0; k < s->S; k++) {
+		double qt, dqt;
+		int st = seg_law(s, k, H[k], &qt, &dqt, NULL);
+		if (st) {
+#pragma omp critical(hct_law_fail)
+			if (k < bad) {
+				bad = k;
+				bst = st;
+				snprintf(msg, sizeof msg, "%s", hct_errmsg());
+			}
+			continue;
+		}
+		s->G[k] = s->c[k] * qt;
+		s->dG[k] = s->c[k] * dqt;  /* for the sweep's local split */
+	}
+	return bst ? hct_error(bst, "%s", msg) : HCT_OK;
+}
+
 /* Pressures of the linear flow problem at hematocrits H into p (CHOLMOD
  * on the pressure Laplacian); the conductances and their derivatives
  * are left in s->G, s->dG.  With lagged, by conjugate gradients on the
@@ -650,13 +697,8 @@ static int solve_pressure_lag(struct hct_netsolver *s, const double *H, double *
 {
 	const struct hct_network *net = s->net;
 	int st;
-	for (size_t k = 0; k < s->S; k++) {
-		double qt, dqt;
-		if ((st = seg_law(s, k, H[k], &qt, &dqt, NULL)))
-			return st;
-		s->G[k] = s->c[k] * qt;
-		s->dG[k] = s->c[k] * dqt;  /* for the sweep's local split */
-	}
+	if ((st = eval_conductances(s, H)))
+		return st;
 	for (size_t i = 0; i < s->N; i++) {
 		const struct hct_net_node *nd = &net->node[i];
 		s->nb[i] = nd->bc == HCT_BC_FLOW ? nd->value : 0;
@@ -1055,43 +1097,44 @@ static int kin_jtimes(N_Vector v, N_Vector jv, N_Vector u, booleantype *new_u, v
  * honeycombs (D 10-30 um, fixed-point iterations without -> with):
  * 3e4 segments 709 -> 49 (16.3 -> 3.1 s), 1e4 seed 2 732 -> 182; D 6-30,
  * 3e3 segments, seed 6: no convergence in 2000 -> 143. */
-static int local_split(struct hct_netsolver *s, size_t i, const double *p, double *H)
+static int local_split(struct hct_netsolver *s, struct rule_ws *w, size_t i, const double *p,
+		       double *H)
 {
 	const struct hct_network *net = s->net;
 	const size_t b0 = net->adj_ptr[i];
-	double *M = s->gmat, *y = s->grhs;
+	double *M = w->mat, *y = w->rhs;
 	size_t m;
 	double bin;
 	int st;
-	bool fresh = false;  /* s->out holds the rule at the current H */
+	bool fresh = false;  /* w->out holds the rule at the current H */
 	for (int it = 0; it < LOCAL_MAXITER; it++) {
-		if ((st = node_rule(s, i, H, true, &m, &bin)))
+		if ((st = node_rule(s, w, i, H, true, &m, &bin)))
 			return st;
 		fresh = true;
 		double rmax = 0;
 		for (size_t j = 0; j < m; j++) {
 			/* G and dG: the fixed point's pressure solve set them at
 			 * H, later iterations below */
-			size_t kj = s->olist[j], tj = net->adj[b0 + kj];
-			y[j] = -(H[tj] - s->out[kj].v);
+			size_t kj = w->olist[j], tj = net->adj[b0 + kj];
+			y[j] = -(H[tj] - w->out[kj].v);
 			rmax = fmax(rmax, fabs(y[j]));
 		}
 		if (rmax <= 1e-15)
 			break;
 		for (size_t j = 0; j < m; j++) {
-			size_t kj = s->olist[j];
+			size_t kj = w->olist[j];
 			for (size_t q = 0; q < m; q++) {
-				size_t kq = s->olist[q], tq = net->adj[b0 + kq];
+				size_t kq = w->olist[q], tq = net->adj[b0 + kq];
 				double dq = s->dG[tq] * fabs(p[net->seg[tq].from] - p[net->seg[tq].to]);
-				M[j * m + q] = (j == q) - s->out[kj].d[2 * kq] * dq -
-					       s->out[kj].d[2 * kq + 1];
+				M[j * m + q] = (j == q) - w->out[kj].d[2 * kq] * dq -
+					       w->out[kj].d[2 * kq + 1];
 			}
 		}
 		if (dense_solve(M, y, m))
 			break;  /* singular: keep the plain assignment below */
 		fresh = false;
 		for (size_t j = 0; j < m; j++) {
-			size_t tj = net->adj[b0 + s->olist[j]];
+			size_t tj = net->adj[b0 + w->olist[j]];
 			double qt, dqt;
 			H[tj] += y[j];
 			if ((st = seg_law(s, tj, H[tj], &qt, &dqt, NULL)))
@@ -1104,10 +1147,10 @@ static int local_split(struct hct_netsolver *s, size_t i, const double *p, doubl
 	/* The values of the rule with gradients are those without: evaluate
 	 * again only if H moved since (a third of the sweep's rule
 	 * evaluations at 1e5 segments). */
-	if (!fresh && (st = node_rule(s, i, H, false, &m, &bin)))
+	if (!fresh && (st = node_rule(s, w, i, H, false, &m, &bin)))
 		return st;
 	for (size_t j = 0; j < m; j++)
-		H[net->adj[b0 + s->olist[j]]] = s->out[s->olist[j]].v;
+		H[net->adj[b0 + w->olist[j]]] = w->out[w->olist[j]].v;
 	return HCT_OK;
 }
 
@@ -1122,25 +1165,169 @@ static size_t nout_of(const struct hct_netsolver *s, size_t i)
 	return m;
 }
 
-static int sweep(struct hct_netsolver *s, const double *p, double *H)
+/* One node of the sweep: its split solved locally, or its rule applied
+ * at the flows as they are. */
+static int sweep_node(struct hct_netsolver *s, struct rule_ws *w, size_t i, bool split,
+		      const double *p, double *H)
 {
 	const struct hct_network *net = s->net;
+	size_t m;
+	double bin;
 	int st;
+	if (split)
+		return local_split(s, w, i, p, H);
+	if ((st = node_rule(s, w, i, H, false, &m, &bin)))
+		return st;
+	for (size_t j = 0; j < m; j++) {
+		size_t k = w->olist[j], t = net->adj[net->adj_ptr[i] + k];
+		H[t] = w->out[k].v;
+	}
+	return HCT_OK;
+}
+
+/* The sweep runs on more threads (opts.threads) from this many nodes.
+ * Honeycombs, --method fixedpoint, seed 1, medians of 5, one against two
+ * threads: 1e4 segments (6.7e3 nodes) 0.631 against 0.627 s, 3e4 2.69
+ * against 2.58 s; 1e5 (6.7e4 nodes, seed 2, automatic method) 6.2
+ * against 5.65 s (the sweep 1.80 -> 1.15 s). */
+#define SWEEP_PAR_NODES 4096
+/* ... and with at least this many nodes a level on average: each level
+ * ends at a barrier, 1.3 us on two threads here, and a node costs 0.3-1
+ * us.  The 1e5-segment honeycombs have some 540 levels of 124 nodes. */
+#define SWEEP_PAR_WIDTH 32
+
+/* The levels of the flow graph, built along s->order: a node's level is
+ * one more than the highest of the nodes its inflows come from, so that
+ * the nodes of a level depend on none of each other (a rule reads the
+ * hematocrits and flows of its node's inflows and writes those of its
+ * outflows only).  Within a level the nodes keep their order.  False
+ * when the order is not one of the flows (an outflow into a node placed
+ * before: equal pressures at the two ends of a segment without flow);
+ * the sweep then runs in order on one thread.  The levels depend on the
+ * flow directions only, which are recorded in s->ldir. */
+static bool sweep_levels(struct hct_netsolver *s)
+{
+	const struct hct_network *net = s->net;
+	const size_t N = s->N;
+	size_t L = 0;
+	memset(s->lev, 0, N * sizeof *s->lev);
+	memset(s->lflag, 0, N);
+	for (size_t r = 0; r < N; r++) {
+		size_t i = s->order[r].i, m = 0;
+		s->lflag[i] |= 2;
+		for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++) {
+			size_t t = net->adj[b];
+			if (!leaves(s, i, t))
+				continue;
+			size_t j = net->seg[t].from == i ? net->seg[t].to : net->seg[t].from;
+			if (s->lflag[j] & 2)
+				return false;
+			if (s->lev[j] < s->lev[i] + 1)
+				s->lev[j] = s->lev[i] + 1;
+			m++;
+		}
+		s->lflag[i] |= m > 1;
+		if (s->lev[i] + 1 > L)
+			L = s->lev[i] + 1;
+	}
+	/* Counting sort by level, stable. */
+	memset(s->lptr, 0, (L + 1) * sizeof *s->lptr);
+	for (size_t i = 0; i < N; i++)
+		s->lptr[s->lev[i] + 1]++;
+	for (size_t l = 0; l < L; l++)
+		s->lptr[l + 1] += s->lptr[l];
+	for (size_t r = 0; r < N; r++) {
+		size_t i = s->order[r].i;
+		s->lnode[s->lptr[s->lev[i]]++] = i;
+	}
+	for (size_t l = L; l > 0; l--)
+		s->lptr[l] = s->lptr[l - 1];
+	s->lptr[0] = 0;
+	s->nlev = L;
+	for (size_t t = 0; t < s->S; t++)
+		s->ldir[t] = leaves(s, net->seg[t].from, t);
+	return true;
+}
+
+/* The levels hold for the current flows: no segment has changed
+ * direction since they were built (on the 1e5-segment honeycombs
+ * building them took a tenth of a sweep). */
+static bool levels_hold(const struct hct_netsolver *s)
+{
+	if (!s->lvalid)
+		return false;
+	for (size_t t = 0; t < s->S; t++)
+		if (s->ldir[t] != leaves(s, s->net->seg[t].from, t))
+			return false;
+	return true;
+}
+
+/* The sweep level by level on s->nws threads.  The nodes of the lowest
+ * level where a rule fails are all evaluated, and the failure reported
+ * is the first of them in the level's order: the same on every run, but
+ * not always the node that one thread, going in pressure order, stops
+ * at. */
+static int sweep_threads(struct hct_netsolver *s, size_t L, bool split, const double *p,
+			 double *H)
+{
+	size_t flev = SIZE_MAX;  /* lowest level with a failure */
+	for (int t = 0; t < s->nws; t++)
+		s->ws[t].st = HCT_OK;
+#pragma omp parallel num_threads(s->nws)
+	{
+		struct rule_ws *w = &s->ws[omp_get_thread_num()];
+		for (size_t l = 0; l < L; l++) {
+			size_t fl;
+#pragma omp atomic read
+			fl = flev;
+			/* the loop's barrier ends the level; contiguous halves
+			 * of it (interleaved nodes, schedule(static, 1), share
+			 * cache lines of H, G and Q: the sweep 1.37 against
+			 * 1.17 s at 1e5 segments) */
+#pragma omp for schedule(static)
+			for (size_t q = s->lptr[l]; q < s->lptr[l + 1]; q++) {
+				size_t i = s->lnode[q];
+				if (l > fl || w->st)
+					continue;
+				int st = sweep_node(s, w, i, split && (s->lflag[i] & 1), p, H);
+				if (st) {
+					w->st = st;
+					w->pos = q;
+					snprintf(w->msg, sizeof w->msg, "%s", hct_errmsg());
+#pragma omp critical(hct_sweep_fail)
+					if (l < flev)
+						flev = l;
+				}
+			}
+		}
+	}
+	struct rule_ws *f = NULL;
+	for (int t = 0; t < s->nws; t++)
+		if (s->ws[t].st && (!f || s->ws[t].pos < f->pos))
+			f = &s->ws[t];
+	return f ? hct_error(f->st, "%s", f->msg) : HCT_OK;
+}
+
+static int sweep(struct hct_netsolver *s, const double *p, double *H)
+{
+	const bool split = s->o.phasesep != HCT_PHASESEP_NONE && !s->plain_split;
+	int st;
+	s->sweeps++;
+	if (s->nws > 1) {
+		if (!levels_hold(s)) {
+			order_by_pressure(s, p);
+			s->lvalid = sweep_levels(s);
+		}
+		if (s->lvalid && s->N >= SWEEP_PAR_WIDTH * s->nlev) {
+			s->par_sweeps++;
+			return sweep_threads(s, s->nlev, split, p, H);
+		}
+	}
 	order_by_pressure(s, p);
 	for (size_t r = 0; r < s->N; r++) {
-		size_t i = s->order[r].i, m;
-		double bin;
-		if (s->o.phasesep != HCT_PHASESEP_NONE && !s->plain_split && nout_of(s, i) > 1) {
-			if ((st = local_split(s, i, p, H)))
-				return st;
-			continue;
-		}
-		if ((st = node_rule(s, i, H, false, &m, &bin)))
+		size_t i = s->order[r].i;
+		if ((st = sweep_node(s, s->ws, i, split && nout_of(s, i) > 1, p, H)))
 			return st;
-		for (size_t j = 0; j < m; j++) {
-			size_t k = s->olist[j], t = net->adj[net->adj_ptr[i] + k];
-			H[t] = s->out[k].v;
-		}
 	}
 	return HCT_OK;
 }
@@ -1229,10 +1416,20 @@ void hct_netsolver_free(struct hct_netsolver *s)
 	free(s->gmat);
 	free(s->grhs);
 	free(s->ptmp);
-	free(s->tmp);
-	free(s->pool);
-	free(s->isout);
-	free(s->olist);
+	for (int t = 0; s->ws && t < s->nws; t++) {
+		free(s->ws[t].tmp);
+		free(s->ws[t].pool);
+		free(s->ws[t].isout);
+		free(s->ws[t].olist);
+		free(s->ws[t].mat);
+		free(s->ws[t].rhs);
+	}
+	free(s->ws);
+	free(s->lev);
+	free(s->lptr);
+	free(s->lnode);
+	free(s->lflag);
+	free(s->ldir);
 	free(s->order);
 	free(s->sens);
 	free(s->p_out);
@@ -1245,6 +1442,40 @@ void hct_netsolver_free(struct hct_netsolver *s)
 }
 
 /* Contract in network_solve.h. */
+/* The node rules' workspaces: one, or one per thread of the sweep
+ * (threads: opts.threads) with its levels on a network large enough. */
+static int alloc_rule_ws(struct hct_netsolver *s, int threads)
+{
+	const struct hct_network *net = s->net;
+	const size_t ndual = 11 + net->maxdeg, m = net->maxdeg + 1;
+	int nt = threads > 0 ? threads : omp_get_max_threads();
+	if (nt < 1 || s->N < SWEEP_PAR_NODES)
+		nt = 1;
+	if (!(s->ws = calloc((size_t)nt, sizeof *s->ws)))
+		return HCT_ENOMEM;
+	s->nws = nt;
+	for (int t = 0; t < nt; t++) {
+		struct rule_ws *w = &s->ws[t];
+		w->tmp = malloc(ndual * sizeof *w->tmp);
+		w->pool = malloc(ndual * s->maxK * sizeof *w->pool);
+		w->isout = malloc(m);
+		w->olist = malloc(m * sizeof *w->olist);
+		w->mat = malloc(m * m * sizeof *w->mat);
+		w->rhs = malloc(m * sizeof *w->rhs);
+		if (!w->tmp || !w->pool || !w->isout || !w->olist || !w->mat || !w->rhs)
+			return HCT_ENOMEM;
+		for (size_t k = 0; k < ndual; k++)
+			w->tmp[k].d = w->pool + k * s->maxK;
+		w->out = w->tmp + 11;  /* one per incident segment */
+	}
+	if (nt > 1 && (!(s->lev = malloc(s->N * sizeof *s->lev)) ||
+		       !(s->lptr = malloc((s->N + 1) * sizeof *s->lptr)) ||
+		       !(s->lnode = malloc(s->N * sizeof *s->lnode)) || !(s->lflag = malloc(s->N)) ||
+		       !(s->ldir = malloc(s->S ? s->S : 1))))
+		return HCT_ENOMEM;
+	return HCT_OK;
+}
+
 int hct_netsolver_alloc(const struct hct_network *net, const struct hct_netsolve_opts *o,
 			struct hct_netsolver **out)
 {
@@ -1279,11 +1510,6 @@ int hct_netsolver_alloc(const struct hct_network *net, const struct hct_netsolve
 	s->ht_out = malloc(S * sizeof *s->ht_out);
 	s->eta_out = malloc(S * sizeof *s->eta_out);
 	s->maxK = 2 * net->maxdeg + 1;
-	size_t ndual = 11 + net->maxdeg;
-	s->tmp = malloc(ndual * sizeof *s->tmp);
-	s->pool = malloc(ndual * s->maxK * sizeof *s->pool);
-	s->isout = malloc(net->maxdeg + 1);
-	s->olist = malloc((net->maxdeg + 1) * sizeof *s->olist);
 	s->order = malloc(N * sizeof *s->order);
 	s->nb = malloc(N * sizeof *s->nb);
 	s->npbc = malloc(N * sizeof *s->npbc);
@@ -1294,18 +1520,15 @@ int hct_netsolver_alloc(const struct hct_network *net, const struct hct_netsolve
 	s->grhs = malloc((net->maxdeg + 1) * sizeof *s->grhs);
 	s->ptmp = malloc(n * sizeof *s->ptmp);
 	if (!s->c || !s->dlaw || !s->hcap || !s->G || !s->dG || !s->Q || !s->Ht || !s->sens ||
-	    !s->p_out || !s->q_out || !s->hd_out || !s->ht_out || !s->eta_out || !s->tmp ||
-	    !s->pool || !s->isout || !s->olist || !s->order || !s->nb || !s->npbc || !s->gptr ||
-	    !s->gseg || !s->gmark || !s->gmat || !s->grhs || !s->ptmp) {
+	    !s->p_out || !s->q_out || !s->hd_out || !s->ht_out || !s->eta_out || !s->order ||
+	    !s->nb || !s->npbc || !s->gptr || !s->gseg || !s->gmark || !s->gmat || !s->grhs ||
+	    !s->ptmp || (st = alloc_rule_ws(s, o->threads))) {
 		hct_netsolver_free(s);
 		return hct_error(HCT_ENOMEM, "out of memory for the network solver (%zu unknowns)",
 				 n);
 	}
-	for (size_t k = 0; k < ndual; k++)
-		s->tmp[k].d = s->pool + k * s->maxK;
 	for (size_t i = 0; i < N; i++)
 		s->order[i] = (struct pkey){0, i};  /* sweep() reorders it */
-	s->out = s->tmp + 11;  /* one per incident segment */
 	const double fmcv = cbrt(92.0 / o->mcv), mu = o->plasma_visc * 1e-3;
 	const double dmin_ps = hct_phasesep_dmin(o->phasesep);
 	for (size_t k = 0; k < S; k++) {
@@ -2001,6 +2224,7 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	s->hr = hr;
 	s->kinmsg[0] = 0;
 	s->status = HCT_OK;
+	const long sw0 = s->sweeps, ps0 = s->par_sweeps;
 	hct_netrelax_reset(s);
 	if (!s->have_solution && (st = initial_guess(s)))
 		return st;
@@ -2065,6 +2289,9 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 			return st;
 		ok = flag >= 0;
 	}
+	sol->sweeps = s->sweeps - sw0;
+	sol->par_sweeps = s->par_sweeps - ps0;
+	sol->threads = s->nws;
 	if (!ok) {
 		s->have_solution = false;
 		return no_convergence(s, sol, flag);

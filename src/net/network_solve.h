@@ -66,6 +66,9 @@ enum hct_netsolve_linsol {
 	                            pressures, a sweep for the hematocrits) */
 };
 
+/* Most threads opts.threads may ask for. */
+#define HCT_NETSOLVE_MAXTHREADS 256
+
 struct hct_netsolve_opts {
 	struct hct_law law;        /* apparent viscosity eta_app(D, H_d) */
 	double plasma_visc;        /* cP (default 1.2) */
@@ -82,6 +85,9 @@ struct hct_netsolve_opts {
 	long relax_radius;         /* the fixed point's local relaxation of a
 	                              stalled spot: the region's radius in
 	                              segments (4); 0: none.  Up to 50. */
+	int threads;               /* threads of the fixed point's sweep of the
+	                              node rules (0: OpenMP's default); the
+	                              results do not depend on it */
 };
 
 struct hct_netsolve_opts hct_netsolve_default(void);
@@ -107,6 +113,9 @@ struct hct_netsol {
 	long relax_solves;        /* its local relaxations of stalled spots */
 	long relax_steps;         /* their pseudo-transient steps */
 	long relax_converged;     /* those that reached the tolerance */
+	long sweeps, par_sweeps;  /* its sweeps of the node rules, and those run
+	                             level by level on several threads */
+	int threads;              /* the threads of those */
 	bool fp_first;            /* tried first (large network, automatic method) */
 	bool used_ptc;            /* pseudo-transient continuation was needed */
 	long ptc_iters;

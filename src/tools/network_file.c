@@ -92,6 +92,9 @@ static void help(void)
 	      "      --relax-radius R       the fixed point relaxes a stalled spot on its\n"
 	      "                             own, within R segments of it (default 4;\n"
 	      "                             0: never)\n"
+	      "      --threads N            threads of the fixed point's sweep of the node\n"
+	      "                             rules (default 0: OpenMP's, all cores); the\n"
+	      "                             results are the same for every N\n"
 	      "  -q, --quiet                no warnings on stderr\n"
 	      "  -h, --help                 this help\n"
 	      "  -V, --version              version\n\n"
@@ -105,7 +108,7 @@ enum {
 	O_A = 'a', O_B = 'b',
 	O_FORMAT = 3000, O_GENERATE, O_SOLVE, O_D1, O_L1, O_LEVELS, O_SEGMENTS, O_DMIN, O_DMAX,
 	O_LENGTH, O_SEED, O_PIN, O_POUT, O_HD, O_PLASMA, O_MCV, O_PS, O_NODES, O_HRMIN, O_HRMAX,
-	O_TOL, O_METHOD, O_LINSOL, O_MAXITER, O_MAA, O_RELAX,
+	O_TOL, O_METHOD, O_LINSOL, O_MAXITER, O_MAA, O_RELAX, O_THREADS,
 };
 
 struct opts {
@@ -187,6 +190,10 @@ static int option(struct opts *o, int c, const char *arg)
 	case O_MAXITER: r = integer("--maxiter", arg, 1, 100000, &o->so.maxiter); break;
 	case O_MAA: r = integer("--anderson", arg, 0, 100, &o->so.maa); break;
 	case O_RELAX: r = integer("--relax-radius", arg, 0, 50, &o->so.relax_radius); break;
+	case O_THREADS:
+		if (!(r = integer("--threads", arg, 0, HCT_NETSOLVE_MAXTHREADS, &n)))
+			o->so.threads = (int)n;
+		break;
 	default: return -1;
 	}
 	return r;
@@ -320,9 +327,11 @@ static void stats(const struct hct_network *net, const struct hct_netsol *s, dou
 	if (s->used_fp)
 		hct_table_comment(t, "fixed point: %ld factorisations of the pressure Laplacian, %ld "
 				  "conjugate-gradient iterations on them; %ld local relaxations of "
-				  "stalled spots (%ld converged), %ld pseudo-transient steps in them",
+				  "stalled spots (%ld converged), %ld pseudo-transient steps in them; "
+				  "%ld of %ld sweeps of the node rules on %d thread%s",
 				  s->fp_factorisations, s->fp_cg_iters, s->relax_solves,
-				  s->relax_converged, s->relax_steps);
+				  s->relax_converged, s->relax_steps, s->par_sweeps, s->sweeps,
+				  s->threads, s->threads == 1 ? "" : "s");
 	if (s->used_continuation)
 		hct_table_comment(t, "continuation in the phase separation: %ld steps",
 				  s->continuation_steps);
@@ -445,6 +454,7 @@ int hct_network_file_main(int argc, char **argv)
 		{"maxiter", required_argument, NULL, O_MAXITER},
 		{"anderson", required_argument, NULL, O_MAA},
 		{"relax-radius", required_argument, NULL, O_RELAX},
+		{"threads", required_argument, NULL, O_THREADS},
 		{"quiet", no_argument, NULL, O_QUIET},
 		{"help", no_argument, NULL, O_HELP},
 		{"version", no_argument, NULL, O_VERSION},

@@ -124,10 +124,23 @@ for r in 4 0; do
 		t_grep '^# fixed point: .*; [1-9][0-9]* local relaxations of stalled spots \([1-9][0-9]* converged\)' "$T_OUT"
 		fp_on=$fp
 	else
-		t_grep '^# fixed point: .*; 0 local relaxations of stalled spots \(0 converged\), 0 pseudo-transient steps in them$' "$T_OUT"
+		t_grep '^# fixed point: .*; 0 local relaxations of stalled spots \(0 converged\), 0 pseudo-transient steps in them; ' "$T_OUT"
 		t_ok "the relaxation halves the fixed point ($fp_on against $fp iterations)" test $((2 * fp_on)) -lt "$fp"
 	fi
 done
+# the sweep of the node rules on threads: the same table on one and two
+# (1e4 segments, 6.7e3 nodes: large enough for the parallel sweep; a
+# small network sweeps on one whatever it is given), bad counts refused
+t_usage $T --file "$DATA" --threads 257
+t_grep "threads: '257' must be an integer in 0\.\.256" "$T_ERR"
+t_usage $T --file "$DATA" --threads -1
+for j in 1 2; do
+	t_exit 0 $T --generate mesh --segments 10000 --seed 2 --solve --method fixedpoint --threads $j
+	printf '%s\n' "$T_OUT" | grep -v '^# solve:' | sed 's/; [0-9]* of [0-9]* sweeps .*//' >"$T_TMP/threads$j"
+	[ $j = 2 ] || t_grep '^# fixed point: .*; 0 of [1-9][0-9]* sweeps of the node rules on 1 thread$' "$T_OUT"
+done
+t_grep '^# fixed point: .*; ([1-9][0-9]*) of \1 sweeps of the node rules on 2 threads$' "$T_OUT"
+t_ok "one and two threads, the same table" cmp -s "$T_TMP/threads1" "$T_TMP/threads2"
 t_exit 0 $T --file "$DATA" --help
 t_grep '^Usage: hct-network --file NET' "$T_OUT"
 
@@ -144,7 +157,7 @@ for m in newton ptc fixedpoint; do
 		# the fixed point counts its pressure factorisations, the
 		# conjugate-gradient solves on a lagged one and its local
 		# relaxations
-		[ $m != fixedpoint ] || t_grep '^# fixed point: [1-9][0-9]* factorisations of the pressure Laplacian, [0-9]+ conjugate-gradient iterations on them; [0-9]+ local relaxations of stalled spots \([0-9]+ converged\), [0-9]+ pseudo-transient steps in them$' "$T_OUT"
+		[ $m != fixedpoint ] || t_grep '^# fixed point: [1-9][0-9]* factorisations of the pressure Laplacian, [0-9]+ conjugate-gradient iterations on them; [0-9]+ local relaxations of stalled spots \([0-9]+ converged\), [0-9]+ pseudo-transient steps in them; 0 of [1-9][0-9]* sweeps of the node rules on [0-9]+ threads?$' "$T_OUT"
 		printf '%s\n' "$T_OUT" | grep '^#' >"$T_TMP/head"
 		[ $m = fixedpoint ] || t_ok "$m: no fixed-point line" sh -c "! grep -q '^# fixed point' '$T_TMP/head'"
 		printf '%s\n' "$T_OUT" | grep -v '^#' >"$T_TMP/got"

@@ -227,6 +227,121 @@ static void test_mesh_relaxation(void **state)
 	hct_network_free(&net);
 }
 
+/* The sweep of the node rules on two threads, level by level, against
+ * one thread in pressure order: the same solution to the bit, the same
+ * iterations, on a 1e4-segment honeycomb (6.7e3 nodes, above the size
+ * where the sweep goes parallel) whose flows reverse on the way (the
+ * levels are rebuilt).  The test fails if a level held two nodes that
+ * depend on each other, or if the parallel sweep was not used. */
+static void test_sweep_threads(void **state)
+{
+	struct hct_netgen_mesh g = hct_netgen_mesh_default();
+	struct hct_network net;
+	g.segments = 10000;
+	g.dmin = 10;
+	g.seed = 2;
+	assert_ok(hct_netgen_mesh(&g, &net));
+	assert_ok(hct_network_check(&net, true));
+	struct hct_netsolver *sv[2];
+	struct hct_netsol s[2];
+	for (int t = 0; t < 2; t++) {
+		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
+		o.tol = 1e-10;
+		o.method = HCT_NETSOLVE_FIXEDPOINT;
+		o.threads = t + 1;
+		assert_ok(hct_netsolver_alloc(&net, &o, &sv[t]));
+		assert_ok(hct_netsolver_solve(sv[t], NAN, &s[t]));
+		assert_int_equal(s[t].threads, t + 1);
+	}
+	assert_true(s[0].sweeps > 10 && s[0].par_sweeps == 0);
+	assert_int_equal(s[1].par_sweeps, s[1].sweeps);
+	assert_int_equal(s[0].sweeps, s[1].sweeps);
+	assert_int_equal(s[0].fp_iters, s[1].fp_iters);
+	assert_int_equal(s[0].newton_iters, s[1].newton_iters);
+	assert_int_equal(s[0].relax_steps, s[1].relax_steps);
+	assert_true(s[0].nreversed > 0);
+	assert_memory_equal(s[0].p, s[1].p, net.nnode * sizeof *s[0].p);
+	assert_memory_equal(s[0].q, s[1].q, net.nseg * sizeof *s[0].q);
+	assert_memory_equal(s[0].hd, s[1].hd, net.nseg * sizeof *s[0].hd);
+	check_conservation(&net, &s[1], 0, 1e-9);
+	for (int t = 0; t < 2; t++)
+		hct_netsolver_free(sv[t]);
+	hct_network_free(&net);
+}
+
+/* A law that refuses H_d above a bound: eta_app = 1 + 2 H_d below it. */
+static double refuse_above;
+static int refuse_domain(const void *params, double D, struct hct_interval *iv)
+{
+	*iv = (struct hct_interval){0, 1, false, true};
+	return HCT_OK;
+}
+
+static int refuse_eval(const void *params, double D, double x, struct hct_vessel *v)
+{
+	if (x > refuse_above)
+		return hct_error(HCT_EDOMAIN, "test law: H_d %.17g above %g", x, refuse_above);
+	double e = 1 + 2 * x;
+	*v = (struct hct_vessel){.ht = x, .hd = x, .qt = 1 / e, .dht = 1, .dhd = 1,
+				 .dqt = -2 / (e * e)};
+	return HCT_OK;
+}
+
+static const struct hct_law_type refuse_law = {
+	.name = "refuse", .var = HCT_VAR_HD, .fit_dmin = NAN, .fit_dmax = NAN,
+	.domain = refuse_domain, .eval = refuse_eval};
+
+/* A law that fails inside the threaded parts (the conductances of every
+ * segment, the sweep's local splits): the failure is reported, with its
+ * segment, the same on every run; the conductances' one is that of the
+ * first segment, as one thread finds it. */
+static char *failed_solve(const struct hct_network *net, int threads, double bound)
+{
+	struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
+	struct hct_netsolver *sv;
+	struct hct_netsol s;
+	o.law = (struct hct_law){&refuse_law, NULL};
+	o.method = HCT_NETSOLVE_FIXEDPOINT;
+	o.threads = threads;
+	refuse_above = 2;  /* admissible at every diameter */
+	assert_ok(hct_netsolver_alloc(net, &o, &sv));
+	refuse_above = bound;
+	assert_int_equal(hct_netsolver_solve(sv, NAN, &s), HCT_EDOMAIN);
+	char *msg = strdup(hct_errmsg());
+	assert_non_null(msg);
+	hct_netsolver_free(sv);
+	return msg;
+}
+
+static void test_threads_failure(void **state)
+{
+	struct hct_netgen_mesh g = hct_netgen_mesh_default();
+	struct hct_network net;
+	g.segments = 10000;
+	g.seed = 2;
+	assert_ok(hct_netgen_mesh(&g, &net));
+	assert_ok(hct_network_check(&net, true));
+	/* every segment fails at the initial guess (0.45): the first */
+	char first[64];
+	snprintf(first, sizeof first, "segment %ld ", net.seg[0].id);
+	for (int t = 1; t <= 2; t++) {
+		char *m = failed_solve(&net, t, 0.4);
+		assert_non_null(strstr(m, "test law: H_d 0.45"));
+		assert_non_null(strstr(m, first));
+		free(m);
+	}
+	/* the first sweep's splits raise some outflows above 0.6 */
+	char *m1 = failed_solve(&net, 1, 0.6), *m2 = failed_solve(&net, 2, 0.6),
+	     *m3 = failed_solve(&net, 2, 0.6);
+	assert_non_null(strstr(m1, "above 0.6"));
+	assert_non_null(strstr(m2, "above 0.6"));
+	assert_string_equal(m2, m3);
+	free(m1);
+	free(m2);
+	free(m3);
+	hct_network_free(&net);
+}
+
 /* A viscosity independent of the hematocrit: the conductances do not
  * depend on H, the Jacobian's block B = dF_p/dH vanishes, and the block
  * preconditioner [A 0; C D] is the Jacobian itself.  GMRES must then
@@ -510,6 +625,17 @@ static void test_validation(void **state)
 		assert_non_null(strstr(hct_errmsg(), k ? "relaxation radius 51 is not in [0, 50]"
 						       : "relaxation radius -1"));
 	}
+	/* threads: 0 (OpenMP's default) to HCT_NETSOLVE_MAXTHREADS */
+	o = opts(HCT_PHASESEP_NONE);
+	assert_int_equal(o.threads, 0);
+	o.threads = HCT_NETSOLVE_MAXTHREADS;
+	assert_ok(hct_netsolve_check(&o));
+	for (int k = 0; k < 2; k++) {
+		o.threads = k ? HCT_NETSOLVE_MAXTHREADS + 1 : -1;
+		assert_int_equal(hct_netsolve_check(&o), HCT_EINVAL);
+		assert_non_null(strstr(hct_errmsg(), k ? "thread count 257 is not in [0, 256]"
+						       : "thread count -1"));
+	}
 }
 
 static int read_text(const char *text, struct hct_network *net, struct hct_netread_info *info)
@@ -615,6 +741,8 @@ int main(void)
 		cmocka_unit_test(test_mesh_conservation),
 		cmocka_unit_test(test_mesh_ptc),
 		cmocka_unit_test(test_mesh_relaxation),
+		cmocka_unit_test(test_sweep_threads),
+		cmocka_unit_test(test_threads_failure),
 		cmocka_unit_test(test_block_preconditioner_exact),
 		cmocka_unit_test(test_flow_reversal),
 		cmocka_unit_test(test_successive_bifurcations),
