@@ -49,6 +49,8 @@
 #include "core/status.h"
 
 #include <math.h>
+#include <omp.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -92,7 +94,20 @@ static int relax_alloc(struct hct_netsolver *s)
 #undef RELAX_GET
 	for (size_t i = 0; i < s->N; i++)
 		s->rdist[i] = s->rcomp[i] = -1;
-	return hct_subptc_alloc(s->n, s->nnz, &s->sub);
+	struct hct_subptc **sub = calloc((size_t)s->nws, sizeof *sub);
+	if (!sub)
+		return hct_error(HCT_ENOMEM, "out of memory for the local relaxation");
+	for (int t = 0; t < s->nws; t++) {
+		int st = hct_subptc_alloc(s->n, s->nnz, &sub[t]);
+		if (st) {
+			while (t--)
+				hct_subptc_free(sub[t]);
+			free(sub);
+			return st;
+		}
+	}
+	s->sub = sub;
+	return HCT_OK;
 }
 
 /* Contract in netsolver_impl.h. */
@@ -298,10 +313,12 @@ void hct_netrelax_reset(struct hct_netsolver *s)
 		memset(s->r_seed, 0, s->S);
 }
 
-/* One part of the region, the context of the callbacks. */
+/* One part of the region, the context of the callbacks, and the thread
+ * that solves it. */
 struct relax_part {
 	struct hct_netsolver *s;
 	size_t c;
+	int t;
 };
 
 static int relax_residual(void *ctx, const double *u, double *F)
@@ -317,7 +334,7 @@ static int relax_residual(void *ctx, const double *u, double *F)
 	for (size_t r = n0; r < n0 + s->part[c].in; r++)
 		F[s->rnode[r]] = hct_netsolver_res_node(s, s->rnode[r], p);
 	for (size_t r = n0; r < s->part[c + 1].node; r++)
-		if ((st = hct_netsolver_res_rules(s, s->rnode[r], H, F)))
+		if ((st = hct_netsolver_res_rules(s, pt->t, s->rnode[r], H, F)))
 			return st;
 	return HCT_OK;
 }
@@ -345,7 +362,7 @@ static int relax_jacobian(void *ctx, const double *u, double *val)
 		hct_netsolver_jac_node(s, s->rnode[r], p, val);
 	}
 	for (size_t r = n0; r < s->part[c + 1].node; r++)
-		if ((st = hct_netsolver_jac_rules(s, s->rnode[r], p, H, val, NULL)))
+		if ((st = hct_netsolver_jac_rules(s, pt->t, s->rnode[r], p, H, val, NULL)))
 			return st;
 	return HCT_OK;
 }
@@ -356,25 +373,32 @@ static int relax_jacobian(void *ctx, const double *u, double *val)
  * every part reached the tolerance. */
 static int relax_solve(struct hct_netsolver *s, double *u, bool warm, bool *all)
 {
-	struct relax_part pt = {s, 0};
-	const struct hct_subptc_problem pb = {
-		.n = s->n, .rowptr = s->rowptr, .colidx = s->colidx,
-		.fscale = N_VGetArrayPointer(s->fscale),
-		.residual = relax_residual, .jacobian = relax_jacobian, .ctx = &pt};
-	*all = true;
+	bool every = true;
+	long steps = 0;
+	size_t bad = SIZE_MAX;  /* the first part that failed, and how */
+	int bst = HCT_OK;
+	char msg[512] = "";
+	/* The parts share no unknown, no row and no flow: on the sweep's
+	 * threads, each its own workspace, the same bits as on one. */
+#pragma omp parallel for schedule(dynamic, 1) num_threads(s->nws) \
+	if (s->nws > 1 && s->ncomp > 1) reduction(+ : steps) reduction(&& : every)
 	for (size_t c = 0; c < s->ncomp; c++) {
+		struct relax_part pt = {s, c, omp_get_thread_num()};
+		const struct hct_subptc_problem pb = {
+			.n = s->n, .rowptr = s->rowptr, .colidx = s->colidx,
+			.fscale = N_VGetArrayPointer(s->fscale),
+			.residual = relax_residual, .jacobian = relax_jacobian, .ctx = &pt};
 		const struct hct_subptc_opts o = {
 			.dt0 = warm ? s->part[c].dt : 1, .dt_min = 1, .tol = s->o.tol,
 			.maxsteps = warm ? s->part[c].max : RELAX_MAXSTEPS,
 			.keep = &s->part[c].keep};
 		struct hct_subptc_stats rs;
-		pt.c = c;
 		const size_t a0 = s->part[c].idx;
-		int st = hct_subptc_solve(s->sub, &pb, s->ridx + a0, s->rshift + a0,
+		int st = hct_subptc_solve(s->sub[pt.t], &pb, s->ridx + a0, s->rshift + a0,
 					  s->part[c + 1].idx - a0, u, &o, &rs);
-		s->relax_steps += rs.steps;
+		steps += rs.steps;
 		s->part[c].dt = rs.dt;
-		*all = *all && rs.converged;
+		every = every && rs.converged;
 		/* A part that does not reach the tolerance (its surroundings
 		 * admit no steady state of it near the last) gets half the
 		 * steps next time, down to RELAX_MINSTEPS: it still moves
@@ -389,10 +413,18 @@ static int relax_solve(struct hct_netsolver *s, double *u, bool warm, bool *all)
 		/* A step into a law's domain error or a singular block ends
 		 * the part's relaxation at its best iterate, which the fixed
 		 * point takes up. */
-		if (st && st != HCT_EDOMAIN && st != HCT_EUNSTABLE)
-			return st;
+		if (st && st != HCT_EDOMAIN && st != HCT_EUNSTABLE) {
+#pragma omp critical(hct_relax_fail)
+			if (c < bad) {
+				bad = c;
+				bst = st;
+				snprintf(msg, sizeof msg, "%s", hct_errmsg());
+			}
+		}
 	}
-	return HCT_OK;
+	s->relax_steps += steps;
+	*all = every;
+	return bst ? hct_error(bst, "%s", msg) : HCT_OK;
 }
 
 /* Contract in netsolver_impl.h. */
@@ -451,7 +483,9 @@ void hct_netrelax_free(struct hct_netsolver *s)
 	relax_region_clear(s);
 	free(s->st_H);
 	free(s->r_seed);
-	hct_subptc_free(s->sub);
+	for (int t = 0; s->sub && t < s->nws; t++)
+		hct_subptc_free(s->sub[t]);
+	free(s->sub);
 	free(s->rdist);
 	free(s->rcomp);
 	free(s->rnode);

@@ -105,7 +105,7 @@ struct hct_netsolver {
 	double *st_H;                /* S: the iterate where it stalled */
 	unsigned char *r_seed;       /* S: the segments of every stall so far */
 	long r_radius;               /* its radius (opts.relax_radius and up) */
-	struct hct_subptc *sub;
+	struct hct_subptc **sub;      /* nws workspaces, one per thread */
 	long *rdist;                 /* N: graph distance from the stall, or -1 */
 	long *rcomp;                 /* N: connected part of the region, or -1 */
 	size_t *rnode, *rtmp;        /* N: nodes of the region, by part */
@@ -133,14 +133,16 @@ struct hct_netsolver {
 int hct_netsolver_eval_flow(struct hct_netsolver *s, size_t k, const double *p, const double *H);
 /* The residual row of node i (flows current). */
 double hct_netsolver_res_node(const struct hct_netsolver *s, size_t i, const double *p);
-/* The rows of the outflows of node i, H_t - rule_i(t) (flows current). */
-int hct_netsolver_res_rules(struct hct_netsolver *s, size_t i, const double *H, double *F);
+/* The rows of the outflows of node i, H_t - rule_i(t) (flows current),
+ * with the node-rule workspace wt (the thread's number in a parallel
+ * loop, else 0). */
+int hct_netsolver_res_rules(struct hct_netsolver *s, int wt, size_t i, const double *H, double *F);
 /* Row i of the Jacobian, added into val (flows current). */
 void hct_netsolver_jac_node(struct hct_netsolver *s, size_t i, const double *p, double *val);
 /* The rows of the outflows of node i, added into val; dF/dhr into dhr
- * (may be NULL). */
-int hct_netsolver_jac_rules(struct hct_netsolver *s, size_t i, const double *p, const double *H,
-			    double *val, double *dhr);
+ * (may be NULL); workspace wt as above. */
+int hct_netsolver_jac_rules(struct hct_netsolver *s, int wt, size_t i, const double *p,
+			    const double *H, double *val, double *dhr);
 /* The linear flow problem at the viscosities of H (a new factorisation). */
 int hct_netsolver_solve_pressure(struct hct_netsolver *s, const double *H, double *p);
 /* A failure inside a KINSOL callback: kept in s->status, -1 for KINSOL. */

@@ -441,10 +441,10 @@ double hct_netsolver_res_node(const struct hct_netsolver *s, size_t i, const dou
 }
 
 /* The rows of the outflows of node i: H_t - rule_i(t) (flows current). */
-int hct_netsolver_res_rules(struct hct_netsolver *s, size_t i, const double *H, double *F)
+int hct_netsolver_res_rules(struct hct_netsolver *s, int wt, size_t i, const double *H, double *F)
 {
 	const struct hct_network *net = s->net;
-	struct rule_ws *w = s->ws;
+	struct rule_ws *w = &s->ws[wt];
 	size_t m;
 	double bin;
 	int st = node_rule(s, w, i, H, false, &m, &bin);
@@ -466,7 +466,7 @@ static int residual(struct hct_netsolver *s, const double *u, double *F)
 	for (size_t i = 0; i < s->N; i++)
 		F[i] = hct_netsolver_res_node(s, i, p);
 	for (size_t i = 0; i < s->N; i++)
-		if ((st = hct_netsolver_res_rules(s, i, H, F)))
+		if ((st = hct_netsolver_res_rules(s, 0, i, H, F)))
 			return st;
 	return HCT_OK;
 }
@@ -517,12 +517,12 @@ void hct_netsolver_jac_node(struct hct_netsolver *s, size_t i, const double *p, 
 
 /* The rows of the outflows of node i, added into val; their dF/dhr into
  * dhr (may be NULL). */
-int hct_netsolver_jac_rules(struct hct_netsolver *s, size_t i, const double *p, const double *H,
-		     double *val, double *dhr)
+int hct_netsolver_jac_rules(struct hct_netsolver *s, int wt, size_t i, const double *p,
+			    const double *H, double *val, double *dhr)
 {
 	const struct hct_network *net = s->net;
 	size_t m, b0 = net->adj_ptr[i], deg = net->adj_ptr[i + 1] - b0;
-	struct rule_ws *w = s->ws;
+	struct rule_ws *w = &s->ws[wt];
 	double bin;
 	int st = node_rule(s, w, i, H, true, &m, &bin);
 	if (st)
@@ -556,7 +556,7 @@ static int jacobian(struct hct_netsolver *s, const double *u, double *val, doubl
 	for (size_t i = 0; i < s->N; i++)
 		hct_netsolver_jac_node(s, i, p, val);
 	for (size_t i = 0; i < s->N; i++)
-		if ((st = hct_netsolver_jac_rules(s, i, p, H, val, dhr)))
+		if ((st = hct_netsolver_jac_rules(s, 0, i, p, H, val, dhr)))
 			return st;
 	return HCT_OK;
 }

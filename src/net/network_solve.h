@@ -86,8 +86,9 @@ struct hct_netsolve_opts {
 	                              stalled spot: the region's radius in
 	                              segments (4); 0: none.  Up to 50. */
 	int threads;               /* threads of the fixed point's sweep of the
-	                              node rules (0: OpenMP's default); the
-	                              results do not depend on it */
+	                              node rules, conductances and relaxed parts
+	                              (0: OpenMP's default); the results do not
+	                              depend on it */
 };
 
 struct hct_netsolve_opts hct_netsolve_default(void);

@@ -107,9 +107,9 @@ static void test_diverged_iterate(void **state)
 	}
 	assert_true(node < net.nnode);
 	const double *H = N_VGetArrayPointer(sv->u) + sv->N;
-	assert_ok(hct_netsolver_res_rules(sv, node, H, F));
+	assert_ok(hct_netsolver_res_rules(sv, 0, node, H, F));
 	sv->Q[in] = net.seg[in].from == node ? -INFINITY : INFINITY;
-	assert_int_equal(hct_netsolver_res_rules(sv, node, H, F), HCT_EUNSTABLE);
+	assert_int_equal(hct_netsolver_res_rules(sv, 0, node, H, F), HCT_EUNSTABLE);
 	assert_non_null(strstr(hct_errmsg(), "diverged"));
 	free(hd);
 	free(F);
