@@ -1,10 +1,10 @@
 /* status.c — status names, messages and the per-thread error message. */
 #include "core/status.h"
 
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
-enum { HCT_ERRMSG_SIZE = 1024 };
 static _Thread_local char errmsg[HCT_ERRMSG_SIZE];
 
 const char *hct_strerror(int status)
@@ -74,4 +74,26 @@ const char *hct_errmsg(void)
 void hct_error_clear(void)
 {
 	errmsg[0] = '\0';
+}
+
+void hct_first_failure_init(struct hct_first_failure *f)
+{
+	f->at = SIZE_MAX;
+	f->status = HCT_OK;
+	f->msg[0] = '\0';
+}
+
+void hct_first_failure_note(struct hct_first_failure *f, size_t at, int status)
+{
+#pragma omp critical(hct_first_failure)
+	if (at < f->at) {
+		f->at = at;
+		f->status = status;
+		snprintf(f->msg, sizeof f->msg, "%s", errmsg);
+	}
+}
+
+int hct_first_failure_status(const struct hct_first_failure *f)
+{
+	return f->status ? hct_error(f->status, "%s", f->msg) : HCT_OK;
 }

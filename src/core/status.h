@@ -10,6 +10,7 @@
 #define HCT_STATUS_H
 
 #include <stdarg.h>
+#include <stddef.h>
 
 /* One list generates the enum and the messages of hct_strerror(). */
 #define HCT_STATUS_LIST(X)                                                \
@@ -46,5 +47,22 @@ int hct_error_prefix(int status, const char *fmt, ...)
 /* The message of the last failure in this thread ("" if none). */
 const char *hct_errmsg(void);
 void hct_error_clear(void);
+
+/* Longest message kept, with its terminator. */
+#define HCT_ERRMSG_SIZE 1024
+
+/* The failure of a parallel loop that one thread, going through it in
+ * order, would have met first: the one at the lowest index `at` noted.
+ * Threads note theirs (safe to call concurrently; the message is the
+ * noting thread's); after the loop, hct_first_failure_status() gives its
+ * status and makes its message the caller's. */
+struct hct_first_failure {
+	size_t at;
+	int status;
+	char msg[HCT_ERRMSG_SIZE];
+};
+void hct_first_failure_init(struct hct_first_failure *f);
+void hct_first_failure_note(struct hct_first_failure *f, size_t at, int status);
+int hct_first_failure_status(const struct hct_first_failure *f);
 
 #endif

@@ -50,7 +50,6 @@
 
 #include <math.h>
 #include <omp.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -375,9 +374,8 @@ static int relax_solve(struct hct_netsolver *s, double *u, bool warm, bool *all)
 {
 	bool every = true;
 	long steps = 0;
-	size_t bad = SIZE_MAX;  /* the first part that failed, and how */
-	int bst = HCT_OK;
-	char msg[512] = "";
+	struct hct_first_failure f;
+	hct_first_failure_init(&f);
 	/* The parts share no unknown, no row and no flow: on the sweep's
 	 * threads, each its own workspace, the same bits as on one. */
 #pragma omp parallel for schedule(dynamic, 1) num_threads(s->nws) \
@@ -413,18 +411,12 @@ static int relax_solve(struct hct_netsolver *s, double *u, bool warm, bool *all)
 		/* A step into a law's domain error or a singular block ends
 		 * the part's relaxation at its best iterate, which the fixed
 		 * point takes up. */
-		if (st && st != HCT_EDOMAIN && st != HCT_EUNSTABLE) {
-#pragma omp critical(hct_relax_fail)
-			if (c < bad) {
-				bad = c;
-				bst = st;
-				snprintf(msg, sizeof msg, "%s", hct_errmsg());
-			}
-		}
+		if (st && st != HCT_EDOMAIN && st != HCT_EUNSTABLE)
+			hct_first_failure_note(&f, c, st);
 	}
 	s->relax_steps += steps;
 	*all = every;
-	return bst ? hct_error(bst, "%s", msg) : HCT_OK;
+	return hct_first_failure_status(&f);
 }
 
 /* Contract in netsolver_impl.h. */

@@ -274,9 +274,6 @@ struct rule_ws {
 	unsigned char *isout;
 	size_t *olist;
 	double *mat, *rhs;
-	int st;                      /* the sweep: first failure, its position, */
-	size_t pos;                  /* and its message */
-	char msg[512];
 };
 
 /* The hematocrit rule of node i: w->out[k] for every incident segment k
@@ -667,26 +664,20 @@ static int build_pattern(struct hct_netsolver *s)
  * thread would. */
 static int eval_conductances(struct hct_netsolver *s, const double *H)
 {
-	size_t bad = SIZE_MAX;
-	int bst = HCT_OK;
-	char msg[512] = "";
+	struct hct_first_failure f;
+	hct_first_failure_init(&f);
 #pragma omp parallel for schedule(static) num_threads(s->nws) if (s->nws > 1)
 	for (size_t k = 0; k < s->S; k++) {
 		double qt, dqt;
 		int st = seg_law(s, k, H[k], &qt, &dqt, NULL);
 		if (st) {
-#pragma omp critical(hct_law_fail)
-			if (k < bad) {
-				bad = k;
-				bst = st;
-				snprintf(msg, sizeof msg, "%s", hct_errmsg());
-			}
+			hct_first_failure_note(&f, k, st);
 			continue;
 		}
 		s->G[k] = s->c[k] * qt;
 		s->dG[k] = s->c[k] * dqt;  /* for the sweep's local split */
 	}
-	return bst ? hct_error(bst, "%s", msg) : HCT_OK;
+	return hct_first_failure_status(&f);
 }
 
 /* Pressures of the linear flow problem at hematocrits H into p (CHOLMOD
@@ -1271,11 +1262,12 @@ static int sweep_threads(struct hct_netsolver *s, size_t L, bool split, const do
 			 double *H)
 {
 	size_t flev = SIZE_MAX;  /* lowest level with a failure */
-	for (int t = 0; t < s->nws; t++)
-		s->ws[t].st = HCT_OK;
+	struct hct_first_failure f;
+	hct_first_failure_init(&f);
 #pragma omp parallel num_threads(s->nws)
 	{
 		struct rule_ws *w = &s->ws[omp_get_thread_num()];
+		bool failed = false;
 		for (size_t l = 0; l < L; l++) {
 			size_t fl;
 #pragma omp atomic read
@@ -1287,25 +1279,22 @@ static int sweep_threads(struct hct_netsolver *s, size_t L, bool split, const do
 #pragma omp for schedule(static)
 			for (size_t q = s->lptr[l]; q < s->lptr[l + 1]; q++) {
 				size_t i = s->lnode[q];
-				if (l > fl || w->st)
+				if (l > fl || failed)
 					continue;
 				int st = sweep_node(s, w, i, split && (s->lflag[i] & 1), p, H);
 				if (st) {
-					w->st = st;
-					w->pos = q;
-					snprintf(w->msg, sizeof w->msg, "%s", hct_errmsg());
-#pragma omp critical(hct_sweep_fail)
-					if (l < flev)
-						flev = l;
+					/* the thread's later nodes of the level
+					 * come after q; the later levels are
+					 * skipped, so l is the only value set */
+					failed = true;
+					hct_first_failure_note(&f, q, st);
+#pragma omp atomic write
+					flev = l;
 				}
 			}
 		}
 	}
-	struct rule_ws *f = NULL;
-	for (int t = 0; t < s->nws; t++)
-		if (s->ws[t].st && (!f || s->ws[t].pos < f->pos))
-			f = &s->ws[t];
-	return f ? hct_error(f->st, "%s", f->msg) : HCT_OK;
+	return hct_first_failure_status(&f);
 }
 
 static int sweep(struct hct_netsolver *s, const double *p, double *H)

@@ -179,6 +179,34 @@ static void test_status(void **state)
 	assert_string_equal(hct_errmsg(), "");
 }
 
+/* The first failure of a parallel loop: every third index fails with a
+ * message naming it, on two threads, in either order; the one reported
+ * is the lowest, its message the noting thread's, moved to the caller's
+ * thread; none noted is success. */
+static void test_first_failure(void **state)
+{
+	(void)state;
+	struct hct_first_failure f;
+	hct_first_failure_init(&f);
+	hct_error_clear();
+	assert_int_equal(hct_first_failure_status(&f), HCT_OK);
+	for (int rep = 0; rep < 20; rep++) {
+		hct_first_failure_init(&f);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(2)
+		for (size_t k = 0; k < 300; k++) {
+			/* the high indices first, then the low ones: neither the
+			 * first nor the last noted is the answer every time */
+			size_t j = rep % 2 ? k : 299 - k;
+			if (j % 3 == 1)
+				hct_first_failure_note(&f, j, hct_error(HCT_EDOMAIN, "index %zu", j));
+		}
+		hct_error_clear();
+		assert_int_equal(hct_first_failure_status(&f), HCT_EDOMAIN);
+		assert_string_equal(hct_errmsg(), "index 1");
+		assert_int_equal(f.at, 1);
+	}
+}
+
 /* Arrays resized in place: contents kept; an overflowing size refused
  * with the array untouched. */
 static void test_resize(void **state)
@@ -202,6 +230,7 @@ int main(void)
 		cmocka_unit_test(test_numbers), cmocka_unit_test(test_bounds),
 		cmocka_unit_test(test_lists),   cmocka_unit_test(test_table),
 		cmocka_unit_test(test_table_buffered), cmocka_unit_test(test_status),
+		cmocka_unit_test(test_first_failure),
 		cmocka_unit_test(test_resize),
 	};
 	return cmocka_run_group_tests_name("core", tests, NULL, NULL);
