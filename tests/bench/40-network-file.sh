@@ -4,7 +4,8 @@
 # a scaling table of honeycomb meshes with Pries 2005 phase separation
 # (iterations, time, peak memory), and the fixed point with and without
 # its local relaxation.  HCT_BENCH_BIG=1 adds three meshes of 1e5
-# segments with phase separation and 1e6 without.
+# segments with phase separation and 1e6 without, and one of them on one
+# and two threads.
 set -e
 . "$(dirname "$0")/timing.inc"
 N="$HCT_BIN/hct-network"
@@ -83,10 +84,27 @@ for spec in 3000:6:6 10000:2:10; do
 		line=$(solve_line "$TMP/m")
 		fp=$(echo "$line" | sed 's/.*, \([0-9]*\) fixed-point.*/\1/')
 		secs=$(echo "$line" | sed 's/.*iterations, \([0-9.e+-]*\) s$/\1/')
-		set -- $1 $2 $3 $(sed -n 's/^# fixed point: .*; \([0-9]*\) local relaxations.*, \([0-9]*\) pseudo-transient steps in them$/\1 \2/p' "$TMP/m")
+		set -- $1 $2 $3 $(sed -n 's/^# fixed point: .*; \([0-9]*\) local relaxations.*, \([0-9]*\) pseudo-transient steps in them;.*/\1 \2/p' "$TMP/m")
 		printf '%9s %4s %4s %6s %6s %5s %7s %8s\n' $1 $2 $3 $r $fp $4 $5 $secs
 	done
 done
+
+# The fixed point on one and two threads (--threads): solve times,
+# alternating, and the tables compared.
+if [ -n "$HCT_BENCH_BIG" ]; then
+	echo "== threads: 1e5 segments, seed 3, pries2005, solve time on 1 and 2 threads (3 runs each, alternating)"
+	for rep in 1 2 3; do
+		for j in 1 2; do
+			"$N" --generate mesh --segments 100000 --seed 3 --dmin 10 --dmax 30 \
+				--phase-separation pries2005 --solve --threads $j >"$TMP/t$j"
+			echo "$j $(solve_line "$TMP/t$j" | sed 's/.*iterations, \([0-9.e+-]*\) s$/\1/')"
+		done
+	done | awk '{ t[$1] = t[$1] " " $2 } END { for (j = 1; j <= 2; j++) print j " thread(s):" t[j] }'
+	for j in 1 2; do
+		grep -v '^# solve:' "$TMP/t$j" | sed 's/; [0-9]* of [0-9]* sweeps .*//' >"$TMP/c$j"
+	done
+	cmp -s "$TMP/c1" "$TMP/c2" && echo "the tables are the same" || echo "THE TABLES DIFFER"
+fi
 
 echo "== the pressure Laplacian (CHOLMOD, simplicial, nested dissection), medians of 7"
 "$HCT_BENCH/bench_laplace" 1000 10000 100000
