@@ -1186,6 +1186,10 @@ static int sweep_node(struct hct_netsolver *s, struct rule_ws *w, size_t i, bool
  * ends at a barrier, 1.3 us on two threads here, and a node costs 0.3-1
  * us.  The 1e5-segment honeycombs have some 540 levels of 124 nodes. */
 #define SWEEP_PAR_WIDTH 32
+/* Most threads opts.threads = 0 takes: each has a workspace of the
+ * relaxation of the size of the system (13 MB at 1e5 segments), and a
+ * level of 124 nodes keeps no more than a few busy. */
+#define SWEEP_AUTO_THREADS 8
 
 /* The levels of the flow graph, built along s->order: a node's level is
  * one more than the highest of the nodes its inflows come from, so that
@@ -1438,6 +1442,8 @@ static int alloc_rule_ws(struct hct_netsolver *s, int threads)
 	const struct hct_network *net = s->net;
 	const size_t ndual = 11 + net->maxdeg, m = net->maxdeg + 1;
 	int nt = threads > 0 ? threads : omp_get_max_threads();
+	if (threads == 0 && nt > SWEEP_AUTO_THREADS)
+		nt = SWEEP_AUTO_THREADS;
 	if (nt < 1 || s->N < SWEEP_PAR_NODES)
 		nt = 1;
 	if (!(s->ws = calloc((size_t)nt, sizeof *s->ws)))

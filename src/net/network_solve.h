@@ -87,8 +87,8 @@ struct hct_netsolve_opts {
 	                              segments (4); 0: none.  Up to 50. */
 	int threads;               /* threads of the fixed point's sweep of the
 	                              node rules, conductances and relaxed parts
-	                              (0: OpenMP's default); the results do not
-	                              depend on it */
+	                              (0: OpenMP's default, at most 8); the
+	                              results do not depend on it */
 };
 
 struct hct_netsolve_opts hct_netsolve_default(void);

@@ -227,12 +227,14 @@ static void test_mesh_relaxation(void **state)
 	hct_network_free(&net);
 }
 
-/* The sweep of the node rules on two threads, level by level, against
- * one thread in pressure order: the same solution to the bit, the same
- * iterations, on a 1e4-segment honeycomb (6.7e3 nodes, above the size
- * where the sweep goes parallel) whose flows reverse on the way (the
- * levels are rebuilt).  The test fails if a level held two nodes that
- * depend on each other, or if the parallel sweep was not used. */
+/* The sweep of the node rules and the relaxed parts on two and three
+ * threads, level by level, against one thread in pressure order: the
+ * same solution to the bit, the same iterations, on a 1e4-segment
+ * honeycomb (6.7e3 nodes, above the size where the sweep goes parallel)
+ * whose flows reverse on the way (the levels are rebuilt) and whose
+ * fixed point relaxes a region.  The test fails if a level held two
+ * nodes that depend on each other, if two parts shared a workspace, or
+ * if the parallel sweep was not used. */
 static void test_sweep_threads(void **state)
 {
 	struct hct_netgen_mesh g = hct_netgen_mesh_default();
@@ -242,9 +244,9 @@ static void test_sweep_threads(void **state)
 	g.seed = 2;
 	assert_ok(hct_netgen_mesh(&g, &net));
 	assert_ok(hct_network_check(&net, true));
-	struct hct_netsolver *sv[2];
-	struct hct_netsol s[2];
-	for (int t = 0; t < 2; t++) {
+	struct hct_netsolver *sv[3];
+	struct hct_netsol s[3];
+	for (int t = 0; t < 3; t++) {
 		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
 		o.tol = 1e-10;
 		o.method = HCT_NETSOLVE_FIXEDPOINT;
@@ -254,17 +256,20 @@ static void test_sweep_threads(void **state)
 		assert_int_equal(s[t].threads, t + 1);
 	}
 	assert_true(s[0].sweeps > 10 && s[0].par_sweeps == 0);
-	assert_int_equal(s[1].par_sweeps, s[1].sweeps);
-	assert_int_equal(s[0].sweeps, s[1].sweeps);
-	assert_int_equal(s[0].fp_iters, s[1].fp_iters);
-	assert_int_equal(s[0].newton_iters, s[1].newton_iters);
-	assert_int_equal(s[0].relax_steps, s[1].relax_steps);
+	assert_true(s[0].relax_solves >= 1);
 	assert_true(s[0].nreversed > 0);
-	assert_memory_equal(s[0].p, s[1].p, net.nnode * sizeof *s[0].p);
-	assert_memory_equal(s[0].q, s[1].q, net.nseg * sizeof *s[0].q);
-	assert_memory_equal(s[0].hd, s[1].hd, net.nseg * sizeof *s[0].hd);
+	for (int t = 1; t < 3; t++) {
+		assert_int_equal(s[t].par_sweeps, s[t].sweeps);
+		assert_int_equal(s[0].sweeps, s[t].sweeps);
+		assert_int_equal(s[0].fp_iters, s[t].fp_iters);
+		assert_int_equal(s[0].newton_iters, s[t].newton_iters);
+		assert_int_equal(s[0].relax_steps, s[t].relax_steps);
+		assert_memory_equal(s[0].p, s[t].p, net.nnode * sizeof *s[0].p);
+		assert_memory_equal(s[0].q, s[t].q, net.nseg * sizeof *s[0].q);
+		assert_memory_equal(s[0].hd, s[t].hd, net.nseg * sizeof *s[0].hd);
+	}
 	check_conservation(&net, &s[1], 0, 1e-9);
-	for (int t = 0; t < 2; t++)
+	for (int t = 0; t < 3; t++)
 		hct_netsolver_free(sv[t]);
 	hct_network_free(&net);
 }
