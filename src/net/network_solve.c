@@ -1187,8 +1187,9 @@ static int sweep_node(struct hct_netsolver *s, struct rule_ws *w, size_t i, bool
  * us.  The 1e5-segment honeycombs have some 540 levels of 124 nodes. */
 #define SWEEP_PAR_WIDTH 32
 /* Most threads opts.threads = 0 takes: each has a workspace of the
- * relaxation of the size of the system (13 MB at 1e5 segments), and a
- * level of 124 nodes keeps no more than a few busy. */
+ * relaxation of the size of the system (peak RSS at 1e5 segments, seed
+ * 2: 185 MB on one thread, 192 on two), and a level of 124 nodes keeps
+ * no more than a few busy. */
 #define SWEEP_AUTO_THREADS 8
 
 /* The levels of the flow graph, built along s->order: a node's level is
