@@ -1,5 +1,7 @@
 /* netsolver_impl.h — the network solver's state, and the pieces of the
- * solver that its modules share: network_solve.c (the solver) and
+ * solver that its modules share: network_solve.c (the solver: KINSOL,
+ * the fixed point, the linear solvers), netrules.c (the equations node
+ * by node), netsweep.c (the fixed point's sweep of the node rules) and
  * netrelax.c (the fixed point's local relaxation of stalled spots).
  * Internal to src/net: tools and tests use network_solve.h. */
 #ifndef HCT_NETSOLVER_IMPL_H
@@ -14,6 +16,7 @@
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
 
+#include <math.h>
 #include <stdbool.h>
 #include <stddef.h>
 
@@ -31,7 +34,17 @@ struct pkey {
 	size_t i;
 };
 
-struct rule_ws;  /* network_solve.c */
+/* The node rules' scratch, one per thread of the sweep: 11 temporaries
+ * and one output per incident segment (duals over maxK variables), the
+ * outflow marks and list, and a local split's dense block. */
+struct rule_ws {
+	struct dual *tmp, *out;
+	double *pool;
+	unsigned char *isout;
+	size_t *olist;
+	double *mat, *rhs;
+};
+
 
 /* One connected part c of the relaxation's region: nodes
  * rnode[node..part[c + 1].node), the first `in` of them within the
@@ -126,6 +139,53 @@ struct hct_netsolver {
 	long relax_solves, relax_steps, relax_converged;
 	char kinmsg[512];
 };
+
+/* ---- netrules.c ----------------------------------------------------------- */
+
+/* Segment t leaves node i at the current flows: the rule of i writes
+ * its row.  A segment with Q = 0 leaves its from-node. */
+static inline bool hct_netsolver_leaves(const struct hct_netsolver *s, size_t i, size_t t)
+{
+	bool from = s->net->seg[t].from == i;
+	double f = from ? s->Q[t] : -s->Q[t];
+	return f > 0 || (f == 0 && from);
+}
+
+/* The inflow hematocrit of boundary node i: its own, or the common one. */
+static inline double hct_netsolver_hbc(const struct hct_netsolver *s, size_t i)
+{
+	return isnan(s->hr) ? s->net->node[i].hd : s->hr;
+}
+
+/* Q_T/Q_0 of segment k at H_d = h, its derivative, and the tube
+ * hematocrit in *ht (may be NULL). */
+int hct_netsolver_seg_law(const struct hct_netsolver *s, size_t k, double h, double *qt,
+			  double *dqt, double *ht);
+/* G, dG, Q and H_t of every segment at (p, H). */
+int hct_netsolver_eval_flows(struct hct_netsolver *s, const double *p, const double *H);
+/* G and dG of every segment at H, on the sweep's threads. */
+int hct_netsolver_eval_conductances(struct hct_netsolver *s, const double *H);
+/* The rule of node i into w->out (w->olist: its outflows, *nout of
+ * them), with gradients when grad; the boundary inflow into *bin. */
+int hct_netsolver_node_rule(const struct hct_netsolver *s, struct rule_ws *w, size_t i,
+			    const double *H, bool grad, size_t *nout, double *bin);
+/* The entry (row, col) of the pattern in val. */
+double *hct_netsolver_jpos(struct hct_netsolver *s, double *val, size_t row, size_t col);
+
+/* ---- netsweep.c ------------------------------------------------------------ */
+
+/* One sweep of the node rules at the flows in s->Q and pressures p, H
+ * updated in place. */
+int hct_netsolver_sweep(struct hct_netsolver *s, const double *p, double *H);
+/* s->order: the nodes by decreasing pressure p. */
+void hct_netsolver_order(struct hct_netsolver *s, const double *p);
+/* y = M^-1 y for a dense m x m M (row-major, overwritten); nonzero when
+ * M is singular. */
+int hct_netsolver_dense_solve(double *M, double *y, size_t m);
+/* The node rules' workspaces (and the sweep's levels) for opts.threads;
+ * freed by hct_netsolver_free_ws. */
+int hct_netsolver_alloc_ws(struct hct_netsolver *s, int threads);
+void hct_netsolver_free_ws(struct hct_netsolver *s);
 
 /* ---- network_solve.c ------------------------------------------------------ */
 

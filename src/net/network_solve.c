@@ -15,7 +15,8 @@
  * Jacobian.  Every node rule is a function of the local variables of its
  * node: |Q_t| and H_t of each incident segment t, and the boundary inflow
  * hematocrit.  It is evaluated in forward mode (value and gradient over
- * the local variables), then chained to the global unknowns through
+ * the local variables; netrules.c), then chained to the global unknowns
+ * through
  *     d|Q_t| = sgn(Q_t) [G_t (dp_a - dp_b) + G_t'(H_t) (p_a - p_b) dH_t].
  * The sparsity pattern is the union over both flow directions of every
  * segment, fixed for the whole solve, so that KLU's symbolic analysis is
@@ -29,7 +30,7 @@
  * Fixed point.  G(H): the linear flow problem at the viscosities of H
  * (CHOLMOD on the pressure Laplacian, laplace.h), then the node rules
  * swept in order of decreasing pressure, so that each node sees the
- * updated hematocrits of its inflows (local_split); Anderson acceleration
+ * updated hematocrits of its inflows (netsweep.c); Anderson acceleration
  * (KINSOL KIN_FP).  Its factorisation is much smaller than the
  * Jacobian's, which is why it goes first on large networks.  Where it
  * stalls on a few segments, the region around them is relaxed on its own
@@ -53,7 +54,6 @@
 
 #include <float.h>
 #include <math.h>
-#include <omp.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -144,321 +144,11 @@ int hct_netsolve_check(const struct hct_netsolve_opts *o)
 	return HCT_OK;
 }
 
-/* ---- forward-mode arithmetic over K local variables ------------------- */
-
-static void d_const(struct dual *a, double v, size_t K)
-{
-	a->v = v;
-	for (size_t k = 0; k < K; k++)
-		a->d[k] = 0;
-}
-
-static void d_copy(struct dual *a, const struct dual *b, size_t K)
-{
-	a->v = b->v;
-	if (a->d != b->d)
-		memcpy(a->d, b->d, K * sizeof *a->d);
-}
-
-/* a += c b */
-static void d_axpy(struct dual *a, double c, const struct dual *b, size_t K)
-{
-	a->v += c * b->v;
-	for (size_t k = 0; k < K; k++)
-		a->d[k] += c * b->d[k];
-}
-
-/* out = a b / c (out may alias any of them) */
-static void d_muldiv(struct dual *out, const struct dual *a, const struct dual *b,
-		     const struct dual *c, size_t K)
-{
-	double av = a->v, bv = b->v, cv = c->v, r = av * bv / cv;
-	for (size_t k = 0; k < K; k++)
-		out->d[k] = (av * b->d[k] + bv * a->d[k] - r * c->d[k]) / cv;
-	out->v = r;
-}
-
-/* out = a / c */
-static void d_div(struct dual *out, const struct dual *a, const struct dual *c, size_t K)
-{
-	double av = a->v, cv = c->v, r = av / cv;
-	for (size_t k = 0; k < K; k++)
-		out->d[k] = (a->d[k] - r * c->d[k]) / cv;
-	out->v = r;
-}
-
-/* ---- the law ------------------------------------------------------------ */
-
-/* Q_T/Q_0 of segment k at H_d = h and its derivative in H_d; the tube
- * hematocrit in *ht.  Above the cap the law sees the cap (derivative 0).
- * Below 0, where only Newton and Anderson iterates go (a solution has
- * H >= 0), the law is continued linearly from H = 0: plasma-skimmed
- * segments sit at H = 0 exactly, and a clamp there would put a kink in
- * the residual at every one of them. */
-static int seg_law(const struct hct_netsolver *s, size_t k, double h, double *qt, double *dqt,
-		   double *ht)
-{
-	const struct hct_law *law = &s->o.law;
-	double hc = h < 0 ? 0 : h > s->hcap[k] ? s->hcap[k] : h;
-	struct hct_vessel v;
-	int st;
-	if (s->aux)
-		st = law->type->eval_aux(law->params, s->aux + k * HCT_LAW_AUX, hc, &v);
-	else if (law->type->var == HCT_VAR_HD)
-		st = law->type->eval(law->params, s->dlaw[k], hc, &v);
-	else
-		st = hct_law_at(law, s->dlaw[k], HCT_VAR_HD, hc, 1e-14, &v);
-	if (st)
-		return hct_error_prefix(st, "segment %ld (D = %g um, H_d = %g): ",
-					s->net->seg[k].id, s->net->seg[k].d, hc);
-	double d = law->type->var == HCT_VAR_HD ? v.dqt : v.dqt / v.dhd;
-	double dht = law->type->var == HCT_VAR_HD ? v.dht : 1 / v.dhd;
-	if (h < 0) {
-		*qt = v.qt + h * d;
-		*dqt = d;
-		if (ht)
-			*ht = v.ht + h * dht;
-		return HCT_OK;
-	}
-	*qt = v.qt;
-	*dqt = hc != h ? 0 : d;
-	if (ht)
-		*ht = v.ht;
-	return HCT_OK;
-}
-
-/* G, dG, Q and H_t of segment k at (p, H). */
-int hct_netsolver_eval_flow(struct hct_netsolver *s, size_t k, const double *p, const double *H)
-{
-	const struct hct_net_segment *sg = &s->net->seg[k];
-	double qt, dqt;
-	int st = seg_law(s, k, H[k], &qt, &dqt, &s->Ht[k]);
-	if (st)
-		return st;
-	s->G[k] = s->c[k] * qt;
-	s->dG[k] = s->c[k] * dqt;
-	s->Q[k] = s->G[k] * (p[sg->from] - p[sg->to]);
-	return HCT_OK;
-}
-
-static int eval_flows(struct hct_netsolver *s, const double *p, const double *H)
-{
-	int st = HCT_OK;
-	for (size_t k = 0; k < s->S && !st; k++)
-		st = hct_netsolver_eval_flow(s, k, p, H);
-	return st;
-}
-
-/* ---- the node rule -------------------------------------------------------- */
-
-static double hbc_of(const struct hct_netsolver *s, size_t i)
-{
-	return isnan(s->hr) ? s->net->node[i].hd : s->hr;
-}
-
-/* Segment t leaves node i at the current flows: the rule of i writes
- * its row.  A segment with Q = 0 leaves its from-node. */
-static bool leaves(const struct hct_netsolver *s, size_t i, size_t t)
-{
-	bool from = s->net->seg[t].from == i;
-	double f = from ? s->Q[t] : -s->Q[t];
-	return f > 0 || (f == 0 && from);
-}
-
-/* The node rules' scratch, one per thread of the sweep: 11 temporaries
- * and one output per incident segment (duals over maxK variables), the
- * outflow marks and list, and a local split's dense block. */
-struct rule_ws {
-	struct dual *tmp, *out;
-	double *pool;
-	unsigned char *isout;
-	size_t *olist;
-	double *mat, *rhs;
-};
-
-/* The hematocrit rule of node i: w->out[k] for every incident segment k
- * with w->isout[k] set, with gradients over the 2 deg + 1 local variables
- * (|Q| of segment k at 2k, its H at 2k+1, the boundary hematocrit at
- * 2 deg) when grad.  Flows (s->Q) must be current.  The count of
- * outflows goes to *nout, the boundary inflow to *bin. */
-static int node_rule(const struct hct_netsolver *s, struct rule_ws *w, size_t i, const double *H,
-		     bool grad, size_t *nout, double *bin)
-{
-	const struct hct_network *net = s->net;
-	const struct hct_net_node *nd = &net->node[i];
-	const size_t b0 = net->adj_ptr[i], deg = net->adj_ptr[i + 1] - b0;
-	const size_t K = grad ? 2 * deg + 1 : 0;
-	struct dual *Bbc = &w->tmp[0], *Bin = &w->tmp[1], *Rin = &w->tmp[2], *Hcur = &w->tmp[3],
-		    *Qrest = &w->tmp[4], *P = &w->tmp[5], *FQB = &w->tmp[6], *FQBc = &w->tmp[7],
-		    *FQE = &w->tmp[8], *FQEc = &w->tmp[9], *Qa = &w->tmp[10];
-	size_t m = 0, nin = 0;
-	double dF = 0, dmax = 0;
-
-	for (size_t k = 0; k < deg; k++) {
-		size_t t = net->adj[b0 + k];
-		w->isout[k] = leaves(s, i, t);
-		if (w->isout[k])
-			w->olist[m++] = k;
-		else {
-			nin++;
-			dF = fmax(dF, net->seg[t].d);
-		}
-		dmax = fmax(dmax, net->seg[t].d);
-	}
-	*nout = m;
-	/* Boundary inflow. */
-	d_const(Bbc, 0, K);
-	if (nd->bc == HCT_BC_FLOW && nd->value > 0)
-		Bbc->v = nd->value;
-	else if (nd->bc == HCT_BC_PRESSURE) {
-		for (size_t k = 0; k < deg; k++) {
-			double q = fabs(s->Q[net->adj[b0 + k]]), sg = w->isout[k] ? 1 : -1;
-			Bbc->v += sg * q;
-			if (K)
-				Bbc->d[2 * k] = sg;
-		}
-		if (!(Bbc->v > 0))
-			d_const(Bbc, 0, K);
-	}
-	*bin = Bbc->v;
-	if (m == 0)
-		return HCT_OK;
-	double hbc = Bbc->v > 0 ? hbc_of(s, i) : 0;
-	d_copy(Bin, Bbc, K);
-	d_const(Rin, Bbc->v * hbc, K);
-	for (size_t k = 0; K && k < K; k++)
-		Rin->d[k] = Bbc->d[k] * hbc;
-	if (K)
-		Rin->d[2 * deg] = Bbc->v;
-	for (size_t k = 0; k < deg; k++) {
-		if (w->isout[k])
-			continue;
-		size_t t = net->adj[b0 + k];
-		double q = fabs(s->Q[t]);
-		Bin->v += q;
-		Rin->v += q * H[t];
-		if (K) {
-			Bin->d[2 * k] += 1;
-			Rin->d[2 * k] += H[t];
-			Rin->d[2 * k + 1] += q;
-		}
-	}
-	if (Bin->v > 0)
-		d_div(Hcur, Rin, Bin, K);
-	else
-		d_const(Hcur, 0, K);
-	/* Only a diverging iterate (a step of Newton's, or of a local
-	 * relaxation) gets here with flows that overflow: an instability,
-	 * which those solvers answer by a shorter step or their best
-	 * iterate, not an error of the rule's input. */
-	if (!isfinite(Hcur->v))
-		return hct_error(HCT_EUNSTABLE, "node %ld: inflow hematocrit %g (inflow %g): the "
-				 "iterate diverged", nd->id, Hcur->v, Bin->v);
-	if (m == 1 || s->o.phasesep == HCT_PHASESEP_NONE) {
-		for (size_t j = 0; j < m; j++)
-			d_copy(&w->out[w->olist[j]], Hcur, K);
-		return HCT_OK;
-	}
-	double dpar = nin ? dF : dmax;
-	for (size_t j = 0; j + 1 < m; j++) {
-		size_t ka = w->olist[j], ta = net->adj[b0 + ka];
-		double db2 = 0;
-		d_const(Qrest, 0, K);
-		for (size_t jj = j + 1; jj < m; jj++) {
-			size_t kb = w->olist[jj], tb = net->adj[b0 + kb];
-			db2 += net->seg[tb].d * net->seg[tb].d;
-			Qrest->v += fabs(s->Q[tb]);
-			if (K)
-				Qrest->d[2 * kb] = 1;
-		}
-		double db = sqrt(db2);
-		d_const(Qa, fabs(s->Q[ta]), K);
-		if (K)
-			Qa->d[2 * ka] = 1;
-		d_copy(P, Qrest, K);
-		d_axpy(P, 1, Qa, K);
-		struct dual *Ha = &w->out[ka];
-		if (!(P->v > 0)) {
-			d_copy(Ha, Hcur, K);
-			dpar = db;
-			continue;
-		}
-		d_div(FQB, Qa, P, K);
-		d_div(FQBc, Qrest, P, K);
-		double hf = Hcur->v < 0 ? 0 : Hcur->v > s->o.hd_cap ? s->o.hd_cap : Hcur->v;
-		double gh = hf == Hcur->v ? 1 : 0;
-		struct hct_phasesep_split ps;
-		int st = hct_phasesep_eval(s->o.phasesep, net->seg[ta].d, db, dpar, hf,
-					   fmin(FQB->v, 1), &ps);
-		if (st)
-			return hct_error_prefix(st, "node %ld: ", nd->id);
-		if (s->lambda < 1) {
-			/* continuation: (1 - lambda) FQB + lambda FQE */
-			double l = s->lambda;
-			ps.fqe = (1 - l) * FQB->v + l * ps.fqe;
-			ps.fqe_c = (1 - l) * FQBc->v + l * ps.fqe_c;
-			ps.dfqb = (1 - l) + l * ps.dfqb;
-			ps.dhf *= l;
-		}
-		FQE->v = ps.fqe;
-		FQEc->v = ps.fqe_c;
-		for (size_t k = 0; k < K; k++) {
-			FQE->d[k] = ps.dfqb * FQB->d[k] + gh * ps.dhf * Hcur->d[k];
-			FQEc->d[k] = -FQE->d[k];
-		}
-		if (ps.fqe == 0)
-			d_const(Ha, 0, K);
-		else
-			d_muldiv(Ha, Hcur, FQE, FQB, K);
-		if (ps.fqe_c == 0)
-			d_const(Hcur, 0, K);
-		else
-			d_muldiv(Hcur, Hcur, FQEc, FQBc, K);
-		dpar = db;
-	}
-	d_copy(&w->out[w->olist[m - 1]], Hcur, K);
-	return HCT_OK;
-}
-
-/* ---- residual and Jacobian ---------------------------------------------- */
-
-/* The residual row of node i (flows current). */
-double hct_netsolver_res_node(const struct hct_netsolver *s, size_t i, const double *p)
-{
-	const struct hct_network *net = s->net;
-	const struct hct_net_node *nd = &net->node[i];
-	if (nd->bc == HCT_BC_PRESSURE)
-		return p[i] - nd->value;
-	double sum = nd->bc == HCT_BC_FLOW ? nd->value : 0;
-	for (size_t k = net->adj_ptr[i]; k < net->adj_ptr[i + 1]; k++) {
-		size_t t = net->adj[k];
-		sum += net->seg[t].to == i ? s->Q[t] : -s->Q[t];
-	}
-	return sum;
-}
-
-/* The rows of the outflows of node i: H_t - rule_i(t) (flows current). */
-int hct_netsolver_res_rules(struct hct_netsolver *s, int wt, size_t i, const double *H, double *F)
-{
-	const struct hct_network *net = s->net;
-	struct rule_ws *w = &s->ws[wt];
-	size_t m;
-	double bin;
-	int st = node_rule(s, w, i, H, false, &m, &bin);
-	if (st)
-		return st;
-	for (size_t j = 0; j < m; j++) {
-		size_t k = w->olist[j], t = net->adj[net->adj_ptr[i] + k];
-		F[s->N + t] = H[t] - w->out[k].v;
-	}
-	return HCT_OK;
-}
-
 static int residual(struct hct_netsolver *s, const double *u, double *F)
 {
 	const double *p = u, *H = u + s->N;
 	int st;
-	if ((st = eval_flows(s, p, H)))
+	if ((st = hct_netsolver_eval_flows(s, p, H)))
 		return st;
 	for (size_t i = 0; i < s->N; i++)
 		F[i] = hct_netsolver_res_node(s, i, p);
@@ -468,84 +158,12 @@ static int residual(struct hct_netsolver *s, const double *u, double *F)
 	return HCT_OK;
 }
 
-static double *jpos(struct hct_netsolver *s, double *val, size_t row, size_t col)
-{
-	sunindextype lo = s->rowptr[row], hi = s->rowptr[row + 1];
-	while (lo < hi) {
-		sunindextype m = lo + (hi - lo) / 2;
-		if (s->colidx[m] < (sunindextype)col)
-			lo = m + 1;
-		else
-			hi = m;
-	}
-	return &val[lo];  /* the pattern holds every column written */
-}
-
-/* d/du of sgn(Q_t)... added with weight g into row. */
-static void add_absq(struct hct_netsolver *s, double *val, size_t row, size_t t, const double *p,
-		     double g)
-{
-	const struct hct_net_segment *sg = &s->net->seg[t];
-	double sigma = s->Q[t] < 0 ? -1 : 1, w = g * sigma;
-	*jpos(s, val, row, sg->from) += w * s->G[t];
-	*jpos(s, val, row, sg->to) -= w * s->G[t];
-	*jpos(s, val, row, s->N + t) += w * s->dG[t] * (p[sg->from] - p[sg->to]);
-}
-
-/* The Jacobian at u into val (CSR values of the fixed pattern); flows
- * are re-evaluated at u.  dhr (may be NULL) gets dF/dhr. */
-/* Row i of the Jacobian, added into val (flows current). */
-void hct_netsolver_jac_node(struct hct_netsolver *s, size_t i, const double *p, double *val)
-{
-	const struct hct_network *net = s->net;
-	if (net->node[i].bc == HCT_BC_PRESSURE) {
-		*jpos(s, val, i, i) = 1;
-		return;
-	}
-	for (size_t k = net->adj_ptr[i]; k < net->adj_ptr[i + 1]; k++) {
-		size_t t = net->adj[k];
-		const struct hct_net_segment *sg = &net->seg[t];
-		double w = sg->to == i ? 1 : -1;
-		*jpos(s, val, i, sg->from) += w * s->G[t];
-		*jpos(s, val, i, sg->to) -= w * s->G[t];
-		*jpos(s, val, i, s->N + t) += w * s->dG[t] * (p[sg->from] - p[sg->to]);
-	}
-}
-
-/* The rows of the outflows of node i, added into val; their dF/dhr into
- * dhr (may be NULL). */
-int hct_netsolver_jac_rules(struct hct_netsolver *s, int wt, size_t i, const double *p,
-			    const double *H, double *val, double *dhr)
-{
-	const struct hct_network *net = s->net;
-	size_t m, b0 = net->adj_ptr[i], deg = net->adj_ptr[i + 1] - b0;
-	struct rule_ws *w = &s->ws[wt];
-	double bin;
-	int st = node_rule(s, w, i, H, true, &m, &bin);
-	if (st)
-		return st;
-	for (size_t j = 0; j < m; j++) {
-		size_t k = w->olist[j], t = net->adj[b0 + k], row = s->N + t;
-		const double *d = w->out[k].d;
-		*jpos(s, val, row, row) += 1;
-		for (size_t kk = 0; kk < deg; kk++) {
-			size_t tt = net->adj[b0 + kk];
-			if (d[2 * kk] != 0)
-				add_absq(s, val, row, tt, p, -d[2 * kk]);
-			if (d[2 * kk + 1] != 0)
-				*jpos(s, val, row, s->N + tt) -= d[2 * kk + 1];
-		}
-		if (dhr && !isnan(s->hr))
-			dhr[row] = -d[2 * deg];
-	}
-	return HCT_OK;
-}
 
 static int jacobian(struct hct_netsolver *s, const double *u, double *val, double *dhr)
 {
 	const double *p = u, *H = u + s->N;
 	int st;
-	if ((st = eval_flows(s, p, H)))
+	if ((st = hct_netsolver_eval_flows(s, p, H)))
 		return st;
 	memset(val, 0, s->nnz * sizeof *val);
 	if (dhr)
@@ -659,26 +277,6 @@ static int build_pattern(struct hct_netsolver *s)
 #define CG_RTOL 1e-13
 #define CG_MAXIT 6
 
-/* The conductances of H and their derivatives into s->G, s->dG, on the
- * sweep's threads.  A law that fails reports its first segment, as one
- * thread would. */
-static int eval_conductances(struct hct_netsolver *s, const double *H)
-{
-	struct hct_first_failure f;
-	hct_first_failure_init(&f);
-#pragma omp parallel for schedule(static) num_threads(s->nws) if (s->nws > 1)
-	for (size_t k = 0; k < s->S; k++) {
-		double qt, dqt;
-		int st = seg_law(s, k, H[k], &qt, &dqt, NULL);
-		if (st) {
-			hct_first_failure_note(&f, k, st);
-			continue;
-		}
-		s->G[k] = s->c[k] * qt;
-		s->dG[k] = s->c[k] * dqt;  /* for the sweep's local split */
-	}
-	return hct_first_failure_status(&f);
-}
 
 /* Pressures of the linear flow problem at hematocrits H into p (CHOLMOD
  * on the pressure Laplacian); the conductances and their derivatives
@@ -688,7 +286,7 @@ static int solve_pressure_lag(struct hct_netsolver *s, const double *H, double *
 {
 	const struct hct_network *net = s->net;
 	int st;
-	if ((st = eval_conductances(s, H)))
+	if ((st = hct_netsolver_eval_conductances(s, H)))
 		return st;
 	for (size_t i = 0; i < s->N; i++) {
 		const struct hct_net_node *nd = &net->node[i];
@@ -740,82 +338,6 @@ int hct_netsolver_solve_pressure(struct hct_netsolver *s, const double *H, doubl
  * fixed point slow is what GMRES has left to resolve.
  */
 
-/* y = M^-1 y for a dense m x m M (row-major, overwritten): Gaussian
- * elimination with partial pivoting; nonzero when M is singular. */
-static int dense_solve(double *M, double *y, size_t m)
-{
-	for (size_t c = 0; c < m; c++) {
-		size_t piv = c;
-		for (size_t q = c + 1; q < m; q++)
-			if (fabs(M[q * m + c]) > fabs(M[piv * m + c]))
-				piv = q;
-		if (M[piv * m + c] == 0)
-			return -1;
-		if (piv != c) {
-			for (size_t q = 0; q < m; q++) {
-				double t = M[c * m + q];
-				M[c * m + q] = M[piv * m + q];
-				M[piv * m + q] = t;
-			}
-			double t = y[c];
-			y[c] = y[piv];
-			y[piv] = t;
-		}
-		for (size_t q = c + 1; q < m; q++) {
-			double f = M[q * m + c] / M[c * m + c];
-			for (size_t w = c; w < m; w++)
-				M[q * m + w] -= f * M[c * m + w];
-			y[q] -= f * y[c];
-		}
-	}
-	for (size_t c = m; c-- > 0;) {
-		double v = y[c];
-		for (size_t w = c + 1; w < m; w++)
-			v -= M[c * m + w] * y[w];
-		y[c] = v / M[c * m + c];
-	}
-	return 0;
-}
-
-static int cmp_pkey(const void *a, const void *b)
-{
-	const struct pkey *x = a, *y = b;
-	if (x->p != y->p)
-		return x->p < y->p ? 1 : -1;  /* decreasing pressure */
-	return (x->i > y->i) - (x->i < y->i);
-}
-
-/* Moves an insertion sort may make, per node, before order_by_pressure
- * hands over to qsort. */
-#define ORDER_MOVES 4
-
-/* s->order: the nodes by decreasing pressure p (ties by index).  The last
- * order, at new pressures, is usually sorted or nearly so (the pressures
- * move little from one evaluation to the next): an insertion sort
- * repairs it in linear time, and qsort takes over if it is far out.  The
- * order is total, so the result is the same either way.  Measured at 1e5
- * segments (seed 3), qsort on every unsorted order was 2 % of the fixed
- * point. */
-static void order_by_pressure(struct hct_netsolver *s, const double *p)
-{
-	struct pkey *a = s->order;
-	size_t budget = ORDER_MOVES * s->N;
-	for (size_t r = 0; r < s->N; r++)
-		a[r].p = p[a[r].i];
-	for (size_t r = 1; r < s->N; r++) {
-		struct pkey x = a[r];
-		size_t q = r;
-		for (; q > 0 && cmp_pkey(&a[q - 1], &x) > 0; q--) {
-			if (!budget--) {
-				a[q] = x;
-				qsort(a, s->N, sizeof *a, cmp_pkey);
-				return;
-			}
-			a[q] = a[q - 1];
-		}
-		a[q] = x;
-	}
-}
 
 /* After jacobian() at the current iterate: factor A, order the groups. */
 static int prec_setup(struct hct_netsolver *s, const double *u, double shift)
@@ -825,14 +347,14 @@ static int prec_setup(struct hct_netsolver *s, const double *u, double shift)
 	s->shift = shift;
 	if ((st = hct_laplace_factor(s->lap, s->G)))
 		return st;
-	order_by_pressure(s, u);
+	hct_netsolver_order(s, u);
 	size_t m = 0;
 	for (size_t r = 0; r < s->N; r++) {
 		size_t i = s->order[r].i;
 		s->gptr[r] = m;
 		for (size_t k = net->adj_ptr[i]; k < net->adj_ptr[i + 1]; k++) {
 			size_t t = net->adj[k];
-			if (leaves(s, i, t))  /* node i's rule writes row t */
+			if (hct_netsolver_leaves(s, i, t))  /* node i's rule writes row t */
 				s->gseg[m++] = t;
 		}
 	}
@@ -878,7 +400,7 @@ static int prec_solve(struct hct_netsolver *s, const double *r, double *z)
 		}
 		for (size_t j = 0; j < m; j++)
 			s->gmark[s->gseg[b0 + j]] = 0;
-		if (dense_solve(s->gmat, s->grhs, m))
+		if (hct_netsolver_dense_solve(s->gmat, s->grhs, m))
 			return hct_error(HCT_EUNSTABLE, "preconditioner: singular hematocrit "
 					 "block at node %ld", s->net->node[s->order[g].i].id);
 		for (size_t c = 0; c < m; c++)
@@ -964,7 +486,7 @@ static int lin_setup(struct hct_netsolver *s, const double *u, double shift, dou
 	s->shift = 0;
 	if (shift != 0)
 		for (size_t r = s->N; r < s->n; r++)
-			*jpos(s, val, r, r) += shift;
+			*hct_netsolver_jpos(s, val, r, r) += shift;
 	if (SUNLinSolSetup(s->LSK, s->J))
 		return hct_error(HCT_EUNSTABLE, "the Jacobian is singular (KLU)");
 	return HCT_OK;
@@ -1067,264 +589,6 @@ static int kin_jtimes(N_Vector v, N_Vector jv, N_Vector u, booleantype *new_u, v
 	return 0;
 }
 
-/* Apply the node rules at the current flows (s->Q) in the order of
- * decreasing pressure: blood runs downhill, so every inflow of a node has
- * been updated before the node, and one sweep carries the hematocrits
- * from the inlets to the outlets (a Gauss-Seidel sweep that is exact for
- * fixed flows).  H is updated in place. */
-/* Newton iterations of a node's local split (sweep). */
-#define LOCAL_MAXITER 8
-
-/* The outflow hematocrits of a diverging node i at its pressures p, with
- * the outflows' conductances following their own hematocrits: solve
- *     H_o = rule_o(|Q|),  Q_o = G_o(H_o) (p_a - p_b)
- * for the outflows o by Newton (the block of D at node i).  Near a
- * cut-off of phase separation the split is steep, and with the flows
- * held fixed the fixed point overshoots there and circles (a child's
- * hematocrit, its viscosity and its flow fraction chase one another):
- * solved locally, the sweep lands on the split consistent with the
- * child's viscosity.  At a solution of the network the flows are
- * consistent already, so the fixed points are the same.  Measured on
- * honeycombs (D 10-30 um, fixed-point iterations without -> with):
- * 3e4 segments 709 -> 49 (16.3 -> 3.1 s), 1e4 seed 2 732 -> 182; D 6-30,
- * 3e3 segments, seed 6: no convergence in 2000 -> 143. */
-static int local_split(struct hct_netsolver *s, struct rule_ws *w, size_t i, const double *p,
-		       double *H)
-{
-	const struct hct_network *net = s->net;
-	const size_t b0 = net->adj_ptr[i];
-	double *M = w->mat, *y = w->rhs;
-	size_t m;
-	double bin;
-	int st;
-	bool fresh = false;  /* w->out holds the rule at the current H */
-	for (int it = 0; it < LOCAL_MAXITER; it++) {
-		if ((st = node_rule(s, w, i, H, true, &m, &bin)))
-			return st;
-		fresh = true;
-		double rmax = 0;
-		for (size_t j = 0; j < m; j++) {
-			/* G and dG: the fixed point's pressure solve set them at
-			 * H, later iterations below */
-			size_t kj = w->olist[j], tj = net->adj[b0 + kj];
-			y[j] = -(H[tj] - w->out[kj].v);
-			rmax = fmax(rmax, fabs(y[j]));
-		}
-		if (rmax <= 1e-15)
-			break;
-		for (size_t j = 0; j < m; j++) {
-			size_t kj = w->olist[j];
-			for (size_t q = 0; q < m; q++) {
-				size_t kq = w->olist[q], tq = net->adj[b0 + kq];
-				double dq = s->dG[tq] * fabs(p[net->seg[tq].from] - p[net->seg[tq].to]);
-				M[j * m + q] = (j == q) - w->out[kj].d[2 * kq] * dq -
-					       w->out[kj].d[2 * kq + 1];
-			}
-		}
-		if (dense_solve(M, y, m))
-			break;  /* singular: keep the plain assignment below */
-		fresh = false;
-		for (size_t j = 0; j < m; j++) {
-			size_t tj = net->adj[b0 + w->olist[j]];
-			double qt, dqt;
-			H[tj] += y[j];
-			if ((st = seg_law(s, tj, H[tj], &qt, &dqt, NULL)))
-				return st;
-			s->G[tj] = s->c[tj] * qt;
-			s->dG[tj] = s->c[tj] * dqt;
-			s->Q[tj] = s->G[tj] * (p[net->seg[tj].from] - p[net->seg[tj].to]);
-		}
-	}
-	/* The values of the rule with gradients are those without: evaluate
-	 * again only if H moved since (a third of the sweep's rule
-	 * evaluations at 1e5 segments). */
-	if (!fresh && (st = node_rule(s, w, i, H, false, &m, &bin)))
-		return st;
-	for (size_t j = 0; j < m; j++)
-		H[net->adj[b0 + w->olist[j]]] = w->out[w->olist[j]].v;
-	return HCT_OK;
-}
-
-/* The number of outflows of node i at the current flows, as node_rule
- * counts them. */
-static size_t nout_of(const struct hct_netsolver *s, size_t i)
-{
-	const struct hct_network *net = s->net;
-	size_t m = 0;
-	for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++)
-		m += leaves(s, i, net->adj[b]);
-	return m;
-}
-
-/* One node of the sweep: its split solved locally, or its rule applied
- * at the flows as they are. */
-static int sweep_node(struct hct_netsolver *s, struct rule_ws *w, size_t i, bool split,
-		      const double *p, double *H)
-{
-	const struct hct_network *net = s->net;
-	size_t m;
-	double bin;
-	int st;
-	if (split)
-		return local_split(s, w, i, p, H);
-	if ((st = node_rule(s, w, i, H, false, &m, &bin)))
-		return st;
-	for (size_t j = 0; j < m; j++) {
-		size_t k = w->olist[j], t = net->adj[net->adj_ptr[i] + k];
-		H[t] = w->out[k].v;
-	}
-	return HCT_OK;
-}
-
-/* The sweep runs on more threads (opts.threads) from this many nodes.
- * Honeycombs, --method fixedpoint, seed 1, medians of 5, one against two
- * threads: 1e4 segments (6.7e3 nodes) 0.631 against 0.627 s, 3e4 2.69
- * against 2.58 s; 1e5 (6.7e4 nodes, seed 2, automatic method) 6.2
- * against 5.65 s (the sweep 1.80 -> 1.15 s). */
-#define SWEEP_PAR_NODES 4096
-/* ... and with at least this many nodes a level on average: each level
- * ends at a barrier, 1.3 us on two threads here, and a node costs 0.3-1
- * us.  The 1e5-segment honeycombs have some 540 levels of 124 nodes. */
-#define SWEEP_PAR_WIDTH 32
-/* Most threads opts.threads = 0 takes: each has a workspace of the
- * relaxation of the size of the system (peak RSS at 1e5 segments, seed
- * 2: 185 MB on one thread, 192 on two), and a level of 124 nodes keeps
- * no more than a few busy. */
-#define SWEEP_AUTO_THREADS 8
-
-/* The levels of the flow graph, built along s->order: a node's level is
- * one more than the highest of the nodes its inflows come from, so that
- * the nodes of a level depend on none of each other (a rule reads the
- * hematocrits and flows of its node's inflows and writes those of its
- * outflows only).  Within a level the nodes keep their order.  False
- * when the order is not one of the flows (an outflow into a node placed
- * before: equal pressures at the two ends of a segment without flow);
- * the sweep then runs in order on one thread.  The levels depend on the
- * flow directions only, which are recorded in s->ldir. */
-static bool sweep_levels(struct hct_netsolver *s)
-{
-	const struct hct_network *net = s->net;
-	const size_t N = s->N;
-	size_t L = 0;
-	memset(s->lev, 0, N * sizeof *s->lev);
-	memset(s->lflag, 0, N);
-	for (size_t r = 0; r < N; r++) {
-		size_t i = s->order[r].i, m = 0;
-		s->lflag[i] |= 2;
-		for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++) {
-			size_t t = net->adj[b];
-			if (!leaves(s, i, t))
-				continue;
-			size_t j = net->seg[t].from == i ? net->seg[t].to : net->seg[t].from;
-			if (s->lflag[j] & 2)
-				return false;
-			if (s->lev[j] < s->lev[i] + 1)
-				s->lev[j] = s->lev[i] + 1;
-			m++;
-		}
-		s->lflag[i] |= m > 1;
-		if (s->lev[i] + 1 > L)
-			L = s->lev[i] + 1;
-	}
-	/* Counting sort by level, stable. */
-	memset(s->lptr, 0, (L + 1) * sizeof *s->lptr);
-	for (size_t i = 0; i < N; i++)
-		s->lptr[s->lev[i] + 1]++;
-	for (size_t l = 0; l < L; l++)
-		s->lptr[l + 1] += s->lptr[l];
-	for (size_t r = 0; r < N; r++) {
-		size_t i = s->order[r].i;
-		s->lnode[s->lptr[s->lev[i]]++] = i;
-	}
-	for (size_t l = L; l > 0; l--)
-		s->lptr[l] = s->lptr[l - 1];
-	s->lptr[0] = 0;
-	s->nlev = L;
-	for (size_t t = 0; t < s->S; t++)
-		s->ldir[t] = leaves(s, net->seg[t].from, t);
-	return true;
-}
-
-/* The levels hold for the current flows: no segment has changed
- * direction since they were built (on the 1e5-segment honeycombs
- * building them took a tenth of a sweep). */
-static bool levels_hold(const struct hct_netsolver *s)
-{
-	if (!s->lvalid)
-		return false;
-	for (size_t t = 0; t < s->S; t++)
-		if (s->ldir[t] != leaves(s, s->net->seg[t].from, t))
-			return false;
-	return true;
-}
-
-/* The sweep level by level on s->nws threads.  The nodes of the lowest
- * level where a rule fails are all evaluated, and the failure reported
- * is the first of them in the level's order: the same on every run, but
- * not always the node that one thread, going in pressure order, stops
- * at. */
-static int sweep_threads(struct hct_netsolver *s, size_t L, bool split, const double *p,
-			 double *H)
-{
-	size_t flev = SIZE_MAX;  /* lowest level with a failure */
-	struct hct_first_failure f;
-	hct_first_failure_init(&f);
-#pragma omp parallel num_threads(s->nws)
-	{
-		struct rule_ws *w = &s->ws[omp_get_thread_num()];
-		bool failed = false;
-		for (size_t l = 0; l < L; l++) {
-			size_t fl;
-#pragma omp atomic read
-			fl = flev;
-			/* the loop's barrier ends the level; contiguous halves
-			 * of it (interleaved nodes, schedule(static, 1), share
-			 * cache lines of H, G and Q: the sweep 1.37 against
-			 * 1.17 s at 1e5 segments) */
-#pragma omp for schedule(static)
-			for (size_t q = s->lptr[l]; q < s->lptr[l + 1]; q++) {
-				size_t i = s->lnode[q];
-				if (l > fl || failed)
-					continue;
-				int st = sweep_node(s, w, i, split && (s->lflag[i] & 1), p, H);
-				if (st) {
-					/* the thread's later nodes of the level
-					 * come after q; the later levels are
-					 * skipped, so l is the only value set */
-					failed = true;
-					hct_first_failure_note(&f, q, st);
-#pragma omp atomic write
-					flev = l;
-				}
-			}
-		}
-	}
-	return hct_first_failure_status(&f);
-}
-
-static int sweep(struct hct_netsolver *s, const double *p, double *H)
-{
-	const bool split = s->o.phasesep != HCT_PHASESEP_NONE && !s->plain_split;
-	int st;
-	s->sweeps++;
-	if (s->nws > 1) {
-		if (!levels_hold(s)) {
-			order_by_pressure(s, p);
-			s->lvalid = sweep_levels(s);
-		}
-		if (s->lvalid && s->N >= SWEEP_PAR_WIDTH * s->nlev) {
-			s->par_sweeps++;
-			return sweep_threads(s, s->nlev, split, p, H);
-		}
-	}
-	order_by_pressure(s, p);
-	for (size_t r = 0; r < s->N; r++) {
-		size_t i = s->order[r].i;
-		if ((st = sweep_node(s, s->ws, i, split && nout_of(s, i) > 1, p, H)))
-			return st;
-	}
-	return HCT_OK;
-}
 
 /* Fixed point on the hematocrits: the linear flow problem at the
  * viscosities of H, then one ordered sweep of the rules. */
@@ -1342,7 +606,8 @@ static int kin_fp(N_Vector hv, N_Vector gv, void *data)
 	for (size_t k = 0; k < s->S; k++)
 		s->Q[k] = s->G[k] * (u[s->net->seg[k].from] - u[s->net->seg[k].to]);
 	memcpy(g, H, s->S * sizeof *g);
-	if ((st = sweep(s, u, g)) || (hct_netrelax_active(s) && (st = hct_netrelax_eliminate(s, H, u, g))))
+	if ((st = hct_netsolver_sweep(s, u, g)) ||
+	    (hct_netrelax_active(s) && (st = hct_netrelax_eliminate(s, H, u, g))))
 		return hct_netsolver_cb_status(s, st);
 	if (s->o.relax_radius > 0 && s->o.phasesep != HCT_PHASESEP_NONE && hct_netrelax_watch(s, H, g))
 		return -1;  /* stalled (or out of memory: s->status) */
@@ -1410,20 +675,7 @@ void hct_netsolver_free(struct hct_netsolver *s)
 	free(s->gmat);
 	free(s->grhs);
 	free(s->ptmp);
-	for (int t = 0; s->ws && t < s->nws; t++) {
-		free(s->ws[t].tmp);
-		free(s->ws[t].pool);
-		free(s->ws[t].isout);
-		free(s->ws[t].olist);
-		free(s->ws[t].mat);
-		free(s->ws[t].rhs);
-	}
-	free(s->ws);
-	free(s->lev);
-	free(s->lptr);
-	free(s->lnode);
-	free(s->lflag);
-	free(s->ldir);
+	hct_netsolver_free_ws(s);
 	free(s->order);
 	free(s->sens);
 	free(s->p_out);
@@ -1435,42 +687,6 @@ void hct_netsolver_free(struct hct_netsolver *s)
 	free(s);
 }
 
-/* Contract in network_solve.h. */
-/* The node rules' workspaces: one, or one per thread of the sweep
- * (threads: opts.threads) with its levels on a network large enough. */
-static int alloc_rule_ws(struct hct_netsolver *s, int threads)
-{
-	const struct hct_network *net = s->net;
-	const size_t ndual = 11 + net->maxdeg, m = net->maxdeg + 1;
-	int nt = threads > 0 ? threads : omp_get_max_threads();
-	if (threads == 0 && nt > SWEEP_AUTO_THREADS)
-		nt = SWEEP_AUTO_THREADS;
-	if (nt < 1 || s->N < SWEEP_PAR_NODES)
-		nt = 1;
-	if (!(s->ws = calloc((size_t)nt, sizeof *s->ws)))
-		return HCT_ENOMEM;
-	s->nws = nt;
-	for (int t = 0; t < nt; t++) {
-		struct rule_ws *w = &s->ws[t];
-		w->tmp = malloc(ndual * sizeof *w->tmp);
-		w->pool = malloc(ndual * s->maxK * sizeof *w->pool);
-		w->isout = malloc(m);
-		w->olist = malloc(m * sizeof *w->olist);
-		w->mat = malloc(m * m * sizeof *w->mat);
-		w->rhs = malloc(m * sizeof *w->rhs);
-		if (!w->tmp || !w->pool || !w->isout || !w->olist || !w->mat || !w->rhs)
-			return HCT_ENOMEM;
-		for (size_t k = 0; k < ndual; k++)
-			w->tmp[k].d = w->pool + k * s->maxK;
-		w->out = w->tmp + 11;  /* one per incident segment */
-	}
-	if (nt > 1 && (!(s->lev = malloc(s->N * sizeof *s->lev)) ||
-		       !(s->lptr = malloc((s->N + 1) * sizeof *s->lptr)) ||
-		       !(s->lnode = malloc(s->N * sizeof *s->lnode)) || !(s->lflag = malloc(s->N)) ||
-		       !(s->ldir = malloc(s->S ? s->S : 1))))
-		return HCT_ENOMEM;
-	return HCT_OK;
-}
 
 int hct_netsolver_alloc(const struct hct_network *net, const struct hct_netsolve_opts *o,
 			struct hct_netsolver **out)
@@ -1518,13 +734,13 @@ int hct_netsolver_alloc(const struct hct_network *net, const struct hct_netsolve
 	if (!s->c || !s->dlaw || !s->hcap || !s->G || !s->dG || !s->Q || !s->Ht || !s->sens ||
 	    !s->p_out || !s->q_out || !s->hd_out || !s->ht_out || !s->eta_out || !s->order ||
 	    !s->nb || !s->npbc || !s->gptr || !s->gseg || !s->gmark || !s->gmat || !s->grhs ||
-	    !s->ptmp || (st = alloc_rule_ws(s, o->threads))) {
+	    !s->ptmp || (st = hct_netsolver_alloc_ws(s, o->threads))) {
 		hct_netsolver_free(s);
 		return hct_error(HCT_ENOMEM, "out of memory for the network solver (%zu unknowns)",
 				 n);
 	}
 	for (size_t i = 0; i < N; i++)
-		s->order[i] = (struct pkey){0, i};  /* sweep() reorders it */
+		s->order[i] = (struct pkey){0, i};  /* hct_netsolver_order() reorders it */
 	const double fmcv = cbrt(92.0 / o->mcv), mu = o->plasma_visc * 1e-3;
 	const double dmin_ps = hct_phasesep_dmin(o->phasesep);
 	for (size_t k = 0; k < S; k++) {
@@ -1713,13 +929,15 @@ static int initial_guess(struct hct_netsolver *s)
 	}
 	for (size_t k = 0; k < s->S; k++)
 		u[s->N + k] = h0;
-	if ((st = hct_netsolver_solve_pressure(s, u + s->N, u)) || (st = eval_flows(s, u, u + s->N)))
+	if ((st = hct_netsolver_solve_pressure(s, u + s->N, u)) ||
+	    (st = hct_netsolver_eval_flows(s, u, u + s->N)))
 		return st;
 	/* Hematocrits consistent with these flows, then the flows of those
 	 * hematocrits: two steps of the fixed point. */
 	for (int pass = 0; pass < 2; pass++)
-		if ((st = sweep(s, u, u + s->N)) || (st = hct_netsolver_solve_pressure(s, u + s->N, u)) ||
-		    (st = eval_flows(s, u, u + s->N)))
+		if ((st = hct_netsolver_sweep(s, u, u + s->N)) ||
+		    (st = hct_netsolver_solve_pressure(s, u + s->N, u)) ||
+		    (st = hct_netsolver_eval_flows(s, u, u + s->N)))
 			return st;
 	return HCT_OK;
 }
@@ -1864,7 +1082,7 @@ static int fill_solution(struct hct_netsolver *s, struct hct_netsol *sol)
 	for (size_t k = 0; k < s->S; k++)
 		if (u[s->N + k] < 0 && u[s->N + k] >= -s->o.tol)
 			u[s->N + k] = 0;
-	if ((st = eval_flows(s, p, H)))
+	if ((st = hct_netsolver_eval_flows(s, p, H)))
 		return st;
 	memcpy(s->p_out, p, s->N * sizeof *p);
 	memcpy(s->q_out, s->Q, s->S * sizeof *p);
@@ -1906,7 +1124,7 @@ static int fill_solution(struct hct_netsolver *s, struct hct_netsol *sol)
 				out -= f, rout -= f * H[t];
 		}
 		double b = nd->bc == HCT_BC_FLOW ? nd->value : nd->bc == HCT_BC_PRESSURE ? out - in : 0;
-		double hb = hbc_of(s, i);
+		double hb = hct_netsolver_hbc(s, i);
 		if (b > 0) {
 			in += b;
 			rin += b * hb;
@@ -1974,7 +1192,7 @@ static int newton_ok(struct hct_netsolver *s, struct hct_netsol *sol, double tol
 	int st, flag;
 	double *u = N_VGetArrayPointer(s->u);
 	*ok = false;
-	if ((st = eval_flows(s, u, u + s->N)))
+	if ((st = hct_netsolver_eval_flows(s, u, u + s->N)))
 		return st;
 	set_scales(s);
 	KINSetFuncNormTol(s->kmem, tol);
@@ -2038,7 +1256,7 @@ static int fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok
 	size_t where;
 	int st, flag;
 	*ok = false;
-	if ((st = initial_guess(s)) || (st = eval_flows(s, u, u + s->N)))
+	if ((st = initial_guess(s)) || (st = hct_netsolver_eval_flows(s, u, u + s->N)))
 		return st;
 	set_scales(s);
 	/* Near a solution the fixed point converges linearly and slowly (0.7
@@ -2049,7 +1267,7 @@ static int fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok
 	KINSetFuncNormTol(s->kfp, hand);
 	st = run_fp(s, sol, &flag);
 	KINSetFuncNormTol(s->kfp, s->o.tol);
-	if (st || (st = eval_flows(s, u, u + s->N)))
+	if (st || (st = hct_netsolver_eval_flows(s, u, u + s->N)))
 		return st;
 	/* A part of the eliminated region missed its tolerance: the map
 	 * returns its best iterate, which can stand still where the part has
@@ -2079,10 +1297,10 @@ static int fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok
 		KINSetEtaForm(s->kmem, KIN_ETACHOICE1);
 		if (!st && !*ok) {
 			memcpy(u, save, s->n * sizeof *save);
-			if (!(st = eval_flows(s, u, u + s->N))) {
+			if (!(st = hct_netsolver_eval_flows(s, u, u + s->N))) {
 				set_scales(s);
 				if (!(st = run_fp(s, sol, &flag)))
-					st = eval_flows(s, u, u + s->N);
+					st = hct_netsolver_eval_flows(s, u, u + s->N);
 			}
 		}
 		free(save);
@@ -2224,7 +1442,7 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	hct_netrelax_reset(s);
 	if (!s->have_solution && (st = initial_guess(s)))
 		return st;
-	if ((st = eval_flows(s, N_VGetArrayPointer(s->u), N_VGetArrayPointer(s->u) + s->N)))
+	if ((st = hct_netsolver_eval_flows(s, N_VGetArrayPointer(s->u), N_VGetArrayPointer(s->u) + s->N)))
 		return st;
 	set_scales(s);
 	bool ok = false;
@@ -2258,7 +1476,7 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	if (!ok && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_PTC)) {
 		if ((st = initial_guess(s)))
 			return st;
-		if ((st = eval_flows(s, N_VGetArrayPointer(s->u), N_VGetArrayPointer(s->u) + s->N)))
+		if ((st = hct_netsolver_eval_flows(s, N_VGetArrayPointer(s->u), N_VGetArrayPointer(s->u) + s->N)))
 			return st;
 		set_scales(s);
 		if ((st = run_ptc(s, sol, &ok)))
@@ -2274,7 +1492,7 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	 * whose flow grew small.  Rescale and polish (quadratic: one or two
 	 * steps) until it does not. */
 	for (int pass = 0; ok && pass < 3; pass++) {
-		if ((st = eval_flows(s, N_VGetArrayPointer(s->u), N_VGetArrayPointer(s->u) + s->N)))
+		if ((st = hct_netsolver_eval_flows(s, N_VGetArrayPointer(s->u), N_VGetArrayPointer(s->u) + s->N)))
 			return st;
 		set_scales(s);
 		if ((st = residual_norm(s, &norm, &where)))
@@ -2364,7 +1582,7 @@ int hct_netsolver_residual(struct hct_netsolver *s, double *norm, long *id, bool
 {
 	size_t r;
 	double *u = N_VGetArrayPointer(s->u);
-	int st = eval_flows(s, u, u + s->N);
+	int st = hct_netsolver_eval_flows(s, u, u + s->N);
 	if (st)
 		return st;
 	set_scales(s);

@@ -1,0 +1,415 @@
+/* netsweep.c — the fixed point's sweep of the node rules (network_solve.c).
+ *
+ * G(H), after the pressures: the node rules applied at the current flows
+ * in order of decreasing pressure, so that every inflow of a node is
+ * updated before the node and one sweep carries the hematocrits from the
+ * inlets to the outlets; each diverging node's split solved with its
+ * outflows' own viscosities (local_split).  On several threads the sweep
+ * goes level by level through the flow graph, with the same result to
+ * the bit.  Also the node order and the small dense solves, which the
+ * block preconditioner shares.
+ */
+#include "net/netsolver_impl.h"
+#include "core/status.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdbool.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* y = M^-1 y for a dense m x m M (row-major, overwritten): Gaussian
+ * elimination with partial pivoting; nonzero when M is singular. */
+int hct_netsolver_dense_solve(double *M, double *y, size_t m)
+{
+	for (size_t c = 0; c < m; c++) {
+		size_t piv = c;
+		for (size_t q = c + 1; q < m; q++)
+			if (fabs(M[q * m + c]) > fabs(M[piv * m + c]))
+				piv = q;
+		if (M[piv * m + c] == 0)
+			return -1;
+		if (piv != c) {
+			for (size_t q = 0; q < m; q++) {
+				double t = M[c * m + q];
+				M[c * m + q] = M[piv * m + q];
+				M[piv * m + q] = t;
+			}
+			double t = y[c];
+			y[c] = y[piv];
+			y[piv] = t;
+		}
+		for (size_t q = c + 1; q < m; q++) {
+			double f = M[q * m + c] / M[c * m + c];
+			for (size_t w = c; w < m; w++)
+				M[q * m + w] -= f * M[c * m + w];
+			y[q] -= f * y[c];
+		}
+	}
+	for (size_t c = m; c-- > 0;) {
+		double v = y[c];
+		for (size_t w = c + 1; w < m; w++)
+			v -= M[c * m + w] * y[w];
+		y[c] = v / M[c * m + c];
+	}
+	return 0;
+}
+
+static int cmp_pkey(const void *a, const void *b)
+{
+	const struct pkey *x = a, *y = b;
+	if (x->p != y->p)
+		return x->p < y->p ? 1 : -1;  /* decreasing pressure */
+	return (x->i > y->i) - (x->i < y->i);
+}
+
+/* Moves an insertion sort may make, per node, before hct_netsolver_order
+ * hands over to qsort. */
+#define ORDER_MOVES 4
+
+/* s->order: the nodes by decreasing pressure p (ties by index).  The last
+ * order, at new pressures, is usually sorted or nearly so (the pressures
+ * move little from one evaluation to the next): an insertion sort
+ * repairs it in linear time, and qsort takes over if it is far out.  The
+ * order is total, so the result is the same either way.  Measured at 1e5
+ * segments (seed 3), qsort on every unsorted order was 2 % of the fixed
+ * point. */
+void hct_netsolver_order(struct hct_netsolver *s, const double *p)
+{
+	struct pkey *a = s->order;
+	size_t budget = ORDER_MOVES * s->N;
+	for (size_t r = 0; r < s->N; r++)
+		a[r].p = p[a[r].i];
+	for (size_t r = 1; r < s->N; r++) {
+		struct pkey x = a[r];
+		size_t q = r;
+		for (; q > 0 && cmp_pkey(&a[q - 1], &x) > 0; q--) {
+			if (!budget--) {
+				a[q] = x;
+				qsort(a, s->N, sizeof *a, cmp_pkey);
+				return;
+			}
+			a[q] = a[q - 1];
+		}
+		a[q] = x;
+	}
+}
+
+/* Apply the node rules at the current flows (s->Q) in the order of
+ * decreasing pressure: blood runs downhill, so every inflow of a node has
+ * been updated before the node, and one sweep carries the hematocrits
+ * from the inlets to the outlets (a Gauss-Seidel sweep that is exact for
+ * fixed flows).  H is updated in place. */
+/* Newton iterations of a node's local split (sweep). */
+#define LOCAL_MAXITER 8
+
+/* The outflow hematocrits of a diverging node i at its pressures p, with
+ * the outflows' conductances following their own hematocrits: solve
+ *     H_o = rule_o(|Q|),  Q_o = G_o(H_o) (p_a - p_b)
+ * for the outflows o by Newton (the block of D at node i).  Near a
+ * cut-off of phase separation the split is steep, and with the flows
+ * held fixed the fixed point overshoots there and circles (a child's
+ * hematocrit, its viscosity and its flow fraction chase one another):
+ * solved locally, the sweep lands on the split consistent with the
+ * child's viscosity.  At a solution of the network the flows are
+ * consistent already, so the fixed points are the same.  Measured on
+ * honeycombs (D 10-30 um, fixed-point iterations without -> with):
+ * 3e4 segments 709 -> 49 (16.3 -> 3.1 s), 1e4 seed 2 732 -> 182; D 6-30,
+ * 3e3 segments, seed 6: no convergence in 2000 -> 143. */
+static int local_split(struct hct_netsolver *s, struct rule_ws *w, size_t i, const double *p,
+		       double *H)
+{
+	const struct hct_network *net = s->net;
+	const size_t b0 = net->adj_ptr[i];
+	double *M = w->mat, *y = w->rhs;
+	size_t m;
+	double bin;
+	int st;
+	bool fresh = false;  /* w->out holds the rule at the current H */
+	for (int it = 0; it < LOCAL_MAXITER; it++) {
+		if ((st = hct_netsolver_node_rule(s, w, i, H, true, &m, &bin)))
+			return st;
+		fresh = true;
+		double rmax = 0;
+		for (size_t j = 0; j < m; j++) {
+			/* G and dG: the fixed point's pressure solve set them at
+			 * H, later iterations below */
+			size_t kj = w->olist[j], tj = net->adj[b0 + kj];
+			y[j] = -(H[tj] - w->out[kj].v);
+			rmax = fmax(rmax, fabs(y[j]));
+		}
+		if (rmax <= 1e-15)
+			break;
+		for (size_t j = 0; j < m; j++) {
+			size_t kj = w->olist[j];
+			for (size_t q = 0; q < m; q++) {
+				size_t kq = w->olist[q], tq = net->adj[b0 + kq];
+				double dq = s->dG[tq] * fabs(p[net->seg[tq].from] - p[net->seg[tq].to]);
+				M[j * m + q] = (j == q) - w->out[kj].d[2 * kq] * dq -
+					       w->out[kj].d[2 * kq + 1];
+			}
+		}
+		if (hct_netsolver_dense_solve(M, y, m))
+			break;  /* singular: keep the plain assignment below */
+		fresh = false;
+		for (size_t j = 0; j < m; j++) {
+			size_t tj = net->adj[b0 + w->olist[j]];
+			double qt, dqt;
+			H[tj] += y[j];
+			if ((st = hct_netsolver_seg_law(s, tj, H[tj], &qt, &dqt, NULL)))
+				return st;
+			s->G[tj] = s->c[tj] * qt;
+			s->dG[tj] = s->c[tj] * dqt;
+			s->Q[tj] = s->G[tj] * (p[net->seg[tj].from] - p[net->seg[tj].to]);
+		}
+	}
+	/* The values of the rule with gradients are those without: evaluate
+	 * again only if H moved since (a third of the sweep's rule
+	 * evaluations at 1e5 segments). */
+	if (!fresh && (st = hct_netsolver_node_rule(s, w, i, H, false, &m, &bin)))
+		return st;
+	for (size_t j = 0; j < m; j++)
+		H[net->adj[b0 + w->olist[j]]] = w->out[w->olist[j]].v;
+	return HCT_OK;
+}
+
+/* The number of outflows of node i at the current flows, as node_rule
+ * counts them. */
+static size_t nout_of(const struct hct_netsolver *s, size_t i)
+{
+	const struct hct_network *net = s->net;
+	size_t m = 0;
+	for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++)
+		m += hct_netsolver_leaves(s, i, net->adj[b]);
+	return m;
+}
+
+/* One node of the sweep: its split solved locally, or its rule applied
+ * at the flows as they are. */
+static int sweep_node(struct hct_netsolver *s, struct rule_ws *w, size_t i, bool split,
+		      const double *p, double *H)
+{
+	const struct hct_network *net = s->net;
+	size_t m;
+	double bin;
+	int st;
+	if (split)
+		return local_split(s, w, i, p, H);
+	if ((st = hct_netsolver_node_rule(s, w, i, H, false, &m, &bin)))
+		return st;
+	for (size_t j = 0; j < m; j++) {
+		size_t k = w->olist[j], t = net->adj[net->adj_ptr[i] + k];
+		H[t] = w->out[k].v;
+	}
+	return HCT_OK;
+}
+
+/* The sweep runs on more threads (opts.threads) from this many nodes.
+ * Honeycombs, --method fixedpoint, seed 1, medians of 5, one against two
+ * threads: 1e4 segments (6.7e3 nodes) 0.631 against 0.627 s, 3e4 2.69
+ * against 2.58 s; 1e5 (6.7e4 nodes, seed 2, automatic method) 6.2
+ * against 5.65 s (the sweep 1.80 -> 1.15 s). */
+#define SWEEP_PAR_NODES 4096
+/* ... and with at least this many nodes a level on average: each level
+ * ends at a barrier, 1.3 us on two threads here, and a node costs 0.3-1
+ * us.  The 1e5-segment honeycombs have some 540 levels of 124 nodes. */
+#define SWEEP_PAR_WIDTH 32
+/* Most threads opts.threads = 0 takes: each has a workspace of the
+ * relaxation of the size of the system (peak RSS at 1e5 segments, seed
+ * 2: 185 MB on one thread, 192 on two), and a level of 124 nodes keeps
+ * no more than a few busy. */
+#define SWEEP_AUTO_THREADS 8
+
+/* The levels of the flow graph, built along s->order: a node's level is
+ * one more than the highest of the nodes its inflows come from, so that
+ * the nodes of a level depend on none of each other (a rule reads the
+ * hematocrits and flows of its node's inflows and writes those of its
+ * outflows only).  Within a level the nodes keep their order.  False
+ * when the order is not one of the flows (an outflow into a node placed
+ * before: equal pressures at the two ends of a segment without flow);
+ * the sweep then runs in order on one thread.  The levels depend on the
+ * flow directions only, which are recorded in s->ldir. */
+static bool sweep_levels(struct hct_netsolver *s)
+{
+	const struct hct_network *net = s->net;
+	const size_t N = s->N;
+	size_t L = 0;
+	memset(s->lev, 0, N * sizeof *s->lev);
+	memset(s->lflag, 0, N);
+	for (size_t r = 0; r < N; r++) {
+		size_t i = s->order[r].i, m = 0;
+		s->lflag[i] |= 2;
+		for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++) {
+			size_t t = net->adj[b];
+			if (!hct_netsolver_leaves(s, i, t))
+				continue;
+			size_t j = net->seg[t].from == i ? net->seg[t].to : net->seg[t].from;
+			if (s->lflag[j] & 2)
+				return false;
+			if (s->lev[j] < s->lev[i] + 1)
+				s->lev[j] = s->lev[i] + 1;
+			m++;
+		}
+		s->lflag[i] |= m > 1;
+		if (s->lev[i] + 1 > L)
+			L = s->lev[i] + 1;
+	}
+	/* Counting sort by level, stable. */
+	memset(s->lptr, 0, (L + 1) * sizeof *s->lptr);
+	for (size_t i = 0; i < N; i++)
+		s->lptr[s->lev[i] + 1]++;
+	for (size_t l = 0; l < L; l++)
+		s->lptr[l + 1] += s->lptr[l];
+	for (size_t r = 0; r < N; r++) {
+		size_t i = s->order[r].i;
+		s->lnode[s->lptr[s->lev[i]]++] = i;
+	}
+	for (size_t l = L; l > 0; l--)
+		s->lptr[l] = s->lptr[l - 1];
+	s->lptr[0] = 0;
+	s->nlev = L;
+	for (size_t t = 0; t < s->S; t++)
+		s->ldir[t] = hct_netsolver_leaves(s, net->seg[t].from, t);
+	return true;
+}
+
+/* The levels hold for the current flows: no segment has changed
+ * direction since they were built (on the 1e5-segment honeycombs
+ * building them took a tenth of a sweep). */
+static bool levels_hold(const struct hct_netsolver *s)
+{
+	if (!s->lvalid)
+		return false;
+	for (size_t t = 0; t < s->S; t++)
+		if (s->ldir[t] != hct_netsolver_leaves(s, s->net->seg[t].from, t))
+			return false;
+	return true;
+}
+
+/* The sweep level by level on s->nws threads.  The nodes of the lowest
+ * level where a rule fails are all evaluated, and the failure reported
+ * is the first of them in the level's order: the same on every run, but
+ * not always the node that one thread, going in pressure order, stops
+ * at. */
+static int sweep_threads(struct hct_netsolver *s, size_t L, bool split, const double *p,
+			 double *H)
+{
+	size_t flev = SIZE_MAX;  /* lowest level with a failure */
+	struct hct_first_failure f;
+	hct_first_failure_init(&f);
+#pragma omp parallel num_threads(s->nws)
+	{
+		struct rule_ws *w = &s->ws[omp_get_thread_num()];
+		bool failed = false;
+		for (size_t l = 0; l < L; l++) {
+			size_t fl;
+#pragma omp atomic read
+			fl = flev;
+			/* the loop's barrier ends the level; contiguous halves
+			 * of it (interleaved nodes, schedule(static, 1), share
+			 * cache lines of H, G and Q: the sweep 1.37 against
+			 * 1.17 s at 1e5 segments) */
+#pragma omp for schedule(static)
+			for (size_t q = s->lptr[l]; q < s->lptr[l + 1]; q++) {
+				size_t i = s->lnode[q];
+				if (l > fl || failed)
+					continue;
+				int st = sweep_node(s, w, i, split && (s->lflag[i] & 1), p, H);
+				if (st) {
+					/* the thread's later nodes of the level
+					 * come after q; the later levels are
+					 * skipped, so l is the only value set */
+					failed = true;
+					hct_first_failure_note(&f, q, st);
+#pragma omp atomic write
+					flev = l;
+				}
+			}
+		}
+	}
+	return hct_first_failure_status(&f);
+}
+
+int hct_netsolver_sweep(struct hct_netsolver *s, const double *p, double *H)
+{
+	const bool split = s->o.phasesep != HCT_PHASESEP_NONE && !s->plain_split;
+	int st;
+	s->sweeps++;
+	if (s->nws > 1) {
+		if (!levels_hold(s)) {
+			hct_netsolver_order(s, p);
+			s->lvalid = sweep_levels(s);
+		}
+		if (s->lvalid && s->N >= SWEEP_PAR_WIDTH * s->nlev) {
+			s->par_sweeps++;
+			return sweep_threads(s, s->nlev, split, p, H);
+		}
+	}
+	hct_netsolver_order(s, p);
+	for (size_t r = 0; r < s->N; r++) {
+		size_t i = s->order[r].i;
+		if ((st = sweep_node(s, s->ws, i, split && nout_of(s, i) > 1, p, H)))
+			return st;
+	}
+	return HCT_OK;
+}
+
+/* Contract in network_solve.h. */
+/* The node rules' workspaces: one, or one per thread of the sweep
+ * (threads: opts.threads) with its levels on a network large enough. */
+int hct_netsolver_alloc_ws(struct hct_netsolver *s, int threads)
+{
+	const struct hct_network *net = s->net;
+	const size_t ndual = 11 + net->maxdeg, m = net->maxdeg + 1;
+	int nt = threads > 0 ? threads : omp_get_max_threads();
+	if (threads == 0 && nt > SWEEP_AUTO_THREADS)
+		nt = SWEEP_AUTO_THREADS;
+	if (nt < 1 || s->N < SWEEP_PAR_NODES)
+		nt = 1;
+	if (!(s->ws = calloc((size_t)nt, sizeof *s->ws)))
+		return HCT_ENOMEM;
+	s->nws = nt;
+	for (int t = 0; t < nt; t++) {
+		struct rule_ws *w = &s->ws[t];
+		w->tmp = malloc(ndual * sizeof *w->tmp);
+		w->pool = malloc(ndual * s->maxK * sizeof *w->pool);
+		w->isout = malloc(m);
+		w->olist = malloc(m * sizeof *w->olist);
+		w->mat = malloc(m * m * sizeof *w->mat);
+		w->rhs = malloc(m * sizeof *w->rhs);
+		if (!w->tmp || !w->pool || !w->isout || !w->olist || !w->mat || !w->rhs)
+			return HCT_ENOMEM;
+		for (size_t k = 0; k < ndual; k++)
+			w->tmp[k].d = w->pool + k * s->maxK;
+		w->out = w->tmp + 11;  /* one per incident segment */
+	}
+	if (nt > 1 && (!(s->lev = malloc(s->N * sizeof *s->lev)) ||
+		       !(s->lptr = malloc((s->N + 1) * sizeof *s->lptr)) ||
+		       !(s->lnode = malloc(s->N * sizeof *s->lnode)) || !(s->lflag = malloc(s->N)) ||
+		       !(s->ldir = malloc(s->S ? s->S : 1))))
+		return HCT_ENOMEM;
+	return HCT_OK;
+}
+
+/* Contract in netsolver_impl.h. */
+void hct_netsolver_free_ws(struct hct_netsolver *s)
+{
+	for (int t = 0; s->ws && t < s->nws; t++) {
+		free(s->ws[t].tmp);
+		free(s->ws[t].pool);
+		free(s->ws[t].isout);
+		free(s->ws[t].olist);
+		free(s->ws[t].mat);
+		free(s->ws[t].rhs);
+	}
+	free(s->ws);
+	free(s->lev);
+	free(s->lptr);
+	free(s->lnode);
+	free(s->lflag);
+	free(s->ldir);
+	s->ws = NULL;
+	s->lev = s->lptr = s->lnode = NULL;
+	s->lflag = s->ldir = NULL;
+	/* s->nws stays: the relaxation has as many workspaces (netrelax.c) */
+}
