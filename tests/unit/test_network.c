@@ -183,6 +183,18 @@ static void test_mesh_ptc(void **state)
 	}
 }
 
+/* A checked honeycomb of about `segments` segments, D dmin-30 um. */
+static void honeycomb(size_t segments, double dmin, unsigned long long seed,
+		      struct hct_network *net)
+{
+	struct hct_netgen_mesh g = hct_netgen_mesh_default();
+	g.segments = segments;
+	g.dmin = dmin;
+	g.seed = seed;
+	assert_ok(hct_netgen_mesh(&g, net));
+	assert_ok(hct_network_check(net, true));
+}
+
 /* A honeycomb (3e3 segments, D 6-30 um, seed 6) on which the fixed point
  * stalls at one spot: without the local relaxation it takes 196
  * iterations, with it 30 (one relaxation, then the spot eliminated from
@@ -191,13 +203,8 @@ static void test_mesh_ptc(void **state)
  * converge, or does not shorten the fixed point by half. */
 static void test_mesh_relaxation(void **state)
 {
-	struct hct_netgen_mesh g = hct_netgen_mesh_default();
 	struct hct_network net;
-	g.segments = 3000;
-	g.dmin = 6;
-	g.seed = 6;
-	assert_ok(hct_netgen_mesh(&g, &net));
-	assert_ok(hct_network_check(&net, true));
+	honeycomb(3000, 6, 6, &net);
 	long iters[2];
 	for (int on = 0; on < 2; on++) {
 		struct hct_netsolver *sv;
@@ -237,13 +244,8 @@ static void test_mesh_relaxation(void **state)
  * if the parallel sweep was not used. */
 static void test_sweep_threads(void **state)
 {
-	struct hct_netgen_mesh g = hct_netgen_mesh_default();
 	struct hct_network net;
-	g.segments = 10000;
-	g.dmin = 10;
-	g.seed = 2;
-	assert_ok(hct_netgen_mesh(&g, &net));
-	assert_ok(hct_network_check(&net, true));
+	honeycomb(10000, 10, 2, &net);
 	struct hct_netsolver *sv[3];
 	struct hct_netsol s[3];
 	for (int t = 0; t < 3; t++) {
@@ -320,12 +322,8 @@ static char *failed_solve(const struct hct_network *net, int threads, double bou
 
 static void test_threads_failure(void **state)
 {
-	struct hct_netgen_mesh g = hct_netgen_mesh_default();
 	struct hct_network net;
-	g.segments = 10000;
-	g.seed = 2;
-	assert_ok(hct_netgen_mesh(&g, &net));
-	assert_ok(hct_network_check(&net, true));
+	honeycomb(10000, hct_netgen_mesh_default().dmin, 2, &net);
 	/* every segment fails at the initial guess (0.45): the first */
 	char first[64];
 	snprintf(first, sizeof first, "segment %ld ", net.seg[0].id);
