@@ -334,10 +334,12 @@ int hct_netsolver_sweep(struct hct_netsolver *s, const double *p, double *H)
 {
 	const bool split = s->o.phasesep != HCT_PHASESEP_NONE && !s->plain_split;
 	int st;
+	bool ordered = false;
 	s->sweeps++;
 	if (s->nws > 1) {
 		if (!levels_hold(s)) {
 			hct_netsolver_order(s, p);
+			ordered = true;
 			s->lvalid = sweep_levels(s);
 		}
 		if (s->lvalid && s->N >= SWEEP_PAR_WIDTH * s->nlev) {
@@ -345,7 +347,8 @@ int hct_netsolver_sweep(struct hct_netsolver *s, const double *p, double *H)
 			return sweep_threads(s, s->nlev, split, p, H);
 		}
 	}
-	hct_netsolver_order(s, p);
+	if (!ordered)
+		hct_netsolver_order(s, p);
 	for (size_t r = 0; r < s->N; r++) {
 		size_t i = s->order[r].i;
 		if ((st = sweep_node(s, s->ws, i, split && nout_of(s, i) > 1, p, H)))
