@@ -1417,6 +1417,13 @@ static int run_ptc(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
 	return st;
 }
 
+/* The flows at the current iterate s->u. */
+static int eval_flows_at_u(struct hct_netsolver *s)
+{
+	double *u = N_VGetArrayPointer(s->u);
+	return hct_netsolver_eval_flows(s, u, u + s->N);
+}
+
 /* Contract in network_solve.h. */
 int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *sol)
 {
@@ -1442,7 +1449,7 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	hct_netrelax_reset(s);
 	if (!s->have_solution && (st = initial_guess(s)))
 		return st;
-	if ((st = hct_netsolver_eval_flows(s, N_VGetArrayPointer(s->u), N_VGetArrayPointer(s->u) + s->N)))
+	if ((st = eval_flows_at_u(s)))
 		return st;
 	set_scales(s);
 	bool ok = false;
@@ -1476,7 +1483,7 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	if (!ok && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_PTC)) {
 		if ((st = initial_guess(s)))
 			return st;
-		if ((st = hct_netsolver_eval_flows(s, N_VGetArrayPointer(s->u), N_VGetArrayPointer(s->u) + s->N)))
+		if ((st = eval_flows_at_u(s)))
 			return st;
 		set_scales(s);
 		if ((st = run_ptc(s, sol, &ok)))
@@ -1492,7 +1499,7 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	 * whose flow grew small.  Rescale and polish (quadratic: one or two
 	 * steps) until it does not. */
 	for (int pass = 0; ok && pass < 3; pass++) {
-		if ((st = hct_netsolver_eval_flows(s, N_VGetArrayPointer(s->u), N_VGetArrayPointer(s->u) + s->N)))
+		if ((st = eval_flows_at_u(s)))
 			return st;
 		set_scales(s);
 		if ((st = residual_norm(s, &norm, &where)))
