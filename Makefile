@@ -56,7 +56,7 @@ MANPAGES  := $(sort $(wildcard man/*.[157]))
 LIBHCT    := $(BUILD)/libhct.a
 FRONT     := $(BUILD)/libhct-front.a
 
-.PHONY: all check unit cli lint-man bench demo install uninstall clean deps sanitize
+.PHONY: all check unit cli lint-man bench demo install uninstall clean deps sanitize figures
 
 all: $(TOOLS)
 
@@ -113,6 +113,15 @@ sanitize:
 bench: $(TOOLS) $(BENCHES)
 	@for b in $(sort $(wildcard tests/bench/*.sh)); do \
 	  HCT_BIN=$(abspath $(BUILD)/bin) HCT_BENCH=$(abspath $(BUILD)/bench) sh $$b || exit 1; done
+
+# Figures: each doc/figures/NAME.gp draws doc/figures/NAME.png with
+# gnuplot from runs of the built tools (doc/figures/setup.gnuplot holds
+# the terminal and the common style).
+FIGURE_GP := $(sort $(wildcard doc/figures/*.gp))
+figures: $(TOOLS)
+	@for g in $(FIGURE_GP); do \
+	  gnuplot -e "bin='$(abspath $(BUILD)/bin)'; out='$${g%.gp}.png'" $$g || exit 1; \
+	  echo "figure $${g%.gp}.png"; done
 
 demo: $(TOOLS)
 	@for d in $(sort $(wildcard tests/demo/*.sh)); do \
