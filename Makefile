@@ -108,11 +108,26 @@ sanitize:
 	  CFLAGS='-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer' \
 	  LDFLAGS='-fsanitize=address,undefined' unit cli
 
-# Benchmarks: tests/bench/*.sh, with the tools in HCT_BIN and the bench
-# programs built from tests/bench/*.c in HCT_BENCH.
+# Benchmarks: tests/bench/*.sh (or those named in BENCH_SH), with the
+# tools in HCT_BIN and the bench programs built from tests/bench/*.c in
+# HCT_BENCH.  Their output, under a header with the version, the commit,
+# the date and the machine, replaces $(BENCH_RESULTS), which is committed:
+# the README quotes it.
+BENCH_SH      ?= $(sort $(wildcard tests/bench/*.sh))
+BENCH_RESULTS  = tests/bench/results.md
 bench: $(TOOLS) $(BENCHES)
-	@for b in $(sort $(wildcard tests/bench/*.sh)); do \
-	  HCT_BIN=$(abspath $(BUILD)/bin) HCT_BENCH=$(abspath $(BUILD)/bench) sh $$b || exit 1; done
+	@out=$(BUILD)/bench-results.md; sec=$(BUILD)/bench-section.txt; \
+	{ echo "# hct benchmark results"; echo; \
+	  echo "hct $(VERSION) ($$(git describe --always --dirty 2>/dev/null || echo 'not a git tree')),"; \
+	  echo "written by \`make bench\` on $$(date -u '+%Y-%m-%d %H:%M') UTC,"; \
+	  echo "$$(uname -sm), $$(nproc) cores, $$(sed -n 's/^model name[^:]*: //p' /proc/cpuinfo | head -n 1)."; \
+	  echo "Times are medians unless a table says otherwise; compare numbers of one run only."; } >$$out; \
+	for b in $(BENCH_SH); do echo "== $$b"; \
+	  HCT_BIN=$(abspath $(BUILD)/bin) HCT_BENCH=$(abspath $(BUILD)/bench) sh $$b >$$sec || \
+	    { cat $$sec; echo "bench FAILED: $$b"; exit 1; }; \
+	  cat $$sec; { echo; echo "## $$b ($$(date -u '+%H:%M') UTC)"; echo; echo '```'; \
+	    cat $$sec; echo '```'; } >>$$out; done; \
+	cp $$out $(BENCH_RESULTS) && echo "bench: results in $(BENCH_RESULTS)"
 
 # Figures: each doc/figures/NAME.gp draws doc/figures/NAME.png with
 # gnuplot from runs of the built tools (doc/figures/setup.gnuplot holds

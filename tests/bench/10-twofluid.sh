@@ -12,4 +12,4 @@ cmd="hct-twofluid --optimum --reservoir 0.45 --diameter 5:2000:1000:log"
 t=$(median_ms 21 "$HCT_BIN"/hct-twofluid --optimum --reservoir 0.45 --diameter 5:2000:1000:log)
 f=$(median_ms 21 /bin/true)
 echo "== whole process: $cmd"
-echo "median of 21 runs: $t ms (process start floor, /bin/true: $f ms; target < 50 ms)"
+echo "median of 21 runs: $t ms, $(ratio "$t" "$f") x the process start floor (/bin/true: $f ms); target < 50 ms"

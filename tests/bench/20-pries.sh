@@ -18,7 +18,7 @@ for args in "--optimum --reservoir 0.45 --diameter 5:2000:1000:log" \
 	# shellcheck disable=SC2086
 	t=$(median_ms 21 "$HCT_BIN"/hct-pries $args)
 	echo "== whole process: hct-pries $args"
-	echo "median of 21 runs: $t ms (process start floor, /bin/true: $f ms)"
+	echo "median of 21 runs: $t ms, $(ratio "$t" "$f") x the process start floor (/bin/true: $f ms)"
 done
 
 # One law evaluation at 1e5 vessels: eval(D, H_d) against eval_aux after

@@ -15,4 +15,4 @@ t=$(median_ms 11 "$HCT_BIN"/hct-network --optimum -a 0.3333333333333333,0.5 -b 0
 	--law vitro,vivo1994,vivo2005)
 f=$(median_ms 11 /bin/true)
 echo "== whole process: $cmd (300 optima)"
-echo "median of 11 runs: $t ms (process start floor, /bin/true: $f ms)"
+echo "median of 11 runs: $t ms, $(ratio "$t" "$f") x the process start floor (/bin/true: $f ms)"

@@ -19,7 +19,7 @@ echo "== hct-network --file: rat mesentery (1130 segments), NetFlowV2's settings
 t=$(median_ms 11 "$N" --file "$RAT" $NF)
 f=$(median_ms 11 /bin/true)
 "$N" --file "$RAT" $NF >"$TMP/rat"
-echo "whole process, median of 11: $t ms (process start floor /bin/true: $f ms)"
+echo "whole process, median of 11: $t ms, $(ratio "$t" "$f") x the process start floor (/bin/true: $f ms)"
 echo "solver: $(solve_line "$TMP/rat")"
 for ls in klu gmres; do
 	"$N" --file "$RAT" $NF --linear-solver $ls --tol 1e-10 >"$TMP/ls"
@@ -39,7 +39,7 @@ for tol in 1e-2 1e-3 1e-4 1e-6 1e-8 1e-10 1e-11; do
 	printf '%8s %s %s\n' $tol "$err" "$(solve_line "$TMP/o" | sed 's/, [0-9]* residual.*iterations, / /')"
 done
 
-echo "== scaling: honeycomb meshes, D DMIN-30 um log-uniform, tol 1e-10"
+echo "== scaling: honeycomb meshes, D DMIN-30 um log-uniform, tol 1e-10 (one run a row: compare rows of one run only)"
 printf '%9s %4s %4s %9s %6s %5s %6s %5s %8s %8s %7s  %s\n' segments seed dmin unknowns newton ptc fp \
 	relax wall_s solve_s rss_MB method
 # segments:seed:dmin:phase-separation; seed 6 at 3000 with D 6-30 is a

@@ -12,3 +12,9 @@ median_ms() {
 		_i=$((_i + 1))
 	done | sort -n | awk '{ a[NR] = $1 } END { printf "%.2f", a[int((NR + 1) / 2)] / 1000 }'
 }
+
+# ratio A B: A/B to three digits (a median against the floor measured
+# beside it)
+ratio() {
+	awk -v a="$1" -v b="$2" 'BEGIN { if (b > 0) printf "%.3g", a / b; else print "-" }'
+}
