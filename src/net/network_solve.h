@@ -1,47 +1,33 @@
 /* network_solve.h — blood flow and red-cell distribution in a general
- * vascular network (network.h), solved with SUNDIALS KINSOL.
+ * vascular network (network.h): the steady state of Poiseuille flow with
+ * a law's apparent viscosity in every segment and the red cells mixed and
+ * split, by a phase-separation law (phasesep.h), at every node.  The
+ * model and the solver's method are documented once, in hct-network(1),
+ * DESCRIPTION, "Model" and "Solver".
  *
- * Unknowns: the pressure p_i of every node and the discharge hematocrit
- * H_s of every segment.  The flow of segment s from its node a to b is
- * Poiseuille's with the law's apparent viscosity,
+ * Computes: node pressures, segment flows, discharge and tube hematocrits
+ * and apparent viscosities; the blood and red-cell balances; the plasma
+ * inflow Q_0 of the same network; the red-cell delivery against a common
+ * inflow hematocrit, its derivative and its maximum.
  *
- *     Q_s = pi D^4 (p_a - p_b) / (128 mu_pl eta_app(D f_mcv, H_s) L),
- *     f_mcv = (92/mcv)^(1/3)    (diameter seen by the law; Pries 1994),
+ * Units: pressures and flows in the network's own units (network.h),
+ * diameters and lengths in µm, the plasma viscosity in cP, the mean cell
+ * volume in fL, hematocrits and viscosities (relative to plasma)
+ * dimensionless.
  *
- * and the equations are, at every node i,
+ * Ownership: a solver borrows the network and the options it was made
+ * with; both must outlive it.  struct hct_netsol's arrays belong to the
+ * solver and stay valid until the next call on it or hct_netsolver_free.
+ * A solver is not for use from two threads at once; it runs its own
+ * OpenMP threads (opts.threads), and its results do not depend on them.
  *
- *     sum of inflows - sum of outflows + q_i = 0   (blood; q_i the boundary
- *                                                   flow, or p_i = P_i)
- *
- * and for every segment s, with u its upstream node (which depends on the
- * sign of Q_s: flow may reverse during the solve):
- *
- *     H_s = rule_u(s)
- *
- * where rule_u mixes the red cells of all inflows at u (well-mixed,
- * H_F = sum |Q| H / sum |Q| over inflows and boundary inflow) and
- * distributes them over the outflows: one outflow takes H_F; two take
- * H_F FQE/FQB by the phase-separation law (phasesep.h) with parent
- * diameter the widest inflow; k > 2 outflows split as successive
- * bifurcations (the first outflow against a virtual vessel carrying the
- * rest, of diameter sqrt(sum D^2), and so on, in the input order).  Red
- * cells are conserved exactly by construction.  A segment with Q = 0
- * counts as leaving its from-node.
- *
- * The Jacobian is exact (forward-mode derivatives of the node rules) and
- * sparse; Newton's method with a line search (KINSOL; KLU, or GMRES with
- * a block preconditioner) solves the system.  Phase separation makes it
- * non-smooth (cut-offs, flow direction switching the upstream node), so
- * the automatic method goes on, each step only if the last failed: an
- * Anderson-accelerated fixed point on the hematocrits (solve the linear
- * flow problem by CHOLMOD, apply the rules, each split with its
- * outflows' own viscosities; then the same with the split at fixed
- * flows), handing over to Newton near convergence; pseudo-transient
- * continuation (Newton steps on J + I_H/dt); a continuation in the
- * strength of phase separation, FQE_lambda = (1 - lambda) FQB + lambda
- * FQE from lambda = 0 (no separation) to 1, Newton at each step.  Above
- * 1e5 unknowns the fixed point goes first: its factorisation is of the
- * pressure Laplacian only.
+ * Failure modes (enum hct_status, message in hct_errmsg()): HCT_EINVAL
+ * for bad options or a diameter the law or the phase-separation law does
+ * not admit (the message names the segment); HCT_ENOCONV when no method
+ * converges (the message names the largest residual and its node or
+ * segment); HCT_EDOMAIN or HCT_EUNSTABLE when the solution leaves the
+ * law's domain or a linear system is singular; HCT_ENOMEM.  Nothing is
+ * printed.
  */
 #ifndef HCT_NETWORK_SOLVE_H
 #define HCT_NETWORK_SOLVE_H
@@ -51,9 +37,11 @@
 #include "rheo/law.h"
 
 enum hct_netsolve_method {
-	HCT_NETSOLVE_AUTO,       /* Newton, then pseudo-transient continuation,
-	                            then the fixed point, then continuation in
-	                            the phase separation */
+	HCT_NETSOLVE_AUTO,       /* Newton, then the fixed point, then
+	                            pseudo-transient continuation, then
+	                            continuation in the phase separation, each
+	                            only if the last failed (the fixed point
+	                            first above 1e5 unknowns) */
 	HCT_NETSOLVE_NEWTON,
 	HCT_NETSOLVE_PTC,        /* pseudo-transient continuation */
 	HCT_NETSOLVE_FIXEDPOINT  /* Anderson fixed point, then Newton polish */
