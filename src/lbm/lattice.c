@@ -30,8 +30,8 @@
  * and written by one node only, so the rows can be updated in any order and
  * by any number of threads with the same bits.  Against two arrays with a
  * pull step it moves each cache line once in each direction and halves the
- * memory; it ran 1.45x faster on one thread at 2048 x 1024 (230 against 160
- * MLUPS, measured in one process).
+ * memory, and is the faster of the two on lattices that do not fit in
+ * cache.
  */
 #include "lbm/lattice.h"
 #include "core/status.h"
@@ -438,9 +438,9 @@ void hct_lbm_copy_inplace_step(struct hct_lbm *lb, long n)
 }
 
 /* The two-array copy reference: nine streams read from one array and
- * written to another, all nine populations of a node together (a copy
- * population by population ran about 10 % faster, 237 against 216 MLUPS
- * on one thread at 2048 x 1024, and would overstate the limit). */
+ * written to another, all nine populations of a node together, as the
+ * kernel moves them (a copy population by population runs faster and
+ * would overstate the limit). */
 HCT_LBM_CLONES static void copy_row(const struct hct_lbm *lb, const double *src, double *dst,
 				    long j)
 {

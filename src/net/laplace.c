@@ -9,10 +9,8 @@
  *
  * Indices are int (CHOLMOD's int interface): the factor's solves are
  * memory-bound, and 4-byte row indices make them faster than the long
- * interface's 8-byte ones (1e5-segment honeycomb, bench_laplace, two
- * runs of each alternating: a solve 3.56, 3.78 -> 2.68, 2.83 ms, a
- * factorisation 50.2, 51.2 -> 46.0, 46.5 ms; the same factor and results
- * to the bit).  The size of A is checked against
+ * interface's 8-byte ones (a quarter off a solve at 1e5 segments, with
+ * the same factor and results to the bit).  The size of A is checked against
  * INT_MAX, and the analysis reports a factor that would not fit. */
 #include "net/laplace.h"
 #include "core/status.h"
@@ -159,11 +157,11 @@ int hct_laplace_alloc(const struct hct_network *net, struct hct_laplace **out)
 		return *out = L, HCT_OK;
 	build(L);
 	/* Simplicial, nested dissection (CHOLMOD's NESDIS: METIS and CAMD),
-	 * AMD where CHOLMOD was built without METIS.  On the 1e5-segment
-	 * honeycomb (6.7e4 free nodes; tests/bench/bench_laplace.c, medians
-	 * of 7): simplicial NESDIS 1.24e6 entries in the factor, 53 ms a
-	 * factorisation; simplicial AMD 1.37e6, 67 ms; supernodal NESDIS (the
-	 * default; Debian's reference BLAS) 2.4e6, 193 ms. */
+	 * AMD where CHOLMOD was built without METIS.  On large honeycombs it
+	 * gives a smaller factor than AMD and factorises faster; the
+	 * supernodal default, with Debian's reference BLAS, makes twice the
+	 * factor and takes several times as long (bench_laplace measures
+	 * the factorisation). */
 	L->c.supernodal = CHOLMOD_SIMPLICIAL;
 	L->c.nmethods = 1;
 	L->c.method[0].ordering = CHOLMOD_NESDIS;

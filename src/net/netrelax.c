@@ -7,9 +7,7 @@
  * another through a loop of the mesh, while the rest has converged.  The
  * steady state there often has the flow of that vessel reversed; Anderson
  * mixing keeps pulling the iterate back to the near-solution on the side
- * it started.  Measured on a 1e4-segment honeycomb (seed 2): for 250 of
- * its 309 iterations one segment changed by more than 1e-2, and its flow
- * reversed in the solution.
+ * it started.
  *
  * The fixed point therefore watches its own progress (hct_netrelax_watch): when
  * the largest change of a hematocrit has not fallen tenfold in
@@ -22,8 +20,7 @@
  * through its reversal.
  *
  * Relaxed once, such a spot is driven off again by the rest of the
- * network (at 1e5 segments, seed 3: the same spot stalled every 26
- * iterations for 1500).  So from then on it is eliminated (nonlinear
+ * network, again and again.  So from then on it is eliminated (nonlinear
  * elimination, subptc.h): every evaluation of the fixed point ends with
  * the region solved at the new surroundings, and the fixed point runs on
  * the rest, where the map is tame.  A fixed point of that map is a
@@ -34,15 +31,11 @@
  * the Anderson history starts afresh each time, since the map has
  * changed.
  *
- * Window and size, measured (fixed-point iterations of 1e5-segment
- * honeycombs, seeds 1, 2, 3): a window of 25 iterations and spots of at
- * most 256 segments, 118, 85, 213; a window of 10, 77, 80, 293; with the
- * widening, 77, 80, 209; with spots of up to 1024 segments, 77, 80, 146.
- * On 1e4 seeds 1-10 the window of 10 takes 32-89 iterations where 25
- * took 31-99.  A window of 8 (with the handover at 1e-5, network_solve.c)
- * took fewer again: 1e5 seeds 1-12 873 iterations against 1142 with 10;
- * 1e4 seeds 1-10, 384 against 430 (the ten meshes together); 6, 7, 9
- * and 12 took more than 8 on seeds 1-7 (696, 582, 510, 732 against 475).
+ * The window (RELAX_WINDOW) and the largest spot (RELAX_MAXBAD) were
+ * tuned on honeycombs of 1e4 and 1e5 segments, together with the
+ * fixed point's handover to Newton (network_solve.c): shorter windows
+ * relax too early, longer ones waste iterations circling, and spots of
+ * up to 1024 segments catch the stalls that smaller caps missed.
  */
 #include "net/netsolver_impl.h"
 #include "core/mem.h"
@@ -444,9 +437,8 @@ int hct_netrelax_run(struct hct_netsolver *s)
  * the region's part of Hin, which Anderson made of earlier solutions of
  * the region, and at the pseudo-time step where the last one ended
  * (Newton's, if it converged): from one evaluation to the next the
- * surroundings change little.  Measured at 1e5 segments, seed 3: from g
- * at dt = 1, 2019 steps in 170 evaluations; from Hin at the last step,
- * 574 in 213 (the same time: the region is a few thousand unknowns). */
+ * surroundings change little, and this start takes a few times fewer
+ * pseudo-transient steps than the swept values at dt = 1. */
 int hct_netrelax_eliminate(struct hct_netsolver *s, const double *Hin, double *u, double *g)
 {
 	double *H = u + s->N;

@@ -71,9 +71,7 @@ static int cmp_pkey(const void *a, const void *b)
  * order, at new pressures, is usually sorted or nearly so (the pressures
  * move little from one evaluation to the next): an insertion sort
  * repairs it in linear time, and qsort takes over if it is far out.  The
- * order is total, so the result is the same either way.  Measured at 1e5
- * segments (seed 3), qsort on every unsorted order was 2 % of the fixed
- * point. */
+ * order is total, so the result is the same either way. */
 void hct_netsolver_order(struct hct_netsolver *s, const double *p)
 {
 	struct pkey *a = s->order;
@@ -112,10 +110,9 @@ void hct_netsolver_order(struct hct_netsolver *s, const double *p)
  * hematocrit, its viscosity and its flow fraction chase one another):
  * solved locally, the sweep lands on the split consistent with the
  * child's viscosity.  At a solution of the network the flows are
- * consistent already, so the fixed points are the same.  Measured on
- * honeycombs (D 10-30 um, fixed-point iterations without -> with):
- * 3e4 segments 709 -> 49 (16.3 -> 3.1 s), 1e4 seed 2 732 -> 182; D 6-30,
- * 3e3 segments, seed 6: no convergence in 2000 -> 143. */
+ * consistent already, so the fixed points are the same.  On honeycombs
+ * it cuts the fixed point's iterations several-fold, and converges on
+ * meshes where the split at fixed flows does not. */
 static int local_split(struct hct_netsolver *s, struct rule_ws *w, size_t i, const double *p,
 		       double *H)
 {
@@ -204,11 +201,8 @@ static int sweep_node(struct hct_netsolver *s, struct rule_ws *w, size_t i, bool
 	return HCT_OK;
 }
 
-/* The sweep runs on more threads (opts.threads) from this many nodes.
- * Honeycombs, --method fixedpoint, seed 1, medians of 5, one against two
- * threads: 1e4 segments (6.7e3 nodes) 0.631 against 0.627 s, 3e4 2.69
- * against 2.58 s; 1e5 (6.7e4 nodes, seed 2, automatic method) 6.2
- * against 5.65 s (the sweep 1.80 -> 1.15 s). */
+/* The sweep runs on more threads (opts.threads) from this many nodes:
+ * below, a second thread gains nothing measurable. */
 #define SWEEP_PAR_NODES 4096
 /* ... and with at least this many nodes a level on average: each level
  * ends at a barrier, 1.3 us on two threads here, and a node costs 0.3-1
@@ -307,8 +301,7 @@ static int sweep_threads(struct hct_netsolver *s, size_t L, bool split, const do
 			fl = flev;
 			/* the loop's barrier ends the level; contiguous halves
 			 * of it (interleaved nodes, schedule(static, 1), share
-			 * cache lines of H, G and Q: the sweep 1.37 against
-			 * 1.17 s at 1e5 segments) */
+			 * cache lines of H, G and Q, which is slower) */
 #pragma omp for schedule(static)
 			for (size_t q = s->lptr[l]; q < s->lptr[l + 1]; q++) {
 				size_t i = s->lnode[q];

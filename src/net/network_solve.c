@@ -1,4 +1,10 @@
-/* network_solve.c — the network flow solver (equations in network_solve.h).
+/* network_solve.c — the network flow solver of network_solve.h: the
+ * residuals and the exact Jacobian, KINSOL's Newton (KLU, or GMRES with
+ * the block preconditioner), the fixed point's driver, the
+ * pseudo-transient and phase-separation continuations, and the automatic
+ * method that chains them (the method: hct-network(1), "Solver").  The
+ * node rules are in netrules.c, the fixed point's sweep in netsweep.c,
+ * its local relaxation in netrelax.c.
  *
  * Units inside: pressures and flows in the network's units, lengths in
  * µm, plasma viscosity in Pa s.  The plasma conductance of a segment,
@@ -8,33 +14,16 @@
  * Unknown vector u = (p_0 .. p_{N-1}, H_0 .. H_{S-1}).  Residuals:
  *     F_i   = sum_in Q - sum_out Q + q_i   (or p_i - P_i at pressure nodes)
  *     F_N+s = H_s - rule_u(s)
- * KINSOL sees them scaled: node rows by 1/throughput of the node in the
- * initial guess (so the tolerance is a relative conservation error),
- * pressures by 1/(pressure range).
+ * KINSOL sees them scaled (set_scales): node rows by 1/throughput of the
+ * node in the initial guess, so that the tolerance is a relative
+ * conservation error, pressures by 1/(pressure range).
  *
- * Jacobian.  Every node rule is a function of the local variables of its
- * node: |Q_t| and H_t of each incident segment t, and the boundary inflow
- * hematocrit.  It is evaluated in forward mode (value and gradient over
- * the local variables; netrules.c), then chained to the global unknowns
- * through
+ * Jacobian: each node rule's gradient over its node's local variables
+ * (netrules.c) chained to the global unknowns through
  *     d|Q_t| = sgn(Q_t) [G_t (dp_a - dp_b) + G_t'(H_t) (p_a - p_b) dH_t].
  * The sparsity pattern is the union over both flow directions of every
  * segment, fixed for the whole solve, so that KLU's symbolic analysis is
  * done once and flow reversal never changes the pattern.
- *
- * Linear solver.  KLU (AMD ordering) on the exact Jacobian every Newton
- * step (the default up to 1e5 unknowns), or GMRES with the block
- * preconditioner below (CHOLMOD for the pressures, a downstream sweep for
- * the hematocrits).
- *
- * Fixed point.  G(H): the linear flow problem at the viscosities of H
- * (CHOLMOD on the pressure Laplacian, laplace.h), then the node rules
- * swept in order of decreasing pressure, so that each node sees the
- * updated hematocrits of its inflows (netsweep.c); Anderson acceleration
- * (KINSOL KIN_FP).  Its factorisation is much smaller than the
- * Jacobian's, which is why it goes first on large networks.  Where it
- * stalls on a few segments, the region around them is relaxed on its own
- * and from then on eliminated from the map (netrelax.c).
  */
 #include "net/netsolver_impl.h"
 #include "core/solve.h"
@@ -67,29 +56,22 @@
 
 /* The fixed point hands over to a Newton of at most FP_NEWTON_MAXITER
  * iterations when no hematocrit changes by more than FP_HANDOVER in a
- * step (fixed_point).  On 1e5-segment honeycombs (seeds 1-20) a Newton
- * from there that converged took at most 5 steps, mostly 2 or 3; where
- * it failed, the earlier cap of 10 was spent in full.  With the relaxation's window (netrelax.c),
- * measured in fixed-point iterations: seeds 1-12, handover 1e-6 and a
- * window of 10, 1219 (seeds 9 and 10 some 55 s each); the same with
- * the false fixed points below left at once, 1142; 1e-5 and 8, 873
- * (at most 105 a mesh).  Seeds 13-20, 1e-5 and 10: 752 (seed 13 110
- * s); 1e-5 and 8: 632.  A window of 8 at 1e-6 failed on seed 10. */
+ * step (fixed_point): the fixed point's tail is linear and slow, Newton's
+ * quadratic.  A Newton from there that converges needs a few steps; one
+ * that needs more has usually failed, and a larger cap is spent in full.
+ * The handover was tuned together with the relaxation's window
+ * (netrelax.c), in fixed-point iterations on 1e5-segment honeycombs. */
 #define FP_HANDOVER 1e-5
 #define FP_NEWTON_MAXITER 5
 /* The forcing term of that Newton's GMRES: a constant relative tolerance,
  * since it starts in the quadratic basin, where Eisenstat and Walker's
- * first choice (KINSOL's default) starts loose and takes four steps.
- * 1e5-segment honeycombs, seeds 1, 2, 3 (measured, time of the Newton):
- * the default 4, 4, 4 steps, 1.78, 1.25, 2.13 s; 1e-2: 2, 2, 2 steps,
- * 1.23, 0.83, 1.45 s; 1e-4: 2, 1, 1 steps, 1.48, 0.75, 1.54 s; 1e-6:
- * 1, 1 steps, 1.54, 1.01 s (seeds 1, 2). */
+ * first choice (KINSOL's default) starts loose and takes twice the steps;
+ * tighter tolerances save no steps and cost more GMRES iterations. */
 #define FP_NEWTON_ETA 1e-2
 
-/* Above this many unknowns KLU orders by nested dissection, below by AMD
- * (METIS costs more than it saves: the rat mesentery's 2.2e3 unknowns,
- * 4 Newton steps, 12.5 -> 21 ms; the crossover at about 5e3, measured on
- * honeycombs with the pseudo-transient continuation). */
+/* Above this many unknowns KLU orders by nested dissection, below by AMD:
+ * on small networks METIS costs more than it saves (the crossover is
+ * near 5e3 unknowns). */
 #define KLU_ND_UNKNOWNS 8000
 
 /* Newton iterations of the automatic method's first attempt. */
@@ -270,10 +252,8 @@ static int build_pattern(struct hct_netsolver *s)
  * with the last factorisation of the Laplacian, to this relative
  * residual in at most this many iterations, else a factorisation (and
  * the next solve factors at once).  Near convergence the conductances
- * move on a few segments only, a perturbation of low rank that the
- * iterations resolve: on the 1e5-segment honeycomb (seed 2) 96
- * factorisations became 22 and 411 iterations of one solve each, 13.5 ->
- * 10.8 s for the whole solve. */
+ * move on a few segments only, a perturbation of low rank that a few
+ * iterations resolve, so most factorisations are saved. */
 #define CG_RTOL 1e-13
 #define CG_MAXIT 6
 
@@ -511,10 +491,9 @@ static int lin_solve(struct hct_netsolver *s, const double *b, double *x, double
 
 /* KLU's ordering (its user function): nested dissection of the pattern
  * of A + A^T by METIS through CHOLMOD, AMD where CHOLMOD has no METIS.
- * Honeycombs, pries2005 (measured, AMD -> this): 1e5 segments without
- * phase separation, one Newton step 13 -> 5.6 s, 768 -> 502 MB; 3e4
- * segments, pseudo-transient steps 0.44 -> 0.24 s each.  Returns 0 on
- * failure (KLU's convention), else 1. */
+ * On large meshes it halves the factorisation's time and cuts its memory
+ * by a third against AMD.  Returns 0 on failure (KLU's convention),
+ * else 1. */
 static SuiteSparse_long klu_nd_order(SuiteSparse_long n, SuiteSparse_long *Ap,
 				     SuiteSparse_long *Ai, SuiteSparse_long *Perm,
 				     klu_l_common *kc)
@@ -874,15 +853,10 @@ int hct_netsolver_alloc(const struct hct_network *net, const struct hct_netsolve
 		return hct_error(HCT_ENOMEM, "KINSOL: cannot attach GMRES");
 	}
 	/* Fixed point with Anderson acceleration (KINSetMAA before KINInit). */
-	/* Automatic depth: 5, and 2 above FP_FIRST_UNKNOWNS.  Honeycombs with
-	 * pries2005, D 10-30 um (measured, fixed-point iterations): 1e4
-	 * segments, depth 5: 85, 2: 106; 3e4 segments, seeds 1, 2, 3, depth
-	 * 5: 1560, 896, 541, depth 2: 301, none in 2000, 825 (depth 3: none
-	 * in 2000 on seed 1); 1e5 segments (1.7e5 unknowns), seed 1, depth 5:
-	 * none in 2000, depth 2: 1137.  Deep histories can mix iterates from
-	 * either side of the switches (cut-offs, flow reversals) and stall;
-	 * at 3e4 depth 5 costs less over the three seeds, at 1e5 only depth 2
-	 * converged. */
+	/* Automatic depth: 5, and 2 above FP_FIRST_UNKNOWNS.  Deep histories
+	 * can mix iterates from either side of the switches (cut-offs, flow
+	 * reversals) and stall: on the largest honeycombs only depth 2
+	 * converged, on smaller ones depth 5 costs fewer iterations. */
 	long maa = o->maa >= 0 ? o->maa : n > FP_FIRST_UNKNOWNS ? 2 : 5;
 	if (!(s->kfp = KINCreate(s->ctx)) || KINSetMAA(s->kfp, maa) ||
 	    KINInit(s->kfp, kin_fp, s->h) || KINSetUserData(s->kfp, s) ||
@@ -1273,17 +1247,11 @@ static int fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok
 	 * returns its best iterate, which can stand still where the part has
 	 * no steady state, so the fixed point's convergence is not a
 	 * solution.  Going on from there ends at the same false fixed point,
-	 * and the Newton after it fails (1e5 segments, seeds 9 and 10: 59
-	 * and 33 more iterations, 25 and 32 Newton steps, 17 and 19 s); the
-	 * fixed point with the plain split (fixed_points) starts afresh
-	 * instead, and solved every such mesh measured.  Newton is not tried
-	 * first: of the five 1e5 meshes of seeds 1-20 that ended at such a
-	 * point, it failed from four in its 5 steps (seeds 9, 10, 17, 19) and
-	 * converged from one (seed 16, where the plain split then costs 44
-	 * iterations more); on the 1e4 meshes of seeds 1-40 (D from 6 or 10
-	 * um) it failed from two of three.  Solve times without the Newton,
-	 * seeds 9, 10, 17, 19: 14.1, 13.6, 14.2, 13.9 -> 10.5, 11.5, 11.0,
-	 * 11.0 s; seed 16: 13.5 -> 14.9 s. */
+	 * and the Newton after it fails; the fixed point with the plain split
+	 * (fixed_points) starts afresh instead, and solved every such mesh
+	 * measured.  Newton is not tried first: from most such points it
+	 * failed, and its steps cost more than the plain split saves where it
+	 * succeeds. */
 	if (flag >= 0 && hand > s->o.tol && !s->plain_split && hct_netrelax_unsettled(s))
 		return HCT_OK;
 	if (flag >= 0 && hand > s->o.tol) {
@@ -1322,8 +1290,7 @@ static int fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok
 
 /* The fixed point with the local split, and if it fails, with the split
  * at fixed flows: the local split removes the circling that stalls it on
- * most meshes measured (3e3-3e4 segments), but on a 1e5-segment mesh the
- * plain one converged (1886 iterations, 197 s) where it did not. */
+ * most meshes, but on some the plain one converges where it does not. */
 static int fixed_points(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
 {
 	int st = fixed_point(s, sol, ok);
@@ -1342,14 +1309,14 @@ static int fixed_points(struct hct_netsolver *s, struct hct_netsol *sol, bool *o
  * Small dt follows the relaxation (robust where Newton's line search
  * stalls at the kinks of flow reversal and of the cut-offs of phase
  * separation), large dt is Newton.  dt by switched evolution relaxation
- * on the RMS of the scaled residual: dt *= min(4, |F_prev| / |F|).  On
- * honeycombs of 3e3 segments that no other method solved, 13-63 steps
- * (measured; the max-norm as the SER norm needed up to 764). */
+ * on the RMS of the scaled residual: dt *= min(4, |F_prev| / |F|) (the
+ * RMS, not the max-norm: the max-norm, dominated by one node, needs
+ * many times the steps). */
 #define PTC_MAXITER 1000
 #define PTC_STALL 10
 /* GMRES's relative tolerance in a step: inexact steps make the path
- * erratic (3e4 segments: rtol 1e-2, 1e-3, 1e-4 took 24, 521, 99 steps),
- * near-exact ones follow the exact steps of KLU (measured). */
+ * erratic (the step count jumps by tens of times between nearby
+ * tolerances), near-exact ones follow the exact steps of KLU. */
 #define PTC_RTOL 1e-8
 
 static int run_ptc(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
@@ -1456,8 +1423,8 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	const enum hct_netsolve_method m = s->o.method;
 	/* Large networks start with the fixed point: its factorisation is of
 	 * the pressure Laplacian only (CHOLMOD), where a Newton or
-	 * pseudo-transient step factors the whole Jacobian (KLU: 11 s at 1e5
-	 * segments, measured). */
+	 * pseudo-transient step factors the whole Jacobian, some hundred
+	 * times as costly at 1e5 segments. */
 	const bool fp_first = m == HCT_NETSOLVE_AUTO && s->n > FP_FIRST_UNKNOWNS &&
 			      !s->have_solution;
 	sol->fp_first = fp_first;
@@ -1465,7 +1432,7 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 		return st;
 	if (!ok && !fp_first && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_NEWTON)) {
 		/* A Newton first, which solves trees and real networks in a few
-		 * steps (the rat mesentery in 5) and on meshes gives up at once. */
+		 * steps and on meshes gives up at once. */
 		long maxit = m == HCT_NETSOLVE_AUTO ? NEWTON_FIRST_MAXITER : s->o.maxiter;
 		set_constraints(s, true);
 		st = newton_ok(s, sol, s->o.tol, maxit, &ok);
@@ -1473,10 +1440,10 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 		if (st)
 			return st;
 	}
-	/* Where it stalls, the fixed point (fast where it converges: 85
-	 * iterations, 0.7 s at 1e4 segments, against 51 pseudo-transient steps
-	 * and 7 s), then the pseudo-transient continuation (which converges
-	 * where the fixed point wanders: 3e3-segment meshes, seeds 4-6). */
+	/* Where it stalls, the fixed point (fast where it converges: a tenth
+	 * of the pseudo-transient continuation's time at 1e4 segments), then
+	 * the pseudo-transient continuation (which converges on some meshes
+	 * where the fixed point wanders). */
 	if (!ok && !fp_first && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_FIXEDPOINT) &&
 	    (st = fixed_points(s, sol, &ok)))
 		return st;

@@ -238,10 +238,9 @@ static int run(int argc, char **argv, const char **sets)
 
 	/* Without an explicit thread count, let the OpenMP runtime use fewer
 	 * threads when the machine is busy: a step synchronises every thread
-	 * once, and a thread that has lost its core stalls the others (a
-	 * 256 x 128 channel ran at 8 MLUPS on two threads beside one other
-	 * busy process, and at 242 with dynamic threads).  The results do
-	 * not depend on the number of threads. */
+	 * once, and a thread that has lost its core stalls the others (on
+	 * a busy machine, by tens of times).  The results do not depend on
+	 * the number of threads. */
 	if (sc.run.threads == 0)
 		omp_set_dynamic(1);
 
