@@ -121,7 +121,7 @@ bench: $(TOOLS) $(BENCHES)
 	  echo "hct $(VERSION) ($$(git describe --always --dirty 2>/dev/null || echo 'not a git tree')),"; \
 	  echo "written by \`make bench\` on $$(date -u '+%Y-%m-%d %H:%M') UTC,"; \
 	  echo "$$(uname -sm), $$(nproc) cores, $$(sed -n 's/^model name[^:]*: //p' /proc/cpuinfo | head -n 1)."; \
-	  echo "Times are medians unless a table says otherwise; compare numbers of one run only."; } >$$out; \
+	  echo "Each section says what its times are (medians of N runs, or one run a row); compare times of one run only."; } >$$out; \
 	for b in $(BENCH_SH); do echo "== $$b"; \
 	  HCT_BIN=$(abspath $(BUILD)/bin) HCT_BENCH=$(abspath $(BUILD)/bench) sh $$b >$$sec || \
 	    { cat $$sec; echo "bench FAILED: $$b"; exit 1; }; \
