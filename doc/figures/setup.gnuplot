@@ -15,7 +15,7 @@ set output out
 set grid lc rgb "#dddddd"
 set key top right noopaque
 set style data lines
-# every curve is one tool run whose table rows are read as they are:
-# comment lines start with #, and blank lines between blocks are ignored
-# because each run holds one block
-tool(cmd) = "< " . bin . "/" . cmd
+# every curve is one tool run, its rows read as they are (comment lines
+# start with #); blank lines are dropped, so that a curve is one line
+# however the tool separates the blocks of its table
+tool(cmd) = "< " . bin . "/" . cmd . " | grep -v '^$'"
