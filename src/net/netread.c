@@ -3,8 +3,12 @@
  * The file is read into memory as lines first, so that the format can be
  * told from its first lines and every message can name its line.
  * Numbers are parsed strictly (core/parse.h): "12x" is an error, not 12.
+ * Values are held to the bounds of network.h here, where the line is
+ * known; a count read from a file (NetFlowV2) is checked against the
+ * lines that follow it before anything is allocated for it.
  */
 #include "net/netread.h"
+#include "core/mem.h"
 #include "core/parse.h"
 #include "core/status.h"
 
@@ -248,8 +252,9 @@ static double dist(const struct hct_net_node *a, const struct hct_net_node *b)
 static int read_native(const struct lines *l, struct hct_network *net,
 		       struct hct_netread_info *info)
 {
-	struct idmap m = {0};
-	size_t first = SIZE_MAX, *seg_line = NULL, nsl = 0;
+	struct idmap m = {0}, segs = {0};
+	size_t first = SIZE_MAX;
+	char msg[256];
 	bool units = false;
 	int st = HCT_OK;
 	char *tok[MAXTOK];
@@ -307,6 +312,9 @@ static int read_native(const struct lines *l, struct hct_network *net,
 				 !(st = node_get(net, &m, id, &k))) {
 				if (!isnan(net->node[k].x))
 					st = SYNTAX(l, i, "node %ld: coordinates given twice", id);
+				else if (hct_network_node_out_of_bounds(net, x, y, z, HCT_BC_NONE, 0,
+									msg, sizeof msg))
+					st = SYNTAX(l, i, "node %ld: %s", id, msg);
 				net->node[k].x = x;
 				net->node[k].y = y;
 				net->node[k].z = z;
@@ -314,7 +322,7 @@ static int read_native(const struct lines *l, struct hct_network *net,
 		} else if (!strcmp(kw, "seg")) {
 			long id, a, b;
 			double d, len_um = NAN;
-			size_t ia, ib;
+			size_t ia, ib, dup;
 			if (nt != 6)
 				st = SYNTAX(l, i, "seg: expected 'seg ID FROM TO D L'");
 			else if (!(st = integer(l, i, tok[1], "segment id", &id)) &&
@@ -327,22 +335,18 @@ static int read_native(const struct lines *l, struct hct_network *net,
 				else if (!isnan(len_um) && !(len_um > 0))
 					st = SYNTAX(l, i, "segment %ld: length %g must be positive", id,
 						    len_um);
+				else if (hct_network_segment_out_of_bounds(d, len_um, msg, sizeof msg))
+					st = SYNTAX(l, i, "segment %ld: %s", id, msg);
 				else if (a == b)
 					st = SYNTAX(l, i, "segment %ld starts and ends at node %ld", id, a);
+				else if ((dup = idmap_get(&segs, id)) != SIZE_MAX)
+					st = SYNTAX(l, i, "segment %ld is defined twice (first on line %zu)",
+						    id, dup + 1);
 				else if (!(st = node_get(net, &m, a, &ia)) &&
 					 !(st = node_get(net, &m, b, &ib)) &&
-					 !(st = hct_network_add_segment(net, id, ia, ib, d, len_um, NULL))) {
-					if (nsl < net->nseg) {
-						size_t nc = nsl ? 2 * nsl : 1024;
-						size_t *q = realloc(seg_line, nc * sizeof *q);
-						if (!q)
-							st = hct_error(HCT_ENOMEM, "out of memory");
-						else
-							seg_line = q, nsl = nc;
-					}
-					if (!st)
-						seg_line[net->nseg - 1] = i;
-				}
+					 !(st = idmap_put(&segs, id, i)) &&
+					 !(st = hct_network_add_segment(net, id, ia, ib, d, len_um, NULL)))
+					net->seg[net->nseg - 1].line = i + 1;
 			}
 		} else if (!strcmp(kw, "pressure") || !strcmp(kw, "flow")) {
 			long id;
@@ -361,6 +365,11 @@ static int read_native(const struct lines *l, struct hct_network *net,
 				else if (!isnan(hd) && !(hd >= 0 && hd < 1))
 					st = SYNTAX(l, i, "node %ld: inflow hematocrit %g is not in [0, 1)",
 						    id, hd);
+				else if (hct_network_node_out_of_bounds(
+						 net, NAN, NAN, NAN,
+						 kw[0] == 'p' ? HCT_BC_PRESSURE : HCT_BC_FLOW, v, msg,
+						 sizeof msg))
+					st = SYNTAX(l, i, "node %ld: %s", id, msg);
 				else {
 					net->node[k].bc = kw[0] == 'p' ? HCT_BC_PRESSURE : HCT_BC_FLOW;
 					net->node[k].value = v;
@@ -381,13 +390,16 @@ static int read_native(const struct lines *l, struct hct_network *net,
 			continue;
 		const struct hct_net_node *a = &net->node[g->from], *b = &net->node[g->to];
 		if (isnan(a->x) || isnan(b->x))
-			st = SYNTAX(l, seg_line[k], "segment %ld has no length and node %ld has no "
+			st = SYNTAX(l, g->line - 1, "segment %ld has no length and node %ld has no "
 				    "coordinates", g->id, isnan(a->x) ? a->id : b->id);
 		else if (!((g->l = dist(a, b)) > 0))
-			st = SYNTAX(l, seg_line[k], "segment %ld: nodes %ld and %ld coincide (length 0)",
+			st = SYNTAX(l, g->line - 1, "segment %ld: nodes %ld and %ld coincide (length 0)",
 				    g->id, a->id, b->id);
+		else if (hct_network_segment_out_of_bounds(g->d, g->l, msg, sizeof msg))
+			st = SYNTAX(l, g->line - 1, "segment %ld: %s (from the coordinates of nodes "
+				    "%ld and %ld)", g->id, msg, a->id, b->id);
 	}
-	free(seg_line);
+	idmap_free(&segs);
 	idmap_free(&m);
 	info->format = HCT_NETFORMAT_NATIVE;
 	return st;
@@ -423,9 +435,20 @@ static int count_line(const struct lines *l, size_t i, const char *what, long *n
 	return st;
 }
 
+/* A count n read on line i, of lines that start at line first: no more
+ * than the file has from there (so that nothing is allocated for lines
+ * that are not there). */
+static int count_fits(const struct lines *l, size_t i, size_t first, long n, const char *what)
+{
+	size_t avail = l->n > first ? l->n - first : 0;
+	if ((unsigned long)n > avail)
+		return SYNTAX(l, i, "%ld %s, but the file has only %zu lines after line %zu", n,
+			      what, avail, first);
+	return HCT_OK;
+}
+
 struct nf_seg {
-	long id, from, to;
-	int type;
+	long id, from, to, type;
 	double d, q, hd;
 };
 
@@ -437,8 +460,8 @@ static int read_netflow(const struct lines *l, struct hct_network *net,
 	int st;
 	char *tok[MAXTOK];
 	struct nf_seg *sg = NULL;
-	struct idmap m = {0};
-	size_t *nline = NULL;
+	struct idmap m = {0}, segs = {0};
+	char msg[256];
 	info->format = HCT_NETFORMAT_NETFLOW;
 	if (l->n)
 		snprintf(info->title, sizeof info->title, "%s", l->v[0]);
@@ -447,14 +470,15 @@ static int read_netflow(const struct lines *l, struct hct_network *net,
 	i = 8;  /* after the column titles */
 	if (nseg == 0)
 		return SYNTAX(l, 6, "no segments");
-	if (!(sg = malloc((size_t)nseg * sizeof *sg)))
-		return hct_error(HCT_ENOMEM, "out of memory for %ld segments", nseg);
+	if ((st = count_fits(l, 6, i, nseg, "segments")) ||
+	    (st = hct_mem_alloc_array((void **)&sg, (size_t)nseg, sizeof *sg, "the segments")))
+		return st;
 	for (long k = 0; k < nseg && !st; k++, i++) {
 		if ((st = need_line(l, i, "a segment line")))
 			break;
 		size_t len = strlen(l->v[i]) + 1;
 		char *copy = malloc(len);
-		long type;
+		size_t dup;
 		if (!copy) {
 			st = hct_error(HCT_ENOMEM, "out of memory");
 			break;
@@ -464,29 +488,35 @@ static int read_netflow(const struct lines *l, struct hct_network *net,
 			st = SYNTAX(l, i, "segment line: expected 'name type from to diameter flow hd', "
 				    "found %zu fields", nt);
 		else if (!(st = integer(l, i, tok[0], "segment name", &sg[k].id)) &&
-			 !(st = integer(l, i, tok[1], "segment type", &type)) &&
+			 !(st = integer(l, i, tok[1], "segment type", &sg[k].type)) &&
 			 !(st = integer(l, i, tok[2], "start node", &sg[k].from)) &&
 			 !(st = integer(l, i, tok[3], "end node", &sg[k].to)) &&
 			 !(st = num(l, i, tok[4], "diameter", &sg[k].d)) &&
 			 !(st = num(l, i, tok[5], "flow", &sg[k].q)) &&
 			 !(st = num(l, i, tok[6], "hematocrit", &sg[k].hd))) {
-			sg[k].type = (int)type;
+			const bool flowing = sg[k].type == 4 || sg[k].type == 5;
 			if (nt > 7 && strcmp(tok[7], "*"))
 				st = SYNTAX(l, i, "segment %ld: unexpected field '%s'", sg[k].id, tok[7]);
-			else if ((type == 4 || type == 5) && !(sg[k].d > 0))
+			else if (flowing && !(sg[k].d > 0))
 				st = SYNTAX(l, i, "segment %ld: diameter %g must be positive", sg[k].id,
 					    sg[k].d);
+			else if (flowing && hct_network_segment_out_of_bounds(sg[k].d, NAN, msg,
+									      sizeof msg))
+				st = SYNTAX(l, i, "segment %ld: %s", sg[k].id, msg);
 			else if (sg[k].from == sg[k].to)
 				st = SYNTAX(l, i, "segment %ld starts and ends at node %ld", sg[k].id,
 					    sg[k].from);
+			else if ((dup = idmap_get(&segs, sg[k].id)) != SIZE_MAX)
+				st = SYNTAX(l, i, "segment %ld is defined twice (first on line %zu)",
+					    sg[k].id, dup + 1);
+			else
+				st = idmap_put(&segs, sg[k].id, i);
 		}
 		free(copy);
 	}
-	if (!st)
-		st = count_line(l, i, "the number of nodes", &nnod);
+	if (!st && !(st = count_line(l, i, "the number of nodes", &nnod)))
+		st = count_fits(l, i, i + 2, nnod, "nodes");
 	i += 2;
-	if (!st && !(nline = malloc(((size_t)nnod + 1) * sizeof *nline)))
-		st = hct_error(HCT_ENOMEM, "out of memory for %ld nodes", nnod);
 	for (long k = 0; k < nnod && !st; k++, i++) {
 		long id;
 		double x, y, z;
@@ -507,18 +537,20 @@ static int read_netflow(const struct lines *l, struct hct_network *net,
 			 !(st = num(l, i, tok[3], "z", &z))) {
 			if (idmap_get(&m, id) != SIZE_MAX)
 				st = SYNTAX(l, i, "node %ld is defined twice", id);
+			else if (hct_network_node_out_of_bounds(net, x, y, z, HCT_BC_NONE, 0, msg,
+								sizeof msg))
+				st = SYNTAX(l, i, "node %ld: %s", id, msg);
 			else if (!(st = hct_network_add_node(net, id, &idx)) &&
 				 !(st = idmap_put(&m, id, idx))) {
 				net->node[idx].x = x;
 				net->node[idx].y = y;
 				net->node[idx].z = z;
-				nline[idx] = i;
 			}
 		}
 		free(copy);
 	}
-	if (!st)
-		st = count_line(l, i, "the number of boundary nodes", &nbc);
+	if (!st && !(st = count_line(l, i, "the number of boundary nodes", &nbc)))
+		st = count_fits(l, i, i + 2, nbc, "boundary nodes");
 	i += 2;
 	for (long k = 0; k < nbc && !st; k++, i++) {
 		long id, type;
@@ -550,6 +582,10 @@ static int read_netflow(const struct lines *l, struct hct_network *net,
 			else if (!(hd >= 0 && hd < 1))
 				st = SYNTAX(l, i, "node %ld: inflow hematocrit %g is not in [0, 1)", id,
 					    hd);
+			else if (hct_network_node_out_of_bounds(
+					 net, NAN, NAN, NAN, type == 0 ? HCT_BC_PRESSURE : HCT_BC_FLOW,
+					 v, msg, sizeof msg))
+				st = SYNTAX(l, i, "node %ld: %s", id, msg);
 			else {
 				net->node[idx].bc = type == 0 ? HCT_BC_PRESSURE : HCT_BC_FLOW;
 				net->node[idx].value = v;
@@ -578,8 +614,14 @@ static int read_netflow(const struct lines *l, struct hct_network *net,
 				    sg[k].id, sg[k].from, sg[k].to);
 			break;
 		}
+		if (hct_network_segment_out_of_bounds(sg[k].d, len, msg, sizeof msg)) {
+			st = SYNTAX(l, line, "segment %ld: %s (from the coordinates of nodes %ld and "
+				    "%ld)", sg[k].id, msg, sg[k].from, sg[k].to);
+			break;
+		}
 		if ((st = hct_network_add_segment(net, sg[k].id, a, b, sg[k].d, len, &idx)))
 			break;
+		net->seg[idx].line = line + 1;
 		net->seg[idx].q_ref = sg[k].q;
 		net->seg[idx].hd_ref = sg[k].hd;
 	}
@@ -613,7 +655,7 @@ static int read_netflow(const struct lines *l, struct hct_network *net,
 		free(used);
 	}
 	free(sg);
-	free(nline);
+	idmap_free(&segs);
 	idmap_free(&m);
 	return st;
 }

@@ -8,10 +8,12 @@
  * degree 1) and reported, because their hematocrit is undefined.
  */
 #include "net/network.h"
+#include "core/mem.h"
 #include "core/status.h"
 
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -38,14 +40,12 @@ static int grow(void **p, size_t *cap, size_t need, size_t size)
 	if (need <= *cap)
 		return HCT_OK;
 	size_t c = *cap ? *cap : 64;
-	while (c < need)
+	while (c < need && c <= SIZE_MAX / 2)
 		c *= 2;
-	void *q = realloc(*p, c * size);
-	if (!q)
-		return hct_error(HCT_ENOMEM, "out of memory for %zu network elements", c);
-	*p = q;
-	*cap = c;
-	return HCT_OK;
+	int st = hct_mem_resize(p, c, size, "the network elements");
+	if (!st)
+		*cap = c;
+	return st;
 }
 
 int hct_network_add_node(struct hct_network *net, long id, size_t *index)
@@ -66,11 +66,68 @@ int hct_network_add_segment(struct hct_network *net, long id, size_t from, size_
 	int st = grow((void **)&net->seg, &net->cap_seg, net->nseg + 1, sizeof *net->seg);
 	if (st)
 		return st;
-	net->seg[net->nseg] = (struct hct_net_segment){id, from, to, d, l, NAN, NAN};
+	net->seg[net->nseg] = (struct hct_net_segment){id, from, to, d, l, NAN, NAN, 0};
 	if (index)
 		*index = net->nseg;
 	net->nseg++;
 	return HCT_OK;
+}
+
+/* Contract in network.h. */
+bool hct_network_segment_out_of_bounds(double d, double l, char *buf, size_t n)
+{
+	if (!(d >= HCT_NET_D_MIN && d <= HCT_NET_D_MAX))
+		snprintf(buf, n, "diameter %g um is outside [%g, %g] um", d, HCT_NET_D_MIN,
+			 HCT_NET_D_MAX);
+	else if (!isnan(l) && !(l >= HCT_NET_L_MIN && l <= HCT_NET_L_MAX))
+		snprintf(buf, n, "length %g um is outside [%g, %g] um", l, HCT_NET_L_MIN,
+			 HCT_NET_L_MAX);
+	else
+		return false;
+	return true;
+}
+
+/* Contract in network.h. */
+bool hct_network_node_out_of_bounds(const struct hct_network *net, double x, double y,
+				    double z, enum hct_bc bc, double value, char *buf, size_t n)
+{
+	const double c[3] = {x, y, z};
+	for (int k = 0; k < 3; k++)
+		if (!isnan(c[k]) && !(fabs(c[k]) <= HCT_NET_X_MAX)) {
+			snprintf(buf, n, "coordinate %c = %g um is beyond +-%g um", "xyz"[k], c[k],
+				 HCT_NET_X_MAX);
+			return true;
+		}
+	if (bc == HCT_BC_PRESSURE && !(fabs(value) * net->pressure_unit <= HCT_NET_P_MAX))
+		snprintf(buf, n, "pressure %g %s is beyond +-%.6g %s (%g Pa)", value,
+			 net->pressure_name, HCT_NET_P_MAX / net->pressure_unit, net->pressure_name,
+			 HCT_NET_P_MAX);
+	else if (bc == HCT_BC_FLOW && !(fabs(value) * net->flow_unit <= HCT_NET_Q_MAX))
+		snprintf(buf, n, "flow %g %s is beyond +-%.6g %s (%g m^3/s)", value, net->flow_name,
+			 HCT_NET_Q_MAX / net->flow_unit, net->flow_name, HCT_NET_Q_MAX);
+	else
+		return false;
+	return true;
+}
+
+/* Contract in network.h. */
+bool hct_network_no_drive(const struct hct_network *net, double *p)
+{
+	bool have_p = false;
+	double p0 = NAN;
+	for (size_t i = 0; i < net->nnode; i++) {
+		const struct hct_net_node *v = &net->node[i];
+		if (v->bc == HCT_BC_FLOW && v->value != 0)
+			return false;
+		if (v->bc == HCT_BC_PRESSURE) {
+			if (have_p && v->value != p0)
+				return false;
+			p0 = v->value;
+			have_p = true;
+		}
+	}
+	*p = p0;
+	return true;
 }
 
 struct idpair {
@@ -214,6 +271,7 @@ static size_t other_end(const struct hct_network *net, size_t s, size_t i)
 int hct_network_check(struct hct_network *net, bool require_hd)
 {
 	size_t n = net->nnode, npress = 0;
+	char msg[256];
 	int st;
 	if (n == 0 || net->nseg == 0)
 		return hct_error(HCT_EINVAL, "the network has no %s", n ? "segments" : "nodes");
@@ -231,6 +289,8 @@ int hct_network_check(struct hct_network *net, bool require_hd)
 			return hct_error(HCT_EINVAL, "segment %ld: length %g um must be positive "
 					 "(nodes %ld and %ld coincide?)", g->id, g->l,
 					 net->node[g->from].id, net->node[g->to].id);
+		if (hct_network_segment_out_of_bounds(g->d, g->l, msg, sizeof msg))
+			return hct_error(HCT_EINVAL, "segment %ld: %s", g->id, msg);
 	}
 	struct hct_node_index ix;
 	if ((st = hct_network_index(net, &ix)))
@@ -244,6 +304,9 @@ int hct_network_check(struct hct_network *net, bool require_hd)
 		if (v->bc != HCT_BC_NONE && !isfinite(v->value))
 			return hct_error(HCT_EINVAL, "node %ld: boundary value %g is not finite",
 					 v->id, v->value);
+		if (hct_network_node_out_of_bounds(net, v->x, v->y, v->z, v->bc, v->value, msg,
+						   sizeof msg))
+			return hct_error(HCT_EINVAL, "node %ld: %s", v->id, msg);
 		if (!isnan(v->hd) && !(v->hd >= 0 && v->hd < 1))
 			return hct_error(HCT_EINVAL, "node %ld: inflow hematocrit %g is not in [0, 1)",
 					 v->id, v->hd);

@@ -12,8 +12,15 @@
  * it has in the input): a self-loop or unknown node, a non-positive D or
  * L, no pressure boundary, parts not connected to a pressure boundary, a
  * dead end (an inner node of one segment: its segment carries no flow),
- * an inflow hematocrit outside [0, 1).  Nodes of more than three segments
- * are allowed: the solver treats them as successive bifurcations.
+ * an inflow hematocrit outside [0, 1), a value outside the bounds below.
+ * Nodes of more than three segments are allowed: the solver treats them
+ * as successive bifurcations.
+ *
+ * The bounds (HCT_NET_*) are wider than any blood vessel or blood
+ * pressure and narrow enough that the conductances pi D^4/(128 mu L),
+ * the squares of pressures and flows and their products stay finite: a
+ * value beyond them is a mistake in the input, refused before a solver
+ * spends minutes discovering it.
  */
 #ifndef HCT_NETWORK_H
 #define HCT_NETWORK_H
@@ -23,6 +30,14 @@
 
 #define HCT_MMHG_PA 133.322387415             /* Pa per mmHg */
 #define HCT_NL_MIN_M3_S (1e-12 / 60.0)        /* m^3/s per nl/min */
+
+#define HCT_NET_D_MIN 0.1     /* µm: diameters in [D_MIN, D_MAX] */
+#define HCT_NET_D_MAX 1e5     /* µm (10 cm) */
+#define HCT_NET_L_MIN 1e-3    /* µm: lengths in [L_MIN, L_MAX] */
+#define HCT_NET_L_MAX 1e7     /* µm (10 m) */
+#define HCT_NET_X_MAX 1e6     /* µm (1 m): |x|, |y|, |z| at most X_MAX */
+#define HCT_NET_P_MAX 1e7     /* Pa (75006 mmHg): |boundary pressure| at most */
+#define HCT_NET_Q_MAX 1e-3    /* m^3/s (6e10 nl/min): |boundary flow| at most */
 
 enum hct_bc { HCT_BC_NONE, HCT_BC_PRESSURE, HCT_BC_FLOW };
 
@@ -39,6 +54,7 @@ struct hct_net_segment {
 	size_t from, to;  /* node indices */
 	double d, l;      /* µm */
 	double q_ref, hd_ref; /* a stored solution (NetFlowV2 files); NAN if none */
+	size_t line;      /* its line in the input file (from 1); 0 if none */
 };
 
 struct hct_network {
@@ -80,6 +96,19 @@ void hct_node_index_free(struct hct_node_index *ix);
 /* Validate (see above) and build the adjacency.  require_hd: every flow
  * boundary with inflow (value > 0) must have an inflow hematocrit. */
 int hct_network_check(struct hct_network *net, bool require_hd);
+
+/* True when a segment's D, L (µm; L NAN: not known yet) or a node's
+ * coordinates (µm; NAN: none) or boundary value (network units) break a
+ * bound (HCT_NET_*), with the message in buf ("diameter 2e+05 um is
+ * outside [0.1, 1e+05] um"); the readers prefix file and line. */
+bool hct_network_segment_out_of_bounds(double d, double l, char *buf, size_t n);
+bool hct_network_node_out_of_bounds(const struct hct_network *net, double x, double y,
+				    double z, enum hct_bc bc, double value, char *buf, size_t n);
+
+/* True when nothing drives a flow: every flow boundary is zero and every
+ * pressure boundary has the same value (in *p).  Zero flow is then the
+ * exact solution and no red cell is delivered. */
+bool hct_network_no_drive(const struct hct_network *net, double *p);
 
 /* Number of nodes with more than three segments (after check). */
 size_t hct_network_count_multi(const struct hct_network *net);

@@ -1447,6 +1447,27 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	s->status = HCT_OK;
 	const long sw0 = s->sweeps, ps0 = s->par_sweeps;
 	hct_netrelax_reset(s);
+	/* Nothing drives a flow: zero flow is exact, and the red-cell balances
+	 * (0 = 0) leave every Jacobian singular (the rat mesentery with every
+	 * boundary at 30 mmHg: no convergence).  The boundaries' pressure
+	 * everywhere, and the hematocrit the node rules give a segment
+	 * without flow: zero. */
+	double p0;
+	if (hct_network_no_drive(net, &p0)) {
+		double *u = N_VGetArrayPointer(s->u);
+		for (size_t i = 0; i < s->N; i++)
+			u[i] = p0;
+		for (size_t k = 0; k < s->S; k++)
+			u[s->N + k] = 0;
+		if ((st = eval_flows_at_u(s)))
+			return st;
+		set_scales(s);
+		if ((st = residual_norm(s, &norm, &where)))
+			return st;
+		sol->fnorm = norm;
+		s->have_solution = (st = fill_solution(s, sol)) == HCT_OK;
+		return st;
+	}
 	if (!s->have_solution && (st = initial_guess(s)))
 		return st;
 	if ((st = eval_flows_at_u(s)))
@@ -1671,8 +1692,19 @@ struct optctx {
 static int opt_fn(double x, void *params, double *fx, double *dfx)
 {
 	struct optctx *c = params;
+	int st;
 	c->n++;
-	return hct_netsolver_delivery(c->s, x, fx, dfx, c->sol);
+	/* NLopt proposes a non-number after a non-finite value or slope. */
+	if (!isfinite(x))
+		return hct_error(HCT_ENOCONV, "the optimiser proposed no inflow hematocrit (not "
+				 "a number) after %d network solves: the delivery or its slope was "
+				 "not finite", c->n - 1);
+	if ((st = hct_netsolver_delivery(c->s, x, fx, dfx, c->sol)))
+		return hct_error_prefix(st, "at H_o = %.10g: ", x);
+	if (!isfinite(*fx) || (dfx && !isfinite(*dfx)))
+		return hct_error(HCT_ENOCONV, "at H_o = %.10g the %s of the red-cell delivery is "
+				 "not finite", x, isfinite(*fx) ? "slope" : "value");
+	return HCT_OK;
 }
 
 int hct_netsolver_optimum(struct hct_netsolver *s, double lo, double hi, double xtol,

@@ -140,6 +140,9 @@ static int integer(const char *opt, const char *arg, long lo, long hi, long *v)
 	return 0;
 }
 
+/* The pressure bound of network.h in the generators' mmHg. */
+#define PMAX_MMHG (HCT_NET_P_MAX / HCT_MMHG_PA)
+
 static int option(struct opts *o, int c, const char *arg)
 {
 	long n;
@@ -156,8 +159,8 @@ static int option(struct opts *o, int c, const char *arg)
 	case O_METHOD: o->method = arg; break;
 	case O_LINSOL: o->linsol = arg; break;
 	case O_PS: o->ps = arg; break;
-	case O_D1: o->gen_opt_tree = true; r = number("--d1", arg, 0, NAN, true, &o->tree.d1); break;
-	case O_L1: o->gen_opt_tree = true; r = number("--l1", arg, 0, NAN, true, &o->tree.l1); break;
+	case O_D1: o->gen_opt_tree = true; r = number("--d1", arg, HCT_NET_D_MIN, HCT_NET_D_MAX, false, &o->tree.d1); break;
+	case O_L1: o->gen_opt_tree = true; r = number("--l1", arg, HCT_NET_L_MIN, HCT_NET_L_MAX, false, &o->tree.l1); break;
 	case O_A: o->gen_opt_tree = true; r = number("-a", arg, NAN, NAN, false, &o->tree.a); break;
 	case O_B: o->gen_opt_tree = true; r = number("-b", arg, NAN, NAN, false, &o->tree.b); break;
 	case O_LEVELS:
@@ -173,11 +176,11 @@ static int option(struct opts *o, int c, const char *arg)
 		if (!(r = integer("--seed", arg, 0, 2147483647, &n)))
 			o->mesh.seed = (unsigned long long)n;
 		break;
-	case O_DMIN: o->gen_opt_mesh = true; r = number("--dmin", arg, 0, NAN, true, &o->mesh.dmin); break;
-	case O_DMAX: o->gen_opt_mesh = true; r = number("--dmax", arg, 0, NAN, true, &o->mesh.dmax); break;
-	case O_LENGTH: o->gen_opt_mesh = true; r = number("--length", arg, 0, NAN, true, &o->mesh.length); break;
-	case O_PIN: r = number("--p-in", arg, NAN, NAN, false, &o->tree.p_in); o->mesh.p_in = o->tree.p_in; break;
-	case O_POUT: r = number("--p-out", arg, NAN, NAN, false, &o->tree.p_out); o->mesh.p_out = o->tree.p_out; break;
+	case O_DMIN: o->gen_opt_mesh = true; r = number("--dmin", arg, HCT_NET_D_MIN, HCT_NET_D_MAX, false, &o->mesh.dmin); break;
+	case O_DMAX: o->gen_opt_mesh = true; r = number("--dmax", arg, HCT_NET_D_MIN, HCT_NET_D_MAX, false, &o->mesh.dmax); break;
+	case O_LENGTH: o->gen_opt_mesh = true; r = number("--length", arg, HCT_NET_L_MIN, HCT_NET_L_MAX, false, &o->mesh.length); break;
+	case O_PIN: r = number("--p-in", arg, -PMAX_MMHG, PMAX_MMHG, false, &o->tree.p_in); o->mesh.p_in = o->tree.p_in; break;
+	case O_POUT: r = number("--p-out", arg, -PMAX_MMHG, PMAX_MMHG, false, &o->tree.p_out); o->mesh.p_out = o->tree.p_out; break;
 	case O_HD:
 		if (!(r = number("--hd", arg, 0, 1, false, &o->tree.hd)) && !(o->tree.hd < 1))
 			r = usage("--hd: '%s' must be below 1", arg);
@@ -380,6 +383,30 @@ static int segment_table(const struct hct_network *net, const struct hct_netsol 
 	return HCT_OK;
 }
 
+/* Every diameter inside the viscosity law's and the phase-separation
+ * law's domain, the failure named by file and line: the solver checks
+ * the same (hct_netsolver_alloc) but knows no lines. */
+static int check_diameters(const struct opts *o, const struct hct_network *net)
+{
+	const double fmcv = cbrt(92.0 / o->so.mcv), dmin_ps = hct_phasesep_dmin(o->so.phasesep);
+	for (size_t k = 0; k < net->nseg; k++) {
+		const struct hct_net_segment *g = &net->seg[k];
+		struct hct_interval iv;
+		int st;
+		if (!g->line)
+			continue;
+		if ((st = hct_law_domain(&o->so.law, g->d * fmcv, NULL, &iv)))
+			return hct_error_prefix(st, "%s:%zu: segment %ld: diameter %g um (%g um in the "
+						"law) is not admissible: ", o->file, g->line, g->id,
+						g->d, g->d * fmcv);
+		if (g->d <= dmin_ps)
+			return hct_error(HCT_EINVAL, "%s:%zu: segment %ld: diameter %g um is below the "
+					 "%g um the %s phase-separation law needs", o->file, g->line,
+					 g->id, g->d, dmin_ps, hct_phasesep_name(o->so.phasesep));
+	}
+	return HCT_OK;
+}
+
 static int delivery_tables(const struct opts *o, struct hct_netsolver *sv,
 			   const struct hct_network *net, struct hct_table *t)
 {
@@ -392,6 +419,9 @@ static int delivery_tables(const struct opts *o, struct hct_netsolver *sv,
 	/* Q_0: the blood inflow of the plasma-filled network. */
 	if ((st = hct_netsolver_plasma_inflow(net, &o->so, &q0)))
 		return st;
+	if (!(q0 > 0))
+		return hct_error(HCT_EDOMAIN, "the plasma-filled network takes in no flow: no "
+				 "delivery relative to it");
 	if (o->optimum) {
 		struct hct_netopt r;
 		if ((st = hct_netsolver_optimum(sv, o->hr_min, o->hr_max, 1e-10, 200, &r, &s)))
@@ -524,6 +554,21 @@ int hct_network_file_main(int argc, char **argv)
 		hct_list_free(&o.hr);
 		if (o.file)
 			hct_error_prefix(st, "%s: ", o.file);
+		return fail(2);
+	}
+	double p_all;
+	if ((o.optimum || o.hr_arg) && hct_network_no_drive(&net, &p_all)) {
+		hct_network_free(&net);
+		hct_list_free(&o.hr);
+		hct_error(HCT_EINVAL, "%s: no flow: every pressure boundary is at %g %s and no flow "
+			  "boundary carries any, so no red cells are delivered and there is no "
+			  "delivery to %s", o.file ? o.file : "the generated network", p_all,
+			  net.pressure_name, o.optimum ? "optimise" : "tabulate");
+		return fail(2);
+	}
+	if (o.file && (st = check_diameters(&o, &net))) {
+		hct_network_free(&net);
+		hct_list_free(&o.hr);
 		return fail(2);
 	}
 	if (!o.quiet && hct_network_count_multi(&net))

@@ -59,6 +59,24 @@ t_grep 'warning: 1 segments carry no flow \(segment 5 first\)' "$T_ERR"
 t_grep '^# 0 segments with reversed flow \(to -> from\), 1 with zero flow$' "$T_OUT"
 t_exit 0 $T --file "$T_TMP/zero.net" --quiet
 t_ok "--quiet: no warning" [ -z "$T_ERR" ]
+# no pressure difference at all: zero flow is exact (the rat mesentery with
+# every boundary at 30 mmHg did not converge), with the same warning; no
+# delivery to tabulate or optimise (exit 2: the input's doing)
+awk 'NR >= 2115 { $2 = 0; $3 = 30 } { print }' "$DATA" >"$T_TMP/still.dat"
+t_exit 0 $T --file "$T_TMP/still.dat" --nodes
+t_grep 'warning: 1130 segments carry no flow \(segment 1 first\)' "$T_ERR"
+t_grep '^# final scaled residual = 0;' "$T_OUT"
+t_grep '^# blood in = 0, out = 0; red cells in = 0, out = 0 \(nl/min\)$' "$T_OUT"
+t_ok "every Q 0, every p 30" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ && NF == 12 { if (\$6 != 0) exit 1; n++ } !/^#/ && NF == 2 { if (\$2 != 30) exit 1; m++ } END { exit n != 1130 || m != 972 }'" _ "$T_OUT"
+printf 'hct-network 1\nseg 1 1 2 10 100\nseg 2 2 3 10 100\nseg 3 2 4 10 100\npressure 1 30 0.4\npressure 3 30 0.4\nflow 4 0 0.4\n' >"$T_TMP/still.net"
+t_exit 0 $T --file "$T_TMP/still.net"
+t_grep 'warning: 3 segments carry no flow' "$T_ERR"
+for f in still.net still.dat; do
+	t_usage $T --file "$T_TMP/$f" --hr 0.45
+	t_grep "$f: no flow: every pressure boundary is at 30 mmHg and no flow boundary carries any, so no red cells are delivered and there is no delivery to tabulate" "$T_ERR"
+	t_usage $T --file "$T_TMP/$f" --optimum
+	t_grep "$f: no flow: .* no delivery to optimise" "$T_ERR"
+done
 
 # bad files: exit 2, file:line in the message, nothing on stdout
 bad() {  # bad NAME CONTENT PATTERN
@@ -72,15 +90,59 @@ bad b3.net 'hct-network 1\nseg 1 1 2 10 5\nflow 1 2 0.4\nflow 2 -2\n' 'no pressu
 bad b4.net 'hct-network 1\nseg 1 1 2 10 5\nseg 2 2 3 10 5\npressure 1 20 0.4\npressure 2 10 0.4\n' 'node 3 is a dead end .*segment 2'
 bad b5.net 'hct-network 1\nseg 1 1 2 10 5\nseg 2 3 4 10 5\npressure 1 20 0.4\npressure 2 10 0.4\nflow 3 1 0.4\nflow 4 -1\n' 'not connected to any pressure boundary'
 bad b6.net 'hct-network 1\nseg 1 1 2 10 5\npressure 1 20 1.2\npressure 2 10\n' 'b6.net:3: node 1: inflow hematocrit 1.2'
-bad b7.net 'hct-network 1\nseg 1 1 2 10 5\nseg 1 2 3 10 5\npressure 1 20 0.4\npressure 3 10 0.4\n' 'segment 1 is defined twice'
+bad b7.net 'hct-network 1\nseg 1 1 2 10 5\nseg 1 2 3 10 5\npressure 1 20 0.4\npressure 3 10 0.4\n' 'b7.net:3: segment 1 is defined twice \(first on line 2\)'
 bad b8.net 'just a title\n' 'cannot tell the format'
-bad b9.net 'hct-network 1\nseg 1 1 2 1.0 5\npressure 1 20 0.4\npressure 2 10 0.4\n' 'segment 1: diameter 1 um'
-head -n 20 "$DATA" | sed '12s/ 5 / 5x /' >"$T_TMP/n1.dat"
+bad b9.net 'hct-network 1\nseg 1 1 2 1.5 5\npressure 1 20 0.4\npressure 2 10 0.4\n' 'b9.net:2: segment 1: diameter 1.5 um is below the 1.928 um the pries2005 phase-separation law needs'
+# a diameter the viscosity law does not admit: the same answer (exit 2, the line)
+printf 'hct-network 1\nseg 1 1 2 1.5 5\npressure 1 20 0.4\npressure 2 10 0.4\n' >"$T_TMP/b10.net"
+t_usage $T --file "$T_TMP/b10.net" --law twofluid --phase-separation none
+t_grep 'b10.net:2: segment 1: diameter 1.5 um \(1.5 um in the law\) is not admissible: ' "$T_ERR"
+# values outside the bounds of hct-network(5): refused with file and line
+bad v1.net 'hct-network 1\nseg 1 1 2 1.5e14 5\n' 'v1.net:2: segment 1: diameter 1.5e\+14 um is outside \[0.1, 100000\] um'
+bad v2.net 'hct-network 1\nseg 1 1 2 10 0.0001\n' 'v2.net:2: segment 1: length 0.0001 um is outside \[0.001, 1e\+07\] um'
+bad v3.net 'hct-network 1\nnode 1 0 9e18 0\n' 'v3.net:2: node 1: coordinate y = 9e\+18 um is beyond \+-1e\+06 um'
+bad v4.net 'hct-network 1\nnode 1 0 0 0\nnode 2 0 0 0.0001\nseg 1 1 2 10 -\n' 'v4.net:4: segment 1: length 0.0001 um is outside .* \(from the coordinates of nodes 1 and 2\)'
+bad v5.net 'hct-network 1\nseg 1 1 2 10 5\npressure 1 1e308 0.4\n' 'v5.net:3: node 1: pressure 1e\+308 mmHg is beyond \+-75006.2 mmHg \(1e\+07 Pa\)'
+bad v6.net 'hct-network 1\nunits Pa nl/min\nseg 1 1 2 10 5\nseg 2 2 3 10 5\nflow 2 1e308 0.4\n' 'v6.net:5: node 2: flow 1e\+308 nl/min is beyond \+-6e\+10 nl/min \(0.001 m\^3/s\)'
+bad v7.net 'hct-network 1\nunits Pa nl/min\nseg 1 1 2 10 5\npressure 1 2e7\n' 'v7.net:4: node 1: pressure 2e\+07 Pa is beyond \+-1e\+07 Pa'
+sed '12s/ 5 / 5x /' "$DATA" >"$T_TMP/n1.dat"
 t_usage $T --file "$T_TMP/n1.dat"
 t_grep 'n1.dat:12: segment type' "$T_ERR"
+# a count more than the lines that follow it: refused before anything is
+# allocated for it (2^61 + 1 segments wrapped the allocation's size)
 head -n 100 "$DATA" >"$T_TMP/n2.dat"
 t_usage $T --file "$T_TMP/n2.dat"
-t_grep 'n2.dat:100: end of file, expected a segment line' "$T_ERR"
+t_grep 'n2.dat:7: 1130 segments, but the file has only 92 lines after line 8' "$T_ERR"
+sed '7s/^1130/2305843009213693953/' "$DATA" >"$T_TMP/n3.dat"
+t_usage $T --file "$T_TMP/n3.dat"
+t_grep 'n3.dat:7: 2305843009213693953 segments, but the file has only 2142 lines after line 8' "$T_ERR"
+for n in 2305843009213693951 9223372036854775807 1011; do
+	sed "1139s/^972/$n/" "$DATA" >"$T_TMP/n4.dat"
+	t_usage $T --file "$T_TMP/n4.dat"
+	t_grep "n4.dat:1139: $n nodes, but the file has only 1010 lines after line 1140" "$T_ERR"
+done
+sed '2113s/^36/37/' "$DATA" >"$T_TMP/n5.dat"
+t_usage $T --file "$T_TMP/n5.dat"
+t_grep 'n5.dat:2113: 37 boundary nodes, but the file has only 36 lines after line 2114' "$T_ERR"
+sed '2113s/^36/1152921504606846977/' "$DATA" >"$T_TMP/n5.dat"
+t_usage $T --file "$T_TMP/n5.dat"
+t_grep 'n5.dat:2113: 1152921504606846977 boundary nodes, but' "$T_ERR"
+# NetFlowV2: a segment name twice, values outside the bounds, with the line
+sed '10s/^2 5 /1 5 /' "$DATA" >"$T_TMP/n6.dat"
+t_usage $T --file "$T_TMP/n6.dat"
+t_grep 'n6.dat:10: segment 1 is defined twice \(first on line 9\)' "$T_ERR"
+sed '9s/27\.650000/1.5e14/' "$DATA" >"$T_TMP/n7.dat"
+t_usage $T --file "$T_TMP/n7.dat" --optimum --linear-solver gmres
+t_grep 'n7.dat:9: segment 1: diameter 1.5e\+14 um is outside \[0.1, 100000\] um' "$T_ERR"
+awk 'NR == 1141 { $2 = "9e18" } { print }' "$DATA" >"$T_TMP/n8.dat"
+t_usage $T --file "$T_TMP/n8.dat" --nodes --linear-solver gmres
+t_grep 'n8.dat:1141: node 1: coordinate x = 9e\+18 um is beyond \+-1e\+06 um' "$T_ERR"
+awk 'NR == 2115 { $3 = "1e308" } { print }' "$DATA" >"$T_TMP/n9.dat"
+t_usage $T --file "$T_TMP/n9.dat" --optimum
+t_grep 'n9.dat:2115: node 801: flow 1e\+308 nl/min is beyond \+-6e\+10 nl/min' "$T_ERR"
+awk 'NR == 2139 { $2 = 0; $3 = "-1e300" } { print }' "$DATA" >"$T_TMP/n9.dat"
+t_usage $T --file "$T_TMP/n9.dat"
+t_grep 'n9.dat:2139: node 827: pressure -1e\+300 mmHg is beyond' "$T_ERR"
 t_usage $T --file "$T_TMP/nonexistent.net"
 t_grep 'nonexistent.net: No such file' "$T_ERR"
 
@@ -106,6 +168,16 @@ t_usage $T --generate star
 t_grep "generate: unknown kind 'star'" "$T_ERR"
 t_usage $T --generate mesh --segments 5
 t_grep 'segments' "$T_ERR"
+# the generators' geometry and pressures within the bounds of hct-network(5)
+t_usage $T --generate tree --d1 2e5
+t_grep "d1" "$T_ERR"
+t_usage $T --generate mesh --length 1e-4
+t_grep "length" "$T_ERR"
+t_usage $T --generate mesh --dmax 1e308
+t_usage $T --generate tree --p-in 1e6
+t_grep "p-in" "$T_ERR"
+t_usage $T --generate tree --levels 22 -a 1 --solve
+t_grep 'diameter .* um is outside \[0.1, 100000\] um' "$T_ERR"
 t_usage $T --generate tree --segments 100
 t_usage $T --file "$DATA" --method magic
 t_grep "unknown method 'magic' \(auto, newton, ptc, fixedpoint\)" "$T_ERR"
