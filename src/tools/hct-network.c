@@ -297,7 +297,18 @@ static void boundary_note(const struct opts *o, struct hct_table *t,
 	     "interval (H_r %s %.10g), not an interior one", p->a, p->b, law, end, rel, at);
 }
 
-static int run_hr(const struct opts *o, struct hct_table *t, size_t *nrows)
+/* The tree of p under law; a law that does not admit one of its
+ * diameters is bad input (*bad set: exit 2), as in the file mode. */
+static int tree_alloc(const struct hct_tree_params *p, const struct hct_law *law,
+		      struct hct_tree **tree, bool *bad)
+{
+	int st = hct_tree_alloc(p, law, tree);
+	if (st && st != HCT_ENOMEM)
+		*bad = true;
+	return st;
+}
+
+static int run_hr(const struct opts *o, struct hct_table *t, size_t *nrows, bool *bad)
 {
 	static const char *const cols[] = {"Hr", "Q_rbc", "Q_T"};
 	const struct hct_law *law = &o->lo.law[0];
@@ -306,7 +317,7 @@ static int run_hr(const struct opts *o, struct hct_table *t, size_t *nrows)
 	size_t nskip = 0;
 	double slo = 0, shi = 0;
 	struct progress pr;
-	int st = hct_tree_alloc(&o->tree, law, &tree);
+	int st = tree_alloc(&o->tree, law, &tree, bad);
 	if (st)
 		return st;
 	fit_check(o, t, law, &o->tree, hct_tree_size(tree));
@@ -346,7 +357,7 @@ static int run_hr(const struct opts *o, struct hct_table *t, size_t *nrows)
 	return st;
 }
 
-static int run_optimum(const struct opts *o, struct hct_table *t, size_t *nrows)
+static int run_optimum(const struct opts *o, struct hct_table *t, size_t *nrows, bool *bad)
 {
 	static const char *const cols[] = {"a", "b", "law", "N", "Ho", "Q_opt", "Q_T",
 					   "Hr_min", "Hr_max"};
@@ -364,7 +375,7 @@ static int run_optimum(const struct opts *o, struct hct_table *t, size_t *nrows)
 				p.a = o->a.v[i];
 				p.b = o->b.v[j];
 				progress_step(&pr, (k * o->a.n + i) * o->b.n + j);
-				if ((st = hct_tree_alloc(&p, law, &tree)))
+				if ((st = tree_alloc(&p, law, &tree, bad)))
 					break;
 				st = hct_tree_optimum(tree, o->tol, (int)o->maxeval, &m);
 				size_t n = hct_tree_size(tree);
@@ -386,7 +397,7 @@ static int run_optimum(const struct opts *o, struct hct_table *t, size_t *nrows)
 	return st;
 }
 
-static int run_levels(const struct opts *o, struct hct_table *t, size_t *nrows)
+static int run_levels(const struct opts *o, struct hct_table *t, size_t *nrows, bool *bad)
 {
 	static const char *const cols[] = {"level", "D", "L", "weight", "eta_app", "share",
 					   "Ht"};
@@ -395,7 +406,7 @@ static int run_levels(const struct opts *o, struct hct_table *t, size_t *nrows)
 	struct hct_tree_level *lv = NULL;
 	struct hct_tree_state s;
 	double hr;
-	int st = hct_tree_alloc(&o->tree, law, &tree);
+	int st = tree_alloc(&o->tree, law, &tree, bad);
 	if (st)
 		return st;
 	const size_t n = hct_tree_size(tree);
@@ -441,15 +452,16 @@ static int run(struct opts *o)
 {
 	size_t nrows = 0;
 	struct hct_table t;
+	bool bad = false;
 	int st = hct_table_buffered(&t);
 	if (!st) {
 		header(o, &t);
 		if (o->levels_table)
-			st = run_levels(o, &t, &nrows);
+			st = run_levels(o, &t, &nrows, &bad);
 		else if (o->optimum)
-			st = run_optimum(o, &t, &nrows);
+			st = run_optimum(o, &t, &nrows, &bad);
 		else
-			st = run_hr(o, &t, &nrows);
+			st = run_hr(o, &t, &nrows, &bad);
 		if (st)
 			hct_table_discard(&t);
 		else
@@ -457,7 +469,7 @@ static int run(struct opts *o)
 	}
 	if (st)
 		fprintf(stderr, PROG ": error: %s\n", hct_errmsg());
-	return st ? 1 : 0;
+	return st ? (bad ? 2 : 1) : 0;
 }
 
 

@@ -106,12 +106,15 @@ t_grep 'error: no admissible row' "$T_ERR"
 t_ok "no stdout on failure" [ -z "$T_OUT" ]
 t_exit 1 $T --law twofluid -L --hr 0.5
 t_grep 'H_r = 0.5 is outside' "$T_ERR"
-# deeper than the law admits: exit 1, the level named
-t_exit 1 $T --law twofluid --dmin 3 -o
+# deeper than the law admits: bad input (exit 2, as for a file's segment
+# below the law), the level named, in every table
+t_usage $T --law twofluid --dmin 3 -o
 t_grep 'error: level 25 of 26 \(D = 3.90625 um\): the twofluid law is not admissible: W = 3.90625 <= 2 e0' "$T_ERR"
-t_ok "no stdout" [ -z "$T_OUT" ]
-t_exit 1 $T --law vivo1994 --dmin 0.9 -a 1
+t_usage $T --law vivo1994 --dmin 0.9 -a 1
 t_grep 'error: level 11 of 11 \(D = 0.9765625 um\).*needs D > W' "$T_ERR"
+t_usage $T --law twofluid --d1 1.5 --levels 1 --hr 0.4
+t_grep 'error: level 1 of 1 \(D = 1.5 um\): the twofluid law is not admissible' "$T_ERR"
+t_usage $T --law twofluid --d1 1.5 --levels 1 --hr 0.4 --levels-table
 # outside the fitted diameters: extrapolated, with a warning
 t_exit 0 $T --d1 3000 -o
 t_grep '^# warning: a = 0.3333333333: 2 levels \(1..2, D = 3000..2381.101578 um\) are outside the range 3.3-1978 um' "$T_OUT"
