@@ -57,7 +57,7 @@ int hct_check_value(double x, const struct hct_bounds *b)
 {
 	const char *name = b->name ? b->name : "value";
 	if (!isfinite(x))
-		return hct_error(HCT_EINVAL, "%s: %g is not finite", name, x);
+		return hct_error(HCT_EINVAL, "%s: the value is %s", name, hct_nonfinite_name(x));
 	if (!isnan(b->lo) && (b->lo_open ? !(x > b->lo) : !(x >= b->lo)))
 		return hct_error(HCT_EINVAL, "%s: %.10g must be %s %.10g", name, x,
 				 b->lo_open ? ">" : ">=", b->lo);

@@ -1,6 +1,7 @@
 /* status.c — status names, messages and the per-thread error message. */
 #include "core/status.h"
 
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -64,6 +65,15 @@ int hct_error_prefix(int status, const char *fmt, ...)
 	memcpy(errmsg + lp, old, lo);
 	errmsg[lp + lo] = '\0';
 	return status;
+}
+
+const char *hct_nonfinite_name(double x)
+{
+	if (isnan(x))
+		return "not a number";
+	if (isinf(x))
+		return x > 0 ? "positive infinity" : "negative infinity";
+	return "finite";
 }
 
 const char *hct_errmsg(void)

@@ -44,6 +44,11 @@ int hct_verror(int status, const char *fmt, va_list ap);
 int hct_error_prefix(int status, const char *fmt, ...)
 	__attribute__((format(printf, 2, 3)));
 
+/* How a message names a number that is not finite, so that no "nan" or
+ * "inf" ever reaches a user: "not a number", "positive infinity",
+ * "negative infinity" ("finite" for any other x). */
+const char *hct_nonfinite_name(double x);
+
 /* The message of the last failure in this thread ("" if none). */
 const char *hct_errmsg(void);
 void hct_error_clear(void);

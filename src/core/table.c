@@ -78,8 +78,8 @@ int hct_table_row(struct hct_table *t, const double *v)
 {
 	for (size_t i = 0; i < t->ncol; i++)
 		if (!isfinite(v[i]))
-			return hct_error(HCT_EDOMAIN, "non-finite value %g in column %s",
-					 v[i], t->cols[i]);
+			return hct_error(HCT_EDOMAIN, "column %s: the value is %s", t->cols[i],
+					 hct_nonfinite_name(v[i]));
 	for (size_t i = 0; i < t->ncol; i++)
 		fprintf(t->out, i ? " %.10g" : "%.10g", v[i]);
 	fputc('\n', t->out);

@@ -38,8 +38,10 @@ static const char *var_name(enum hct_var which)
 
 static int var_domain(const struct hct_law *law, double D, struct hct_interval *iv)
 {
-	if (!(D > 0) || !isfinite(D))
-		return hct_error(HCT_EINVAL, "diameter %g must be positive and finite", D);
+	if (!isfinite(D))
+		return hct_error(HCT_EINVAL, "diameter is %s", hct_nonfinite_name(D));
+	if (!(D > 0))
+		return hct_error(HCT_EINVAL, "diameter %.10g must be positive", D);
 	return law->type->domain(law->params, D, iv);
 }
 
@@ -117,7 +119,7 @@ int hct_law_at(const struct hct_law *law, double D, enum hct_var which, double x
 	struct hct_vessel a, b;
 	int st;
 	if (!isfinite(x))
-		return hct_error(HCT_EINVAL, "%s = %g is not finite", var_name(which), x);
+		return hct_error(HCT_EINVAL, "%s is %s", var_name(which), hct_nonfinite_name(x));
 	if ((st = hct_law_domain(law, D, &iv, NULL)))
 		return st;
 	double lo = hct_interval_bottom(&iv), hi = hct_interval_top(&iv);

@@ -65,8 +65,10 @@ int hct_pries_check(const struct hct_pries_params *p)
 {
 	if (p->fahraeus != HCT_FAHRAEUS_1992 && p->fahraeus != HCT_FAHRAEUS_2005)
 		return hct_error(HCT_EINVAL, "unknown Fahraeus relation %d", (int)p->fahraeus);
-	if (!(p->w >= 0) || !isfinite(p->w))
-		return hct_error(HCT_EINVAL, "layer width W = %g um must be >= 0 and finite", p->w);
+	if (!isfinite(p->w))
+		return hct_error(HCT_EINVAL, "layer width W is %s", hct_nonfinite_name(p->w));
+	if (!(p->w >= 0))
+		return hct_error(HCT_EINVAL, "layer width W = %.10g um must be >= 0", p->w);
 	return HCT_OK;
 }
 
@@ -168,7 +170,8 @@ double hct_pries_w_as(double D)
 		return NAN;
 	if (D <= ESL_DOFF)
 		return 0;
-	return ESL_WMAX * (D - ESL_DOFF) / (D + ESL_D50 - 2 * ESL_DOFF);
+	/* The ratio first: W_max (D - D_off) overflows above 6.9e307 um. */
+	return ESL_WMAX * ((D - ESL_DOFF) / (D + ESL_D50 - 2 * ESL_DOFF));
 }
 
 double hct_pries_w_peak(double D)
@@ -266,8 +269,10 @@ static int domain(enum kind k, const struct hct_pries_params *p, double D,
 	int st = hct_pries_check(p);
 	if (st)
 		return st;
-	if (!(D > 0) || !isfinite(D))
-		return hct_error(HCT_EINVAL, "diameter %g must be positive and finite", D);
+	if (!isfinite(D))
+		return hct_error(HCT_EINVAL, "diameter is %s", hct_nonfinite_name(D));
+	if (!(D > 0))
+		return hct_error(HCT_EINVAL, "diameter %.10g must be positive", D);
 	if (k == VIVO1994 && !(D > p->w))
 		return hct_error(HCT_EDOMAIN, "D = %.10g <= W = %.10g um: the in vivo 1994 law "
 				 "scales by D/(D - W) and needs D > W", D, p->w);
@@ -293,6 +298,8 @@ static int prepare(enum kind k, const struct hct_pries_params *p, double D, doub
  * code, so the results are theirs bit for bit. */
 static int eval_aux(enum kind k, const double *aux, double hd, struct hct_vessel *v)
 {
+	if (isnan(hd))
+		return hct_error(HCT_EDOMAIN, "H_d is not a number at D = %.10g", aux[0]);
 	if (!(hd >= 0 && hd < aux[1]))
 		return hct_error(HCT_EDOMAIN, "H_d = %.10g outside [0, %.10g) at D = %.10g", hd,
 				 aux[1], aux[0]);

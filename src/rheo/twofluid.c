@@ -39,13 +39,17 @@ struct hct_twofluid_params hct_twofluid_default(void)
 
 int hct_twofluid_check(const struct hct_twofluid_params *p)
 {
-	if (!(p->e0 >= 0) || !isfinite(p->e0))
-		return hct_error(HCT_EINVAL, "e0 = %g µm must be >= 0 and finite", p->e0);
-	if (!(p->intrinsic > 0) || !isfinite(p->intrinsic))
-		return hct_error(HCT_EINVAL, "intrinsic viscosity = %g must be > 0 and finite",
-				 p->intrinsic);
+	if (!isfinite(p->e0) || !isfinite(p->intrinsic) || !isfinite(p->hmax))
+		return hct_error(HCT_EINVAL, "%s is %s", !isfinite(p->e0) ? "e0" :
+				 !isfinite(p->intrinsic) ? "intrinsic viscosity" : "hmax",
+				 hct_nonfinite_name(!isfinite(p->e0) ? p->e0 : !isfinite(p->intrinsic) ?
+						    p->intrinsic : p->hmax));
+	if (!(p->e0 >= 0))
+		return hct_error(HCT_EINVAL, "e0 = %.10g µm must be >= 0", p->e0);
+	if (!(p->intrinsic > 0))
+		return hct_error(HCT_EINVAL, "intrinsic viscosity = %.10g must be > 0", p->intrinsic);
 	if (!(p->hmax > 0 && p->hmax <= 1))
-		return hct_error(HCT_EINVAL, "hmax = %g must be in (0, 1]", p->hmax);
+		return hct_error(HCT_EINVAL, "hmax = %.10g must be in (0, 1]", p->hmax);
 	if (p->geometry != HCT_GEOM_TUBE && p->geometry != HCT_GEOM_SLIT)
 		return hct_error(HCT_EINVAL, "unknown geometry %d", (int)p->geometry);
 	return HCT_OK;
@@ -75,8 +79,10 @@ int hct_twofluid_domain(const struct hct_twofluid_params *p, double D,
 	double k;
 	if (st)
 		return st;
-	if (!(D > 0) || !isfinite(D))
-		return hct_error(HCT_EINVAL, "diameter %g must be positive and finite", D);
+	if (!isfinite(D))
+		return hct_error(HCT_EINVAL, "diameter is %s", hct_nonfinite_name(D));
+	if (!(D > 0))
+		return hct_error(HCT_EINVAL, "diameter %.10g must be positive", D);
 	k = 2 * p->e0 / D;
 	if (!(k < 1))
 		return hct_error(HCT_EDOMAIN, "W = %.10g <= 2 e0 = %.10g: the core c = W/2 - e "
@@ -105,6 +111,10 @@ int hct_twofluid_eval(const struct hct_twofluid_params *p, double D, double ht,
 	const bool tube = p->geometry == HCT_GEOM_TUBE;
 	double H, dH, w, logw;
 
+	if (!isfinite(D))
+		return hct_error(HCT_EINVAL, "diameter is %s", hct_nonfinite_name(D));
+	if (isnan(ht))
+		return hct_error(HCT_EDOMAIN, "H_t is not a number at D = %.10g", D);
 	if (!(ht >= 0) || !(ht < hm) || !(k < 1))
 		return hct_error(HCT_EDOMAIN, "H_t = %.10g outside [0, H_m = %.10g) or W = %.10g "
 				 "<= 2 e0", ht, hm, D);

@@ -150,6 +150,18 @@ if command -v gnuplot >/dev/null 2>&1; then
 	t_ok "gnuplot quiet" [ -z "$T_ERR" ]
 fi
 
+# The ESL law up to the largest double, as the others (W_max (D - D_off)
+# overflowed above 6.9e307 and every row was NaN)
+for l in vitro vivo1994 vivo2005; do
+	t_exit 0 $T -q --law $l -d 6.9e307,1e308,1.7976931348623157e308 --optimum
+	t_ok "$l: 3 optima at huge D" [ "$(rows "$T_OUT")" -eq 3 ]
+	t_exit 0 $T -q --law $l -d 1.7976931348623157e308 --hd 0.2385
+	t_grep '^1\.797693135e\+308 0\.2385 0\.2385 ' "$T_OUT"
+done
+# No "nan" or "inf" in any message or table of these runs
+t_run $T --law vivo2005 -d 1e308 --optimum
+t_ok "no nan in a message" sh -c '! printf "%s\n%s\n" "$1" "$2" | grep -qiE "nan|inf([^o]|$)"' _ "$T_OUT" "$T_ERR"
+
 # A full disk is a failed computation
 if [ -w /dev/full ]; then
 	$T -d 20 >/dev/full 2>"$T_TMP/err"; rc=$?

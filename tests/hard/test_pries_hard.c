@@ -107,6 +107,27 @@ static void test_large_diameters(void **state)
 		assert_true(isfinite(hct_pries_eta_vivo2005(Ds[i], 0.6173, &d)) && isfinite(d));
 		near_rel(hct_fahraeus_hd(HCT_FAHRAEUS_2005, Ds[i], 0.2385), 0.2385, 1e-15, "inverse");
 	}
+	/* Up to the largest double: W_max (D - D_off) alone would overflow
+	 * above 6.9e307 and made the ESL law NaN there; every law has its
+	 * optimum up to DBL_MAX. */
+	static const double Dbig[] = {6.8e307, 8e307, 1e308, DBL_MAX};
+	const struct hct_law_type *types[] = {&hct_law_vitro, &hct_law_vivo1994,
+					      &hct_law_vivo2005};
+	struct hct_pries_params p = hct_pries_default();
+	for (size_t i = 0; i < N(Dbig); i++) {
+		double d;
+		near_rel(hct_pries_w_as(Dbig[i]), 2.6, 1e-15, "W_as -> W_max");
+		near_rel(hct_pries_w_ph(Dbig[i]), 2.6, 1e-15, "W_ph -> W_max");
+		assert_true(isfinite(hct_pries_eta_vivo2005(Dbig[i], 0.6173, &d)) && isfinite(d));
+		near_rel(hct_pries_eta_vivo2005(Dbig[i], 0.45, NULL), 3.2, 1e-15, "ESL -> 3.2");
+		for (size_t k = 0; k < N(types); k++) {
+			struct hct_law law = {types[k], &p};
+			struct hct_optimum o;
+			assert_int_equal(hct_law_optimum(&law, Dbig[i], 1e-10, 500, &o), HCT_OK);
+			assert_true(isfinite(o.ho) && o.ho > 0 && o.ho < 1 && isfinite(o.q_opt));
+		}
+	}
+
 	/* Where the 1e-11 D^12 branch switches (D = 10^(11/12)): continuous. */
 	double Dsw = pow(10, 11.0 / 12);
 	near_rel(hct_pries_c(nextafter(Dsw, 0)), hct_pries_c(nextafter(Dsw, 20)), 1e-13,

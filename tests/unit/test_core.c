@@ -56,6 +56,12 @@ static void test_bounds(void **state)
 	assert_int_equal(hct_parse_bounded("-0.5", &b, &x), HCT_EINVAL);
 	struct hct_bounds nob = {"x", NAN, NAN, false, false};
 	assert_int_equal(hct_parse_bounded("-1e300", &nob, &x), HCT_OK);
+	/* A value from a computation, not a string: named without "nan". */
+	assert_int_equal(hct_check_value(NAN, &b), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "--hmax: the value is not a number");
+	assert_int_equal(hct_check_value(-INFINITY, &b), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "--hmax: the value is negative infinity");
+	assert_string_equal(hct_nonfinite_name(2.385), "finite");
 }
 
 static void test_lists(void **state)
@@ -112,8 +118,11 @@ static void test_table(void **state)
 	assert_int_equal(hct_table_columns(&t, 2, cols), HCT_OK);
 	assert_int_equal(hct_table_row(&t, (double[]){8, 1.0 / 3}), HCT_OK);
 	assert_int_equal(hct_table_row(&t, (double[]){8, NAN}), HCT_EDOMAIN);
-	assert_non_null(strstr(hct_errmsg(), "column Q"));
+	assert_string_equal(hct_errmsg(), "column Q: the value is not a number");
+	assert_int_equal(hct_table_row(&t, (double[]){8, -NAN}), HCT_EDOMAIN);
+	assert_string_equal(hct_errmsg(), "column Q: the value is not a number");
 	assert_int_equal(hct_table_row(&t, (double[]){INFINITY, 1}), HCT_EDOMAIN);
+	assert_string_equal(hct_errmsg(), "column D: the value is positive infinity");
 	assert_int_equal(hct_table_finish(&t), HCT_OK);
 	fclose(f);
 	assert_string_equal(buf, "# tool 1\n# D Q\n8 0.3333333333\n");

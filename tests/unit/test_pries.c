@@ -236,11 +236,16 @@ static void test_domains(void **state)
 	assert_int_equal(hct_law_domain(&vitro, -2.385, &iv, NULL), HCT_EINVAL);
 	assert_int_equal(hct_law_domain(&vitro, INFINITY, &iv, NULL), HCT_EINVAL);
 	assert_int_equal(hct_law_domain(&vitro, NAN, &iv, NULL), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "diameter is not a number");
+	/* What an optimiser gone astray would pass: named, not printed. */
+	assert_int_equal(vitro.type->eval(vitro.params, 23.85, NAN, &v), HCT_EDOMAIN);
+	assert_string_equal(hct_errmsg(), "H_d is not a number at D = 23.85");
 	p.w = -1;
 	assert_int_equal(hct_pries_check(&p), HCT_EINVAL);
 	assert_int_equal(hct_law_domain(&v94, 23.85, &iv, NULL), HCT_EINVAL);
 	p.w = NAN;
 	assert_int_equal(hct_pries_check(&p), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "layer width W is not a number");
 	p = hct_pries_default();
 	p.fahraeus = (enum hct_fahraeus)7;
 	assert_int_equal(hct_pries_check(&p), HCT_EINVAL);
@@ -248,6 +253,7 @@ static void test_domains(void **state)
 	p = hct_pries_default();
 	assert_int_equal(hct_law_at(&vitro, 23.85, HCT_VAR_HD, -0.1, 1e-12, &v), HCT_EDOMAIN);
 	assert_int_equal(hct_law_at(&vitro, 23.85, HCT_VAR_HD, NAN, 1e-12, &v), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "H_d is not a number");
 	assert_int_equal(hct_law_at(&vitro, 23.85, HCT_VAR_HT, 1.0, 1e-12, &v), HCT_EDOMAIN);
 }
 

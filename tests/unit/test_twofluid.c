@@ -202,6 +202,21 @@ static void test_law_inverse(void **state)
 	assert_int_equal(hct_law_at(&law, 10, HCT_VAR_HT, 1.0, 1e-12, &v), HCT_EDOMAIN);
 	assert_int_equal(hct_law_at(&law, 10, HCT_VAR_HT, -0.1, 1e-12, &v), HCT_EDOMAIN);
 	assert_int_equal(hct_law_at(&law, 10, HCT_VAR_HT, NAN, 1e-12, &v), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "H_t is not a number");
+	/* Non-finite numbers from a caller are named, never printed. */
+	struct hct_twofluid_params bad = hct_twofluid_default();
+	struct hct_twofluid_state s;
+	assert_int_equal(hct_twofluid_eval(&bad, 10, NAN, &s), HCT_EDOMAIN);
+	assert_string_equal(hct_errmsg(), "H_t is not a number at D = 10");
+	assert_int_equal(hct_twofluid_eval(&bad, NAN, 0.3, &s), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "diameter is not a number");
+	bad.hmax = NAN;
+	assert_int_equal(hct_twofluid_check(&bad), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "hmax is not a number");
+	bad = hct_twofluid_default();
+	bad.e0 = INFINITY;
+	assert_int_equal(hct_twofluid_check(&bad), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "e0 is positive infinity");
 }
 
 static void test_conf(void **state)
