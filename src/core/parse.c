@@ -4,6 +4,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,8 +27,15 @@ int hct_parse_double(const char *s, double *out)
 		return hct_error(HCT_EINVAL, "'%s' is not a number", s);
 	if (*end != '\0')
 		return hct_error(HCT_EINVAL, "'%s': trailing garbage '%s' after a number", s, end);
-	if (errno == ERANGE)
-		return hct_error(HCT_EINVAL, "'%s' is outside the range of a double", s);
+	/* ERANGE is overflow (x = +-HUGE_VAL) or underflow: a subnormal
+	 * result is the nearest double and harmless, but a nonzero number
+	 * rounded to 0 would silently become another value. */
+	if (errno == ERANGE && isinf(x))
+		return hct_error(HCT_EINVAL, "'%s' is outside the range of a double (magnitude at "
+				 "most %.10g)", s, DBL_MAX);
+	if (errno == ERANGE && x == 0)
+		return hct_error(HCT_EINVAL, "'%s' is too small for a double (nonzero magnitudes "
+				 "from %.2g)", s, DBL_TRUE_MIN);
 	if (!isfinite(x))
 		return hct_error(HCT_EINVAL, "'%s' is not finite", s);
 	*out = x;

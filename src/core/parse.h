@@ -1,7 +1,10 @@
 /* parse.h — strict parsing of numbers, lists and ranges.
  *
- * Numbers: the whole string must be a finite number (no trailing
- * garbage, no "nan"/"inf", no empty string, no overflow).
+ * Numbers: the whole string must be a finite decimal number (no trailing
+ * garbage, no "nan"/"inf", no empty string), of magnitude at most
+ * DBL_MAX = 1.797693135e308; subnormal numbers (down to 4.9e-324) are
+ * taken as strtod rounds them, but a nonzero number that would round to
+ * 0 (1e-400) is refused.
  * Lists and ranges, the toolkit's way of asking for many values:
  *     0.1,0.2,0.3            a list
  *     START:STOP:N           N points evenly spaced, both ends included

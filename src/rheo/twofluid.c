@@ -48,8 +48,9 @@ int hct_twofluid_check(const struct hct_twofluid_params *p)
 		return hct_error(HCT_EINVAL, "e0 = %.10g µm must be >= 0", p->e0);
 	if (!(p->intrinsic > 0))
 		return hct_error(HCT_EINVAL, "intrinsic viscosity = %.10g must be > 0", p->intrinsic);
-	if (!(p->hmax > 0 && p->hmax <= 1))
-		return hct_error(HCT_EINVAL, "hmax = %.10g must be in (0, 1]", p->hmax);
+	if (!(p->hmax >= HCT_TWOFLUID_HMAX_MIN && p->hmax <= 1))
+		return hct_error(HCT_EINVAL, "hmax = %.10g must be in [%.10g, 1]", p->hmax,
+				 HCT_TWOFLUID_HMAX_MIN);
 	if (p->geometry != HCT_GEOM_TUBE && p->geometry != HCT_GEOM_SLIT)
 		return hct_error(HCT_EINVAL, "unknown geometry %d", (int)p->geometry);
 	return HCT_OK;
@@ -60,7 +61,7 @@ int hct_twofluid_conf(struct hct_ini *ini, struct hct_twofluid_params *p)
 	static const char *const geoms[] = {"tube", "slit", NULL};
 	static const struct hct_bounds nonneg = {NULL, 0, NAN, false, false};
 	static const struct hct_bounds pos = {NULL, 0, NAN, true, false};
-	static const struct hct_bounds packing = {NULL, 0, 1, true, false};
+	static const struct hct_bounds packing = {NULL, HCT_TWOFLUID_HMAX_MIN, 1, false, false};
 	bool found;
 	int g = p->geometry, st;
 	if ((st = hct_ini_get_double(ini, "twofluid", "e0", &nonneg, &p->e0, &found)) ||

@@ -13,13 +13,20 @@
 #include "core/ini.h"
 #include "rheo/law.h"
 
+/* The smallest maximal packing, far below any blood but with room to
+ * spare: the optimiser's steps scale with H_m and the flux's derivatives
+ * with 1/H_m, so that below about 1e-150 (the slit) or near DBL_MIN =
+ * 2.2e-308 (the tube, and any subnormal H_m) they leave the range of a
+ * double. */
+#define HCT_TWOFLUID_HMAX_MIN 1e-100
+
 enum hct_geometry { HCT_GEOM_TUBE, HCT_GEOM_SLIT };
 
 struct hct_twofluid_params {
 	enum hct_geometry geometry;
 	double e0;        /* cell-free layer thickness at H_t = 0, µm (>= 0) */
 	double intrinsic; /* intrinsic viscosity [eta] (> 0) */
-	double hmax;      /* maximal packing H_m, in (0, 1] */
+	double hmax;      /* maximal packing H_m, in [HCT_TWOFLUID_HMAX_MIN, 1] */
 };
 
 struct hct_twofluid_params hct_twofluid_default(void);

@@ -22,6 +22,14 @@ int hct_cli_usage(const char *prog, const char *fmt, ...)
 	return 2;
 }
 
+int hct_cli_written(const char *prog)
+{
+	if (fflush(stdout) == 0 && !ferror(stdout))
+		return 0;
+	fprintf(stderr, "%s: error: write error on the standard output\n", prog);
+	return 1;
+}
+
 /* optopt is the short letter, or the long option's code when its value is
  * missing, or 0 for an unknown long option; codes above 255 have no
  * letter, so the message quotes the argument as typed. */

@@ -16,4 +16,9 @@ int hct_cli_vusage(const char *prog, const char *fmt, va_list ap);
  * a value or takes none.  Returns 2. */
 int hct_cli_bad_option(const char *prog, const char *arg, const char *shortopts);
 
+/* The exit status after --help or --version: 0 when stdout took the
+ * text, else 1 with "PROG: error: write error ..." on stderr (a full disk
+ * is a failure for help as for a table). */
+int hct_cli_written(const char *prog);
+
 #endif

@@ -194,10 +194,10 @@ static int run(int argc, char **argv, const char **sets)
 			break;
 		case 'h':
 			help();
-			return 0;
+			return hct_cli_written(prog);
 		case 'V':
 			printf("%s %s\n", prog, HCT_VERSION);
-			return 0;
+			return hct_cli_written(prog);
 		default:
 			return hct_cli_bad_option(prog, argv[optind - 1], ":s:o:r:fj:qhV");
 		}

@@ -495,10 +495,10 @@ static int tree_main(int argc, char **argv)
 		switch (c) {
 		case 'h':
 			help();
-			return 0;
+			return hct_cli_written(PROG);
 		case 'V':
 			printf(PROG " %s\n", HCT_VERSION);
-			return 0;
+			return hct_cli_written(PROG);
 		case OPT_D1: o.d1_arg = optarg; break;
 		case OPT_DMIN: o.dmin_arg = optarg; break;
 		case 'n': o.levels_arg = optarg; break;

@@ -88,10 +88,10 @@ int main(int argc, char **argv)
 		switch (c) {
 		case 'h':
 			help();
-			return 0;
+			return hct_cli_written(vt.prog);
 		case 'V':
 			printf("hct-pries %s\n", HCT_VERSION);
-			return 0;
+			return hct_cli_written(vt.prog);
 		case OPT_LAW:
 			if (!(law = hct_pries_law(optarg)))
 				return hct_vt_usage_error(&vt, "--law: '%s' is not vitro, vivo1994 or "

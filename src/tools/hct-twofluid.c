@@ -66,7 +66,7 @@ static void help(void)
 	      "  -g, --geometry tube|slit   vessel geometry (default tube)\n"
 	      "  -e, --e0 UM                cell-free layer at H_t = 0, um (default 2)\n"
 	      "  -i, --intrinsic K          intrinsic viscosity [eta] (default 2.5)\n"
-	      "  -m, --hmax HM              maximal packing, in (0, 1] (default 1)\n"
+	      "  -m, --hmax HM              maximal packing, 1e-100..1 (default 1)\n"
 	      "  -p, --params FILE          read [twofluid] e0, intrinsic, hmax, geometry\n"
 	      "                             (options given on the command line win)\n\n"
 	      "Tables:\n", stdout);
@@ -93,7 +93,7 @@ int main(int argc, char **argv)
 	};
 	static const struct hct_bounds e0_b = {"--e0", 0, NAN, false, false};
 	static const struct hct_bounds in_b = {"--intrinsic", 0, NAN, true, false};
-	static const struct hct_bounds hm_b = {"--hmax", 0, 1, true, false};
+	static const struct hct_bounds hm_b = {"--hmax", HCT_TWOFLUID_HMAX_MIN, 1, false, false};
 	struct hct_twofluid_params p = hct_twofluid_default();
 	const char *geometry = NULL, *e0 = NULL, *intrinsic = NULL, *hmax = NULL, *params = NULL;
 	struct hct_vt vt;
@@ -106,10 +106,10 @@ int main(int argc, char **argv)
 		switch (c) {
 		case 'h':
 			help();
-			return 0;
+			return hct_cli_written(vt.prog);
 		case 'V':
 			printf("hct-twofluid %s\n", HCT_VERSION);
-			return 0;
+			return hct_cli_written(vt.prog);
 		case OPT_GEOMETRY: geometry = optarg; break;
 		case OPT_E0: e0 = optarg; break;
 		case OPT_INTRINSIC: intrinsic = optarg; break;

@@ -119,7 +119,7 @@ int hct_lawopt_finish(struct hct_lawopt *lo, bool list_ok)
 {
 	static const struct hct_bounds e0_b = {"--e0", 0, NAN, false, false};
 	static const struct hct_bounds in_b = {"--intrinsic", 0, NAN, true, false};
-	static const struct hct_bounds hm_b = {"--hmax", 0, 1, true, false};
+	static const struct hct_bounds hm_b = {"--hmax", HCT_TWOFLUID_HMAX_MIN, 1, false, false};
 	const struct {
 		const char *opt, *arg;
 		enum family family;
@@ -242,7 +242,7 @@ void hct_lawopt_help(FILE *f)
 	      "  -g, --geometry tube|slit   two-fluid vessel geometry (default tube)\n"
 	      "  -e, --e0 UM                two-fluid cell-free layer at H_t = 0, um (2)\n"
 	      "  -i, --intrinsic K          two-fluid intrinsic viscosity [eta] (2.5)\n"
-	      "  -m, --hmax HM              two-fluid maximal packing, in (0, 1] (1)\n"
+	      "  -m, --hmax HM              two-fluid maximal packing, 1e-100..1 (1)\n"
 	      "  -p, --params FILE          read [twofluid] e0, intrinsic, hmax, geometry\n"
 	      "                             (options on the command line win)\n", f);
 }

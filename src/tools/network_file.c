@@ -480,11 +480,11 @@ int hct_network_file_main(int argc, char **argv)
 	while ((c = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1) {
 		if (c == O_HELP) {
 			help();
-			return 0;
+			return hct_cli_written(PROG);
 		}
 		if (c == O_VERSION) {
 			puts(PROG " " HCT_VERSION);
-			return 0;
+			return hct_cli_written(PROG);
 		}
 		if (c == '?')
 			return hct_cli_bad_option(PROG, argv[optind - 1], shortopts);

@@ -142,6 +142,17 @@ t_usage $T -d 8:100:10 -x 0.45 -o
 t_usage $T -d 100:8:10 -x 0.45
 t_usage $T -d 20 -o --hd 0.3
 
+# Subnormal numbers are doubles: taken (strtod's ERANGE there is no
+# overflow); beyond the range of a double the message says the range
+t_exit 0 $T -q -d 1e-310 --ht 0.3
+t_grep '^1e-310 0\.3 ' "$T_OUT"
+t_exit 0 $T -q -d 20 --hd 1e-310
+t_grep '^20 [0-9.e-]+ 1e-310 1 1e-310$' "$T_OUT"
+t_usage $T -d 1e400
+t_grep "'1e400' is outside the range of a double \(magnitude at most 1\.797693135e\+308\)" "$T_ERR"
+t_usage $T -d 1e-400
+t_grep "'1e-400' is too small for a double \(nonzero magnitudes from 4\.9e-324\)" "$T_ERR"
+
 # The README's gnuplot one-liner reads the table as it is
 if command -v gnuplot >/dev/null 2>&1; then
 	$T -d 6,10,20,100 >"$T_TMP/q.tsv"

@@ -114,6 +114,25 @@ t_usage $T -d 20 -o --ht 0.3
 t_usage $T -d 1:1000:10000 --ht 0:0.9:10000
 t_usage $T -d 20 --maxeval 3
 
+# Subnormal numbers are taken where they are harmless; --hmax starts at
+# 1e-100 (below about 1e-150 the optimiser's steps and the flux's
+# derivatives leave the range of a double), and says so
+t_exit 0 $T -q -d 20 --e0 1e-310 -o
+t_grep '^20 0\.2857142857 ' "$T_OUT"
+t_exit 0 $T -q -d 20 -o -r 1e-310
+for m in 1e-310 2.225073859e-308 9.999999999e-101; do
+	t_usage $T -d 20 --hmax $m -o
+	t_grep "^hct-twofluid: --hmax: $m must be >= 1e-100$" "$T_ERR"
+done
+for g in tube slit; do
+	t_exit 0 $T -q -d 20 --hmax 1e-100 -g $g -o
+	t_grep '^20 1e-100 1e-100 1e-100 0 1e-100$' "$T_OUT"
+	t_exit 0 $T -q -d 20 --hmax 1e-100 -g $g
+done
+printf '[twofluid]\nhmax = 1e-310\n' >"$T_TMP/sub.params"
+t_usage $T -d 20 -p "$T_TMP/sub.params"
+t_grep 'hmax' "$T_ERR"
+
 # A full disk is an error (exit 1), not a silent truncation
 if [ -w /dev/full ]; then
 	$T -d 1:100:2000 >/dev/full 2>"$T_TMP/err"; rc=$?

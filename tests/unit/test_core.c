@@ -36,6 +36,21 @@ static void test_numbers(void **state)
 		assert_true(x == 42);
 		assert_true(strlen(hct_errmsg()) > 0);
 	}
+	/* Subnormal numbers are doubles (strtod's ERANGE there is no
+	 * overflow); overflow and underflow to 0 are refused, saying the range. */
+	assert_int_equal(hct_parse_double("1e-310", &x), HCT_OK);
+	assert_true(x == 1e-310 && x > 0);
+	assert_int_equal(hct_parse_double("-4.9e-324", &x), HCT_OK);
+	assert_true(x < 0 && x == -4.9e-324);
+	assert_int_equal(hct_parse_double("1.7976931348623157e308", &x), HCT_OK);
+	assert_int_equal(hct_parse_double("0e-400", &x), HCT_OK);
+	assert_true(x == 0);
+	assert_int_equal(hct_parse_double("1e999", &x), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "'1e999' is outside the range of a double (magnitude at "
+			    "most 1.797693135e+308)");
+	assert_int_equal(hct_parse_double("-1e-400", &x), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "'-1e-400' is too small for a double (nonzero "
+			    "magnitudes from 4.9e-324)");
 	assert_int_equal(hct_parse_long("96", &n), HCT_OK);
 	assert_int_equal(n, 96);
 	assert_int_not_equal(hct_parse_long("9.6", &n), HCT_OK);

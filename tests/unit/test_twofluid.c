@@ -213,6 +213,11 @@ static void test_law_inverse(void **state)
 	bad.hmax = NAN;
 	assert_int_equal(hct_twofluid_check(&bad), HCT_EINVAL);
 	assert_string_equal(hct_errmsg(), "hmax is not a number");
+	bad.hmax = HCT_TWOFLUID_HMAX_MIN;
+	assert_ok(hct_twofluid_check(&bad));
+	bad.hmax = 1e-310;  /* subnormal: out of what the optimiser can step in */
+	assert_int_equal(hct_twofluid_check(&bad), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "hmax = 1e-310 must be in [1e-100, 1]");
 	bad = hct_twofluid_default();
 	bad.e0 = INFINITY;
 	assert_int_equal(hct_twofluid_check(&bad), HCT_EINVAL);
