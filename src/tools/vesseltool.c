@@ -77,13 +77,17 @@ int hct_vt_option(struct hct_vt *vt, int c, const char *arg)
 		vt->diameter_arg = arg;
 		return 0;
 	case 't':
+	case HCT_VT_OPT_HD: {
+		/* Alternatives, as the synopsis shows them: the second would
+		 * silently replace the first. */
+		const enum hct_var var = c == 't' ? HCT_VAR_HT : HCT_VAR_HD;
+		if (vt->grid_arg && vt->grid_var != var)
+			return hct_vt_usage_error(vt, "--ht and --hd are alternatives: give one of "
+						  "them");
 		vt->grid_arg = arg;
-		vt->grid_var = HCT_VAR_HT;
+		vt->grid_var = var;
 		return 0;
-	case HCT_VT_OPT_HD:
-		vt->grid_arg = arg;
-		vt->grid_var = HCT_VAR_HD;
-		return 0;
+	}
 	case 'o':
 		vt->optimum = true;
 		return 0;

@@ -141,6 +141,13 @@ t_usage $T -d 20 -x 0.45
 t_usage $T -d 8:100:10 -x 0.45 -o
 t_usage $T -d 100:8:10 -x 0.45
 t_usage $T -d 20 -o --hd 0.3
+# --ht and --hd are alternatives (the last one silently won)
+t_usage $T -d 20 --ht 0.3 --hd 0.3
+t_grep "^hct-pries: --ht and --hd are alternatives: give one of them$" "$T_ERR"
+t_usage $T -d 20 --hd 0.3 -t 0.3
+t_grep "--ht and --hd are alternatives" "$T_ERR"
+t_exit 0 $T -d 20 --hd 0.2 --hd 0.3
+t_ok "the same option twice: the last" [ "$(rows "$T_OUT")" -eq 1 ]
 
 # Subnormal numbers are doubles: taken (strtod's ERANGE there is no
 # overflow); beyond the range of a double the message says the range
