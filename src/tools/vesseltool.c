@@ -136,7 +136,11 @@ static int finish(struct hct_vt *vt)
 	if ((vt->optimum || !isnan(vt->reservoir)) && vt->grid_arg)
 		return hct_vt_usage_error(vt, "--optimum and --reservoir tabulate by diameter: "
 					  "they do not take --ht or --hd");
-	if ((double)vt->diam.n * (double)vt->grid.n > MAX_ROWS)
+	/* Only the table by hematocrit has a row per (D, H): --optimum and
+	 * --reservoir print one per diameter, --crossing one per crossing,
+	 * and a list holds at most HCT_LIST_MAX = MAX_ROWS values. */
+	if (!vt->optimum && isnan(vt->reservoir) && isnan(vt->crossing) &&
+	    (double)vt->diam.n * (double)vt->grid.n > MAX_ROWS)
 		return hct_vt_usage_error(vt, "%zu diameters x %zu hematocrits is more than %.0f "
 					  "rows", vt->diam.n, vt->grid.n, MAX_ROWS);
 	return 0;

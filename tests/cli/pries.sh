@@ -141,6 +141,12 @@ t_usage $T -d 20 -x 0.45
 t_usage $T -d 8:100:10 -x 0.45 -o
 t_usage $T -d 100:8:10 -x 0.45
 t_usage $T -d 20 -o --hd 0.3
+# The row limit counts rows printed: --crossing prints one per crossing,
+# whatever the number of scan diameters (all but a few below W here)
+t_usage $T -d 1:2:104167
+t_grep '104167 diameters x 96 hematocrits is more than 10000000 rows' "$T_ERR"
+t_exit 0 $T -q --law vivo1994 -d 0.5:1.1000001:104200 -x 0.45
+t_grep 'scanned on 104200 diameters' "$T_OUT"
 # --ht and --hd are alternatives (the last one silently won)
 t_usage $T -d 20 --ht 0.3 --hd 0.3
 t_grep "^hct-pries: --ht and --hd are alternatives: give one of them$" "$T_ERR"

@@ -112,6 +112,15 @@ t_usage $T -d 30:20:5 -x 0.45
 t_usage $T -d 10:20:5 -x 0.45 -o
 t_usage $T -d 20 -o --ht 0.3
 t_usage $T -d 1:1000:10000 --ht 0:0.9:10000
+t_grep '10000 diameters x 10000 hematocrits is more than 10000000 rows' "$T_ERR"
+t_usage $T -d 8:1000:104167
+t_grep '104167 diameters x 96 hematocrits' "$T_ERR"
+# --optimum prints one row per diameter: the hematocrit grid does not
+# count (these diameters are all but one below 2 e0, skipped quickly)
+t_exit 0 $T -q -d 3.9:4.0000001:200000 --optimum
+t_ok "one row" [ "$(printf '%s\n' "$T_OUT" | grep -vc '^#')" -eq 1 ]
+t_exit 1 $T -q -d 0.5:3.9:200000 -r 0.45
+t_grep 'no admissible row' "$T_ERR"
 t_usage $T -d 20 --maxeval 3
 
 # Subnormal numbers are taken where they are harmless; --hmax starts at
