@@ -2,7 +2,9 @@
  *
  * The whole table is written to memory first and copied to stdout only
  * when every row has been computed: a failure leaves stdout empty, so a
- * pipeline never sees half a table.
+ * pipeline never sees half a table.  Notes found while computing (rows
+ * left out, boundary optima, extrapolation) go before the column line;
+ * the table by hematocrit is one block per diameter.
  */
 #include "tools/vesseltool.h"
 #include "core/status.h"
@@ -274,6 +276,7 @@ static int run_grid(struct hct_vt *vt, struct hct_table *t, size_t *nrows)
 		double D = vt->diam.v[i], hlo = 0, hhi = 0;
 		struct hct_interval iv;
 		size_t nskip = 0;
+		hct_table_block(t);
 		if ((st = hct_law_interval(&vt->law, D, vt->grid_var, &iv)) == HCT_EDOMAIN) {
 			note(&skip, t, D, "D = %.10g: %s", D, hct_errmsg());
 			st = HCT_OK;
@@ -441,7 +444,7 @@ int hct_vt_run(struct hct_vt *vt)
 {
 	size_t nrows = 0;
 	struct hct_table t;
-	int st = hct_table_buffered(&t);
+	int st = hct_table_buffered_notes_first(&t);
 	if (st) {
 		hct_vt_free(vt);
 		return fail(vt);

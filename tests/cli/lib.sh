@@ -8,6 +8,9 @@
 #   t_usage CMD...        exit 2, a message on stderr, nothing on stdout
 #   t_grep PATTERN TEXT   TEXT matches the extended regexp PATTERN
 #   t_ok NAME COND...     COND (a shell command) succeeds
+#   t_layout N TEXT       TEXT is a table of N blocks: every comment before
+#                         the rows, the last one names the columns, blocks
+#                         separated by exactly two blank lines
 # Their own variables start with _t_ or T_: a test's are never overwritten.
 set -u
 T_PASS=0
@@ -47,6 +50,19 @@ t_grep() {
 t_ok() {
 	_t_name=$1; shift
 	if "$@"; then t_pass; else t_fail "$_t_name"; fi
+}
+
+t_layout() {
+	if printf '%s\n' "$2" | awk -v want="$1" '
+		/^#/ { if (rows) bad = "a comment after the rows: " $0; last = $0; next }
+		/^$/ { if (!rows) bad = "a blank line before the rows"; blank++; next }
+		{ if (!rows && last !~ /^# [A-Za-z_]+( [A-Za-z_]+)*$/) bad = "no column line before the rows"
+		  if (blank && blank != 2) bad = blank " blank lines between blocks"
+		  if (!rows || blank) blocks++; rows++; blank = 0 }
+		END { if (blank) bad = "blank lines after the rows"
+		      if (!bad && blocks != want) bad = blocks " blocks, want " want
+		      if (bad) { print bad; exit 1 } }' >"$T_TMP/layout"; then t_pass; else
+		t_fail "table layout: $(cat "$T_TMP/layout")"; fi
 }
 
 t_done() {

@@ -9,7 +9,7 @@
 . "$(dirname "$0")/lib.sh"
 T=hct-pries
 
-rows() { printf '%s\n' "$1" | grep -vc '^#'; }
+rows() { printf '%s\n' "$1" | grep -vc '^#\|^$'; }
 
 # --help and --version
 t_exit 0 $T --help; t_grep '^Usage: hct-pries' "$T_OUT"
@@ -166,12 +166,40 @@ t_grep "'1e400' is outside the range of a double \(magnitude at most 1\.79769313
 t_usage $T -d 1e-400
 t_grep "'1e-400' is too small for a double \(nonzero magnitudes from 4\.9e-324\)" "$T_ERR"
 
+# gnuplot's data convention: one block per diameter, two blank lines
+# between blocks, every note above the column line
+t_exit 0 $T -d 2.385,23.85,151.2 --ht 0.1,0.3,0.5
+t_layout 3 "$T_OUT"
+t_ok "9 rows" [ "$(rows "$T_OUT")" -eq 9 ]
+t_grep 'warning: 1 diameters in \[2\.385' "$T_OUT"
+t_exit 0 $T -d 23.85
+t_layout 1 "$T_OUT"
+t_ok "one diameter: no blank line" [ "$(printf '%s\n' "$T_OUT" | grep -c '^$')" -eq 0 ]
+# --optimum, --reservoir, --crossing: one row per diameter, one block
+t_exit 0 $T -d 2.385,23.85,151.2 -o -r 0.45
+t_layout 1 "$T_OUT"
+t_exit 0 $T -d 8:100:10 -x 0.45
+t_layout 1 "$T_OUT"
+# A diameter left out leaves no empty block: vivo1994 needs D > W
+t_exit 0 $T --law vivo1994 -d 1,20,0.5,151.2 --hd 0.2385
+t_layout 2 "$T_OUT"
+t_grep '^# skipped: D = 0\.5: ' "$T_OUT"
+t_exit 0 $T --law vivo1994 -d 20,1 --hd 0.2385
+t_layout 1 "$T_OUT"
+
 # The README's gnuplot one-liner reads the table as it is
 if command -v gnuplot >/dev/null 2>&1; then
 	$T -d 6,10,20,100 >"$T_TMP/q.tsv"
 	t_exit 0 gnuplot -e "set terminal dumb 80 25; plot for [d in '6 10 20 100'] '$T_TMP/q.tsv' using 2:(\$1==d+0 ? \$5 : 1/0) with lines title d.' um'"
 	t_grep '100 um' "$T_OUT"
 	t_ok "gnuplot quiet" [ -z "$T_ERR" ]
+	# index N is the N-th diameter; with lines, one curve per block
+	t_exit 0 gnuplot -e "set table '$T_TMP/i2.tsv'; plot '$T_TMP/q.tsv' index 2 using 1:5 with lines"
+	t_ok "index 2: 96 points" [ "$(grep -c ' i$' "$T_TMP/i2.tsv")" -eq 96 ]
+	t_ok "index 2: all at D = 20" [ "$(awk '/ i$/ && $1 != 20' "$T_TMP/i2.tsv" | wc -l)" -eq 0 ]
+	# gnuplot's own table breaks the curve between blocks: 4 pieces
+	t_exit 0 gnuplot -e "set table '$T_TMP/all.tsv'; plot '$T_TMP/q.tsv' using 2:5 with lines"
+	t_ok "4 pieces" [ "$(awk '/ i$/ { if (gap) n++; gap = 0; seen = 1 } /^$/ { gap = seen } END { print n + 1 }' "$T_TMP/all.tsv")" -eq 4 ]
 fi
 
 # The ESL law up to the largest double, as the others (W_max (D - D_off)

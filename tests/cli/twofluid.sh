@@ -11,7 +11,7 @@ t_exit 0 $T --version; t_grep '^hct-twofluid [0-9]' "$T_OUT"
 # Default table: header, column line, 96 rows per diameter
 t_exit 0 $T -d 20
 t_grep '^# D Ht H_core e eta_core Q_rbc H_r$' "$T_OUT"
-t_ok "96 rows" [ "$(printf '%s\n' "$T_OUT" | grep -vc '^#')" -eq 96 ]
+t_ok "96 rows" [ "$(printf '%s\n' "$T_OUT" | grep -vc '^#\|^$')" -eq 96 ]
 t_grep 'geometry = tube, e0 = 2 um, intrinsic = 2.5, hmax = 1' "$T_OUT"
 # gnuplot/awk readable: every data row has 7 finite numbers
 t_ok "7 numeric columns" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ { if (NF != 7) exit 1; for (i = 1; i <= NF; i++) if (\$i !~ /^-?[0-9.]+(e[-+][0-9]+)?\$/) exit 1 }'" _ "$T_OUT"
@@ -24,7 +24,7 @@ t_grep "^50 $want " "$T_OUT"
 # --optimum --reservoir columns
 t_exit 0 $T -d 8,100 -o -r 0.45
 t_grep '^# D Ho Q_opt Hr_opt Ht_min Ht_max Ht_HR Q_HR Q_HR_rel$' "$T_OUT"
-t_ok "2 rows" [ "$(printf '%s\n' "$T_OUT" | grep -vc '^#')" -eq 2 ]
+t_ok "2 rows" [ "$(printf '%s\n' "$T_OUT" | grep -vc '^#\|^$')" -eq 2 ]
 t_exit 0 $T -d 8,100 -r 0.45
 t_grep '^# D Ht_HR Q_HR Q_HR_rel$' "$T_OUT"
 
@@ -35,7 +35,7 @@ t_grep 'warning: boundary optimum: D = 6: ' "$T_ERR"
 t_grep '^6 0\.25 0\.375 0\.4 0 0\.25$' "$T_OUT"
 # partly admissible: the admissible rows, the others named in a comment and on stderr
 t_exit 0 $T -d 6 -t 0.1,0.2,0.3,0.4
-t_ok "2 rows" [ "$(printf '%s\n' "$T_OUT" | grep -vc '^#')" -eq 2 ]
+t_ok "2 rows" [ "$(printf '%s\n' "$T_OUT" | grep -vc '^#\|^$')" -eq 2 ]
 t_grep '^# skipped: D = 6: 2 rows with H_t in \[0.3, 0.4\] are outside the admissible H_t interval \[0, 0.25\)' "$T_OUT"
 t_grep 'skipped: D = 6' "$T_ERR"
 # nothing admissible: exit 1 with the reason
@@ -48,8 +48,32 @@ t_exit 1 $T -d 3,3.5 --geometry slit
 
 # a diameter range partly below W = 2 e0
 t_exit 0 $T -d 2:10:5 -o
-t_ok "3 rows" [ "$(printf '%s\n' "$T_OUT" | grep -vc '^#')" -eq 3 ]
+t_ok "3 rows" [ "$(printf '%s\n' "$T_OUT" | grep -vc '^#\|^$')" -eq 3 ]
 t_grep 'skipped: D = 2:' "$T_OUT"
+
+# gnuplot's data convention: one block per diameter, two blank lines
+# between blocks, every note above the column line (a boundary optimum
+# was noted between the column line and the rows)
+t_exit 0 $T --optimum -d 6,8
+t_layout 1 "$T_OUT"
+t_grep '^# boundary optimum: D = 6: ' "$T_OUT"
+t_exit 0 $T -d 6,8,20 -t 0.1,0.3 -g slit
+t_layout 3 "$T_OUT"
+t_exit 0 $T -d 6,8,20 -t 0.1,0.3
+t_layout 3 "$T_OUT"
+t_grep '^# skipped: D = 6: 1 rows' "$T_OUT"
+t_ok "two separators" [ "$(printf '%s\n' "$T_OUT" | grep -c '^$')" -eq 4 ]
+# a diameter left out entirely leaves no block, and none before the first
+t_exit 0 $T -d 3,20,3.5,40 -t 0.2
+t_layout 2 "$T_OUT"
+t_ok "one separator" [ "$(printf '%s\n' "$T_OUT" | grep -c '^$')" -eq 2 ]
+t_exit 0 $T -d 20
+t_layout 1 "$T_OUT"
+t_exit 0 $T -d 8:1000:5 -o -r 0.45
+t_layout 1 "$T_OUT"
+# awk and sort -g read the blocks as rows; blank lines are skipped
+t_exit 0 $T -d 10,20,40 -g slit
+t_ok "sort -g keeps every row" [ "$(printf '%s\n' "$T_OUT" | grep -v '^#' | sort -g | grep -c .)" -eq 288 ]
 
 # Crossing: one root, and it satisfies its equation
 t_exit 0 $T -d 8:1000:100:log -x 0.45
@@ -118,7 +142,7 @@ t_grep '104167 diameters x 96 hematocrits' "$T_ERR"
 # --optimum prints one row per diameter: the hematocrit grid does not
 # count (these diameters are all but one below 2 e0, skipped quickly)
 t_exit 0 $T -q -d 3.9:4.0000001:200000 --optimum
-t_ok "one row" [ "$(printf '%s\n' "$T_OUT" | grep -vc '^#')" -eq 1 ]
+t_ok "one row" [ "$(printf '%s\n' "$T_OUT" | grep -vc '^#\|^$')" -eq 1 ]
 t_exit 1 $T -q -d 0.5:3.9:200000 -r 0.45
 t_grep 'no admissible row' "$T_ERR"
 t_usage $T -d 20 --maxeval 3

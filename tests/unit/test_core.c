@@ -189,6 +189,63 @@ static void test_table_buffered(void **state)
 	}
 }
 
+/* Notes first: comments written while rows are computed still go above
+ * the column line; blocks are separated by two blank lines, written only
+ * between blocks that have rows. */
+static void test_table_blocks(void **state)
+{
+	(void)state;
+	static const char *const cols[] = {"D", "H"};
+	struct hct_table t;
+	char *buf = NULL;
+	size_t len = 0;
+	FILE *dst = open_memstream(&buf, &len);
+	assert_ok(hct_table_buffered_notes_first(&t));
+	hct_table_comment(&t, "tool");
+	hct_table_columns(&t, 2, cols);
+	hct_table_block(&t);              /* no separator before the first */
+	assert_ok(hct_table_row(&t, (double[]){6, 0.1}));
+	assert_ok(hct_table_row(&t, (double[]){6, 0.2}));
+	hct_table_comment(&t, "note %d", 1);
+	hct_table_block(&t);              /* an empty block: no separator */
+	hct_table_block(&t);
+	assert_ok(hct_table_row(&t, (double[]){8, 0.1}));
+	hct_table_block(&t);              /* a trailing empty block: nothing */
+	hct_table_comment(&t, "note 2");
+	assert_ok(hct_table_commit(&t, dst));
+	fclose(dst);
+	assert_string_equal(buf, "# tool\n# note 1\n# note 2\n# D H\n6 0.1\n6 0.2\n\n\n8 0.1\n");
+	free(buf);
+
+	/* A plain table: blocks alike, comments where they are written. */
+	buf = NULL;
+	dst = open_memstream(&buf, &len);
+	hct_table_init(&t, dst);
+	hct_table_columns(&t, 2, cols);
+	assert_ok(hct_table_row(&t, (double[]){6, 0.1}));
+	hct_table_block(&t);
+	assert_ok(hct_table_row(&t, (double[]){8, 0.1}));
+	assert_ok(hct_table_finish(&t));
+	fclose(dst);
+	assert_string_equal(buf, "# D H\n6 0.1\n\n\n8 0.1\n");
+	free(buf);
+
+	/* Discarded, and a full disk. */
+	assert_ok(hct_table_buffered_notes_first(&t));
+	hct_table_columns(&t, 2, cols);
+	hct_table_row(&t, (double[]){6, 0.1});
+	hct_table_discard(&t);
+	dst = fopen("/dev/full", "w");
+	if (dst) {
+		assert_ok(hct_table_buffered_notes_first(&t));
+		hct_table_columns(&t, 2, cols);
+		for (int i = 0; i < 5000; i++)
+			hct_table_row(&t, (double[]){i, i});
+		assert_int_equal(hct_table_commit(&t, dst), HCT_EIO);
+		fclose(dst);
+	}
+}
+
 static void test_status(void **state)
 {
 	(void)state;
@@ -253,7 +310,8 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_numbers), cmocka_unit_test(test_bounds),
 		cmocka_unit_test(test_lists),   cmocka_unit_test(test_table),
-		cmocka_unit_test(test_table_buffered), cmocka_unit_test(test_status),
+		cmocka_unit_test(test_table_buffered), cmocka_unit_test(test_table_blocks),
+		cmocka_unit_test(test_status),
 		cmocka_unit_test(test_first_failure),
 		cmocka_unit_test(test_resize),
 	};
