@@ -132,6 +132,11 @@ int hct_law_at(const struct hct_law *law, double D, enum hct_var which, double x
 	if ((st = t->eval(law->params, D, lo, &a)) || (st = t->eval(law->params, D, hi, &b)))
 		return st;
 	double ya = of_var(&a, which), yb = of_var(&b, which);
+	if (!isfinite(ya) || !isfinite(yb))
+		return hct_error(HCT_EDOMAIN, "the law gives %s = %s at the %s end of its interval "
+				 "at D = %.10g", var_name(which),
+				 hct_nonfinite_name(isfinite(ya) ? yb : ya),
+				 isfinite(ya) ? "upper" : "lower", D);
 	if (x == ya) {
 		*v = a;
 		return HCT_OK;

@@ -202,6 +202,38 @@ static void test_optimum(void **state)
 	assert_true(o.ho > 1 - 1e-14);
 }
 
+/* A broken law whose H_t is NaN at the top of its interval: hct_law_at
+ * names that, never printing the NaN. */
+static int nan_domain(const void *p, double D, struct hct_interval *iv)
+{
+	(void)p;
+	(void)D;
+	*iv = (struct hct_interval){0, 1, false, true};
+	return HCT_OK;
+}
+
+static int nan_eval(const void *p, double D, double x, struct hct_vessel *v)
+{
+	(void)p;
+	(void)D;
+	*v = (struct hct_vessel){x < 0.5 ? x : NAN, x, 1, 1, 1, 0};
+	return HCT_OK;
+}
+
+static void test_nonfinite_law(void **state)
+{
+	static const struct hct_law_type broken = {
+		.name = "broken", .var = HCT_VAR_HD, .fit_dmin = NAN, .fit_dmax = NAN,
+		.domain = nan_domain, .eval = nan_eval,
+	};
+	struct hct_law law = {&broken, NULL};
+	struct hct_vessel v;
+	(void)state;
+	assert_int_equal(hct_law_at(&law, 23.85, HCT_VAR_HT, 0.3, 1e-12, &v), HCT_EDOMAIN);
+	assert_string_equal(hct_errmsg(), "the law gives H_t = not a number at the upper end of "
+			    "its interval at D = 23.85");
+}
+
 /* Where the formulas break, the domain says so with the inequality. */
 static void test_domains(void **state)
 {
@@ -357,6 +389,7 @@ int main(void)
 		cmocka_unit_test(test_flux_identity),
 		cmocka_unit_test(test_optimum),
 		cmocka_unit_test(test_domains),
+		cmocka_unit_test(test_nonfinite_law),
 		cmocka_unit_test(test_formula_domains),
 		cmocka_unit_test(test_crossing),
 		cmocka_unit_test(test_prepared),
