@@ -38,8 +38,10 @@ static const char *var_name(enum hct_var which)
 
 static int var_domain(const struct hct_law *law, double D, struct hct_interval *iv)
 {
-	if (!(D > 0) || !isfinite(D))
-		return hct_error(HCT_EINVAL, "diameter %g must be positive and finite", D);
+	if (!isfinite(D))
+		return hct_error(HCT_EINVAL, "diameter is %s", hct_nonfinite_name(D));
+	if (!(D > 0))
+		return hct_error(HCT_EINVAL, "diameter %.10g must be positive", D);
 	return law->type->domain(law->params, D, iv);
 }
 
@@ -117,7 +119,7 @@ int hct_law_at(const struct hct_law *law, double D, enum hct_var which, double x
 	struct hct_vessel a, b;
 	int st;
 	if (!isfinite(x))
-		return hct_error(HCT_EINVAL, "%s = %g is not finite", var_name(which), x);
+		return hct_error(HCT_EINVAL, "%s is %s", var_name(which), hct_nonfinite_name(x));
 	if ((st = hct_law_domain(law, D, &iv, NULL)))
 		return st;
 	double lo = hct_interval_bottom(&iv), hi = hct_interval_top(&iv);
@@ -130,6 +132,11 @@ int hct_law_at(const struct hct_law *law, double D, enum hct_var which, double x
 	if ((st = t->eval(law->params, D, lo, &a)) || (st = t->eval(law->params, D, hi, &b)))
 		return st;
 	double ya = of_var(&a, which), yb = of_var(&b, which);
+	if (!isfinite(ya) || !isfinite(yb))
+		return hct_error(HCT_EDOMAIN, "the law gives %s = %s at the %s end of its interval "
+				 "at D = %.10g", var_name(which),
+				 hct_nonfinite_name(isfinite(ya) ? yb : ya),
+				 isfinite(ya) ? "upper" : "lower", D);
 	if (x == ya) {
 		*v = a;
 		return HCT_OK;

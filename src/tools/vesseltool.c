@@ -2,7 +2,9 @@
  *
  * The whole table is written to memory first and copied to stdout only
  * when every row has been computed: a failure leaves stdout empty, so a
- * pipeline never sees half a table.
+ * pipeline never sees half a table.  Notes found while computing (rows
+ * left out, boundary optima, extrapolation) go before the column line;
+ * the table by hematocrit is one block per diameter.
  */
 #include "tools/vesseltool.h"
 #include "core/status.h"
@@ -77,13 +79,17 @@ int hct_vt_option(struct hct_vt *vt, int c, const char *arg)
 		vt->diameter_arg = arg;
 		return 0;
 	case 't':
+	case HCT_VT_OPT_HD: {
+		/* Alternatives, as the synopsis shows them: the second would
+		 * silently replace the first. */
+		const enum hct_var var = c == 't' ? HCT_VAR_HT : HCT_VAR_HD;
+		if (vt->grid_arg && vt->grid_var != var)
+			return hct_vt_usage_error(vt, "--ht and --hd are alternatives: give one of "
+						  "them");
 		vt->grid_arg = arg;
-		vt->grid_var = HCT_VAR_HT;
+		vt->grid_var = var;
 		return 0;
-	case HCT_VT_OPT_HD:
-		vt->grid_arg = arg;
-		vt->grid_var = HCT_VAR_HD;
-		return 0;
+	}
 	case 'o':
 		vt->optimum = true;
 		return 0;
@@ -132,7 +138,11 @@ static int finish(struct hct_vt *vt)
 	if ((vt->optimum || !isnan(vt->reservoir)) && vt->grid_arg)
 		return hct_vt_usage_error(vt, "--optimum and --reservoir tabulate by diameter: "
 					  "they do not take --ht or --hd");
-	if ((double)vt->diam.n * (double)vt->grid.n > MAX_ROWS)
+	/* Only the table by hematocrit has a row per (D, H): --optimum and
+	 * --reservoir print one per diameter, --crossing one per crossing,
+	 * and a list holds at most HCT_LIST_MAX = MAX_ROWS values. */
+	if (!vt->optimum && isnan(vt->reservoir) && isnan(vt->crossing) &&
+	    (double)vt->diam.n * (double)vt->grid.n > MAX_ROWS)
 		return hct_vt_usage_error(vt, "%zu diameters x %zu hematocrits is more than %.0f "
 					  "rows", vt->diam.n, vt->grid.n, MAX_ROWS);
 	return 0;
@@ -266,6 +276,7 @@ static int run_grid(struct hct_vt *vt, struct hct_table *t, size_t *nrows)
 		double D = vt->diam.v[i], hlo = 0, hhi = 0;
 		struct hct_interval iv;
 		size_t nskip = 0;
+		hct_table_block(t);
 		if ((st = hct_law_interval(&vt->law, D, vt->grid_var, &iv)) == HCT_EDOMAIN) {
 			note(&skip, t, D, "D = %.10g: %s", D, hct_errmsg());
 			st = HCT_OK;
@@ -433,7 +444,7 @@ int hct_vt_run(struct hct_vt *vt)
 {
 	size_t nrows = 0;
 	struct hct_table t;
-	int st = hct_table_buffered(&t);
+	int st = hct_table_buffered_notes_first(&t);
 	if (st) {
 		hct_vt_free(vt);
 		return fail(vt);
