@@ -311,7 +311,8 @@ static int write_profile(struct hct_lbm_sim *s, long step)
 	hct_table_columns(&t, 4, cols);
 	for (long j = 0; j < s->sc.lattice.ny && !st; j++) {
 		double y = (double)j + 0.5;
-		double ue = hct_lbm_startup_u(g, nu, W, y, (double)step);
+		double ue = hct_lbm_startup_u(g, nu, W, y, (double)step,
+						      &s->stats.analytic_terms);
 		double v[4] = {y, s->out->profile[j], ue, s->out->profile[j] - ue};
 		st = hct_table_row(&t, v);
 	}
@@ -357,7 +358,9 @@ static int sample(struct hct_lbm_sim *s, const struct hct_lbm_obs *o, bool *conv
 	int st = HCT_OK;
 	if (s->out && s->out->series) {
 		double v[6] = {(double)o->step, o->flux,
-			       hct_lbm_startup_flux_nodes(g, s->sc.nu, s->sc.lattice.ny, (double)o->step), o->mass,
+			       hct_lbm_startup_flux_nodes(g, s->sc.nu, s->sc.lattice.ny, (double)o->step,
+							  &s->stats.analytic_terms),
+			       o->mass,
 			       drift(s, o), o->umax};
 		st = hct_table_row(&s->out->st, v);
 		s->stats.series_rows++;
@@ -371,7 +374,7 @@ static int sample(struct hct_lbm_sim *s, const struct hct_lbm_obs *o, bool *conv
 	return st;
 }
 
-static void fill_result(const struct hct_lbm_sim *s, struct hct_lbm_result *r,
+static void fill_result(struct hct_lbm_sim *s, struct hct_lbm_result *r,
 			const struct hct_lbm_obs *o, long t0, double wall)
 {
 	const double W = (double)s->sc.lattice.ny, g = s->sc.lattice.gx;
@@ -382,7 +385,8 @@ static void fill_result(const struct hct_lbm_sim *s, struct hct_lbm_result *r,
 	r->obs = *o;
 	r->mass_drift = drift(s, o);
 	r->flux0 = hct_lbm_poiseuille_flux(g, s->sc.nu, W);
-	r->flux_exact = hct_lbm_startup_flux_nodes(g, s->sc.nu, s->sc.lattice.ny, (double)r->step);
+	r->flux_exact = hct_lbm_startup_flux_nodes(g, s->sc.nu, s->sc.lattice.ny, (double)r->step,
+						    &s->stats.analytic_terms);
 	if (s->ckpt && s->ckpt->written)
 		snprintf(r->checkpoint, sizeof r->checkpoint, "%s", s->ckpt->path);
 }

@@ -28,6 +28,7 @@ struct hct_lbm_sim_stats {
 	long kernel_steps;      /* steps they made */
 	long observations;      /* whole-lattice reductions */
 	long series_rows, vtk_files, checkpoints;
+	long analytic_terms;    /* series terms of the analytic reference */
 };
 
 struct hct_lbm_progress {

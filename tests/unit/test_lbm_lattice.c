@@ -111,7 +111,7 @@ static void test_flux(void **state)
 		hct_lbm_observe(lb, &o);
 		double q0 = hct_lbm_poiseuille_flux(g, nu, (double)W);
 		assert_rel(o.flux, q0 * (1.0 + 0.5 / (double)(W * W)), 1e-12);
-		assert_rel(o.flux, hct_lbm_startup_flux_nodes(g, nu, W, 1e12), 1e-12);
+		assert_rel(o.flux, hct_lbm_startup_flux_nodes(g, nu, W, 1e12, NULL), 1e-12);
 		assert_rel(o.flux, q0, 0.51 / (double)(W * W));
 		hct_lbm_free(lb);
 	}
@@ -164,7 +164,7 @@ static void test_startup(void **state)
 			double e = 0;
 			for (long j = 0; j < W; j++)
 				e = fmax(e, fabs(u[j] - hct_lbm_startup_u(g, nu, (double)W,
-									(double)j + 0.5, (double)t)));
+									(double)j + 0.5, (double)t, NULL)));
 			err[k][i] = e / umax;
 		}
 		free(u);
@@ -376,11 +376,11 @@ static void test_analytic(void **state)
 	const double g = 2.5e-6, nu = 0.1, W = 20;
 	double t = 150, s = 0, n = 4000;
 	for (int i = 0; i < n; i++)
-		s += hct_lbm_startup_u(g, nu, W, (i + 0.5) * W / n, t) * W / n;
+		s += hct_lbm_startup_u(g, nu, W, (i + 0.5) * W / n, t, NULL) * W / n;
 	assert_rel(s, hct_lbm_startup_flux(g, nu, W, t), 1e-6);
-	assert_true(hct_lbm_startup_u(g, nu, W, 5, 0) == 0.0);
+	assert_true(hct_lbm_startup_u(g, nu, W, 5, 0, NULL) == 0.0);
 	assert_true(hct_lbm_startup_flux(g, nu, W, -1) == 0.0);
-	assert_rel(hct_lbm_startup_u(g, nu, W, 7, 1e7), hct_lbm_poiseuille_u(g, nu, W, 7), 1e-14);
+	assert_rel(hct_lbm_startup_u(g, nu, W, 7, 1e7, NULL), hct_lbm_poiseuille_u(g, nu, W, 7), 1e-14);
 	assert_rel(hct_lbm_poiseuille_umax(g, nu, W), hct_lbm_poiseuille_u(g, nu, W, W / 2), 1e-15);
 }
 
