@@ -4,6 +4,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -404,6 +405,44 @@ int hct_ini_get_bool(struct hct_ini *ini, const char *section, const char *key,
 	if (st == HCT_OK && (!found || *found))
 		*out = i % 2 == 1;
 	return st;
+}
+
+int hct_ini_error(const struct hct_ini *ini, const char *section, const char *key, int st,
+		  const char *fmt, ...)
+{
+	const char *first = ini->nfiles ? ini->files[0] : "(input)";
+	int s = find_section(ini, section);
+	const struct ini_entry *e = s >= 0 && key ? find_entry(ini, s, key) : NULL;
+	va_list ap;
+	va_start(ap, fmt);
+	hct_verror(st, fmt, ap);
+	va_end(ap);
+	if (e && e->line > 0)
+		return hct_error_prefix(st, "%s:%d: [%s] %s: ", e->file, e->line, section, key);
+	if (e)
+		return hct_error_prefix(st, "-s %s.%s: ", section, key);
+	if (key)
+		return hct_error_prefix(st, "%s: [%s] %s: ", first, section, key);
+	if (s >= 0 && ini->sec[s].line > 0)
+		return hct_error_prefix(st, "%s:%d: [%s]: ", ini->sec[s].file, ini->sec[s].line,
+					section);
+	if (s >= 0)
+		return hct_error_prefix(st, "-s: [%s]: ", section);
+	return hct_error_prefix(st, "%s: [%s]: ", first, section);
+}
+
+const char *hct_ini_where(const struct hct_ini *ini, const char *section, const char *key,
+			  char *buf, size_t size)
+{
+	int s = find_section(ini, section);
+	const struct ini_entry *e = s >= 0 ? find_entry(ini, s, key) : NULL;
+	if (!e)
+		snprintf(buf, size, "%s", "");
+	else if (e->line > 0)
+		snprintf(buf, size, "%s:%d", e->file, e->line);
+	else
+		snprintf(buf, size, "%s", "-s");
+	return buf;
 }
 
 int hct_ini_check_sections(const struct hct_ini *ini, const char *const *known)

@@ -47,6 +47,24 @@ int hct_ini_get_choice(struct hct_ini *ini, const char *section, const char *key
 int hct_ini_get_bool(struct hct_ini *ini, const char *section, const char *key,
 		     bool *out, bool *found);
 
+/* Errors about keys the getters accepted but whose values do not go
+ * together (or with others): the message gets the getters' prefix,
+ * "FILE:LINE: [section] key: " ("-s section.key: " for a command-line
+ * value); with key == NULL it names the section's header line.  A key or
+ * section that is absent is named with the first file and no line.
+ * Returns st. */
+int hct_ini_error(const struct hct_ini *ini, const char *section, const char *key, int st,
+		  const char *fmt, ...)
+#if defined(__GNUC__)
+	__attribute__((format(printf, 5, 6)))
+#endif
+	;
+/* Where a key was given, for naming a second key in such a message:
+ * "FILE:LINE", "-s" for a command-line value, "" when absent.  Returns
+ * buf. */
+const char *hct_ini_where(const struct hct_ini *ini, const char *section, const char *key,
+			  char *buf, size_t size);
+
 /* Every section must be one of known (NULL-terminated). */
 int hct_ini_check_sections(const struct hct_ini *ini, const char *const *known);
 /* Every key must have been read by a getter. */

@@ -114,6 +114,36 @@ static void test_errors(void **state)
 	hct_ini_free(ini);
 }
 
+/* Messages about accepted values that do not go together: the place of
+ * the key (file and line, -s, or only the file when it is absent) and of
+ * a second key. */
+static void test_key_errors(void **state)
+{
+	(void)state;
+	struct hct_ini *ini = parse("[drive]\numax = 1\ng = 2\n[run]\n", HCT_OK);
+	char at[64];
+	assert_int_equal(hct_ini_error(ini, "drive", "g", HCT_EINVAL, "conflicts with %s", "umax"),
+			 HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "scene.ini:3: [drive] g: conflicts with umax");
+	assert_int_equal(hct_ini_error(ini, "run", NULL, HCT_ESYNTAX, "empty"), HCT_ESYNTAX);
+	assert_string_equal(hct_errmsg(), "scene.ini:4: [run]: empty");
+	hct_ini_error(ini, "run", "steps", HCT_ESYNTAX, "needed");
+	assert_string_equal(hct_errmsg(), "scene.ini: [run] steps: needed");
+	hct_ini_error(ini, "cells", NULL, HCT_ESYNTAX, "needed");
+	assert_string_equal(hct_errmsg(), "scene.ini: [cells]: needed");
+	assert_string_equal(hct_ini_where(ini, "drive", "umax", at, sizeof at), "scene.ini:2");
+	assert_string_equal(hct_ini_where(ini, "drive", "reynolds", at, sizeof at), "");
+	assert_string_equal(hct_ini_where(ini, "cells", "n", at, sizeof at), "");
+	assert_ok(hct_ini_override(ini, "drive.g=3"));
+	assert_ok(hct_ini_override(ini, "cells.n=3"));
+	assert_string_equal(hct_ini_where(ini, "drive", "g", at, sizeof at), "-s");
+	hct_ini_error(ini, "drive", "g", HCT_EINVAL, "too big");
+	assert_string_equal(hct_errmsg(), "-s drive.g: too big");
+	hct_ini_error(ini, "cells", NULL, HCT_EINVAL, "unused");
+	assert_string_equal(hct_errmsg(), "-s: [cells]: unused");
+	hct_ini_free(ini);
+}
+
 static void test_files(void **state)
 {
 	(void)state;
@@ -142,6 +172,7 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_good),
 		cmocka_unit_test(test_errors),
+		cmocka_unit_test(test_key_errors),
 		cmocka_unit_test(test_files),
 	};
 	return cmocka_run_group_tests_name("ini", tests, NULL, NULL);
