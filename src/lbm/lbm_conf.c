@@ -27,6 +27,11 @@ static int read_lattice(struct hct_ini *ini, const char *name, struct hct_lbm_pa
 	    (st = hct_ini_get_choice(ini, "lattice", "collision", colls, &c, &found)) ||
 	    (st = hct_ini_get_double(ini, "lattice", "magic", &magic_b, &p->magic, &found)))
 		return st;
+	if ((double)p->nx * (double)p->ny > HCT_LBM_MAX_NODES)
+		return hct_ini_error(ini, "lattice", "L", HCT_EINVAL,
+				     "W x L = %ld x %ld = %.4g nodes: more than the largest lattice, "
+				     "2^32 = %.0f nodes", p->ny, p->nx,
+				     (double)p->nx * (double)p->ny, HCT_LBM_MAX_NODES);
 	p->collision = c == 1 ? HCT_LBM_BGK : HCT_LBM_TRT;
 	return HCT_OK;
 }
@@ -49,21 +54,25 @@ static int read_drive(struct hct_ini *ini, const char *name, struct hct_lbm_driv
 			return st;
 		if (!found)
 			continue;
-		if (given >= 0)
-			return hct_error(HCT_ESYNTAX, "%s: [drive] %s: conflicts with [drive] %s "
-					 "(give exactly one of g, umax, reynolds)",
-					 name, keys[k], keys[given]);
+		if (given >= 0) {
+			char at[1100];
+			return hct_ini_error(ini, "drive", keys[k], HCT_ESYNTAX,
+					     "conflicts with [drive] %s at %s (give exactly one of "
+					     "g, umax, reynolds)", keys[given],
+					     hct_ini_where(ini, "drive", keys[given], at, sizeof at));
+		}
 		given = k;
 		d->kind = (enum hct_lbm_drive_kind)k;
 		d->value = v;
 	}
 	if (given < 0)
-		return hct_error(HCT_ESYNTAX, "%s: [drive]: one of g, umax, reynolds is required",
-				 name);
+		return hct_ini_error(ini, "drive", NULL, HCT_ESYNTAX,
+				     "one of g, umax, reynolds is required");
 	return HCT_OK;
 }
 
-static int read_run(struct hct_ini *ini, const char *name, struct hct_lbm_run_opts *r)
+static int read_run(struct hct_ini *ini, const char *name, const struct hct_lbm_params *p,
+		    struct hct_lbm_run_opts *r)
 {
 	const struct hct_bounds tol_b = {"tol", 0.0, NAN, false, false};
 	const struct hct_bounds pos_b = {"value", 0.0, NAN, true, false};
@@ -84,8 +93,14 @@ static int read_run(struct hct_ini *ini, const char *name, struct hct_lbm_run_op
 		return st;
 	r->threads = (int)threads;
 	if (r->tol > 0.0 && r->sample == 0)
-		return hct_error(HCT_ESYNTAX, "%s: [run] tol: the steady-state test needs "
-				 "[run] sample > 0", name);
+		return hct_ini_error(ini, "run", "tol", HCT_ESYNTAX,
+				     "the steady-state test needs [run] sample > 0");
+	const double work = (double)r->steps * (double)p->nx * (double)p->ny;
+	if (work > HCT_LBM_MAX_UPDATES)
+		return hct_ini_error(ini, "run", "steps", HCT_EINVAL,
+				     "%ld steps of the %ld x %ld lattice are %.0f node updates, "
+				     "more than the largest run, 2^53 = %.0f", r->steps, p->ny,
+				     p->nx, work, HCT_LBM_MAX_UPDATES);
 	return HCT_OK;
 }
 
@@ -113,8 +128,8 @@ static int read_checkpoint(struct hct_ini *ini, struct hct_lbm_ckpt_opts *c)
 		return st;
 	if (found) {
 		if (strlen(file) >= sizeof c->file)
-			return hct_error(HCT_ESYNTAX, "[checkpoint] file: name longer than %zu bytes",
-					 sizeof c->file - 1);
+			return hct_ini_error(ini, "checkpoint", "file", HCT_ESYNTAX,
+					     "name longer than %zu bytes", sizeof c->file - 1);
 		strcpy(c->file, file);
 	}
 	return HCT_OK;
@@ -134,7 +149,7 @@ int hct_lbm_scene_from_ini(struct hct_ini *ini, const char *name, struct hct_lbm
 	if ((st = hct_ini_check_sections(ini, sections)) ||
 	    (st = read_lattice(ini, name, &sc->lattice)) ||
 	    (st = read_drive(ini, name, &sc->drive)) ||
-	    (st = read_run(ini, name, &sc->run)))
+	    (st = read_run(ini, name, &sc->lattice, &sc->run)))
 		return st;
 	sc->has_output = hct_ini_has_section(ini, "output");
 	if (sc->has_output && (st = read_output(ini, &sc->output)))
@@ -145,7 +160,16 @@ int hct_lbm_scene_from_ini(struct hct_ini *ini, const char *name, struct hct_lbm
 	if ((st = hct_ini_check_unused(ini)))
 		return st;
 	sc->lattice.threads = sc->run.threads;
-	if ((st = hct_lbm_scene_derive(sc)))
-		return hct_error_prefix(st, "%s: ", name);
+	if ((st = hct_lbm_scene_derive(sc))) {
+		/* The drive is the key at fault; tau and W enter with it. */
+		static const char *const keys[] = {"g", "umax", "reynolds"};
+		char msg[512], at[1100];
+		snprintf(msg, sizeof msg, "%s", hct_errmsg());
+		return hct_ini_error(ini, "drive", keys[sc->drive.kind], st,
+				     "%s (with [lattice] tau = %.6g%s%s, W = %ld)", msg,
+				     sc->lattice.tau, *hct_ini_where(ini, "lattice", "tau", at,
+								    sizeof at) ? " at " : "",
+				     at, sc->lattice.ny);
+	}
 	return HCT_OK;
 }

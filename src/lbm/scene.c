@@ -53,11 +53,16 @@ int hct_lbm_scene_derive(struct hct_lbm_scene *sc)
 		return hct_error(HCT_EINVAL, "unknown drive kind %d", (int)sc->drive.kind);
 	}
 	if (!isfinite(g))
-		return hct_error(HCT_EINVAL, "the drive gives a non-finite body force");
+		return hct_error(HCT_EINVAL, "gives a body force g = 8 nu U_max / W^2 beyond the "
+				 "range of a double");
+	const double umax = g * W * W / (8.0 * nu);
+	if (!isfinite(umax) || !isfinite(fabs(umax) * W / nu))
+		return hct_error(HCT_EINVAL, "gives a centre-line velocity U_max = g W^2/(8 nu) or "
+				 "a Reynolds number U_max W/nu beyond the range of a double");
 	sc->nu = nu;
 	sc->lattice.gx = g;
 	sc->lattice.gy = 0.0;
-	sc->umax = g * W * W / (8.0 * nu);
+	sc->umax = umax;
 	sc->mach = fabs(sc->umax) / HCT_LBM_CS;
 	sc->reynolds = fabs(sc->umax) * W / nu;
 	return HCT_OK;

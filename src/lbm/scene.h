@@ -19,10 +19,22 @@
 
 #include "lbm/lattice.h"
 
+/* The largest lattice, W L <= 2^32 nodes (309 GB of populations), and
+ * the largest run, W L steps <= 2^53 node updates (exact in a double;
+ * about 100 days at 10^9 updates a second). */
+#define HCT_LBM_MAX_NODES 4294967296.0
+#define HCT_LBM_MAX_UPDATES 9007199254740992.0
+
 enum hct_lbm_drive_kind { HCT_LBM_DRIVE_G = 0, HCT_LBM_DRIVE_UMAX = 1, HCT_LBM_DRIVE_RE = 2 };
 
 struct hct_lbm_drive_opts {
-	enum hct_lbm_drive_kind kind;
+	/* The largest lattice, W L <= 2^32 nodes (309 GB of populations), and
+ * the largest run, W L steps <= 2^53 node updates (exact in a double;
+ * about 100 days at 10^9 updates a second). */
+#define HCT_LBM_MAX_NODES 4294967296.0
+#define HCT_LBM_MAX_UPDATES 9007199254740992.0
+
+enum hct_lbm_drive_kind kind;
 	double value;       /* g, U_max or Re, by kind */
 };
 

@@ -74,9 +74,10 @@ static void help(void)
 	      "  -q, --quiet                  no progress line on stderr\n"
 	      "      --bench NXxNY            time the kernel against 9-read/9-write\n"
 	      "                               copies (144 B per node update)\n"
-	      "      --steps N                steps per timed block (default: about\n"
-	      "                               2^26 node updates)\n"
-	      "      --repeat N               timed blocks of each kind (default 5)\n"
+	      "      --steps N                steps per timed block, 1..2^36 (default:\n"
+	      "                               about 2^26 node updates)\n"
+	      "      --repeat N               timed blocks of each kind, 1..1000 (default\n"
+	      "                               5); steps x NX x NY x repeat <= 2^36\n"
 
 	      "  -h, --help                   this help\n"
 	      "  -V, --version                version\n\n"
@@ -112,6 +113,10 @@ static int parse_size(const char *s, long *nx, long *ny)
 	return 0;
 }
 
+/* The benchmark's largest job: steps x NX x NY x repeat node updates of
+ * each kind (kernel, two copies), about 6 minutes of each at 200 MLUPS. */
+#define BENCH_MAX_UPDATES (1L << 36)
+
 static int bench(const char *size, long threads, long steps, long repeat)
 {
 	static const char *const cols[] = {"nx", "ny", "threads", "steps", "repeat",
@@ -123,9 +128,16 @@ static int bench(const char *size, long threads, long steps, long repeat)
 	if (parse_size(size, &b.nx, &b.ny))
 		return usage_error("--bench '%s': expected NXxNY with NX >= 3, NY >= 1", size);
 	b.threads = (int)threads;
+	/* steps <= 2^36 here, so rounding up to even cannot overflow. */
 	b.steps = steps > 0 ? steps : (long)(67108864.0 / ((double)b.nx * (double)b.ny)) + 1;
 	b.steps += b.steps % 2;
 	b.repeat = (int)repeat;
+	double work = (double)b.steps * (double)b.nx * (double)b.ny * (double)b.repeat;
+	if (work > (double)BENCH_MAX_UPDATES)
+		return usage_error("--bench %s: %ld steps x %ld blocks are %.4g node updates of "
+				   "each kind, more than the benchmark's bound 2^36 = %.4g; "
+				   "lower --steps or --repeat", size, b.steps, (long)b.repeat,
+				   work, (double)BENCH_MAX_UPDATES);
 	if (hct_lbm_bench_run(&b))
 		return fail(1, "%s", hct_errmsg());
 	double v[] = {(double)b.nx, (double)b.ny, (double)threads, (double)b.steps,
@@ -184,8 +196,9 @@ static int run(int argc, char **argv, const char **sets)
 			break;
 		case OPT_BENCH: bench_size = optarg; break;
 		case OPT_STEPS:
-			if (hct_parse_long(optarg, &steps) || steps < 1)
-				return usage_error("--steps '%s': expected an integer >= 1", optarg);
+			if (hct_parse_long(optarg, &steps) || steps < 1 || steps > BENCH_MAX_UPDATES)
+				return usage_error("--steps '%s': expected an integer in 1..%ld",
+						   optarg, BENCH_MAX_UPDATES);
 			break;
 		case OPT_REPEAT:
 			if (hct_parse_long(optarg, &repeat) || repeat < 1 || repeat > 1000)
@@ -230,11 +243,21 @@ static int run(int argc, char **argv, const char **sets)
 	}
 	if (!st)
 		st = hct_lbm_scene_from_ini(ini, scene, &sc);
-	hct_ini_free(ini);
-	if (st)
+	if (st) {
+		hct_ini_free(ini);
 		return fail(st == HCT_ENOMEM ? 1 : 2, "%s", hct_errmsg());
-	if ((st = hct_lbm_scene_check(&sc)))
-		return fail(2, "%s: refused before the run: %s", scene, hct_errmsg());
+	}
+	if ((st = hct_lbm_scene_check(&sc))) {
+		/* Named at the drive, the key to lower. */
+		static const char *const drive[] = {"g", "umax", "reynolds"};
+		char msg[1024];
+		snprintf(msg, sizeof msg, "%s", hct_errmsg());
+		hct_ini_error(ini, "drive", drive[sc.drive.kind], st, "refused before the run: %s",
+			      msg);
+		hct_ini_free(ini);
+		return fail(2, "%s", hct_errmsg());
+	}
+	hct_ini_free(ini);
 
 	/* Without an explicit thread count, let the OpenMP runtime use fewer
 	 * threads when the machine is busy: a step synchronises every thread

@@ -48,7 +48,25 @@ t_usage $T "$S"; t_grep "s.scene:1: \[lattice\] L: missing required key" "$T_ERR
 printf '[lattice]\nW = 8\nL = 3\ntau = 1\n[drive]\ng = 1e-6\n' >"$S"
 t_usage $T "$S"; t_grep "\[run\]: missing required section" "$T_ERR"
 scene 12 10 0.9 'umax = 0.004\ng = 1e-6' 100
-t_usage $T "$S"; t_grep "s.scene: \[drive\] umax: conflicts with \[drive\] g" "$T_ERR"
+t_usage $T "$S"; t_grep "s.scene:6: \[drive\] umax: conflicts with \[drive\] g at .*s.scene:7" "$T_ERR"
+t_usage $T "$S" -s drive.g=1e-6 -s drive.umax=0.004; t_grep "\-s drive.umax: conflicts with \[drive\] g at -s" "$T_ERR"
+# Values in range whose combination is not: file, line and key
+scene 12 10 1e308 'umax = 0.004' 100
+t_usage $T "$S"; t_grep "s.scene:6: \[drive\] umax: gives a body force .* beyond the range of a double \(with \[lattice\] tau = 1e\+308 at .*s.scene:4, W = 12\)" "$T_ERR"
+t_ok "no nan or inf in the message" sh -c "! printf '%s' \"\$1\" | grep -qiE 'nan|inf'" - "$T_ERR"
+scene 12 10 0.9 'umax = 0.004' 100 'tol = 1e-6'
+t_usage $T "$S"; t_grep "s.scene:9: \[run\] tol: the steady-state test needs \[run\] sample > 0" "$T_ERR"
+scene 12 10 0.9 '' 100
+t_usage $T "$S"; t_grep "s.scene:5: \[drive\]: one of g, umax, reynolds is required" "$T_ERR"
+scene 12 10 0.9 'umax = 0.004' 100 "[checkpoint]\nfile = $(printf '%01100d' 0)"
+t_usage $T "$S"; t_grep "s.scene:10: \[checkpoint\] file: name longer than 1023 bytes" "$T_ERR"
+# The largest lattice and the largest run
+scene 65536 65537 0.9 'umax = 0.004' 1
+t_usage $T "$S"; t_grep "s.scene:3: \[lattice\] L: W x L = 65536 x 65537 = 4.295e\+09 nodes: more than the largest lattice, 2\^32" "$T_ERR"
+scene 65536 65536 0.9 'umax = 0.004' 2097153
+t_usage $T "$S"; t_grep "s.scene:8: \[run\] steps: .* more than the largest run, 2\^53" "$T_ERR"
+scene 12 10 0.9 'umax = 0.004' 9223372036854775807
+t_usage $T "$S"; t_grep "s.scene:8: \[run\] steps: 9223372036854775807 is outside 0..1125899906842624" "$T_ERR"
 printf 'W = 8\n' >"$S"
 t_usage $T "$S"; t_grep "s.scene:1: W: key outside any \[section\]" "$T_ERR"
 scene 12 10 0.9 'umax = 0.004' 100
@@ -58,7 +76,7 @@ t_usage $T "$S" -s run.colour=red; t_grep "\-s run.colour: unknown key" "$T_ERR"
 
 # Guards before the run: Mach and Re, with the numbers; --force runs
 scene 8 4 2 'umax = 0.06' 20
-t_usage $T "$S"; t_grep "refused before the run: Mach number U_max/c_s = 0.1039 > 0.1" "$T_ERR"
+t_usage $T "$S"; t_grep "s.scene:6: \[drive\] umax: refused before the run: Mach number U_max/c_s = 0.1039 > 0.1" "$T_ERR"
 t_exit 0 $T -q --force "$S"
 scene 40 4 0.6 'umax = 0.01' 20
 t_usage $T "$S"; t_grep "Reynolds number U_max W/nu = 12 > 1" "$T_ERR"
@@ -148,5 +166,16 @@ t_ok "no temporary file left" [ -z "$(ls "$G" | grep tmp)" ]
 t_exit 0 $T --bench 64x32 --steps 5 --repeat 1 --threads 1
 t_grep '^# nx ny threads steps repeat kernel_MLUPS copy_inplace_MLUPS copy_2array_MLUPS GBps_inplace ratio_inplace ratio_2array kernel_best$' "$T_OUT"
 t_grep '^64 32 1 6 1 ' "$T_OUT"
+# Its bounds: --steps 1..2^36, and steps x NX x NY x repeat <= 2^36
+t_usage $T --bench 64x32 --steps 9223372036854775807
+t_grep "\-\-steps '9223372036854775807': expected an integer in 1..68719476736" "$T_ERR"
+t_usage $T --bench 64x32 --steps 9223372036854775805
+t_usage $T --bench 64x32 --steps 0
+t_usage $T --bench 64x32 --steps 68719476736
+t_grep "\-\-bench 64x32: 68719476736 steps x 5 blocks are 7.037e\+14 node updates of each kind, more than the benchmark's bound 2\^36" "$T_ERR"
+t_usage $T --bench 64x32 --steps 100000 --repeat 1000
+t_usage $T --bench 1048576x1048576
+t_ok "nothing on stdout after a refused benchmark" [ -z "$T_OUT" ]
+t_usage $T --bench 64x32 --repeat 1001
 
 t_done

@@ -52,6 +52,9 @@ static int scene(const char *text, struct hct_lbm_scene *sc)
 	return st;
 }
 
+#define X16 "xxxxxxxxxxxxxxxx"
+#define X256 X16 X16 X16 X16 X16 X16 X16 X16 X16 X16 X16 X16 X16 X16 X16 X16
+#define LONGNAME X256 X256 X256 X256
 #define BASE "[lattice]\nW = 12\nL = 10\ntau = 0.8765\n[drive]\numax = 0.00432\n"
 
 static void test_scene_values(void **state)
@@ -111,19 +114,38 @@ static void test_scene_refused(void **state)
 		{"[drive]\ng = 1\n[run]\nsteps = 1\n", "[lattice]: missing required section"},
 		{"[lattice]\nW = 8\nL = 3\ntau = 1\n[run]\nsteps = 1\n", "[drive]: missing"},
 		{"[lattice]\nW = 8\nL = 3\ntau = 1\n[drive]\n[run]\nsteps = 1\n",
-		 "[drive]: one of g, umax, reynolds is required"},
-		{BASE "g = 1e-6\n[run]\nsteps = 1\n", "t.scene: [drive] umax: conflicts with [drive] g"},
+		 "t.scene:5: [drive]: one of g, umax, reynolds is required"},
+		{BASE "g = 1e-6\n[run]\nsteps = 1\n",
+		 "t.scene:6: [drive] umax: conflicts with [drive] g at t.scene:7"},
 		{"[lattice]\nW = 8\nL = 3\ntau = 1\n[drive]\numax = -0.01\n[run]\nsteps = 1\n",
 		 "t.scene:6: [drive] umax:"},
 		{"[lattice]\nW = 8\nL = 3\ntau = 1\ncollision = mrt\n[drive]\ng = 1\n[run]\nsteps = 1\n",
 		 "t.scene:5: [lattice] collision: 'mrt' is not one of trt|bgk"},
-		{BASE "[run]\nsteps = 1\ntol = 1e-6\n", "[run] tol: the steady-state test needs"},
+		{BASE "[run]\nsteps = 1\ntol = 1e-6\n",
+		 "t.scene:9: [run] tol: the steady-state test needs [run] sample > 0"},
+		/* Values each in range whose combination is not. */
+		{"[lattice]\nW = 12\nL = 10\ntau = 1e308\n[drive]\numax = 0.004\n[run]\nsteps = 1\n",
+		 "t.scene:6: [drive] umax: gives a body force g = 8 nu U_max / W^2 beyond the range "
+		 "of a double (with [lattice] tau = 1e+308 at t.scene:4, W = 12)"},
+		{"[lattice]\nW = 12\nL = 10\ntau = 1e300\n[drive]\nreynolds = 1e300\n[run]\nsteps = 1\n",
+		 "t.scene:6: [drive] reynolds: gives a body force"},
+		{"[lattice]\nW = 12\nL = 10\ntau = 0.9\n[drive]\ng = 1e308\n[run]\nsteps = 1\n",
+		 "t.scene:6: [drive] g: gives a centre-line velocity U_max"},
+		{"[lattice]\nW = 65536\nL = 65537\ntau = 1\n[drive]\ng = 1e-9\n[run]\nsteps = 1\n",
+		 "t.scene:3: [lattice] L: W x L = 65536 x 65537 = 4.295e+09 nodes: more than the "
+		 "largest lattice, 2^32"},
+		{"[lattice]\nW = 65536\nL = 65536\ntau = 1\n[drive]\ng = 1e-9\n[run]\n"
+		 "steps = 2097153\n", "t.scene:8: [run] steps: 2097153 steps of the 65536 x 65536 "
+		 "lattice are 9007203549708288 node updates, more than the largest run, 2^53"},
+		{BASE "[run]\nsteps = 1125899906842625\n", "t.scene:8: [run] steps: "},
 		{BASE "[run]\nsteps = 1\nunsafe = maybe\n", "t.scene:9: [run] unsafe:"},
 		{BASE "[run]\nsteps = 1\n[output]\nvtk = -1\n", "t.scene:10: [output] vtk:"},
 		{BASE "[run]\nsteps = 1\n[checkpoint]\nseconds = nan\n", "t.scene:10: [checkpoint] seconds:"},
 		{BASE "[run]\nsteps = 1\n[output]\nvtk = 2\nvtk = 3\n", "duplicate key"},
 		{BASE "[run]\nsteps = 1\n[lattice]\n", "duplicate section"},
 		{BASE "[run]\nsteps = 1\n[output]\nfile = x\n", "t.scene:10: [output] file: unknown key"},
+		{BASE "[run]\nsteps = 1\n[checkpoint]\nfile = " LONGNAME "\n",
+		 "t.scene:10: [checkpoint] file: name longer than 1023 bytes"},
 	};
 	for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
 		struct hct_lbm_scene sc;
