@@ -5,6 +5,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -158,6 +159,20 @@ int hct_lbm_ckpt_write(const char *path, struct hct_lbm *lb, const struct hct_lb
 	return HCT_OK;
 }
 
+/* A stored double for a message: never "nan" or "inf". */
+static const char *show(double x)
+{
+	static _Thread_local char buf[4][32];
+	static _Thread_local int k;
+	char *b = buf[k++ % 4];
+	if (isnan(x))
+		return "not a number";
+	if (isinf(x))
+		return x > 0 ? "+infinity" : "-infinity";
+	snprintf(b, sizeof buf[0], "%.17g", x);
+	return b;
+}
+
 static int read_all(FILE *f, void *buf, size_t n)
 {
 	return fread(buf, 1, n, f) == n ? 0 : -1;
@@ -250,7 +265,20 @@ int hct_lbm_ckpt_read(const char *path, struct hct_lbm *lb, struct hct_lbm_ckpt_
 		if (!what)
 			return hct_error(HCT_EIO, "%s: negative step count", path);
 		return hct_error(HCT_EINVAL, "%s: written with another %s than the scene's "
-				 "(tau %.17g, magic %.17g, g %.17g)", path, what, dv[0], dv[1], dv[2]);
+				 "(tau %s, magic %s, g %s)", path, what, show(dv[0]), show(dv[1]),
+				 show(dv[2]));
+	}
+	/* The bookkeeping the run's guards and stop test rely on: a reference
+	 * mass M_0 = nodes + dmass0 that is finite and positive, a finite
+	 * last flux, and a last sample step -1 or in 0..step. */
+	const double nodes = (double)p->nx * (double)p->ny;
+	if (!isfinite(dv[4]) || !(nodes + dv[4] > 0.0) || !isfinite(dv[5]) ||
+	    !(dv[6] >= -1.0 && dv[6] <= (double)iv[2] && dv[6] == floor(dv[6]))) {
+		free(buf);
+		return hct_error(HCT_EIO, "%s: damaged run bookkeeping: reference mass M_0 - nodes "
+				 "= %s, last sampled flux = %s, last sample step = %s (want M_0 > 0, "
+				 "a finite flux and a step in -1..%lld)", path, show(dv[4]),
+				 show(dv[5]), show(dv[6]), (long long)iv[2]);
 	}
 	memcpy(hct_lbm_state(lb), buf, payload);
 	free(buf);

@@ -34,8 +34,11 @@ struct hct_lbm_ckpt_meta {
 int hct_lbm_ckpt_write(const char *path, struct hct_lbm *lb,
 		       const struct hct_lbm_ckpt_meta *m);
 /* Refuses (HCT_EIO) a file that is short, long, corrupted, of another
- * version or byte order, or (HCT_EINVAL) written for other lattice
- * parameters; the lattice is untouched unless HCT_OK is returned. */
+ * version or byte order, or whose bookkeeping the run cannot use (a
+ * reference mass that is not finite and positive, a flux that is not
+ * finite, a sample step outside -1..step), or (HCT_EINVAL) written for
+ * other lattice parameters; the lattice is untouched unless HCT_OK is
+ * returned. */
 int hct_lbm_ckpt_read(const char *path, struct hct_lbm *lb, struct hct_lbm_ckpt_meta *m);
 
 #endif

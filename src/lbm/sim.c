@@ -22,6 +22,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #ifndef HCT_VERSION
 #define HCT_VERSION "unknown"
@@ -51,6 +52,8 @@ struct hct_lbm_sim {
 	struct hct_lbm_sim_stats stats;
 	double nodes;
 };
+
+static int guard(struct hct_lbm_sim *s, const struct hct_lbm_obs *o);
 
 static int join(char *buf, size_t size, const char *dir, const char *name)
 {
@@ -148,6 +151,14 @@ int hct_lbm_sim_restart(struct hct_lbm_sim *s, const char *path)
 	if (hct_lbm_time(s->lat) > s->sc.run.steps)
 		return hct_error(HCT_EINVAL, "%s: at step %ld, beyond the scene's [run] steps = %ld",
 				 path, hct_lbm_time(s->lat), s->sc.run.steps);
+	/* The restored state must pass the guards the run applies, now, not
+	 * at the first guard step or when the tables are written. */
+	struct hct_lbm_obs o;
+	hct_lbm_observe(s->lat, &o);
+	s->stats.observations++;
+	if ((st = guard(s, &o)))
+		return hct_error_prefix(HCT_EINVAL, "%s: the restored state fails the run's guards: ",
+					path);
 	return HCT_OK;
 }
 
@@ -271,11 +282,11 @@ static int guard(struct hct_lbm_sim *s, const struct hct_lbm_obs *o)
 		st = hct_error(HCT_EUNSTABLE, "step %ld: populations are no longer finite (NaN): "
 			       "the run is unstable (tau = %.6g, Mach = %.4g)%s", o->step,
 			       s->sc.lattice.tau, s->sc.mach, kept);
-	else if (o->umax > s->sc.run.umax_stop)
+	else if (!(o->umax <= s->sc.run.umax_stop))
 		st = hct_error(HCT_EUNSTABLE, "step %ld: runaway velocity max|u| = %.6g > "
 			       "umax_stop = %.6g (expected U_max = %.6g)%s", o->step, o->umax,
 			       s->sc.run.umax_stop, s->sc.umax, kept);
-	else if (fabs(d) > s->sc.run.mass_tol)
+	else if (!(fabs(d) <= s->sc.run.mass_tol))
 		st = hct_error(HCT_EUNSTABLE, "step %ld: mass drift %.6g exceeds mass_tol = %.6g%s",
 			       o->step, d, s->sc.run.mass_tol, kept);
 	return st;
@@ -291,7 +302,33 @@ static int write_ckpt(struct hct_lbm_sim *s)
 	return HCT_OK;
 }
 
-static int write_profile(struct hct_lbm_sim *s, long step)
+static bool stop_requested(const struct hct_lbm_hooks *hooks)
+{
+	return hooks && hooks->stop && *hooks->stop;
+}
+
+/* The stop request honoured at step t of end: the checkpoint (unless
+ * one of this step exists), the message, HCT_EINTR. */
+static int interrupt(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks, long t, long end,
+		     bool saved, const char *during, struct hct_lbm_result *r)
+{
+	int st;
+	r->signal = (int)*hooks->stop;
+	if (s->ckpt && !saved && (st = write_ckpt(s)))
+		return st;
+	if (s->ckpt)
+		return hct_error(HCT_EINTR, "interrupted at step %ld of %ld%s; checkpoint written "
+				 "to %s (continue with --restart %s)", t, end, during, s->ckpt->path,
+				 s->ckpt->path);
+	return hct_error(HCT_EINTR, "interrupted at step %ld of %ld%s; the scene has no "
+			 "[checkpoint] section: state not saved", t, end, during);
+}
+
+/* Rows between two looks at the stop flag while writing the profile. */
+#define PROFILE_BLOCK 65536
+
+static int write_profile(struct hct_lbm_sim *s, long step, const struct hct_lbm_hooks *hooks,
+			 bool *stopped)
 {
 	static const char *const cols[] = {"y", "u_x", "u_exact", "error"};
 	const double W = (double)s->sc.lattice.ny, g = s->sc.lattice.gx, nu = s->sc.nu;
@@ -310,6 +347,10 @@ static int write_profile(struct hct_lbm_sim *s, long step)
 			  "u_exact = start-up solution from rest at this step", step);
 	hct_table_columns(&t, 4, cols);
 	for (long j = 0; j < s->sc.lattice.ny && !st; j++) {
+		if (j % PROFILE_BLOCK == PROFILE_BLOCK - 1 && stop_requested(hooks)) {
+			*stopped = true;
+			break;
+		}
 		double y = (double)j + 0.5;
 		double ue = hct_lbm_startup_u(g, nu, W, y, (double)step,
 						      &s->stats.analytic_terms);
@@ -319,6 +360,8 @@ static int write_profile(struct hct_lbm_sim *s, long step)
 	int fst = hct_table_finish(&t);
 	if (fclose(f) != 0 && !fst)
 		fst = hct_error(HCT_EIO, "%s: write error", path);
+	if (*stopped)
+		unlink(path);   /* no half profile that looks like a whole one */
 	return st ? st : fst;
 }
 
@@ -447,7 +490,7 @@ int hct_lbm_sim_run(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks,
 		t += n;
 
 		double w = hct_clock_now();
-		bool stop = hooks && hooks->stop && *hooks->stop;
+		bool stop = stop_requested(hooks);
 		bool is_sample = ro->sample > 0 && t % ro->sample == 0 && t >= ro->warmup;
 		bool is_vtk = vtk_every > 0 && t % vtk_every == 0;
 		bool is_ck = (ck_every > 0 && t % ck_every == 0) ||
@@ -469,20 +512,13 @@ int hct_lbm_sim_run(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks,
 				goto done;
 			s->stats.vtk_files++;
 		}
-		if ((is_ck || stop) && s->ckpt) {
+		if (is_ck && s->ckpt) {
 			if ((st = write_ckpt(s)))
 				goto done;
 			last_ck = w;
 		}
 		if (stop) {
-			r->signal = (int)*hooks->stop;
-			if (s->ckpt)
-				st = hct_error(HCT_EINTR, "interrupted at step %ld of %ld; checkpoint "
-					       "written to %s (continue with --restart %s)", t, end,
-					       s->ckpt->path, s->ckpt->path);
-			else
-				st = hct_error(HCT_EINTR, "interrupted at step %ld of %ld; the scene "
-					       "has no [checkpoint] section: state not saved", t, end);
+			st = interrupt(s, hooks, t, end, is_ck, "", r);
 			goto done;
 		}
 		if (hooks && hooks->progress && w - last_prog >= hooks->progress_every) {
@@ -505,8 +541,14 @@ int hct_lbm_sim_run(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks,
 		goto done;
 	fill_result(s, r, &o, t0, hct_clock_now() - w0);
 	r->converged = converged;
-	if (s->out && s->out->o.profile && (st = write_profile(s, t)))
+	bool stopped = false;
+	if (s->out && s->out->o.profile && (st = write_profile(s, t, hooks, &stopped)))
 		goto done;
+	if (stopped) {
+		st = interrupt(s, hooks, t, end, s->ckpt && s->ckpt->o.final,
+			       " while writing profile.tsv", r);
+		goto done;
+	}
 	if (s->out && (st = write_summary(s, r)))
 		goto done;
 	return HCT_OK;

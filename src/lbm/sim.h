@@ -60,13 +60,19 @@ struct hct_lbm_result {
  * and relative checkpoint names, and is created when a stage needs it. */
 int hct_lbm_sim_alloc(struct hct_lbm_sim **s, const struct hct_lbm_scene *sc, const char *dir);
 void hct_lbm_sim_free(struct hct_lbm_sim *s);
-/* Continue from a checkpoint written for the same scene. */
+/* Continue from a checkpoint written for the same scene.  Besides the
+ * file's own checks (checkpoint.h), the restored state must pass the
+ * run's guards (finite populations, max |u| <= umax_stop, mass drift <=
+ * mass_tol): HCT_EINVAL naming the file otherwise, and the simulation is
+ * then not to be run. */
 int hct_lbm_sim_restart(struct hct_lbm_sim *s, const char *path);
 
 /* Run to run.steps total (or the steady state).  HCT_OK; HCT_EUNSTABLE
  * when a guard stops the run (message names the step; no checkpoint is
  * written over the last good one); HCT_EINTR when *hooks->stop became
- * nonzero (after writing a checkpoint if the scene has the stage);
+ * nonzero (after writing a checkpoint if the scene has the stage).  The
+ * flag is looked at after every block of steps (about 2^24 node updates,
+ * at least one step) and every 65536 rows of the profile;
  * HCT_EIO for a failed write.  r is filled in every case. */
 int hct_lbm_sim_run(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks,
 		    struct hct_lbm_result *r);

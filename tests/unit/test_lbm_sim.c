@@ -287,7 +287,7 @@ static void test_checkpoint_refused(void **state)
 	(void)state;
 	struct hct_lbm_params p = hct_lbm_params_default();
 	struct hct_lbm *lb, *other;
-	struct hct_lbm_ckpt_meta m = {0.5, 0.25, 40}, m2;
+	struct hct_lbm_ckpt_meta m = {0.5, 0.25, 30}, m2;
 	char path[128], bad[128];
 	p.nx = 7;
 	p.ny = 5;
@@ -364,7 +364,7 @@ static void test_checkpoint_refused(void **state)
 	assert_ok(hct_lbm_alloc(&other, &p));
 	assert_ok(hct_lbm_ckpt_read(path, other, &m2));
 	assert_int_equal(hct_lbm_time(other), 37);
-	assert_true(m2.dmass0 == 0.5 && m2.flux_prev == 0.25 && m2.sample_prev == 40);
+	assert_true(m2.dmass0 == 0.5 && m2.flux_prev == 0.25 && m2.sample_prev == 30);
 	assert_memory_equal(hct_lbm_state(lb), hct_lbm_state(other), bytes);
 	hct_lbm_free(other);
 	hct_lbm_free(lb);
@@ -470,6 +470,111 @@ static void test_steady_stop(void **state)
 	hct_lbm_sim_free(sim);
 }
 
+
+/* A checkpoint with a valid checksum but bookkeeping the run cannot use
+ * (a NaN reference mass or flux, a sample step outside -1..step) or a
+ * state that fails the run's guards is refused on restart, naming the
+ * file, before any step is made. */
+static void test_restart_checked(void **state)
+{
+	(void)state;
+	static const struct hct_lbm_ckpt_meta bad[] = {
+		{NAN, 0.0, -1}, {INFINITY, 0.0, -1}, {-126.0, 0.0, -1}, {0.0, NAN, -1},
+		{0.0, -INFINITY, 20}, {0.0, 0.0, -2}, {0.0, 0.0, 101},
+	};
+	struct hct_lbm_scene sc;
+	struct hct_lbm_sim *sim;
+	char path[128];
+	snprintf(path, sizeof path, "%s/k.ckpt", tmpdir);
+	assert_ok(scene(RS "400\n", &sc));
+	assert_ok(hct_lbm_sim_alloc(&sim, &sc, tmpdir));
+	struct hct_lbm *lb = hct_lbm_sim_lattice(sim);
+	hct_lbm_step(lb, 100);
+	for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+		assert_ok(hct_lbm_ckpt_write(path, lb, &bad[i]));
+		struct hct_lbm_sim *r;
+		assert_ok(hct_lbm_sim_alloc(&r, &sc, tmpdir));
+		if (hct_lbm_sim_restart(r, path) == HCT_OK)
+			fail_msg("bookkeeping %zu accepted", i);
+		if (!strstr(hct_errmsg(), path) || !strstr(hct_errmsg(), "damaged run bookkeeping") ||
+		    strstr(hct_errmsg(), "nan") || strstr(hct_errmsg(), "inf "))
+			fail_msg("bookkeeping %zu: '%s'", i, hct_errmsg());
+		assert_int_equal(hct_lbm_time(hct_lbm_sim_lattice(r)), 0);
+		hct_lbm_sim_free(r);
+	}
+	/* A reference mass off by 1e-3: the restored state drifts beyond
+	 * mass_tol; a NaN population; a velocity above umax_stop. */
+	struct hct_lbm_ckpt_meta m = {1e-3, 0.0, -1};
+	const char *want[] = {"mass drift", "no longer finite", "runaway velocity"};
+	for (int k = 0; k < 3; k++) {
+		if (k == 1)
+			hct_lbm_state(lb)[3 * 126 + 17] = NAN;
+		assert_ok(hct_lbm_ckpt_write(path, lb, &m));
+		struct hct_lbm_scene sk = sc;
+		if (k == 2)
+			sk.run.umax_stop = 1e-5;
+		struct hct_lbm_sim *r;
+		assert_ok(hct_lbm_sim_alloc(&r, &sk, tmpdir));
+		assert_int_equal(hct_lbm_sim_restart(r, path), HCT_EINVAL);
+		if (!strstr(hct_errmsg(), path) || !strstr(hct_errmsg(), "fails the run's guards") ||
+		    !strstr(hct_errmsg(), want[k]))
+			fail_msg("state %d: '%s' lacks '%s'", k, hct_errmsg(), want[k]);
+		hct_lbm_sim_free(r);
+		m.dmass0 = 0.0;
+		if (k == 1)
+			hct_lbm_state(lb)[3 * 126 + 17] = 0.0;
+	}
+	hct_lbm_sim_free(sim);
+}
+
+/* A stop request while the profile of a wide channel is written ends
+ * the run within a block of rows, with a checkpoint, and leaves no half
+ * profile behind. */
+static void test_stop_in_profile(void **state)
+{
+	(void)state;
+	struct hct_lbm_scene sc;
+	struct hct_lbm_sim *sim;
+	struct hct_lbm_result r;
+	volatile sig_atomic_t flag = SIGINT;
+	struct hct_lbm_hooks hooks = {&flag, NULL, NULL, 1.0};
+	char path[160];
+	assert_ok(scene("[lattice]\nW = 200000\nL = 1\ntau = 0.8\n[drive]\ng = 1e-14\n"
+			"[run]\nsteps = 0\n[output]\nseries = no\n[checkpoint]\nfile = p.ckpt\n"
+			"final = no\n", &sc));
+	assert_ok(hct_lbm_sim_alloc(&sim, &sc, tmpdir));
+	assert_int_equal(hct_lbm_sim_run(sim, &hooks, &r), HCT_EINTR);
+	assert_non_null(strstr(hct_errmsg(), "while writing profile.tsv"));
+	assert_non_null(strstr(hct_errmsg(), "p.ckpt"));
+	assert_int_equal(r.signal, SIGINT);
+	assert_int_equal(hct_lbm_sim_stats(sim)->checkpoints, 1);
+	snprintf(path, sizeof path, "%s/profile.tsv", tmpdir);
+	assert_int_not_equal(access(path, F_OK), 0);
+	/* The reference of this wide profile was not computed row by row. */
+	assert_true(hct_lbm_sim_stats(sim)->analytic_terms < 100);
+	hct_lbm_sim_free(sim);
+}
+
+/* A wide channel's run with every sample and the profile: the analytic
+ * reference costs a few terms per sample and per node near the walls
+ * (it was 2.3e5 terms per node and sample). */
+static void test_wide_channel_reference(void **state)
+{
+	(void)state;
+	struct hct_lbm_scene sc;
+	struct hct_lbm_sim *sim;
+	struct hct_lbm_result r;
+	assert_ok(scene("[lattice]\nW = 100000\nL = 1\ntau = 0.8\n[drive]\numax = 0.001\n"
+			"[run]\nsteps = 10\nsample = 1\nunsafe = yes\n[output]\n", &sc));
+	assert_ok(hct_lbm_sim_alloc(&sim, &sc, tmpdir));
+	assert_ok(hct_lbm_sim_run(sim, NULL, &r));
+	const struct hct_lbm_sim_stats *st = hct_lbm_sim_stats(sim);
+	assert_int_equal(st->series_rows, 11);
+	assert_true(st->analytic_terms > 0 && st->analytic_terms < 1000);
+	assert_rel(r.flux_exact, r.obs.flux, 1e-4);
+	hct_lbm_sim_free(sim);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -482,6 +587,9 @@ int main(void)
 		cmocka_unit_test(test_stop_request),
 		cmocka_unit_test(test_unstable),
 		cmocka_unit_test(test_steady_stop),
+		cmocka_unit_test(test_restart_checked),
+		cmocka_unit_test(test_stop_in_profile),
+		cmocka_unit_test(test_wide_channel_reference),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }
