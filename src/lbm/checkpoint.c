@@ -215,8 +215,9 @@ int hct_lbm_ckpt_read(const char *path, struct hct_lbm *lb, struct hct_lbm_ckpt_
 	}
 	if ((uint64_t)sb.st_size != hb + pb) {
 		fclose(f);
-		return hct_error(HCT_EIO, "%s: %lld bytes, the header announces %llu: truncated or "
-				 "damaged", path, (long long)sb.st_size, (unsigned long long)(hb + pb));
+		return hct_error(HCT_EIO, "%s: %lld bytes, the header announces %llu + %llu: "
+				 "truncated or damaged", path, (long long)sb.st_size,
+				 (unsigned long long)hb, (unsigned long long)pb);
 	}
 	if (read_all(f, head + 40, HEAD_BYTES - 40) != 0) {
 		fclose(f);

@@ -60,7 +60,8 @@ static int join(char *buf, size_t size, const char *dir, const char *name)
 	int n = name[0] == '/' ? snprintf(buf, size, "%s", name)
 			       : snprintf(buf, size, "%s/%s", dir, name);
 	if (n < 0 || (size_t)n >= size)
-		return hct_error(HCT_EIO, "%s/%s: path too long", dir, name);
+		return hct_error(HCT_EINVAL, "%.48s.../%.48s...: path longer than %zu bytes "
+				 "(output directory and file name)", dir, name, size - 1);
 	return HCT_OK;
 }
 
@@ -84,7 +85,8 @@ int hct_lbm_sim_alloc(struct hct_lbm_sim **out, const struct hct_lbm_scene *sc, 
 	int st;
 	*out = NULL;
 	if (strlen(dir) >= sizeof s->dir)
-		return hct_error(HCT_EINVAL, "%s: output directory name too long", dir);
+		return hct_error(HCT_EINVAL, "-o %.60s...: output directory name longer than %zu bytes",
+				 dir, sizeof s->dir - 1);
 	if (!(s = calloc(1, sizeof *s)))
 		return hct_error(HCT_ENOMEM, "no memory for the simulation");
 	s->sc = *sc;

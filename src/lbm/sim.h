@@ -57,7 +57,10 @@ struct hct_lbm_result {
 };
 
 /* Contract: sc derived and checked (scene.h); dir holds the output files
- * and relative checkpoint names, and is created when a stage needs it. */
+ * and relative checkpoint names, and is created when a stage needs it.
+ * HCT_EINVAL for a directory name of 1024 bytes or more or a checkpoint
+ * path of 1100 or more, HCT_EIO when the directory cannot be made,
+ * HCT_ENOMEM. */
 int hct_lbm_sim_alloc(struct hct_lbm_sim **s, const struct hct_lbm_scene *sc, const char *dir);
 void hct_lbm_sim_free(struct hct_lbm_sim *s);
 /* Continue from a checkpoint written for the same scene.  Besides the

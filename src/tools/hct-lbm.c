@@ -270,7 +270,7 @@ static int run(int argc, char **argv, const char **sets)
 
 	struct hct_lbm_sim *sim;
 	if ((st = hct_lbm_sim_alloc(&sim, &sc, dir)))
-		return fail(1, "%s", hct_errmsg());
+		return fail(st == HCT_EINVAL ? 2 : 1, "%s", hct_errmsg());
 	if (restart && (st = hct_lbm_sim_restart(sim, restart))) {
 		hct_lbm_sim_free(sim);
 		return fail(st == HCT_ENOMEM ? 1 : 2, "--restart: %s", hct_errmsg());

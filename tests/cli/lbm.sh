@@ -104,6 +104,12 @@ t_ok "no progress when stderr is not a terminal" [ -z "$T_ERR" ]
 scene 16 8 0.8 'umax = 0.004' 30 '[output]'
 t_exit 1 $T -o "$T_TMP/no/such/dir" "$S"
 t_grep "no/such/dir: cannot create the output directory" "$T_ERR"
+# Names too long for the output directory or the checkpoint path: bad
+# usage (exit 2), not a failed run
+long=$(printf '%01030d' 0)
+t_usage $T -o "$T_TMP/$long" "$S"; t_grep "output directory name longer than 1023 bytes" "$T_ERR"
+scene 16 8 0.8 'umax = 0.004' 30 "[checkpoint]\nfile = $(printf '%01000d' 0)"
+t_usage $T -o "$T_TMP/$(printf '%0200d' 0)" "$S"; t_grep "path longer than 1099 bytes" "$T_ERR"
 
 # The example model with outputs: converged TRT Poiseuille
 D=$T_TMP/model
