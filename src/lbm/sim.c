@@ -326,6 +326,10 @@ static int interrupt(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks, l
 			 "[checkpoint] section: state not saved", t, end, during);
 }
 
+/* The wall time of a block of steps between two looks at the clock and
+ * the stop flag. */
+#define BLOCK_SECONDS 0.1
+
 /* Rows between two looks at the stop flag while writing the profile. */
 #define PROFILE_BLOCK 65536
 
@@ -445,11 +449,14 @@ int hct_lbm_sim_run(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks,
 	const long ck_every = s->ckpt ? s->ckpt->o.every : 0;
 	const double ck_seconds = s->ckpt ? s->ckpt->o.seconds : 0.0;
 	const bool watch = (hooks && (hooks->stop || hooks->progress)) || ck_seconds > 0;
-	/* Blocks of about 2^24 node updates (a few tens of ms) when something
-	 * must be looked at on the clock. */
+	/* Blocks of about BLOCK_SECONDS when something must be looked at on
+	 * the clock, sized from the speed of the last block (a fixed 2^24
+	 * node updates took 3 s on a loaded machine), starting from 2^20
+	 * updates and at most doubling, at least one step.  How the steps
+	 * are split does not change the results. */
 	long block = LONG_MAX;
 	if (watch)
-		block = (long)fmax(1.0, 16777216.0 / s->nodes);
+		block = (long)fmax(1.0, 1048576.0 / s->nodes);
 	double w0 = hct_clock_now(), last_prog = w0, last_ck = w0;
 	bool converged = false;
 	struct hct_lbm_obs o;
@@ -486,12 +493,17 @@ int hct_lbm_sim_run(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks,
 			n = m;
 		if (block < n)
 			n = block;
+		double wb = watch ? hct_clock_now() : 0.0;
 		hct_lbm_step(s->lat, n);
 		s->stats.kernel_calls++;
 		s->stats.kernel_steps += n;
 		t += n;
 
 		double w = hct_clock_now();
+		if (watch) {
+			double fit = w > wb ? (double)n * BLOCK_SECONDS / (w - wb) : 2.0 * (double)block;
+			block = (long)fmax(1.0, fmin(fit, 2.0 * (double)block));
+		}
 		bool stop = stop_requested(hooks);
 		bool is_sample = ro->sample > 0 && t % ro->sample == 0 && t >= ro->warmup;
 		bool is_vtk = vtk_every > 0 && t % vtk_every == 0;

@@ -74,8 +74,9 @@ int hct_lbm_sim_restart(struct hct_lbm_sim *s, const char *path);
  * when a guard stops the run (message names the step; no checkpoint is
  * written over the last good one); HCT_EINTR when *hooks->stop became
  * nonzero (after writing a checkpoint if the scene has the stage).  The
- * flag is looked at after every block of steps (about 2^24 node updates,
- * at least one step) and every 65536 rows of the profile;
+ * flag is looked at after every block of steps (about 0.1 s at the speed
+ * measured so far, at least one step) and every 65536 rows of the
+ * profile;
  * HCT_EIO for a failed write.  r is filled in every case. */
 int hct_lbm_sim_run(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks,
 		    struct hct_lbm_result *r);
