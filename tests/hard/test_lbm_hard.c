@@ -1,6 +1,7 @@
 /* test_lbm_hard.c — edge cases of the channel kernel: one-node-wide and
  * one-node-long lattices, extreme relaxation times, a fluid at rest,
- * the reversed drive, and a drive across the channel.
+ * the reversed drive, a drive across the channel, and the analytic
+ * reference at the extremes of width, viscosity and time.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -118,6 +119,37 @@ static void test_symmetries(void **state)
 	hct_lbm_free(c);
 }
 
+/* The start-up reference at the edges of what a scene admits: W from 1
+ * to 2^24, nu from 1e-6 (tau just above 1/2) to 3e5, t from 1 to 2^50
+ * steps.  The node sum is finite, never negative, never above its steady
+ * value, does not decrease in time, and costs a bounded number of terms. */
+static void test_reference_extremes(void **state)
+{
+	(void)state;
+	static const long Ws[] = {1, 2, 7, 1000, 1L << 24};
+	static const double nus[] = {1e-6, 0.1, 3e5};
+	const double g = 1.3e-9;
+	for (size_t i = 0; i < sizeof Ws / sizeof *Ws; i++)
+		for (size_t k = 0; k < sizeof nus / sizeof *nus; k++) {
+			const double w = (double)Ws[i], nu = nus[k];
+			const double steady = g / nu * (w * w * w / 12.0 + w / 24.0);
+			double prev = 0.0;
+			for (double t = 1.0; t <= 1125899906842624.0; t *= 8.0) {
+				long terms = 0;
+				double q = hct_lbm_startup_flux_nodes(g, nu, Ws[i], t, &terms);
+				if (!isfinite(q) || q < prev * (1.0 - 1e-14) || q > steady * (1.0 + 1e-14) ||
+				    terms > 20000)
+					fail_msg("W = %ld, nu = %g, t = %g: Q = %g (previous %g, "
+						 "steady %g), %ld terms", Ws[i], nu, t, q, prev, steady,
+						 terms);
+				double u = hct_lbm_startup_u(g, nu, w, 0.5, t, &terms);
+				if (!isfinite(u) || u < 0.0)
+					fail_msg("W = %ld, nu = %g, t = %g: u(1/2) = %g", Ws[i], nu, t, u);
+				prev = q;
+			}
+		}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -125,6 +157,7 @@ int main(void)
 		cmocka_unit_test(test_extreme_tau),
 		cmocka_unit_test(test_rest),
 		cmocka_unit_test(test_symmetries),
+		cmocka_unit_test(test_reference_extremes),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
