@@ -450,8 +450,8 @@ int hct_lbm_sim_run(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks,
 	const double ck_seconds = s->ckpt ? s->ckpt->o.seconds : 0.0;
 	const bool watch = (hooks && (hooks->stop || hooks->progress)) || ck_seconds > 0;
 	/* Blocks of about BLOCK_SECONDS when something must be looked at on
-	 * the clock, sized from the speed of the last block (a fixed 2^24
-	 * node updates took 3 s on a loaded machine), starting from 2^20
+	 * the clock, sized from the speed of the last block (a fixed number
+	 * of updates lasts seconds on a loaded machine), starting from 2^20
 	 * updates and at most doubling, at least one step.  How the steps
 	 * are split does not change the results. */
 	long block = LONG_MAX;
