@@ -22,6 +22,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #ifndef HCT_VERSION
 #define HCT_VERSION "unknown"
@@ -52,12 +53,15 @@ struct hct_lbm_sim {
 	double nodes;
 };
 
+static int guard(struct hct_lbm_sim *s, const struct hct_lbm_obs *o);
+
 static int join(char *buf, size_t size, const char *dir, const char *name)
 {
 	int n = name[0] == '/' ? snprintf(buf, size, "%s", name)
 			       : snprintf(buf, size, "%s/%s", dir, name);
 	if (n < 0 || (size_t)n >= size)
-		return hct_error(HCT_EIO, "%s/%s: path too long", dir, name);
+		return hct_error(HCT_EINVAL, "%.48s.../%.48s...: path longer than %zu bytes "
+				 "(output directory and file name)", dir, name, size - 1);
 	return HCT_OK;
 }
 
@@ -81,7 +85,8 @@ int hct_lbm_sim_alloc(struct hct_lbm_sim **out, const struct hct_lbm_scene *sc, 
 	int st;
 	*out = NULL;
 	if (strlen(dir) >= sizeof s->dir)
-		return hct_error(HCT_EINVAL, "%s: output directory name too long", dir);
+		return hct_error(HCT_EINVAL, "-o %.60s...: output directory name longer than %zu bytes",
+				 dir, sizeof s->dir - 1);
 	if (!(s = calloc(1, sizeof *s)))
 		return hct_error(HCT_ENOMEM, "no memory for the simulation");
 	s->sc = *sc;
@@ -148,6 +153,14 @@ int hct_lbm_sim_restart(struct hct_lbm_sim *s, const char *path)
 	if (hct_lbm_time(s->lat) > s->sc.run.steps)
 		return hct_error(HCT_EINVAL, "%s: at step %ld, beyond the scene's [run] steps = %ld",
 				 path, hct_lbm_time(s->lat), s->sc.run.steps);
+	/* The restored state must pass the guards the run applies, now, not
+	 * at the first guard step or when the tables are written. */
+	struct hct_lbm_obs o;
+	hct_lbm_observe(s->lat, &o);
+	s->stats.observations++;
+	if ((st = guard(s, &o)))
+		return hct_error_prefix(HCT_EINVAL, "%s: the restored state fails the run's guards: ",
+					path);
 	return HCT_OK;
 }
 
@@ -271,11 +284,11 @@ static int guard(struct hct_lbm_sim *s, const struct hct_lbm_obs *o)
 		st = hct_error(HCT_EUNSTABLE, "step %ld: populations are no longer finite (NaN): "
 			       "the run is unstable (tau = %.6g, Mach = %.4g)%s", o->step,
 			       s->sc.lattice.tau, s->sc.mach, kept);
-	else if (o->umax > s->sc.run.umax_stop)
+	else if (!(o->umax <= s->sc.run.umax_stop))
 		st = hct_error(HCT_EUNSTABLE, "step %ld: runaway velocity max|u| = %.6g > "
 			       "umax_stop = %.6g (expected U_max = %.6g)%s", o->step, o->umax,
 			       s->sc.run.umax_stop, s->sc.umax, kept);
-	else if (fabs(d) > s->sc.run.mass_tol)
+	else if (!(fabs(d) <= s->sc.run.mass_tol))
 		st = hct_error(HCT_EUNSTABLE, "step %ld: mass drift %.6g exceeds mass_tol = %.6g%s",
 			       o->step, d, s->sc.run.mass_tol, kept);
 	return st;
@@ -291,7 +304,37 @@ static int write_ckpt(struct hct_lbm_sim *s)
 	return HCT_OK;
 }
 
-static int write_profile(struct hct_lbm_sim *s, long step)
+static bool stop_requested(const struct hct_lbm_hooks *hooks)
+{
+	return hooks && hooks->stop && *hooks->stop;
+}
+
+/* The stop request honoured at step t of end: the checkpoint (unless
+ * one of this step exists), the message, HCT_EINTR. */
+static int interrupt(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks, long t, long end,
+		     bool saved, const char *during, struct hct_lbm_result *r)
+{
+	int st;
+	r->signal = (int)*hooks->stop;
+	if (s->ckpt && !saved && (st = write_ckpt(s)))
+		return st;
+	if (s->ckpt)
+		return hct_error(HCT_EINTR, "interrupted at step %ld of %ld%s; checkpoint written "
+				 "to %s (continue with --restart %s)", t, end, during, s->ckpt->path,
+				 s->ckpt->path);
+	return hct_error(HCT_EINTR, "interrupted at step %ld of %ld%s; the scene has no "
+			 "[checkpoint] section: state not saved", t, end, during);
+}
+
+/* The wall time of a block of steps between two looks at the clock and
+ * the stop flag. */
+#define BLOCK_SECONDS 0.1
+
+/* Rows between two looks at the stop flag while writing the profile. */
+#define PROFILE_BLOCK 65536
+
+static int write_profile(struct hct_lbm_sim *s, long step, const struct hct_lbm_hooks *hooks,
+			 bool *stopped)
 {
 	static const char *const cols[] = {"y", "u_x", "u_exact", "error"};
 	const double W = (double)s->sc.lattice.ny, g = s->sc.lattice.gx, nu = s->sc.nu;
@@ -310,14 +353,21 @@ static int write_profile(struct hct_lbm_sim *s, long step)
 			  "u_exact = start-up solution from rest at this step", step);
 	hct_table_columns(&t, 4, cols);
 	for (long j = 0; j < s->sc.lattice.ny && !st; j++) {
+		if (j % PROFILE_BLOCK == PROFILE_BLOCK - 1 && stop_requested(hooks)) {
+			*stopped = true;
+			break;
+		}
 		double y = (double)j + 0.5;
-		double ue = hct_lbm_startup_u(g, nu, W, y, (double)step);
+		double ue = hct_lbm_startup_u(g, nu, W, y, (double)step,
+						      &s->stats.analytic_terms);
 		double v[4] = {y, s->out->profile[j], ue, s->out->profile[j] - ue};
 		st = hct_table_row(&t, v);
 	}
 	int fst = hct_table_finish(&t);
 	if (fclose(f) != 0 && !fst)
 		fst = hct_error(HCT_EIO, "%s: write error", path);
+	if (*stopped)
+		unlink(path);   /* no half profile that looks like a whole one */
 	return st ? st : fst;
 }
 
@@ -357,7 +407,9 @@ static int sample(struct hct_lbm_sim *s, const struct hct_lbm_obs *o, bool *conv
 	int st = HCT_OK;
 	if (s->out && s->out->series) {
 		double v[6] = {(double)o->step, o->flux,
-			       hct_lbm_startup_flux_nodes(g, s->sc.nu, s->sc.lattice.ny, (double)o->step), o->mass,
+			       hct_lbm_startup_flux_nodes(g, s->sc.nu, s->sc.lattice.ny, (double)o->step,
+							  &s->stats.analytic_terms),
+			       o->mass,
 			       drift(s, o), o->umax};
 		st = hct_table_row(&s->out->st, v);
 		s->stats.series_rows++;
@@ -371,7 +423,7 @@ static int sample(struct hct_lbm_sim *s, const struct hct_lbm_obs *o, bool *conv
 	return st;
 }
 
-static void fill_result(const struct hct_lbm_sim *s, struct hct_lbm_result *r,
+static void fill_result(struct hct_lbm_sim *s, struct hct_lbm_result *r,
 			const struct hct_lbm_obs *o, long t0, double wall)
 {
 	const double W = (double)s->sc.lattice.ny, g = s->sc.lattice.gx;
@@ -382,7 +434,8 @@ static void fill_result(const struct hct_lbm_sim *s, struct hct_lbm_result *r,
 	r->obs = *o;
 	r->mass_drift = drift(s, o);
 	r->flux0 = hct_lbm_poiseuille_flux(g, s->sc.nu, W);
-	r->flux_exact = hct_lbm_startup_flux_nodes(g, s->sc.nu, s->sc.lattice.ny, (double)r->step);
+	r->flux_exact = hct_lbm_startup_flux_nodes(g, s->sc.nu, s->sc.lattice.ny, (double)r->step,
+						    &s->stats.analytic_terms);
 	if (s->ckpt && s->ckpt->written)
 		snprintf(r->checkpoint, sizeof r->checkpoint, "%s", s->ckpt->path);
 }
@@ -396,11 +449,14 @@ int hct_lbm_sim_run(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks,
 	const long ck_every = s->ckpt ? s->ckpt->o.every : 0;
 	const double ck_seconds = s->ckpt ? s->ckpt->o.seconds : 0.0;
 	const bool watch = (hooks && (hooks->stop || hooks->progress)) || ck_seconds > 0;
-	/* Blocks of about 2^24 node updates (a few tens of ms) when something
-	 * must be looked at on the clock. */
+	/* Blocks of about BLOCK_SECONDS when something must be looked at on
+	 * the clock, sized from the speed of the last block (a fixed number
+	 * of updates lasts seconds on a loaded machine), starting from 2^20
+	 * updates and at most doubling, at least one step.  How the steps
+	 * are split does not change the results. */
 	long block = LONG_MAX;
 	if (watch)
-		block = (long)fmax(1.0, 16777216.0 / s->nodes);
+		block = (long)fmax(1.0, 1048576.0 / s->nodes);
 	double w0 = hct_clock_now(), last_prog = w0, last_ck = w0;
 	bool converged = false;
 	struct hct_lbm_obs o;
@@ -437,13 +493,18 @@ int hct_lbm_sim_run(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks,
 			n = m;
 		if (block < n)
 			n = block;
+		double wb = watch ? hct_clock_now() : 0.0;
 		hct_lbm_step(s->lat, n);
 		s->stats.kernel_calls++;
 		s->stats.kernel_steps += n;
 		t += n;
 
 		double w = hct_clock_now();
-		bool stop = hooks && hooks->stop && *hooks->stop;
+		if (watch) {
+			double fit = w > wb ? (double)n * BLOCK_SECONDS / (w - wb) : 2.0 * (double)block;
+			block = (long)fmax(1.0, fmin(fit, 2.0 * (double)block));
+		}
+		bool stop = stop_requested(hooks);
 		bool is_sample = ro->sample > 0 && t % ro->sample == 0 && t >= ro->warmup;
 		bool is_vtk = vtk_every > 0 && t % vtk_every == 0;
 		bool is_ck = (ck_every > 0 && t % ck_every == 0) ||
@@ -465,20 +526,13 @@ int hct_lbm_sim_run(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks,
 				goto done;
 			s->stats.vtk_files++;
 		}
-		if ((is_ck || stop) && s->ckpt) {
+		if (is_ck && s->ckpt) {
 			if ((st = write_ckpt(s)))
 				goto done;
 			last_ck = w;
 		}
 		if (stop) {
-			r->signal = (int)*hooks->stop;
-			if (s->ckpt)
-				st = hct_error(HCT_EINTR, "interrupted at step %ld of %ld; checkpoint "
-					       "written to %s (continue with --restart %s)", t, end,
-					       s->ckpt->path, s->ckpt->path);
-			else
-				st = hct_error(HCT_EINTR, "interrupted at step %ld of %ld; the scene "
-					       "has no [checkpoint] section: state not saved", t, end);
+			st = interrupt(s, hooks, t, end, is_ck, "", r);
 			goto done;
 		}
 		if (hooks && hooks->progress && w - last_prog >= hooks->progress_every) {
@@ -501,8 +555,14 @@ int hct_lbm_sim_run(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks,
 		goto done;
 	fill_result(s, r, &o, t0, hct_clock_now() - w0);
 	r->converged = converged;
-	if (s->out && s->out->o.profile && (st = write_profile(s, t)))
+	bool stopped = false;
+	if (s->out && s->out->o.profile && (st = write_profile(s, t, hooks, &stopped)))
 		goto done;
+	if (stopped) {
+		st = interrupt(s, hooks, t, end, s->ckpt && s->ckpt->o.final,
+			       " while writing profile.tsv", r);
+		goto done;
+	}
 	if (s->out && (st = write_summary(s, r)))
 		goto done;
 	return HCT_OK;

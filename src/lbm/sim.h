@@ -28,6 +28,7 @@ struct hct_lbm_sim_stats {
 	long kernel_steps;      /* steps they made */
 	long observations;      /* whole-lattice reductions */
 	long series_rows, vtk_files, checkpoints;
+	long analytic_terms;    /* series terms of the analytic reference */
 };
 
 struct hct_lbm_progress {
@@ -56,16 +57,26 @@ struct hct_lbm_result {
 };
 
 /* Contract: sc derived and checked (scene.h); dir holds the output files
- * and relative checkpoint names, and is created when a stage needs it. */
+ * and relative checkpoint names, and is created when a stage needs it.
+ * HCT_EINVAL for a directory name of 1024 bytes or more or a checkpoint
+ * path of 1100 or more, HCT_EIO when the directory cannot be made,
+ * HCT_ENOMEM. */
 int hct_lbm_sim_alloc(struct hct_lbm_sim **s, const struct hct_lbm_scene *sc, const char *dir);
 void hct_lbm_sim_free(struct hct_lbm_sim *s);
-/* Continue from a checkpoint written for the same scene. */
+/* Continue from a checkpoint written for the same scene.  Besides the
+ * file's own checks (checkpoint.h), the restored state must pass the
+ * run's guards (finite populations, max |u| <= umax_stop, mass drift <=
+ * mass_tol): HCT_EINVAL naming the file otherwise, and the simulation is
+ * then not to be run. */
 int hct_lbm_sim_restart(struct hct_lbm_sim *s, const char *path);
 
 /* Run to run.steps total (or the steady state).  HCT_OK; HCT_EUNSTABLE
  * when a guard stops the run (message names the step; no checkpoint is
  * written over the last good one); HCT_EINTR when *hooks->stop became
- * nonzero (after writing a checkpoint if the scene has the stage);
+ * nonzero (after writing a checkpoint if the scene has the stage).  The
+ * flag is looked at after every block of steps (about 0.1 s at the speed
+ * measured so far, at least one step) and every 65536 rows of the
+ * profile;
  * HCT_EIO for a failed write.  r is filled in every case. */
 int hct_lbm_sim_run(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks,
 		    struct hct_lbm_result *r);
