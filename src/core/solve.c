@@ -30,6 +30,19 @@ static double adapt_value(double x, void *p)
 	return fx;
 }
 
+/* The ends of a bracket: finite values of opposite signs.  A value that is
+ * not finite is named, never printed as nan. */
+static int check_ends(double lo, double hi, double flo, double fhi)
+{
+	if (!isfinite(flo) || !isfinite(fhi))
+		return hct_error(HCT_EDOMAIN, "the function is %s at %.10g",
+				 hct_nonfinite_name(isfinite(flo) ? fhi : flo), isfinite(flo) ? hi : lo);
+	if ((flo > 0) == (fhi > 0))
+		return hct_error(HCT_EDOMAIN, "no sign change on [%.10g, %.10g] (f = %g, %g)",
+				 lo, hi, flo, fhi);
+	return HCT_OK;
+}
+
 int hct_root_brent(const struct hct_fn *fn, double lo, double hi, double xtol_abs,
 		   double xtol_rel, int maxiter, double *root, int *neval)
 {
@@ -45,9 +58,8 @@ int hct_root_brent(const struct hct_fn *fn, double lo, double hi, double xtol_ab
 		*root = flo == 0.0 ? lo : hi;
 		return HCT_OK;
 	}
-	if ((flo > 0) == (fhi > 0))
-		return hct_error(HCT_EDOMAIN, "no sign change on [%.10g, %.10g] (f = %g, %g)",
-				 lo, hi, flo, fhi);
+	if ((st = check_ends(lo, hi, flo, fhi)))
+		return st;
 	gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
 	if (!s)
 		return hct_error(HCT_ENOMEM, "no memory for a root solver");
@@ -87,9 +99,8 @@ int hct_root_newton(const struct hct_fn *fn, double lo, double hi, double flo, d
 			*neval = 0;
 		return HCT_OK;
 	}
-	if ((flo > 0) == (fhi > 0))
-		return hct_error(HCT_EDOMAIN, "no sign change on [%.10g, %.10g] (f = %g, %g)",
-				 lo, hi, flo, fhi);
+	if ((st = check_ends(lo, hi, flo, fhi)))
+		return st;
 	/* f(xl) < 0 < f(xh) */
 	xl = flo < 0 ? lo : hi;
 	xh = flo < 0 ? hi : lo;

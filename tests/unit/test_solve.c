@@ -41,6 +41,16 @@ static int failing(double x, void *p, double *fx, double *dfx)
 	return HCT_OK;
 }
 
+/* sqrt(x) - 1: not a number below 0. */
+static int sqrt_minus_one(double x, void *p, double *fx, double *dfx)
+{
+	(void)p;
+	*fx = sqrt(x) - 1;
+	if (dfx)
+		*dfx = 0.5 / sqrt(x);
+	return HCT_OK;
+}
+
 static double gauss(double x, void *p)
 {
 	(void)p;
@@ -62,6 +72,13 @@ static void test_root(void **state)
 	struct hct_fn bad = {failing, NULL};
 	assert_int_equal(hct_root_brent(&bad, -1, 2, 0, 1e-12, 100, &x, &n), HCT_EDOMAIN);
 	assert_non_null(strstr(hct_errmsg(), "too large"));
+	/* An end where the function is not a number is named, not printed. */
+	struct hct_fn nanf = {sqrt_minus_one, NULL};
+	assert_int_equal(hct_root_brent(&nanf, -2.385, 4, 0, 1e-12, 100, &x, &n), HCT_EDOMAIN);
+	assert_string_equal(hct_errmsg(), "the function is not a number at -2.385");
+	assert_int_equal(hct_root_newton(&nanf, 4, -2.385, 1, NAN, 1, 1e-12, 100, &x, &n),
+			 HCT_EDOMAIN);
+	assert_string_equal(hct_errmsg(), "the function is not a number at -2.385");
 }
 
 /* atan: Newton diverges from far away; the bracket must hold it. */
