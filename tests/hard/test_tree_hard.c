@@ -1,4 +1,4 @@
-/* test_tree.c (hard cases) — the symmetric tree where it is easy to get
+/* test_tree_hard.c — the symmetric tree where it is easy to get
  * wrong: 4a - b - 1 of either sign and within 1e-15 of 0 (the textbook
  * geometric sum cancels), 60 levels (weights spanning 2^49), b = 0, a
  * tree deeper than the law admits (the error must name the level), and
