@@ -56,7 +56,14 @@ MANPAGES  := $(sort $(wildcard man/*.[157]))
 LIBHCT    := $(BUILD)/libhct.a
 FRONT     := $(BUILD)/libhct-front.a
 
-.PHONY: all check unit cli lint-man bench demo install uninstall clean deps sanitize
+.PHONY: all check unit cli lint-man bench demo install uninstall clean deps sanitize \
+        memcheck
+
+# The objects of the tools, tests and benchmarks are reached only through
+# the pattern rules that link them: without this make would delete them
+# after the first build, and rebuild them all the next time.
+.SECONDARY: $(TOOL_SRC:%.c=$(BUILD)/obj/%.o) $(TEST_SRC:%.c=$(BUILD)/obj/%.o) \
+            $(BENCH_SRC:%.c=$(BUILD)/obj/%.o)
 
 all: $(TOOLS)
 
