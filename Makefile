@@ -5,9 +5,19 @@
 #   $(BUILD)/bin/hct-*     one tool per src/tools/hct-*.c; other files in
 #                          src/tools/ are front-end code shared by the tools
 #   $(BUILD)/tests/        cmocka unit and hard-case tests (tests/unit, tests/hard)
+#                          and the slow ones (tests/slow)
 # Shell tests in tests/cli/*.sh drive the built tools; tests/bench/*.sh and
 # tests/demo/*.sh are the benchmark and demo jobs.  New modules need no edit
 # here: drop the file into its folder.
+#
+# Tests:
+#   make check             the fast suite (unit, hard, cli, man-page lint):
+#                          seconds, for every change
+#   make check-slow        the tests too slow for that (tests/slow: large
+#                          meshes); CI runs both
+#   make unit | cli | lint-man   one part of make check
+#   make sanitize          unit, cli and check-slow under ASan and UBSan
+#   make memcheck          the fast cmocka tests under valgrind
 
 VERSION    = 0.1.0
 PREFIX    ?= /usr/local
@@ -45,25 +55,28 @@ LIB_SRC   := $(sort $(wildcard src/core/*.c src/rheo/*.c src/net/*.c src/lbm/*.c
 TOOL_SRC  := $(sort $(wildcard src/tools/hct-*.c))
 FRONT_SRC := $(sort $(filter-out $(TOOL_SRC),$(wildcard src/tools/*.c)))
 TEST_SRC  := $(sort $(wildcard tests/unit/test_*.c tests/hard/test_*.c))
+SLOW_SRC  := $(sort $(wildcard tests/slow/test_*.c))
+CLI_SRC   := $(sort $(filter-out %/lib.sh %/run.sh,$(wildcard tests/cli/*.sh)))
 BENCH_SRC := $(sort $(wildcard tests/bench/*.c))
 
 LIB_OBJ   := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 FRONT_OBJ := $(FRONT_SRC:%.c=$(BUILD)/obj/%.o)
 TOOLS     := $(TOOL_SRC:src/tools/%.c=$(BUILD)/bin/%)
 TESTS     := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+SLOW      := $(SLOW_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCHES   := $(BENCH_SRC:tests/bench/%.c=$(BUILD)/bench/%)
 MANPAGES  := $(sort $(wildcard man/*.[157]))
 LIBHCT    := $(BUILD)/libhct.a
 FRONT     := $(BUILD)/libhct-front.a
 
-.PHONY: all check unit cli lint-man bench demo install uninstall clean deps sanitize \
-        memcheck
+.PHONY: all check check-slow unit cli lint-man bench demo install uninstall clean deps \
+        sanitize memcheck
 
 # The objects of the tools, tests and benchmarks are reached only through
 # the pattern rules that link them: without this make would delete them
 # after the first build, and rebuild them all the next time.
 .SECONDARY: $(TOOL_SRC:%.c=$(BUILD)/obj/%.o) $(TEST_SRC:%.c=$(BUILD)/obj/%.o) \
-            $(BENCH_SRC:%.c=$(BUILD)/obj/%.o)
+            $(SLOW_SRC:%.c=$(BUILD)/obj/%.o) $(BENCH_SRC:%.c=$(BUILD)/obj/%.o)
 
 all: $(TOOLS)
 
@@ -92,15 +105,31 @@ $(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(FRONT) $(LIBHCT)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(FRONT) $(LIBHCT) $(LIBS)
 
 # ---- tests ---------------------------------------------------------------
+# The names of the cmocka tests are unique across the suites, so that
+# MEMCHECK_SKIP names one program.
+TEST_DUPS := $(foreach n,$(sort $(notdir $(TESTS) $(SLOW))),\
+               $(if $(word 2,$(filter %/$(n),$(TESTS) $(SLOW))),$(n)))
+ifneq ($(strip $(TEST_DUPS)),)
+$(error cmocka tests of the same name in two folders: $(strip $(TEST_DUPS)))
+endif
+# run-tests LIST,SUITE: every program of LIST, then fail if one failed
+define run-tests
+@fail=0; for t in $(1); do echo "== $$t"; $$t || fail=1; done; \
+test $$fail = 0 || { echo "$(2) tests FAILED"; exit 1; }
+endef
+
 check: unit cli lint-man
 
 unit: $(TESTS)
-	@fail=0; for t in $(TESTS); do \
-	  echo "== $$t"; $$t || fail=1; done; \
-	test $$fail = 0 || { echo "unit tests FAILED"; exit 1; }
+	$(call run-tests,$(TESTS),unit)
+
+check-slow: $(SLOW)
+	$(call run-tests,$(SLOW),slow)
 
 cli: $(TOOLS)
-	@HCT_BIN=$(abspath $(BUILD)/bin) sh tests/cli/run.sh tests/cli/*.sh
+	@HCT_BIN=$(abspath $(BUILD)/bin) sh tests/cli/run.sh $(CLI_SRC)
+
+-include $(SLOW_SRC:%.c=$(BUILD)/obj/%.d)
 
 lint-man:
 	@fail=0; for m in $(MANPAGES); do \
@@ -109,11 +138,12 @@ lint-man:
 	test $$fail = 0 && echo "man pages: $(words $(MANPAGES)) lint clean" || \
 	  { echo "man pages: lint FAILED"; exit 1; }
 
-# The same suite under AddressSanitizer and UBSan, in its own build tree.
+# The cmocka and shell tests, the slow ones too, under AddressSanitizer
+# and UBSan, in their own build tree.
 sanitize:
 	$(MAKE) BUILD=build-san \
 	  CFLAGS='-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer' \
-	  LDFLAGS='-fsanitize=address,undefined' unit cli
+	  LDFLAGS='-fsanitize=address,undefined' unit cli check-slow
 
 # Benchmarks: tests/bench/*.sh, with the tools in HCT_BIN and the bench
 # programs built from tests/bench/*.c in HCT_BENCH.
@@ -139,10 +169,11 @@ uninstall:
 	  rm -f $(DESTDIR)$(MANDIR)/man$$s/$$(basename $$m); done
 
 # Reads of uninitialised memory, which the sanitizers do not see, under
-# valgrind's memcheck: every unit and hard test but the slow ones (a
-# product with uninitialised garbage times 0 broke a CG solve once, and
-# only on some machines).
-MEMCHECK_SKIP = test_network
+# valgrind's memcheck: every unit and hard test but those named in
+# MEMCHECK_SKIP; not tests/slow, whose meshes would take valgrind many
+# minutes (a product with uninitialised garbage times 0 broke a CG solve
+# once, and only on some machines).
+MEMCHECK_SKIP =
 memcheck: $(TESTS)
 	@n=0; for t in $(TESTS); do \
 	  case " $(MEMCHECK_SKIP) " in *" $${t##*/} "*) continue;; esac; \

@@ -1,9 +1,13 @@
 /* test_network.c — the general-network solver against independent
  * routes: the symmetric tree's closed form (tree library), conservation
- * of blood and red cells at every node of a heterogeneous mesh, flow
- * reversal in a loop, successive bifurcations at a node of five segments,
- * the delivery's derivative against central differences and the
- * stationarity of the optimum, validation messages, and the readers. */
+ * of blood and red cells at every node of a heterogeneous mesh (1e3
+ * segments), flow reversal in a loop, successive bifurcations at a node
+ * of five segments, the delivery's derivative against central
+ * differences and the stationarity of the optimum, failures inside the
+ * threaded parts, validation messages, and the readers.  The larger
+ * meshes (conservation on 3e3 segments, the pseudo-transient continuation,
+ * the local relaxation against none, the threaded sweep to the bit) are
+ * in tests/slow/test_network_slow.c, run by make check-slow. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -23,6 +27,7 @@
 #include "rheo/pries.h"
 #include "../testutil.h"
 #include "../nettest.h"
+#include "../netmesh.h"
 
 static struct hct_pries_params pp;
 
@@ -87,100 +92,11 @@ static void test_tree_closed_form(void **state)
 	}
 }
 
+/* Conservation on two 1e3-segment honeycombs (the slow suite has the 3e3
+ * ones): seeds 7 and 3, on which every method converges at this size. */
 static void test_mesh_conservation(void **state)
 {
-	struct hct_netgen_mesh g = hct_netgen_mesh_default();
-	struct hct_network net;
-	struct hct_netsolver *sv;
-	struct hct_netsol s;
-	g.segments = 3000;
-	/* Seeds 4, 5, 6: test_mesh_ptc. */
-	const enum hct_phasesep kind[2] = {HCT_PHASESEP_NONE, HCT_PHASESEP_PRIES2005};
-	const unsigned long long seed[2] = {7, 1};
-	for (int ps = 0; ps < 2; ps++) {
-		struct hct_netsolve_opts o = opts(kind[ps]);
-		g.seed = seed[ps];
-		/* The pressures are absolute: a segment with a tiny pressure drop
-		 * has its flow only to eps p/dp relative, which floors the residual
-		 * of its nodes near 1e-11 here: solve to 1e-11 and require 1e-11
-		 * (1e-12 holds on the rat mesentery, test_network_rat.c). */
-		o.tol = 1e-11;
-		assert_ok(hct_netgen_mesh(&g, &net));
-		assert_ok(hct_network_check(&net, true));
-		assert_ok(hct_netsolver_alloc(&net, &o, &sv));
-		assert_ok(hct_netsolver_solve(sv, NAN, &s));
-		check_conservation(&net, &s, 0, 1e-11);
-		assert_true(s.err_blood <= 1e-11 && s.err_rbc <= 1e-11);
-		assert_rel(s.q_in, s.q_out, 1e-12);
-		assert_rel(s.rbc_in, s.rbc_out, 1e-12);
-		assert_true(s.nreversed > 0);  /* the mesh has flow both ways */
-		/* The fixed point (without phase separation) and the
-		 * pseudo-transient continuation (with) solve the same equations:
-		 * without phase separation the solution is unique and they agree;
-		 * with it this mesh has several steady states (the automatic
-		 * method and the continuation reach two that differ by 6e-4 of
-		 * the inflow in a flow), and each is a solution for the other. */
-		struct hct_netsolve_opts of = o;
-		struct hct_netsolver *sf;
-		struct hct_netsol f;
-		of.method = ps ? HCT_NETSOLVE_PTC : HCT_NETSOLVE_FIXEDPOINT;
-		assert_ok(hct_netsolver_alloc(&net, &of, &sf));
-		assert_ok(hct_netsolver_solve(sf, NAN, &f));
-		check_conservation(&net, &f, 0, 1e-11);
-		if (!ps)
-			for (size_t k = 0; k < net.nseg; k++) {
-				assert_close(f.q[k], s.q[k], 1e-9 * s.q_in);
-				assert_close(f.hd[k], s.hd[k], 1e-9);
-			}
-		same_equations(&net, o, &f, 1e-9);
-		same_equations(&net, of, &s, 1e-9);
-		hct_netsolver_free(sf);
-		hct_netsolver_free(sv);
-		hct_network_free(&net);
-	}
-}
-
-/* Honeycombs on which Newton (line search), the Anderson fixed point and
- * the continuation in the phase separation all failed before the
- * pseudo-transient continuation existed: it reaches a steady state (a
- * solution for the automatic method too), and GMRES with the block
- * preconditioner takes the same steps as KLU. */
-static void test_mesh_ptc(void **state)
-{
-	struct hct_netgen_mesh g = hct_netgen_mesh_default();
-	g.segments = 3000;
-	for (unsigned long long seed = 4; seed <= 6; seed++) {
-		struct hct_network net;
-		struct hct_netsolver *sv, *sa;
-		struct hct_netsol s, a;
-		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
-		o.tol = 1e-10;  /* seed 4 floors at 1.03e-11 (test_mesh_conservation) */
-		o.method = HCT_NETSOLVE_PTC;
-		o.linsol = seed == 4 ? HCT_NETSOLVE_GMRES : HCT_NETSOLVE_KLU;
-		g.seed = seed;
-		assert_ok(hct_netgen_mesh(&g, &net));
-		assert_ok(hct_network_check(&net, true));
-		assert_ok(hct_netsolver_alloc(&net, &o, &sv));
-		assert_string_equal(hct_netsolver_linear_solver(sv), seed == 4 ? "gmres" : "klu");
-		assert_ok(hct_netsolver_solve(sv, NAN, &s));
-		assert_true(s.used_ptc && s.ptc_iters > 0 && s.newton_iters == 0 && !s.used_fp);
-		assert_true(seed != 4 || s.lin_iters > 0);
-		/* the hematocrit rows' tolerance is absolute: red cells at a node
-		 * of H ~ 0.01 balance to 1e-10 / 0.01 relative */
-		check_conservation(&net, &s, 0, 1e-9);
-		assert_rel(s.rbc_in, s.rbc_out, 1e-10);
-		for (size_t k = 0; k < net.nseg; k++)
-			assert_true(s.hd[k] >= 0 && s.hd[k] < 1);
-		o.method = HCT_NETSOLVE_AUTO;
-		o.linsol = HCT_NETSOLVE_KLU;
-		assert_ok(hct_netsolver_alloc(&net, &o, &sa));
-		assert_ok(hct_netsolver_solve(sa, NAN, &a));
-		check_conservation(&net, &a, 0, 1e-9);
-		same_equations(&net, o, &s, 1e-8);
-		hct_netsolver_free(sa);
-		hct_netsolver_free(sv);
-		hct_network_free(&net);
-	}
+	mesh_conservation(1000, (const unsigned long long[2]){7, 3}, opts);
 }
 
 /* A checked honeycomb of about `segments` segments, D dmin-30 um. */
@@ -193,87 +109,6 @@ static void honeycomb(size_t segments, double dmin, unsigned long long seed,
 	g.seed = seed;
 	assert_ok(hct_netgen_mesh(&g, net));
 	assert_ok(hct_network_check(net, true));
-}
-
-/* A honeycomb (3e3 segments, D 6-30 um, seed 6) on which the fixed point
- * stalls at one spot: without the local relaxation it takes 196
- * iterations, with it 30 (one relaxation, then the spot eliminated from
- * the map: 113 pseudo-transient steps in all, measured).  Both reach a
- * steady state; the test fails if the relaxation is not tried, does not
- * converge, or does not shorten the fixed point by half. */
-static void test_mesh_relaxation(void **state)
-{
-	struct hct_network net;
-	honeycomb(3000, 6, 6, &net);
-	long iters[2];
-	for (int on = 0; on < 2; on++) {
-		struct hct_netsolver *sv;
-		struct hct_netsol s;
-		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
-		o.tol = 1e-10;
-		o.method = HCT_NETSOLVE_FIXEDPOINT;
-		o.relax_radius = on ? 4 : 0;
-		assert_ok(hct_netsolver_alloc(&net, &o, &sv));
-		assert_ok(hct_netsolver_solve(sv, NAN, &s));
-		check_conservation(&net, &s, 0, 1e-9);
-		assert_rel(s.rbc_in, s.rbc_out, 1e-10);
-		for (size_t k = 0; k < net.nseg; k++)
-			assert_true(s.hd[k] >= 0 && s.hd[k] < 1);
-		if (on) {
-			assert_true(s.relax_solves >= 1 && s.relax_converged >= 1 &&
-				    s.relax_steps >= s.relax_solves);
-			/* a fixed point of the map with the region eliminated is
-			 * a solution of the whole system: Newton from it stops */
-			same_equations(&net, o, &s, 1e-8);
-		} else
-			assert_true(s.relax_solves == 0 && s.relax_steps == 0);
-		iters[on] = s.fp_iters;
-		hct_netsolver_free(sv);
-	}
-	assert_true(2 * iters[1] < iters[0]);
-	hct_network_free(&net);
-}
-
-/* The sweep of the node rules and the relaxed parts on two and three
- * threads, level by level, against one thread in pressure order: the
- * same solution to the bit, the same iterations, on a 1e4-segment
- * honeycomb (6.7e3 nodes, above the size where the sweep goes parallel)
- * whose flows reverse on the way (the levels are rebuilt) and whose
- * fixed point relaxes a region.  The test fails if a level held two
- * nodes that depend on each other, if two parts shared a workspace, or
- * if the parallel sweep was not used. */
-static void test_sweep_threads(void **state)
-{
-	struct hct_network net;
-	honeycomb(10000, 10, 2, &net);
-	struct hct_netsolver *sv[3];
-	struct hct_netsol s[3];
-	for (int t = 0; t < 3; t++) {
-		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
-		o.tol = 1e-10;
-		o.method = HCT_NETSOLVE_FIXEDPOINT;
-		o.threads = t + 1;
-		assert_ok(hct_netsolver_alloc(&net, &o, &sv[t]));
-		assert_ok(hct_netsolver_solve(sv[t], NAN, &s[t]));
-		assert_int_equal(s[t].threads, t + 1);
-	}
-	assert_true(s[0].sweeps > 10 && s[0].par_sweeps == 0);
-	assert_true(s[0].relax_solves >= 1);
-	assert_true(s[0].nreversed > 0);
-	for (int t = 1; t < 3; t++) {
-		assert_int_equal(s[t].par_sweeps, s[t].sweeps);
-		assert_int_equal(s[0].sweeps, s[t].sweeps);
-		assert_int_equal(s[0].fp_iters, s[t].fp_iters);
-		assert_int_equal(s[0].newton_iters, s[t].newton_iters);
-		assert_int_equal(s[0].relax_steps, s[t].relax_steps);
-		assert_memory_equal(s[0].p, s[t].p, net.nnode * sizeof *s[0].p);
-		assert_memory_equal(s[0].q, s[t].q, net.nseg * sizeof *s[0].q);
-		assert_memory_equal(s[0].hd, s[t].hd, net.nseg * sizeof *s[0].hd);
-	}
-	check_conservation(&net, &s[1], 0, 1e-9);
-	for (int t = 0; t < 3; t++)
-		hct_netsolver_free(sv[t]);
-	hct_network_free(&net);
 }
 
 /* A law that refuses H_d above a bound: eta_app = 1 + 2 H_d below it. */
@@ -742,9 +577,6 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_tree_closed_form),
 		cmocka_unit_test(test_mesh_conservation),
-		cmocka_unit_test(test_mesh_ptc),
-		cmocka_unit_test(test_mesh_relaxation),
-		cmocka_unit_test(test_sweep_threads),
 		cmocka_unit_test(test_threads_failure),
 		cmocka_unit_test(test_block_preconditioner_exact),
 		cmocka_unit_test(test_flow_reversal),
