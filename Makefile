@@ -16,6 +16,12 @@
 #   make check-slow        the tests too slow for that (tests/slow: large
 #                          meshes); CI runs both
 #   make unit | cli | lint-man   one part of make check
+#   make check T=test_pries      one test alone, by name: a cmocka program
+#                          (fast or slow) or a shell test (T=pries runs
+#                          tests/cli/pries.sh); T may list several
+#   make unit T=test_tree_hard, make check-slow T=..., make cli T=pries
+#                          the same within one suite (memcheck and sanitize
+#                          take T too)
 #   make sanitize          unit, cli and check-slow under ASan and UBSan
 #   make memcheck          the fast cmocka tests under valgrind
 
@@ -106,28 +112,44 @@ $(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(FRONT) $(LIBHCT)
 
 # ---- tests ---------------------------------------------------------------
 # The names of the cmocka tests are unique across the suites, so that
-# MEMCHECK_SKIP names one program.
+# MEMCHECK_SKIP and T (see the header) name one program.
 TEST_DUPS := $(foreach n,$(sort $(notdir $(TESTS) $(SLOW))),\
                $(if $(word 2,$(filter %/$(n),$(TESTS) $(SLOW))),$(n)))
 ifneq ($(strip $(TEST_DUPS)),)
 $(error cmocka tests of the same name in two folders: $(strip $(TEST_DUPS)))
 endif
+pick = $(if $(T),$(filter $(addprefix %/,$(T) $(addsuffix .sh,$(T))),$(1)),$(1))
+UNIT_RUN := $(call pick,$(TESTS))
+SLOW_RUN := $(call pick,$(SLOW))
+CLI_RUN  := $(call pick,$(CLI_SRC))
+
 # run-tests LIST,SUITE: every program of LIST, then fail if one failed
 define run-tests
 @fail=0; for t in $(1); do echo "== $$t"; $$t || fail=1; done; \
 test $$fail = 0 || { echo "$(2) tests FAILED"; exit 1; }
 endef
+# nothing-named SUITE: a T that names no test of the suite is an error
+nothing-named = @echo "$(1): no test named '$(T)'"; exit 2
 
+ifeq ($(T),)
 check: unit cli lint-man
+else
+# one test or a few, from whichever suite has them
+check: $(UNIT_RUN) $(SLOW_RUN) $(if $(CLI_RUN),$(TOOLS))
+	$(if $(UNIT_RUN)$(SLOW_RUN)$(CLI_RUN),,$(call nothing-named,check))
+	$(if $(UNIT_RUN)$(SLOW_RUN),$(call run-tests,$(UNIT_RUN) $(SLOW_RUN),cmocka))
+	$(if $(CLI_RUN),@HCT_BIN=$(abspath $(BUILD)/bin) sh tests/cli/run.sh $(CLI_RUN))
+endif
 
-unit: $(TESTS)
-	$(call run-tests,$(TESTS),unit)
+unit: $(UNIT_RUN)
+	$(if $(UNIT_RUN),$(call run-tests,$(UNIT_RUN),unit),$(call nothing-named,unit))
 
-check-slow: $(SLOW)
-	$(call run-tests,$(SLOW),slow)
+check-slow: $(SLOW_RUN)
+	$(if $(SLOW_RUN),$(call run-tests,$(SLOW_RUN),slow),$(call nothing-named,check-slow))
 
 cli: $(TOOLS)
-	@HCT_BIN=$(abspath $(BUILD)/bin) sh tests/cli/run.sh $(CLI_SRC)
+	$(if $(CLI_RUN),,$(call nothing-named,cli))
+	@HCT_BIN=$(abspath $(BUILD)/bin) sh tests/cli/run.sh $(CLI_RUN)
 
 -include $(SLOW_SRC:%.c=$(BUILD)/obj/%.d)
 
@@ -143,7 +165,7 @@ lint-man:
 sanitize:
 	$(MAKE) BUILD=build-san \
 	  CFLAGS='-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer' \
-	  LDFLAGS='-fsanitize=address,undefined' unit cli check-slow
+	  LDFLAGS='-fsanitize=address,undefined' $(if $(T),check,unit cli check-slow)
 
 # Benchmarks: tests/bench/*.sh, with the tools in HCT_BIN and the bench
 # programs built from tests/bench/*.c in HCT_BENCH.
@@ -174,8 +196,8 @@ uninstall:
 # minutes (a product with uninitialised garbage times 0 broke a CG solve
 # once, and only on some machines).
 MEMCHECK_SKIP =
-memcheck: $(TESTS)
-	@n=0; for t in $(TESTS); do \
+memcheck: $(UNIT_RUN)
+	@n=0; for t in $(UNIT_RUN); do \
 	  case " $(MEMCHECK_SKIP) " in *" $${t##*/} "*) continue;; esac; \
 	  valgrind -q --error-exitcode=9 $$t >/dev/null 2>$(BUILD)/memcheck.log || \
 	    { cat $(BUILD)/memcheck.log; echo "memcheck FAILED: $$t"; exit 1; }; \
