@@ -5,8 +5,8 @@
  * and is one Newton accepts at once; and a diverged iterate (flows that
  * overflow) is an instability to the rules, which the relaxation and
  * Newton answer with their best iterate, not an error of the input.
- * test_network.c has the larger meshes and the comparison with the
- * relaxation off. */
+ * tests/slow/test_network_slow.c has the larger meshes and the
+ * comparison with the relaxation off. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
