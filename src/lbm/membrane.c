@@ -1,0 +1,382 @@
+/* membrane.c — energies and exact forces of the 2D membrane contour, and
+ * its rest shape (see membrane.h for the model and the units).
+ *
+ * Forces.  Every energy is a function of the edge vectors e_i (bending,
+ * stretching) or of the node positions through the shoelace area.  With
+ * g_i = dE/de_i, node i+1 receives -g_i and node i receives +g_i, so the
+ * edge terms cancel in the sum of the forces exactly.  For the polar angle
+ * phi(e) of an edge, dphi/de = perp(e)/|e|^2 with perp(e) = (-e_y, e_x);
+ * theta_i = phi(e_i) - phi(e_{i-1}) (taken in (-pi, pi]), so
+ *   d theta_i / d e_i = perp(e_i)/l_i^2,  d theta_{i+1} / d e_i = -perp(e_i)/l_i^2,
+ *   d s_i / d e_i = d s_{i+1} / d e_i = e_i / (2 l_i),  d l_i / d e_i = e_i / l_i,
+ * and with E_b = (kappa/2) sum theta^2/s:
+ *   g_i = kappa (theta_i/s_i - theta_{i+1}/s_{i+1}) perp(e_i)/l_i^2
+ *       - (kappa/4) (theta_i^2/s_i^2 + theta_{i+1}^2/s_{i+1}^2) e_i/l_i
+ *       + ks (l_i - l0)/l0 e_i/l_i.
+ * The area term: dA/dx_i = (y_{i+1} - y_{i-1})/2, dA/dy_i = (x_{i-1} - x_{i+1})/2,
+ * times ka (A - A0)/A0.
+ *
+ * Shape.  For an ellipse (cos t, r sin t) the equilateral inscribed M-gon
+ * is found by marching chords of length c from t = 0 and bisecting on c
+ * until the M-th chord closes the contour at t = 2 pi; then r is bisected
+ * until the polygon's reduced area is the one asked, and the polygon is
+ * scaled to the area pi R^2.  The reduced area grows with r (r = 1 is the
+ * regular polygon), which makes both bisections safe.
+ */
+#include "lbm/membrane.h"
+#include "core/status.h"
+
+#include <math.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+struct hct_membrane_params hct_membrane_params_default(void)
+{
+	struct hct_membrane_params p = {.kappa = 0.01, .ks = 0.05, .ka = 0.05};
+	return p;
+}
+
+/* Contract: HCT_OK, or HCT_EDOMAIN naming the modulus and its value. */
+int hct_membrane_params_check(const struct hct_membrane_params *p)
+{
+	if (!(p->kappa >= 0.0) || !isfinite(p->kappa))
+		return hct_error(HCT_EDOMAIN, "bending modulus kappa = %.10g: must be >= 0 and finite",
+				 p->kappa);
+	if (!(p->ks >= 0.0) || !isfinite(p->ks))
+		return hct_error(HCT_EDOMAIN, "stretching modulus ks = %.10g: must be >= 0 and finite",
+				 p->ks);
+	if (!(p->ka >= 0.0) || !isfinite(p->ka))
+		return hct_error(HCT_EDOMAIN, "area penalty ka = %.10g: must be >= 0 and finite",
+				 p->ka);
+	return HCT_OK;
+}
+
+double hct_membrane_polygon_nu(long nodes)
+{
+	return M_PI / ((double)nodes * tan(M_PI / (double)nodes));
+}
+
+/* The parameter t' > t at which the chord from (cos t, r sin t) first
+ * reaches length c: Newton's method from the arc-length guess, and, if it
+ * leaves the bracket, a scan in steps of h then bisection.  Returns a
+ * value > t + 2 pi if none is found within one turn. */
+static double next_chord(double r, double t, double c, double h)
+{
+	const double x0 = cos(t), y0 = r * sin(t), c2 = c * c;
+	double u = t + c / hypot(sin(t), r * cos(t));
+	for (int k = 0; k < 30; k++) {
+		double dx = cos(u) - x0, dy = r * sin(u) - y0;
+		double f = dx * dx + dy * dy - c2, df = 2.0 * (-dx * sin(u) + dy * r * cos(u));
+		if (!(df > 0.0))
+			break;
+		double du = f / df;
+		u -= du;
+		if (!(u > t && u < t + 0.5 * M_PI))
+			break;
+		if (fabs(du) <= 1e-15 * fabs(u))
+			return u;
+	}
+	double lo = t, hi = t;
+	for (;;) {
+		hi += h;
+		if (hi > t + 2.0 * M_PI)
+			return t + 4.0 * M_PI;
+		double dx = cos(hi) - x0, dy = r * sin(hi) - y0;
+		if (dx * dx + dy * dy >= c2)
+			break;
+		lo = hi;
+	}
+	for (;;) {
+		double mid = 0.5 * (lo + hi);
+		if (mid <= lo || mid >= hi)
+			break;
+		double dx = cos(mid) - x0, dy = r * sin(mid) - y0;
+		if (dx * dx + dy * dy >= c2)
+			hi = mid;
+		else
+			lo = mid;
+	}
+	return 0.5 * (lo + hi);
+}
+
+/* t after M chords of length c (> 2 pi once c is too long). */
+static double march(double r, double c, long M, double *t_out)
+{
+	double t = 0.0, h = 2.0 * M_PI / (16.0 * (double)M);
+	for (long i = 0; i < M; i++) {
+		if (t_out)
+			t_out[i] = t;
+		t = next_chord(r, t, c, h);
+		if (t > 4.0 * M_PI)
+			return t;
+	}
+	return t;
+}
+
+/* The root of f(v) = 0 in [lo, hi] (f(lo) < 0 < f(hi)) by the Illinois
+ * variant of regula falsi, to |hi - lo| <= tol |hi| or a zero residual. */
+static double illinois(double (*f)(double, const void *), const void *ctx, double lo, double flo,
+		       double hi, double fhi, double tol)
+{
+	int side = 0;
+	for (int k = 0; k < 200; k++) {
+		double v = (lo * fhi - hi * flo) / (fhi - flo);
+		if (!(v > lo && v < hi))
+			v = 0.5 * (lo + hi);
+		double fv = f(v, ctx);
+		if (fv == 0.0)
+			return v;
+		if (fv < 0.0) {
+			lo = v;
+			flo = fv;
+			if (side == -1)
+				fhi *= 0.5;
+			side = -1;
+		} else {
+			hi = v;
+			fhi = fv;
+			if (side == 1)
+				flo *= 0.5;
+			side = 1;
+		}
+		if (hi - lo <= tol * fabs(hi))
+			break;
+	}
+	return 0.5 * (lo + hi);
+}
+
+struct chord_ctx {
+	double r;
+	long M;
+};
+
+static double closure(double c, const void *ctx)
+{
+	const struct chord_ctx *q = ctx;
+	return fmin(march(q->r, c, q->M, NULL), 4.0 * M_PI) - 2.0 * M_PI;
+}
+
+/* The equilateral M-gon inscribed in (cos t, r sin t), into x, y. */
+static void inscribed(double r, long M, double *x, double *y)
+{
+	struct chord_ctx q = {r, M};
+	double lo = 0.5 * 2.0 * M_PI * r / (double)M, hi = 2.0 * 2.0 * M_PI / (double)M;
+	double flo = closure(lo, &q), fhi = closure(hi, &q);
+	while (flo >= 0.0) {
+		lo *= 0.5;
+		flo = closure(lo, &q);
+	}
+	while (fhi < 0.0) {
+		hi *= 2.0;
+		fhi = closure(hi, &q);
+	}
+	double c = illinois(closure, &q, lo, flo, hi, fhi, 1e-15);
+	/* x, y hold the parameters first, then the points. */
+	march(r, c, M, x);
+	for (long i = 0; i < M; i++) {
+		double t = x[i];
+		x[i] = cos(t);
+		y[i] = r * sin(t);
+	}
+}
+
+static double poly_area(long M, const double *x, const double *y)
+{
+	double a = 0.0;
+	for (long i = 0; i < M; i++) {
+		long k = i + 1 == M ? 0 : i + 1;
+		a += x[i] * y[k] - x[k] * y[i];
+	}
+	return 0.5 * a;
+}
+
+static double poly_perimeter(long M, const double *x, const double *y)
+{
+	double p = 0.0;
+	for (long i = 0; i < M; i++) {
+		long k = i + 1 == M ? 0 : i + 1;
+		p += hypot(x[k] - x[i], y[k] - y[i]);
+	}
+	return p;
+}
+
+static double poly_nu(long M, const double *x, const double *y)
+{
+	double p = poly_perimeter(M, x, y);
+	return 4.0 * M_PI * poly_area(M, x, y) / (p * p) / hct_membrane_polygon_nu(M);
+}
+
+struct nu_ctx {
+	long M;
+	double nu;
+	double *x, *y;
+};
+
+static double nu_excess(double r, const void *ctx)
+{
+	const struct nu_ctx *q = ctx;
+	if (r >= 1.0)
+		return 1.0 - q->nu;
+	inscribed(r, q->M, q->x, q->y);
+	return poly_nu(q->M, q->x, q->y) - q->nu;
+}
+
+/* Contract: nodes >= HCT_MEMBRANE_NODES_MIN, R > 0, nu2d in
+ * [HCT_MEMBRANE_NU2D_MIN, 1], 0 < tol < 1; HCT_EDOMAIN otherwise.  Fills
+ * rest and the M-node shape (centroid at the origin to round-off). */
+int hct_membrane_shape(long nodes, double R, double nu2d, double tol,
+		       struct hct_membrane_rest *rest, double *x, double *y)
+{
+	const long M = nodes;
+	if (M < HCT_MEMBRANE_NODES_MIN)
+		return hct_error(HCT_EDOMAIN, "nodes = %ld: a cell needs at least %d nodes", M,
+				 HCT_MEMBRANE_NODES_MIN);
+	if (!(R > 0.0) || !isfinite(R))
+		return hct_error(HCT_EDOMAIN, "cell radius R = %.10g: must be > 0", R);
+	if (!(nu2d >= HCT_MEMBRANE_NU2D_MIN && nu2d <= 1.0))
+		return hct_error(HCT_EDOMAIN, "reduced area nu2d = %.10g: must be in [%g, 1]", nu2d,
+				 HCT_MEMBRANE_NU2D_MIN);
+	if (!(tol > 0.0 && tol < 1.0))
+		return hct_error(HCT_EINVAL, "shape tolerance %.10g: must be in (0, 1)", tol);
+	double r = 1.0;
+	if (nu2d < 1.0) {
+		struct nu_ctx q = {M, nu2d, x, y};
+		double lo = 0.01, hi = 1.0, flo = nu_excess(lo, &q);
+		if (flo > 0.0)
+			return hct_error(HCT_EDOMAIN,
+					 "reduced area nu2d = %.10g is too small for %ld nodes", nu2d, M);
+		r = illinois(nu_excess, &q, lo, flo, hi, 1.0 - nu2d, 0.25 * tol);
+	}
+	if (r == 1.0) {
+		for (long i = 0; i < M; i++) {
+			double t = 2.0 * M_PI * (double)i / (double)M;
+			x[i] = cos(t);
+			y[i] = sin(t);
+		}
+	} else {
+		inscribed(r, M, x, y);
+	}
+	double s = R * sqrt(M_PI / poly_area(M, x, y));
+	double cx = 0.0, cy = 0.0;
+	for (long i = 0; i < M; i++) {
+		x[i] *= s;
+		y[i] *= s;
+	}
+	struct hct_membrane_rest tmp = {.nodes = M, .l0 = 1.0, .A0 = 1.0};
+	struct hct_membrane_geom g;
+	hct_membrane_geometry(&tmp, x, y, &g);
+	cx = g.cx;
+	cy = g.cy;
+	for (long i = 0; i < M; i++) {
+		x[i] -= cx;
+		y[i] -= cy;
+	}
+	rest->nodes = M;
+	rest->l0 = g.perimeter / (double)M;
+	rest->A0 = M_PI * R * R;
+	return HCT_OK;
+}
+
+void hct_membrane_geometry(const struct hct_membrane_rest *rest, const double *x, const double *y,
+			   struct hct_membrane_geom *g)
+{
+	const long M = rest->nodes;
+	double a = 0.0, p = 0.0, mx = 0.0, my = 0.0, smax = 0.0;
+	/* Centroid relative to node 0 so that cells far from the origin keep
+	 * their digits. */
+	const double x0 = x[0], y0 = y[0];
+	for (long i = 0; i < M; i++) {
+		long k = i + 1 == M ? 0 : i + 1;
+		double xi = x[i] - x0, yi = y[i] - y0, xk = x[k] - x0, yk = y[k] - y0;
+		double cr = xi * yk - xk * yi;
+		double l = hypot(xk - xi, yk - yi);
+		a += cr;
+		mx += (xi + xk) * cr;
+		my += (yi + yk) * cr;
+		p += l;
+		if (rest->l0 > 0.0 && fabs(l - rest->l0) / rest->l0 > smax)
+			smax = fabs(l - rest->l0) / rest->l0;
+	}
+	g->area = 0.5 * a;
+	g->perimeter = p;
+	g->cx = a != 0.0 ? x0 + mx / (3.0 * a) : x0;
+	g->cy = a != 0.0 ? y0 + my / (3.0 * a) : y0;
+	g->nu2d = p > 0.0 ? 4.0 * M_PI * g->area / (p * p) / hct_membrane_polygon_nu(M) : 0.0;
+	g->strain_max = smax;
+}
+
+void hct_membrane_forces(const struct hct_membrane_params *p, const struct hct_membrane_rest *rest,
+			 const double *x, const double *y, double *fx, double *fy,
+			 struct hct_membrane_energy *e)
+{
+	const long M = rest->nodes;
+	const double kappa = p->kappa, ks = p->ks, l0 = rest->l0;
+	double eb = 0.0, es = 0.0, area = 0.0;
+	/* Node i's turning angle and dual length need edges i-1 and i; edge i's
+	 * gradient needs nodes i and i+1.  One pass over the edges keeps the
+	 * previous node's values; node 0's are computed first and reused at
+	 * the end, so every quantity is computed once. */
+	double exm = x[0] - x[M - 1], eym = y[0] - y[M - 1];
+	double lm = hypot(exm, eym);
+	double ex = x[1] - x[0], ey = y[1] - y[0];
+	double l = hypot(ex, ey);
+	const double ex0 = ex, ey0 = ey, l_0 = l;
+	double th = atan2(exm * ey - eym * ex, exm * ex + eym * ey);
+	double s = 0.5 * (lm + l);
+	const double th0 = th, s0 = s;
+	for (long i = 0; i < M; i++) {
+		const long k = i + 1 == M ? 0 : i + 1, k2 = k + 1 == M ? 0 : k + 1;
+		/* Edge k (the next one) and node k's angle and dual length. */
+		double exn, eyn, ln, thn, sn;
+		if (k == 0) {
+			exn = ex0;
+			eyn = ey0;
+			ln = l_0;
+			thn = th0;
+			sn = s0;
+		} else {
+			exn = x[k2] - x[k];
+			eyn = y[k2] - y[k];
+			ln = hypot(exn, eyn);
+			thn = atan2(ex * eyn - ey * exn, ex * exn + ey * eyn);
+			sn = 0.5 * (l + ln);
+		}
+		eb += th * th / s;
+		es += (l - l0) * (l - l0);
+		area += x[i] * y[k] - x[k] * y[i];
+		if (fx) {
+			const double a = kappa * (th / s - thn / sn) / (l * l);
+			const double b = -0.25 * kappa * (th * th / (s * s) + thn * thn / (sn * sn)) / l +
+					 (l0 > 0.0 ? ks * (l - l0) / (l0 * l) : 0.0);
+			const double gx = -a * ey + b * ex, gy = a * ex + b * ey;
+			fx[i] += gx;
+			fy[i] += gy;
+			fx[k] -= gx;
+			fy[k] -= gy;
+		}
+		ex = exn;
+		ey = eyn;
+		l = ln;
+		th = thn;
+		s = sn;
+	}
+	area *= 0.5;
+	const double A0 = rest->A0;
+	const double da = A0 > 0.0 ? (area - A0) / A0 : 0.0;
+	if (fx && p->ka > 0.0 && A0 > 0.0) {
+		const double c = -0.5 * p->ka * da;
+		for (long i = 0; i < M; i++) {
+			const long k = i + 1 == M ? 0 : i + 1, m = i == 0 ? M - 1 : i - 1;
+			fx[i] += c * (y[k] - y[m]);
+			fy[i] += c * (x[m] - x[k]);
+		}
+	}
+	if (e) {
+		e->bend = 0.5 * kappa * eb;
+		e->stretch = l0 > 0.0 ? 0.5 * ks * es / l0 : 0.0;
+		e->area = 0.5 * p->ka * da * da * A0;
+		e->total = e->bend + e->stretch + e->area;
+	}
+}
