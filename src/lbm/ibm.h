@@ -1,0 +1,81 @@
+/* ibm.h — immersed-boundary coupling of membrane nodes with the D2Q9
+ * channel: discrete delta kernels, the weights of each node (computed
+ * once a step), velocity interpolation and force spreading.
+ *
+ * Lattice units.  Fluid node (i, j) sits at (i + 1/2, j + 1/2), i = 0..L-1
+ * periodic in x, j = 0..W-1 between the half-way walls y = 0 and y = W.
+ * A membrane node at X = (X, Y) couples to the fluid nodes within the
+ * kernel's support through the weights w_ij = phi(x_i - X) psi_j(Y), with
+ *   interpolation  U(X) = sum_ij w_ij u(x_i, y_j),
+ *   spreading      f(x_i, y_j) += w_ij F(X)   (force density, dx = 1),
+ * the same weights both ways, so that the power F.U given by the nodes is
+ * the power received by the fluid.  Kernels (Peskin, Acta Numerica 11,
+ * 479 (2002)), r in lattice spacings; each sums to 1 and has zero first
+ * moment over any unit-spaced set of points (so a uniform field and the
+ * centre of force are carried exactly), and the 3- and 4-point kernels
+ * also have a sum of squares independent of the offset (1/2 and 3/8: no
+ * preferred position of a node between the fluid nodes):
+ *   2-point  phi(r) = 1 - |r|                                      |r| <= 1
+ *   3-point  phi(r) = (1 + sqrt(1 - 3 r^2)) / 3                    |r| <= 1/2
+ *                     (5 - 3|r| - sqrt(1 - 3 (1 - |r|)^2)) / 6     1/2 <= |r| <= 3/2
+ *   4-point  phi(r) = (3 - 2|r| + sqrt(1 + 4|r| - 4 r^2)) / 8      |r| <= 1
+ *                     (5 - 2|r| - sqrt(-7 + 12|r| - 4 r^2)) / 8    1 <= |r| <= 2
+ * Walls: the rows of a stencil that fall behind a wall (j < 0 or j >= W)
+ * are dropped and the remaining y-weights divided by their sum, so that
+ * psi_j sums to 1 over the rows inside for every Y in [0, W].  Hence the
+ * force spread into the fluid sums to the node force exactly (to
+ * round-off) and a uniform velocity is interpolated exactly, up to the
+ * wall; a node on the wall (Y = 0 or W) takes its velocity from the rows
+ * nearest to it, which is where the wall repulsion of the cells keeps it
+ * from going.  A node outside [0, W] is refused (HCT_EDOMAIN).
+ * Spreading goes through the nodes in their order, one thread: the field
+ * does not depend on the thread count.  Reference for the IB-LBM
+ * algorithm: Krüger et al., The Lattice Boltzmann Method (Springer 2017),
+ * ch. 11.
+ */
+#ifndef HCT_LBM_IBM_H
+#define HCT_LBM_IBM_H
+
+#include <stddef.h>
+
+#include "lbm/lattice.h"
+
+enum hct_ibm_kernel { HCT_IBM_K2 = 2, HCT_IBM_K3 = 3, HCT_IBM_K4 = 4 };
+
+/* The kernel of n points at distance r (lattice spacings); 0 outside. */
+double hct_ibm_phi(enum hct_ibm_kernel k, double r);
+/* HCT_OK or HCT_EINVAL for a kernel other than 2, 3, 4. */
+int hct_ibm_kernel_check(int k);
+
+struct hct_ibm;
+
+/* Weights for up to nodes_max nodes on an nx by ny channel. */
+int hct_ibm_alloc(struct hct_ibm **ib, long nx, long ny, enum hct_ibm_kernel k, size_t nodes_max);
+void hct_ibm_free(struct hct_ibm *ib);
+
+/* The weights of nodes 0..n-1 at (x[i], y[i]) (x any real: wrapped).
+ * HCT_EINVAL if n > nodes_max; HCT_EDOMAIN naming the first node outside
+ * the channel (0 <= y <= W) or not finite; the weights are then unusable. */
+int hct_ibm_weights(struct hct_ibm *ib, size_t n, const double *x, const double *y);
+
+/* f += w F for the n nodes of the last hct_ibm_weights() call, in node
+ * order, into the nx*ny row-major fields fx, fy. */
+void hct_ibm_spread(const struct hct_ibm *ib, const double *Fx, const double *Fy, double *fx,
+		    double *fy);
+
+/* U = sum w u from the row-major velocity fields ux, uy. */
+void hct_ibm_interpolate(const struct hct_ibm *ib, const double *ux, const double *uy,
+			 double *Ux, double *Uy);
+
+/* The fluid velocity (with the half-force correction of the force field
+ * now set, see hct_lbm_moments_row) of every row some stencil of the last
+ * hct_ibm_weights() call touches, into ux, uy (nx*ny each); the other
+ * rows are left alone. */
+void hct_ibm_fluid_velocity(const struct hct_ibm *ib, const struct hct_lbm *lb, double *ux,
+			    double *uy);
+
+/* Kernel width and the number of nodes of the last weights call. */
+int hct_ibm_width(const struct hct_ibm *ib);
+size_t hct_ibm_nodes(const struct hct_ibm *ib);
+
+#endif

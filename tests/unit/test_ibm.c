@@ -1,0 +1,255 @@
+/* test_ibm.c — the immersed-boundary kernels and coupling: each kernel's
+ * moment conditions, the force spread into the fluid summing to the node
+ * forces (1e-12) anywhere in the channel including on the walls and across
+ * the periodic seam, interpolation exact for uniform (everywhere) and
+ * linear (away from walls) fields, spreading the adjoint of interpolation
+ * (power balance), the velocity read from the lattice, and the refusals.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_rng.h>
+
+#include "core/status.h"
+#include "lbm/ibm.h"
+#include "lbm/lattice.h"
+#include "../testutil.h"
+
+static const enum hct_ibm_kernel kernels[] = {HCT_IBM_K2, HCT_IBM_K3, HCT_IBM_K4};
+
+/* sum phi(r + k) = 1, sum (r + k) phi(r + k) = 0 for any offset; 3 and 4
+ * points: sum phi^2 = 1/2 and 3/8; continuous at the branch points;
+ * zero outside the support. */
+static void test_kernels(void **state)
+{
+	(void)state;
+	static const double sq[] = {0, 0, 0, 0.5, 0.375};
+	for (int k = 0; k < 3; k++) {
+		enum hct_ibm_kernel K = kernels[k];
+		for (double d = 0.0; d < 1.0; d += 0.0371) {
+			double s0 = 0, s1 = 0, s2 = 0;
+			for (int m = -4; m <= 4; m++) {
+				double p = hct_ibm_phi(K, m + d);
+				assert_true(p >= 0.0);
+				s0 += p;
+				s1 += (m + d) * p;
+				s2 += p * p;
+			}
+			near_abs(s0, 1.0, 1e-15, "zeroth moment");
+			near_abs(s1, 0.0, 1e-15, "first moment");
+			if (K != HCT_IBM_K2)
+				near_abs(s2, sq[K], 1e-15, "sum of squares");
+		}
+		double half = 0.5 * K;
+		assert_true(hct_ibm_phi(K, half) == 0.0 && hct_ibm_phi(K, -half - 1e-9) == 0.0);
+		assert_true(hct_ibm_phi(K, half - 1e-9) < 1e-4);
+		for (double b = 0.5; b < half; b += 0.5) {
+			double lo = hct_ibm_phi(K, b - 1e-12), hi = hct_ibm_phi(K, b + 1e-12);
+			near_abs(lo, hi, 1e-6, "continuity");
+		}
+	}
+	assert_int_equal(hct_ibm_kernel_check(5), HCT_EINVAL);
+	assert_non_null(strstr(hct_errmsg(), "kernel 5"));
+	assert_ok(hct_ibm_kernel_check(3));
+}
+
+enum { NX = 23, NY = 17, NODES = 64 };
+
+/* Random nodes everywhere in the channel, on both walls and beyond the
+ * periodic ends (x < 0 and x > L): the spread field sums to the forces. */
+static void test_spread_sums(void **state)
+{
+	(void)state;
+	gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+	double x[NODES], y[NODES], Fx[NODES], Fy[NODES];
+	static double fx[NX * NY], fy[NX * NY];
+	for (int k = 0; k < 3; k++) {
+		struct hct_ibm *ib;
+		assert_ok(hct_ibm_alloc(&ib, NX, NY, kernels[k], NODES));
+		assert_int_equal(hct_ibm_width(ib), (int)kernels[k]);
+		double sx = 0, sy = 0, ax = 0, ay = 0, mx = 0, my = 0;
+		for (int i = 0; i < NODES; i++) {
+			x[i] = -30.0 + 90.0 * gsl_rng_uniform(rng);
+			y[i] = NY * gsl_rng_uniform(rng);
+			Fx[i] = gsl_rng_uniform(rng) - 0.3;
+			Fy[i] = 2.385 * (gsl_rng_uniform(rng) - 0.6);
+		}
+		y[0] = 0.0;
+		y[1] = NY;
+		y[2] = 0.3;
+		y[3] = NY - 1e-3;
+		x[4] = 0.0;
+		x[5] = NX;
+		for (int i = 0; i < NODES; i++) {
+			sx += Fx[i];
+			sy += Fy[i];
+			ax += fabs(Fx[i]);
+			ay += fabs(Fy[i]);
+		}
+		assert_ok(hct_ibm_weights(ib, NODES, x, y));
+		assert_int_equal(hct_ibm_nodes(ib), NODES);
+		memset(fx, 0, sizeof fx);
+		memset(fy, 0, sizeof fy);
+		hct_ibm_spread(ib, Fx, Fy, fx, fy);
+		for (int i = 0; i < NX * NY; i++) {
+			mx += fx[i];
+			my += fy[i];
+		}
+		near_abs(mx, sx, 1e-12 * ax, "spread x force");
+		near_abs(my, sy, 1e-12 * ay, "spread y force");
+		/* Node by node too: one node at a time. */
+		for (int i = 0; i < 6; i++) {
+			memset(fx, 0, sizeof fx);
+			memset(fy, 0, sizeof fy);
+			assert_ok(hct_ibm_weights(ib, 1, &x[i], &y[i]));
+			hct_ibm_spread(ib, &Fx[i], &Fy[i], fx, fy);
+			double s = 0;
+			for (int m = 0; m < NX * NY; m++)
+				s += fx[m];
+			near_abs(s, Fx[i], 1e-15, "one node");
+		}
+		hct_ibm_free(ib);
+	}
+	gsl_rng_free(rng);
+}
+
+/* Interpolation: a uniform field exactly everywhere; a linear field
+ * u = a + b x + c y exactly wherever the stencil is inside the channel
+ * and away from the seam; spreading is its adjoint: sum f.u over the
+ * fluid = sum F.U over the nodes. */
+static void test_interpolate(void **state)
+{
+	(void)state;
+	gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+	static double ux[NX * NY], uy[NX * NY], fx[NX * NY], fy[NX * NY];
+	double x[NODES], y[NODES], U[NODES], V[NODES], Fx[NODES], Fy[NODES];
+	for (int k = 0; k < 3; k++) {
+		struct hct_ibm *ib;
+		const double h = 0.5 * kernels[k];
+		assert_ok(hct_ibm_alloc(&ib, NX, NY, kernels[k], NODES));
+		for (int i = 0; i < NODES; i++) {
+			x[i] = h + (NX - 2 * h) * gsl_rng_uniform(rng);
+			y[i] = h + (NY - 2 * h) * gsl_rng_uniform(rng);
+		}
+		assert_ok(hct_ibm_weights(ib, NODES, x, y));
+		for (int j = 0; j < NY; j++)
+			for (int i = 0; i < NX; i++) {
+				ux[j * NX + i] = 0.0137 - 0.002 * (i + 0.5) + 0.0031 * (j + 0.5);
+				uy[j * NX + i] = -0.021;
+			}
+		hct_ibm_interpolate(ib, ux, uy, U, V);
+		for (int i = 0; i < NODES; i++) {
+			near_abs(U[i], 0.0137 - 0.002 * x[i] + 0.0031 * y[i], 1e-15, "linear u");
+			near_abs(V[i], -0.021, 1e-16, "uniform v");
+		}
+		/* Uniform up to and on the walls. */
+		for (int i = 0; i < NODES; i++) {
+			x[i] = -5.0 + 40.0 * gsl_rng_uniform(rng);
+			y[i] = i % 3 == 0 ? (i % 2 ? 0.0 : NY) : NY * gsl_rng_uniform(rng);
+		}
+		assert_ok(hct_ibm_weights(ib, NODES, x, y));
+		hct_ibm_interpolate(ib, uy, uy, U, V);
+		for (int i = 0; i < NODES; i++)
+			near_abs(U[i], -0.021, 1e-16, "uniform near walls");
+		/* Adjointness with random fields and forces. */
+		double pf = 0, pn = 0, ab = 0;
+		for (int m = 0; m < NX * NY; m++) {
+			ux[m] = gsl_rng_uniform(rng) - 0.5;
+			uy[m] = gsl_rng_uniform(rng) - 0.5;
+		}
+		for (int i = 0; i < NODES; i++) {
+			Fx[i] = gsl_rng_uniform(rng) - 0.5;
+			Fy[i] = gsl_rng_uniform(rng) - 0.5;
+		}
+		memset(fx, 0, sizeof fx);
+		memset(fy, 0, sizeof fy);
+		hct_ibm_spread(ib, Fx, Fy, fx, fy);
+		hct_ibm_interpolate(ib, ux, uy, U, V);
+		for (int m = 0; m < NX * NY; m++) {
+			pf += fx[m] * ux[m] + fy[m] * uy[m];
+			ab += fabs(fx[m] * ux[m]) + fabs(fy[m] * uy[m]);
+		}
+		for (int i = 0; i < NODES; i++)
+			pn += Fx[i] * U[i] + Fy[i] * V[i];
+		near_abs(pf, pn, 1e-13 * ab, "power balance");
+		hct_ibm_free(ib);
+	}
+	gsl_rng_free(rng);
+}
+
+/* The velocity rows the stencils touch equal hct_lbm_moments_row. */
+static void test_fluid_velocity(void **state)
+{
+	(void)state;
+	struct hct_lbm_params p = hct_lbm_params_default();
+	struct hct_lbm *lb;
+	struct hct_ibm *ib;
+	static double ux[NX * NY], uy[NX * NY], rx[NX], ry[NX];
+	p.nx = NX;
+	p.ny = NY;
+	p.gx = 1e-5;
+	assert_ok(hct_lbm_alloc(&lb, &p));
+	hct_lbm_step(lb, 31);
+	assert_ok(hct_ibm_alloc(&ib, NX, NY, HCT_IBM_K3, 4));
+	double x[2] = {3.3, 11.0}, y[2] = {0.2, 9.6};
+	assert_ok(hct_ibm_weights(ib, 2, x, y));
+	for (int m = 0; m < NX * NY; m++)
+		ux[m] = uy[m] = -1.0;
+	hct_ibm_fluid_velocity(ib, lb, ux, uy);
+	for (int j = 0; j < NY; j++) {
+		int used = j <= 1 || (j >= 8 && j <= 10);
+		hct_lbm_moments_row(lb, j, NULL, rx, ry);
+		for (int i = 0; i < NX; i++) {
+			if (used) {
+				assert_true(ux[j * NX + i] == rx[i] && uy[j * NX + i] == ry[i]);
+			} else {
+				assert_true(ux[j * NX + i] == -1.0);
+			}
+		}
+	}
+	hct_ibm_free(ib);
+	hct_lbm_free(lb);
+}
+
+static void test_refused(void **state)
+{
+	(void)state;
+	struct hct_ibm *ib;
+	double x[3] = {1, 2, 3}, y[3] = {1, -1e-9, 2};
+	assert_int_equal(hct_ibm_alloc(&ib, 10, 10, (enum hct_ibm_kernel)1, 3), HCT_EINVAL);
+	assert_null(ib);
+	assert_int_equal(hct_ibm_alloc(&ib, 0, 10, HCT_IBM_K2, 3), HCT_EINVAL);
+	assert_ok(hct_ibm_alloc(&ib, 10, 10, HCT_IBM_K4, 2));
+	assert_int_equal(hct_ibm_weights(ib, 3, x, y), HCT_EINVAL);
+	assert_non_null(strstr(hct_errmsg(), "at most 2"));
+	assert_int_equal(hct_ibm_weights(ib, 2, x, y), HCT_EDOMAIN);
+	assert_non_null(strstr(hct_errmsg(), "node 1"));
+	y[1] = 10.5;
+	assert_int_equal(hct_ibm_weights(ib, 2, x, y), HCT_EDOMAIN);
+	y[1] = 5;
+	x[0] = NAN;
+	assert_int_equal(hct_ibm_weights(ib, 2, x, y), HCT_EDOMAIN);
+	assert_non_null(strstr(hct_errmsg(), "node 0"));
+	hct_ibm_free(ib);
+	hct_ibm_free(NULL);
+}
+
+int main(void)
+{
+	gsl_set_error_handler_off();
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_kernels),
+		cmocka_unit_test(test_spread_sums),
+		cmocka_unit_test(test_interpolate),
+		cmocka_unit_test(test_fluid_velocity),
+		cmocka_unit_test(test_refused),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
