@@ -59,6 +59,8 @@ struct hct_lbm {
 	double *B;                /* second array of the copy benchmark only */
 	double *fx, *fy;          /* per-node force field, NULL until enabled */
 	double wp, wm, ap, am;    /* w+, w-, 1 - w+/2, 1 - w-/2 */
+	bool moving;              /* a wall moves */
+	double wallc[HCT_LBM_Q];  /* 6 w_q c_q.u_w of the wall population q comes from */
 	long t;
 	double *rowsum;           /* 6 * ny partial sums for hct_lbm_observe */
 };
@@ -67,7 +69,7 @@ struct hct_lbm_params hct_lbm_params_default(void)
 {
 	struct hct_lbm_params p = {
 		.nx = 4, .ny = 16, .tau = 1.0, .collision = HCT_LBM_TRT,
-		.magic = 3.0 / 16.0, .gx = 0.0, .gy = 0.0, .threads = 0,
+		.magic = 3.0 / 16.0, .gx = 0.0, .gy = 0.0, .wall_u = {0.0, 0.0}, .threads = 0,
 	};
 	return p;
 }
@@ -95,6 +97,12 @@ int hct_lbm_params_check(const struct hct_lbm_params *p)
 		return hct_error(HCT_EDOMAIN, "magic parameter %.10g: must be > 0", p->magic);
 	if (!isfinite(p->gx) || !isfinite(p->gy))
 		return hct_error(HCT_EINVAL, "body force is not finite");
+	for (int w = 0; w < 2; w++)
+		if (!(fabs(p->wall_u[w]) < 0.3))
+			return hct_error(HCT_EDOMAIN,
+					 "wall velocity %.10g at y = %s: must be finite with |u| < 0.3 "
+					 "(Mach number u/c_s < 0.5)",
+					 p->wall_u[w], w ? "W" : "0");
 	if (p->threads < 0)
 		return hct_error(HCT_EINVAL, "threads = %d: must be >= 0", p->threads);
 	return HCT_OK;
@@ -134,6 +142,13 @@ int hct_lbm_alloc(struct hct_lbm **out, const struct hct_lbm_params *p)
 		lb->wm = 1.0 / (0.5 + p->magic / (p->tau - 0.5));
 	lb->ap = 1.0 - 0.5 * lb->wp;
 	lb->am = 1.0 - 0.5 * lb->wm;
+	lb->moving = p->wall_u[0] != 0.0 || p->wall_u[1] != 0.0;
+	for (int q = 0; q < HCT_LBM_Q; q++) {
+		double w = q == 0 ? W0 : q < 5 ? W1 : W2;
+		/* A population moving up (cy > 0) left the bottom wall. */
+		double uw = cy[q] > 0 ? p->wall_u[0] : cy[q] < 0 ? p->wall_u[1] : 0.0;
+		lb->wallc[q] = 6.0 * w * cx[q] * uw;
+	}
 	*out = lb;
 	return hct_lbm_init(lb, 1.0, 0.0, 0.0);
 }
@@ -372,6 +387,25 @@ ALWAYS_INLINE void odd_row(const struct hct_lbm *lb, double *A, long j, bool fie
 
 typedef void row_fn(const struct hct_lbm *lb, double *A, long j);
 
+/* The wall term of row j's populations that come from behind a wall: the
+ * slot A[q][x] (q pointing into the fluid) is both what node x reads
+ * bounced at an odd step and where it writes the population it sends into
+ * the wall.  Adding 6 w_q c_q.u_w before the step turns the read f*_qbar
+ * into the moving-wall bounce-back; adding it again after turns the
+ * written f*_qbar into the next step's reflected f_q. */
+static void wall_term(const struct hct_lbm *lb, double *A, long j)
+{
+	const size_t N = lb->n, r = (size_t)j * lb->nx;
+	for (int q = 1; q < HCT_LBM_Q; q++) {
+		long jr = j - cy[q];
+		if (!(jr < 0 || jr >= lb->ny) || lb->wallc[q] == 0.0)
+			continue;
+		double *a = A + (size_t)q * N + r, c = lb->wallc[q];
+		for (long x = 0; x < lb->nx; x++)
+			a[x] += c;
+	}
+}
+
 HCT_LBM_CLONES static void even_uniform(const struct hct_lbm *lb, double *A, long j)
 {
 	even_row(lb, A, j, false, true);
@@ -402,16 +436,25 @@ HCT_LBM_CLONES static void odd_nocollide(const struct hct_lbm *lb, double *A, lo
 	odd_row(lb, A, j, false, false);
 }
 
-static void run_steps(struct hct_lbm *lb, long n, row_fn *even, row_fn *odd)
+static void run_steps(struct hct_lbm *lb, long n, row_fn *even, row_fn *odd, bool walls)
 {
 	const long ny = lb->ny, t0 = lb->t;
 	double *A = lb->A;
+	const bool moving = walls && lb->moving;
 #pragma omp parallel num_threads(nthreads(lb))
 	for (long s = 0; s < n; s++) {
-		row_fn *row = (t0 + s) & 1 ? odd : even;
+		const bool is_odd = (t0 + s) & 1;
+		row_fn *row = is_odd ? odd : even;
 #pragma omp for schedule(static)
-		for (long j = 0; j < ny; j++)
-			row(lb, A, j);
+		for (long j = 0; j < ny; j++) {
+			if (moving && is_odd && (j == 0 || j == ny - 1)) {
+				wall_term(lb, A, j);
+				row(lb, A, j);
+				wall_term(lb, A, j);
+			} else {
+				row(lb, A, j);
+			}
+		}
 	}
 }
 
@@ -421,19 +464,20 @@ void hct_lbm_step(struct hct_lbm *lb, long n)
 	if (n <= 0)
 		return;
 	if (lb->fx)
-		run_steps(lb, n, even_field, odd_field);
+		run_steps(lb, n, even_field, odd_field, true);
 	else
-		run_steps(lb, n, even_uniform, odd_uniform);
+		run_steps(lb, n, even_uniform, odd_uniform, true);
 	lb->t += n;
 }
 
 /* The in-place copy reference: the kernel's access pattern without the
- * collision, a permutation of the populations (the state stays valid). */
+ * collision, a permutation of the populations (the state stays valid;
+ * walls are at rest for it). */
 void hct_lbm_copy_inplace_step(struct hct_lbm *lb, long n)
 {
 	if (n <= 0)
 		return;
-	run_steps(lb, n, even_nocollide, odd_nocollide);
+	run_steps(lb, n, even_nocollide, odd_nocollide, false);
 	lb->t += n;
 }
 
@@ -582,7 +626,8 @@ ALWAYS_INLINE void gather(const struct hct_lbm *lb, long x, long j, double *v)
 	for (int q = 0; q < HCT_LBM_Q; q++) {
 		long jr = j - cy[q];
 		if (jr < 0 || jr >= lb->ny)
-			v[q] = A[(size_t)q * N + (size_t)j * nx + x];
+			v[q] = A[(size_t)q * N + (size_t)j * nx + x] +
+			       (lb->moving ? lb->wallc[q] : 0.0);
 		else
 			v[q] = A[(size_t)opp[q] * N + (size_t)jr * nx + wrap(x - cx[q], nx)];
 	}

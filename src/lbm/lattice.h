@@ -13,6 +13,15 @@
  * uniform g plus, when enabled, a per-node field: the entry through which
  * the immersed-boundary cells will act on the fluid.
  *
+ * Moving walls (simple shear): the wall at y = 0 moves along x at
+ * wall_u[0], the one at y = W at wall_u[1].  Bounce-back then carries the
+ * wall's momentum (Ladd, J. Fluid Mech. 271, 285 (1994)): the population
+ * reflected into the fluid is f_q = f*_qbar + 6 w_q rho_w c_q.u_w, with
+ * the wall density rho_w = 1 (the rest density of the lattice); the terms
+ * of a node's three reflected populations cancel in its mass, so mass is
+ * conserved exactly.  Walls at rest take the fluid-only code path: the
+ * same bits as a lattice without the option.
+ *
  * The state is one array of the populations less their rest value w_q
  * (structure of arrays, h[q*N + j*nx + x], f_q - w_q), updated in place
  * in the AA pattern: at even t each node holds its own pre-collision
@@ -38,6 +47,7 @@ struct hct_lbm_params {
 	enum hct_lbm_collision collision;
 	double magic;       /* TRT Lambda; 3/16 puts walls exactly mid-link */
 	double gx, gy;      /* uniform body force density (lattice units) */
+	double wall_u[2];   /* x-velocity of the walls y = 0 and y = W, |u| < 0.3 */
 	int threads;        /* OpenMP threads for the step, 0 = default */
 };
 
