@@ -1,0 +1,844 @@
+/* cells.c — placement, repulsion, the coupled immersed-boundary step,
+ * capillary number and stability limits of a suspension of 2D cells (see
+ * cells.h for the model, the units and the step).
+ *
+ * The stability constants of cells.h were measured with one cell (R = 6,
+ * nu2d = 0.7) at rest in a 48 x 48 channel, its nodes displaced at random
+ * by up to 5e-4: for each energy alone (the others 1e-4 of their limit)
+ * the largest modulus at which 4000 steps stay within the guards (strain
+ * 0.2, area 0.1), bisected 22 times in log between 1e-6 and 1e3.  Largest
+ * stable values found (36 nodes, ds = 1.25, unless said):
+ *   kappa  3-point: 0.00563 (tau 0.6), 0.0220 (1), 0.0632 (2);
+ *          ds 0.94: 0.0226, ds 1.88: 0.182 (tau 1);
+ *          2-point: 0.00513, 0.0179, 0.0502; 4-point: 0.00600, 0.0260, 0.0755
+ *   ks     3-point: 0.338, 0.803, 1.40; ds 0.94: 0.435, ds 1.88: 5.77;
+ *          2-point: 0.0719, 0.169, 0.291; 4-point: 3.66, 9.15, 7.00,
+ *          ds 0.94: 8.82 (tau 1)
+ *   ka     3-point: 4.36, 10.3, 12.0, ds 0.94: 10.3, ds 1.88: 10.9;
+ *          2-point 6.03 (tau 1); 4-point 4.19, 7.74, 11.1
+ * The constants are below the smallest of each, scaled by eta or
+ * sqrt(eta) as cells.h says.
+ */
+#include "lbm/cells.h"
+#include "core/status.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* Node spacing of the automatic node count. */
+#define DS_AUTO 1.25
+/* The coarsest node spacing: beyond two lattice spacings the 2- and
+ * 3-point kernels leave gaps between nodes through which fluid leaks. */
+#define DS_MAX 2.0
+
+struct hct_cells {
+	struct hct_cells_params p;    /* moduli resolved */
+	long N, M, nx, ny;
+	double eta;
+	struct hct_membrane_rest rest;
+	double *tx, *ty;              /* the rest shape, centred, long axis along x */
+	double rho_max;               /* largest node distance from the centroid */
+	double *x, *y, *fx, *fy, *ux, *uy;
+	bool *placed;
+	double *ccx, *ccy;            /* centroids of the placed cells */
+	struct hct_ibm *ib;
+	double *vx, *vy;              /* fluid velocity, nx * ny */
+	long nbx, nby;                /* cell list */
+	double bx, by;
+	long *head, *next;
+	long step;
+};
+
+struct hct_cells_params hct_cells_params_default(void)
+{
+	struct hct_cells_params p = {
+		.R = 6.0,
+		.nu2d = 0.7,
+		.nodes = 0,
+		.membrane = {.kappa = 0.005, .ks = 0.0, .ka = 0.0},
+		.kernel = HCT_IBM_K4,
+		.range = 1.0,
+		.strength = 0.0,
+		.safety = 0.5,
+		.strain_max = 0.5,
+		.area_max = 0.2,
+	};
+	return p;
+}
+
+/* Perimeter of the rest polygon: 4 pi A / p^2 = nu2d nu_M. */
+static double perimeter(const struct hct_cells_params *p, long M)
+{
+	return 2.0 * M_PI * p->R / sqrt(p->nu2d * hct_membrane_polygon_nu(M));
+}
+
+long hct_cells_nodes(const struct hct_cells_params *p)
+{
+	if (p->nodes > 0)
+		return p->nodes;
+	long M = (long)ceil(2.0 * M_PI * p->R / sqrt(p->nu2d) / DS_AUTO);
+	return M < HCT_MEMBRANE_NODES_MIN ? HCT_MEMBRANE_NODES_MIN : M;
+}
+
+/* Contract: HCT_OK or an error naming the field and its value. */
+int hct_cells_params_check(const struct hct_cells_params *p)
+{
+	int st;
+	if (!(p->R >= 2.0) || !isfinite(p->R))
+		return hct_error(HCT_EDOMAIN, "cell radius R = %.10g: must be >= 2 lattice units",
+				 p->R);
+	if (!(p->nu2d >= HCT_MEMBRANE_NU2D_MIN && p->nu2d <= 1.0))
+		return hct_error(HCT_EDOMAIN, "reduced area nu2d = %.10g: must be in [%g, 1]", p->nu2d,
+				 HCT_MEMBRANE_NU2D_MIN);
+	if (p->nodes < 0 || (p->nodes > 0 && p->nodes < HCT_MEMBRANE_NODES_MIN))
+		return hct_error(HCT_EDOMAIN, "nodes = %ld: a cell needs at least %d (0: automatic)",
+				 p->nodes, HCT_MEMBRANE_NODES_MIN);
+	if (p->nodes > 0) {
+		double ds = perimeter(p, p->nodes) / (double)p->nodes;
+		if (ds > DS_MAX)
+			return hct_error(HCT_EDOMAIN,
+					 "nodes = %ld are too few for R = %.10g: node spacing %.4g > %g "
+					 "(at least %ld nodes)",
+					 p->nodes, p->R, ds, DS_MAX,
+					 (long)ceil(2.0 * M_PI * p->R / sqrt(p->nu2d) / DS_MAX));
+	}
+	if ((st = hct_membrane_params_check(&p->membrane)))
+		return st;
+	if ((st = hct_ibm_kernel_check((int)p->kernel)))
+		return st;
+	if (!(p->range > 0.0) || !isfinite(p->range))
+		return hct_error(HCT_EDOMAIN, "repulsion range %.10g: must be > 0", p->range);
+	if (!(p->strength >= 0.0) || !isfinite(p->strength))
+		return hct_error(HCT_EDOMAIN, "repulsion strength %.10g: must be >= 0 (0: automatic)",
+				 p->strength);
+	if (!(p->safety > 0.0 && p->safety <= 1.0))
+		return hct_error(HCT_EDOMAIN, "safety factor %.10g: must be in (0, 1]", p->safety);
+	if (!(p->strain_max > 0.0) || !isfinite(p->strain_max))
+		return hct_error(HCT_EDOMAIN, "strain guard %.10g: must be > 0", p->strain_max);
+	if (!(p->area_max > 0.0) || !isfinite(p->area_max))
+		return hct_error(HCT_EDOMAIN, "area guard %.10g: must be > 0", p->area_max);
+	return HCT_OK;
+}
+
+double hct_cells_c_bend(enum hct_ibm_kernel k)
+{
+	return k == HCT_IBM_K2 ? 0.095 : k == HCT_IBM_K3 ? 0.12 : 0.14;
+}
+
+double hct_cells_c_spring(enum hct_ibm_kernel k)
+{
+	return k == HCT_IBM_K2 ? 0.37 : k == HCT_IBM_K3 ? 1.75 : 14.0;
+}
+
+/* The stable moduli (see cells.h) at node spacing ds. */
+static void maxima(const struct hct_cells_params *p, double eta, struct hct_cells_limits *l)
+{
+	const long M = hct_cells_nodes(p);
+	const double ds = perimeter(p, M) / (double)M, f = (ds / DS_AUTO) * (ds / DS_AUTO);
+	l->ds = ds;
+	l->kappa_max = hct_cells_c_bend(p->kernel) * eta;
+	l->ks_max = hct_cells_c_spring(p->kernel) * sqrt(fmin(eta, 1.0 / 6.0)) * f;
+	l->ka_max = HCT_CELLS_C_AREA * sqrt(eta);
+	l->strength_max = l->ks_max * p->range / ds;
+}
+
+static void margins(const struct hct_cells_params *p, struct hct_cells_limits *l)
+{
+	const double m[4] = {
+		p->membrane.kappa > 0.0 ? l->kappa_max / p->membrane.kappa : INFINITY,
+		p->membrane.ks > 0.0 ? l->ks_max / p->membrane.ks : INFINITY,
+		p->membrane.ka > 0.0 ? l->ka_max / p->membrane.ka : INFINITY,
+		p->strength > 0.0 ? l->strength_max / p->strength : INFINITY,
+	};
+	static const char *const names[4] = {"bending", "stretching", "area", "repulsion"};
+	l->margin = m[0];
+	l->worst = names[0];
+	for (int i = 1; i < 4; i++)
+		if (m[i] < l->margin) {
+			l->margin = m[i];
+			l->worst = names[i];
+		}
+}
+
+/* Contract: p checked; eta > 0.  HCT_EINVAL otherwise. */
+int hct_cells_resolve(const struct hct_cells_params *p, double eta, struct hct_cells_params *out)
+{
+	int st;
+	struct hct_cells_limits l;
+	if ((st = hct_cells_params_check(p)))
+		return st;
+	if (!(eta > 0.0) || !isfinite(eta))
+		return hct_error(HCT_EINVAL, "viscosity eta = %.10g: must be > 0", eta);
+	*out = *p;
+	maxima(p, eta, &l);
+	if (out->membrane.ks == 0.0)
+		out->membrane.ks = p->safety * l.ks_max;
+	if (out->membrane.ka == 0.0)
+		out->membrane.ka = p->safety * l.ka_max;
+	if (out->strength == 0.0)
+		out->strength = p->safety * l.strength_max;
+	return HCT_OK;
+}
+
+int hct_cells_limits(const struct hct_cells_params *p, double eta, struct hct_cells_limits *lim)
+{
+	struct hct_cells_params r;
+	int st = hct_cells_resolve(p, eta, &r);
+	if (st)
+		return st;
+	maxima(&r, eta, lim);
+	margins(&r, lim);
+	return HCT_OK;
+}
+
+/* Contract: HCT_EUNSTABLE when safety * margin < 1 (a little slack for
+ * round-off: a modulus set at exactly safety times its limit passes), the
+ * message giving the limiting energy, its modulus, the limit and the
+ * remedy. */
+int hct_cells_check(const struct hct_cells_params *p, double eta)
+{
+	struct hct_cells_params r;
+	struct hct_cells_limits l;
+	int st = hct_cells_resolve(p, eta, &r);
+	if (st)
+		return st;
+	maxima(&r, eta, &l);
+	margins(&r, &l);
+	if (p->safety * l.margin >= 1.0 - 1e-12)
+		return HCT_OK;
+	const double s = p->safety;
+	switch (l.worst[0]) {
+	case 'b':
+		return hct_error(HCT_EUNSTABLE,
+				 "bending modulus kappa = %.6g is too stiff for the explicit coupling "
+				 "at eta = %.6g: stable steps need kappa <= %.6g (limit %.6g, safety %g); "
+				 "give Ca instead of kappa, or lower the velocity at the same Ca",
+				 r.membrane.kappa, eta, s * l.kappa_max, l.kappa_max, s);
+	case 's':
+		return hct_error(HCT_EUNSTABLE,
+				 "stretching modulus ks = %.6g is too stiff for the explicit coupling "
+				 "at eta = %.6g: stable steps need ks <= %.6g (limit %.6g, safety %g, "
+				 "node spacing %.4g); leave ks automatic (0) for an inextensible "
+				 "membrane, or use a wider kernel",
+				 r.membrane.ks, eta, s * l.ks_max, l.ks_max, s, l.ds);
+	case 'a':
+		return hct_error(HCT_EUNSTABLE,
+				 "area penalty ka = %.6g is too stiff for the explicit coupling at "
+				 "eta = %.6g: stable steps need ka <= %.6g (limit %.6g, safety %g); "
+				 "leave ka automatic (0)",
+				 r.membrane.ka, eta, s * l.ka_max, l.ka_max, s);
+	default:
+		return hct_error(HCT_EUNSTABLE,
+				 "repulsion strength %.6g is too stiff for the explicit coupling at "
+				 "eta = %.6g: stable steps need strength <= %.6g (limit %.6g, safety "
+				 "%g); leave it automatic (0)",
+				 r.strength, eta, s * l.strength_max, l.strength_max, s);
+	}
+}
+
+double hct_cells_ca(double eta, double gammadot, double R, double kappa)
+{
+	return eta * gammadot * R * R * R / kappa;
+}
+
+double hct_cells_kappa(double eta, double gammadot, double R, double ca)
+{
+	return eta * gammadot * R * R * R / ca;
+}
+
+double hct_cells_shear_rate(double umax, double W)
+{
+	return 2.0 * umax / W;
+}
+
+/* kappa = eta gammadot R^3 / Ca <= safety C_b eta gives
+ * gammadot <= safety C_b Ca / R^3: eta cancels. */
+double hct_cells_umax_for_ca(const struct hct_cells_params *p, double ca, double W, double umax)
+{
+	const double gmax = p->safety * hct_cells_c_bend(p->kernel) * ca / (p->R * p->R * p->R);
+	const double um = 0.5 * gmax * W;
+	return um < umax ? um : umax;
+}
+
+long hct_cells_count_for_ht(double ht, double R, long L, long W)
+{
+	return lround(ht * (double)L * (double)W / (M_PI * R * R));
+}
+
+/* Contract: p valid and stable at the lattice's viscosity (hct_cells_check),
+ * count >= 0, lp valid; HCT_ENOMEM. */
+int hct_cells_alloc(struct hct_cells **out, const struct hct_cells_params *p, long count,
+		    const struct hct_lbm_params *lp)
+{
+	struct hct_cells *c;
+	int st;
+	*out = NULL;
+	if ((st = hct_lbm_params_check(lp)))
+		return st;
+	const double eta = hct_lbm_viscosity(lp->tau);
+	if ((st = hct_cells_check(p, eta)))
+		return st;
+	if (count < 0)
+		return hct_error(HCT_EINVAL, "cell count %ld: must be >= 0", count);
+	if (2.0 * p->R + 2.0 * p->range > (double)lp->ny)
+		return hct_error(HCT_EDOMAIN,
+				 "cells of radius R = %.10g do not fit across a channel of width %ld",
+				 p->R, lp->ny);
+	if (!(c = calloc(1, sizeof *c)))
+		return hct_error(HCT_ENOMEM, "no memory for the cells");
+	hct_cells_resolve(p, eta, &c->p);
+	c->N = count;
+	c->M = hct_cells_nodes(p);
+	c->nx = lp->nx;
+	c->ny = lp->ny;
+	c->eta = eta;
+	const size_t M = (size_t)c->M, nn = (size_t)count * M + 1;
+	c->tx = malloc(M * sizeof(double));
+	c->ty = malloc(M * sizeof(double));
+	c->x = calloc(nn, sizeof(double));
+	c->y = calloc(nn, sizeof(double));
+	c->fx = calloc(nn, sizeof(double));
+	c->fy = calloc(nn, sizeof(double));
+	c->ux = calloc(nn, sizeof(double));
+	c->uy = calloc(nn, sizeof(double));
+	c->placed = calloc((size_t)count + 1, sizeof(bool));
+	c->ccx = calloc((size_t)count + 1, sizeof(double));
+	c->ccy = calloc((size_t)count + 1, sizeof(double));
+	c->vx = calloc((size_t)(lp->nx * lp->ny), sizeof(double));
+	c->vy = calloc((size_t)(lp->nx * lp->ny), sizeof(double));
+	c->nbx = (long)floor((double)lp->nx / p->range);
+	c->nby = (long)floor((double)lp->ny / p->range);
+	if (c->nbx < 1)
+		c->nbx = 1;
+	if (c->nby < 1)
+		c->nby = 1;
+	c->bx = (double)lp->nx / (double)c->nbx;
+	c->by = (double)lp->ny / (double)c->nby;
+	c->head = malloc((size_t)(c->nbx * c->nby) * sizeof(long));
+	c->next = malloc(nn * sizeof(long));
+	if (!c->tx || !c->ty || !c->x || !c->y || !c->fx || !c->fy || !c->ux || !c->uy ||
+	    !c->placed || !c->ccx || !c->ccy || !c->vx || !c->vy || !c->head || !c->next) {
+		hct_cells_free(c);
+		return hct_error(HCT_ENOMEM, "no memory for %ld cells of %ld nodes", count, c->M);
+	}
+	if ((st = hct_ibm_alloc(&c->ib, lp->nx, lp->ny, p->kernel, nn)) ||
+	    (st = hct_membrane_shape(c->M, p->R, p->nu2d, 1e-12, &c->rest, c->tx, c->ty))) {
+		hct_cells_free(c);
+		return st;
+	}
+	c->rho_max = 0.0;
+	for (size_t i = 0; i < M; i++)
+		c->rho_max = fmax(c->rho_max, hypot(c->tx[i], c->ty[i]));
+	*out = c;
+	return HCT_OK;
+}
+
+void hct_cells_free(struct hct_cells *c)
+{
+	if (!c)
+		return;
+	free(c->tx);
+	free(c->ty);
+	free(c->x);
+	free(c->y);
+	free(c->fx);
+	free(c->fy);
+	free(c->ux);
+	free(c->uy);
+	free(c->placed);
+	free(c->ccx);
+	free(c->ccy);
+	free(c->vx);
+	free(c->vy);
+	free(c->head);
+	free(c->next);
+	hct_ibm_free(c->ib);
+	free(c);
+}
+
+const struct hct_cells_params *hct_cells_get_params(const struct hct_cells *c)
+{
+	return &c->p;
+}
+
+long hct_cells_count(const struct hct_cells *c)
+{
+	return c->N;
+}
+
+const struct hct_membrane_rest *hct_cells_rest(const struct hct_cells *c)
+{
+	return &c->rest;
+}
+
+const double *hct_cells_x(const struct hct_cells *c)
+{
+	return c->x;
+}
+
+const double *hct_cells_y(const struct hct_cells *c)
+{
+	return c->y;
+}
+
+double *hct_cells_xmut(struct hct_cells *c)
+{
+	return c->x;
+}
+
+double *hct_cells_ymut(struct hct_cells *c)
+{
+	return c->y;
+}
+
+const double *hct_cells_fx(const struct hct_cells *c)
+{
+	return c->fx;
+}
+
+const double *hct_cells_fy(const struct hct_cells *c)
+{
+	return c->fy;
+}
+
+const double *hct_cells_ux(const struct hct_cells *c)
+{
+	return c->ux;
+}
+
+const double *hct_cells_uy(const struct hct_cells *c)
+{
+	return c->uy;
+}
+
+void hct_cells_geometry(const struct hct_cells *c, long k, struct hct_membrane_geom *g)
+{
+	hct_membrane_geometry(&c->rest, c->x + k * c->M, c->y + k * c->M, g);
+}
+
+/* x - L round(x / L): the nearest periodic image of a separation. */
+static double min_image(double dx, double L)
+{
+	return dx - L * nearbyint(dx / L);
+}
+
+/* The rest shape at (X, Y, theta) into x, y. */
+static void pose(const struct hct_cells *c, double X, double Y, double th, double *x, double *y)
+{
+	const double co = cos(th), si = sin(th);
+	for (long i = 0; i < c->M; i++) {
+		x[i] = X + co * c->tx[i] - si * c->ty[i];
+		y[i] = Y + si * c->tx[i] + co * c->ty[i];
+	}
+}
+
+/* The smallest node distance between the contours a and b (b shifted by
+ * the periodic image nearest to a), and from a to the walls. */
+static double contour_gap(const struct hct_cells *c, const double *xa, const double *ya,
+			  const double *xb, const double *yb)
+{
+	const double L = (double)c->nx;
+	double d2 = INFINITY;
+	const double sh = xb[0] - xa[0] - min_image(xb[0] - xa[0], L);
+	for (long i = 0; i < c->M; i++)
+		for (long j = 0; j < c->M; j++) {
+			double dx = xa[i] - (xb[j] - sh), dy = ya[i] - yb[j];
+			d2 = fmin(d2, dx * dx + dy * dy);
+		}
+	return sqrt(d2);
+}
+
+static double wall_gap(const struct hct_cells *c, const double *y)
+{
+	double g = INFINITY;
+	for (long i = 0; i < c->M; i++)
+		g = fmin(g, fmin(y[i], (double)c->ny - y[i]));
+	return g;
+}
+
+/* The first placed cell (other than k) that the contour (x, y) centred
+ * at (X, Y) comes closer than gap to, or -1. */
+static long clash(const struct hct_cells *c, long k, double X, double Y, const double *x,
+		  const double *y, double gap)
+{
+	const double L = (double)c->nx, reach = 2.0 * c->rho_max + gap;
+	for (long m = 0; m < c->N; m++) {
+		if (m == k || !c->placed[m])
+			continue;
+		double dx = min_image(c->ccx[m] - X, L), dy = c->ccy[m] - Y;
+		if (dx * dx + dy * dy >= reach * reach)
+			continue;
+		if (contour_gap(c, x, y, c->x + m * c->M, c->y + m * c->M) < gap)
+			return m;
+	}
+	return -1;
+}
+
+static void put(struct hct_cells *c, long k, double X, double Y, const double *x, const double *y)
+{
+	memcpy(c->x + k * c->M, x, (size_t)c->M * sizeof(double));
+	memcpy(c->y + k * c->M, y, (size_t)c->M * sizeof(double));
+	c->placed[k] = true;
+	c->ccx[k] = X;
+	c->ccy[k] = Y;
+}
+
+/* Contract: 0 <= k < count, position finite; HCT_EINVAL or HCT_EDOMAIN. */
+int hct_cells_place_one(struct hct_cells *c, long k, double X, double Y, double theta)
+{
+	if (k < 0 || k >= c->N)
+		return hct_error(HCT_EINVAL, "cell %ld: there are %ld cells", k, c->N);
+	if (!isfinite(X) || !isfinite(Y) || !isfinite(theta))
+		return hct_error(HCT_EINVAL, "cell %ld: position (%g, %g) angle %g is not finite", k,
+				 X, Y, theta);
+	double *x = c->ux, *y = c->uy;   /* scratch until the first step */
+	pose(c, X, Y, theta, x, y);
+	const double d0 = c->p.range;
+	if (wall_gap(c, y) < d0)
+		return hct_error(HCT_EDOMAIN,
+				 "cell %ld at (%.6g, %.6g): comes within %.4g of a wall (the "
+				 "repulsion range is %g, the channel 0 < y < %ld)",
+				 k, X, Y, wall_gap(c, y), d0, c->ny);
+	long m = clash(c, k, X, Y, x, y, d0);
+	if (m >= 0)
+		return hct_error(HCT_EDOMAIN,
+				 "cell %ld at (%.6g, %.6g) overlaps cell %ld at (%.6g, %.6g) (closer "
+				 "than the repulsion range %g)",
+				 k, X, Y, m, c->ccx[m], c->ccy[m], d0);
+	put(c, k, X, Y, x, y);
+	memset(c->ux, 0, (size_t)c->M * sizeof(double));
+	memset(c->uy, 0, (size_t)c->M * sizeof(double));
+	return HCT_OK;
+}
+
+/* A lattice of slots: nr rows of nc cells, odd rows shifted by half a
+ * pitch when staggered, rows spread evenly between the two at d0 from the
+ * walls.  Its clearance: the smallest node gap between two neighbouring
+ * slots less d0 (by translation symmetry one slot against its neighbours
+ * says it all), negative if they clash or the rows do not fit. */
+struct slots {
+	long nr, nc;
+	bool stagger;
+	double y0, dy, px;
+	double clear;
+};
+
+static void slot_xy(const struct slots *s, long r, long k, double *X, double *Y)
+{
+	*X = s->px * ((double)k + 0.5 + (s->stagger && (r & 1) ? 0.5 : 0.0));
+	*Y = s->y0 + s->dy * (double)r;
+}
+
+/* The node gap between the contours, b taken as it is (no periodic image). */
+static double plain_gap(long M, const double *xa, const double *ya, const double *xb,
+			const double *yb)
+{
+	double d2 = INFINITY;
+	for (long i = 0; i < M; i++)
+		for (long j = 0; j < M; j++) {
+			double dx = xa[i] - xb[j], dy = ya[i] - yb[j];
+			d2 = fmin(d2, dx * dx + dy * dy);
+		}
+	return sqrt(d2);
+}
+
+static double slots_clearance(const struct hct_cells *c, struct slots *s, double *xa, double *ya,
+			      double *xb, double *yb)
+{
+	const double W = (double)c->ny, d0 = c->p.range;
+	double ymin = INFINITY, ymax = -INFINITY;
+	for (long i = 0; i < c->M; i++) {
+		ymin = fmin(ymin, c->ty[i]);
+		ymax = fmax(ymax, c->ty[i]);
+	}
+	const double lo = d0 - ymin, hi = W - d0 - ymax;
+	if (hi < lo)
+		return -1.0;
+	if (s->nr == 1) {
+		s->y0 = 0.5 * (lo + hi);
+		s->dy = 0.0;
+	} else {
+		s->y0 = lo;
+		s->dy = (hi - lo) / (double)(s->nr - 1);
+	}
+	s->px = (double)c->nx / (double)s->nc;
+	double X, Y, gap = INFINITY;
+	slot_xy(s, 0, 0, &X, &Y);
+	pose(c, X, Y, 0.0, xa, ya);
+	/* Neighbours two columns either way in the same row and the two rows
+	 * above (explicit positions: with one or two columns these are the
+	 * slot's own periodic images). */
+	for (long r = 0; r <= 2 && r < s->nr; r++)
+		for (long k = -2; k <= 2; k++) {
+			if (r == 0 && k == 0)
+				continue;
+			double Xb, Yb;
+			slot_xy(s, r, k, &Xb, &Yb);
+			pose(c, Xb, Yb, 0.0, xb, yb);
+			gap = fmin(gap, plain_gap(c->M, xa, ya, xb, yb));
+		}
+	return gap - d0;
+}
+
+/* Contract: see cells.h. */
+int hct_cells_place_random(struct hct_cells *c, unsigned long seed)
+{
+	const long N = c->N, M = c->M;
+	const double d0 = c->p.range;
+	if (N == 0)
+		return HCT_OK;
+	double *xa = malloc(4 * (size_t)M * sizeof(double));
+	long *slot = malloc((size_t)N * sizeof(long));
+	gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+	if (!xa || !slot || !rng) {
+		free(xa);
+		free(slot);
+		if (rng)
+			gsl_rng_free(rng);
+		return hct_error(HCT_ENOMEM, "no memory to place %ld cells", N);
+	}
+	double *ya = xa + M, *xb = ya + M, *yb = xb + M;
+	double wx = 0.0, wy = 0.0;
+	for (long i = 0; i < M; i++) {
+		wx = fmax(wx, 2.0 * fabs(c->tx[i]));
+		wy = fmax(wy, 2.0 * fabs(c->ty[i]));
+	}
+	/* Same-row neighbours need px > wx + d0; staggered rows may nest, but
+	 * every other row must clear: dy > (wy + d0)/2. */
+	const long ncmax = (long)floor((double)c->nx / (wx + d0));
+	const long nrmax = 1 + (long)floor(2.0 * ((double)c->ny - 2.0 * d0 - wy) / (wy + d0));
+	struct slots best = {0, 0, false, 0, 0, 0, -1.0};
+	long most = 0;
+	for (long nr = 1; nr <= nrmax; nr++)
+		for (int st = 0; st < 2; st++) {
+			if (st && nr == 1)
+				continue;
+			/* The fewest columns that hold N cells; also the most that
+			 * fit, for the message. */
+			long nc = (N + nr - 1) / nr;
+			if (nc <= ncmax) {
+				struct slots s = {nr, nc, st == 1, 0, 0, 0, 0};
+				s.clear = slots_clearance(c, &s, xa, ya, xb, yb);
+				if (s.clear >= 0.0 && s.clear > best.clear)
+					best = s;
+			}
+			if (best.clear < 0.0)
+				for (long k = ncmax; k >= 1 && nr * k > most; k--) {
+					struct slots s = {nr, k, st == 1, 0, 0, 0, 0};
+					if (slots_clearance(c, &s, xa, ya, xb, yb) >= 0.0) {
+						most = nr * k;
+						break;
+					}
+				}
+		}
+	if (best.clear < 0.0) {
+		free(xa);
+		free(slot);
+		gsl_rng_free(rng);
+		const double A = M_PI * c->p.R * c->p.R, LW = (double)c->nx * (double)c->ny;
+		return hct_error(HCT_EDOMAIN,
+				 "%ld cells (H_t = %.4g) do not fit in the %ld x %ld channel at the "
+				 "repulsion range %g: at most %ld (H_t = %.4g)",
+				 N, (double)N * A / LW, c->nx, c->ny, d0, most, (double)most * A / LW);
+	}
+	gsl_rng_set(rng, seed);
+	const long ns = best.nr * best.nc;
+	long *all = malloc((size_t)ns * sizeof(long));
+	if (!all) {
+		free(xa);
+		free(slot);
+		gsl_rng_free(rng);
+		return hct_error(HCT_ENOMEM, "no memory to place %ld cells", N);
+	}
+	for (long i = 0; i < ns; i++)
+		all[i] = i;
+	gsl_ran_choose(rng, slot, (size_t)N, all, (size_t)ns, sizeof(long));
+	free(all);
+	/* Each cell shifted and turned at random within half the clearance
+	 * (the other half is its neighbour's); a move that clashes with a
+	 * cell placed before or comes near a wall is redrawn, at half the
+	 * amplitude every four tries, and after 40 the cell takes its slot,
+	 * which never clashes. */
+	memset(c->placed, 0, (size_t)N * sizeof(bool));
+	const double budget = 0.5 * best.clear;
+	for (long k = 0; k < N; k++) {
+		double X0, Y0;
+		slot_xy(&best, slot[k] / best.nc, slot[k] % best.nc, &X0, &Y0);
+		double amp = 1.0;
+		for (int tries = 0;; tries++) {
+			double a = tries < 40 ? amp : 0.0;
+			double u1 = gsl_rng_uniform(rng), u2 = gsl_rng_uniform(rng);
+			double u3 = gsl_rng_uniform(rng);
+			double X = X0 + a * 0.25 * budget * (2.0 * u1 - 1.0);
+			double Y = Y0 + a * 0.25 * budget * (2.0 * u2 - 1.0);
+			double th = a * 0.5 * budget / c->rho_max * (2.0 * u3 - 1.0);
+			pose(c, X, Y, th, xa, ya);
+			if (a == 0.0 || (wall_gap(c, ya) >= d0 && clash(c, k, X, Y, xa, ya, d0) < 0)) {
+				put(c, k, X, Y, xa, ya);
+				break;
+			}
+			if (tries % 4 == 3)
+				amp *= 0.5;
+		}
+	}
+	free(xa);
+	free(slot);
+	gsl_rng_free(rng);
+	return HCT_OK;
+}
+
+/* f = eps (1 - d/d0)^2 along the separation, both nodes. */
+static inline void repel(double *fx, double *fy, long i, long j, double dx, double dy, double d0,
+			 double eps)
+{
+	double d2 = dx * dx + dy * dy;
+	if (d2 >= d0 * d0 || d2 == 0.0)
+		return;
+	double d = sqrt(d2), s = 1.0 - d / d0, f = eps * s * s / d;
+	fx[i] += f * dx;
+	fy[i] += f * dy;
+	fx[j] -= f * dx;
+	fy[j] -= f * dy;
+}
+
+void hct_cells_forces(struct hct_cells *c)
+{
+	const long N = c->N, M = c->M, n = N * M;
+	const double L = (double)c->nx, W = (double)c->ny, d0 = c->p.range, eps = c->p.strength;
+	memset(c->fx, 0, (size_t)n * sizeof(double));
+	memset(c->fy, 0, (size_t)n * sizeof(double));
+	for (long k = 0; k < N; k++)
+		hct_membrane_forces(&c->p.membrane, &c->rest, c->x + k * M, c->y + k * M, c->fx + k * M,
+				    c->fy + k * M, NULL);
+	/* Walls. */
+	for (long i = 0; i < n; i++) {
+		double y = c->y[i];
+		if (y < d0) {
+			double s = 1.0 - y / d0;
+			c->fy[i] += eps * s * s;
+		} else if (W - y < d0) {
+			double s = 1.0 - (W - y) / d0;
+			c->fy[i] -= eps * s * s;
+		}
+	}
+	/* Cell list: nodes pushed on the head of their bin in reverse order,
+	 * so each bin lists its nodes in increasing order. */
+	const long nb = c->nbx * c->nby;
+	for (long b = 0; b < nb; b++)
+		c->head[b] = -1;
+	for (long i = n - 1; i >= 0; i--) {
+		double xr = fmod(c->x[i], L);
+		if (xr < 0.0)
+			xr += L;
+		long bx = (long)(xr / c->bx), by = (long)(c->y[i] / c->by);
+		bx = bx < 0 ? 0 : bx >= c->nbx ? c->nbx - 1 : bx;
+		by = by < 0 ? 0 : by >= c->nby ? c->nby - 1 : by;
+		c->next[i] = c->head[by * c->nbx + bx];
+		c->head[by * c->nbx + bx] = i;
+	}
+	/* Each node against the nodes of higher index in its bin and the
+	 * neighbouring bins (each pair of bins once: distinct bins only, so
+	 * narrow lattices with fewer than 3 bins across are right too). */
+	for (long i = 0; i < n; i++) {
+		double xr = fmod(c->x[i], L);
+		if (xr < 0.0)
+			xr += L;
+		long bx = (long)(xr / c->bx), by = (long)(c->y[i] / c->by);
+		bx = bx < 0 ? 0 : bx >= c->nbx ? c->nbx - 1 : bx;
+		by = by < 0 ? 0 : by >= c->nby ? c->nby - 1 : by;
+		const long ki = i / M, ii = i % M;
+		long seen[3];
+		int nseen = 0;
+		for (int ox = -1; ox <= 1; ox++) {
+			long qx = (bx + ox + c->nbx) % c->nbx;
+			bool dup = false;
+			for (int s = 0; s < nseen; s++)
+				dup = dup || seen[s] == qx;
+			if (dup)
+				continue;
+			seen[nseen++] = qx;
+			for (int oy = -1; oy <= 1; oy++) {
+				long qy = by + oy;
+				if (qy < 0 || qy >= c->nby)
+					continue;
+				for (long j = c->head[qy * c->nbx + qx]; j >= 0; j = c->next[j]) {
+					if (j <= i)
+						continue;
+					const long kj = j / M;
+					if (kj == ki) {
+						long sep = labs(j % M - ii);
+						if (sep > M / 2)
+							sep = M - sep;
+						if (sep <= 2)
+							continue;
+					}
+					double dx = min_image(c->x[i] - c->x[j], L), dy = c->y[i] - c->y[j];
+					repel(c->fx, c->fy, i, j, dx, dy, d0, eps);
+				}
+			}
+		}
+	}
+}
+
+/* Contract: see cells.h. */
+int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
+{
+	const long N = c->N, M = c->M, nn = N * M;
+	const double L = (double)c->nx, W = (double)c->ny;
+	int st;
+	double *Fx, *Fy;
+	if ((st = hct_lbm_force_field(lb, &Fx, &Fy)))
+		return st;
+	for (long k = 0; k < N; k++)
+		if (!c->placed[k])
+			return hct_error(HCT_EINVAL, "cell %ld has not been placed", k);
+	for (long s = 0; s < n; s++) {
+		const long t = hct_lbm_time(lb);
+		for (long i = 0; i < nn; i++)
+			if (!isfinite(c->x[i]) || !(c->y[i] >= 0.0 && c->y[i] <= W))
+				return hct_error(isfinite(c->x[i]) && isfinite(c->y[i]) ? HCT_EDOMAIN
+											 : HCT_EUNSTABLE,
+						 "step %ld: cell %ld, node %ld at (%.6g, %.6g) left the "
+						 "channel 0 <= y <= %g",
+						 t, i / M, i % M, c->x[i], c->y[i], W);
+		hct_cells_forces(c);
+		if ((st = hct_ibm_weights(c->ib, (size_t)nn, c->x, c->y)))
+			return st;
+		memset(Fx, 0, (size_t)(c->nx * c->ny) * sizeof(double));
+		memset(Fy, 0, (size_t)(c->nx * c->ny) * sizeof(double));
+		hct_ibm_spread(c->ib, c->fx, c->fy, Fx, Fy);
+		hct_ibm_fluid_velocity(c->ib, lb, c->vx, c->vy);
+		hct_ibm_interpolate(c->ib, c->vx, c->vy, c->ux, c->uy);
+		for (long i = 0; i < nn; i++) {
+			c->x[i] += c->ux[i];
+			c->y[i] += c->uy[i];
+		}
+		for (long k = 0; k < N; k++) {
+			double *x = c->x + k * M;
+			double sh = x[0] >= L ? -L : x[0] < 0.0 ? L : 0.0;
+			if (sh != 0.0)
+				for (long i = 0; i < M; i++)
+					x[i] += sh;
+		}
+		hct_lbm_step(lb, 1);
+		for (long k = 0; k < N; k++) {
+			struct hct_membrane_geom g;
+			hct_cells_geometry(c, k, &g);
+			double da = fabs(g.area - c->rest.A0) / c->rest.A0;
+			if (!(g.strain_max <= c->p.strain_max) || !(da <= c->p.area_max))
+				return hct_error(HCT_EUNSTABLE,
+						 "step %ld: cell %ld diverged (edge strain %.3g, guard %g; "
+						 "area change %.3g, guard %g)",
+						 t + 1, k, g.strain_max, c->p.strain_max, da, c->p.area_max);
+		}
+	}
+	return HCT_OK;
+}

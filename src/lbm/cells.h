@@ -1,0 +1,183 @@
+/* cells.h — a suspension of N deformable 2D red cells in the channel:
+ * placement, short-range repulsion, the immersed-boundary step, the
+ * capillary number and the stability limit of the explicit coupling.
+ *
+ * Lattice units (dx = dt = 1, fluid density 1, dynamic viscosity
+ * eta = (tau - 1/2)/3).  Every cell has the same rest state (radius
+ * R = sqrt(A/pi), reduced area nu2d, M nodes; see membrane.h).  Node
+ * positions are kept unwrapped along the periodic x axis (a cell is one
+ * piece across the seam); a cell whose node 0 leaves [0, L) is shifted by
+ * L as a whole.
+ *
+ * One coupled step (explicit immersed boundary, Krüger et al., The
+ * Lattice Boltzmann Method (Springer 2017), ch. 11):
+ *   1. node forces F from the positions X(t): membrane energies plus the
+ *      repulsion below;
+ *   2. kernel weights of every node; the force field of the lattice is
+ *      set to the spread F;
+ *   3. the fluid velocity with the half-force correction of that field,
+ *      interpolated with the same weights: U(X(t));
+ *   4. X(t+1) = X(t) + U;  5. one lattice step.
+ *
+ * Repulsion.  Two nodes of different cells (or of one cell, more than two
+ * nodes apart along its contour) closer than the range d0 repel with the
+ * force eps (1 - d/d0)^2 along their separation; a node closer than d0 to
+ * a wall is pushed away from it by the same law with d its distance to
+ * the wall.  Pairs are found with a cell list of bins of side >= d0,
+ * visited in a fixed order: the forces do not depend on thread count.
+ *
+ * Capillary number Ca = eta gammadot R^3 / kappa, with the shear rate
+ * gammadot = 2 U_max / W of the channel (or the wall shear rate of simple
+ * shear).
+ *
+ * Stability of the explicit coupling.  A membrane mode restored by a
+ * stiffness k relaxes through the fluid at a rate ~ k / eta (bending modes
+ * at kappa q^3 / (4 eta)); the forward step is stable while that rate
+ * times dt stays below a constant, and the finest mode the kernel lets the
+ * fluid resolve has q ~ pi/dx.  Measured (a cell at rest with random node
+ * displacements of 1e-3, the largest modulus whose perturbation decays
+ * over 4000 steps, bisected, for tau = 0.6, 1, 2 and node spacings ds =
+ * 0.94 to 1.9; see cells.c) the limits are
+ *   bending     kappa <= C_b eta dx^3                   (dx = 1)
+ *   stretching  ks    <= C_s sqrt(min(eta, 1/6)) (ds / 1.25)^2
+ *   area        ka    <= C_a sqrt(eta)
+ *   repulsion   eps   <= (ks limit) d0 / ds
+ * with, for the 2-, 3-, 4-point kernels, C_b = 0.095, 0.12, 0.14 and
+ * C_s = 0.37, 1.75, 14, and C_a = 8.  Bending follows eta (viscous
+ * relaxation); the tangential and area modes grow more slowly with eta
+ * (about as sqrt(eta), and the springs no further beyond tau = 1): at one
+ * step they are damped by the fluid's inertia as much as by its
+ * viscosity.  Coarser contours (ds > 1.25) are more stable than these
+ * bounds say, finer ones are not.  The wide 4-point kernel allows springs
+ * 8 times stiffer than the 3-point one, which is why it is the default:
+ * an inextensible membrane is one with the stiffest stable springs.
+ * Outside tau in [0.6, 2] the bounds are extrapolations.
+ *
+ * The action taken: the stretching modulus, the area penalty and the
+ * repulsion strength, when not given (0), are set to the safety fraction
+ * of their limit ("inextensible" means as stiff as the explicit step
+ * allows); the bending modulus comes from Ca and the shear rate, so its
+ * limit bounds the shear rate at a given Ca,
+ *   gammadot <= safety C_b Ca dx^3 / R^3          (eta cancels),
+ * and hct_cells_umax_for_ca() gives the channel velocity that respects it
+ * (a smaller U_max at the same Ca, and so more steps for the same strain:
+ * Ca = 0.09 at R = 6 runs at U_max ~ 1e-3 in a channel of 89).  Moduli set
+ * by hand beyond their limit are refused by hct_cells_check() with the
+ * numbers and the remedy.
+ */
+#ifndef HCT_LBM_CELLS_H
+#define HCT_LBM_CELLS_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "lbm/ibm.h"
+#include "lbm/lattice.h"
+#include "lbm/membrane.h"
+
+struct hct_cells_params {
+	double R;            /* cell radius sqrt(A/pi), lattice units, >= 2 */
+	double nu2d;         /* reduced area, [0.3, 1] */
+	long nodes;          /* M per cell; 0: the perimeter over 1.25 */
+	struct hct_membrane_params membrane;  /* ks, ka = 0: automatic */
+	enum hct_ibm_kernel kernel;
+	double range;        /* repulsion range d0, lattice units, > 0 */
+	double strength;     /* repulsion force at contact eps; 0: automatic */
+	double safety;       /* fraction of the predicted stable limit, (0, 1] */
+	double strain_max;   /* guard: largest edge strain |l - l0|/l0 */
+	double area_max;     /* guard: largest relative area change */
+};
+
+/* R = 6, nu2d = 0.7, M automatic, kappa = 0.005, ks = ka = 0 (automatic),
+ * 4-point kernel, d0 = 1, eps automatic, safety 0.5, guards 0.5 and 0.2. */
+struct hct_cells_params hct_cells_params_default(void);
+/* HCT_OK, or HCT_EDOMAIN / HCT_EINVAL naming the first bad field. */
+int hct_cells_params_check(const struct hct_cells_params *p);
+
+/* The node count a cell of these parameters gets (p->nodes or the
+ * automatic one) and its node spacing p / M. */
+long hct_cells_nodes(const struct hct_cells_params *p);
+
+/* The measured constants of the explicit-coupling limits (above). */
+double hct_cells_c_bend(enum hct_ibm_kernel k);
+double hct_cells_c_spring(enum hct_ibm_kernel k);
+#define HCT_CELLS_C_AREA 8.0
+
+struct hct_cells_limits {
+	double ds;                    /* node spacing p / M */
+	double kappa_max, ks_max, ka_max, strength_max;   /* stable moduli */
+	double margin;                /* smallest limit / modulus: stable if >= 1 */
+	const char *worst;            /* "bending", "stretching", "area", "repulsion" */
+};
+
+/* The limits at viscosity eta > 0, and the margin of the moduli in p
+ * (automatic ones resolved). */
+int hct_cells_limits(const struct hct_cells_params *p, double eta, struct hct_cells_limits *lim);
+
+/* p with the automatic moduli set: ks, ka and eps to safety times their
+ * limit at viscosity eta. */
+int hct_cells_resolve(const struct hct_cells_params *p, double eta, struct hct_cells_params *out);
+
+/* HCT_OK if the margin of the resolved moduli is >= 1/safety, else
+ * HCT_EUNSTABLE with the modulus, its limit and the remedy. */
+int hct_cells_check(const struct hct_cells_params *p, double eta);
+
+/* Ca = eta gammadot R^3 / kappa and its inverse; gammadot = 2 U_max / W. */
+double hct_cells_ca(double eta, double gammadot, double R, double kappa);
+double hct_cells_kappa(double eta, double gammadot, double R, double ca);
+double hct_cells_shear_rate(double umax, double W);
+
+/* The largest channel velocity U_max <= umax at which a cell of p
+ * (kappa ignored) at capillary number ca is stable in a channel of width
+ * W: umax itself or the bending limit's value. */
+double hct_cells_umax_for_ca(const struct hct_cells_params *p, double ca, double W, double umax);
+
+/* N = round(ht L W / (pi R^2)): the cells for a tube hematocrit. */
+long hct_cells_count_for_ht(double ht, double R, long L, long W);
+
+struct hct_cells;
+
+/* Room for count cells of p (moduli resolved at the lattice's viscosity,
+ * the check above passed) on lattice lp; no cell placed yet. */
+int hct_cells_alloc(struct hct_cells **c, const struct hct_cells_params *p, long count,
+		    const struct hct_lbm_params *lp);
+void hct_cells_free(struct hct_cells *c);
+const struct hct_cells_params *hct_cells_get_params(const struct hct_cells *c);
+long hct_cells_count(const struct hct_cells *c);
+const struct hct_membrane_rest *hct_cells_rest(const struct hct_cells *c);
+
+/* Cell k at its rest shape, centroid (x, y), long axis at angle theta
+ * (radians from the x axis).  HCT_EDOMAIN if it comes closer than the
+ * range d0 to a wall or to a cell already placed (its number named). */
+int hct_cells_place_one(struct hct_cells *c, long k, double x, double y, double theta);
+
+/* All count cells, none closer than d0 to another or to a wall, at
+ * positions and orientations drawn from a GSL generator seeded with seed
+ * (mt19937): slots of a (staggered) lattice of rows fitted to the channel,
+ * a random choice of slots, then a random shift and turn of each cell
+ * within the free room.  HCT_EDOMAIN when they cannot fit, with the
+ * largest hematocrit that fits. */
+int hct_cells_place_random(struct hct_cells *c, unsigned long seed);
+
+/* The coupled step, n times (see the top of this file).  HCT_EDOMAIN if a
+ * node leaves the channel, HCT_EUNSTABLE if a guard trips (non-finite
+ * position, strain or area change beyond the guard), naming the step and
+ * the cell; the state is then that of the failed step. */
+int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n);
+
+/* Node forces of the current positions into the internal arrays (step 1
+ * alone), and the arrays: cell k's nodes start at k * M. */
+void hct_cells_forces(struct hct_cells *c);
+const double *hct_cells_x(const struct hct_cells *c);
+const double *hct_cells_y(const struct hct_cells *c);
+double *hct_cells_xmut(struct hct_cells *c);
+double *hct_cells_ymut(struct hct_cells *c);
+const double *hct_cells_fx(const struct hct_cells *c);
+const double *hct_cells_fy(const struct hct_cells *c);
+/* Node velocities of the last step. */
+const double *hct_cells_ux(const struct hct_cells *c);
+const double *hct_cells_uy(const struct hct_cells *c);
+
+void hct_cells_geometry(const struct hct_cells *c, long k, struct hct_membrane_geom *g);
+
+#endif
