@@ -50,10 +50,10 @@ struct hct_cells {
 	bool *placed;
 	double *ccx, *ccy;            /* centroids of the placed cells */
 	struct hct_ibm *ib;
-	double *vx, *vy;              /* fluid velocity, nx * ny */
+	double *uv;                   /* fluid velocity, nx * ny (u_x, u_y) pairs */
 	long nbx, nby;                /* cell list */
 	double bx, by;
-	long *head, *next;
+	long *head, *next, *bin;
 	long step;
 };
 
@@ -312,8 +312,7 @@ int hct_cells_alloc(struct hct_cells **out, const struct hct_cells_params *p, lo
 	c->placed = calloc((size_t)count + 1, sizeof(bool));
 	c->ccx = calloc((size_t)count + 1, sizeof(double));
 	c->ccy = calloc((size_t)count + 1, sizeof(double));
-	c->vx = calloc((size_t)(lp->nx * lp->ny), sizeof(double));
-	c->vy = calloc((size_t)(lp->nx * lp->ny), sizeof(double));
+	c->uv = calloc(2 * (size_t)(lp->nx * lp->ny), sizeof(double));
 	c->nbx = (long)floor((double)lp->nx / p->range);
 	c->nby = (long)floor((double)lp->ny / p->range);
 	if (c->nbx < 1)
@@ -324,8 +323,9 @@ int hct_cells_alloc(struct hct_cells **out, const struct hct_cells_params *p, lo
 	c->by = (double)lp->ny / (double)c->nby;
 	c->head = malloc((size_t)(c->nbx * c->nby) * sizeof(long));
 	c->next = malloc(nn * sizeof(long));
+	c->bin = malloc(nn * sizeof(long));
 	if (!c->tx || !c->ty || !c->x || !c->y || !c->fx || !c->fy || !c->ux || !c->uy ||
-	    !c->placed || !c->ccx || !c->ccy || !c->vx || !c->vy || !c->head || !c->next) {
+	    !c->placed || !c->ccx || !c->ccy || !c->uv || !c->head || !c->next || !c->bin) {
 		hct_cells_free(c);
 		return hct_error(HCT_ENOMEM, "no memory for %ld cells of %ld nodes", count, c->M);
 	}
@@ -356,10 +356,10 @@ void hct_cells_free(struct hct_cells *c)
 	free(c->placed);
 	free(c->ccx);
 	free(c->ccy);
-	free(c->vx);
-	free(c->vy);
+	free(c->uv);
 	free(c->head);
 	free(c->next);
+	free(c->bin);
 	hct_ibm_free(c->ib);
 	free(c);
 }
@@ -735,25 +735,19 @@ void hct_cells_forces(struct hct_cells *c)
 	for (long b = 0; b < nb; b++)
 		c->head[b] = -1;
 	for (long i = n - 1; i >= 0; i--) {
-		double xr = fmod(c->x[i], L);
-		if (xr < 0.0)
-			xr += L;
+		double xr = c->x[i] - L * floor(c->x[i] / L);
 		long bx = (long)(xr / c->bx), by = (long)(c->y[i] / c->by);
 		bx = bx < 0 ? 0 : bx >= c->nbx ? c->nbx - 1 : bx;
 		by = by < 0 ? 0 : by >= c->nby ? c->nby - 1 : by;
-		c->next[i] = c->head[by * c->nbx + bx];
-		c->head[by * c->nbx + bx] = i;
+		c->bin[i] = by * c->nbx + bx;
+		c->next[i] = c->head[c->bin[i]];
+		c->head[c->bin[i]] = i;
 	}
 	/* Each node against the nodes of higher index in its bin and the
 	 * neighbouring bins (each pair of bins once: distinct bins only, so
 	 * narrow lattices with fewer than 3 bins across are right too). */
 	for (long i = 0; i < n; i++) {
-		double xr = fmod(c->x[i], L);
-		if (xr < 0.0)
-			xr += L;
-		long bx = (long)(xr / c->bx), by = (long)(c->y[i] / c->by);
-		bx = bx < 0 ? 0 : bx >= c->nbx ? c->nbx - 1 : bx;
-		by = by < 0 ? 0 : by >= c->nby ? c->nby - 1 : by;
+		const long bx = c->bin[i] % c->nbx, by = c->bin[i] / c->nbx;
 		const long ki = i / M, ii = i % M;
 		long seen[3];
 		int nseen = 0;
@@ -815,8 +809,8 @@ int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 		memset(Fx, 0, (size_t)(c->nx * c->ny) * sizeof(double));
 		memset(Fy, 0, (size_t)(c->nx * c->ny) * sizeof(double));
 		hct_ibm_spread(c->ib, c->fx, c->fy, Fx, Fy);
-		hct_ibm_fluid_velocity(c->ib, lb, c->vx, c->vy);
-		hct_ibm_interpolate(c->ib, c->vx, c->vy, c->ux, c->uy);
+		hct_ibm_fluid_velocity(c->ib, lb, c->uv);
+		hct_ibm_interpolate(c->ib, c->uv, c->ux, c->uy);
 		for (long i = 0; i < nn; i++) {
 			c->x[i] += c->ux[i];
 			c->y[i] += c->uy[i];

@@ -7,12 +7,14 @@
  * width); the columns are wrapped once, here, so that the loops of
  * interpolation and spreading have no branch.  Rows behind a wall get a
  * zero weight and a valid row index (that of the nearest row inside), so
- * they contribute exactly nothing.
+ * they contribute exactly nothing.  The velocity field is read as (u_x,
+ * u_y) pairs: the two components of a stencil point share a cache line.
  */
 #include "lbm/ibm.h"
 #include "core/status.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -27,6 +29,7 @@ struct hct_ibm {
 	long *row;                /* nodes * KMAX rows (clamped) */
 	double *wx, *wy;          /* nodes * KMAX weights */
 	unsigned char *touched;   /* ny flags: a stencil reaches the row */
+	double *rowbuf;           /* 2 nx: one row's velocity */
 };
 
 double hct_ibm_phi(enum hct_ibm_kernel k, double r)
@@ -81,7 +84,8 @@ int hct_ibm_alloc(struct hct_ibm **out, long nx, long ny, enum hct_ibm_kernel k,
 	ib->wx = malloc(m * sizeof *ib->wx);
 	ib->wy = malloc(m * sizeof *ib->wy);
 	ib->touched = calloc((size_t)ny, 1);
-	if (!ib->col || !ib->row || !ib->wx || !ib->wy || !ib->touched) {
+	ib->rowbuf = malloc(2 * (size_t)nx * sizeof(double));
+	if (!ib->col || !ib->row || !ib->wx || !ib->wy || !ib->touched || !ib->rowbuf) {
 		hct_ibm_free(ib);
 		return hct_error(HCT_ENOMEM, "no memory for the IBM weights of %zu nodes", nodes_max);
 	}
@@ -98,6 +102,7 @@ void hct_ibm_free(struct hct_ibm *ib)
 	free(ib->wx);
 	free(ib->wy);
 	free(ib->touched);
+	free(ib->rowbuf);
 	free(ib);
 }
 
@@ -111,8 +116,43 @@ size_t hct_ibm_nodes(const struct hct_ibm *ib)
 	return ib->nodes;
 }
 
-/* Contract: see ibm.h.  The first stencil point is i0 = floor(X + 1/2 -
- * n/2): the n points i0 + 1/2 .. i0 + n - 1/2 cover the support. */
+/* The n weights of the points i0 + a + 1/2 (a = 0..n-1) around X, with
+ * i0 = floor(X + 1/2 - n/2) returned.  Each kernel's weights share one
+ * square root: with t the offset of X from the point the formulas of
+ * ibm.h centre on, the arguments under the roots of all the branches are
+ * the same polynomial in t. */
+static long stencil(enum hct_ibm_kernel k, double X, double *w)
+{
+	double i0, t, q;
+	switch (k) {
+	case HCT_IBM_K2:
+		i0 = floor(X - 0.5);
+		t = X - (i0 + 0.5);               /* in [0, 1) */
+		w[0] = 1.0 - t;
+		w[1] = t;
+		break;
+	case HCT_IBM_K3:
+		i0 = floor(X - 1.0);
+		t = X - (i0 + 1.5);               /* in [-1/2, 1/2) */
+		q = sqrt(fmax(0.0, 1.0 - 3.0 * t * t));
+		w[0] = (2.0 - 3.0 * t - q) / 6.0;  /* phi(1 + t) */
+		w[1] = (1.0 + q) / 3.0;            /* phi(t) */
+		w[2] = (2.0 + 3.0 * t - q) / 6.0;  /* phi(1 - t) */
+		break;
+	default:
+		i0 = floor(X - 1.5);
+		t = X - (i0 + 1.5);               /* in [0, 1) */
+		q = sqrt(fmax(0.0, 1.0 + 4.0 * t - 4.0 * t * t));
+		w[0] = (3.0 - 2.0 * t - q) / 8.0;  /* phi(1 + t) */
+		w[1] = (3.0 - 2.0 * t + q) / 8.0;  /* phi(t) */
+		w[2] = (1.0 + 2.0 * t + q) / 8.0;  /* phi(1 - t) */
+		w[3] = (1.0 + 2.0 * t - q) / 8.0;  /* phi(2 - t) */
+		break;
+	}
+	return (long)i0;
+}
+
+/* Contract: see ibm.h. */
 int hct_ibm_weights(struct hct_ibm *ib, size_t n, const double *x, const double *y)
 {
 	const long nx = ib->nx, ny = ib->ny;
@@ -129,35 +169,37 @@ int hct_ibm_weights(struct hct_ibm *ib, size_t n, const double *x, const double 
 					 "membrane node %zu at (%.10g, %.10g) is outside the channel "
 					 "0 <= y <= %g",
 					 i, X, Y, W);
-		double xr = fmod(X, L);
-		if (xr < 0.0)
-			xr += L;
-		const double i0 = floor(xr + 0.5 - 0.5 * w), j0 = floor(Y + 0.5 - 0.5 * w);
 		long *col = ib->col + i * KMAX, *row = ib->row + i * KMAX;
 		double *wx = ib->wx + i * KMAX, *wy = ib->wy + i * KMAX;
-		double sx = 0.0, sy = 0.0;
+		const double xr = X - L * floor(X / L);
+		const long i0 = stencil(ib->k, xr, wx), j0 = stencil(ib->k, Y, wy);
+		bool clipped = false;
 		for (int a = 0; a < w; a++) {
-			long c = (long)i0 + a;
-			wx[a] = hct_ibm_phi(ib->k, i0 + a + 0.5 - xr);
-			c %= nx;
-			col[a] = c < 0 ? c + nx : c;
-			sx += wx[a];
-			long r = (long)j0 + a;
+			long c = i0 + a;
+			while (c < 0)
+				c += nx;
+			while (c >= nx)
+				c -= nx;
+			col[a] = c;
+			long r = j0 + a;
 			if (r < 0 || r >= ny) {
 				wy[a] = 0.0;
 				row[a] = r < 0 ? 0 : ny - 1;
+				clipped = true;
 			} else {
-				wy[a] = hct_ibm_phi(ib->k, j0 + a + 0.5 - Y);
 				row[a] = r;
 				ib->touched[r] = 1;
 			}
-			sy += wy[a];
 		}
-		/* sy > 0 for every Y in [0, W]: the row nearest to Y is within
-		 * 1/2 and has a positive weight in every kernel. */
-		for (int a = 0; a < w; a++) {
-			wx[a] /= sx;
-			wy[a] /= sy;
+		/* Behind a wall: the rows inside share the weight.  Their sum is
+		 * > 0 for every Y in [0, W]: the row nearest to Y is within 1/2
+		 * and has a positive weight in every kernel. */
+		if (clipped) {
+			double sy = 0.0;
+			for (int a = 0; a < w; a++)
+				sy += wy[a];
+			for (int a = 0; a < w; a++)
+				wy[a] /= sy;
 		}
 		ib->nodes = i + 1;
 	}
@@ -183,8 +225,7 @@ void hct_ibm_spread(const struct hct_ibm *ib, const double *Fx, const double *Fy
 	}
 }
 
-void hct_ibm_interpolate(const struct hct_ibm *ib, const double *ux, const double *uy, double *Ux,
-			 double *Uy)
+void hct_ibm_interpolate(const struct hct_ibm *ib, const double *uv, double *Ux, double *Uy)
 {
 	const long nx = ib->nx;
 	const int w = ib->n;
@@ -193,11 +234,11 @@ void hct_ibm_interpolate(const struct hct_ibm *ib, const double *ux, const doubl
 		const double *wx = ib->wx + i * KMAX, *wy = ib->wy + i * KMAX;
 		double u = 0.0, v = 0.0;
 		for (int b = 0; b < w; b++) {
-			const size_t r = (size_t)row[b] * (size_t)nx;
+			const double *r = uv + 2 * (size_t)row[b] * (size_t)nx;
 			double su = 0.0, sv = 0.0;
 			for (int a = 0; a < w; a++) {
-				su += wx[a] * ux[r + (size_t)col[a]];
-				sv += wx[a] * uy[r + (size_t)col[a]];
+				su += wx[a] * r[2 * col[a]];
+				sv += wx[a] * r[2 * col[a] + 1];
 			}
 			u += wy[b] * su;
 			v += wy[b] * sv;
@@ -207,11 +248,18 @@ void hct_ibm_interpolate(const struct hct_ibm *ib, const double *ux, const doubl
 	}
 }
 
-void hct_ibm_fluid_velocity(const struct hct_ibm *ib, const struct hct_lbm *lb, double *ux,
-			    double *uy)
+void hct_ibm_fluid_velocity(const struct hct_ibm *ib, const struct hct_lbm *lb, double *uv)
 {
 	const long nx = ib->nx;
-	for (long j = 0; j < ib->ny; j++)
-		if (ib->touched[j])
-			hct_lbm_moments_row(lb, j, NULL, ux + (size_t)j * nx, uy + (size_t)j * nx);
+	double *bx = ib->rowbuf, *by = ib->rowbuf + nx;
+	for (long j = 0; j < ib->ny; j++) {
+		if (!ib->touched[j])
+			continue;
+		double *r = uv + 2 * (size_t)j * (size_t)nx;
+		hct_lbm_velocity_row(lb, j, bx, by);
+		for (long x = 0; x < nx; x++) {
+			r[2 * x] = bx[x];
+			r[2 * x + 1] = by[x];
+		}
+	}
 }

@@ -63,16 +63,15 @@ int hct_ibm_weights(struct hct_ibm *ib, size_t n, const double *x, const double 
 void hct_ibm_spread(const struct hct_ibm *ib, const double *Fx, const double *Fy, double *fx,
 		    double *fy);
 
-/* U = sum w u from the row-major velocity fields ux, uy. */
-void hct_ibm_interpolate(const struct hct_ibm *ib, const double *ux, const double *uy,
-			 double *Ux, double *Uy);
+/* U = sum w u from the velocity field uv: nx*ny (u_x, u_y) pairs,
+ * row-major (node (i, j) at uv[2 (j nx + i)]). */
+void hct_ibm_interpolate(const struct hct_ibm *ib, const double *uv, double *Ux, double *Uy);
 
 /* The fluid velocity (with the half-force correction of the force field
  * now set, see hct_lbm_moments_row) of every row some stencil of the last
- * hct_ibm_weights() call touches, into ux, uy (nx*ny each); the other
- * rows are left alone. */
-void hct_ibm_fluid_velocity(const struct hct_ibm *ib, const struct hct_lbm *lb, double *ux,
-			    double *uy);
+ * hct_ibm_weights() call touches, into the pairs uv (2 nx ny values, as
+ * for hct_ibm_interpolate); the other rows are left alone. */
+void hct_ibm_fluid_velocity(const struct hct_ibm *ib, const struct hct_lbm *lb, double *uv);
 
 /* Kernel width and the number of nodes of the last weights call. */
 int hct_ibm_width(const struct hct_ibm *ib);

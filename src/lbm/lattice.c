@@ -625,10 +625,11 @@ ALWAYS_INLINE void gather(const struct hct_lbm *lb, long x, long j, double *v)
 	}
 	for (int q = 0; q < HCT_LBM_Q; q++) {
 		long jr = j - cy[q];
-		if (jr < 0 || jr >= lb->ny)
-			v[q] = A[(size_t)q * N + (size_t)j * nx + x] +
-			       (lb->moving ? lb->wallc[q] : 0.0);
-		else
+		if (jr < 0 || jr >= lb->ny) {
+			v[q] = A[(size_t)q * N + (size_t)j * nx + x];
+			if (lb->moving)
+				v[q] += lb->wallc[q];
+		} else
 			v[q] = A[(size_t)opp[q] * N + (size_t)jr * nx + wrap(x - cx[q], nx)];
 	}
 }
@@ -667,6 +668,63 @@ void hct_lbm_moments_row(const struct hct_lbm *lb, long j, double *rho, double *
 		if (uy)
 			uy[x] = v;
 	}
+}
+
+/* The same numbers as hct_lbm_moments_row's velocity, in the same order
+ * of operations, but with the populations read through row pointers (at
+ * odd t shifted by -c_q, as in the odd step) so that the interior columns
+ * are one vectorisable loop; the two end columns wrap and go through
+ * node_moments. */
+HCT_LBM_CLONES static void velocity_row(const struct hct_lbm *lb, long j, double *restrict ux,
+					double *restrict uy)
+{
+	const size_t N = lb->n, r = (size_t)j * lb->nx;
+	const long nx = lb->nx;
+	const double *A = lb->A;
+	const double *s[HCT_LBM_Q];
+	const bool odd = lb->t & 1;
+	double rho, drho;
+	if (odd && lb->moving && (j == 0 || j == lb->ny - 1)) {
+		/* The wall terms: two rows, node by node. */
+		for (long x = 0; x < nx; x++)
+			node_moments(lb, x, j, &rho, &drho, &ux[x], &uy[x]);
+		return;
+	}
+	for (int q = 0; q < HCT_LBM_Q; q++) {
+		long jr = j - cy[q];
+		if (!odd || jr < 0 || jr >= lb->ny)
+			s[q] = A + (size_t)q * N + r;
+		else
+			s[q] = A + (size_t)opp[q] * N + (size_t)jr * nx - cx[q];
+	}
+	const bool field = lb->fx != NULL;
+	const double *fxr = field ? lb->fx + r : NULL, *fyr = field ? lb->fy + r : NULL;
+	const double gx = lb->p.gx, gy = lb->p.gy;
+	const double *s0 = s[0], *s1 = s[1], *s2 = s[2], *s3 = s[3], *s4 = s[4];
+	const double *s5 = s[5], *s6 = s[6], *s7 = s[7], *s8 = s[8];
+	const long x0 = odd ? 1 : 0, x1 = odd ? nx - 1 : nx;
+#pragma omp simd
+	for (long x = x0; x < x1; x++) {
+		const double v0 = s0[x], v1 = s1[x], v2 = s2[x], v3 = s3[x], v4 = s4[x];
+		const double v5 = s5[x], v6 = s6[x], v7 = s7[x], v8 = s8[x];
+		const double dr = v0 + v1 + v2 + v3 + v4 + v5 + v6 + v7 + v8;
+		const double rr = 1.0 + dr;
+		const double mx = v1 - v3 + v5 - v6 - v7 + v8;
+		const double my = v2 - v4 + v5 + v6 - v7 - v8;
+		const double Fx = field ? gx + fxr[x] : gx, Fy = field ? gy + fyr[x] : gy;
+		ux[x] = (mx + 0.5 * Fx) / rr;
+		uy[x] = (my + 0.5 * Fy) / rr;
+	}
+	if (odd) {
+		node_moments(lb, 0, j, &rho, &drho, &ux[0], &uy[0]);
+		if (nx > 1)
+			node_moments(lb, nx - 1, j, &rho, &drho, &ux[nx - 1], &uy[nx - 1]);
+	}
+}
+
+void hct_lbm_velocity_row(const struct hct_lbm *lb, long j, double *ux, double *uy)
+{
+	velocity_row(lb, j, ux, uy);
 }
 
 void hct_lbm_observe(const struct hct_lbm *lb, struct hct_lbm_obs *o)

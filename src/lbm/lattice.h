@@ -91,6 +91,11 @@ void hct_lbm_set_time(struct hct_lbm *lb, long t);
 void hct_lbm_moments_row(const struct hct_lbm *lb, long j, double *rho,
 			 double *ux, double *uy);
 
+/* The velocity of row j alone, the same numbers as hct_lbm_moments_row
+ * (bit for bit) but vectorised: the immersed boundary reads it every
+ * step. */
+void hct_lbm_velocity_row(const struct hct_lbm *lb, long j, double *ux, double *uy);
+
 /* Whole-lattice observables, summed row by row in a fixed order so that
  * they do not depend on the number of threads. */
 struct hct_lbm_obs {

@@ -291,7 +291,7 @@ void hct_membrane_geometry(const struct hct_membrane_rest *rest, const double *x
 		long k = i + 1 == M ? 0 : i + 1;
 		double xi = x[i] - x0, yi = y[i] - y0, xk = x[k] - x0, yk = y[k] - y0;
 		double cr = xi * yk - xk * yi;
-		double l = hypot(xk - xi, yk - yi);
+		double l = sqrt((xk - xi) * (xk - xi) + (yk - yi) * (yk - yi));
 		a += cr;
 		mx += (xi + xk) * cr;
 		my += (yi + yk) * cr;
@@ -319,9 +319,9 @@ void hct_membrane_forces(const struct hct_membrane_params *p, const struct hct_m
 	 * previous node's values; node 0's are computed first and reused at
 	 * the end, so every quantity is computed once. */
 	double exm = x[0] - x[M - 1], eym = y[0] - y[M - 1];
-	double lm = hypot(exm, eym);
+	double lm = sqrt(exm * exm + eym * eym);
 	double ex = x[1] - x[0], ey = y[1] - y[0];
-	double l = hypot(ex, ey);
+	double l = sqrt(ex * ex + ey * ey);
 	const double ex0 = ex, ey0 = ey, l_0 = l;
 	double th = atan2(exm * ey - eym * ex, exm * ex + eym * ey);
 	double s = 0.5 * (lm + l);
@@ -339,7 +339,7 @@ void hct_membrane_forces(const struct hct_membrane_params *p, const struct hct_m
 		} else {
 			exn = x[k2] - x[k];
 			eyn = y[k2] - y[k];
-			ln = hypot(exn, eyn);
+			ln = sqrt(exn * exn + eyn * eyn);
 			thn = atan2(ex * eyn - ey * exn, ex * exn + ey * eyn);
 			sn = 0.5 * (l + ln);
 		}

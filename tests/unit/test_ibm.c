@@ -120,6 +120,14 @@ static void test_spread_sums(void **state)
 	gsl_rng_free(rng);
 }
 
+static void pairs(const double *ux, const double *uy, double *uv)
+{
+	for (int m = 0; m < NX * NY; m++) {
+		uv[2 * m] = ux[m];
+		uv[2 * m + 1] = uy[m];
+	}
+}
+
 /* Interpolation: a uniform field exactly everywhere; a linear field
  * u = a + b x + c y exactly wherever the stencil is inside the channel
  * and away from the seam; spreading is its adjoint: sum f.u over the
@@ -128,7 +136,7 @@ static void test_interpolate(void **state)
 {
 	(void)state;
 	gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
-	static double ux[NX * NY], uy[NX * NY], fx[NX * NY], fy[NX * NY];
+	static double ux[NX * NY], uy[NX * NY], fx[NX * NY], fy[NX * NY], uv[2 * NX * NY];
 	double x[NODES], y[NODES], U[NODES], V[NODES], Fx[NODES], Fy[NODES];
 	for (int k = 0; k < 3; k++) {
 		struct hct_ibm *ib;
@@ -144,7 +152,8 @@ static void test_interpolate(void **state)
 				ux[j * NX + i] = 0.0137 - 0.002 * (i + 0.5) + 0.0031 * (j + 0.5);
 				uy[j * NX + i] = -0.021;
 			}
-		hct_ibm_interpolate(ib, ux, uy, U, V);
+		pairs(ux, uy, uv);
+		hct_ibm_interpolate(ib, uv, U, V);
 		for (int i = 0; i < NODES; i++) {
 			near_abs(U[i], 0.0137 - 0.002 * x[i] + 0.0031 * y[i], 1e-15, "linear u");
 			near_abs(V[i], -0.021, 1e-16, "uniform v");
@@ -155,7 +164,8 @@ static void test_interpolate(void **state)
 			y[i] = i % 3 == 0 ? (i % 2 ? 0.0 : NY) : NY * gsl_rng_uniform(rng);
 		}
 		assert_ok(hct_ibm_weights(ib, NODES, x, y));
-		hct_ibm_interpolate(ib, uy, uy, U, V);
+		pairs(uy, uy, uv);
+		hct_ibm_interpolate(ib, uv, U, V);
 		for (int i = 0; i < NODES; i++)
 			near_abs(U[i], -0.021, 1e-16, "uniform near walls");
 		/* Adjointness with random fields and forces. */
@@ -171,7 +181,8 @@ static void test_interpolate(void **state)
 		memset(fx, 0, sizeof fx);
 		memset(fy, 0, sizeof fy);
 		hct_ibm_spread(ib, Fx, Fy, fx, fy);
-		hct_ibm_interpolate(ib, ux, uy, U, V);
+		pairs(ux, uy, uv);
+		hct_ibm_interpolate(ib, uv, U, V);
 		for (int m = 0; m < NX * NY; m++) {
 			pf += fx[m] * ux[m] + fy[m] * uy[m];
 			ab += fabs(fx[m] * ux[m]) + fabs(fy[m] * uy[m]);
@@ -184,6 +195,34 @@ static void test_interpolate(void **state)
 	gsl_rng_free(rng);
 }
 
+/* One unit force spread from a node away from walls and seam: the field
+ * is phi(x_i - X) phi(y_j - Y), the kernels' formulas point by point. */
+static void test_weights_are_kernel(void **state)
+{
+	(void)state;
+	static double fx[NX * NY], fy[NX * NY];
+	static const double X[] = {7.0, 7.5, 8.2385, 11.9999, 12.5 + 1e-9};
+	static const double Y[] = {6.0, 6.5, 9.73, 10.0001, 8.5 - 1e-9};
+	for (int k = 0; k < 3; k++) {
+		struct hct_ibm *ib;
+		assert_ok(hct_ibm_alloc(&ib, NX, NY, kernels[k], 1));
+		for (int m = 0; m < 5; m++) {
+			double F = 1.0, G = 0.0;
+			memset(fx, 0, sizeof fx);
+			memset(fy, 0, sizeof fy);
+			assert_ok(hct_ibm_weights(ib, 1, &X[m], &Y[m]));
+			hct_ibm_spread(ib, &F, &G, fx, fy);
+			for (int j = 0; j < NY; j++)
+				for (int i = 0; i < NX; i++) {
+					double want = hct_ibm_phi(kernels[k], i + 0.5 - X[m]) *
+						      hct_ibm_phi(kernels[k], j + 0.5 - Y[m]);
+					near_abs(fx[j * NX + i], want, 2e-16, "weight");
+				}
+		}
+		hct_ibm_free(ib);
+	}
+}
+
 /* The velocity rows the stencils touch equal hct_lbm_moments_row. */
 static void test_fluid_velocity(void **state)
 {
@@ -191,7 +230,7 @@ static void test_fluid_velocity(void **state)
 	struct hct_lbm_params p = hct_lbm_params_default();
 	struct hct_lbm *lb;
 	struct hct_ibm *ib;
-	static double ux[NX * NY], uy[NX * NY], rx[NX], ry[NX];
+	static double uv[2 * NX * NY], rx[NX], ry[NX];
 	p.nx = NX;
 	p.ny = NY;
 	p.gx = 1e-5;
@@ -200,17 +239,18 @@ static void test_fluid_velocity(void **state)
 	assert_ok(hct_ibm_alloc(&ib, NX, NY, HCT_IBM_K3, 4));
 	double x[2] = {3.3, 11.0}, y[2] = {0.2, 9.6};
 	assert_ok(hct_ibm_weights(ib, 2, x, y));
-	for (int m = 0; m < NX * NY; m++)
-		ux[m] = uy[m] = -1.0;
-	hct_ibm_fluid_velocity(ib, lb, ux, uy);
+	for (int m = 0; m < 2 * NX * NY; m++)
+		uv[m] = -1.0;
+	hct_ibm_fluid_velocity(ib, lb, uv);
 	for (int j = 0; j < NY; j++) {
 		int used = j <= 1 || (j >= 8 && j <= 10);
 		hct_lbm_moments_row(lb, j, NULL, rx, ry);
 		for (int i = 0; i < NX; i++) {
 			if (used) {
-				assert_true(ux[j * NX + i] == rx[i] && uy[j * NX + i] == ry[i]);
+				assert_true(uv[2 * (j * NX + i)] == rx[i] &&
+					    uv[2 * (j * NX + i) + 1] == ry[i]);
 			} else {
-				assert_true(ux[j * NX + i] == -1.0);
+				assert_true(uv[2 * (j * NX + i)] == -1.0);
 			}
 		}
 	}
@@ -247,6 +287,7 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_kernels),
 		cmocka_unit_test(test_spread_sums),
+		cmocka_unit_test(test_weights_are_kernel),
 		cmocka_unit_test(test_interpolate),
 		cmocka_unit_test(test_fluid_velocity),
 		cmocka_unit_test(test_refused),

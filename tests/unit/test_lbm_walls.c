@@ -4,8 +4,8 @@
  * the exact linear profile u = U (2y/W - 1) at the nodes y = j + 1/2
  * (half-way bounce-back is exact for linear profiles), mass is conserved
  * to round-off, both walls at +U drag the fluid to a uniform U, the result
- * does not depend on the thread count, and bad wall velocities are
- * refused.
+ * does not depend on the thread count, the vectorised velocity row is
+ * the moments' velocity bit for bit, and bad wall velocities are refused.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -148,6 +148,40 @@ static void test_threads(void **state)
 	hct_lbm_free(b);
 }
 
+/* hct_lbm_velocity_row is hct_lbm_moments_row's velocity bit for bit: at
+ * both parities, with and without a force field and moving walls, on
+ * lattices one and two columns wide too. */
+static void test_velocity_row(void **state)
+{
+	(void)state;
+	static const long widths[] = {1, 2, 19};
+	double ux[19], uy[19], vx[19], vy[19];
+	for (int w = 0; w < 3; w++)
+		for (int mv = 0; mv < 2; mv++)
+			for (int fld = 0; fld < 2; fld++) {
+				struct hct_lbm *lb = couette(widths[w], 11, 0.83, mv ? -0.01 : 0.0,
+							     mv ? 0.017 : 0.0, 1);
+				if (fld) {
+					double *fx, *fy;
+					assert_ok(hct_lbm_force_field(lb, &fx, &fy));
+					for (long i = 0; i < widths[w] * 11; i++) {
+						fx[i] = 1e-5 * sin(0.37 * i);
+						fy[i] = 1e-5 * cos(0.71 * i);
+					}
+				}
+				for (int par = 0; par < 2; par++) {
+					hct_lbm_step(lb, 40 + par);
+					for (long j = 0; j < 11; j++) {
+						hct_lbm_moments_row(lb, j, NULL, ux, uy);
+						hct_lbm_velocity_row(lb, j, vx, vy);
+						assert_memory_equal(ux, vx, (size_t)widths[w] * sizeof(double));
+						assert_memory_equal(uy, vy, (size_t)widths[w] * sizeof(double));
+					}
+				}
+				hct_lbm_free(lb);
+			}
+}
+
 static void test_refused(void **state)
 {
 	(void)state;
@@ -170,6 +204,7 @@ int main(void)
 		cmocka_unit_test(test_couette_exact),
 		cmocka_unit_test(test_dragged_along),
 		cmocka_unit_test(test_threads),
+		cmocka_unit_test(test_velocity_row),
 		cmocka_unit_test(test_refused),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
