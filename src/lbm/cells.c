@@ -3,21 +3,27 @@
  * cells.h for the model, the units and the step).
  *
  * The stability constants of cells.h were measured with one cell (R = 6,
- * nu2d = 0.7) at rest in a 48 x 48 channel, its nodes displaced at random
- * by up to 5e-4: for each energy alone (the others 1e-4 of their limit)
- * the largest modulus at which 4000 steps stay within the guards (strain
- * 0.2, area 0.1), bisected 22 times in log between 1e-6 and 1e3.  Largest
- * stable values found (36 nodes, ds = 1.25, unless said):
- *   kappa  3-point: 0.00563 (tau 0.6), 0.0220 (1), 0.0632 (2);
- *          ds 0.94: 0.0226, ds 1.88: 0.182 (tau 1);
- *          2-point: 0.00513, 0.0179, 0.0502; 4-point: 0.00600, 0.0260, 0.0755
- *   ks     3-point: 0.338, 0.803, 1.40; ds 0.94: 0.435, ds 1.88: 5.77;
- *          2-point: 0.0719, 0.169, 0.291; 4-point: 3.66, 9.15, 7.00,
- *          ds 0.94: 8.82 (tau 1)
- *   ka     3-point: 4.36, 10.3, 12.0, ds 0.94: 10.3, ds 1.88: 10.9;
- *          2-point 6.03 (tau 1); 4-point 4.19, 7.74, 11.1
+ * nu2d = 0.7, 36 nodes, ds = 1.25 unless said) in a 48 x 48 channel, its
+ * nodes displaced at random by up to 5e-4 ("bulk"), or in a 40 x 30
+ * channel with its lowest node 0.05 from the wall ("wall"): for each
+ * energy alone (the others small) the largest modulus at which 4000
+ * (bulk) or 2000 (wall) steps stay within the guards, bisected in log
+ * between 1e-6 and 1e3.  Largest stable values, tau = 0.6, 1, 2:
+ *   kappa  bulk 3-point: 0.00563, 0.0220, 0.0632;
+ *               ds 0.94: 0.0226, ds 1.88: 0.182 (tau 1);
+ *               2-point: 0.00513, 0.0179, 0.0502; 4-point: 0.00600, 0.0260, 0.0755
+ *   ks     bulk 3-point: 0.338, 0.803, 1.40; ds 0.94: 0.435, ds 1.88: 5.77;
+ *               2-point: 0.0719, 0.169, 0.291; 4-point: 3.66, 9.15, 7.00,
+ *               ds 0.94: 8.82 (tau 1)
+ *          wall 2-point: 0.0521, 0.117, 0.190; 3-point: 0.266, 0.680, 1.17;
+ *               4-point: 2.44, 10.5, 5.95
+ *   ka     bulk 3-point: 4.36, 10.3, 12.0, ds 0.94: 10.3, ds 1.88: 10.9;
+ *               2-point 6.03 (tau 1); 4-point 4.19, 7.74, 11.1
+ *   eps    wall (the other moduli at half their limits, d0 = 1)
+ *               2-point: 0.0105, 0.0017, 0.0042; 3-point: 0.483, 1.04, 1.38;
+ *               4-point: 1.37, 1.32, 1.43
  * The constants are below the smallest of each, scaled by eta or
- * sqrt(eta) as cells.h says.
+ * sqrt(min(eta, 1/6)) as cells.h says.
  */
 #include "lbm/cells.h"
 #include "core/status.h"
@@ -133,9 +139,14 @@ double hct_cells_c_bend(enum hct_ibm_kernel k)
 	return k == HCT_IBM_K2 ? 0.095 : k == HCT_IBM_K3 ? 0.12 : 0.14;
 }
 
+double hct_cells_c_repulsion(enum hct_ibm_kernel k)
+{
+	return k == HCT_IBM_K2 ? 0.004 : k == HCT_IBM_K3 ? 2.4 : 3.0;
+}
+
 double hct_cells_c_spring(enum hct_ibm_kernel k)
 {
-	return k == HCT_IBM_K2 ? 0.37 : k == HCT_IBM_K3 ? 1.75 : 14.0;
+	return k == HCT_IBM_K2 ? 0.27 : k == HCT_IBM_K3 ? 1.4 : 12.0;
 }
 
 /* The stable moduli (see cells.h) at node spacing ds. */
@@ -147,7 +158,7 @@ static void maxima(const struct hct_cells_params *p, double eta, struct hct_cell
 	l->kappa_max = hct_cells_c_bend(p->kernel) * eta;
 	l->ks_max = hct_cells_c_spring(p->kernel) * sqrt(fmin(eta, 1.0 / 6.0)) * f;
 	l->ka_max = HCT_CELLS_C_AREA * sqrt(eta);
-	l->strength_max = l->ks_max * p->range / ds;
+	l->strength_max = hct_cells_c_repulsion(p->kernel) * sqrt(fmin(eta, 1.0 / 6.0)) * p->range;
 }
 
 static void margins(const struct hct_cells_params *p, struct hct_cells_limits *l)

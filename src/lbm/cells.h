@@ -34,24 +34,27 @@
  * stiffness k relaxes through the fluid at a rate ~ k / eta (bending modes
  * at kappa q^3 / (4 eta)); the forward step is stable while that rate
  * times dt stays below a constant, and the finest mode the kernel lets the
- * fluid resolve has q ~ pi/dx.  Measured (a cell at rest with random node
- * displacements of 1e-3, the largest modulus whose perturbation decays
- * over 4000 steps, bisected, for tau = 0.6, 1, 2 and node spacings ds =
- * 0.94 to 1.9; see cells.c) the limits are
- *   bending     kappa <= C_b eta dx^3                   (dx = 1)
+ * fluid resolve has q ~ pi/dx.  Measured (a cell with random node
+ * displacements of 5e-4 at rest in the bulk, and one pressed to 0.05 from
+ * a wall, for tau = 0.6, 1, 2, node spacings ds = 0.94 to 1.9: the largest
+ * modulus that 2000 to 4000 steps survive, bisected; see cells.c) the
+ * limits are
+ *   bending     kappa <= C_b eta dx^3                      (dx = 1)
  *   stretching  ks    <= C_s sqrt(min(eta, 1/6)) (ds / 1.25)^2
  *   area        ka    <= C_a sqrt(eta)
- *   repulsion   eps   <= (ks limit) d0 / ds
- * with, for the 2-, 3-, 4-point kernels, C_b = 0.095, 0.12, 0.14 and
- * C_s = 0.37, 1.75, 14, and C_a = 8.  Bending follows eta (viscous
- * relaxation); the tangential and area modes grow more slowly with eta
- * (about as sqrt(eta), and the springs no further beyond tau = 1): at one
- * step they are damped by the fluid's inertia as much as by its
- * viscosity.  Coarser contours (ds > 1.25) are more stable than these
- * bounds say, finer ones are not.  The wide 4-point kernel allows springs
- * 8 times stiffer than the 3-point one, which is why it is the default:
- * an inextensible membrane is one with the stiffest stable springs.
- * Outside tau in [0.6, 2] the bounds are extrapolations.
+ *   repulsion   eps   <= C_r sqrt(min(eta, 1/6)) d0
+ * with, for the 2-, 3-, 4-point kernels, C_b = 0.095, 0.12, 0.14,
+ * C_s = 0.27, 1.4, 12, C_r = 0.004, 2.4, 3.0, and C_a = 8.  Bending
+ * follows eta (viscous relaxation); the tangential modes and contact grow
+ * more slowly with eta, and not at all beyond tau = 1: at one step they
+ * are damped by the fluid's inertia as much as by its viscosity.  A node
+ * near a wall, whose stencil loses rows, is less stable than in the bulk:
+ * the constants hold for both.  Coarser contours (ds > 1.25) are more
+ * stable than these bounds say, finer ones are not.  The 4-point kernel
+ * allows springs 8 times stiffer than the 3-point one, which is why it is
+ * the default (an inextensible membrane is one with the stiffest stable
+ * springs); the 2-point kernel's repulsion is too weak to keep crowded
+ * cells apart.  Outside tau in [0.6, 2] the bounds are extrapolations.
  *
  * The action taken: the stretching modulus, the area penalty and the
  * repulsion strength, when not given (0), are set to the safety fraction
@@ -101,6 +104,7 @@ long hct_cells_nodes(const struct hct_cells_params *p);
 /* The measured constants of the explicit-coupling limits (above). */
 double hct_cells_c_bend(enum hct_ibm_kernel k);
 double hct_cells_c_spring(enum hct_ibm_kernel k);
+double hct_cells_c_repulsion(enum hct_ibm_kernel k);
 #define HCT_CELLS_C_AREA 8.0
 
 struct hct_cells_limits {

@@ -3,8 +3,9 @@
  * the fluid sums to the node forces; a stiff circle in simple shear turns
  * at gammadot/2; suspensions at Ca = 0.09 and Ca = 90 stay finite;
  * placement up to H_t = 0.6 without overlap, reproducible from the seed;
- * the cell list finds the same repulsion as all pairs; the capillary
- * number both ways, the stability limits and every refusal.
+ * the cell list finds the same repulsion as all pairs and the wall pushes
+ * back; the same bits on one and two threads; the capillary number both
+ * ways, the stability limits and every refusal.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -384,6 +385,67 @@ static void test_repulsion(void **state)
 	hct_cells_free(c);
 }
 
+/* The coupled step gives the same bits on one and two lattice threads
+ * (the cells' work is serial, in a fixed order). */
+static void test_threads(void **state)
+{
+	(void)state;
+	struct hct_cells *c[2];
+	struct hct_lbm *lb[2];
+	for (int k = 0; k < 2; k++) {
+		struct hct_lbm_params lp = lattice(48, 36, 0.9);
+		struct hct_cells_params p = hct_cells_params_default();
+		p.R = 4.5;
+		lp.gx = 2e-6;
+		lp.threads = k + 1;
+		assert_ok(hct_lbm_alloc(&lb[k], &lp));
+		assert_ok(hct_cells_alloc(&c[k], &p, 4, &lp));
+		assert_ok(hct_cells_place_random(c[k], 99));
+		assert_ok(hct_cells_step(c[k], lb[k], 150));
+	}
+	const size_t bytes = (size_t)(4 * hct_cells_rest(c[0])->nodes) * sizeof(double);
+	assert_memory_equal(hct_cells_x(c[0]), hct_cells_x(c[1]), bytes);
+	assert_memory_equal(hct_cells_y(c[0]), hct_cells_y(c[1]), bytes);
+	assert_memory_equal(hct_lbm_state(lb[0]), hct_lbm_state(lb[1]),
+			    hct_lbm_state_size(lb[0]) * sizeof(double));
+	for (int k = 0; k < 2; k++) {
+		hct_cells_free(c[k]);
+		hct_lbm_free(lb[k]);
+	}
+}
+
+/* A cell whose lower nodes are pushed to 0.2 from the wall (inside the
+ * repulsion range 1) is pushed back: after 400 steps none is closer than
+ * it started, and the cell has moved away from the wall. */
+static void test_wall_repulsion(void **state)
+{
+	(void)state;
+	struct hct_lbm_params lp = lattice(40, 30, 1.0);
+	struct hct_cells_params p = hct_cells_params_default();
+	struct hct_lbm *lb;
+	struct hct_cells *c;
+	struct hct_membrane_geom g0, g1;
+	assert_ok(hct_lbm_alloc(&lb, &lp));
+	assert_ok(hct_cells_alloc(&c, &p, 1, &lp));
+	assert_ok(hct_cells_place_one(c, 0, 20.0, 5.0, 0.0));
+	const long M = hct_cells_rest(c)->nodes;
+	double *y = hct_cells_ymut(c), ymin = INFINITY;
+	for (long i = 0; i < M; i++)
+		ymin = fmin(ymin, y[i]);
+	for (long i = 0; i < M; i++)
+		y[i] -= ymin - 0.2;
+	hct_cells_geometry(c, 0, &g0);
+	assert_ok(hct_cells_step(c, lb, 400));
+	hct_cells_geometry(c, 0, &g1);
+	ymin = INFINITY;
+	for (long i = 0; i < M; i++)
+		ymin = fmin(ymin, hct_cells_y(c)[i]);
+	assert_true(ymin > 0.2);
+	assert_true(g1.cy > g0.cy);
+	hct_cells_free(c);
+	hct_lbm_free(lb);
+}
+
 static void test_capillary_and_limits(void **state)
 {
 	(void)state;
@@ -516,6 +578,8 @@ int main(void)
 		cmocka_unit_test(test_capillary_and_limits),
 		cmocka_unit_test(test_refused),
 		cmocka_unit_test(test_repulsion),
+		cmocka_unit_test(test_wall_repulsion),
+		cmocka_unit_test(test_threads),
 		cmocka_unit_test(test_place_random),
 		cmocka_unit_test(test_spread_balance),
 		cmocka_unit_test(test_relax_at_rest),
