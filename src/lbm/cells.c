@@ -756,39 +756,47 @@ void hct_cells_forces(struct hct_cells *c)
 	}
 	/* Each node against the nodes of higher index in its bin and the
 	 * neighbouring bins (each pair of bins once: distinct bins only, so
-	 * narrow lattices with fewer than 3 bins across are right too). */
-	for (long i = 0; i < n; i++) {
-		const long bx = c->bin[i] % c->nbx, by = c->bin[i] / c->nbx;
-		const long ki = i / M, ii = i % M;
-		long seen[3];
-		int nseen = 0;
-		for (int ox = -1; ox <= 1; ox++) {
-			long qx = (bx + ox + c->nbx) % c->nbx;
-			bool dup = false;
-			for (int s = 0; s < nseen; s++)
-				dup = dup || seen[s] == qx;
-			if (dup)
-				continue;
-			seen[nseen++] = qx;
-			for (int oy = -1; oy <= 1; oy++) {
-				long qy = by + oy;
-				if (qy < 0 || qy >= c->nby)
-					continue;
-				for (long j = c->head[qy * c->nbx + qx]; j >= 0; j = c->next[j]) {
+	 * narrow lattices with fewer than 3 bins across are right too).  No
+	 * division in the loop: the cell and the contour index of a node come
+	 * from the running counters. */
+	const long nbx = c->nbx;
+	for (long i = 0, ki = 0, ii = 0; i < n; i++) {
+		const long bx = c->bin[i] % nbx, by = c->bin[i] / nbx;
+		long qxs[3] = {bx == 0 ? nbx - 1 : bx - 1, bx, bx == nbx - 1 ? 0 : bx + 1};
+		int nq = 3;
+		if (nbx == 1)
+			nq = 1, qxs[0] = 0;
+		else if (nbx == 2)
+			nq = 2, qxs[0] = 0, qxs[1] = 1;
+		const long cstart = ki * M, cend = cstart + M;
+		for (int a = 0; a < nq; a++) {
+			const long qx = qxs[a];
+			for (long qy = by > 0 ? by - 1 : 0; qy <= by + 1 && qy < c->nby; qy++) {
+				for (long j = c->head[qy * nbx + qx]; j >= 0; j = c->next[j]) {
 					if (j <= i)
 						continue;
-					const long kj = j / M;
-					if (kj == ki) {
-						long sep = labs(j % M - ii);
+					if (j < cend) {
+						/* Same cell: skip the two contour neighbours
+						 * on either side. */
+						long sep = j - cstart - ii;
 						if (sep > M / 2)
 							sep = M - sep;
 						if (sep <= 2)
 							continue;
 					}
-					double dx = min_image(c->x[i] - c->x[j], L), dy = c->y[i] - c->y[j];
+					double dy = c->y[i] - c->y[j];
+					if (fabs(dy) >= d0)
+						continue;
+					double dx = min_image(c->x[i] - c->x[j], L);
+					if (fabs(dx) >= d0)
+						continue;
 					repel(c->fx, c->fy, i, j, dx, dy, d0, eps);
 				}
 			}
+		}
+		if (++ii == M) {
+			ii = 0;
+			ki++;
 		}
 	}
 }
