@@ -1,0 +1,187 @@
+/* test_cells_slow.c — the longer cell checks (make check-slow): a healthy
+ * cell at rest keeps its area and perimeter within 1e-3 over 1e5 steps
+ * and keeps the reduced area asked for; a stiff circle in simple shear
+ * turns at gammadot/2 within 2 % in a wider channel, averaged longer; a
+ * healthy cell in simple shear (no viscosity contrast) tank-treads at a
+ * steady inclination between 0 and 45 degrees.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_errno.h>
+
+#include "core/status.h"
+#include "lbm/cells.h"
+#include "lbm/lattice.h"
+#include "../testutil.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static struct hct_lbm_params lattice(long nx, long ny, double tau)
+{
+	struct hct_lbm_params p = hct_lbm_params_default();
+	p.nx = nx;
+	p.ny = ny;
+	p.tau = tau;
+	return p;
+}
+
+/* Plane Couette flow u = gd (y - W/2) as the state at t = 0. */
+static void init_shear(struct hct_lbm *lb, double gd)
+{
+	static const int cx[9] = {0, 1, 0, -1, 0, 1, -1, -1, 1};
+	static const double w[9] = {4. / 9, 1. / 9, 1. / 9, 1. / 9, 1. / 9,
+				    1. / 36, 1. / 36, 1. / 36, 1. / 36};
+	const struct hct_lbm_params *p = hct_lbm_get_params(lb);
+	const size_t N = (size_t)(p->nx * p->ny);
+	double *A = hct_lbm_state(lb);
+	hct_lbm_set_time(lb, 0);
+	for (long j = 0; j < p->ny; j++) {
+		double vx = gd * (j + 0.5 - 0.5 * p->ny);
+		for (long x = 0; x < p->nx; x++)
+			for (int q = 0; q < 9; q++) {
+				double cu = cx[q] * vx;
+				A[q * N + (size_t)(j * p->nx + x)] =
+					w[q] * (3.0 * cu + 4.5 * cu * cu - 1.5 * vx * vx);
+			}
+	}
+}
+
+/* Angle of the long axis (radians, in (-pi/2, pi/2]) from the second
+ * moments of the nodes about the centroid. */
+static double inclination(const struct hct_cells *c, long k)
+{
+	const long M = hct_cells_rest(c)->nodes;
+	const double *x = hct_cells_x(c) + k * M, *y = hct_cells_y(c) + k * M;
+	struct hct_membrane_geom g;
+	hct_cells_geometry(c, k, &g);
+	double sxx = 0, syy = 0, sxy = 0;
+	for (long i = 0; i < M; i++) {
+		double dx = x[i] - g.cx, dy = y[i] - g.cy;
+		sxx += dx * dx;
+		syy += dy * dy;
+		sxy += dx * dy;
+	}
+	return 0.5 * atan2(2.0 * sxy, sxx - syy);
+}
+
+static void test_rest_1e5(void **state)
+{
+	(void)state;
+	struct hct_lbm_params lp = lattice(40, 40, 1.0);
+	struct hct_lbm *lb;
+	struct hct_cells *c;
+	struct hct_cells_params p = hct_cells_params_default();
+	struct hct_cells_limits lim;
+	struct hct_membrane_geom g;
+	assert_ok(hct_cells_limits(&p, hct_lbm_viscosity(lp.tau), &lim));
+	p.membrane.kappa = 0.4 * lim.kappa_max;
+	assert_ok(hct_lbm_alloc(&lb, &lp));
+	assert_ok(hct_cells_alloc(&c, &p, 1, &lp));
+	assert_ok(hct_cells_place_one(c, 0, 20.3, 19.6, -0.2));
+	const struct hct_membrane_rest *rest = hct_cells_rest(c);
+	for (int k = 0; k < 20; k++) {
+		assert_ok(hct_cells_step(c, lb, 5000));
+		hct_cells_geometry(c, 0, &g);
+		near_rel(g.area, rest->A0, 1e-3, "area");
+		near_rel(g.perimeter, rest->l0 * rest->nodes, 1e-3, "perimeter");
+		near_abs(g.nu2d, 0.7, 1e-3, "reduced area");
+	}
+	hct_cells_free(c);
+	hct_lbm_free(lb);
+}
+
+static void test_disc_shear_wide(void **state)
+{
+	(void)state;
+	const long W = 120;
+	const double U = 0.0125, gd = 2.0 * U / W;
+	struct hct_lbm_params lp = lattice(96, W, 1.0);
+	lp.wall_u[0] = -U;
+	lp.wall_u[1] = U;
+	struct hct_lbm *lb;
+	struct hct_cells *c;
+	struct hct_cells_params p = hct_cells_params_default();
+	struct hct_cells_limits lim;
+	p.R = 5.0;
+	p.nu2d = 1.0;
+	assert_ok(hct_cells_limits(&p, hct_lbm_viscosity(lp.tau), &lim));
+	p.membrane.kappa = 0.5 * lim.kappa_max;
+	assert_ok(hct_lbm_alloc(&lb, &lp));
+	init_shear(lb, gd);
+	assert_ok(hct_cells_alloc(&c, &p, 1, &lp));
+	assert_ok(hct_cells_place_one(c, 0, 48.0, 60.0, 0.0));
+	assert_ok(hct_cells_step(c, lb, 2000));
+	const long M = hct_cells_rest(c)->nodes;
+	double om = 0;
+	const int n = 40;
+	for (int k = 0; k < n; k++) {
+		assert_ok(hct_cells_step(c, lb, 50));
+		struct hct_membrane_geom g;
+		hct_cells_geometry(c, 0, &g);
+		double num = 0, den = 0;
+		for (long i = 0; i < M; i++) {
+			double rx = hct_cells_x(c)[i] - g.cx, ry = hct_cells_y(c)[i] - g.cy;
+			num += rx * hct_cells_uy(c)[i] - ry * hct_cells_ux(c)[i];
+			den += rx * rx + ry * ry;
+		}
+		om += num / den / n;
+	}
+	near_rel(-om, 0.5 * gd, 0.02, "rotation rate");
+	hct_cells_free(c);
+	hct_lbm_free(lb);
+}
+
+/* Ca = 1 (kappa from Ca), R = 6, W = 16 R: after 6 strain units the
+ * inclination varies by less than 2 degrees over the next 2, and lies in
+ * (0, 45) degrees (long axis towards the extensional direction). */
+static void test_tank_treading(void **state)
+{
+	(void)state;
+	const long W = 96;
+	const double U = 0.01, gd = 2.0 * U / W;
+	struct hct_lbm_params lp = lattice(96, W, 1.0);
+	lp.wall_u[0] = -U;
+	lp.wall_u[1] = U;
+	struct hct_lbm *lb;
+	struct hct_cells *c;
+	struct hct_cells_params p = hct_cells_params_default();
+	const double eta = hct_lbm_viscosity(lp.tau);
+	p.membrane.kappa = hct_cells_kappa(eta, gd, p.R, 1.0);
+	assert_ok(hct_cells_check(&p, eta));
+	assert_ok(hct_lbm_alloc(&lb, &lp));
+	init_shear(lb, gd);
+	assert_ok(hct_cells_alloc(&c, &p, 1, &lp));
+	assert_ok(hct_cells_place_one(c, 0, 48.0, 48.0, 0.0));
+	assert_ok(hct_cells_step(c, lb, (long)(6.0 / gd)));
+	double lo = INFINITY, hi = -INFINITY;
+	for (int k = 0; k < 20; k++) {
+		assert_ok(hct_cells_step(c, lb, (long)(0.1 / gd)));
+		double th = inclination(c, 0) * 180.0 / M_PI;
+		lo = fmin(lo, th);
+		hi = fmax(hi, th);
+	}
+	assert_true(hi - lo < 2.0);
+	assert_true(lo > 0.0 && hi < 45.0);
+	hct_cells_free(c);
+	hct_lbm_free(lb);
+}
+
+int main(void)
+{
+	gsl_set_error_handler_off();
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_rest_1e5),
+		cmocka_unit_test(test_disc_shear_wide),
+		cmocka_unit_test(test_tank_treading),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
