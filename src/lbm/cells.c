@@ -51,6 +51,7 @@ struct hct_cells {
 	double eta;
 	struct hct_membrane_rest rest;
 	double *tx, *ty;              /* the rest shape, centred, long axis along x */
+	double *sx, *sy;              /* one cell's scratch contour */
 	double rho_max;               /* largest node distance from the centroid */
 	double *x, *y, *fx, *fy, *ux, *uy;
 	bool *placed;
@@ -314,6 +315,8 @@ int hct_cells_alloc(struct hct_cells **out, const struct hct_cells_params *p, lo
 	const size_t M = (size_t)c->M, nn = (size_t)count * M + 1;
 	c->tx = malloc(M * sizeof(double));
 	c->ty = malloc(M * sizeof(double));
+	c->sx = malloc(M * sizeof(double));
+	c->sy = malloc(M * sizeof(double));
 	c->x = calloc(nn, sizeof(double));
 	c->y = calloc(nn, sizeof(double));
 	c->fx = calloc(nn, sizeof(double));
@@ -335,8 +338,8 @@ int hct_cells_alloc(struct hct_cells **out, const struct hct_cells_params *p, lo
 	c->head = malloc((size_t)(c->nbx * c->nby) * sizeof(long));
 	c->next = malloc(nn * sizeof(long));
 	c->bin = malloc(nn * sizeof(long));
-	if (!c->tx || !c->ty || !c->x || !c->y || !c->fx || !c->fy || !c->ux || !c->uy ||
-	    !c->placed || !c->ccx || !c->ccy || !c->uv || !c->head || !c->next || !c->bin) {
+	if (!c->tx || !c->ty || !c->sx || !c->sy || !c->x || !c->y || !c->fx || !c->fy || !c->ux ||
+	    !c->uy || !c->placed || !c->ccx || !c->ccy || !c->uv || !c->head || !c->next || !c->bin) {
 		hct_cells_free(c);
 		return hct_error(HCT_ENOMEM, "no memory for %ld cells of %ld nodes", count, c->M);
 	}
@@ -358,6 +361,8 @@ void hct_cells_free(struct hct_cells *c)
 		return;
 	free(c->tx);
 	free(c->ty);
+	free(c->sx);
+	free(c->sy);
 	free(c->x);
 	free(c->y);
 	free(c->fx);
@@ -510,7 +515,7 @@ int hct_cells_place_one(struct hct_cells *c, long k, double X, double Y, double 
 	if (!isfinite(X) || !isfinite(Y) || !isfinite(theta))
 		return hct_error(HCT_EINVAL, "cell %ld: position (%g, %g) angle %g is not finite", k,
 				 X, Y, theta);
-	double *x = c->ux, *y = c->uy;   /* scratch until the first step */
+	double *x = c->sx, *y = c->sy;
 	pose(c, X, Y, theta, x, y);
 	const double d0 = c->p.range;
 	if (wall_gap(c, y) < d0)
@@ -525,8 +530,6 @@ int hct_cells_place_one(struct hct_cells *c, long k, double X, double Y, double 
 				 "than the repulsion range %g)",
 				 k, X, Y, m, c->ccx[m], c->ccy[m], d0);
 	put(c, k, X, Y, x, y);
-	memset(c->ux, 0, (size_t)c->M * sizeof(double));
-	memset(c->uy, 0, (size_t)c->M * sizeof(double));
 	return HCT_OK;
 }
 
