@@ -112,17 +112,19 @@ int hct_series_push(struct hct_series *s, double x)
 	return HCT_OK;
 }
 
-/* Contract in series.h. */
+/* Contract in series.h.  Room is made before x is read, so that a
+ * length no memory can hold fails without touching x; the values are
+ * checked before any is kept. */
 int hct_series_append(struct hct_series *s, const double *x, size_t n)
 {
-	for (size_t i = 0; i < n; i++)
-		if (!isfinite(x[i]))
-			return refuse(s->n + i, x[i]);
 	if (n > SIZE_MAX - s->n)
 		return hct_error(HCT_ENOMEM, "out of memory for a series (%zu + %zu samples)", s->n, n);
 	int st;
 	if ((st = reserve(s, s->n + n)))
 		return st;
+	for (size_t i = 0; i < n; i++)
+		if (!isfinite(x[i]))
+			return refuse(s->n + i, x[i]);
 	if (n)
 		memcpy(s->x + s->n, x, n * sizeof *x);
 	s->n += n;

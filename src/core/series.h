@@ -66,7 +66,9 @@
  *
  * The analysis costs O(n) time and uses a workspace kept in the series
  * (grown with it), so it never allocates; two threads may not analyse
- * the same series at once.  Values pushed must be finite: a NaN or an
+ * the same series at once.  A run loop that tests its stopping rule
+ * after every sample would spend O(n^2): test every few hundred
+ * samples, or each time the series has grown by a fixed fraction.  Values pushed must be finite: a NaN or an
  * infinity is refused with a message and the series left unchanged.
  */
 #ifndef HCT_SERIES_H
@@ -155,11 +157,12 @@ int hct_series_levels(struct hct_series *s, size_t first, struct hct_series_leve
 
 /* The whole analysis.  HCT_OK; HCT_ENOCONV (with its message) when the
  * series is too short or not yet stationary: r then holds a fallback,
- * flagged, for a run that must report what it has: the analysis of the
- * second half of the series (of all of it when too short, the error
- * conservative as for FEWBLOCKS; with fewer than 2 samples the mean is
- * the sample, or 0, and err = |mean|).  HCT_EINVAL for bad options,
- * HCT_EDOMAIN if the spread overflows a double.  r never holds a NaN. */
+ * flagged, for a run that must report what it has: the mean of the
+ * second half of the series (of all of it when too short) with a
+ * conservative error as for FEWBLOCKS; with fewer than 2 samples the
+ * mean is the sample (or 0) and err = |mean|.  HCT_EINVAL for bad
+ * options, HCT_EDOMAIN if the spread overflows a double.  r never
+ * holds a NaN or an infinity. */
 int hct_series_analyse(struct hct_series *s, const struct hct_series_opts *o,
 		       struct hct_series_result *r);
 

@@ -11,6 +11,7 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -84,47 +85,73 @@ static void test_ar1_exact(void **state)
 }
 
 /* Over 200 seeds, mean +- err covers MU about 68 % of the time: within
- * [0.585, 0.785], three binomial standard deviations.  The naive error
+ * [0.585, 0.785], three binomial standard deviations, for both plateau
+ * rules (the results not flagged); the average of err / exact is 1
+ * within 6 %.  The naive error
  * (level 0, as if the samples were independent) must fail that band for
- * phi = 0.5 and 0.9, so the band does tell a wrong estimator. */
+ * phi = 0.5 and 0.9, so the band does tell a wrong estimator; and the
+ * plateau level without the 1/b extrapolation is low by more than 10 %
+ * at phi = 0.99, the bias the extrapolation is there to remove. */
 static void test_ar1_coverage(void **state)
 {
 	(void)state;
 	static const double phis[] = {0.0, 0.5, 0.9, 0.99};
 	static const size_t lens[] = {1u << 12, 1u << 13, 1u << 14, 1u << 15};
+	static const char *const names[] = {"Jonsson", "FP", "Jonsson, plain"};
+	enum { NEST = 3 };
 	const int seeds = 200, lo = 117, hi = 157;
 	gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
 	struct hct_series *s = new_series(1u << 15);
-	struct hct_series_opts o = hct_series_opts_default();
+	struct hct_series_opts o[NEST];
+	for (int e = 0; e < NEST; e++)
+		o[e] = hct_series_opts_default();
+	o[1].plateau = HCT_SERIES_FP;
+	o[2].extrapolate = false;
 	for (size_t p = 0; p < sizeof phis / sizeof *phis; p++) {
-		int cover = 0, naive = 0, failed = 0;
-		double ratio = 0.0;
+		int cover[NEST] = {0}, failed[NEST] = {0}, naive = 0, nnaive = 0;
+		double ratio[NEST] = {0};
 		for (int k = 0; k < seeds; k++) {
 			gsl_rng_set(rng, 1000 * (p + 1) + (unsigned long)k);
 			hct_series_clear(s);
 			ar1(s, rng, phis[p], lens[p]);
-			struct hct_series_result r;
-			int st = hct_series_analyse(s, &o, &r);
-			assert_true(st == HCT_OK || st == HCT_ENOCONV);
-			assert_true(isfinite(r.mean) && isfinite(r.err));
-			if (st != HCT_OK || r.flags) {
-				failed++;
-				continue;
+			for (int e = 0; e < NEST; e++) {
+				struct hct_series_result r;
+				int st = hct_series_analyse(s, &o[e], &r);
+				assert_true(st == HCT_OK || st == HCT_ENOCONV);
+				assert_true(isfinite(r.mean) && isfinite(r.err));
+				if (st != HCT_OK || r.flags) {
+					failed[e]++;
+					continue;
+				}
+				cover[e] += fabs(r.mean - MU) <= r.err;
+				ratio[e] += r.err / ar1_err(phis[p], r.used);
+				if (e == 0) {
+					struct hct_series_level lv[HCT_SERIES_MAXLEVEL];
+					size_t nlv;
+					assert_ok(hct_series_levels(s, r.warmup, lv, &nlv));
+					naive += fabs(r.mean - MU) <= lv[0].err;
+					nnaive++;
+				}
 			}
-			cover += fabs(r.mean - MU) <= r.err;
-			ratio += r.err / ar1_err(phis[p], r.used);
-			struct hct_series_level lv[HCT_SERIES_MAXLEVEL];
-			size_t nlv;
-			assert_ok(hct_series_levels(s, r.warmup, lv, &nlv));
-			naive += fabs(r.mean - MU) <= lv[0].err;
 		}
-		print_message("phi = %g: %d/%d covered (naive %d), %d flagged, mean err/exact %.3f\n",
-			      phis[p], cover, seeds, naive, failed, ratio / (seeds - failed));
-		assert_true(failed <= seeds / 20);
-		assert_true(cover >= lo * (seeds - failed) / seeds && cover <= hi);
-		near_abs(ratio / (seeds - failed), 1.0, 0.1, "mean of err / exact err");
+		for (int e = 0; e < NEST; e++) {
+			const int ok = seeds - failed[e];
+			ratio[e] /= ok;
+			print_message("phi = %g, %s: %d/%d covered, %d flagged, mean err/exact %.3f\n",
+				      phis[p], names[e], cover[e], ok, failed[e], ratio[e]);
+			/* FP's agreement comes late on slow series, leaving the
+			 * extrapolation too few blocks: flagged, not wrong */
+			assert_true(failed[e] <= (e == 1 ? seeds / 4 : seeds / 20));
+			if (e < 2) {
+				assert_true(cover[e] >= lo * ok / seeds && cover[e] <= hi * ok / seeds);
+				near_abs(ratio[e], 1.0, 0.06, "mean of err / exact err");
+			}
+		}
+		print_message("phi = %g, naive: %d/%d covered\n", phis[p], naive, nnaive);
 		if (phis[p] >= 0.5)
-			assert_true(naive < lo * (seeds - failed) / seeds);
+			assert_true(naive < lo * nnaive / seeds);
+		if (phis[p] >= 0.99)
+			assert_true(ratio[2] < 0.9);
 	}
 	hct_series_free(s);
 	gsl_rng_free(rng);
@@ -285,6 +312,25 @@ static void test_short(void **state)
 	hct_series_free(s);
 }
 
+/* Growth from no room keeps every sample; clear keeps the memory. */
+static void test_growth(void **state)
+{
+	(void)state;
+	struct hct_series *s = new_series(0);
+	for (int i = 0; i < 100000; i++)
+		assert_ok(hct_series_push(s, 0.5 * i));
+	assert_int_equal(hct_series_len(s), 100000);
+	const double *d = hct_series_data(s);
+	for (int i = 0; i < 100000; i++)
+		assert_true(d[i] == 0.5 * i);
+	hct_series_clear(s);
+	assert_int_equal(hct_series_len(s), 0);
+	assert_ok(hct_series_push(s, 2.5));
+	assert_true(hct_series_data(s) == d && d[0] == 2.5);
+	hct_series_free(s);
+	hct_series_free(NULL);
+}
+
 /* The levels of 1, 2, 3, 4 by hand, and their refusals. */
 static void test_levels(void **state)
 {
@@ -336,6 +382,13 @@ static void test_refused(void **state)
 	assert_ok(hct_series_append(s, x, 2));
 	assert_int_equal(hct_series_len(s), 3);
 	assert_true(hct_series_data(s)[2] == 3.0);
+	/* lengths no memory holds fail before x is read */
+	assert_int_equal(hct_series_append(s, x, SIZE_MAX), HCT_ENOMEM);
+	assert_non_null(strstr(hct_errmsg(), "out of memory for a series"));
+	assert_int_equal(hct_series_append(s, x, SIZE_MAX / 4), HCT_ENOMEM);
+	assert_int_equal(hct_series_len(s), 3);
+	assert_ok(hct_series_append(s, NULL, 0));
+	assert_int_equal(hct_series_len(s), 3);
 
 	struct hct_series_opts o = hct_series_opts_default();
 	o.detect_warmup = false;
@@ -514,6 +567,18 @@ static void test_ratio_refused(void **state)
 	assert_string_equal(hct_errmsg(), "the denominator's mean is 0: its ratio is not defined");
 	assert_ok(hct_series_ratio(x, x, &o, &r));
 	assert_true(r.mean == 1.0 && r.err == 0.0);
+	/* a denominator that drifts: not yet stationary, said of it */
+	hct_series_clear(x);
+	hct_series_clear(y);
+	for (int i = 0; i < 1000; i++) {
+		assert_ok(hct_series_push(x, 1.0 + 0.01 * (i % 7)));
+		assert_ok(hct_series_push(y, 1.0 + 0.001 * i + 0.01 * (i % 3)));
+	}
+	assert_int_equal(hct_series_ratio(x, y, &o, &r), HCT_ENOCONV);
+	assert_non_null(strstr(hct_errmsg(), "the denominator: the series is not yet stationary"));
+	assert_true(r.flags & HCT_SERIES_TRANSIENT);
+	assert_int_equal(r.warmup, 500);
+	assert_true(isfinite(r.mean) && isfinite(r.err) && r.err > 0);
 	/* too short: the numerator's status and a fallback */
 	hct_series_clear(x);
 	hct_series_clear(y);
@@ -573,6 +638,7 @@ int main(void)
 		cmocka_unit_test(test_drift),
 		cmocka_unit_test(test_constant),
 		cmocka_unit_test(test_short),
+		cmocka_unit_test(test_growth),
 		cmocka_unit_test(test_levels),
 		cmocka_unit_test(test_refused),
 		cmocka_unit_test(test_options),
