@@ -159,7 +159,8 @@ static size_t min_len(const struct hct_series_opts *o)
  * batches; true when the minimum sits at the end of the search range
  * (m/2), i.e. the series is not yet stationary.  Batch means are added
  * from the end (Welford's update), so that the statistic of every
- * truncation comes in one pass without cancellation. */
+ * truncation comes in one pass without cancellation; they are taken
+ * about the first sample, whose offset then costs no digits. */
 static bool mser(const double *x, size_t n, size_t b, size_t *d)
 {
 	const size_t m = n / b, dmax = m / 2;
@@ -168,7 +169,7 @@ static bool mser(const double *x, size_t n, size_t b, size_t *d)
 	for (size_t j = m; j-- > 0;) {
 		double y = 0.0;
 		for (size_t i = 0; i < b; i++)
-			y += x[j * b + i];
+			y += x[j * b + i] - x[0];
 		y /= (double)b;
 		cnt++;
 		double delta = y - mean;
