@@ -56,7 +56,8 @@ MANPAGES  := $(sort $(wildcard man/*.[157]))
 LIBHCT    := $(BUILD)/libhct.a
 FRONT     := $(BUILD)/libhct-front.a
 
-.PHONY: all check unit cli lint-man bench demo install uninstall clean deps sanitize
+.PHONY: all check unit cli lint-man bench demo install uninstall clean deps sanitize \
+        fuzz fuzz-short fuzz-regress fuzz-build fuzz-bins fuzz-corpus
 
 all: $(TOOLS)
 
@@ -149,7 +150,7 @@ clean:
 # ---- dependencies (Debian 12) ---------------------------------------------
 DEBIAN_PKGS = build-essential pkg-config libgsl-dev libnlopt-dev \
               libsundials-dev libsuitesparse-dev libcmocka-dev gnuplot-nox mandoc \
-              valgrind
+              valgrind clang libclang-rt-14-dev libomp-dev
 
 deps:
 	@missing=$$(for p in $(DEBIAN_PKGS); do \
@@ -159,6 +160,110 @@ deps:
 	echo "deps: installing $$missing"; \
 	$$sudo apt-get update -q && \
 	DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y -q $$missing
+
+# ---- fuzzing (libFuzzer) -------------------------------------------------
+# make fuzz        builds the harnesses tests/fuzz/fuzz_*.c with clang under
+#                  libFuzzer, AddressSanitizer (LeakSanitizer on) and UBSan,
+#                  library included, in $(FUZZ_BUILD)/ (apart from build/);
+#                  assembles seed corpora from models/, data/, a native
+#                  network written by hct-network, a checkpoint written by
+#                  hct-lbm and number strings; then runs each harness for
+#                  FUZZ_TIME seconds with -seed=FUZZ_SEED, keeping what it
+#                  finds in $(FUZZ_BUILD)/corpus/TARGET for the next run.
+# make fuzz-short  deterministic, for CI (about a minute): a fresh corpus,
+#                  one process, -seed=FUZZ_SEED -runs=FUZZ_SHORT_RUNS each;
+#                  `make fuzz FUZZ_RUNS=N` is the same with N runs.
+# make fuzz-regress  each harness on its saved inputs, tests/fuzz/crashes/TARGET/.
+# FUZZ_TARGETS='netflow parse' picks harnesses (TARGET in fuzz_TARGET.c).
+# A failing input is written to $(FUZZ_BUILD)/artifacts/TARGET/; replay it
+# from the top of the tree with  $(FUZZ_BUILD)/fuzz/fuzz_TARGET FILE,
+# shrink it with -minimize_crash=1 -runs=10000, and keep it in
+# tests/fuzz/crashes/TARGET/ with a line in the README there.
+FUZZ_BUILD      ?= build-fuzz
+FUZZ_CC         ?= clang
+FUZZ_TIME       ?= 60
+FUZZ_RUNS       ?=
+FUZZ_SHORT_RUNS ?= 3000
+FUZZ_SEED       ?= 1
+FUZZ_OPTS       ?= -max_len=131072 -timeout=20 -rss_limit_mb=2048 -print_final_stats=1
+FUZZ_SRC        := $(sort $(wildcard tests/fuzz/fuzz_*.c))
+FUZZ_TARGETS    ?= $(FUZZ_SRC:tests/fuzz/fuzz_%.c=%)
+FUZZ_BINS       := $(FUZZ_SRC:tests/fuzz/%.c=$(BUILD)/fuzz/%)
+FUZZ_SAN        = -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+FUZZ_SEEDS      = $(FUZZ_BUILD)/seeds
+FUZZ_NUMBERS    = 0 1 0.45 -2.5 1e-3 6.02e23 1e308 1e-310 0x1p-3 \
+                  0.1,0.2,0.3 5:25:5 1:1000:4:log 0:1:11 2:2:1 -1,0,1 1e5:1e-5:7:log
+
+fuzz: fuzz-build fuzz-corpus
+	@fail=0; for t in $(FUZZ_TARGETS); do \
+	  c=$(FUZZ_BUILD)/corpus/$$t; a=$(FUZZ_BUILD)/artifacts/$$t; \
+	  if [ -n "$(FUZZ_RUNS)" ]; then rm -rf $$c; lim=-runs=$(FUZZ_RUNS); \
+	  else lim=-max_total_time=$(FUZZ_TIME); fi; \
+	  mkdir -p $$c $$a; dict=; \
+	  if [ -f tests/fuzz/$$t.dict ]; then dict=-dict=tests/fuzz/$$t.dict; fi; \
+	  echo "== fuzz $$t ($$lim -seed=$(FUZZ_SEED))"; \
+	  if OMP_NUM_THREADS=1 $(FUZZ_BUILD)/fuzz/fuzz_$$t -seed=$(FUZZ_SEED) $$lim $$dict \
+	       $(FUZZ_OPTS) -artifact_prefix=$$a/ $$c $(FUZZ_SEEDS)/$$t \
+	       >$(FUZZ_BUILD)/$$t.log 2>&1; then \
+	    grep -E '^Done|stat::number_of_executed_units|stat::new_units_added' $(FUZZ_BUILD)/$$t.log; \
+	  else tail -n 30 $(FUZZ_BUILD)/$$t.log; \
+	    echo "fuzz $$t FAILED: input in $$a/, log $(FUZZ_BUILD)/$$t.log"; fail=1; fi; \
+	done; test $$fail = 0
+
+fuzz-short:
+	@$(MAKE) --no-print-directory fuzz FUZZ_RUNS=$(FUZZ_SHORT_RUNS)
+
+fuzz-regress: fuzz-build
+	@fail=0; for t in $(FUZZ_TARGETS); do \
+	  set -- $$(ls tests/fuzz/crashes/$$t/* 2>/dev/null | grep -v README); \
+	  [ $$# = 0 ] && continue; \
+	  for f in "$$@"; do OMP_NUM_THREADS=1 $(FUZZ_BUILD)/fuzz/fuzz_$$t $$f \
+	    >$(FUZZ_BUILD)/regress.log 2>&1 || { echo "fuzz-regress: $$f FAILED"; fail=1; }; \
+	  done; echo "fuzz-regress $$t: $$# inputs"; done; test $$fail = 0
+
+# The library and harnesses, built by the rules above in their own tree.
+fuzz-build:
+	@$(MAKE) --no-print-directory BUILD=$(FUZZ_BUILD) CC=$(FUZZ_CC) \
+	  CFLAGS='-O1 -g $(FUZZ_SAN) -fsanitize=fuzzer-no-link' \
+	  LDFLAGS='$(FUZZ_SAN) -fsanitize=fuzzer' fuzz-bins
+
+fuzz-bins: $(FUZZ_BINS)
+.PRECIOUS: $(BUILD)/obj/tests/fuzz/%.o
+
+$(BUILD)/fuzz/%: $(BUILD)/obj/tests/fuzz/%.o $(LIBHCT)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(LIBHCT) $(LIBS)
+
+# Seeds, one directory per harness, made afresh from the tree's files and
+# the tools' output (the normal build's hct-lbm and hct-network).
+fuzz-corpus: $(BUILD)/bin/hct-lbm $(BUILD)/bin/hct-network
+	@rm -rf $(FUZZ_SEEDS) $(FUZZ_BUILD)/ckpt-run
+	@for t in $(FUZZ_TARGETS); do mkdir -p $(FUZZ_SEEDS)/$$t; done
+	@mkdir -p $(FUZZ_SEEDS)/ini $(FUZZ_SEEDS)/scene $(FUZZ_SEEDS)/netnative \
+	  $(FUZZ_SEEDS)/netflow $(FUZZ_SEEDS)/checkpoint $(FUZZ_SEEDS)/parse
+	cp models/*.scene tests/fuzz/checkpoint.scene $(FUZZ_SEEDS)/scene/
+	cp models/*.scene models/default.params tests/fuzz/checkpoint.scene $(FUZZ_SEEDS)/ini/
+	cp data/rat-mesentery-netflow.dat $(FUZZ_SEEDS)/netflow/
+	printf '%s\n' 'tiny bifurcation' '300. 100. 20. box dimensions in microns' \
+	  '3 1 1 number of tissue points in x,y,z directions' '100. outer bound distance' \
+	  '150. max. segment length' '4 maximum number of segments per node' \
+	  '3 total number of segments' 'SegName Type StartNode EndNode Diam Flow[nl/min] Hd' \
+	  '1 5 1 2 20 1.0 0.45' '2 5 2 3 15 0.5 0.45' '3 4 2 4 10 0.5 0.45' \
+	  '4 number of nodes' 'Name x y z' '1 0 0 0' '2 100 0 0' '3 200 50 0' '4 200 -50 0' \
+	  '3 Total number of boundary nodes' 'Node Bctype Press/Flow HD PO2' \
+	  '1 0 40 0.45 40' '3 0 20 0.45 40' '4 2 -0.5 0.45 40' >$(FUZZ_SEEDS)/netflow/tiny.dat
+	sed -n '/^hct-network 1$$/,/^\.Ed$$/p' man/hct-network.5 | grep -v '^\.' \
+	  >$(FUZZ_SEEDS)/netnative/man-example.net
+	$(BUILD)/bin/hct-network --generate tree --levels 3 >$(FUZZ_SEEDS)/netnative/tree.net
+	$(BUILD)/bin/hct-network --generate mesh --segments 20 >$(FUZZ_SEEDS)/netnative/mesh.net
+	printf 'hct-network 1\nunits Pa ul/min\nnode 1 0 0 0\nnode 2 100 0 0\nnode 3 0 80 0\nseg 1 1 2 10 -\nseg 2 1 3 8 120\nflow 1 0.5 0.45\npressure 2 10\npressure 3 12\n' \
+	  >$(FUZZ_SEEDS)/netnative/nodes.net
+	$(BUILD)/bin/hct-lbm tests/fuzz/checkpoint.scene -o $(FUZZ_BUILD)/ckpt-run -q >/dev/null
+	cp $(FUZZ_BUILD)/ckpt-run/seed.ckpt $(FUZZ_SEEDS)/checkpoint/
+	@k=0; for n in $(FUZZ_NUMBERS); do k=$$((k + 1)); \
+	  printf '%s' "$$n" >$(FUZZ_SEEDS)/parse/n$$k; done
+
+-include $(FUZZ_SRC:%.c=$(BUILD)/obj/%.d)
 
 -include $(LIB_OBJ:.o=.d) $(FRONT_OBJ:.o=.d) $(TOOL_SRC:src/tools/%.c=$(BUILD)/obj/src/tools/%.d) \
          $(TEST_SRC:%.c=$(BUILD)/obj/%.d) $(BENCH_SRC:%.c=$(BUILD)/obj/%.d)
