@@ -171,8 +171,10 @@ deps:
 #                  FUZZ_TIME seconds with -seed=FUZZ_SEED, keeping what it
 #                  finds in $(FUZZ_BUILD)/corpus/TARGET for the next run.
 # make fuzz-short  deterministic, for CI (about a minute): a fresh corpus,
-#                  one process, -seed=FUZZ_SEED -runs=FUZZ_SHORT_RUNS each;
-#                  `make fuzz FUZZ_RUNS=N` is the same with N runs.
+#                  one process, -seed=FUZZ_SEED -runs=FUZZ_SHORT_RUNS each,
+#                  address randomisation off (libFuzzer's comparison tables
+#                  hash code addresses: with ASLR the same seed mutates
+#                  differently); `make fuzz FUZZ_RUNS=N` is the same with N.
 # make fuzz-regress  each harness on its saved inputs, tests/fuzz/crashes/TARGET/.
 # FUZZ_TARGETS='netflow parse' picks harnesses (TARGET in fuzz_TARGET.c).
 # A failing input is written to $(FUZZ_BUILD)/artifacts/TARGET/; replay it
@@ -183,7 +185,7 @@ FUZZ_BUILD      ?= build-fuzz
 FUZZ_CC         ?= clang
 FUZZ_TIME       ?= 60
 FUZZ_RUNS       ?=
-FUZZ_SHORT_RUNS ?= 3000
+FUZZ_SHORT_RUNS ?= 30000
 FUZZ_SEED       ?= 1
 FUZZ_OPTS       ?= -max_len=131072 -timeout=20 -rss_limit_mb=2048 -print_final_stats=1
 FUZZ_SRC        := $(sort $(wildcard tests/fuzz/fuzz_*.c))
@@ -195,17 +197,19 @@ FUZZ_NUMBERS    = 0 1 0.45 -2.5 1e-3 6.02e23 1e308 1e-310 0x1p-3 \
                   0.1,0.2,0.3 5:25:5 1:1000:4:log 0:1:11 2:2:1 -1,0,1 1e5:1e-5:7:log
 
 fuzz: fuzz-build fuzz-corpus
-	@fail=0; for t in $(FUZZ_TARGETS); do \
+	@fail=0; norand=; \
+	if setarch $$(uname -m) -R true 2>/dev/null; then norand="setarch $$(uname -m) -R"; fi; \
+	for t in $(FUZZ_TARGETS); do \
 	  c=$(FUZZ_BUILD)/corpus/$$t; a=$(FUZZ_BUILD)/artifacts/$$t; \
 	  if [ -n "$(FUZZ_RUNS)" ]; then rm -rf $$c; lim=-runs=$(FUZZ_RUNS); \
 	  else lim=-max_total_time=$(FUZZ_TIME); fi; \
 	  mkdir -p $$c $$a; dict=; \
 	  if [ -f tests/fuzz/$$t.dict ]; then dict=-dict=tests/fuzz/$$t.dict; fi; \
 	  echo "== fuzz $$t ($$lim -seed=$(FUZZ_SEED))"; \
-	  if OMP_NUM_THREADS=1 $(FUZZ_BUILD)/fuzz/fuzz_$$t -seed=$(FUZZ_SEED) $$lim $$dict \
+	  if OMP_NUM_THREADS=1 $$norand $(FUZZ_BUILD)/fuzz/fuzz_$$t -seed=$(FUZZ_SEED) $$lim $$dict \
 	       $(FUZZ_OPTS) -artifact_prefix=$$a/ $$c $(FUZZ_SEEDS)/$$t \
 	       >$(FUZZ_BUILD)/$$t.log 2>&1; then \
-	    grep -E '^Done|stat::number_of_executed_units|stat::new_units_added' $(FUZZ_BUILD)/$$t.log; \
+	    grep -E 'DONE |^Done' $(FUZZ_BUILD)/$$t.log; \
 	  else tail -n 30 $(FUZZ_BUILD)/$$t.log; \
 	    echo "fuzz $$t FAILED: input in $$a/, log $(FUZZ_BUILD)/$$t.log"; fail=1; fi; \
 	done; test $$fail = 0
