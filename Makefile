@@ -57,7 +57,7 @@ LIBHCT    := $(BUILD)/libhct.a
 FRONT     := $(BUILD)/libhct-front.a
 
 .PHONY: all check unit cli lint-man bench demo install uninstall clean deps sanitize \
-        fuzz fuzz-short fuzz-regress fuzz-build fuzz-bins fuzz-corpus
+        fuzz fuzz-short fuzz-regress fuzz-build fuzz-bins fuzz-corpus fuzz-clean
 
 all: $(TOOLS)
 
@@ -176,6 +176,7 @@ deps:
 #                  hash code addresses: with ASLR the same seed mutates
 #                  differently); `make fuzz FUZZ_RUNS=N` is the same with N.
 # make fuzz-regress  each harness on its saved inputs, tests/fuzz/crashes/TARGET/.
+# make fuzz-clean  removes $(FUZZ_BUILD)/ (make clean leaves it).
 # FUZZ_TARGETS='netflow parse' picks harnesses (TARGET in fuzz_TARGET.c).
 # A failing input is written to $(FUZZ_BUILD)/artifacts/TARGET/; replay it
 # from the top of the tree with  $(FUZZ_BUILD)/fuzz/fuzz_TARGET FILE,
@@ -266,6 +267,9 @@ fuzz-corpus: $(BUILD)/bin/hct-lbm $(BUILD)/bin/hct-network
 	cp $(FUZZ_BUILD)/ckpt-run/seed.ckpt $(FUZZ_SEEDS)/checkpoint/
 	@k=0; for n in $(FUZZ_NUMBERS); do k=$$((k + 1)); \
 	  printf '%s' "$$n" >$(FUZZ_SEEDS)/parse/n$$k; done
+
+fuzz-clean:
+	rm -rf $(FUZZ_BUILD)
 
 -include $(FUZZ_SRC:%.c=$(BUILD)/obj/%.d)
 
