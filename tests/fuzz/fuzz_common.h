@@ -61,6 +61,17 @@ static inline void fuzz_check_status(int st, const void *data, size_t size)
 		FUZZ_FAIL("message with a NaN: %s", msg);
 }
 
+/* A reader's failure names the file it read (the message starts with
+ * name, or holds it when another layer prefixed it); out of memory is
+ * exempt. */
+static inline void fuzz_check_names(int st, const char *name)
+{
+	if (st == HCT_OK || st == HCT_ENOMEM)
+		return;
+	if (!strstr(hct_errmsg(), name))
+		FUZZ_FAIL("message without the file name %s: %s", name, hct_errmsg());
+}
+
 /* The input as a NUL-terminated string (malloc'ed; the caller frees). */
 static inline char *fuzz_strdup(const uint8_t *data, size_t size)
 {

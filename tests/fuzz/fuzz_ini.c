@@ -71,6 +71,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		FUZZ_FAIL("hct_ini_alloc: %s", hct_errmsg());
 	st = hct_ini_read_file(ini, fuzz_tmp_write(data, size));
 	fuzz_check_status(st, data, size);
+	fuzz_check_names(st, fuzz_tmp_path);
 	if (st == HCT_OK)
 		ask(ini, data, size);
 	hct_ini_free(ini);
@@ -80,6 +81,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	hct_error_clear();
 	st = hct_ini_read_string(ini, text, "fuzz.ini");
 	fuzz_check_status(st, data, size);
+	fuzz_check_names(st, "fuzz.ini:");
 	if (st == HCT_OK) {
 		ask(ini, data, size);
 		hct_error_clear();

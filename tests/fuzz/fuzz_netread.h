@@ -1,6 +1,7 @@
 /* fuzz_netread.h — the body of the two network-file harnesses
  * (fuzz_netnative.c, fuzz_netflow.c): read the input as a stream in one
- * format, validate the network as hct-network does, write it in the
+ * format (a refusal must name the file, netread.h), validate the network
+ * as hct-network does, write it in the
  * native format and read that back: the copy must be accepted and hold
  * the same nodes and segments. */
 #ifndef HCT_FUZZ_NETREAD_H
@@ -65,6 +66,7 @@ static inline int fuzz_netread(const uint8_t *data, size_t size, enum hct_netfor
 	fclose(f);
 	free(copy);
 	fuzz_check_status(st, data, size);
+	fuzz_check_names(st, "fuzz.net:");
 	if (st)
 		return 0;
 	if (strnlen(info.title, sizeof info.title) == sizeof info.title)

@@ -1,6 +1,7 @@
 /* fuzz_scene.c — libFuzzer harness for the scene reader (lbm/lbm_conf.c,
  * lbm/scene.c): the path a scene file takes in hct-lbm up to a validated
- * configuration, without allocating a lattice or running anything.  An
+ * configuration, without allocating a lattice or running anything.  A
+ * refusal names the file (hct-scene(5) promises file, line and key).  An
  * accepted scene must have finite derived quantities and a lattice that
  * hct_lbm_params_check() accepts. */
 #include "fuzz_common.h"
@@ -19,11 +20,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	hct_error_clear();
 	if ((st = hct_ini_alloc(&ini)))
 		FUZZ_FAIL("hct_ini_alloc: %s", hct_errmsg());
-	st = hct_ini_read_file(ini, fuzz_tmp_write(data, size));
+	/* The name hct-lbm gives both: the scene's path. */
+	const char *path = fuzz_tmp_write(data, size);
+	st = hct_ini_read_file(ini, path);
 	if (!st)
-		st = hct_lbm_scene_from_ini(ini, "fuzz.scene", &sc);
+		st = hct_lbm_scene_from_ini(ini, path, &sc);
 	hct_ini_free(ini);
 	fuzz_check_status(st, data, size);
+	fuzz_check_names(st, path);
 	if (st)
 		return 0;
 	if (!isfinite(sc.nu) || !isfinite(sc.umax) || !isfinite(sc.mach) ||
