@@ -55,8 +55,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 				  bounds[k].name);
 	}
 
-	for (size_t k = 0; k <= sizeof bounds / sizeof *bounds; k++) {
-		const struct hct_bounds *b = k ? &bounds[k - 1] : NULL;
+	/* Lists without bounds and with closed-open ones only: a range may
+	 * ask for HCT_LIST_MAX points, and five such lists an input made
+	 * this the slowest harness. */
+	for (size_t k = 0; k < 2; k++) {
+		const struct hct_bounds *b = k ? &bounds[1] : NULL;
 		struct hct_list l;
 		memset(&l, 0, sizeof l);
 		hct_error_clear();
