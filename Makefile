@@ -254,7 +254,7 @@ deps:
 #                  hct-lbm and number strings; then runs each harness for
 #                  FUZZ_TIME seconds with -seed=FUZZ_SEED, keeping what it
 #                  finds in $(FUZZ_BUILD)/corpus/TARGET for the next run.
-# make fuzz-short  deterministic, for CI (about a minute): a fresh corpus,
+# make fuzz-short  deterministic, for CI (about a minute): fuzz-regress, then a fresh corpus,
 #                  one process, -seed=FUZZ_SEED -runs=FUZZ_SHORT_RUNS each,
 #                  address randomisation off (libFuzzer's comparison tables
 #                  hash code addresses: with ASLR the same seed mutates
@@ -299,7 +299,7 @@ fuzz: fuzz-build fuzz-corpus
 	    echo "fuzz $$t FAILED: input in $$a/, log $(FUZZ_BUILD)/$$t.log"; fail=1; fi; \
 	done; test $$fail = 0
 
-fuzz-short:
+fuzz-short: fuzz-regress
 	@$(MAKE) --no-print-directory fuzz FUZZ_RUNS=$(FUZZ_SHORT_RUNS)
 
 fuzz-regress: fuzz-build
@@ -317,7 +317,7 @@ fuzz-build:
 	  LDFLAGS='$(FUZZ_SAN) -fsanitize=fuzzer' fuzz-bins
 
 fuzz-bins: $(FUZZ_BINS)
-.PRECIOUS: $(BUILD)/obj/tests/fuzz/%.o
+.SECONDARY: $(FUZZ_SRC:%.c=$(BUILD)/obj/%.o)
 
 $(BUILD)/fuzz/%: $(BUILD)/obj/tests/fuzz/%.o $(LIBHCT)
 	@mkdir -p $(@D)

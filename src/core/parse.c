@@ -129,9 +129,21 @@ static int list_range(const char *s, char *buf, struct hct_list *l)
 	l->n = (size_t)n;
 	if (!(l->v = malloc(l->n * sizeof *l->v)))
 		return hct_error(HCT_ENOMEM, "range '%s': no memory for %ld points", s, n);
+	/* z - a overflows for ends of opposite sign near the largest double:
+	 * then the weighted form, which cannot, and which the common case
+	 * keeps out of, so that its points stay what they always were. */
+	bool wide = !isfinite(z - a);
 	for (size_t i = 0; i < l->n; i++) {
 		double t = n == 1 ? 0.0 : (double)i / (double)(n - 1);
-		l->v[i] = l->log ? exp(log(a) + t * (log(z) - log(a))) : a + t * (z - a);
+		l->v[i] = l->log ? exp(log(a) + t * (log(z) - log(a)))
+			: wide   ? (1 - t) * a + t * z
+				 : a + t * (z - a);
+		if (!isfinite(l->v[i])) {
+			free(l->v);
+			l->v = NULL;
+			return hct_error(HCT_EDOMAIN, "range '%s': point %zu is beyond the "
+					 "largest double", s, i + 1);
+		}
 	}
 	/* The ends are the numbers the user typed, not their rounded images. */
 	l->v[0] = a;

@@ -102,6 +102,14 @@ static void test_lists(void **state)
 	assert_close(l.v[1] / l.v[0], pow(400.0, 1.0 / 999), 1e-13);
 	hct_list_free(&l);
 
+	/* Ends whose difference overflows: every point finite, the ends exact. */
+	assert_int_equal(hct_list_parse("-1.5e308:1.7e308:5", NULL, &l), HCT_OK);
+	assert_true(l.v[0] == -1.5e308 && l.v[4] == 1.7e308);
+	assert_close(l.v[2], 0.1e308, 1e293);
+	for (size_t i = 0; i < l.n; i++)
+		assert_true(isfinite(l.v[i]));
+	hct_list_free(&l);
+
 	assert_int_equal(hct_list_parse("7:7:1", NULL, &l), HCT_OK);
 	assert_int_equal(l.n, 1);
 	hct_list_free(&l);
