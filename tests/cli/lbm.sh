@@ -184,4 +184,14 @@ t_usage $T --bench 1048576x1048576
 t_ok "nothing on stdout after a refused benchmark" [ -z "$T_OUT" ]
 t_usage $T --bench 64x32 --repeat 1001
 
+# The fuzzers' damaged checkpoints (valid checksums, tests/fuzz/crashes):
+# refused at the restart, naming the file, never a nan.
+FUZZ=$(cd "$(dirname "$0")/../fuzz" && pwd)
+for f in "$FUZZ"/crashes/checkpoint/*.ckpt; do
+	t_usage $T "$FUZZ/checkpoint.scene" -o "$T_TMP/fz" -q --restart "$f"
+	t_grep "--restart: $f: " "$T_ERR"
+	msg=$(printf '%s' "$T_ERR" | sed "s|$f||")
+	t_ok "no nan in: $msg" sh -c '! printf "%s" "$1" | grep -qi nan' sh "$msg"
+done
+
 t_done
