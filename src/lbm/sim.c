@@ -281,7 +281,7 @@ static int guard(struct hct_lbm_sim *s, const struct hct_lbm_obs *o)
 	if (s->ckpt && s->ckpt->written)
 		snprintf(kept, sizeof kept, "; the last good checkpoint %s is kept", s->ckpt->path);
 	if (!o->finite)
-		st = hct_error(HCT_EUNSTABLE, "step %ld: populations are no longer finite (NaN): "
+		st = hct_error(HCT_EUNSTABLE, "step %ld: populations are no longer finite: "
 			       "the run is unstable (tau = %.6g, Mach = %.4g)%s", o->step,
 			       s->sc.lattice.tau, s->sc.mach, kept);
 	else if (!(o->umax <= s->sc.run.umax_stop))
