@@ -66,10 +66,10 @@ static double getd(const unsigned char *b)
 }
 
 static void make_header(unsigned char *h, const struct hct_lbm *lb,
-			const struct hct_lbm_ckpt_meta *m, uint64_t payload)
+			const struct hct_lbm_ckpt_meta *m, uint64_t payload, uint32_t v)
 {
 	const struct hct_lbm_params *p = hct_lbm_get_params(lb);
-	uint32_t v = HCT_LBM_CKPT_VERSION, order = ORDER_MARK;
+	uint32_t order = ORDER_MARK;
 	memset(h, 0, HEAD_BYTES);
 	memcpy(h, MAGIC, 8);
 	memcpy(h + 8, &v, 4);
@@ -129,22 +129,37 @@ static void sync_dir(const char *path)
  * file or the complete new one, never a partial file. */
 int hct_lbm_ckpt_write(const char *path, struct hct_lbm *lb, const struct hct_lbm_ckpt_meta *m)
 {
+	return hct_lbm_ckpt_write_ext(path, lb, m, NULL, 0);
+}
+
+int hct_lbm_ckpt_write_ext(const char *path, struct hct_lbm *lb,
+			   const struct hct_lbm_ckpt_meta *m, const double *ext, size_t next)
+{
 	unsigned char head[HEAD_BYTES];
 	const double *state = hct_lbm_state(lb);
 	uint64_t payload = hct_lbm_state_size(lb) * sizeof(double);
+	uint64_t extbytes = (uint64_t)next * sizeof(double);
 	char tmp[4200];
 	int st, fd;
 	if (snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof tmp)
 		return hct_error(HCT_EIO, "%s: path too long", path);
-	make_header(head, lb, m, payload);
+	make_header(head, lb, m, payload + extbytes,
+		    next ? HCT_LBM_CKPT_VERSION_EXT : HCT_LBM_CKPT_VERSION);
+	/* Both parts are whole 8-byte words: mixing them one after the other
+	 * is mixing the payload. */
 	uint64_t h = mix(0xcbf29ce484222325ull, head + 40, HEAD_BYTES - 40);
-	h = finish(mix(h, (const unsigned char *)state, payload));
+	h = mix(h, (const unsigned char *)state, payload);
+	if (next)
+		h = mix(h, (const unsigned char *)ext, extbytes);
+	h = finish(h);
 	put64(head + 32, h);
 	if ((fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644)) < 0)
 		return hct_error(HCT_EIO, "%s: cannot create: %s", tmp, strerror(errno));
 	st = write_all(fd, head, HEAD_BYTES, tmp);
 	if (!st)
 		st = write_all(fd, state, payload, tmp);
+	if (!st && next)
+		st = write_all(fd, ext, extbytes, tmp);
 	if (!st && fsync(fd) != 0)
 		st = hct_error(HCT_EIO, "%s: fsync: %s", tmp, strerror(errno));
 	if (close(fd) != 0 && !st)
@@ -180,11 +195,23 @@ static int read_all(FILE *f, void *buf, size_t n)
 
 int hct_lbm_ckpt_read(const char *path, struct hct_lbm *lb, struct hct_lbm_ckpt_meta *m)
 {
+	double *ext;
+	size_t n;
+	int st = hct_lbm_ckpt_read_ext(path, lb, m, &ext, &n);
+	free(ext);
+	return st;
+}
+
+int hct_lbm_ckpt_read_ext(const char *path, struct hct_lbm *lb, struct hct_lbm_ckpt_meta *m,
+			  double **ext, size_t *next)
+{
 	const struct hct_lbm_params *p = hct_lbm_get_params(lb);
 	unsigned char head[HEAD_BYTES];
 	uint32_t version, order;
 	uint64_t payload = hct_lbm_state_size(lb) * sizeof(double);
 	struct stat sb;
+	*ext = NULL;
+	*next = 0;
 	FILE *f = fopen(path, "rb");
 	if (!f)
 		return hct_error(HCT_EIO, "%s: cannot open: %s", path, strerror(errno));
@@ -202,10 +229,11 @@ int hct_lbm_ckpt_read(const char *path, struct hct_lbm *lb, struct hct_lbm_ckpt_
 		fclose(f);
 		return hct_error(HCT_EIO, "%s: written on a machine of the other byte order", path);
 	}
-	if (version != HCT_LBM_CKPT_VERSION) {
+	if (version != HCT_LBM_CKPT_VERSION && version != HCT_LBM_CKPT_VERSION_EXT) {
 		fclose(f);
-		return hct_error(HCT_EIO, "%s: checkpoint version %u, this program reads version %d",
-				 path, (unsigned)version, HCT_LBM_CKPT_VERSION);
+		return hct_error(HCT_EIO, "%s: checkpoint version %u, this program reads versions "
+				 "%d and %d", path, (unsigned)version, HCT_LBM_CKPT_VERSION,
+				 HCT_LBM_CKPT_VERSION_EXT);
 	}
 	uint64_t hb = get64(head + 16), pb = get64(head + 24), sum = get64(head + 32);
 	if (hb != HEAD_BYTES) {
@@ -229,26 +257,36 @@ int hct_lbm_ckpt_read(const char *path, struct hct_lbm *lb, struct hct_lbm_ckpt_
 		memcpy(&iv[k], head + 40 + 8 * k, 8);
 	for (int k = 0; k < NHEAD_D; k++)
 		dv[k] = getd(head + 40 + 8 * (NHEAD_I + k));
-	if (iv[0] != p->nx || iv[1] != p->ny || pb != payload) {
+	const bool has_ext = version == HCT_LBM_CKPT_VERSION_EXT;
+	if (iv[0] != p->nx || iv[1] != p->ny || (!has_ext && pb != payload) ||
+	    (has_ext && (pb <= payload || (pb - payload) % 8 != 0))) {
 		fclose(f);
 		return hct_error(HCT_EINVAL, "%s: lattice %lld x %lld, the scene has %ld x %ld",
 				 path, (long long)iv[0], (long long)iv[1], p->nx, p->ny);
 	}
-	double *buf = malloc(payload);
-	if (!buf) {
+	const uint64_t extbytes = pb - payload;
+	double *buf = malloc(payload), *eb = has_ext ? malloc(extbytes) : NULL;
+	if (!buf || (has_ext && !eb)) {
+		free(buf);
+		free(eb);
 		fclose(f);
 		return hct_error(HCT_ENOMEM, "%s: no memory to read the checkpoint", path);
 	}
-	if (read_all(f, buf, payload) != 0) {
+	if (read_all(f, buf, payload) != 0 || (has_ext && read_all(f, eb, extbytes) != 0)) {
 		free(buf);
+		free(eb);
 		fclose(f);
 		return hct_error(HCT_EIO, "%s: read error in the populations", path);
 	}
 	fclose(f);
 	uint64_t h = mix(0xcbf29ce484222325ull, head + 40, HEAD_BYTES - 40);
-	h = finish(mix(h, (const unsigned char *)buf, payload));
+	h = mix(h, (const unsigned char *)buf, payload);
+	if (has_ext)
+		h = mix(h, (const unsigned char *)eb, extbytes);
+	h = finish(h);
 	if (h != sum) {
 		free(buf);
+		free(eb);
 		return hct_error(HCT_EIO, "%s: checksum mismatch: the file is corrupted", path);
 	}
 	/* Continuing exactly needs exactly the same physics. */
@@ -263,6 +301,7 @@ int hct_lbm_ckpt_read(const char *path, struct hct_lbm *lb, struct hct_lbm_ckpt_
 		what = "body force";
 	if (what || iv[2] < 0) {
 		free(buf);
+		free(eb);
 		if (!what)
 			return hct_error(HCT_EIO, "%s: negative step count", path);
 		return hct_error(HCT_EINVAL, "%s: written with another %s than the scene's "
@@ -276,6 +315,7 @@ int hct_lbm_ckpt_read(const char *path, struct hct_lbm *lb, struct hct_lbm_ckpt_
 	if (!isfinite(dv[4]) || !(nodes + dv[4] > 0.0) || !isfinite(dv[5]) ||
 	    !(dv[6] >= -1.0 && dv[6] <= (double)iv[2] && dv[6] == floor(dv[6]))) {
 		free(buf);
+		free(eb);
 		return hct_error(HCT_EIO, "%s: damaged run bookkeeping: reference mass M_0 - nodes "
 				 "= %s, last sampled flux = %s, last sample step = %s (want M_0 > 0, "
 				 "a finite flux and a step in -1..%lld)", path, show(dv[4]),
@@ -287,5 +327,7 @@ int hct_lbm_ckpt_read(const char *path, struct hct_lbm *lb, struct hct_lbm_ckpt_
 	m->dmass0 = dv[4];
 	m->flux_prev = dv[5];
 	m->sample_prev = (long)dv[6];
+	*ext = eb;
+	*next = has_ext ? (size_t)(extbytes / 8) : 0;
 	return HCT_OK;
 }

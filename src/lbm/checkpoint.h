@@ -12,6 +12,11 @@
  *                 and the run's bookkeeping (reference mass, last flux)
  *   bytes H..H+P-1  the populations f_q - w_q (SoA) in the lattice's in-place
  *                  (AA) layout at the stored step
+ * Version 2 is version 1 with an extension: the payload holds the
+ * populations followed by E = P/8 - 9 nx ny doubles that the run loop
+ * owns (the cells' state and the measurements of a run with cells; see
+ * sim.c).  A run without cells writes version 1, byte for byte as
+ * before; both are read.
  * The checksum is a 64-bit FNV-1a over 8-byte words followed by a final
  * avalanche; it catches truncation, bit flips and torn writes.
  * A file is written to PATH.tmp.PID, fsync'ed, renamed over PATH and the
@@ -23,6 +28,7 @@
 #include "lbm/lattice.h"
 
 #define HCT_LBM_CKPT_VERSION 1
+#define HCT_LBM_CKPT_VERSION_EXT 2
 
 /* What the run loop needs besides the populations to continue exactly. */
 struct hct_lbm_ckpt_meta {
@@ -40,5 +46,14 @@ int hct_lbm_ckpt_write(const char *path, struct hct_lbm *lb,
  * other lattice parameters; the lattice is untouched unless HCT_OK is
  * returned. */
 int hct_lbm_ckpt_read(const char *path, struct hct_lbm *lb, struct hct_lbm_ckpt_meta *m);
+
+/* The same with the extension ext[0..n-1] (version 2; n = 0 writes
+ * version 1).  The reader returns a malloc'ed copy of the extension in
+ * *ext (NULL and *n = 0 for a version-1 file), to be freed by the caller;
+ * the other checks are those of hct_lbm_ckpt_read(). */
+int hct_lbm_ckpt_write_ext(const char *path, struct hct_lbm *lb,
+			   const struct hct_lbm_ckpt_meta *m, const double *ext, size_t n);
+int hct_lbm_ckpt_read_ext(const char *path, struct hct_lbm *lb, struct hct_lbm_ckpt_meta *m,
+			  double **ext, size_t *n);
 
 #endif

@@ -3,20 +3,37 @@
  *
  * A scene has the sections
  *   [lattice]     W, L, tau, collision, magic        (required)
- *   [drive]       one of g, umax, reynolds           (required)
+ *   [drive]       one of g, umax, reynolds, shear    (required)
  *   [run]         steps, warmup, sample, tol, guards (required)
  *   [output]      files in the output directory      (optional stage)
  *   [checkpoint]  periodic and final checkpoints     (optional stage)
+ *   [cells]       red cells: count or ht, R, nu2d, nodes, seed, or
+ *                 given positions x, y, angle        (optional stage)
+ *   [membrane]    Ca or kappa, stretching, area, kernel   (with [cells])
+ *   [interaction] range, strength of the repulsion        (with [cells])
  * An absent optional section is a stage that is neither allocated nor run.
  * Derived drive quantities, lattice units: nu = (tau - 1/2)/3,
  * U_max = g W^2/(8 nu), Mach = U_max/c_s with c_s = 1/sqrt(3),
- * Re = U_max W/nu.
+ * Re = U_max W/nu.  Simple shear (shear = gammadot): no body force, the
+ * walls y = 0 and y = W move at -U and +U with U = gammadot W / 2, and
+ * U_max = U.
+ *
+ * Cells: the shear rate of the capillary number Ca = eta gammadot R^3 /
+ * kappa (eta = nu, density 1) is gammadot = 2 U_max / W in the channel
+ * and the wall shear rate in simple shear.  Given Ca, kappa follows; if
+ * that kappa exceeds the bending limit of the explicit coupling (cells.h),
+ * the drive is lowered to the largest stable one at the same Ca
+ * (hct_cells_umax_for_ca) and steps, warmup and sample are multiplied by
+ * the factor it was lowered by (rounded up), so that the run covers the
+ * same strain; cells.lowered says it happened.  Given kappa, Ca follows
+ * and a kappa beyond the limit is refused.
  */
 #ifndef HCT_LBM_SCENE_H
 #define HCT_LBM_SCENE_H
 
 #include <stdbool.h>
 
+#include "lbm/cells.h"
 #include "lbm/lattice.h"
 
 /* The largest lattice, W L <= 2^32 nodes (309 GB of populations), and
@@ -25,17 +42,13 @@
 #define HCT_LBM_MAX_NODES 4294967296.0
 #define HCT_LBM_MAX_UPDATES 9007199254740992.0
 
-enum hct_lbm_drive_kind { HCT_LBM_DRIVE_G = 0, HCT_LBM_DRIVE_UMAX = 1, HCT_LBM_DRIVE_RE = 2 };
+enum hct_lbm_drive_kind {
+	HCT_LBM_DRIVE_G = 0, HCT_LBM_DRIVE_UMAX = 1, HCT_LBM_DRIVE_RE = 2, HCT_LBM_DRIVE_SHEAR = 3
+};
 
 struct hct_lbm_drive_opts {
-	/* The largest lattice, W L <= 2^32 nodes (309 GB of populations), and
- * the largest run, W L steps <= 2^53 node updates (exact in a double;
- * about 100 days at 10^9 updates a second). */
-#define HCT_LBM_MAX_NODES 4294967296.0
-#define HCT_LBM_MAX_UPDATES 9007199254740992.0
-
-enum hct_lbm_drive_kind kind;
-	double value;       /* g, U_max or Re, by kind */
+	enum hct_lbm_drive_kind kind;
+	double value;       /* g, U_max, Re or the wall shear rate, by kind */
 };
 
 struct hct_lbm_run_opts {
@@ -62,6 +75,32 @@ struct hct_lbm_ckpt_opts {
 	char file[1024];    /* relative to the output directory */
 };
 
+/* Cells at given positions: at most this many. */
+#define HCT_LBM_CELLS_PLACED_MAX 64
+
+struct hct_lbm_cells_opts {
+	struct hct_cells_params p;  /* R, nu2d, nodes, membrane, kernel, range, strength */
+	long count;                 /* cells */
+	double ht_asked;            /* [cells] ht, 0 when count or positions were given */
+	unsigned long seed;         /* random placement */
+	long nplaced;               /* > 0: the cells at x, y, angle (count = nplaced) */
+	double x[HCT_LBM_CELLS_PLACED_MAX], y[HCT_LBM_CELLS_PLACED_MAX];
+	double angle[HCT_LBM_CELLS_PLACED_MAX];   /* radians */
+	bool ca_given;              /* Ca given and kappa derived, or the reverse */
+	double ca;                  /* capillary number (given or derived) */
+	double gammadot;            /* the shear rate of Ca */
+	bool lowered;               /* the drive was lowered for stability */
+	double umax_asked;          /* U_max the drive asked for */
+	double factor;              /* umax_asked / umax, 1 if not lowered */
+	long steps_asked;           /* [run] steps before the strain scaling */
+	/* "FILE:LINE: [section] key: " of the key a placement failure goes
+	 * back to (the positions, count or ht), for the messages of the
+	 * simulation, which no longer sees the file. */
+	char at_place[512];
+};
+
+struct hct_lbm_cells_opts hct_lbm_cells_opts_default(void);
+
 struct hct_lbm_scene {
 	struct hct_lbm_params lattice;   /* gx set from the drive */
 	struct hct_lbm_drive_opts drive;
@@ -70,6 +109,8 @@ struct hct_lbm_scene {
 	struct hct_lbm_output_opts output;
 	bool has_checkpoint;
 	struct hct_lbm_ckpt_opts checkpoint;
+	bool has_cells;
+	struct hct_lbm_cells_opts cells;
 	/* derived */
 	double nu, umax, mach, reynolds;
 };
@@ -78,7 +119,9 @@ struct hct_lbm_run_opts hct_lbm_run_opts_default(void);
 struct hct_lbm_output_opts hct_lbm_output_opts_default(void);
 struct hct_lbm_ckpt_opts hct_lbm_ckpt_opts_default(void);
 
-/* Fill the derived quantities and the body force from the drive. */
+/* Fill the derived quantities, the body force or the wall velocities
+ * from the drive, and with cells the capillary number or kappa (lowering
+ * the drive as above when Ca is given). */
 int hct_lbm_scene_derive(struct hct_lbm_scene *sc);
 /* The stability guards before a run: Mach <= 0.1 and Re <= 1 unless
  * run.unsafe (HCT_EDOMAIN with the numbers otherwise). */

@@ -4,10 +4,13 @@
  * drift), the sample (series row and steady-state test), the VTK snapshot,
  * the checkpoint and the stop request.  A stage whose section is absent
  * has a NULL pointer here and costs nothing: the kernel then runs in
- * blocks as long as the guard interval.
+ * blocks as long as the guard interval.  With [cells] the block of steps
+ * is the coupled immersed-boundary step of cells.h instead of the bare
+ * kernel, and each sample also measures the cells (sim.h).
  */
 #include "lbm/sim.h"
 #include "lbm/analytic.h"
+#include "lbm/cells.h"
 #include "lbm/checkpoint.h"
 #include "lbm/vtk.h"
 #include "core/clock.h"
@@ -23,6 +26,10 @@
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 
 #ifndef HCT_VERSION
 #define HCT_VERSION "unknown"
@@ -41,10 +48,26 @@ struct ckpt_stage {
 	bool written;           /* a good checkpoint exists at path */
 };
 
+/* The cells' observables of a sample, in this order. */
+enum { CS_QT, CS_QRBC, CS_HR, CS_ETA, CS_ELO, CS_EHI, CS_K };
+
+struct cells_stage {
+	struct hct_cells *c;
+	long N, M, nx, ny;
+	double ht;                  /* N pi R^2 / (L W) */
+	size_t ns, cap;
+	double *smp;                /* CS_K values per sample */
+	long nprof;                 /* samples in the profile sums */
+	double *prof_u, *prof_h;    /* ny sums of u_x and of the area fraction */
+	double *row_u, *row_h;      /* ny scratch */
+	double *col_lo, *col_hi;    /* nx scratch */
+};
+
 struct hct_lbm_sim {
 	struct hct_lbm_scene sc;
 	char dir[1024];
 	struct hct_lbm *lat;
+	struct cells_stage *cells;  /* [cells] */
 	struct output_stage *out;   /* [output] */
 	struct hct_lbm_vtk *vtk;    /* [output] vtk > 0 */
 	struct ckpt_stage *ckpt;    /* [checkpoint] */
@@ -54,6 +77,7 @@ struct hct_lbm_sim {
 };
 
 static int guard(struct hct_lbm_sim *s, const struct hct_lbm_obs *o);
+static void cells_free(struct cells_stage *cs);
 
 static int join(char *buf, size_t size, const char *dir, const char *name)
 {
@@ -77,6 +101,60 @@ static int make_dir(const char *dir)
 		return hct_error(HCT_EIO, "%s: cannot create the output directory: %s", dir,
 				 strerror(errno));
 	return HCT_OK;
+}
+
+/* The cells' stage: the suspension placed as the scene says.  A
+ * placement that fails is the scene's fault: HCT_EINVAL, named at the key
+ * that asked for it. */
+static int cells_alloc(struct hct_lbm_sim *s)
+{
+	const struct hct_lbm_cells_opts *o = &s->sc.cells;
+	const long nx = s->sc.lattice.nx, ny = s->sc.lattice.ny;
+	struct cells_stage *cs = calloc(1, sizeof *cs);
+	int st;
+	if (!cs)
+		return hct_error(HCT_ENOMEM, "no memory for the cells");
+	s->cells = cs;
+	if ((st = hct_cells_alloc(&cs->c, &o->p, o->count, &s->sc.lattice)))
+		return st == HCT_ENOMEM ? st : hct_error_prefix(HCT_EINVAL, "%s", o->at_place);
+	cs->N = o->count;
+	cs->M = hct_cells_rest(cs->c)->nodes;
+	cs->nx = nx;
+	cs->ny = ny;
+	cs->ht = (double)cs->N * M_PI * o->p.R * o->p.R / ((double)nx * (double)ny);
+	cs->prof_u = calloc((size_t)ny, sizeof(double));
+	cs->prof_h = calloc((size_t)ny, sizeof(double));
+	cs->row_u = calloc((size_t)ny, sizeof(double));
+	cs->row_h = calloc((size_t)ny, sizeof(double));
+	cs->col_lo = calloc((size_t)nx, sizeof(double));
+	cs->col_hi = calloc((size_t)nx, sizeof(double));
+	if (!cs->prof_u || !cs->prof_h || !cs->row_u || !cs->row_h || !cs->col_lo || !cs->col_hi)
+		return hct_error(HCT_ENOMEM, "no memory for the cells' measurements");
+	if (o->nplaced > 0) {
+		for (long k = 0; k < o->nplaced && !st; k++)
+			st = hct_cells_place_one(cs->c, k, o->x[k], o->y[k], o->angle[k]);
+	} else {
+		st = hct_cells_place_random(cs->c, o->seed);
+	}
+	if (st)
+		return st == HCT_ENOMEM ? st : hct_error_prefix(HCT_EINVAL, "%s", o->at_place);
+	double *fx, *fy;
+	return hct_lbm_force_field(s->lat, &fx, &fy);
+}
+
+static void cells_free(struct cells_stage *cs)
+{
+	if (!cs)
+		return;
+	hct_cells_free(cs->c);
+	free(cs->smp);
+	free(cs->prof_u);
+	free(cs->prof_h);
+	free(cs->row_u);
+	free(cs->row_h);
+	free(cs->col_lo);
+	free(cs->col_hi);
+	free(cs);
 }
 
 int hct_lbm_sim_alloc(struct hct_lbm_sim **out, const struct hct_lbm_scene *sc, const char *dir)
@@ -108,6 +186,8 @@ int hct_lbm_sim_alloc(struct hct_lbm_sim **out, const struct hct_lbm_scene *sc, 
 		if (sc->output.vtk > 0 && (st = hct_lbm_vtk_alloc(&s->vtk, s->lat)))
 			goto fail;
 	}
+	if (sc->has_cells && (st = cells_alloc(s)))
+		goto fail;
 	if (sc->has_checkpoint) {
 		if (!(s->ckpt = calloc(1, sizeof *s->ckpt))) {
 			st = hct_error(HCT_ENOMEM, "no memory for the checkpoint stage");
@@ -140,14 +220,135 @@ void hct_lbm_sim_free(struct hct_lbm_sim *s)
 		free(s->out);
 	}
 	hct_lbm_vtk_free(s->vtk);
+	cells_free(s->cells);
 	free(s->ckpt);
 	hct_lbm_free(s->lat);
 	free(s);
 }
 
+/* The extension of a checkpoint with cells, doubles:
+ *   N, M, x[NM], y[NM], ux[NM], uy[NM]   the cells and their last node velocities
+ *   fx[nx ny], fy[nx ny]                 the force field of the last step
+ *   ns, samples[CS_K ns]                 the measurements so far
+ *   nprof, prof_u[ny], prof_h[ny]        the profile sums
+ * Everything the coupled step and the summary need: a restart continues
+ * bitwise as the uninterrupted run, and reports the same means. */
+static size_t ext_size(const struct cells_stage *cs, size_t ns)
+{
+	const size_t nm = (size_t)(cs->N * cs->M), nn = (size_t)(cs->nx * cs->ny);
+	return 2 + 4 * nm + 2 * nn + 1 + CS_K * ns + 1 + 2 * (size_t)cs->ny;
+}
+
+static int ext_pack(struct hct_lbm_sim *s, double **out, size_t *n)
+{
+	struct cells_stage *cs = s->cells;
+	const size_t nm = (size_t)(cs->N * cs->M), nn = (size_t)(cs->nx * cs->ny);
+	const size_t ny = (size_t)cs->ny;
+	double *e = malloc(ext_size(cs, cs->ns) * sizeof(double)), *fx, *fy, *q;
+	if (!e)
+		return hct_error(HCT_ENOMEM, "no memory for the cells' checkpoint");
+	hct_lbm_force_field(s->lat, &fx, &fy);
+	q = e;
+	*q++ = (double)cs->N;
+	*q++ = (double)cs->M;
+	const double *parts[] = {hct_cells_x(cs->c), hct_cells_y(cs->c), hct_cells_ux(cs->c),
+				 hct_cells_uy(cs->c)};
+	for (int k = 0; k < 4; k++, q += nm)
+		memcpy(q, parts[k], nm * sizeof(double));
+	memcpy(q, fx, nn * sizeof(double));
+	memcpy(q += nn, fy, nn * sizeof(double));
+	q += nn;
+	*q++ = (double)cs->ns;
+	if (cs->ns)
+		memcpy(q, cs->smp, CS_K * cs->ns * sizeof(double));
+	q += CS_K * cs->ns;
+	*q++ = (double)cs->nprof;
+	memcpy(q, cs->prof_u, ny * sizeof(double));
+	memcpy(q += ny, cs->prof_h, ny * sizeof(double));
+	*out = e;
+	*n = ext_size(cs, cs->ns);
+	return HCT_OK;
+}
+
+static int grow_samples(struct cells_stage *cs, size_t need)
+{
+	if (need <= cs->cap)
+		return HCT_OK;
+	size_t cap = cs->cap ? cs->cap : 256;
+	while (cap < need)
+		cap *= 2;
+	double *v = realloc(cs->smp, cap * CS_K * sizeof(double));
+	if (!v)
+		return hct_error(HCT_ENOMEM, "no memory for %zu samples of the cells", need);
+	cs->smp = v;
+	cs->cap = cap;
+	return HCT_OK;
+}
+
+/* The cells' state from the extension e[0..n-1] of path: HCT_EINVAL
+ * when it was written for other cells or without them, HCT_EIO when it
+ * does not hold together. */
+static int ext_unpack(struct hct_lbm_sim *s, const char *path, const double *e, size_t n)
+{
+	struct cells_stage *cs = s->cells;
+	const size_t nm = (size_t)(cs->N * cs->M), nn = (size_t)(cs->nx * cs->ny);
+	const size_t ny = (size_t)cs->ny;
+	if (!e)
+		return hct_error(HCT_EINVAL, "%s: written by a run without cells; the scene has "
+				 "[cells]", path);
+	if (n < 2 || e[0] != (double)cs->N || e[1] != (double)cs->M)
+		return hct_error(HCT_EINVAL, "%s: written for other cells (count, nodes) than the "
+				 "scene's %ld cells of %ld nodes", path, cs->N, cs->M);
+	const size_t at_ns = 2 + 4 * nm + 2 * nn;
+	if (n < at_ns + 1 || !(e[at_ns] >= 0.0 && e[at_ns] <= 1e15) ||
+	    e[at_ns] != floor(e[at_ns]) || n != ext_size(cs, (size_t)e[at_ns]))
+		return hct_error(HCT_EIO, "%s: the cells' part has the wrong size", path);
+	const size_t ns = (size_t)e[at_ns];
+	const double nprof = e[at_ns + 1 + CS_K * ns];
+	if (!(nprof >= 0.0 && nprof <= (double)ns) || nprof != floor(nprof))
+		return hct_error(HCT_EIO, "%s: damaged cells' bookkeeping", path);
+	for (size_t i = 2; i < n; i++)
+		if (!isfinite(e[i]))
+			return hct_error(HCT_EIO, "%s: the cells' part holds a value that is not "
+					 "finite (at %zu)", path, i);
+	int st = grow_samples(cs, ns);
+	if (st)
+		return st;
+	double *fx, *fy;
+	if ((st = hct_lbm_force_field(s->lat, &fx, &fy)))
+		return st;
+	const double *q = e + 2;
+	memcpy(hct_cells_xmut(cs->c), q, nm * sizeof(double));
+	memcpy(hct_cells_ymut(cs->c), q += nm, nm * sizeof(double));
+	/* The last node velocities: read by the measurements only. */
+	memcpy((double *)hct_cells_ux(cs->c), q += nm, nm * sizeof(double));
+	memcpy((double *)hct_cells_uy(cs->c), q += nm, nm * sizeof(double));
+	memcpy(fx, q += nm, nn * sizeof(double));
+	memcpy(fy, q += nn, nn * sizeof(double));
+	q += nn + 1;
+	cs->ns = ns;
+	if (ns)
+		memcpy(cs->smp, q, CS_K * ns * sizeof(double));
+	q += CS_K * ns;
+	cs->nprof = (long)*q++;
+	memcpy(cs->prof_u, q, ny * sizeof(double));
+	memcpy(cs->prof_h, q + ny, ny * sizeof(double));
+	return HCT_OK;
+}
+
 int hct_lbm_sim_restart(struct hct_lbm_sim *s, const char *path)
 {
-	int st = hct_lbm_ckpt_read(path, s->lat, &s->meta);
+	double *ext;
+	size_t n;
+	int st = hct_lbm_ckpt_read_ext(path, s->lat, &s->meta, &ext, &n);
+	if (st)
+		return st;
+	if (s->cells)
+		st = ext_unpack(s, path, ext, n);
+	else if (ext)
+		st = hct_error(HCT_EINVAL, "%s: written by a run with cells; the scene has no "
+			       "[cells] section", path);
+	free(ext);
 	if (st)
 		return st;
 	if (hct_lbm_time(s->lat) > s->sc.run.steps)
@@ -189,9 +390,41 @@ bool hct_lbm_sim_has_checkpoint(const struct hct_lbm_sim *s)
 	return s->ckpt != NULL;
 }
 
+bool hct_lbm_sim_has_cells(const struct hct_lbm_sim *s)
+{
+	return s->cells != NULL;
+}
+
+struct hct_cells *hct_lbm_sim_cells(struct hct_lbm_sim *s)
+{
+	return s->cells ? s->cells->c : NULL;
+}
+
 static const char *coll_name(enum hct_lbm_collision c)
 {
 	return c == HCT_LBM_BGK ? "bgk" : "trt";
+}
+
+static void cells_comments(struct hct_table *t, const struct hct_lbm_sim *s)
+{
+	const struct hct_lbm_cells_opts *o = &s->sc.cells;
+	const struct cells_stage *cs = s->cells;
+	const struct hct_cells_params *p = hct_cells_get_params(cs->c);
+	hct_table_comment(t, "cells: N = %ld R = %.10g nu2d = %.10g nodes = %ld H_t = N pi R^2/(L W) "
+			  "= %.10g%s", cs->N, p->R, p->nu2d, cs->M, cs->ht,
+			  o->nplaced ? " (placed by position)" : "");
+	if (!o->nplaced)
+		hct_table_comment(t, "placement: seed = %lu%s", o->seed,
+				  o->ht_asked > 0 ? " (N from the asked ht)" : "");
+	hct_table_comment(t, "membrane: Ca = %.10g kappa = %.10g (%s given; Ca = eta gammadot R^3/kappa, "
+			  "gammadot = %.10g) ks = %.10g ka = %.10g kernel = %d",
+			  o->ca, p->membrane.kappa, o->ca_given ? "Ca" : "kappa", o->gammadot,
+			  p->membrane.ks, p->membrane.ka, (int)p->kernel);
+	hct_table_comment(t, "interaction: range = %.10g strength = %.10g", p->range, p->strength);
+	if (o->lowered)
+		hct_table_comment(t, "drive lowered %.10g times for the bending stability at this Ca: "
+				  "U_max asked = %.10g, steps asked = %ld", o->factor, o->umax_asked,
+				  o->steps_asked);
 }
 
 /* The parameter comment lines every table of a run starts with. */
@@ -199,7 +432,7 @@ static void comments(struct hct_table *t, const struct hct_lbm_sim *s, const cha
 		     const char *what)
 {
 	const struct hct_lbm_scene *sc = &s->sc;
-	static const char *const drive[] = {"g", "umax", "reynolds"};
+	static const char *const drive[] = {"g", "umax", "reynolds", "shear"};
 	hct_table_comment(t, "%s %s: %s", tool, HCT_VERSION, what);
 	hct_table_comment(t, "lattice units: dx = dt = 1, c_s^2 = 1/3, nu = (tau - 1/2)/3");
 	hct_table_comment(t, "lattice: W = %ld L = %ld tau = %.10g collision = %s magic = %.10g",
@@ -213,11 +446,234 @@ static void comments(struct hct_table *t, const struct hct_lbm_sim *s, const cha
 			  sc->run.steps, sc->run.warmup, sc->run.sample, sc->run.tol,
 			  sc->run.check, sc->run.umax_stop, sc->run.mass_tol,
 			  sc->run.unsafe ? "yes" : "no", sc->run.threads);
+	if (s->cells)
+		cells_comments(t, s);
+}
+
+/* ---- the cells' measurements (sim.h) ---- */
+
+/* The cell-free layer of a sample: for each column centre x = i + 1/2
+ * the lowest and the highest membrane point (the contours' edges cut at
+ * that x), e_lo = mean of the lowest over the columns some cell covers,
+ * e_hi = mean of W - the highest.  And the area fraction of each row: the
+ * length of the line y = j + 1/2 inside the cells over L (sum over the
+ * crossing edges of +x upwards and -x downwards, the contours running
+ * counter-clockwise). */
+static void cells_layers(struct cells_stage *cs, double *elo, double *ehi, bool rows)
+{
+	const long N = cs->N, M = cs->M, nx = cs->nx, ny = cs->ny;
+	const double L = (double)nx, W = (double)ny;
+	const double *x = hct_cells_x(cs->c), *y = hct_cells_y(cs->c);
+	for (long i = 0; i < nx; i++) {
+		cs->col_lo[i] = INFINITY;
+		cs->col_hi[i] = -INFINITY;
+	}
+	if (rows)
+		memset(cs->row_h, 0, (size_t)ny * sizeof(double));
+	for (long k = 0; k < N; k++) {
+		const double *xk = x + k * M, *yk = y + k * M;
+		for (long i = 0; i < M; i++) {
+			const long j = i + 1 == M ? 0 : i + 1;
+			const double xa = xk[i], ya = yk[i], xb = xk[j], yb = yk[j];
+			if (xa != xb) {
+				const double lo = fmin(xa, xb), hi = fmax(xa, xb);
+				for (double c = ceil(lo - 0.5); c + 0.5 < hi; c += 1.0) {
+					if (c + 0.5 < lo)
+						continue;
+					double yv = ya + (c + 0.5 - xa) * (yb - ya) / (xb - xa);
+					long col = (long)(c - L * floor(c / L));
+					col = col < 0 ? 0 : col >= nx ? nx - 1 : col;
+					cs->col_lo[col] = fmin(cs->col_lo[col], yv);
+					cs->col_hi[col] = fmax(cs->col_hi[col], yv);
+				}
+			}
+			if (rows && ya != yb) {
+				const double lo = fmin(ya, yb), hi = fmax(ya, yb);
+				for (double r = ceil(lo - 0.5); r + 0.5 < hi; r += 1.0) {
+					if (r + 0.5 < lo || r < 0.0 || r >= W)
+						continue;
+					double xv = xa + (r + 0.5 - ya) * (xb - xa) / (yb - ya);
+					cs->row_h[(long)r] += yb > ya ? xv : -xv;
+				}
+			}
+		}
+	}
+	double slo = 0.0, shi = 0.0;
+	long n = 0;
+	for (long i = 0; i < nx; i++)
+		if (cs->col_lo[i] <= cs->col_hi[i]) {
+			slo += cs->col_lo[i];
+			shi += W - cs->col_hi[i];
+			n++;
+		}
+	*elo = n ? slo / (double)n : 0.5 * W;
+	*ehi = n ? shi / (double)n : 0.5 * W;
+	if (rows)
+		for (long j = 0; j < ny; j++)
+			cs->row_h[j] /= L;
+}
+
+/* Q_RBC = (1/L) sum_c A_c v_c, v_c the mean x-velocity of cell c's
+ * nodes in the last step: the velocity of the contour's node centroid,
+ * whose time mean is that of the area centroid (the two differ by a
+ * bounded distance). */
+static double cells_flux(const struct cells_stage *cs)
+{
+	const long M = cs->M;
+	const double *ux = hct_cells_ux(cs->c);
+	double q = 0.0;
+	for (long k = 0; k < cs->N; k++) {
+		struct hct_membrane_geom g;
+		double v = 0.0;
+		hct_cells_geometry(cs->c, k, &g);
+		for (long i = 0; i < M; i++)
+			v += ux[k * M + i];
+		q += g.area * v / (double)M;
+	}
+	return q / (double)cs->nx;
+}
+
+static bool is_shear(const struct hct_lbm_sim *s)
+{
+	return s->sc.drive.kind == HCT_LBM_DRIVE_SHEAR;
+}
+
+/* One sample of the cells: v[CS_K], appended to the samples, and the
+ * profile sums. */
+static int cells_sample(struct hct_lbm_sim *s, const struct hct_lbm_obs *o, double *v)
+{
+	struct cells_stage *cs = s->cells;
+	const double q0 = hct_lbm_poiseuille_flux(s->sc.lattice.gx, s->sc.nu,
+						  (double)s->sc.lattice.ny);
+	int st = grow_samples(cs, cs->ns + 1);
+	if (st)
+		return st;
+	v[CS_QT] = o->flux;
+	v[CS_QRBC] = cells_flux(cs);
+	/* Simple shear carries no net flux: H_r and eta_app are not defined
+	 * there and are written as 0. */
+	const bool ok = !is_shear(s) && o->flux != 0.0;
+	v[CS_HR] = ok ? v[CS_QRBC] / o->flux : 0.0;
+	v[CS_ETA] = ok ? q0 / o->flux : 0.0;
+	cells_layers(cs, &v[CS_ELO], &v[CS_EHI], true);
+	for (int k = 0; k < CS_K; k++)
+		if (!isfinite(v[k]))
+			return hct_error(HCT_EUNSTABLE, "step %ld: a measurement of the cells is not "
+					 "finite", o->step);
+	memcpy(cs->smp + CS_K * cs->ns, v, CS_K * sizeof(double));
+	cs->ns++;
+	hct_lbm_profile(s->lat, cs->row_u);
+	for (long j = 0; j < cs->ny; j++) {
+		cs->prof_u[j] += cs->row_u[j];
+		cs->prof_h[j] += cs->row_h[j];
+	}
+	cs->nprof++;
+	return HCT_OK;
+}
+
+/* The mean of a sampled observable and its statistical error.
+ * PLACEHOLDER until the project's series module (warm-up detection and
+ * blocking) is available: the first half of the samples is dropped as
+ * warm-up and the error is the standard error of 8 block means of the
+ * second half.  Not a final error estimate. */
+struct obs_stat {
+	double mean, err;
+	size_t blocks, warmup, used;
+};
+
+static void stat_of(const double *x, size_t stride, size_t n, struct obs_stat *r)
+{
+	memset(r, 0, sizeof *r);
+	if (n == 0)
+		return;
+	r->warmup = n / 2;
+	r->used = n - r->warmup;
+	double sum = 0.0;
+	for (size_t i = r->warmup; i < n; i++)
+		sum += x[i * stride];
+	r->mean = sum / (double)r->used;
+	const size_t nb = r->used >= 8 ? 8 : 0, bs = nb ? r->used / nb : 0;
+	if (!nb) {
+		r->err = fabs(r->mean);
+		return;
+	}
+	double ss = 0.0;
+	for (size_t b = 0; b < nb; b++) {
+		double m = 0.0;
+		for (size_t i = 0; i < bs; i++)
+			m += x[(r->warmup + b * bs + i) * stride];
+		m /= (double)bs;
+		ss += (m - r->mean) * (m - r->mean);
+	}
+	r->err = sqrt(ss / (double)(nb * (nb - 1)));
+	r->blocks = nb;
+}
+
+struct cells_summary {
+	struct obs_stat qrbc, hr, e, elo, ehi, eta;
+};
+
+static void cells_stats(const struct cells_stage *cs, struct cells_summary *c)
+{
+	const size_t n = cs->ns;
+	double *emean = malloc((n ? n : 1) * sizeof(double));
+	stat_of(cs->smp + CS_QRBC, CS_K, n, &c->qrbc);
+	stat_of(cs->smp + CS_HR, CS_K, n, &c->hr);
+	stat_of(cs->smp + CS_ETA, CS_K, n, &c->eta);
+	stat_of(cs->smp + CS_ELO, CS_K, n, &c->elo);
+	stat_of(cs->smp + CS_EHI, CS_K, n, &c->ehi);
+	if (emean) {
+		for (size_t i = 0; i < n; i++)
+			emean[i] = 0.5 * (cs->smp[CS_K * i + CS_ELO] + cs->smp[CS_K * i + CS_EHI]);
+		stat_of(emean, 1, n, &c->e);
+		free(emean);
+	} else {
+		c->e = c->elo;
+	}
+}
+
+static int cells_summary(const struct hct_lbm_sim *s, const struct hct_lbm_result *r, FILE *out,
+			 const char *tool)
+{
+	static const char *const cols[] = {
+		"W", "L", "tau", "g", "nu", "Re", "Mach", "steps", "Q_T", "Q_0", "U_max",
+		"mass_drift", "MLUPS", "wall_s", "Ht", "R", "nu2d", "Ca", "kappa", "N_cells",
+		"Q_rbc", "Q_rbc_err", "H_r", "H_r_err", "e", "e_err", "e_lo", "e_lo_err", "e_hi",
+		"e_hi_err", "eta_app", "eta_app_err", "blocks", "samples", "warmup_samples"};
+	const struct hct_lbm_scene *sc = &s->sc;
+	const struct cells_stage *cs = s->cells;
+	const struct hct_cells_params *p = hct_cells_get_params(cs->c);
+	struct cells_summary c;
+	struct hct_table t;
+	cells_stats(cs, &c);
+	double v[] = {
+		(double)sc->lattice.ny, (double)sc->lattice.nx, sc->lattice.tau, sc->lattice.gx,
+		sc->nu, sc->reynolds, sc->mach, (double)r->step, r->obs.flux, r->flux0,
+		r->obs.umax, r->mass_drift, r->mlups, r->wall, cs->ht, p->R, p->nu2d,
+		sc->cells.ca, p->membrane.kappa, (double)cs->N, c.qrbc.mean, c.qrbc.err,
+		c.hr.mean, c.hr.err, c.e.mean, c.e.err, c.elo.mean, c.elo.err, c.ehi.mean,
+		c.ehi.err, c.eta.mean, c.eta.err, (double)c.qrbc.blocks, (double)cs->ns,
+		(double)c.qrbc.warmup};
+	hct_table_init(&t, out);
+	comments(&t, s, tool, "summary of a channel run with cells");
+	hct_table_comment(&t, "Q_T = (1/L) sum u_x, Q_0 = g W^3/(12 nu) (the cell-free flux at this "
+			  "force), U_max = max |u|, mass_drift = (M - M_0)/M_0");
+	hct_table_comment(&t, "Ht = N pi R^2/(L W); Q_rbc = (1/L) sum_cells A_c v_c; H_r = Q_rbc/Q_T; "
+			  "eta_app = Q_0/Q_T; e = cell-free layer (mean of both walls), e_lo at "
+			  "y = 0, e_hi at y = W%s", is_shear(s) ? "; shear: H_r = eta_app = 0 (no "
+			  "net flux)" : "");
+	hct_table_comment(&t, "means over the samples after the warm-up (warmup_samples of samples); "
+			  "_err = standard error of the mean from blocks independent blocks");
+	hct_table_columns(&t, sizeof cols / sizeof *cols, cols);
+	hct_table_row(&t, v);
+	return hct_table_finish(&t);
 }
 
 int hct_lbm_sim_summary(const struct hct_lbm_sim *s, const struct hct_lbm_result *r,
 			FILE *out, const char *tool)
 {
+	if (s->cells)
+		return cells_summary(s, r, out, tool);
 	static const char *const cols[] = {
 		"W", "L", "tau", "collision", "magic", "g", "nu", "Re", "Mach", "steps",
 		"Q_T", "Q_0", "Q_exact", "U_max", "U_max_exact", "mass_drift", "MLUPS",
@@ -253,6 +709,14 @@ static int series_open(struct hct_lbm_sim *s)
 	comments(&s->out->st, s, "hct-lbm", "time series");
 	hct_table_comment(&s->out->st, "Q = (1/L) sum u_x, Q_exact = node sum of the analytic start-up profile, "
 			  "mass = sum rho, mass_drift = (M - M_0)/M_0, umax = max |u|");
+	if (s->cells) {
+		static const char *const ccols[] = {"step", "Q", "Q_exact", "mass", "mass_drift",
+						    "umax", "Q_rbc", "H_r", "eta_app", "e_lo", "e_hi"};
+		hct_table_comment(&s->out->st, "Q_rbc = (1/L) sum_cells A_c v_c, H_r = Q_rbc/Q, "
+				  "eta_app = Q_0/Q, e_lo and e_hi = cell-free layers at y = 0 and "
+				  "y = W (mean over the columns some cell covers)");
+		return hct_table_columns(&s->out->st, sizeof ccols / sizeof *ccols, ccols);
+	}
 	return hct_table_columns(&s->out->st, sizeof cols / sizeof *cols, cols);
 }
 
@@ -273,6 +737,33 @@ static double drift(const struct hct_lbm_sim *s, const struct hct_lbm_obs *o)
 	return (o->dmass - s->meta.dmass0) / (s->nodes + s->meta.dmass0);
 }
 
+/* The cell farthest from its rest state (largest edge strain, then
+ * area change) for a guard's message. */
+static void worst_cell(const struct cells_stage *cs, char *buf, size_t size)
+{
+	long worst = -1;
+	double ws = -1.0, wa = 0.0;
+	const double A0 = hct_cells_rest(cs->c)->A0;
+	for (long k = 0; k < cs->N; k++) {
+		struct hct_membrane_geom g;
+		hct_cells_geometry(cs->c, k, &g);
+		double sk = isfinite(g.strain_max) ? g.strain_max : INFINITY;
+		double ak = isfinite(g.area) ? fabs(g.area - A0) / A0 : INFINITY;
+		if (sk > ws || (sk == ws && ak > wa)) {
+			worst = k;
+			ws = sk;
+			wa = ak;
+		}
+	}
+	if (worst < 0)
+		return;
+	if (isfinite(ws) && isfinite(wa))
+		snprintf(buf, size, "; worst cell %ld (edge strain %.3g, area change %.3g)", worst,
+			 ws, wa);
+	else
+		snprintf(buf, size, "; worst cell %ld (its nodes are no longer finite)", worst);
+}
+
 static int guard(struct hct_lbm_sim *s, const struct hct_lbm_obs *o)
 {
 	char kept[1200] = "";
@@ -280,6 +771,11 @@ static int guard(struct hct_lbm_sim *s, const struct hct_lbm_obs *o)
 	double d = drift(s, o);
 	if (s->ckpt && s->ckpt->written)
 		snprintf(kept, sizeof kept, "; the last good checkpoint %s is kept", s->ckpt->path);
+	if (s->cells && (!o->finite || !(o->umax <= s->sc.run.umax_stop) ||
+			 !(fabs(d) <= s->sc.run.mass_tol))) {
+		size_t n = strlen(kept);
+		worst_cell(s->cells, kept + n, sizeof kept - n);
+	}
 	if (!o->finite)
 		st = hct_error(HCT_EUNSTABLE, "step %ld: populations are no longer finite (NaN): "
 			       "the run is unstable (tau = %.6g, Mach = %.4g)%s", o->step,
@@ -296,12 +792,36 @@ static int guard(struct hct_lbm_sim *s, const struct hct_lbm_obs *o)
 
 static int write_ckpt(struct hct_lbm_sim *s)
 {
-	int st = hct_lbm_ckpt_write(s->ckpt->path, s->lat, &s->meta);
+	int st;
+	if (s->cells) {
+		double *ext = NULL;
+		size_t n = 0;
+		if ((st = ext_pack(s, &ext, &n)))
+			return st;
+		st = hct_lbm_ckpt_write_ext(s->ckpt->path, s->lat, &s->meta, ext, n);
+		free(ext);
+	} else {
+		st = hct_lbm_ckpt_write(s->ckpt->path, s->lat, &s->meta);
+	}
 	if (st)
 		return st;
 	s->ckpt->written = true;
 	s->stats.checkpoints++;
 	return HCT_OK;
+}
+
+/* A failure of the coupled step (its message names the step and the
+ * cell): HCT_EUNSTABLE, the last good checkpoint kept. */
+static int cells_failed(struct hct_lbm_sim *s, int st)
+{
+	char msg[HCT_ERRMSG_SIZE];
+	if (st == HCT_ENOMEM || st == HCT_EINVAL)
+		return st;
+	snprintf(msg, sizeof msg, "%s", hct_errmsg());
+	if (s->ckpt && s->ckpt->written)
+		return hct_error(HCT_EUNSTABLE, "the cells diverged: %.700s; the last good "
+				 "checkpoint %s is kept", msg, s->ckpt->path);
+	return hct_error(HCT_EUNSTABLE, "the cells diverged: %s", msg);
 }
 
 static bool stop_requested(const struct hct_lbm_hooks *hooks)
@@ -346,21 +866,49 @@ static int write_profile(struct hct_lbm_sim *s, long step, const struct hct_lbm_
 		return st;
 	if (!(f = fopen(path, "w")))
 		return hct_error(HCT_EIO, "%s: cannot create: %s", path, strerror(errno));
+	static const char *const ccols[] = {"y", "u_x", "u_exact", "error", "u_mean", "ht"};
+	struct cells_stage *cs = s->cells;
 	hct_lbm_profile(s->lat, s->out->profile);
 	hct_table_init(&t, f);
 	comments(&t, s, "hct-lbm", "velocity profile across the channel");
-	hct_table_comment(&t, "step = %ld; y = j + 1/2 (walls at 0 and W), u_x averaged over x, "
-			  "u_exact = start-up solution from rest at this step", step);
-	hct_table_columns(&t, 4, cols);
+	if (is_shear(s))
+		hct_table_comment(&t, "step = %ld; y = j + 1/2 (walls at 0 and W), u_x averaged over x, "
+				  "u_exact = the steady shear flow -U + 2 U y/W", step);
+	else
+		hct_table_comment(&t, "step = %ld; y = j + 1/2 (walls at 0 and W), u_x averaged over x, "
+				  "u_exact = start-up solution from rest at this step", step);
+	if (cs) {
+		/* With no sample taken, the means are those of the end state. */
+		if (cs->nprof == 0) {
+			double elo, ehi;
+			cells_layers(cs, &elo, &ehi, true);
+			for (long j = 0; j < cs->ny; j++) {
+				cs->prof_u[j] = s->out->profile[j];
+				cs->prof_h[j] = cs->row_h[j];
+			}
+			cs->nprof = 1;
+		}
+		hct_table_comment(&t, "u_mean, ht = u_x and the cells' area fraction of the row "
+				  "(the line y inside the cells over L), means over %ld samples "
+				  "(after [run] warmup)", cs->nprof);
+		hct_table_columns(&t, 6, ccols);
+	} else {
+		hct_table_columns(&t, 4, cols);
+	}
 	for (long j = 0; j < s->sc.lattice.ny && !st; j++) {
 		if (j % PROFILE_BLOCK == PROFILE_BLOCK - 1 && stop_requested(hooks)) {
 			*stopped = true;
 			break;
 		}
 		double y = (double)j + 0.5;
-		double ue = hct_lbm_startup_u(g, nu, W, y, (double)step,
-						      &s->stats.analytic_terms);
-		double v[4] = {y, s->out->profile[j], ue, s->out->profile[j] - ue};
+		double ue = is_shear(s) ? s->sc.umax * (2.0 * y / W - 1.0)
+					: hct_lbm_startup_u(g, nu, W, y, (double)step,
+							    &s->stats.analytic_terms);
+		double v[6] = {y, s->out->profile[j], ue, s->out->profile[j] - ue, 0.0, 0.0};
+		if (cs) {
+			v[4] = cs->prof_u[j] / (double)cs->nprof;
+			v[5] = cs->prof_h[j] / (double)cs->nprof;
+		}
 		st = hct_table_row(&t, v);
 	}
 	int fst = hct_table_finish(&t);
@@ -386,6 +934,29 @@ static int write_summary(struct hct_lbm_sim *s, const struct hct_lbm_result *r)
 	return st;
 }
 
+/* The snapshot of step t: field_T.vtk, and with cells cells_T.vtk (the
+ * membranes as polylines). */
+static int write_vtk(struct hct_lbm_sim *s, long t)
+{
+	char name[64], full[1100];
+	int st;
+	snprintf(name, sizeof name, "field_%08ld.vtk", t);
+	if ((st = join(full, sizeof full, s->dir, name)) ||
+	    (st = hct_lbm_vtk_write(s->vtk, s->lat, full)))
+		return st;
+	s->stats.vtk_files++;
+	if (s->cells) {
+		const struct cells_stage *cs = s->cells;
+		snprintf(name, sizeof name, "cells_%08ld.vtk", t);
+		if ((st = join(full, sizeof full, s->dir, name)) ||
+		    (st = hct_lbm_vtk_write_cells(full, t, cs->N, cs->M, hct_cells_x(cs->c),
+						  hct_cells_y(cs->c))))
+			return st;
+		s->stats.vtk_files++;
+	}
+	return HCT_OK;
+}
+
 static long next_mult(long t, long k)
 {
 	return (t / k + 1) * k;
@@ -404,13 +975,23 @@ static long next_sample(const struct hct_lbm_run_opts *r, long t)
 static int sample(struct hct_lbm_sim *s, const struct hct_lbm_obs *o, bool *converged)
 {
 	const double g = s->sc.lattice.gx;
+	double cv[CS_K];
 	int st = HCT_OK;
+	if (s->cells && (st = cells_sample(s, o, cv)))
+		return st;
 	if (s->out && s->out->series) {
-		double v[6] = {(double)o->step, o->flux,
+		double v[11] = {(double)o->step, o->flux,
 			       hct_lbm_startup_flux_nodes(g, s->sc.nu, s->sc.lattice.ny, (double)o->step,
 							  &s->stats.analytic_terms),
 			       o->mass,
 			       drift(s, o), o->umax};
+		if (s->cells) {
+			v[6] = cv[CS_QRBC];
+			v[7] = cv[CS_HR];
+			v[8] = cv[CS_ETA];
+			v[9] = cv[CS_ELO];
+			v[10] = cv[CS_EHI];
+		}
 		st = hct_table_row(&s->out->st, v);
 		s->stats.series_rows++;
 	}
@@ -462,7 +1043,6 @@ int hct_lbm_sim_run(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks,
 	struct hct_lbm_obs o;
 	long t = t0;
 	int st = HCT_OK;
-	char vtkpath[1100];
 
 	memset(r, 0, sizeof *r);
 	if (s->out && s->out->o.series && (st = series_open(s)))
@@ -474,12 +1054,8 @@ int hct_lbm_sim_run(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks,
 	if (ro->sample > 0 && t % ro->sample == 0 && t >= ro->warmup && s->meta.sample_prev != t &&
 	    (st = sample(s, &o, &converged)))
 		goto done;
-	if (t == 0 && s->vtk) {
-		if ((st = join(vtkpath, sizeof vtkpath, s->dir, "field_00000000.vtk")) ||
-		    (st = hct_lbm_vtk_write(s->vtk, s->lat, vtkpath)))
-			goto done;
-		s->stats.vtk_files++;
-	}
+	if (t == 0 && s->vtk && (st = write_vtk(s, 0)))
+		goto done;
 	while (t < end && !converged) {
 		long n = end - t;
 		long m = next_mult(t, ro->check) - t;
@@ -494,7 +1070,16 @@ int hct_lbm_sim_run(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks,
 		if (block < n)
 			n = block;
 		double wb = watch ? hct_clock_now() : 0.0;
-		hct_lbm_step(s->lat, n);
+		if (s->cells) {
+			if ((st = hct_cells_step(s->cells->c, s->lat, n))) {
+				st = cells_failed(s, st);
+				t = hct_lbm_time(s->lat);
+				goto done;
+			}
+			s->stats.cells_steps += n;
+		} else {
+			hct_lbm_step(s->lat, n);
+		}
 		s->stats.kernel_calls++;
 		s->stats.kernel_steps += n;
 		t += n;
@@ -518,14 +1103,8 @@ int hct_lbm_sim_run(struct hct_lbm_sim *s, const struct hct_lbm_hooks *hooks,
 		}
 		if (is_sample && (st = sample(s, &o, &converged)))
 			goto done;
-		if (is_vtk) {
-			snprintf(vtkpath, sizeof vtkpath, "field_%08ld.vtk", t);
-			char full[1100];
-			if ((st = join(full, sizeof full, s->dir, vtkpath)) ||
-			    (st = hct_lbm_vtk_write(s->vtk, s->lat, full)))
-				goto done;
-			s->stats.vtk_files++;
-		}
+		if (is_vtk && (st = write_vtk(s, t)))
+			goto done;
 		if (is_ck && s->ckpt) {
 			if ((st = write_ckpt(s)))
 				goto done;

@@ -29,6 +29,7 @@ struct hct_lbm_sim_stats {
 	long observations;      /* whole-lattice reductions */
 	long series_rows, vtk_files, checkpoints;
 	long analytic_terms;    /* series terms of the analytic reference */
+	long cells_steps;       /* coupled steps of the cells' stage */
 };
 
 struct hct_lbm_progress {
@@ -87,6 +88,9 @@ const struct hct_lbm_sim_stats *hct_lbm_sim_stats(const struct hct_lbm_sim *s);
 bool hct_lbm_sim_has_output(const struct hct_lbm_sim *s);
 bool hct_lbm_sim_has_vtk(const struct hct_lbm_sim *s);
 bool hct_lbm_sim_has_checkpoint(const struct hct_lbm_sim *s);
+bool hct_lbm_sim_has_cells(const struct hct_lbm_sim *s);
+/* The cells of a scene with [cells] (NULL otherwise). */
+struct hct_cells *hct_lbm_sim_cells(struct hct_lbm_sim *s);
 
 /* The summary row (one line of parameters and results) as a table on out;
  * tool names the producer in the first comment line. */

@@ -91,3 +91,30 @@ int hct_lbm_vtk_write(struct hct_lbm_vtk *v, const struct hct_lbm *lb, const cha
 		return hct_error(HCT_EIO, "%s: write error", path);
 	return HCT_OK;
 }
+
+int hct_lbm_vtk_write_cells(const char *path, long t, long n, long m, const double *x,
+			    const double *y)
+{
+	FILE *f = fopen(path, "w");
+	if (!f)
+		return hct_error(HCT_EIO, "%s: cannot create: %s", path, strerror(errno));
+	fprintf(f, "# vtk DataFile Version 3.0\n"
+		"hct-lbm membranes, step %ld, lattice units\n"
+		"ASCII\nDATASET POLYDATA\nPOINTS %ld double\n", t, n * m);
+	for (long i = 0; i < n * m; i++)
+		fprintf(f, "%.10g %.10g 0\n", x[i], y[i]);
+	fprintf(f, "LINES %ld %ld\n", n, n * (m + 2));
+	for (long k = 0; k < n; k++) {
+		fprintf(f, "%ld", m + 1);
+		for (long i = 0; i <= m; i++)
+			fprintf(f, " %ld", k * m + (i == m ? 0 : i));
+		fputc('\n', f);
+	}
+	fprintf(f, "CELL_DATA %ld\nSCALARS cell int 1\nLOOKUP_TABLE default\n", n);
+	for (long k = 0; k < n; k++)
+		fprintf(f, "%ld\n", k);
+	int bad = ferror(f);
+	if (fclose(f) != 0 || bad)
+		return hct_error(HCT_EIO, "%s: write error", path);
+	return HCT_OK;
+}

@@ -249,7 +249,7 @@ static int run(int argc, char **argv, const char **sets)
 	}
 	if ((st = hct_lbm_scene_check(&sc))) {
 		/* Named at the drive, the key to lower. */
-		static const char *const drive[] = {"g", "umax", "reynolds"};
+		static const char *const drive[] = {"g", "umax", "reynolds", "shear"};
 		char msg[1024];
 		snprintf(msg, sizeof msg, "%s", hct_errmsg());
 		hct_ini_error(ini, "drive", drive[sc.drive.kind], st, "refused before the run: %s",
@@ -258,6 +258,13 @@ static int run(int argc, char **argv, const char **sets)
 		return fail(2, "%s", hct_errmsg());
 	}
 	hct_ini_free(ini);
+	if (sc.has_cells && sc.cells.lowered)
+		fprintf(stderr, "%s: notice: Ca = %.6g asks for kappa = eta gammadot R^3/Ca beyond the "
+			"bending limit of the explicit coupling at U_max = %.6g: the drive is lowered "
+			"%.4g times to U_max = %.6g (kappa = %.6g), and steps, warmup and sample "
+			"raised as many times (steps %ld -> %ld) for the same strain\n", prog,
+			sc.cells.ca, sc.cells.umax_asked, sc.cells.factor, sc.umax,
+			sc.cells.p.membrane.kappa, sc.cells.steps_asked, sc.run.steps);
 
 	/* Without an explicit thread count, let the OpenMP runtime use fewer
 	 * threads when the machine is busy: a step synchronises every thread

@@ -31,8 +31,8 @@ t_usage $T "$T_TMP/none.scene"
 t_grep "none.scene: cannot open" "$T_ERR"
 
 # Refused scenes: each names file, line and key, exits 2, prints nothing
-scene 12 10 0.9 'umax = 0.004' 100 '[cells]'
-t_usage $T "$S"; t_grep "s.scene:9: \[cells\]: unknown section" "$T_ERR"
+scene 12 10 0.9 'umax = 0.004' 100 '[cell]'
+t_usage $T "$S"; t_grep "s.scene:9: \[cell\]: unknown section" "$T_ERR"
 scene 12 10 0.9 'umax = 0.004' 100 'sampel = 10'
 t_usage $T "$S"; t_grep "s.scene:9: \[run\] sampel: unknown key" "$T_ERR"
 scene 12 10 0.9 'umax = 0.004' 100 'steps = 5'
@@ -57,7 +57,7 @@ t_ok "no nan or inf in the message" sh -c "! printf '%s' \"\$1\" | grep -qiE 'na
 scene 12 10 0.9 'umax = 0.004' 100 'tol = 1e-6'
 t_usage $T "$S"; t_grep "s.scene:9: \[run\] tol: the steady-state test needs \[run\] sample > 0" "$T_ERR"
 scene 12 10 0.9 '' 100
-t_usage $T "$S"; t_grep "s.scene:5: \[drive\]: one of g, umax, reynolds is required" "$T_ERR"
+t_usage $T "$S"; t_grep "s.scene:5: \[drive\]: one of g, umax, reynolds, shear is required" "$T_ERR"
 scene 12 10 0.9 'umax = 0.004' 100 "[checkpoint]\nfile = $(printf '%01100d' 0)"
 t_usage $T "$S"; t_grep "s.scene:10: \[checkpoint\] file: name longer than 1023 bytes" "$T_ERR"
 # The largest lattice and the largest run

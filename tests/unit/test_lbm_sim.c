@@ -97,7 +97,7 @@ static void test_scene_refused(void **state)
 	static const struct {
 		const char *text, *want;
 	} bad[] = {
-		{BASE "[run]\nsteps = 1\n[cells]\n", "t.scene:9: [cells]: unknown section"},
+		{BASE "[run]\nsteps = 1\n[cell]\n", "t.scene:9: [cell]: unknown section"},
 		{BASE "[run]\nsteps = 1\nstep = 3\n", "t.scene:9: [run] step: unknown key"},
 		{BASE "[run]\nsteps = 1\nsteps = 2\n", "t.scene:9: [run] steps: duplicate key"},
 		{BASE "[run]\nsteps = 1x\n", "t.scene:8: [run] steps:"},
@@ -114,7 +114,7 @@ static void test_scene_refused(void **state)
 		{"[drive]\ng = 1\n[run]\nsteps = 1\n", "[lattice]: missing required section"},
 		{"[lattice]\nW = 8\nL = 3\ntau = 1\n[run]\nsteps = 1\n", "[drive]: missing"},
 		{"[lattice]\nW = 8\nL = 3\ntau = 1\n[drive]\n[run]\nsteps = 1\n",
-		 "t.scene:5: [drive]: one of g, umax, reynolds is required"},
+		 "t.scene:5: [drive]: one of g, umax, reynolds, shear is required"},
 		{BASE "g = 1e-6\n[run]\nsteps = 1\n",
 		 "t.scene:6: [drive] umax: conflicts with [drive] g at t.scene:7"},
 		{"[lattice]\nW = 8\nL = 3\ntau = 1\n[drive]\numax = -0.01\n[run]\nsteps = 1\n",
