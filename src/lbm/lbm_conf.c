@@ -205,10 +205,6 @@ static int read_cells(struct hct_ini *ini, const struct hct_lbm_params *lat,
 	    (st = get_list(ini, "angle", &any_b, c->angle, &na, &has_a)))
 		return st;
 	c->seed = (unsigned long)seed;
-	if (found && p->nodes > 0 && p->nodes < HCT_MEMBRANE_NODES_MIN)
-		return hct_ini_error(ini, "cells", "nodes", HCT_EDOMAIN,
-				     "%ld: a cell needs at least %d nodes (0: automatic)", p->nodes,
-				     HCT_MEMBRANE_NODES_MIN);
 	if ((st = hct_cells_params_check(p))) {
 		char msg[512];
 		snprintf(msg, sizeof msg, "%s", hct_errmsg());

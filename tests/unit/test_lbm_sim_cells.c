@@ -1,0 +1,535 @@
+/* test_lbm_sim_cells.c — the cells in scenes and in the run loop: every
+ * refused [cells], [membrane], [interaction] and shear scene (file, line,
+ * key), Ca <-> kappa and the lowered drive, placements refused when the
+ * simulation is assembled, a restart bitwise the uninterrupted run (with
+ * the same summary), 1 and 2 threads bitwise, a cell at rest that keeps
+ * its area and perimeter, a centred cell that stays on the centreline,
+ * the membranes' VTK file, the measurements, and the absent-stage rule
+ * for the cells.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <gsl/gsl_errno.h>
+
+#include "core/ini.h"
+#include "core/status.h"
+#include "lbm/cells.h"
+#include "lbm/lattice.h"
+#include "lbm/scene.h"
+#include "lbm/sim.h"
+#include "../testutil.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static char tmpdir[64];
+
+static int setup(void **state)
+{
+	(void)state;
+	strcpy(tmpdir, "/tmp/hct-cells-test.XXXXXX");
+	return mkdtemp(tmpdir) ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+	(void)state;
+	char cmd[128];
+	snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+	return system(cmd) == 0 ? 0 : -1;
+}
+
+static int scene(const char *text, struct hct_lbm_scene *sc)
+{
+	struct hct_ini *ini;
+	assert_ok(hct_ini_alloc(&ini));
+	int st = hct_ini_read_string(ini, text, "t.scene");
+	if (!st)
+		st = hct_lbm_scene_from_ini(ini, "t.scene", sc);
+	hct_ini_free(ini);
+	return st;
+}
+
+/* Lines 1-8: lattice, drive, run. */
+#define BASE "[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.004\n[run]\nsteps = 20\n"
+
+static void test_cells_refused(void **state)
+{
+	(void)state;
+	static const struct {
+		const char *text, *want;
+	} bad[] = {
+		{BASE "[cells]\n", "t.scene:9: [cells]: one of count, ht, or the positions x and y "
+				   "is required"},
+		{BASE "[cells]\ncount = 2\nht = 0.1\n",
+		 "t.scene:11: [cells] ht: conflicts with [cells] count at t.scene:10"},
+		{BASE "[cells]\ncount = 0\n", "t.scene:10: [cells] count: 0 is outside"},
+		{BASE "[cells]\nht = -0.1\n", "t.scene:10: [cells] ht:"},
+		{BASE "[cells]\nht = 0.95\n", "t.scene:10: [cells] ht:"},
+		{BASE "[cells]\ncount = 1\nR = 1.5\n", "t.scene:11: [cells] R:"},
+		{BASE "[cells]\ncount = 1\nR = 20\n", "t.scene:11: [cells] R: cells of radius 20 do "
+						     "not fit across the channel of width 30"},
+		{BASE "[cells]\ncount = 1\nnu2d = 1.2\n", "t.scene:11: [cells] nu2d:"},
+		{BASE "[cells]\ncount = 1\nnodes = 5\n", "t.scene:11: [cells] nodes: nodes = 5: a cell "
+							"needs at least 8"},
+		{BASE "[cells]\ncount = 1\nnodes = 12\n", "t.scene:11: [cells] nodes: nodes = 12 are "
+							 "too few for R = 6"},
+		{BASE "[cells]\nx = 10\n", "t.scene:10: [cells] x: a position needs both x and y"},
+		{BASE "[cells]\nx = 10,20\ny = 15\n", "t.scene:11: [cells] y: 1 values, [cells] x "
+						      "has 2"},
+		{BASE "[cells]\nx = 10\ny = 15\nangle = 1,2\n",
+		 "t.scene:12: [cells] angle: 2 values, [cells] x has 1"},
+		{BASE "[cells]\nx = 10\ny = 31\n", "t.scene:11: [cells] y: cell 0 at y = 31: "
+						   "outside the channel"},
+		{BASE "[cells]\nx = 1:3:3\ny = 15\n", "t.scene:10: [cells] x: '1:3:3': expected a "
+						      "list"},
+		{BASE "[cells]\nx = a\ny = 15\n", "t.scene:10: [cells] x:"},
+		{BASE "[cells]\ncount = 1\nangle = 3\n", "t.scene:11: [cells] angle: the angles of "
+							"cells placed by position need x and y"},
+		{BASE "[cells]\ncount = 1\nx = 3\ny = 15\n", "t.scene:11: [cells] x: conflicts with "
+							    "[cells] count"},
+		{BASE "[cells]\ncount = 1\ncolour = red\n", "t.scene:11: [cells] colour: unknown key"},
+		{BASE "[membrane]\nCa = 1\n", "t.scene:9: [membrane]: needs a [cells] section"},
+		{BASE "[interaction]\nrange = 1\n", "t.scene:9: [interaction]: needs a [cells] section"},
+		{BASE "[cells]\ncount = 1\n[membrane]\nCa = -1\n", "t.scene:12: [membrane] Ca:"},
+		{BASE "[cells]\ncount = 1\n[membrane]\nCa = 0\n", "t.scene:12: [membrane] Ca:"},
+		{BASE "[cells]\ncount = 1\n[membrane]\nkappa = -0.01\n", "t.scene:12: [membrane] kappa:"},
+		{BASE "[cells]\ncount = 1\n[membrane]\nCa = 1\nkappa = 0.01\n",
+		 "t.scene:13: [membrane] kappa: conflicts with [membrane] Ca at t.scene:12"},
+		{BASE "[cells]\ncount = 1\n[membrane]\nstretching = -2\n",
+		 "t.scene:12: [membrane] stretching: '-2': expected 'inextensible' or a stretching "
+		 "modulus > 0"},
+		{BASE "[cells]\ncount = 1\n[membrane]\nstretching = elastic\n",
+		 "t.scene:12: [membrane] stretching: 'elastic'"},
+		{BASE "[cells]\ncount = 1\n[membrane]\narea = -1\n", "t.scene:12: [membrane] area:"},
+		{BASE "[cells]\ncount = 1\n[membrane]\nkernel = 5\n",
+		 "t.scene:12: [membrane] kernel: '5' is not one of 2|3|4"},
+		{BASE "[cells]\ncount = 1\n[interaction]\nrange = 0\n", "t.scene:12: [interaction] range:"},
+		{BASE "[cells]\ncount = 1\n[interaction]\nstrength = -1\n",
+		 "t.scene:12: [interaction] strength:"},
+		/* Moduli given beyond the explicit coupling's limits. */
+		{BASE "[cells]\ncount = 1\n[membrane]\nkappa = 1\n",
+		 "t.scene:12: [membrane] kappa: refused before the run: bending modulus kappa = 1 is "
+		 "too stiff"},
+		{BASE "[cells]\ncount = 1\n[membrane]\nstretching = 50\n",
+		 "t.scene:12: [membrane] stretching: refused before the run: stretching modulus"},
+		{BASE "[cells]\ncount = 1\n[membrane]\narea = 500\n",
+		 "t.scene:12: [membrane] area: refused before the run: area penalty"},
+		{BASE "[cells]\ncount = 1\n[interaction]\nstrength = 100\n",
+		 "t.scene:12: [interaction] strength: refused before the run: repulsion strength"},
+		/* Simple shear excludes the other drives; Ca needs a shear rate. */
+		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\ng = 1e-6\nshear = 1e-4\n[run]\n"
+		 "steps = 1\n", "t.scene:7: [drive] shear: conflicts with [drive] g at t.scene:6"},
+		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\nshear = -1e-4\n[run]\nsteps = 1\n",
+		 "t.scene:6: [drive] shear:"},
+		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\nshear = 0.03\n[run]\nsteps = 1\n",
+		 "t.scene:6: [drive] shear: gives walls moving at U = gammadot W / 2 = 0.45"},
+		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\ng = 0\n[run]\nsteps = 1\n[cells]\n"
+		 "count = 1\n", "t.scene: [membrane] Ca: refused before the run: a capillary number "
+				"needs a drive with a nonzero shear rate"},
+		/* The lowered drive's steps beyond the largest count. */
+		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.004\n[run]\n"
+		 "steps = 1125899906842000\n[cells]\ncount = 1\n[membrane]\nCa = 0.001\n",
+		 "t.scene:8: [run] steps: "},
+	};
+	for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+		struct hct_lbm_scene sc;
+		int st = scene(bad[i].text, &sc);
+		if (st == HCT_OK)
+			fail_msg("scene %zu accepted; want '%s'", i, bad[i].want);
+		if (!strstr(hct_errmsg(), bad[i].want))
+			fail_msg("scene %zu: message '%s' lacks '%s'", i, hct_errmsg(), bad[i].want);
+		if (strstr(hct_errmsg(), "nan") || strstr(hct_errmsg(), "inf"))
+			fail_msg("scene %zu: '%s'", i, hct_errmsg());
+	}
+}
+
+/* Placements that cannot be made are found when the simulation is
+ * assembled, and named at the key that asked for them. */
+static void test_placement_refused(void **state)
+{
+	(void)state;
+	static const struct {
+		const char *text, *want;
+	} bad[] = {
+		{BASE "[cells]\nx = 10,14\ny = 15,15\n",
+		 "t.scene:10: [cells] x: cell 1 at (14, 15) overlaps cell 0"},
+		{BASE "[cells]\nx = 10\ny = 2\n", "t.scene:10: [cells] x: cell 0 at (10, 2): comes "
+						  "within"},
+		{BASE "[cells]\nht = 0.8\n", "t.scene:10: [cells] ht: 8 cells (H_t = 0.754) do not "
+					     "fit in the 40 x 30 channel"},
+		{BASE "[cells]\ncount = 7\n", "t.scene:10: [cells] count: 7 cells"},
+	};
+	for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+		struct hct_lbm_scene sc;
+		struct hct_lbm_sim *sim;
+		assert_ok(scene(bad[i].text, &sc));
+		int st = hct_lbm_sim_alloc(&sim, &sc, tmpdir);
+		assert_null(sim);
+		assert_int_equal(st, HCT_EINVAL);
+		if (!strstr(hct_errmsg(), bad[i].want))
+			fail_msg("scene %zu: message '%s' lacks '%s'", i, hct_errmsg(), bad[i].want);
+	}
+}
+
+/* Ca given: kappa = eta gammadot R^3 / Ca with gammadot = 2 U_max / W;
+ * kappa given: Ca from it; a Ca that asks for too stiff a kappa lowers
+ * the drive to the bending limit and raises the step counts. */
+static void test_capillary(void **state)
+{
+	(void)state;
+	struct hct_lbm_scene sc;
+	const double eta = 1.0 / 6.0, gd = 2 * 0.004 / 30.0;
+	assert_ok(scene(BASE "sample = 7\n[cells]\ncount = 1\nR = 5.3\n[membrane]\nCa = 2.385\n", &sc));
+	assert_true(sc.has_cells && sc.cells.ca_given && !sc.cells.lowered);
+	assert_rel(sc.cells.p.membrane.kappa, eta * gd * pow(5.3, 3) / 2.385, 1e-14);
+	assert_rel(sc.cells.gammadot, gd, 1e-14);
+	assert_int_equal(sc.run.steps, 20);
+
+	assert_ok(scene(BASE "[cells]\ncount = 1\n[membrane]\nkappa = 0.00385\n", &sc));
+	assert_false(sc.cells.ca_given);
+	assert_rel(sc.cells.ca, eta * gd * 216.0 / 0.00385, 1e-14);
+	assert_rel(sc.cells.p.membrane.kappa, 0.00385, 0);
+
+	/* Ca = 0.09: the limit kappa <= safety C_b eta gives U_max =
+	 * safety C_b Ca W / (2 R^3). */
+	assert_ok(scene(BASE "warmup = 3\nsample = 7\n[cells]\ncount = 1\n[membrane]\nCa = 0.09\n",
+			&sc));
+	const double um = 0.5 * 0.14 * 0.09 * 30.0 / (2.0 * 216.0);
+	assert_true(sc.cells.lowered);
+	assert_rel(sc.umax, um, 1e-14);
+	assert_rel(sc.cells.factor, 0.004 / um, 1e-14);
+	assert_rel(sc.lattice.gx, 8 * eta * um / 900.0, 1e-13);
+	assert_rel(sc.cells.p.membrane.kappa, 0.5 * 0.14 * eta, 1e-12);
+	assert_rel(sc.cells.ca, 0.09, 0);
+	assert_int_equal(sc.cells.steps_asked, 20);
+	assert_int_equal(sc.run.steps, (long)ceil(20 * sc.cells.factor));
+	assert_int_equal(sc.run.warmup, (long)ceil(3 * sc.cells.factor));
+	assert_int_equal(sc.run.sample, (long)ceil(7 * sc.cells.factor));
+	assert_true(sc.run.sample >= 7 * 0.004 / um - 1e-9);
+	assert_ok(hct_cells_check(&sc.cells.p, eta));
+
+	/* Simple shear: the walls at -U and +U, U = gammadot W / 2, the
+	 * shear rate of Ca is gammadot. */
+	assert_ok(scene("[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\nshear = 2.5e-4\n[run]\n"
+			"steps = 1\n[cells]\ncount = 1\n[membrane]\nCa = 1.5\n", &sc));
+	assert_true(sc.lattice.gx == 0.0);
+	assert_rel(sc.lattice.wall_u[1], 2.5e-4 * 15, 1e-14);
+	assert_rel(sc.lattice.wall_u[0], -2.5e-4 * 15, 1e-14);
+	assert_rel(sc.cells.gammadot, 2.5e-4, 1e-14);
+	assert_rel(sc.cells.p.membrane.kappa, eta * 2.5e-4 * 216 / 1.5, 1e-14);
+}
+
+/* The absent-stage rule for the cells: no cells, no coupled step; with
+ * them every step is a coupled one. */
+static void test_absent_cells(void **state)
+{
+	(void)state;
+	struct hct_lbm_scene sc;
+	struct hct_lbm_sim *sim;
+	struct hct_lbm_result r;
+	assert_ok(scene(BASE, &sc));
+	assert_false(sc.has_cells);
+	assert_ok(hct_lbm_sim_alloc(&sim, &sc, tmpdir));
+	assert_false(hct_lbm_sim_has_cells(sim));
+	assert_null(hct_lbm_sim_cells(sim));
+	assert_false(hct_lbm_has_force_field(hct_lbm_sim_lattice(sim)));
+	assert_ok(hct_lbm_sim_run(sim, NULL, &r));
+	assert_int_equal(hct_lbm_sim_stats(sim)->cells_steps, 0);
+	assert_int_equal(hct_lbm_sim_stats(sim)->kernel_steps, 20);
+	hct_lbm_sim_free(sim);
+
+	assert_ok(scene(BASE "[cells]\ncount = 1\n", &sc));
+	assert_ok(hct_lbm_sim_alloc(&sim, &sc, tmpdir));
+	assert_true(hct_lbm_sim_has_cells(sim));
+	assert_ok(hct_lbm_sim_run(sim, NULL, &r));
+	assert_int_equal(hct_lbm_sim_stats(sim)->cells_steps, 20);
+	hct_lbm_sim_free(sim);
+}
+
+static void run_text(const char *text, struct hct_lbm_sim **sim, struct hct_lbm_result *r,
+		     const char *restart)
+{
+	struct hct_lbm_scene sc;
+	assert_ok(scene(text, &sc));
+	assert_ok(hct_lbm_sim_alloc(sim, &sc, tmpdir));
+	if (restart)
+		assert_ok(hct_lbm_sim_restart(*sim, restart));
+	assert_ok(hct_lbm_sim_run(*sim, NULL, r));
+}
+
+/* The summary row less the timing columns (MLUPS, wall_s). */
+static void summary_row(struct hct_lbm_sim *sim, const struct hct_lbm_result *r, char *buf,
+			size_t size)
+{
+	FILE *f = tmpfile();
+	char line[4096] = "", last[4096] = "";
+	assert_non_null(f);
+	assert_ok(hct_lbm_sim_summary(sim, r, f, "test"));
+	rewind(f);
+	while (fgets(line, sizeof line, f))
+		if (line[0] != '#')
+			strcpy(last, line);
+	fclose(f);
+	buf[0] = '\0';
+	int k = 0;
+	for (char *tok = strtok(last, " \n"); tok; tok = strtok(NULL, " \n"), k++)
+		if (k != 12 && k != 13) {
+			strncat(buf, tok, size - strlen(buf) - 2);
+			strcat(buf, " ");
+		}
+	assert_true(k == 35);
+}
+
+static void assert_same_cells(struct hct_lbm_sim *a, struct hct_lbm_sim *b)
+{
+	struct hct_cells *ca = hct_lbm_sim_cells(a), *cb = hct_lbm_sim_cells(b);
+	size_t n = (size_t)(hct_cells_count(ca) * hct_cells_rest(ca)->nodes);
+	assert_memory_equal(hct_cells_x(ca), hct_cells_x(cb), n * sizeof(double));
+	assert_memory_equal(hct_cells_y(ca), hct_cells_y(cb), n * sizeof(double));
+	assert_memory_equal(hct_lbm_state(hct_lbm_sim_lattice(a)),
+			    hct_lbm_state(hct_lbm_sim_lattice(b)),
+			    hct_lbm_state_size(hct_lbm_sim_lattice(a)) * sizeof(double));
+}
+
+#define RC "[lattice]\nW = 30\nL = 36\ntau = 0.9\n[drive]\numax = 0.01\n[cells]\nht = 0.25\n" \
+	   "seed = 11\n[membrane]\nCa = 5\n[output]\n[checkpoint]\nfile = c.ckpt\n[run]\n" \
+	   "sample = 10\nsteps = "
+
+/* A run split by a checkpoint (at an odd step) continues bitwise as the
+ * uninterrupted one, and reports the same summary. */
+static void test_restart_identity(void **state)
+{
+	(void)state;
+	struct hct_lbm_sim *a, *b;
+	struct hct_lbm_result ra, rb;
+	char path[128], sa[4096], sb[4096];
+	snprintf(path, sizeof path, "%s/c.ckpt", tmpdir);
+	run_text(RC "37\n", &b, &rb, NULL);
+	assert_string_equal(rb.checkpoint, path);
+	hct_lbm_sim_free(b);
+	run_text(RC "120\n", &b, &rb, path);
+	assert_int_equal(rb.steps_run, 83);
+	run_text(RC "120\n", &a, &ra, NULL);
+	assert_same_cells(a, b);
+	summary_row(a, &ra, sa, sizeof sa);
+	summary_row(b, &rb, sb, sizeof sb);
+	assert_string_equal(sa, sb);
+	hct_lbm_sim_free(a);
+	hct_lbm_sim_free(b);
+
+	/* A checkpoint with cells does not restart a scene without them, nor
+	 * one with other cells, and the reverse. */
+	struct hct_lbm_scene sc;
+	struct hct_lbm_sim *c;
+	assert_ok(scene("[lattice]\nW = 30\nL = 36\ntau = 0.9\n[drive]\numax = 0.01\n[run]\n"
+			"steps = 120\n", &sc));
+	assert_ok(hct_lbm_sim_alloc(&c, &sc, tmpdir));
+	assert_int_equal(hct_lbm_sim_restart(c, path), HCT_EINVAL);
+	assert_non_null(strstr(hct_errmsg(), "written by a run with cells"));
+	hct_lbm_sim_free(c);
+	char text[1024];
+	snprintf(text, sizeof text, "%s", RC "120\n");
+	char *ht = strstr(text, "ht = 0.25");
+	memcpy(ht, "ht = 0.15", 9);
+	assert_ok(scene(text, &sc));
+	assert_ok(hct_lbm_sim_alloc(&c, &sc, tmpdir));
+	assert_int_equal(hct_lbm_sim_restart(c, path), HCT_EINVAL);
+	assert_non_null(strstr(hct_errmsg(), "written for other cells"));
+	hct_lbm_sim_free(c);
+}
+
+/* One thread and two give the same bits. */
+static void test_threads(void **state)
+{
+	(void)state;
+	struct hct_lbm_sim *a, *b;
+	struct hct_lbm_result ra, rb;
+	char sa[4096], sb[4096];
+	run_text(RC "60\nthreads = 1\n", &a, &ra, NULL);
+	run_text(RC "60\nthreads = 2\n", &b, &rb, NULL);
+	assert_same_cells(a, b);
+	summary_row(a, &ra, sa, sizeof sa);
+	summary_row(b, &rb, sb, sizeof sb);
+	/* The threads column differs; the rest must not. */
+	assert_string_equal(sa, sb);
+	hct_lbm_sim_free(a);
+	hct_lbm_sim_free(b);
+}
+
+/* A cell at rest in fluid at rest keeps its area and perimeter and its
+ * centroid. */
+static void test_rest(void **state)
+{
+	(void)state;
+	struct hct_lbm_sim *sim;
+	struct hct_lbm_result r;
+	struct hct_membrane_geom g;
+	run_text("[lattice]\nW = 30\nL = 30\ntau = 1\n[drive]\ng = 0\n[run]\nsteps = 3000\n"
+		 "[cells]\nx = 14.6\ny = 15.3\nangle = 20\n[membrane]\nkappa = 0.005\n", &sim, &r,
+		 NULL);
+	struct hct_cells *c = hct_lbm_sim_cells(sim);
+	const struct hct_membrane_rest *rest = hct_cells_rest(c);
+	hct_cells_geometry(c, 0, &g);
+	assert_rel(g.area, rest->A0, 1e-3);
+	assert_rel(g.perimeter, rest->l0 * (double)rest->nodes, 1e-3);
+	assert_close(g.cx, 14.6, 1e-2);
+	assert_close(g.cy, 15.3, 1e-2);
+	hct_lbm_sim_free(sim);
+}
+
+/* A cell placed symmetrically on the centreline of Poiseuille flow stays
+ * on it (to round-off), and moves downstream at about the flow's speed
+ * there; the samples' Q_rbc is A v_c / L with v_c from its centroid's
+ * displacement. */
+static void test_centreline(void **state)
+{
+	(void)state;
+	struct hct_lbm_sim *sim;
+	struct hct_lbm_result r;
+	struct hct_membrane_geom g0, g;
+	struct hct_lbm_scene sc;
+	assert_ok(scene("[lattice]\nW = 30\nL = 60\ntau = 1\n[drive]\numax = 0.01\n[run]\n"
+			"steps = 1500\nsample = 500\n[cells]\nx = 20\ny = 15\n[membrane]\nCa = 2\n"
+			"[output]\nvtk = 1500\n", &sc));
+	assert_ok(hct_lbm_sim_alloc(&sim, &sc, tmpdir));
+	struct hct_cells *c = hct_lbm_sim_cells(sim);
+	hct_cells_geometry(c, 0, &g0);
+	assert_ok(hct_lbm_sim_run(sim, NULL, &r));
+	hct_cells_geometry(c, 0, &g);
+	assert_close(g.cy, 15.0, 1e-9);
+	/* Started from rest, the flow is still developing (nu t / W^2 =
+	 * 0.28): the cell moved, but more slowly than U_max. */
+	double v = (g.cx - g0.cx) / 1500.0;
+	assert_true(v > 0.2 * sc.umax && v < sc.umax);
+
+	/* The membranes' VTK file: counts that agree with the cells. */
+	char path[256], line[512];
+	snprintf(path, sizeof path, "%s/cells_00001500.vtk", tmpdir);
+	FILE *f = fopen(path, "r");
+	assert_non_null(f);
+	long npts = -1, nlines = -1, size = -1, ncd = -1, rows = 0;
+	const long M = hct_cells_rest(c)->nodes;
+	int in_points = 0;
+	while (fgets(line, sizeof line, f)) {
+		if (sscanf(line, "POINTS %ld double", &npts) == 1) {
+			in_points = 1;
+			continue;
+		}
+		if (sscanf(line, "LINES %ld %ld", &nlines, &size) == 2) {
+			in_points = 0;
+			long k, first, idx, last = -1;
+			for (long l = 0; l < nlines; l++) {
+				assert_int_equal(fscanf(f, "%ld %ld", &k, &first), 2);
+				assert_int_equal(k, M + 1);
+				for (long i = 1; i < k; i++) {
+					assert_int_equal(fscanf(f, "%ld", &idx), 1);
+					last = idx;
+					assert_true(idx >= 0 && idx < npts);
+				}
+				assert_int_equal(last, first);   /* closed */
+			}
+			continue;
+		}
+		if (sscanf(line, "CELL_DATA %ld", &ncd) == 1)
+			continue;
+		if (in_points) {
+			double x, y, z;
+			assert_int_equal(sscanf(line, "%lf %lf %lf", &x, &y, &z), 3);
+			rows++;
+		}
+	}
+	fclose(f);
+	assert_int_equal(npts, M);
+	assert_int_equal(rows, M);
+	assert_int_equal(nlines, 1);
+	assert_int_equal(size, M + 2);
+	assert_int_equal(ncd, 1);
+	snprintf(path, sizeof path, "%s/field_00001500.vtk", tmpdir);
+	assert_int_equal(access(path, R_OK), 0);
+	hct_lbm_sim_free(sim);
+}
+
+/* The cell-free layer and the row hematocrit of a known placement, by
+ * the profile and series files: a circle (nu2d = 1) of R = 5 at y = 12
+ * in W = 30 has e_lo = mean over the columns it covers of the lowest
+ * point, and its row fractions sum to its area / L. */
+static void test_measurements(void **state)
+{
+	(void)state;
+	struct hct_lbm_sim *sim;
+	struct hct_lbm_result r;
+	run_text("[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.004\n[run]\nsteps = 0\n"
+		 "sample = 1\n[cells]\nx = 20\ny = 12\nR = 5\nnu2d = 1\nnodes = 40\n[membrane]\n"
+		 "Ca = 1\n[output]\n", &sim, &r, NULL);
+	char path[256], line[1024];
+	snprintf(path, sizeof path, "%s/series.tsv", tmpdir);
+	FILE *f = fopen(path, "r");
+	assert_non_null(f);
+	double v[11] = {0};
+	int rows = 0;
+	while (fgets(line, sizeof line, f))
+		if (line[0] != '#') {
+			assert_int_equal(sscanf(line, "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf",
+						&v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6],
+						&v[7], &v[8], &v[9], &v[10]), 11);
+			rows++;
+		}
+	fclose(f);
+	assert_int_equal(rows, 1);
+	/* The lowest point of a regular 40-gon of area 25 pi over the
+	 * columns x = 15.5 .. 24.5: y = 12 - sqrt(rho^2 - (x - 20)^2), rho
+	 * its circumradius, up to the polygon's chords (< 0.05). */
+	const double rho = sqrt(25 * M_PI / (20 * sin(2 * M_PI / 40)));
+	double s = 0;
+	int n = 0;
+	for (double x = 15.5; x < 20 + rho; x += 1.0, n++)
+		s += 12 - sqrt(rho * rho - (x - 20) * (x - 20));
+	assert_close(v[9], s / n, 0.05);
+	assert_close(v[10], 30 - (24 - s / n), 0.05);
+	/* At rest the cell does not move: Q_rbc = 0. */
+	assert_true(v[6] == 0.0);
+	snprintf(path, sizeof path, "%s/profile.tsv", tmpdir);
+	assert_non_null(f = fopen(path, "r"));
+	double sum = 0, y, a, b, cc, d, e, h;
+	while (fgets(line, sizeof line, f))
+		if (line[0] != '#') {
+			assert_int_equal(sscanf(line, "%lf %lf %lf %lf %lf %lf", &y, &a, &b, &cc, &d,
+						&h), 6);
+			(void)e;
+			assert_true(h >= 0 && h <= 1);
+			sum += h;
+		}
+	fclose(f);
+	/* sum over rows of the fraction = area / L, up to the midpoint rule
+	 * in y, whose error at the circle's ends is about 1 % here. */
+	assert_rel(sum, 25 * M_PI / 40.0, 0.02);
+	hct_lbm_sim_free(sim);
+}
+
+int main(void)
+{
+	gsl_set_error_handler_off();
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_cells_refused),
+		cmocka_unit_test(test_placement_refused),
+		cmocka_unit_test(test_capillary),
+		cmocka_unit_test(test_absent_cells),
+		cmocka_unit_test(test_restart_identity),
+		cmocka_unit_test(test_threads),
+		cmocka_unit_test(test_rest),
+		cmocka_unit_test(test_centreline),
+		cmocka_unit_test(test_measurements),
+	};
+	return cmocka_run_group_tests(tests, setup, teardown);
+}
