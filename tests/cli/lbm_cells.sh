@@ -1,0 +1,137 @@
+# lbm_cells.sh — hct-lbm with red cells: refused cell scenes (exit 2,
+# file:line:key), the lowered drive's notice, the shipped cell models in
+# short runs (summary columns, series, profile, membranes' VTK, no NaN),
+# the hard cases (H_t = 0.6, single file, Ca = 0.09 and 90, near contact,
+# touching a wall), a diverging run stopped naming step and cell, and a
+# restart bitwise the uninterrupted run.
+. "$(dirname "$0")/lib.sh"
+T=hct-lbm
+S=$T_TMP/s.scene
+MODELS=$(cd "$(dirname "$0")/../../models" && pwd)
+
+cells() { # cells LINES...: a 30 x 40 channel (lines 1-8) and the lines given
+	printf '[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.004\n[run]\nsteps = 20\n' >"$S"
+	for x in "$@"; do printf '%b\n' "$x" >>"$S"; done
+}
+
+nonan() { ! printf '%s' "$1" | grep -qiE 'nan|inf'; }
+
+# Refused scenes: file, line, key; exit 2; nothing on stdout
+cells '[cells]\nx = 10,14\ny = 15,15'
+t_usage $T "$S"; t_grep "s.scene:10: \[cells\] x: cell 1 at \(14, 15\) overlaps cell 0 at \(10, 15\)" "$T_ERR"
+cells '[cells]\nht = 0.8'
+t_usage $T "$S"; t_grep "s.scene:10: \[cells\] ht: 8 cells \(H_t = 0.754\) do not fit in the 40 x 30 channel at the repulsion range 1: at most 6 \(H_t = 0.5655\)" "$T_ERR"
+t_usage $T "$MODELS/healthy.scene" -s cells.ht=0.85
+t_grep "\-s cells.ht: .* do not fit in the 178 x 89 channel" "$T_ERR"
+cells '[cells]\ncount = 1\nnodes = 12'
+t_usage $T "$S"; t_grep "s.scene:11: \[cells\] nodes: nodes = 12 are too few for R = 6: node spacing .* \(at least 23 nodes\)" "$T_ERR"
+cells '[cells]\ncount = 1\n[membrane]\nkappa = -0.01'
+t_usage $T "$S"; t_grep "s.scene:12: \[membrane\] kappa: .*-0.01 must be > 0" "$T_ERR"
+cells '[cells]\ncount = 1\n[membrane]\nstretching = -1'
+t_usage $T "$S"; t_grep "s.scene:12: \[membrane\] stretching: '-1': expected 'inextensible' or a stretching modulus > 0" "$T_ERR"
+cells '[cells]\ncount = 1\n[membrane]\narea = -1'
+t_usage $T "$S"; t_grep "s.scene:12: \[membrane\] area: " "$T_ERR"
+cells '[cells]\ncount = 1\n[interaction]\nstrength = -1'
+t_usage $T "$S"; t_grep "s.scene:12: \[interaction\] strength: " "$T_ERR"
+cells '[cells]\ncount = 1\n[membrane]\nkappa = 0.5'
+t_usage $T "$S"; t_grep "s.scene:12: \[membrane\] kappa: refused before the run: bending modulus kappa = 0.5 is too stiff for the explicit coupling" "$T_ERR"
+printf '[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\ng = 1e-6\nshear = 1e-4\n[run]\nsteps = 1\n' >"$S"
+t_usage $T "$S"; t_grep "s.scene:7: \[drive\] shear: conflicts with \[drive\] g at .*s.scene:6" "$T_ERR"
+t_usage $T "$MODELS/healthy.scene" -s drive.shear=1e-4
+t_grep "\-s drive.shear: conflicts with \[drive\] umax at .*healthy.scene" "$T_ERR"
+cells '[membrane]\nCa = 1'
+t_usage $T "$S"; t_grep "s.scene:9: \[membrane\]: needs a \[cells\] section" "$T_ERR"
+t_usage $T "$MODELS/healthy.scene" -s cells.count=40
+t_grep "healthy.scene:[0-9]+: \[cells\] ht: conflicts with \[cells\] count at -s" "$T_ERR"
+t_ok "no nan in the messages" nonan "$T_ERR"
+
+# -s cells.count=40 in place of ht
+D=$T_TMP/count
+sed '/^ht = /d' "$MODELS/healthy.scene" >"$T_TMP/nh.scene"
+t_exit 0 $T -q -o "$D" "$T_TMP/nh.scene" -s cells.count=40 -s run.steps=20 -s output.vtk=0
+t_grep '^# cells: N = 40 R = 6 nu2d = 0.7 ' "$T_OUT"
+
+# Ca = 0.09: the drive lowered at the same Ca, the steps raised, a notice
+D=$T_TMP/ca009
+t_exit 0 $T -o "$D" "$MODELS/healthy.scene" -s membrane.Ca=0.09 -s run.steps=100 -s output.vtk=0
+t_grep "^hct-lbm: notice: Ca = 0.09 asks for kappa = eta gammadot R\^3/Ca beyond the bending limit of the explicit coupling at U_max = 0.004: the drive is lowered 3.08[0-9]* times to U_max = 0.0012979" "$T_ERR"
+t_grep "steps 100 -> 309" "$T_ERR"
+t_grep '^# drive lowered 3.08[0-9]* times for the bending stability at this Ca: U_max asked = 0.004, steps asked = 100' "$T_OUT"
+t_grep '^# membrane: Ca = 0.09 kappa = 0.028 \(Ca given' "$T_OUT"
+t_ok "no nan at Ca = 0.09" nonan "$T_OUT"
+t_ok "309 steps" awk '!/^#/ { exit !($8 == 309) }' "$D/summary.tsv"
+D=$T_TMP/ca90
+t_exit 0 $T -o "$D" "$MODELS/healthy.scene" -s membrane.Ca=90 -s run.steps=200 -s output.vtk=0
+t_ok "no notice at Ca = 90" [ -z "$T_ERR" ]
+t_ok "no nan at Ca = 90" nonan "$T_OUT"
+
+# The shipped models run (short), with every output
+for m in healthy spherocytosis stiff capsule single-file; do
+	D=$T_TMP/$m
+	t_exit 0 $T -q -o "$D" "$MODELS/$m.scene" -s run.steps=200 -s run.sample=50 -s output.vtk=100
+	t_grep '^# W L tau g nu Re Mach steps Q_T Q_0 U_max mass_drift MLUPS wall_s Ht R nu2d Ca kappa N_cells Q_rbc Q_rbc_err H_r H_r_err e e_err e_lo e_lo_err e_hi e_hi_err eta_app eta_app_err blocks samples warmup_samples$' "$T_OUT"
+	t_ok "$m: no nan" nonan "$T_OUT$(cat "$D/series.tsv" "$D/profile.tsv")"
+	for f in summary.tsv series.tsv profile.tsv field_00000100.vtk cells_00000100.vtk; do
+		t_ok "$m: $f" [ -s "$D/$f" ]
+	done
+	t_grep '^# step Q Q_exact mass mass_drift umax Q_rbc H_r eta_app e_lo e_hi$' "$(cat "$D/series.tsv")"
+	t_grep '^# y u_x u_exact error u_mean ht$' "$(cat "$D/profile.tsv")"
+	t_ok "$m: 5 samples" [ "$(grep -vc '^#' "$D/series.tsv")" -eq 5 ]
+done
+t_grep '^# membrane: .* ks = 0.05 ' "$(cat "$T_TMP/capsule/summary.tsv")"
+t_grep '^# cells: N = 7 R = 6 ' "$(cat "$T_TMP/single-file/summary.tsv")"
+# The membranes' file: POLYDATA, one closed line of M + 1 points per cell
+V=$T_TMP/healthy/cells_00000100.vtk
+t_grep '^DATASET POLYDATA$' "$(cat "$V")"
+t_grep '^POINTS 1554 double$' "$(cat "$V")"
+t_grep '^LINES 42 1638$' "$(cat "$V")"
+t_ok "42 lines of 38 indices, first = last" awk '/^LINES/ { on = 1; next } /^CELL_DATA/ { on = 0 } on { if ($1 != 38 || $2 != $NF) exit 1; n++ } END { exit n != 42 }' "$V"
+t_ok "row hematocrit sums to about H_t W" awk '!/^#/ { s += $6 } END { exit !(s > 0.29 * 89 * 0.97 && s < 0.3 * 89 * 1.03) }' "$T_TMP/healthy/profile.tsv"
+
+# Hard cases: crowded, near contact, touching a wall: a result, no NaN
+D=$T_TMP/crowd
+t_exit 0 $T -q -o "$D" "$MODELS/healthy.scene" -s cells.ht=0.6 -s run.steps=300 -s output.vtk=0
+t_grep '^# cells: N = 84 ' "$T_OUT"
+t_ok "no nan at H_t = 0.6" nonan "$T_OUT"
+cells '[cells]\nx = 10,10\ny = 8,16.4\n[output]'
+t_exit 0 $T -q -o "$T_TMP/near" "$S" -s run.steps=500
+t_ok "no nan near contact" nonan "$T_OUT"
+cells '[cells]\nx = 10\ny = 5\n[output]'
+t_exit 0 $T -q -o "$T_TMP/wall" "$S" -s run.steps=500 -s run.sample=50
+t_ok "no nan at a wall" nonan "$T_OUT"
+t_ok "e_lo about 1 at the wall" awk '!/^#/ { exit !($27 > 0.9 && $27 < 3) }' "$T_TMP/wall/summary.tsv"
+
+# A diverging run is stopped by the guards, naming the step and the cell
+printf '[lattice]\nW = 30\nL = 40\ntau = 0.6\n[drive]\numax = 0.29\n[run]\nsteps = 3000\nunsafe = yes\n[cells]\ncount = 4\n[membrane]\nkappa = 0.0001\nstretching = 0.001\narea = 0.001\n' >"$S"
+t_exit 1 $T "$S"
+t_grep "^hct-lbm: error: the cells diverged: step [0-9]+: cell [0-3] diverged \(edge strain 0.5[0-9]*, guard 0.5;" "$T_ERR"
+t_ok "nothing on stdout" [ -z "$T_OUT" ]
+t_exit 1 $T "$S" -s membrane.stretching=inextensible -s membrane.area=0 -s run.umax_stop=0.05 -s run.check=100
+t_grep "^hct-lbm: error: step [0-9]+: runaway velocity .*; worst cell [0-3] \(edge strain [0-9.e-]+, area change [0-9.e-]+\)" "$T_ERR"
+
+# Restart identity with cells: 300 steps = 170 + 130 from the checkpoint
+C=$T_TMP/ck; mkdir "$C"
+cells '[cells]\nht = 0.3\nseed = 5\n[checkpoint]\nfile = c.ckpt\n[output]\nvtk = 0'
+t_exit 0 $T -q -o "$C" "$S" -s run.steps=300 -s run.sample=10; cp "$C/c.ckpt" "$C/full.ckpt"; cp "$C/summary.tsv" "$C/full.tsv"
+t_exit 0 $T -q -o "$C" "$S" -s run.steps=170 -s run.sample=10
+t_exit 0 $T -q -o "$C" "$S" -s run.steps=300 -s run.sample=10 --restart "$C/c.ckpt"
+t_ok "restart continues bitwise" cmp -s "$C/c.ckpt" "$C/full.ckpt"
+t_ok "the same summary" [ "$(grep -v '^#' "$C/summary.tsv" | cut -d' ' -f1-12,15-)" = "$(grep -v '^#' "$C/full.tsv" | cut -d' ' -f1-12,15-)" ]
+t_grep '^HCTLBMCK' "$(head -c 8 "$C/c.ckpt")"
+t_usage $T -q -o "$C" "$S" -s cells.seed=6 -s run.steps=300 -s cells.R=5 --restart "$C/full.ckpt"
+t_grep "written for other cells" "$T_ERR"
+cells '[checkpoint]\nfile = c.ckpt'
+t_usage $T -q -o "$C" "$S" -s run.steps=300 --restart "$C/full.ckpt"
+t_grep "written by a run with cells; the scene has no \[cells\] section" "$T_ERR"
+t_exit 0 $T -q -o "$C" "$S" -s run.steps=10
+cells '[cells]\ncount = 1'
+t_usage $T -q -o "$C" "$S" -s run.steps=300 --restart "$C/c.ckpt"
+t_grep "written by a run without cells; the scene has \[cells\]" "$T_ERR"
+
+# Threads: 1 and 2 give the same checkpoint
+cells '[cells]\nht = 0.3\nseed = 5\n[checkpoint]\nfile = t.ckpt'
+t_exit 0 $T -q -o "$C" "$S" -s run.steps=100 -j 1; cp "$C/t.ckpt" "$C/t1.ckpt"
+t_exit 0 $T -q -o "$C" "$S" -s run.steps=100 -j 2
+t_ok "1 and 2 threads bitwise" cmp -s "$C/t.ckpt" "$C/t1.ckpt"
+
+t_done
