@@ -777,7 +777,7 @@ static int guard(struct hct_lbm_sim *s, const struct hct_lbm_obs *o)
 		worst_cell(s->cells, kept + n, sizeof kept - n);
 	}
 	if (!o->finite)
-		st = hct_error(HCT_EUNSTABLE, "step %ld: populations are no longer finite (NaN): "
+		st = hct_error(HCT_EUNSTABLE, "step %ld: populations are no longer finite: "
 			       "the run is unstable (tau = %.6g, Mach = %.4g)%s", o->step,
 			       s->sc.lattice.tau, s->sc.mach, kept);
 	else if (!(o->umax <= s->sc.run.umax_stop))
