@@ -92,6 +92,7 @@ static int read_run(struct hct_ini *ini, const char *name, const struct hct_lbm_
 	    (st = hct_ini_get_long(ini, "run", "warmup", 0, 1L << 50, &r->warmup, &found)) ||
 	    (st = hct_ini_get_long(ini, "run", "sample", 0, 1L << 50, &r->sample, &found)) ||
 	    (st = hct_ini_get_double(ini, "run", "tol", &tol_b, &r->tol, &found)) ||
+	    (st = hct_ini_get_double(ini, "run", "rel_err", &tol_b, &r->rel_err, &found)) ||
 	    (st = hct_ini_get_long(ini, "run", "check", 1, 1L << 50, &r->check, &found)) ||
 	    (st = hct_ini_get_double(ini, "run", "umax_stop", &pos_b, &r->umax_stop, &found)) ||
 	    (st = hct_ini_get_double(ini, "run", "mass_tol", &pos_b, &r->mass_tol, &found)) ||
@@ -102,6 +103,12 @@ static int read_run(struct hct_ini *ini, const char *name, const struct hct_lbm_
 	if (r->tol > 0.0 && r->sample == 0)
 		return hct_ini_error(ini, "run", "tol", HCT_ESYNTAX,
 				     "the steady-state test needs [run] sample > 0");
+	if (r->rel_err > 0.0 && r->sample == 0)
+		return hct_ini_error(ini, "run", "rel_err", HCT_ESYNTAX,
+				     "the error test needs [run] sample > 0");
+	if (r->rel_err > 0.0 && !hct_ini_has_section(ini, "cells"))
+		return hct_ini_error(ini, "run", "rel_err", HCT_ESYNTAX,
+				     "the error test is on the red-cell flux: it needs [cells]");
 	const double work = (double)r->steps * (double)p->nx * (double)p->ny;
 	if (work > HCT_LBM_MAX_UPDATES)
 		return hct_ini_error(ini, "run", "steps", HCT_EINVAL,

@@ -56,6 +56,7 @@ struct hct_lbm_run_opts {
 	long warmup;        /* steps before sampling starts */
 	long sample;        /* sampling interval, 0 = no samples */
 	double tol;         /* stop when |dQ|/|Q| between samples <= tol, 0 = off */
+	double rel_err;     /* with cells: stop when the relative error of Q_rbc <= rel_err, 0 = off */
 	long check;         /* interval of the NaN / runaway / mass guards */
 	double umax_stop;   /* runaway: max |u| above this stops the run */
 	double mass_tol;    /* |mass drift| above this stops the run */

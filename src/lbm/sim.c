@@ -14,6 +14,7 @@
 #include "lbm/checkpoint.h"
 #include "lbm/vtk.h"
 #include "core/clock.h"
+#include "core/series.h"
 #include "core/status.h"
 #include "core/table.h"
 
@@ -61,6 +62,7 @@ struct cells_stage {
 	double *prof_u, *prof_h;    /* ny sums of u_x and of the area fraction */
 	double *row_u, *row_h;      /* ny scratch */
 	double *col_lo, *col_hi;    /* nx scratch */
+	struct hct_series *sq;      /* Q_rbc, for the [run] rel_err test */
 };
 
 struct hct_lbm_sim {
@@ -147,6 +149,7 @@ static void cells_free(struct cells_stage *cs)
 	if (!cs)
 		return;
 	hct_cells_free(cs->c);
+	hct_series_free(cs->sq);
 	free(cs->smp);
 	free(cs->prof_u);
 	free(cs->prof_h);
@@ -421,6 +424,9 @@ static void cells_comments(struct hct_table *t, const struct hct_lbm_sim *s)
 			  o->ca, p->membrane.kappa, o->ca_given ? "Ca" : "kappa", o->gammadot,
 			  p->membrane.ks, p->membrane.ka, (int)p->kernel);
 	hct_table_comment(t, "interaction: range = %.10g strength = %.10g", p->range, p->strength);
+	if (s->sc.run.rel_err > 0.0)
+		hct_table_comment(t, "stop: when the relative error of Q_rbc <= rel_err = %.10g",
+				  s->sc.run.rel_err);
 	if (o->lowered)
 		hct_table_comment(t, "drive lowered %.10g times for the bending stability at this Ca: "
 				  "U_max asked = %.10g, steps asked = %ld", o->factor, o->umax_asked,
@@ -571,65 +577,76 @@ static int cells_sample(struct hct_lbm_sim *s, const struct hct_lbm_obs *o, doub
 	return HCT_OK;
 }
 
-/* The mean of a sampled observable and its statistical error.
- * PLACEHOLDER until the project's series module (warm-up detection and
- * blocking) is available: the first half of the samples is dropped as
- * warm-up and the error is the standard error of 8 block means of the
- * second half.  Not a final error estimate. */
-struct obs_stat {
-	double mean, err;
-	size_t blocks, warmup, used;
+/* The means of the cells' observables and their statistical errors
+ * (core/series.h): the warm-up detected from each series (MSER-5), then
+ * blocking with the plateau found by Jonsson's test.  H_r = Q_rbc/Q_T as
+ * a ratio of means (linearised); eta_app = Q_0/mean(Q_T), whose relative
+ * error is that of Q_T; e from the series of the two walls' mean.  flags
+ * gathers the series module's flags of all of them (1 too short, 2 not
+ * yet stationary, 4 fewer than 16 blocks): a flagged error is a
+ * conservative one. */
+struct cells_summary {
+	struct hct_series_result qrbc, hr, e, elo, ehi, eta;
+	unsigned flags;
 };
 
-static void stat_of(const double *x, size_t stride, size_t n, struct obs_stat *r)
+static int analyse(struct hct_series *sr, const double *x, size_t n, double (*f)(const double *),
+		   struct hct_series_result *r, unsigned *flags)
 {
-	memset(r, 0, sizeof *r);
-	if (n == 0)
-		return;
-	r->warmup = n / 2;
-	r->used = n - r->warmup;
-	double sum = 0.0;
-	for (size_t i = r->warmup; i < n; i++)
-		sum += x[i * stride];
-	r->mean = sum / (double)r->used;
-	const size_t nb = r->used >= 8 ? 8 : 0, bs = nb ? r->used / nb : 0;
-	if (!nb) {
-		r->err = fabs(r->mean);
-		return;
-	}
-	double ss = 0.0;
-	for (size_t b = 0; b < nb; b++) {
-		double m = 0.0;
-		for (size_t i = 0; i < bs; i++)
-			m += x[(r->warmup + b * bs + i) * stride];
-		m /= (double)bs;
-		ss += (m - r->mean) * (m - r->mean);
-	}
-	r->err = sqrt(ss / (double)(nb * (nb - 1)));
-	r->blocks = nb;
+	const struct hct_series_opts o = hct_series_opts_default();
+	int st;
+	hct_series_clear(sr);
+	for (size_t i = 0; i < n; i++)
+		if ((st = hct_series_push(sr, f(x + CS_K * i))))
+			return st;
+	st = hct_series_analyse(sr, &o, r);
+	*flags |= r->flags;
+	return st == HCT_ENOCONV ? HCT_OK : st;
 }
 
-struct cells_summary {
-	struct obs_stat qrbc, hr, e, elo, ehi, eta;
-};
+static double get_qrbc(const double *v) { return v[CS_QRBC]; }
+static double get_qt(const double *v) { return v[CS_QT]; }
+static double get_elo(const double *v) { return v[CS_ELO]; }
+static double get_ehi(const double *v) { return v[CS_EHI]; }
+static double get_e(const double *v) { return 0.5 * (v[CS_ELO] + v[CS_EHI]); }
 
-static void cells_stats(const struct cells_stage *cs, struct cells_summary *c)
+static int cells_stats(const struct hct_lbm_sim *s, struct cells_summary *c)
 {
+	const struct cells_stage *cs = s->cells;
+	const struct hct_series_opts o = hct_series_opts_default();
 	const size_t n = cs->ns;
-	double *emean = malloc((n ? n : 1) * sizeof(double));
-	stat_of(cs->smp + CS_QRBC, CS_K, n, &c->qrbc);
-	stat_of(cs->smp + CS_HR, CS_K, n, &c->hr);
-	stat_of(cs->smp + CS_ETA, CS_K, n, &c->eta);
-	stat_of(cs->smp + CS_ELO, CS_K, n, &c->elo);
-	stat_of(cs->smp + CS_EHI, CS_K, n, &c->ehi);
-	if (emean) {
-		for (size_t i = 0; i < n; i++)
-			emean[i] = 0.5 * (cs->smp[CS_K * i + CS_ELO] + cs->smp[CS_K * i + CS_EHI]);
-		stat_of(emean, 1, n, &c->e);
-		free(emean);
-	} else {
-		c->e = c->elo;
+	struct hct_series *a = NULL, *b = NULL;
+	struct hct_series_result qt;
+	int st;
+	memset(c, 0, sizeof *c);
+	if (n == 0)
+		return HCT_OK;
+	if ((st = hct_series_alloc(&a, n)) || (st = hct_series_alloc(&b, n)))
+		goto out;
+	if ((st = analyse(a, cs->smp, n, get_elo, &c->elo, &c->flags)) ||
+	    (st = analyse(a, cs->smp, n, get_ehi, &c->ehi, &c->flags)) ||
+	    (st = analyse(a, cs->smp, n, get_e, &c->e, &c->flags)) ||
+	    (st = analyse(b, cs->smp, n, get_qt, &qt, &c->flags)) ||
+	    (st = analyse(a, cs->smp, n, get_qrbc, &c->qrbc, &c->flags)))
+		goto out;
+	if (!is_shear(s) && qt.mean != 0.0) {
+		const double q0 = hct_lbm_poiseuille_flux(s->sc.lattice.gx, s->sc.nu,
+							  (double)s->sc.lattice.ny);
+		st = hct_series_ratio(a, b, &o, &c->hr);
+		c->flags |= c->hr.flags;
+		if (st == HCT_ENOCONV)
+			st = HCT_OK;
+		if (st)
+			goto out;
+		c->eta = qt;
+		c->eta.mean = q0 / qt.mean;
+		c->eta.err = fabs(c->eta.mean) * qt.err / fabs(qt.mean);
+		c->eta.err_err = fabs(c->eta.mean) * qt.err_err / fabs(qt.mean);
 	}
+out:
+	hct_series_free(a);
+	hct_series_free(b);
+	return st;
 }
 
 static int cells_summary(const struct hct_lbm_sim *s, const struct hct_lbm_result *r, FILE *out,
@@ -639,13 +656,16 @@ static int cells_summary(const struct hct_lbm_sim *s, const struct hct_lbm_resul
 		"W", "L", "tau", "g", "nu", "Re", "Mach", "steps", "Q_T", "Q_0", "U_max",
 		"mass_drift", "MLUPS", "wall_s", "Ht", "R", "nu2d", "Ca", "kappa", "N_cells",
 		"Q_rbc", "Q_rbc_err", "H_r", "H_r_err", "e", "e_err", "e_lo", "e_lo_err", "e_hi",
-		"e_hi_err", "eta_app", "eta_app_err", "blocks", "samples", "warmup_samples"};
+		"e_hi_err", "eta_app", "eta_app_err", "blocks", "samples", "warmup_samples",
+		"flags", "converged"};
 	const struct hct_lbm_scene *sc = &s->sc;
 	const struct cells_stage *cs = s->cells;
 	const struct hct_cells_params *p = hct_cells_get_params(cs->c);
 	struct cells_summary c;
 	struct hct_table t;
-	cells_stats(cs, &c);
+	int st = cells_stats(s, &c);
+	if (st)
+		return st;
 	double v[] = {
 		(double)sc->lattice.ny, (double)sc->lattice.nx, sc->lattice.tau, sc->lattice.gx,
 		sc->nu, sc->reynolds, sc->mach, (double)r->step, r->obs.flux, r->flux0,
@@ -653,7 +673,7 @@ static int cells_summary(const struct hct_lbm_sim *s, const struct hct_lbm_resul
 		sc->cells.ca, p->membrane.kappa, (double)cs->N, c.qrbc.mean, c.qrbc.err,
 		c.hr.mean, c.hr.err, c.e.mean, c.e.err, c.elo.mean, c.elo.err, c.ehi.mean,
 		c.ehi.err, c.eta.mean, c.eta.err, (double)c.qrbc.blocks, (double)cs->ns,
-		(double)c.qrbc.warmup};
+		(double)c.qrbc.warmup, (double)c.flags, r->converged ? 1.0 : 0.0};
 	hct_table_init(&t, out);
 	comments(&t, s, tool, "summary of a channel run with cells");
 	hct_table_comment(&t, "Q_T = (1/L) sum u_x, Q_0 = g W^3/(12 nu) (the cell-free flux at this "
@@ -662,8 +682,14 @@ static int cells_summary(const struct hct_lbm_sim *s, const struct hct_lbm_resul
 			  "eta_app = Q_0/Q_T; e = cell-free layer (mean of both walls), e_lo at "
 			  "y = 0, e_hi at y = W%s", is_shear(s) ? "; shear: H_r = eta_app = 0 (no "
 			  "net flux)" : "");
-	hct_table_comment(&t, "means over the samples after the warm-up (warmup_samples of samples); "
-			  "_err = standard error of the mean from blocks independent blocks");
+	hct_table_comment(&t, "means over the samples after a warm-up detected from each series "
+			  "(MSER-5; warmup_samples of Q_rbc's samples); _err = standard error of "
+			  "the mean by blocking (Flyvbjerg-Petersen levels, plateau by Jonsson's "
+			  "test), resting on blocks independent blocks for Q_rbc");
+	hct_table_comment(&t, "flags: 0 = every error rests on 16 or more blocks of a stationary "
+			  "series; 1 = too few samples, 2 = not yet stationary, 4 = fewer than 16 "
+			  "blocks (then the error is a conservative one): run longer; converged = 1 "
+			  "when [run] tol or rel_err stopped the run");
 	hct_table_columns(&t, sizeof cols / sizeof *cols, cols);
 	hct_table_row(&t, v);
 	return hct_table_finish(&t);
@@ -971,6 +997,36 @@ static long next_sample(const struct hct_lbm_run_opts *r, long t)
 	return m;
 }
 
+/* The [run] rel_err stop: the relative error of Q_rbc at most rel_err,
+ * resting on at least 16 blocks of a stationary series
+ * (hct_series_stop).  Tested when the sample count is a multiple of the
+ * largest power of 2 not above 1/16 of it (every 6 to 12 % of growth, so
+ * O(n log n) in all), which depends on the count alone: a restart tests
+ * where the uninterrupted run did. */
+static int cells_precise(struct hct_lbm_sim *s, bool *converged)
+{
+	struct cells_stage *cs = s->cells;
+	const struct hct_series_opts o = hct_series_opts_default();
+	const size_t n = cs->ns;
+	size_t p = 1;
+	bool stop = false;
+	int st;
+	while (2 * p <= n / 16)
+		p *= 2;
+	if (n % p != 0)
+		return HCT_OK;
+	if (!cs->sq && (st = hct_series_alloc(&cs->sq, n)))
+		return st;
+	for (size_t i = hct_series_len(cs->sq); i < n; i++)
+		if ((st = hct_series_push(cs->sq, cs->smp[CS_K * i + CS_QRBC])))
+			return st;
+	if ((st = hct_series_stop(cs->sq, &o, s->sc.run.rel_err, o.min_blocks, &stop, NULL)))
+		return st == HCT_ENOCONV ? HCT_OK : st;
+	if (stop)
+		*converged = true;
+	return HCT_OK;
+}
+
 /* A sample: series row, then the steady-state test. */
 static int sample(struct hct_lbm_sim *s, const struct hct_lbm_obs *o, bool *converged)
 {
@@ -999,6 +1055,8 @@ static int sample(struct hct_lbm_sim *s, const struct hct_lbm_obs *o, bool *conv
 		double dq = fabs(o->flux - s->meta.flux_prev), q = fabs(o->flux);
 		*converged = dq <= s->sc.run.tol * q;
 	}
+	if (s->cells && s->sc.run.rel_err > 0.0 && !st && (st = cells_precise(s, converged)))
+		return st;
 	s->meta.flux_prev = o->flux;
 	s->meta.sample_prev = o->step;
 	return st;

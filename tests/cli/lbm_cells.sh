@@ -69,7 +69,7 @@ t_ok "no nan at Ca = 90" nonan "$T_OUT"
 for m in healthy spherocytosis stiff capsule single-file; do
 	D=$T_TMP/$m
 	t_exit 0 $T -q -o "$D" "$MODELS/$m.scene" -s run.steps=200 -s run.sample=50 -s output.vtk=100
-	t_grep '^# W L tau g nu Re Mach steps Q_T Q_0 U_max mass_drift MLUPS wall_s Ht R nu2d Ca kappa N_cells Q_rbc Q_rbc_err H_r H_r_err e e_err e_lo e_lo_err e_hi e_hi_err eta_app eta_app_err blocks samples warmup_samples$' "$T_OUT"
+	t_grep '^# W L tau g nu Re Mach steps Q_T Q_0 U_max mass_drift MLUPS wall_s Ht R nu2d Ca kappa N_cells Q_rbc Q_rbc_err H_r H_r_err e e_err e_lo e_lo_err e_hi e_hi_err eta_app eta_app_err blocks samples warmup_samples flags converged$' "$T_OUT"
 	t_ok "$m: no nan" nonan "$T_OUT$(cat "$D/series.tsv" "$D/profile.tsv")"
 	for f in summary.tsv series.tsv profile.tsv field_00000100.vtk cells_00000100.vtk; do
 		t_ok "$m: $f" [ -s "$D/$f" ]

@@ -137,6 +137,12 @@ static void test_cells_refused(void **state)
 		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\ng = 0\n[run]\nsteps = 1\n[cells]\n"
 		 "count = 1\n", "t.scene: [membrane] Ca: refused before the run: a capillary number "
 				"needs a drive with a nonzero shear rate"},
+		/* The error test needs samples and cells. */
+		{BASE "rel_err = 0.02\n[cells]\ncount = 1\n",
+		 "t.scene:9: [run] rel_err: the error test needs [run] sample > 0"},
+		{BASE "sample = 5\nrel_err = 0.02\n",
+		 "t.scene:10: [run] rel_err: the error test is on the red-cell flux: it needs [cells]"},
+		{BASE "sample = 5\nrel_err = -1\n[cells]\ncount = 1\n", "t.scene:10: [run] rel_err:"},
 		/* The lowered drive's steps beyond the largest count. */
 		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.004\n[run]\n"
 		 "steps = 1125899906842000\n[cells]\ncount = 1\n[membrane]\nCa = 0.001\n",
@@ -288,7 +294,7 @@ static void summary_row(struct hct_lbm_sim *sim, const struct hct_lbm_result *r,
 			strncat(buf, tok, size - strlen(buf) - 2);
 			strcat(buf, " ");
 		}
-	assert_true(k == 35);
+	assert_true(k == 37);
 }
 
 static void assert_same_cells(struct hct_lbm_sim *a, struct hct_lbm_sim *b)
