@@ -217,6 +217,11 @@ static int read_cells(struct hct_ini *ini, const struct hct_lbm_params *lat,
 		snprintf(msg, sizeof msg, "%s", hct_errmsg());
 		return hct_ini_error(ini, "cells", p->nodes > 0 ? "nodes" : "R", st, "%s", msg);
 	}
+	if (2.0 * p->R + 2.0 * p->range > (double)lat->ny)
+		return hct_ini_error(ini, "cells", "R", HCT_EDOMAIN,
+				     "cells of radius %.6g do not fit across the channel of width "
+				     "%ld (2 R + 2 range = %.6g)", p->R, lat->ny,
+				     2.0 * p->R + 2.0 * p->range);
 	const char *given[3] = {has_count ? "count" : NULL, has_ht ? "ht" : NULL,
 				has_x ? "x" : has_y ? "y" : NULL};
 	int ngiven = 0, first = -1;
@@ -270,13 +275,16 @@ static int read_cells(struct hct_ini *ini, const struct hct_lbm_params *lat,
 					     p->R, lat->ny, lat->nx);
 		where(ini, "cells", "ht", c->at_place, sizeof c->at_place);
 	} else {
+		/* Refused before anything is allocated for them. */
+		const double ht_n = (double)c->count * M_PI * p->R * p->R /
+				    ((double)lat->nx * (double)lat->ny);
+		if (ht_n > 0.9)
+			return hct_ini_error(ini, "cells", "count", HCT_EDOMAIN,
+					     "%ld cells of radius %.6g are H_t = %.4g of the %ld x %ld "
+					     "channel: more than 0.9", c->count, p->R, ht_n, lat->ny,
+					     lat->nx);
 		where(ini, "cells", "count", c->at_place, sizeof c->at_place);
 	}
-	if (2.0 * p->R + 2.0 * p->range > (double)lat->ny)
-		return hct_ini_error(ini, "cells", "R", HCT_EDOMAIN,
-				     "cells of radius %.6g do not fit across the channel of width "
-				     "%ld (2 R + 2 range = %.6g)", p->R, lat->ny,
-				     2.0 * p->R + 2.0 * p->range);
 	return HCT_OK;
 }
 

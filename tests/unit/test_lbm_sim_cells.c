@@ -74,6 +74,9 @@ static void test_cells_refused(void **state)
 		{BASE "[cells]\ncount = 2\nht = 0.1\n",
 		 "t.scene:11: [cells] ht: conflicts with [cells] count at t.scene:10"},
 		{BASE "[cells]\ncount = 0\n", "t.scene:10: [cells] count: 0 is outside"},
+		{BASE "[cells]\ncount = 10000000\n", "t.scene:10: [cells] count: 10000000 cells of "
+						      "radius 6 are H_t = 9.425e+05 of the 30 x 40 "
+						      "channel: more than 0.9"},
 		{BASE "[cells]\nht = -0.1\n", "t.scene:10: [cells] ht:"},
 		{BASE "[cells]\nht = 0.95\n", "t.scene:10: [cells] ht:"},
 		{BASE "[cells]\ncount = 1\nR = 1.5\n", "t.scene:11: [cells] R:"},
