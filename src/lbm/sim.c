@@ -230,16 +230,19 @@ void hct_lbm_sim_free(struct hct_lbm_sim *s)
 }
 
 /* The extension of a checkpoint with cells, doubles:
- *   N, M, x[NM], y[NM], ux[NM], uy[NM]   the cells and their last node velocities
- *   fx[nx ny], fy[nx ny]                 the force field of the last step
- *   ns, samples[CS_K ns]                 the measurements so far
- *   nprof, prof_u[ny], prof_h[ny]        the profile sums
+ *   N, M, x[NM], y[NM]               the cells' nodes
+ *   fx[nx ny], fy[nx ny]             the force field of the last step
+ *   ns, samples[CS_K ns]             the measurements so far
+ *   nprof, prof_u[ny], prof_h[ny]    the profile sums
  * Everything the coupled step and the summary need: a restart continues
- * bitwise as the uninterrupted run, and reports the same means. */
+ * bitwise as the uninterrupted run, and reports the same means.  (The
+ * node velocities of the last step are not kept: a sample reads them,
+ * and the restart's step is never sampled again, the run's bookkeeping
+ * saying it was.) */
 static size_t ext_size(const struct cells_stage *cs, size_t ns)
 {
 	const size_t nm = (size_t)(cs->N * cs->M), nn = (size_t)(cs->nx * cs->ny);
-	return 2 + 4 * nm + 2 * nn + 1 + CS_K * ns + 1 + 2 * (size_t)cs->ny;
+	return 2 + 2 * nm + 2 * nn + 1 + CS_K * ns + 1 + 2 * (size_t)cs->ny;
 }
 
 static int ext_pack(struct hct_lbm_sim *s, double **out, size_t *n)
@@ -254,9 +257,8 @@ static int ext_pack(struct hct_lbm_sim *s, double **out, size_t *n)
 	q = e;
 	*q++ = (double)cs->N;
 	*q++ = (double)cs->M;
-	const double *parts[] = {hct_cells_x(cs->c), hct_cells_y(cs->c), hct_cells_ux(cs->c),
-				 hct_cells_uy(cs->c)};
-	for (int k = 0; k < 4; k++, q += nm)
+	const double *parts[] = {hct_cells_x(cs->c), hct_cells_y(cs->c)};
+	for (int k = 0; k < 2; k++, q += nm)
 		memcpy(q, parts[k], nm * sizeof(double));
 	memcpy(q, fx, nn * sizeof(double));
 	memcpy(q += nn, fy, nn * sizeof(double));
@@ -302,7 +304,7 @@ static int ext_unpack(struct hct_lbm_sim *s, const char *path, const double *e, 
 	if (n < 2 || e[0] != (double)cs->N || e[1] != (double)cs->M)
 		return hct_error(HCT_EINVAL, "%s: written for other cells (count, nodes) than the "
 				 "scene's %ld cells of %ld nodes", path, cs->N, cs->M);
-	const size_t at_ns = 2 + 4 * nm + 2 * nn;
+	const size_t at_ns = 2 + 2 * nm + 2 * nn;
 	if (n < at_ns + 1 || !(e[at_ns] >= 0.0 && e[at_ns] <= 1e15) ||
 	    e[at_ns] != floor(e[at_ns]) || n != ext_size(cs, (size_t)e[at_ns]))
 		return hct_error(HCT_EIO, "%s: the cells' part has the wrong size", path);
@@ -323,9 +325,6 @@ static int ext_unpack(struct hct_lbm_sim *s, const char *path, const double *e, 
 	const double *q = e + 2;
 	memcpy(hct_cells_xmut(cs->c), q, nm * sizeof(double));
 	memcpy(hct_cells_ymut(cs->c), q += nm, nm * sizeof(double));
-	/* The last node velocities: read by the measurements only. */
-	memcpy((double *)hct_cells_ux(cs->c), q += nm, nm * sizeof(double));
-	memcpy((double *)hct_cells_uy(cs->c), q += nm, nm * sizeof(double));
 	memcpy(fx, q += nm, nn * sizeof(double));
 	memcpy(fy, q += nn, nn * sizeof(double));
 	q += nn + 1;
