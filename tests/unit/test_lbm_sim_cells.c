@@ -4,8 +4,8 @@
  * simulation is assembled, a restart bitwise the uninterrupted run (with
  * the same summary), 1 and 2 threads bitwise, a cell at rest that keeps
  * its area and perimeter, a centred cell that stays on the centreline,
- * the membranes' VTK file, the measurements, and the absent-stage rule
- * for the cells.
+ * the membranes' VTK file, the measurements, simple shear, and the
+ * absent-stage rule for the cells.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -526,6 +526,54 @@ static void test_measurements(void **state)
 	hct_lbm_sim_free(sim);
 }
 
+/* Simple shear: the steady profile between the walls at -U and +U is
+ * the line -U + 2 U y / W, which profile.tsv gives as u_exact; with a
+ * cell, H_r and eta_app are written as 0 (no net flux). */
+static void test_shear(void **state)
+{
+	(void)state;
+	struct hct_lbm_sim *sim;
+	struct hct_lbm_result r;
+	char path[256], line[1024];
+	run_text("[lattice]\nW = 16\nL = 4\ntau = 1\n[drive]\nshear = 1.2e-3\n[run]\n"
+		 "steps = 20000\n[output]\n", &sim, &r, NULL);
+	snprintf(path, sizeof path, "%s/profile.tsv", tmpdir);
+	FILE *f = fopen(path, "r");
+	assert_non_null(f);
+	int rows = 0;
+	while (fgets(line, sizeof line, f))
+		if (line[0] != '#') {
+			double y, u, ue, err;
+			assert_int_equal(sscanf(line, "%lf %lf %lf %lf", &y, &u, &ue, &err), 4);
+			assert_close(ue, 1.2e-3 * 8 * (2 * y / 16 - 1), 1e-15);
+			assert_close(u, ue, 1e-9);
+			rows++;
+		}
+	fclose(f);
+	assert_int_equal(rows, 16);
+	assert_close(r.obs.flux, 0.0, 1e-12);
+	hct_lbm_sim_free(sim);
+
+	run_text("[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\nshear = 2e-4\n[run]\n"
+		 "steps = 200\nsample = 10\n[cells]\nx = 20\ny = 15\n[membrane]\nCa = 1\n"
+		 "[output]\n", &sim, &r, NULL);
+	snprintf(path, sizeof path, "%s/series.tsv", tmpdir);
+	assert_non_null(f = fopen(path, "r"));
+	rows = 0;
+	while (fgets(line, sizeof line, f))
+		if (line[0] != '#') {
+			double v[11];
+			assert_int_equal(sscanf(line, "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf",
+						&v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6],
+						&v[7], &v[8], &v[9], &v[10]), 11);
+			assert_true(v[7] == 0.0 && v[8] == 0.0);
+			rows++;
+		}
+	fclose(f);
+	assert_int_equal(rows, 21);
+	hct_lbm_sim_free(sim);
+}
+
 int main(void)
 {
 	gsl_set_error_handler_off();
@@ -539,6 +587,7 @@ int main(void)
 		cmocka_unit_test(test_rest),
 		cmocka_unit_test(test_centreline),
 		cmocka_unit_test(test_measurements),
+		cmocka_unit_test(test_shear),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }
