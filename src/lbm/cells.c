@@ -29,6 +29,7 @@
 #include "core/status.h"
 
 #include <math.h>
+#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -804,6 +805,17 @@ void hct_cells_forces(struct hct_cells *c)
 	}
 }
 
+/* The threads of the cells' part of the step: the lattice's (its rule for
+ * the default 0: one below 2^14 nodes, where a barrier costs more than
+ * the work it shares). */
+static int threads(const struct hct_lbm *lb)
+{
+	const struct hct_lbm_params *p = hct_lbm_get_params(lb);
+	if (p->threads > 0)
+		return p->threads;
+	return p->nx * p->ny < 16384 ? 1 : omp_get_max_threads();
+}
+
 /* Contract: see cells.h. */
 int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 {
@@ -816,6 +828,8 @@ int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 	for (long k = 0; k < N; k++)
 		if (!c->placed[k])
 			return hct_error(HCT_EINVAL, "cell %ld has not been placed", k);
+	const int nt = threads(lb);
+	double *u = c->uv, *v = c->uv + c->nx * c->ny;
 	for (long s = 0; s < n; s++) {
 		const long t = hct_lbm_time(lb);
 		for (long i = 0; i < nn; i++)
@@ -830,9 +844,9 @@ int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 			return st;
 		memset(Fx, 0, (size_t)(c->nx * c->ny) * sizeof(double));
 		memset(Fy, 0, (size_t)(c->nx * c->ny) * sizeof(double));
-		hct_ibm_spread(c->ib, c->fx, c->fy, Fx, Fy);
-		hct_ibm_fluid_velocity(c->ib, lb, c->uv);
-		hct_ibm_interpolate(c->ib, c->uv, c->ux, c->uy);
+		hct_ibm_spread_threads(c->ib, c->fx, c->fy, Fx, Fy, nt);
+		hct_ibm_fluid_velocity_split(c->ib, lb, u, v, nt);
+		hct_ibm_interpolate_split(c->ib, u, v, c->ux, c->uy, nt);
 		for (long i = 0; i < nn; i++) {
 			c->x[i] += c->ux[i];
 			c->y[i] += c->uy[i];

@@ -2,29 +2,48 @@
  * spreading of the immersed boundary (see ibm.h for the formulas, the
  * wall treatment and the references).
  *
- * The weights of a node are stored as its first column and row and the
- * n x-weights and n y-weights of its tensor-product stencil (n the kernel
- * width); the columns are wrapped once, here, so that the loops of
- * interpolation and spreading have no branch.  Rows behind a wall get a
- * zero weight and a valid row index (that of the nearest row inside), so
- * they contribute exactly nothing.  The velocity field is read as (u_x,
- * u_y) pairs: the two components of a stencil point share a cache line.
+ * The weights of a node are the n x-weights and n y-weights of its
+ * tensor-product stencil (n the kernel width).  A stencil that neither
+ * crosses the periodic seam nor reaches behind a wall (nearly all of
+ * them) is stored as the lattice index of its first point: its points are
+ * then base + b nx + a, read and written without an index table.  The
+ * others keep their columns, wrapped once, here, and their rows; rows
+ * behind a wall get a zero weight and a valid row index (that of the
+ * nearest row inside), so they contribute exactly nothing.  Both paths do
+ * the same operations in the same order: which one a node takes changes
+ * no bit.  Spreading on several threads gives each thread a band of rows:
+ * every thread goes through all the nodes in their order and adds only
+ * into its own rows, so each fluid node receives its terms in node order,
+ * whatever the number of threads.
  */
 #include "lbm/ibm.h"
 #include "core/status.h"
 
 #include <math.h>
+#include <omp.h>
 #include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define KMAX 4
+#define ALWAYS_INLINE static inline __attribute__((always_inline))
+
+/* As in the lattice: spreading and interpolation compiled also for AVX2
+ * and AVX-512, chosen at load time; without FMA contraction (off in ISO C
+ * mode) every version rounds identically. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
+#define HCT_IBM_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define HCT_IBM_CLONES
+#endif
 
 struct hct_ibm {
 	long nx, ny;
 	int n;                    /* kernel width */
 	enum hct_ibm_kernel k;
 	size_t cap, nodes;
+	long *base;               /* nodes: index of the first point, -1: tables */
+	long *row0;               /* nodes: first row of the stencil */
 	long *col;                /* nodes * KMAX wrapped columns */
 	long *row;                /* nodes * KMAX rows (clamped) */
 	double *wx, *wy;          /* nodes * KMAX weights */
@@ -79,13 +98,15 @@ int hct_ibm_alloc(struct hct_ibm **out, long nx, long ny, enum hct_ibm_kernel k,
 	ib->n = (int)k;
 	ib->cap = nodes_max;
 	size_t m = (nodes_max ? nodes_max : 1) * KMAX;
+	ib->base = malloc((nodes_max ? nodes_max : 1) * sizeof *ib->base);
+	ib->row0 = malloc((nodes_max ? nodes_max : 1) * sizeof *ib->row0);
 	ib->col = malloc(m * sizeof *ib->col);
 	ib->row = malloc(m * sizeof *ib->row);
 	ib->wx = malloc(m * sizeof *ib->wx);
 	ib->wy = malloc(m * sizeof *ib->wy);
 	ib->touched = calloc((size_t)ny, 1);
 	ib->rowbuf = malloc(2 * (size_t)nx * sizeof(double));
-	if (!ib->col || !ib->row || !ib->wx || !ib->wy || !ib->touched || !ib->rowbuf) {
+	if (!ib->base || !ib->row0 || !ib->col || !ib->row || !ib->wx || !ib->wy || !ib->touched || !ib->rowbuf) {
 		hct_ibm_free(ib);
 		return hct_error(HCT_ENOMEM, "no memory for the IBM weights of %zu nodes", nodes_max);
 	}
@@ -97,6 +118,8 @@ void hct_ibm_free(struct hct_ibm *ib)
 {
 	if (!ib)
 		return;
+	free(ib->base);
+	free(ib->row0);
 	free(ib->col);
 	free(ib->row);
 	free(ib->wx);
@@ -121,7 +144,7 @@ size_t hct_ibm_nodes(const struct hct_ibm *ib)
  * square root: with t the offset of X from the point the formulas of
  * ibm.h centre on, the arguments under the roots of all the branches are
  * the same polynomial in t. */
-static long stencil(enum hct_ibm_kernel k, double X, double *w)
+static inline long stencil(enum hct_ibm_kernel k, double X, double *w)
 {
 	double i0, t, q;
 	switch (k) {
@@ -134,7 +157,8 @@ static long stencil(enum hct_ibm_kernel k, double X, double *w)
 	case HCT_IBM_K3:
 		i0 = floor(X - 1.0);
 		t = X - (i0 + 1.5);               /* in [-1/2, 1/2) */
-		q = sqrt(fmax(0.0, 1.0 - 3.0 * t * t));
+		q = 1.0 - 3.0 * t * t;
+		q = sqrt(q > 0.0 ? q : 0.0);
 		w[0] = (2.0 - 3.0 * t - q) / 6.0;  /* phi(1 + t) */
 		w[1] = (1.0 + q) / 3.0;            /* phi(t) */
 		w[2] = (2.0 + 3.0 * t - q) / 6.0;  /* phi(1 - t) */
@@ -142,7 +166,8 @@ static long stencil(enum hct_ibm_kernel k, double X, double *w)
 	default:
 		i0 = floor(X - 1.5);
 		t = X - (i0 + 1.5);               /* in [0, 1) */
-		q = sqrt(fmax(0.0, 1.0 + 4.0 * t - 4.0 * t * t));
+		q = 1.0 + 4.0 * t - 4.0 * t * t;
+		q = sqrt(q > 0.0 ? q : 0.0);
 		w[0] = (3.0 - 2.0 * t - q) / 8.0;  /* phi(1 + t) */
 		w[1] = (3.0 - 2.0 * t + q) / 8.0;  /* phi(t) */
 		w[2] = (1.0 + 2.0 * t + q) / 8.0;  /* phi(1 - t) */
@@ -169,10 +194,21 @@ int hct_ibm_weights(struct hct_ibm *ib, size_t n, const double *x, const double 
 					 "membrane node %zu at (%.10g, %.10g) is outside the channel "
 					 "0 <= y <= %g",
 					 i, X, Y, W);
-		long *col = ib->col + i * KMAX, *row = ib->row + i * KMAX;
 		double *wx = ib->wx + i * KMAX, *wy = ib->wy + i * KMAX;
-		const double xr = X - L * floor(X / L);
+		/* X itself when in [0, L): then X / L < 1 and the formula gives X. */
+		const double xr = X >= 0.0 && X < L ? X : X - L * floor(X / L);
 		const long i0 = stencil(ib->k, xr, wx), j0 = stencil(ib->k, Y, wy);
+		if (i0 >= 0 && i0 + w <= nx && j0 >= 0 && j0 + w <= ny) {
+			ib->base[i] = j0 * nx + i0;
+			ib->row0[i] = j0;
+			for (int a = 0; a < w; a++)
+				ib->touched[j0 + a] = 1;
+			ib->nodes = i + 1;
+			continue;
+		}
+		ib->base[i] = -1;
+		ib->row0[i] = j0;
+		long *col = ib->col + i * KMAX, *row = ib->row + i * KMAX;
 		bool clipped = false;
 		for (int a = 0; a < w; a++) {
 			long c = i0 + a;
@@ -206,45 +242,168 @@ int hct_ibm_weights(struct hct_ibm *ib, size_t n, const double *x, const double 
 	return HCT_OK;
 }
 
+/* Node i's terms into the rows [j0, j1) of fx, fy (the stencil in the
+ * same order, rows outer, columns inner, on both paths). */
+ALWAYS_INLINE void spread_node(const struct hct_ibm *ib, size_t i, double Fx, double Fy,
+			       double *restrict fx, double *restrict fy, bool band, long j0, long j1,
+			       const int w)
+{
+	const long nx = ib->nx;
+	const double *wx = ib->wx + i * KMAX, *wy = ib->wy + i * KMAX;
+	const long base = ib->base[i];
+	if (base >= 0) {
+		const long r0 = ib->row0[i];
+		if (band && (r0 >= j1 || r0 + w <= j0))
+			return;
+		for (int b = 0; b < w; b++) {
+			if (band && (r0 + b < j0 || r0 + b >= j1))
+				continue;
+			const double gx = wy[b] * Fx, gy = wy[b] * Fy;
+			double *px = fx + base + b * nx, *py = fy + base + b * nx;
+			for (int a = 0; a < w; a++) {
+				px[a] += wx[a] * gx;
+				py[a] += wx[a] * gy;
+			}
+		}
+		return;
+	}
+	const long *col = ib->col + i * KMAX, *row = ib->row + i * KMAX;
+	if (band && (ib->row0[i] >= j1 || ib->row0[i] + w <= j0))
+		return;
+	for (int b = 0; b < w; b++) {
+		if (band && (row[b] < j0 || row[b] >= j1))
+			continue;
+		const double gx = wy[b] * Fx, gy = wy[b] * Fy;
+		const size_t r = (size_t)row[b] * (size_t)nx;
+		for (int a = 0; a < w; a++) {
+			fx[r + (size_t)col[a]] += wx[a] * gx;
+			fy[r + (size_t)col[a]] += wx[a] * gy;
+		}
+	}
+}
+
+/* The nodes' terms into the rows [j0, j1), the kernel width a constant
+ * of each branch so that the stencil loops unroll. */
+HCT_IBM_CLONES static void spread_rows(const struct hct_ibm *ib, const double *Fx,
+				       const double *Fy, double *fx, double *fy, bool band, long j0,
+				       long j1)
+{
+	const size_t n = ib->nodes;
+	switch (ib->n) {
+	case 2:
+		for (size_t i = 0; i < n; i++)
+			spread_node(ib, i, Fx[i], Fy[i], fx, fy, band, j0, j1, 2);
+		break;
+	case 3:
+		for (size_t i = 0; i < n; i++)
+			spread_node(ib, i, Fx[i], Fy[i], fx, fy, band, j0, j1, 3);
+		break;
+	default:
+		for (size_t i = 0; i < n; i++)
+			spread_node(ib, i, Fx[i], Fy[i], fx, fy, band, j0, j1, 4);
+		break;
+	}
+}
+
 void hct_ibm_spread(const struct hct_ibm *ib, const double *Fx, const double *Fy, double *fx,
 		    double *fy)
 {
+	spread_rows(ib, Fx, Fy, fx, fy, false, 0, ib->ny);
+}
+
+/* Contract: as hct_ibm_spread, threads >= 1 (bands of rows). */
+void hct_ibm_spread_threads(const struct hct_ibm *ib, const double *Fx, const double *Fy,
+			    double *fx, double *fy, int threads)
+{
+	const long ny = ib->ny;
+	if (threads <= 1) {
+		spread_rows(ib, Fx, Fy, fx, fy, false, 0, ny);
+		return;
+	}
+#pragma omp parallel num_threads(threads)
+	{
+		const long t = omp_get_thread_num(), nt = omp_get_num_threads();
+		spread_rows(ib, Fx, Fy, fx, fy, true, ny * t / nt, ny * (t + 1) / nt);
+	}
+}
+
+/* Node i's velocity from the fields u, v at stride s (1: separate arrays,
+ * 2: pairs). */
+ALWAYS_INLINE void interp_node(const struct hct_ibm *ib, size_t i, const double *restrict u,
+			       const double *restrict v, long s, double *Ux, double *Uy, const int w)
+{
 	const long nx = ib->nx;
-	const int w = ib->n;
-	for (size_t i = 0; i < ib->nodes; i++) {
-		const long *col = ib->col + i * KMAX, *row = ib->row + i * KMAX;
-		const double *wx = ib->wx + i * KMAX, *wy = ib->wy + i * KMAX;
+	const double *wx = ib->wx + i * KMAX, *wy = ib->wy + i * KMAX;
+	const long base = ib->base[i];
+	double U = 0.0, V = 0.0;
+	if (base >= 0) {
 		for (int b = 0; b < w; b++) {
-			const double gx = wy[b] * Fx[i], gy = wy[b] * Fy[i];
-			const size_t r = (size_t)row[b] * (size_t)nx;
+			const double *ru = u + s * (base + b * nx), *rv = v + s * (base + b * nx);
+			double su = 0.0, sv = 0.0;
 			for (int a = 0; a < w; a++) {
-				fx[r + (size_t)col[a]] += wx[a] * gx;
-				fy[r + (size_t)col[a]] += wx[a] * gy;
+				su += wx[a] * ru[s * a];
+				sv += wx[a] * rv[s * a];
 			}
+			U += wy[b] * su;
+			V += wy[b] * sv;
 		}
+	} else {
+		const long *col = ib->col + i * KMAX, *row = ib->row + i * KMAX;
+		for (int b = 0; b < w; b++) {
+			const double *ru = u + s * row[b] * nx, *rv = v + s * row[b] * nx;
+			double su = 0.0, sv = 0.0;
+			for (int a = 0; a < w; a++) {
+				su += wx[a] * ru[s * col[a]];
+				sv += wx[a] * rv[s * col[a]];
+			}
+			U += wy[b] * su;
+			V += wy[b] * sv;
+		}
+	}
+	Ux[i] = U;
+	Uy[i] = V;
+}
+
+/* Nodes [i0, i1) at stride s, the width a constant of each branch. */
+HCT_IBM_CLONES static void interp_nodes(const struct hct_ibm *ib, long i0, long i1,
+					const double *u, const double *v, long s, double *Ux,
+					double *Uy)
+{
+	switch (ib->n) {
+	case 2:
+		for (long i = i0; i < i1; i++)
+			interp_node(ib, (size_t)i, u, v, s, Ux, Uy, 2);
+		break;
+	case 3:
+		for (long i = i0; i < i1; i++)
+			interp_node(ib, (size_t)i, u, v, s, Ux, Uy, 3);
+		break;
+	default:
+		for (long i = i0; i < i1; i++)
+			interp_node(ib, (size_t)i, u, v, s, Ux, Uy, 4);
+		break;
 	}
 }
 
 void hct_ibm_interpolate(const struct hct_ibm *ib, const double *uv, double *Ux, double *Uy)
 {
-	const long nx = ib->nx;
-	const int w = ib->n;
-	for (size_t i = 0; i < ib->nodes; i++) {
-		const long *col = ib->col + i * KMAX, *row = ib->row + i * KMAX;
-		const double *wx = ib->wx + i * KMAX, *wy = ib->wy + i * KMAX;
-		double u = 0.0, v = 0.0;
-		for (int b = 0; b < w; b++) {
-			const double *r = uv + 2 * (size_t)row[b] * (size_t)nx;
-			double su = 0.0, sv = 0.0;
-			for (int a = 0; a < w; a++) {
-				su += wx[a] * r[2 * col[a]];
-				sv += wx[a] * r[2 * col[a] + 1];
-			}
-			u += wy[b] * su;
-			v += wy[b] * sv;
-		}
-		Ux[i] = u;
-		Uy[i] = v;
+	interp_nodes(ib, 0, (long)ib->nodes, uv, uv + 1, 2, Ux, Uy);
+}
+
+/* Contract: as hct_ibm_interpolate from the separate nx*ny fields u, v;
+ * threads >= 1 (each node alone: the same bits on any number). */
+void hct_ibm_interpolate_split(const struct hct_ibm *ib, const double *u, const double *v,
+			       double *Ux, double *Uy, int threads)
+{
+	const long n = (long)ib->nodes;
+	if (threads <= 1) {
+		interp_nodes(ib, 0, n, u, v, 1, Ux, Uy);
+		return;
+	}
+#pragma omp parallel num_threads(threads)
+	{
+		const long t = omp_get_thread_num(), nt = omp_get_num_threads();
+		interp_nodes(ib, n * t / nt, n * (t + 1) / nt, u, v, 1, Ux, Uy);
 	}
 }
 
@@ -262,4 +421,15 @@ void hct_ibm_fluid_velocity(const struct hct_ibm *ib, const struct hct_lbm *lb, 
 			r[2 * x + 1] = by[x];
 		}
 	}
+}
+
+/* Contract: as hct_ibm_fluid_velocity into the separate fields u, v. */
+void hct_ibm_fluid_velocity_split(const struct hct_ibm *ib, const struct hct_lbm *lb, double *u,
+				  double *v, int threads)
+{
+	const long nx = ib->nx, ny = ib->ny;
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+	for (long j = 0; j < ny; j++)
+		if (ib->touched[j])
+			hct_lbm_velocity_row(lb, j, u + j * nx, v + j * nx);
 }

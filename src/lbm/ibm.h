@@ -28,8 +28,8 @@
  * wall; a node on the wall (Y = 0 or W) takes its velocity from the rows
  * nearest to it, which is where the wall repulsion of the cells keeps it
  * from going.  A node outside [0, W] is refused (HCT_EDOMAIN).
- * Spreading goes through the nodes in their order, one thread: the field
- * does not depend on the thread count.  Reference for the IB-LBM
+ * Spreading adds the nodes' terms to each fluid node in node order, on
+ * any number of threads: the field does not depend on the thread count.  Reference for the IB-LBM
  * algorithm: Krüger et al., The Lattice Boltzmann Method (Springer 2017),
  * ch. 11.
  */
@@ -72,6 +72,17 @@ void hct_ibm_interpolate(const struct hct_ibm *ib, const double *uv, double *Ux,
  * hct_ibm_weights() call touches, into the pairs uv (2 nx ny values, as
  * for hct_ibm_interpolate); the other rows are left alone. */
 void hct_ibm_fluid_velocity(const struct hct_ibm *ib, const struct hct_lbm *lb, double *uv);
+
+/* The same three with separate u_x and u_y fields (nx*ny each, row-major)
+ * and on threads >= 1 threads: interpolation node by node, spreading in
+ * bands of rows each taking the nodes in their order, so that the results
+ * are the bits of the one-thread calls above for any thread count. */
+void hct_ibm_spread_threads(const struct hct_ibm *ib, const double *Fx, const double *Fy,
+			    double *fx, double *fy, int threads);
+void hct_ibm_interpolate_split(const struct hct_ibm *ib, const double *u, const double *v,
+			       double *Ux, double *Uy, int threads);
+void hct_ibm_fluid_velocity_split(const struct hct_ibm *ib, const struct hct_lbm *lb, double *u,
+				  double *v, int threads);
 
 /* Kernel width and the number of nodes of the last weights call. */
 int hct_ibm_width(const struct hct_ibm *ib);

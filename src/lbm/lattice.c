@@ -703,18 +703,26 @@ HCT_LBM_CLONES static void velocity_row(const struct hct_lbm *lb, long j, double
 	const double *s0 = s[0], *s1 = s[1], *s2 = s[2], *s3 = s[3], *s4 = s[4];
 	const double *s5 = s[5], *s6 = s[6], *s7 = s[7], *s8 = s[8];
 	const long x0 = odd ? 1 : 0, x1 = odd ? nx - 1 : nx;
-#pragma omp simd
-	for (long x = x0; x < x1; x++) {
-		const double v0 = s0[x], v1 = s1[x], v2 = s2[x], v3 = s3[x], v4 = s4[x];
-		const double v5 = s5[x], v6 = s6[x], v7 = s7[x], v8 = s8[x];
-		const double dr = v0 + v1 + v2 + v3 + v4 + v5 + v6 + v7 + v8;
-		const double rr = 1.0 + dr;
-		const double mx = v1 - v3 + v5 - v6 - v7 + v8;
-		const double my = v2 - v4 + v5 + v6 - v7 - v8;
-		const double Fx = field ? gx + fxr[x] : gx, Fy = field ? gy + fyr[x] : gy;
-		ux[x] = (mx + 0.5 * Fx) / rr;
-		uy[x] = (my + 0.5 * Fy) / rr;
+	/* Two loops, with and without the field: a load under a condition
+	 * keeps the AVX2 and baseline versions from vectorising. */
+#define HCT_LBM_VELOCITY_LOOP(FX, FY)                                                 \
+	_Pragma("omp simd") for (long x = x0; x < x1; x++)                            \
+	{                                                                             \
+		const double v0 = s0[x], v1 = s1[x], v2 = s2[x], v3 = s3[x], v4 = s4[x]; \
+		const double v5 = s5[x], v6 = s6[x], v7 = s7[x], v8 = s8[x];          \
+		const double dr = v0 + v1 + v2 + v3 + v4 + v5 + v6 + v7 + v8;         \
+		const double rr = 1.0 + dr;                                           \
+		const double mx = v1 - v3 + v5 - v6 - v7 + v8;                        \
+		const double my = v2 - v4 + v5 + v6 - v7 - v8;                        \
+		const double Fx = (FX), Fy = (FY);                                    \
+		ux[x] = (mx + 0.5 * Fx) / rr;                                         \
+		uy[x] = (my + 0.5 * Fy) / rr;                                         \
 	}
+	if (field)
+		HCT_LBM_VELOCITY_LOOP(gx + fxr[x], gy + fyr[x])
+	else
+		HCT_LBM_VELOCITY_LOOP(gx, gy)
+#undef HCT_LBM_VELOCITY_LOOP
 	if (odd) {
 		node_moments(lb, 0, j, &rho, &drho, &ux[0], &uy[0]);
 		if (nx > 1)
