@@ -61,7 +61,9 @@ struct hct_cells {
 	double *uv;                   /* fluid velocity, nx * ny (u_x, u_y) pairs */
 	long nbx, nby;                /* cell list */
 	double bx, by;
-	long *head, *next, *bin;
+	long *head, *next, *bin, *binx, *biny;
+	unsigned char *bad;           /* N flags of the guards */
+	int nt;                       /* threads of the last step (1 before) */
 	long step;
 };
 
@@ -339,7 +341,14 @@ int hct_cells_alloc(struct hct_cells **out, const struct hct_cells_params *p, lo
 	c->head = malloc((size_t)(c->nbx * c->nby) * sizeof(long));
 	c->next = malloc(nn * sizeof(long));
 	c->bin = malloc(nn * sizeof(long));
-	if (!c->tx || !c->ty || !c->sx || !c->sy || !c->x || !c->y || !c->fx || !c->fy || !c->ux ||
+	c->binx = malloc(nn * sizeof(long));
+	c->biny = malloc(nn * sizeof(long));
+	c->bad = calloc((size_t)count + 1, 1);
+	c->nt = 1;
+	if (c->head)
+		for (long b = 0; b < c->nbx * c->nby; b++)
+			c->head[b] = -1;
+	if (!c->binx || !c->biny || !c->bad || !c->tx || !c->ty || !c->sx || !c->sy || !c->x || !c->y || !c->fx || !c->fy || !c->ux ||
 	    !c->uy || !c->placed || !c->ccx || !c->ccy || !c->uv || !c->head || !c->next || !c->bin) {
 		hct_cells_free(c);
 		return hct_error(HCT_ENOMEM, "no memory for %ld cells of %ld nodes", count, c->M);
@@ -377,6 +386,9 @@ void hct_cells_free(struct hct_cells *c)
 	free(c->head);
 	free(c->next);
 	free(c->bin);
+	free(c->binx);
+	free(c->biny);
+	free(c->bad);
 	hct_ibm_free(c->ib);
 	free(c);
 }
@@ -724,36 +736,55 @@ static inline void repel(double *fx, double *fy, long i, long j, double dx, doub
 	fy[j] -= f * dy;
 }
 
+/* Membrane and wall forces of cells [k0, k1) into fx, fy (zeroed first). */
+static void cell_forces(struct hct_cells *c, long k0, long k1)
+{
+	const long M = c->M;
+	const double W = (double)c->ny, d0 = c->p.range, eps = c->p.strength;
+	for (long k = k0; k < k1; k++) {
+		double *fx = c->fx + k * M, *fy = c->fy + k * M;
+		const double *y = c->y + k * M;
+		for (long i = 0; i < M; i++)
+			fx[i] = fy[i] = 0.0;
+		hct_membrane_forces(&c->p.membrane, &c->rest, c->x + k * M, y, fx, fy, NULL);
+		for (long i = 0; i < M; i++) {
+			if (y[i] < d0) {
+				double s = 1.0 - y[i] / d0;
+				fy[i] += eps * s * s;
+			} else if (W - y[i] < d0) {
+				double s = 1.0 - (W - y[i]) / d0;
+				fy[i] -= eps * s * s;
+			}
+		}
+	}
+}
+
 void hct_cells_forces(struct hct_cells *c)
 {
 	const long N = c->N, M = c->M, n = N * M;
-	const double L = (double)c->nx, W = (double)c->ny, d0 = c->p.range, eps = c->p.strength;
-	memset(c->fx, 0, (size_t)n * sizeof(double));
-	memset(c->fy, 0, (size_t)n * sizeof(double));
-	for (long k = 0; k < N; k++)
-		hct_membrane_forces(&c->p.membrane, &c->rest, c->x + k * M, c->y + k * M, c->fx + k * M,
-				    c->fy + k * M, NULL);
-	/* Walls. */
-	for (long i = 0; i < n; i++) {
-		double y = c->y[i];
-		if (y < d0) {
-			double s = 1.0 - y / d0;
-			c->fy[i] += eps * s * s;
-		} else if (W - y < d0) {
-			double s = 1.0 - (W - y) / d0;
-			c->fy[i] -= eps * s * s;
+	const double L = (double)c->nx, d0 = c->p.range, eps = c->p.strength;
+	/* Each cell's own forces touch only its nodes: any split over threads
+	 * gives the same bits. */
+	if (c->nt > 1) {
+#pragma omp parallel num_threads(c->nt)
+		{
+			const long t = omp_get_thread_num(), nt = omp_get_num_threads();
+			cell_forces(c, N * t / nt, N * (t + 1) / nt);
 		}
+	} else {
+		cell_forces(c, 0, N);
 	}
 	/* Cell list: nodes pushed on the head of their bin in reverse order,
-	 * so each bin lists its nodes in increasing order. */
-	const long nb = c->nbx * c->nby;
-	for (long b = 0; b < nb; b++)
-		c->head[b] = -1;
+	 * so each bin lists its nodes in increasing order.  The heads are -1
+	 * between calls: only the bins used are reset at the end. */
 	for (long i = n - 1; i >= 0; i--) {
-		double xr = c->x[i] - L * floor(c->x[i] / L);
+		const double x = c->x[i];
+		double xr = x >= 0.0 && x < L ? x : x - L * floor(x / L);
 		long bx = (long)(xr / c->bx), by = (long)(c->y[i] / c->by);
 		bx = bx < 0 ? 0 : bx >= c->nbx ? c->nbx - 1 : bx;
 		by = by < 0 ? 0 : by >= c->nby ? c->nby - 1 : by;
+		c->binx[i] = bx;
+		c->biny[i] = by;
 		c->bin[i] = by * c->nbx + bx;
 		c->next[i] = c->head[c->bin[i]];
 		c->head[c->bin[i]] = i;
@@ -763,9 +794,11 @@ void hct_cells_forces(struct hct_cells *c)
 	 * narrow lattices with fewer than 3 bins across are right too).  No
 	 * division in the loop: the cell and the contour index of a node come
 	 * from the running counters. */
-	const long nbx = c->nbx;
+	const long nbx = c->nbx, nby = c->nby;
+	const long *head = c->head, *next = c->next;
+	const double *X = c->x, *Y = c->y;
 	for (long i = 0, ki = 0, ii = 0; i < n; i++) {
-		const long bx = c->bin[i] % nbx, by = c->bin[i] / nbx;
+		const long bx = c->binx[i], by = c->biny[i];
 		long qxs[3] = {bx == 0 ? nbx - 1 : bx - 1, bx, bx == nbx - 1 ? 0 : bx + 1};
 		int nq = 3;
 		if (nbx == 1)
@@ -773,10 +806,12 @@ void hct_cells_forces(struct hct_cells *c)
 		else if (nbx == 2)
 			nq = 2, qxs[0] = 0, qxs[1] = 1;
 		const long cstart = ki * M, cend = cstart + M;
+		const long qy0 = by > 0 ? by - 1 : 0, qy1 = by + 1 < nby ? by + 1 : nby - 1;
+		const double xi = X[i], yi = Y[i];
 		for (int a = 0; a < nq; a++) {
 			const long qx = qxs[a];
-			for (long qy = by > 0 ? by - 1 : 0; qy <= by + 1 && qy < c->nby; qy++) {
-				for (long j = c->head[qy * nbx + qx]; j >= 0; j = c->next[j]) {
+			for (long qy = qy0; qy <= qy1; qy++) {
+				for (long j = head[qy * nbx + qx]; j >= 0; j = next[j]) {
 					if (j <= i)
 						continue;
 					if (j < cend) {
@@ -788,10 +823,10 @@ void hct_cells_forces(struct hct_cells *c)
 						if (sep <= 2)
 							continue;
 					}
-					double dy = c->y[i] - c->y[j];
+					double dy = yi - Y[j];
 					if (fabs(dy) >= d0)
 						continue;
-					double dx = min_image(c->x[i] - c->x[j], L);
+					double dx = min_image(xi - X[j], L);
 					if (fabs(dx) >= d0)
 						continue;
 					repel(c->fx, c->fy, i, j, dx, dy, d0, eps);
@@ -802,6 +837,54 @@ void hct_cells_forces(struct hct_cells *c)
 			ii = 0;
 			ki++;
 		}
+	}
+	for (long i = 0; i < n; i++)
+		c->head[c->bin[i]] = -1;
+}
+
+/* X += U for cells [k0, k1), each shifted by L as a whole when its node 0
+ * leaves [0, L). */
+static void advect(struct hct_cells *c, long k0, long k1, double L)
+{
+	const long M = c->M;
+	for (long k = k0; k < k1; k++) {
+		double *x = c->x + k * M, *y = c->y + k * M;
+		const double *u = c->ux + k * M, *v = c->uy + k * M;
+		for (long i = 0; i < M; i++) {
+			x[i] += u[i];
+			y[i] += v[i];
+		}
+		double sh = x[0] >= L ? -L : x[0] < 0.0 ? L : 0.0;
+		if (sh != 0.0)
+			for (long i = 0; i < M; i++)
+				x[i] += sh;
+	}
+}
+
+/* The guards of cells [k0, k1) into c->bad: the strain and area change of
+ * hct_membrane_geometry (the same area sum, and the largest |l - l0| over
+ * l0, which is the largest quotient: division is monotonic). */
+static void guards(struct hct_cells *c, long k0, long k1)
+{
+	const long M = c->M;
+	const double l0 = c->rest.l0, A0 = c->rest.A0;
+	for (long k = k0; k < k1; k++) {
+		const double *x = c->x + k * M, *y = c->y + k * M;
+		const double x0 = x[0], y0 = y[0];
+		double a = 0.0, dmax = 0.0;
+		for (long i = 0; i < M; i++) {
+			const long m = i + 1 == M ? 0 : i + 1;
+			const double xi = x[i] - x0, yi = y[i] - y0, xk = x[m] - x0, yk = y[m] - y0;
+			const double l = sqrt((xk - xi) * (xk - xi) + (yk - yi) * (yk - yi));
+			a += xi * yk - xk * yi;
+			const double d = fabs(l - l0);
+			/* A non-finite length is the worst. */
+			if (!(d <= dmax))
+				dmax = d;
+		}
+		const double strain = l0 > 0.0 ? dmax / l0 : 0.0;
+		const double da = fabs(0.5 * a - A0) / A0;
+		c->bad[k] = !(strain <= c->p.strain_max) || !(da <= c->p.area_max);
 	}
 }
 
@@ -828,7 +911,7 @@ int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 	for (long k = 0; k < N; k++)
 		if (!c->placed[k])
 			return hct_error(HCT_EINVAL, "cell %ld has not been placed", k);
-	const int nt = threads(lb);
+	const int nt = c->nt = threads(lb);
 	double *u = c->uv, *v = c->uv + c->nx * c->ny;
 	for (long s = 0; s < n; s++) {
 		const long t = hct_lbm_time(lb);
@@ -840,34 +923,34 @@ int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 						 "channel 0 <= y <= %g",
 						 t, i / M, i % M, c->x[i], c->y[i], W);
 		hct_cells_forces(c);
-		if ((st = hct_ibm_weights(c->ib, (size_t)nn, c->x, c->y)))
+		if ((st = hct_ibm_weights_threads(c->ib, (size_t)nn, c->x, c->y, nt)))
 			return st;
 		memset(Fx, 0, (size_t)(c->nx * c->ny) * sizeof(double));
 		memset(Fy, 0, (size_t)(c->nx * c->ny) * sizeof(double));
 		hct_ibm_spread_threads(c->ib, c->fx, c->fy, Fx, Fy, nt);
 		hct_ibm_fluid_velocity_split(c->ib, lb, u, v, nt);
 		hct_ibm_interpolate_split(c->ib, u, v, c->ux, c->uy, nt);
-		for (long i = 0; i < nn; i++) {
-			c->x[i] += c->ux[i];
-			c->y[i] += c->uy[i];
-		}
-		for (long k = 0; k < N; k++) {
-			double *x = c->x + k * M;
-			double sh = x[0] >= L ? -L : x[0] < 0.0 ? L : 0.0;
-			if (sh != 0.0)
-				for (long i = 0; i < M; i++)
-					x[i] += sh;
-		}
+		advect(c, 0, N, L);
 		hct_lbm_step(lb, 1);
+		if (nt > 1) {
+#pragma omp parallel num_threads(nt)
+			{
+				const long th = omp_get_thread_num(), m = omp_get_num_threads();
+				guards(c, N * th / m, N * (th + 1) / m);
+			}
+		} else {
+			guards(c, 0, N);
+		}
 		for (long k = 0; k < N; k++) {
+			if (!c->bad[k])
+				continue;
 			struct hct_membrane_geom g;
 			hct_cells_geometry(c, k, &g);
 			double da = fabs(g.area - c->rest.A0) / c->rest.A0;
-			if (!(g.strain_max <= c->p.strain_max) || !(da <= c->p.area_max))
-				return hct_error(HCT_EUNSTABLE,
-						 "step %ld: cell %ld diverged (edge strain %.3g, guard %g; "
-						 "area change %.3g, guard %g)",
-						 t + 1, k, g.strain_max, c->p.strain_max, da, c->p.area_max);
+			return hct_error(HCT_EUNSTABLE,
+					 "step %ld: cell %ld diverged (edge strain %.3g, guard %g; "
+					 "area change %.3g, guard %g)",
+					 t + 1, k, g.strain_max, c->p.strain_max, da, c->p.area_max);
 		}
 	}
 	return HCT_OK;

@@ -177,68 +177,87 @@ static inline long stencil(enum hct_ibm_kernel k, double X, double *w)
 	return (long)i0;
 }
 
-/* Contract: see ibm.h. */
-int hct_ibm_weights(struct hct_ibm *ib, size_t n, const double *x, const double *y)
+/* The weights of node i at (X, Y), Y in [0, W]; its rows inside are
+ * marked touched by the caller. */
+static inline void node_weights(struct hct_ibm *ib, size_t i, double X, double Y)
 {
 	const long nx = ib->nx, ny = ib->ny;
 	const int w = ib->n;
-	const double W = (double)ny, L = (double)nx;
+	const double L = (double)nx;
+	double *wx = ib->wx + i * KMAX, *wy = ib->wy + i * KMAX;
+	/* X itself when in [0, L): then X / L < 1 and the formula gives X. */
+	const double xr = X >= 0.0 && X < L ? X : X - L * floor(X / L);
+	const long i0 = stencil(ib->k, xr, wx), j0 = stencil(ib->k, Y, wy);
+	ib->row0[i] = j0;
+	if (i0 >= 0 && i0 + w <= nx && j0 >= 0 && j0 + w <= ny) {
+		ib->base[i] = j0 * nx + i0;
+		return;
+	}
+	ib->base[i] = -1;
+	long *col = ib->col + i * KMAX, *row = ib->row + i * KMAX;
+	bool clipped = false;
+	for (int a = 0; a < w; a++) {
+		long c = i0 + a;
+		while (c < 0)
+			c += nx;
+		while (c >= nx)
+			c -= nx;
+		col[a] = c;
+		long r = j0 + a;
+		if (r < 0 || r >= ny) {
+			wy[a] = 0.0;
+			row[a] = r < 0 ? 0 : ny - 1;
+			clipped = true;
+		} else {
+			row[a] = r;
+		}
+	}
+	/* Behind a wall: the rows inside share the weight.  Their sum is > 0
+	 * for every Y in [0, W]: the row nearest to Y is within 1/2 and has a
+	 * positive weight in every kernel. */
+	if (clipped) {
+		double sy = 0.0;
+		for (int a = 0; a < w; a++)
+			sy += wy[a];
+		for (int a = 0; a < w; a++)
+			wy[a] /= sy;
+	}
+}
+
+/* Contract: see ibm.h. */
+int hct_ibm_weights(struct hct_ibm *ib, size_t n, const double *x, const double *y)
+{
+	return hct_ibm_weights_threads(ib, n, x, y, 1);
+}
+
+/* Contract: as hct_ibm_weights, threads >= 1 (each node alone). */
+int hct_ibm_weights_threads(struct hct_ibm *ib, size_t n, const double *x, const double *y,
+			    int threads)
+{
+	const long ny = ib->ny;
+	const int w = ib->n;
+	const double W = (double)ny;
 	if (n > ib->cap)
 		return hct_error(HCT_EINVAL, "%zu IBM nodes: at most %zu", n, ib->cap);
 	ib->nodes = 0;
-	memset(ib->touched, 0, (size_t)ny);
-	for (size_t i = 0; i < n; i++) {
-		const double X = x[i], Y = y[i];
-		if (!isfinite(X) || !(Y >= 0.0 && Y <= W))
+	for (size_t i = 0; i < n; i++)
+		if (!isfinite(x[i]) || !(y[i] >= 0.0 && y[i] <= W))
 			return hct_error(HCT_EDOMAIN,
 					 "membrane node %zu at (%.10g, %.10g) is outside the channel "
 					 "0 <= y <= %g",
-					 i, X, Y, W);
-		double *wx = ib->wx + i * KMAX, *wy = ib->wy + i * KMAX;
-		/* X itself when in [0, L): then X / L < 1 and the formula gives X. */
-		const double xr = X >= 0.0 && X < L ? X : X - L * floor(X / L);
-		const long i0 = stencil(ib->k, xr, wx), j0 = stencil(ib->k, Y, wy);
-		if (i0 >= 0 && i0 + w <= nx && j0 >= 0 && j0 + w <= ny) {
-			ib->base[i] = j0 * nx + i0;
-			ib->row0[i] = j0;
-			for (int a = 0; a < w; a++)
+					 i, x[i], y[i], W);
+	const long nn = (long)n;
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+	for (long i = 0; i < nn; i++)
+		node_weights(ib, (size_t)i, x[i], y[i]);
+	memset(ib->touched, 0, (size_t)ny);
+	for (size_t i = 0; i < n; i++) {
+		const long j0 = ib->row0[i];
+		for (int a = 0; a < w; a++)
+			if (j0 + a >= 0 && j0 + a < ny)
 				ib->touched[j0 + a] = 1;
-			ib->nodes = i + 1;
-			continue;
-		}
-		ib->base[i] = -1;
-		ib->row0[i] = j0;
-		long *col = ib->col + i * KMAX, *row = ib->row + i * KMAX;
-		bool clipped = false;
-		for (int a = 0; a < w; a++) {
-			long c = i0 + a;
-			while (c < 0)
-				c += nx;
-			while (c >= nx)
-				c -= nx;
-			col[a] = c;
-			long r = j0 + a;
-			if (r < 0 || r >= ny) {
-				wy[a] = 0.0;
-				row[a] = r < 0 ? 0 : ny - 1;
-				clipped = true;
-			} else {
-				row[a] = r;
-				ib->touched[r] = 1;
-			}
-		}
-		/* Behind a wall: the rows inside share the weight.  Their sum is
-		 * > 0 for every Y in [0, W]: the row nearest to Y is within 1/2
-		 * and has a positive weight in every kernel. */
-		if (clipped) {
-			double sy = 0.0;
-			for (int a = 0; a < w; a++)
-				sy += wy[a];
-			for (int a = 0; a < w; a++)
-				wy[a] /= sy;
-		}
-		ib->nodes = i + 1;
 	}
+	ib->nodes = n;
 	return HCT_OK;
 }
 

@@ -73,6 +73,10 @@ void hct_ibm_interpolate(const struct hct_ibm *ib, const double *uv, double *Ux,
  * for hct_ibm_interpolate); the other rows are left alone. */
 void hct_ibm_fluid_velocity(const struct hct_ibm *ib, const struct hct_lbm *lb, double *uv);
 
+/* hct_ibm_weights on threads >= 1 threads (the same weights). */
+int hct_ibm_weights_threads(struct hct_ibm *ib, size_t n, const double *x, const double *y,
+			    int threads);
+
 /* The same three with separate u_x and u_y fields (nx*ny each, row-major)
  * and on threads >= 1 threads: interpolation node by node, spreading in
  * bands of rows each taking the nodes in their order, so that the results
