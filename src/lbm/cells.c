@@ -808,31 +808,44 @@ void hct_cells_forces(struct hct_cells *c)
 		const long cstart = ki * M, cend = cstart + M;
 		const long qy0 = by > 0 ? by - 1 : 0, qy1 = by + 1 < nby ? by + 1 : nby - 1;
 		const double xi = X[i], yi = Y[i];
-		for (int a = 0; a < nq; a++) {
-			const long qx = qxs[a];
-			for (long qy = qy0; qy <= qy1; qy++) {
-				for (long j = head[qy * nbx + qx]; j >= 0; j = next[j]) {
-					if (j <= i)
-						continue;
-					if (j < cend) {
-						/* Same cell: skip the two contour neighbours
-						 * on either side. */
-						long sep = j - cstart - ii;
-						if (sep > M / 2)
-							sep = M - sep;
-						if (sep <= 2)
-							continue;
-					}
-					double dy = yi - Y[j];
-					if (fabs(dy) >= d0)
-						continue;
-					double dx = min_image(xi - X[j], L);
-					if (fabs(dx) >= d0)
-						continue;
-					repel(c->fx, c->fy, i, j, dx, dy, d0, eps);
-				}
+		/* Node i against the list starting at j. */
+#define HCT_CELLS_BIN(J0)                                                           \
+	for (long j = (J0); j >= 0; j = next[j]) {                                  \
+		if (j <= i)                                                         \
+			continue;                                                   \
+		if (j < cend) {                                                     \
+			/* Same cell: skip the two contour neighbours on either     \
+			 * side. */                                                 \
+			long sep = j - cstart - ii;                                 \
+			if (sep > M / 2)                                            \
+				sep = M - sep;                                      \
+			if (sep <= 2)                                               \
+				continue;                                           \
+		}                                                                   \
+		double dy = yi - Y[j];                                              \
+		if (fabs(dy) >= d0)                                                 \
+			continue;                                                   \
+		double dx = min_image(xi - X[j], L);                                \
+		if (fabs(dx) >= d0)                                                 \
+			continue;                                                   \
+		repel(c->fx, c->fy, i, j, dx, dy, d0, eps);                         \
+	}
+		if (nq == 3 && by > 0 && by + 1 < nby) {
+			/* The usual case, unrolled in the same order: columns
+			 * outer, rows inner. */
+			const long *h = head + (by - 1) * nbx;
+			for (int a = 0; a < 3; a++) {
+				const long *hq = h + qxs[a];
+				HCT_CELLS_BIN(hq[0])
+				HCT_CELLS_BIN(hq[nbx])
+				HCT_CELLS_BIN(hq[2 * nbx])
 			}
+		} else {
+			for (int a = 0; a < nq; a++)
+				for (long qy = qy0; qy <= qy1; qy++)
+					HCT_CELLS_BIN(head[qy * nbx + qxs[a]])
 		}
+#undef HCT_CELLS_BIN
 		if (++ii == M) {
 			ii = 0;
 			ki++;

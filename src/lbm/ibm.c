@@ -144,7 +144,7 @@ size_t hct_ibm_nodes(const struct hct_ibm *ib)
  * square root: with t the offset of X from the point the formulas of
  * ibm.h centre on, the arguments under the roots of all the branches are
  * the same polynomial in t. */
-static inline long stencil(enum hct_ibm_kernel k, double X, double *w)
+ALWAYS_INLINE long stencil(enum hct_ibm_kernel k, double X, double *w)
 {
 	double i0, t, q;
 	switch (k) {
@@ -179,7 +179,7 @@ static inline long stencil(enum hct_ibm_kernel k, double X, double *w)
 
 /* The weights of node i at (X, Y), Y in [0, W]; its rows inside are
  * marked touched by the caller. */
-static inline void node_weights(struct hct_ibm *ib, size_t i, double X, double Y)
+ALWAYS_INLINE void node_weights(struct hct_ibm *ib, size_t i, double X, double Y)
 {
 	const long nx = ib->nx, ny = ib->ny;
 	const int w = ib->n;
@@ -224,6 +224,14 @@ static inline void node_weights(struct hct_ibm *ib, size_t i, double X, double Y
 	}
 }
 
+/* Nodes [i0, i1); the clones round floor() in one instruction. */
+HCT_IBM_CLONES static void weights_range(struct hct_ibm *ib, long i0, long i1, const double *x,
+					 const double *y)
+{
+	for (long i = i0; i < i1; i++)
+		node_weights(ib, (size_t)i, x[i], y[i]);
+}
+
 /* Contract: see ibm.h. */
 int hct_ibm_weights(struct hct_ibm *ib, size_t n, const double *x, const double *y)
 {
@@ -247,9 +255,15 @@ int hct_ibm_weights_threads(struct hct_ibm *ib, size_t n, const double *x, const
 					 "0 <= y <= %g",
 					 i, x[i], y[i], W);
 	const long nn = (long)n;
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
-	for (long i = 0; i < nn; i++)
-		node_weights(ib, (size_t)i, x[i], y[i]);
+	if (threads <= 1) {
+		weights_range(ib, 0, nn, x, y);
+	} else {
+#pragma omp parallel num_threads(threads)
+		{
+			const long t = omp_get_thread_num(), nt = omp_get_num_threads();
+			weights_range(ib, nn * t / nt, nn * (t + 1) / nt, x, y);
+		}
+	}
 	memset(ib->touched, 0, (size_t)ny);
 	for (size_t i = 0; i < n; i++) {
 		const long j0 = ib->row0[i];
@@ -346,6 +360,56 @@ void hct_ibm_spread_threads(const struct hct_ibm *ib, const double *Fx, const do
 	}
 }
 
+/* GCC's vector extensions (any target: without AVX a vector is two SSE2
+ * halves); other compilers take the scalar loop, which gives the same
+ * bits. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define HCT_IBM_V4 1
+typedef double v4d __attribute__((vector_size(32)));
+typedef long long v4i __attribute__((vector_size(32)));
+
+ALWAYS_INLINE void load4(v4d *r, const double *p)
+{
+	memcpy(r, p, sizeof *r);
+}
+
+/* sum_b wy_b sum_a wx_a f[b nx + a] for f = u and v, 4 x 4 points, in the
+ * order of the scalar loops (a inner, b outer, each sum from 0): the four
+ * row products are formed as vectors, transposed, and the column vectors
+ * added in order, which sums every row in its own lane exactly as the
+ * scalar loop does. */
+ALWAYS_INLINE void interp4(const double *wx, const double *wy, const double *u, const double *v,
+			   long nx, double *U, double *V)
+{
+	const v4d Z = {0.0, 0.0, 0.0, 0.0};
+	v4d WX, WY, R0, R1, R2, R3;
+	load4(&WX, wx);
+	load4(&WY, wy);
+	const v4i lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7}, l2 = {0, 1, 4, 5}, h2 = {2, 3, 6, 7};
+	const double *f[2] = {u, v};
+	double out[2];
+	for (int c = 0; c < 2; c++) {
+		const double *g = f[c];
+		load4(&R0, g);
+		load4(&R1, g + nx);
+		load4(&R2, g + 2 * nx);
+		load4(&R3, g + 3 * nx);
+		const v4d P0 = WX * R0, P1 = WX * R1, P2 = WX * R2, P3 = WX * R3;
+		const v4d T0 = __builtin_shuffle(P0, P1, lo), T1 = __builtin_shuffle(P0, P1, hi);
+		const v4d T2 = __builtin_shuffle(P2, P3, lo), T3 = __builtin_shuffle(P2, P3, hi);
+		const v4d C0 = __builtin_shuffle(T0, T2, l2), C2 = __builtin_shuffle(T0, T2, h2);
+		const v4d C1 = __builtin_shuffle(T1, T3, l2), C3 = __builtin_shuffle(T1, T3, h2);
+		const v4d S = (((Z + C0) + C1) + C2) + C3;
+		const v4d Q = WY * S;
+		out[c] = (((0.0 + Q[0]) + Q[1]) + Q[2]) + Q[3];
+	}
+	*U = out[0];
+	*V = out[1];
+}
+#else
+#define HCT_IBM_V4 0
+#endif
+
 /* Node i's velocity from the fields u, v at stride s (1: separate arrays,
  * 2: pairs). */
 ALWAYS_INLINE void interp_node(const struct hct_ibm *ib, size_t i, const double *restrict u,
@@ -355,6 +419,12 @@ ALWAYS_INLINE void interp_node(const struct hct_ibm *ib, size_t i, const double 
 	const double *wx = ib->wx + i * KMAX, *wy = ib->wy + i * KMAX;
 	const long base = ib->base[i];
 	double U = 0.0, V = 0.0;
+#if HCT_IBM_V4
+	if (base >= 0 && w == 4 && s == 1) {
+		interp4(wx, wy, u + base, v + base, nx, &Ux[i], &Uy[i]);
+		return;
+	}
+#endif
 	if (base >= 0) {
 		for (int b = 0; b < w; b++) {
 			const double *ru = u + s * (base + b * nx), *rv = v + s * (base + b * nx);

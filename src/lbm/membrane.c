@@ -325,30 +325,39 @@ void hct_membrane_forces(const struct hct_membrane_params *p, const struct hct_m
 	const double ex0 = ex, ey0 = ey, l_0 = l;
 	double th = atan2(exm * ey - eym * ex, exm * ex + eym * ey);
 	double s = 0.5 * (lm + l);
-	const double th0 = th, s0 = s;
+	/* theta/s and theta^2/s^2 of a node serve both its edges: carried
+	 * from one edge to the next rather than divided twice. */
+	double ts = th / s, ts2 = th * th / (s * s);
+	const double th0 = th, s0 = s, ts0 = ts, ts20 = ts2;
 	for (long i = 0; i < M; i++) {
 		const long k = i + 1 == M ? 0 : i + 1, k2 = k + 1 == M ? 0 : k + 1;
 		/* Edge k (the next one) and node k's angle and dual length. */
-		double exn, eyn, ln, thn, sn;
+		double exn, eyn, ln, thn, sn, tsn, tsn2;
 		if (k == 0) {
 			exn = ex0;
 			eyn = ey0;
 			ln = l_0;
 			thn = th0;
 			sn = s0;
+			tsn = ts0;
+			tsn2 = ts20;
 		} else {
 			exn = x[k2] - x[k];
 			eyn = y[k2] - y[k];
 			ln = sqrt(exn * exn + eyn * eyn);
 			thn = atan2(ex * eyn - ey * exn, ex * exn + ey * eyn);
 			sn = 0.5 * (l + ln);
+			tsn = thn / sn;
+			tsn2 = thn * thn / (sn * sn);
 		}
-		eb += th * th / s;
-		es += (l - l0) * (l - l0);
+		if (e) {
+			eb += th * th / s;
+			es += (l - l0) * (l - l0);
+		}
 		area += x[i] * y[k] - x[k] * y[i];
 		if (fx) {
-			const double a = kappa * (th / s - thn / sn) / (l * l);
-			const double b = -0.25 * kappa * (th * th / (s * s) + thn * thn / (sn * sn)) / l +
+			const double a = kappa * (ts - tsn) / (l * l);
+			const double b = -0.25 * kappa * (ts2 + tsn2) / l +
 					 (l0 > 0.0 ? ks * (l - l0) / (l0 * l) : 0.0);
 			const double gx = -a * ey + b * ex, gy = a * ex + b * ey;
 			fx[i] += gx;
@@ -361,6 +370,8 @@ void hct_membrane_forces(const struct hct_membrane_params *p, const struct hct_m
 		l = ln;
 		th = thn;
 		s = sn;
+		ts = tsn;
+		ts2 = tsn2;
 	}
 	area *= 0.5;
 	const double A0 = rest->A0;
