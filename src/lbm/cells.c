@@ -46,6 +46,12 @@
  * 3-point kernels leave gaps between nodes through which fluid leaks. */
 #define DS_MAX 2.0
 
+/* A repulsion pair: nodes i < j and their separation x_i - x_j. */
+struct pair {
+	long i, j;
+	double dx, dy;
+};
+
 struct hct_cells {
 	struct hct_cells_params p;    /* moduli resolved */
 	long N, M, nx, ny;
@@ -62,6 +68,8 @@ struct hct_cells {
 	long nbx, nby;                /* cell list */
 	double bx, by;
 	long *head, *next, *bin, *binx, *biny;
+	struct pair *pairs;           /* repulsion pairs found on several threads */
+	long pcap;
 	unsigned char *bad;           /* N flags of the guards */
 	int nt;                       /* threads of the last step (1 before) */
 	long step;
@@ -344,11 +352,13 @@ int hct_cells_alloc(struct hct_cells **out, const struct hct_cells_params *p, lo
 	c->binx = malloc(nn * sizeof(long));
 	c->biny = malloc(nn * sizeof(long));
 	c->bad = calloc((size_t)count + 1, 1);
+	c->pcap = 4 * (long)nn + 64;
+	c->pairs = malloc((size_t)c->pcap * sizeof *c->pairs);
 	c->nt = 1;
 	if (c->head)
 		for (long b = 0; b < c->nbx * c->nby; b++)
 			c->head[b] = -1;
-	if (!c->binx || !c->biny || !c->bad || !c->tx || !c->ty || !c->sx || !c->sy || !c->x || !c->y || !c->fx || !c->fy || !c->ux ||
+	if (!c->binx || !c->biny || !c->bad || !c->pairs || !c->tx || !c->ty || !c->sx || !c->sy || !c->x || !c->y || !c->fx || !c->fy || !c->ux ||
 	    !c->uy || !c->placed || !c->ccx || !c->ccy || !c->uv || !c->head || !c->next || !c->bin) {
 		hct_cells_free(c);
 		return hct_error(HCT_ENOMEM, "no memory for %ld cells of %ld nodes", count, c->M);
@@ -389,6 +399,7 @@ void hct_cells_free(struct hct_cells *c)
 	free(c->binx);
 	free(c->biny);
 	free(c->bad);
+	free(c->pairs);
 	hct_ibm_free(c->ib);
 	free(c);
 }
@@ -736,11 +747,12 @@ static inline void repel(double *fx, double *fy, long i, long j, double dx, doub
 	fy[j] -= f * dy;
 }
 
-/* Membrane and wall forces of cells [k0, k1) into fx, fy (zeroed first). */
+/* Membrane and wall forces of cells [k0, k1) into fx, fy (zeroed first),
+ * and the bins of their nodes. */
 static void cell_forces(struct hct_cells *c, long k0, long k1)
 {
 	const long M = c->M;
-	const double W = (double)c->ny, d0 = c->p.range, eps = c->p.strength;
+	const double L = (double)c->nx, W = (double)c->ny, d0 = c->p.range, eps = c->p.strength;
 	for (long k = k0; k < k1; k++) {
 		double *fx = c->fx + k * M, *fy = c->fy + k * M;
 		const double *y = c->y + k * M;
@@ -757,27 +769,7 @@ static void cell_forces(struct hct_cells *c, long k0, long k1)
 			}
 		}
 	}
-}
-
-void hct_cells_forces(struct hct_cells *c)
-{
-	const long N = c->N, M = c->M, n = N * M;
-	const double L = (double)c->nx, d0 = c->p.range, eps = c->p.strength;
-	/* Each cell's own forces touch only its nodes: any split over threads
-	 * gives the same bits. */
-	if (c->nt > 1) {
-#pragma omp parallel num_threads(c->nt)
-		{
-			const long t = omp_get_thread_num(), nt = omp_get_num_threads();
-			cell_forces(c, N * t / nt, N * (t + 1) / nt);
-		}
-	} else {
-		cell_forces(c, 0, N);
-	}
-	/* Cell list: nodes pushed on the head of their bin in reverse order,
-	 * so each bin lists its nodes in increasing order.  The heads are -1
-	 * between calls: only the bins used are reset at the end. */
-	for (long i = n - 1; i >= 0; i--) {
+	for (long i = k0 * M; i < k1 * M; i++) {
 		const double x = c->x[i];
 		double xr = x >= 0.0 && x < L ? x : x - L * floor(x / L);
 		long bx = (long)(xr / c->bx), by = (long)(c->y[i] / c->by);
@@ -786,18 +778,36 @@ void hct_cells_forces(struct hct_cells *c)
 		c->binx[i] = bx;
 		c->biny[i] = by;
 		c->bin[i] = by * c->nbx + bx;
+	}
+}
+
+/* Cell list: nodes pushed on the head of their bin in reverse order, so
+ * each bin lists its nodes in increasing order.  The heads are -1
+ * between calls: only the bins used are reset after. */
+static void link_bins(struct hct_cells *c)
+{
+	for (long i = c->N * c->M - 1; i >= 0; i--) {
 		c->next[i] = c->head[c->bin[i]];
 		c->head[c->bin[i]] = i;
 	}
-	/* Each node against the nodes of higher index in its bin and the
-	 * neighbouring bins (each pair of bins once: distinct bins only, so
-	 * narrow lattices with fewer than 3 bins across are right too).  No
-	 * division in the loop: the cell and the contour index of a node come
-	 * from the running counters. */
-	const long nbx = c->nbx, nby = c->nby;
+}
+
+/* The repulsion of nodes [i0, i1) against the nodes of higher index in
+ * their bin and the neighbouring bins (each pair of bins once: distinct
+ * bins only, so narrow lattices with fewer than 3 bins across are right
+ * too), in a fixed order: nodes in turn, bin columns outer, rows inner,
+ * each bin's list in order.  With buf NULL the forces are added at once;
+ * otherwise the pairs go to buf (at most cap: the count, or -1 when they
+ * do not fit), to be applied in the same order.  No division in the loop:
+ * the cell and the contour index of a node come from running counters. */
+static long repulsion(struct hct_cells *c, long i0, long i1, struct pair *buf, long cap)
+{
+	const long M = c->M, nbx = c->nbx, nby = c->nby;
+	const double L = (double)c->nx, d0 = c->p.range, eps = c->p.strength;
 	const long *head = c->head, *next = c->next;
 	const double *X = c->x, *Y = c->y;
-	for (long i = 0, ki = 0, ii = 0; i < n; i++) {
+	long np = 0;
+	for (long i = i0, ki = i0 / M, ii = i0 % M; i < i1; i++) {
 		const long bx = c->binx[i], by = c->biny[i];
 		long qxs[3] = {bx == 0 ? nbx - 1 : bx - 1, bx, bx == nbx - 1 ? 0 : bx + 1};
 		int nq = 3;
@@ -828,11 +838,16 @@ void hct_cells_forces(struct hct_cells *c)
 		double dx = min_image(xi - X[j], L);                                \
 		if (fabs(dx) >= d0)                                                 \
 			continue;                                                   \
-		repel(c->fx, c->fy, i, j, dx, dy, d0, eps);                         \
+		if (!buf) {                                                         \
+			repel(c->fx, c->fy, i, j, dx, dy, d0, eps);                 \
+		} else {                                                            \
+			if (np == cap)                                              \
+				return -1;                                          \
+			buf[np++] = (struct pair){i, j, dx, dy};                    \
+		}                                                                   \
 	}
 		if (nq == 3 && by > 0 && by + 1 < nby) {
-			/* The usual case, unrolled in the same order: columns
-			 * outer, rows inner. */
+			/* The usual case, unrolled in the same order. */
 			const long *h = head + (by - 1) * nbx;
 			for (int a = 0; a < 3; a++) {
 				const long *hq = h + qxs[a];
@@ -849,6 +864,51 @@ void hct_cells_forces(struct hct_cells *c)
 		if (++ii == M) {
 			ii = 0;
 			ki++;
+		}
+	}
+	return np;
+}
+
+void hct_cells_forces(struct hct_cells *c)
+{
+	const long N = c->N, n = N * c->M;
+	const double d0 = c->p.range, eps = c->p.strength;
+	if (c->nt <= 1) {
+		cell_forces(c, 0, N);
+		link_bins(c);
+		repulsion(c, 0, n, NULL, 0);
+	} else {
+		/* Each cell's own forces touch only its nodes; the pairs are
+		 * searched in bands of nodes, each thread into its slice of
+		 * the buffer, and added here in node order: the serial order,
+		 * whatever the number of threads. */
+		enum { TMAX = 64 };
+		const int want = c->nt < TMAX ? c->nt : TMAX;
+		long cnt[TMAX];
+		int nth = 1;
+#pragma omp parallel num_threads(want)
+		{
+			const long t = omp_get_thread_num(), nt = omp_get_num_threads();
+			if (t == 0)
+				nth = (int)nt;
+			cell_forces(c, N * t / nt, N * (t + 1) / nt);
+#pragma omp barrier
+#pragma omp single
+			link_bins(c);
+			const long p0 = c->pcap * t / nt, p1 = c->pcap * (t + 1) / nt;
+			cnt[t] = repulsion(c, n * t / nt, n * (t + 1) / nt, c->pairs + p0, p1 - p0);
+		}
+		bool full = false;
+		for (int t = 0; t < nth; t++)
+			full = full || cnt[t] < 0;
+		if (full) {
+			repulsion(c, 0, n, NULL, 0);
+		} else {
+			for (int t = 0; t < nth; t++) {
+				const struct pair *q = c->pairs + c->pcap * t / nth;
+				for (long m = 0; m < cnt[t]; m++)
+					repel(c->fx, c->fy, q[m].i, q[m].j, q[m].dx, q[m].dy, d0, eps);
+			}
 		}
 	}
 	for (long i = 0; i < n; i++)
@@ -938,22 +998,23 @@ int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 		hct_cells_forces(c);
 		if ((st = hct_ibm_weights_threads(c->ib, (size_t)nn, c->x, c->y, nt)))
 			return st;
-		memset(Fx, 0, (size_t)(c->nx * c->ny) * sizeof(double));
-		memset(Fy, 0, (size_t)(c->nx * c->ny) * sizeof(double));
-		hct_ibm_spread_threads(c->ib, c->fx, c->fy, Fx, Fy, nt);
+		hct_ibm_spread_set(c->ib, c->fx, c->fy, Fx, Fy, nt);
 		hct_ibm_fluid_velocity_split(c->ib, lb, u, v, nt);
 		hct_ibm_interpolate_split(c->ib, u, v, c->ux, c->uy, nt);
-		advect(c, 0, N, L);
-		hct_lbm_step(lb, 1);
+		/* The guards need the new positions only: computed with the
+		 * advection, reported after the lattice step as before. */
 		if (nt > 1) {
 #pragma omp parallel num_threads(nt)
 			{
 				const long th = omp_get_thread_num(), m = omp_get_num_threads();
+				advect(c, N * th / m, N * (th + 1) / m, L);
 				guards(c, N * th / m, N * (th + 1) / m);
 			}
 		} else {
+			advect(c, 0, N, L);
 			guards(c, 0, N);
 		}
+		hct_lbm_step(lb, 1);
 		for (long k = 0; k < N; k++) {
 			if (!c->bad[k])
 				continue;

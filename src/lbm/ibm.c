@@ -344,20 +344,46 @@ void hct_ibm_spread(const struct hct_ibm *ib, const double *Fx, const double *Fy
 	spread_rows(ib, Fx, Fy, fx, fy, false, 0, ib->ny);
 }
 
-/* Contract: as hct_ibm_spread, threads >= 1 (bands of rows). */
-void hct_ibm_spread_threads(const struct hct_ibm *ib, const double *Fx, const double *Fy,
-			    double *fx, double *fy, int threads)
+/* Rows [j0, j1) of f: zeroed first when set. */
+static void spread_band(const struct hct_ibm *ib, const double *Fx, const double *Fy,
+			double *fx, double *fy, bool band, long j0, long j1, bool set)
+{
+	if (set) {
+		const size_t r0 = (size_t)j0 * (size_t)ib->nx, m = (size_t)(j1 - j0) * (size_t)ib->nx;
+		memset(fx + r0, 0, m * sizeof(double));
+		memset(fy + r0, 0, m * sizeof(double));
+	}
+	spread_rows(ib, Fx, Fy, fx, fy, band, j0, j1);
+}
+
+static void spread_threads(const struct hct_ibm *ib, const double *Fx, const double *Fy,
+			   double *fx, double *fy, int threads, bool set)
 {
 	const long ny = ib->ny;
 	if (threads <= 1) {
-		spread_rows(ib, Fx, Fy, fx, fy, false, 0, ny);
+		spread_band(ib, Fx, Fy, fx, fy, false, 0, ny, set);
 		return;
 	}
 #pragma omp parallel num_threads(threads)
 	{
 		const long t = omp_get_thread_num(), nt = omp_get_num_threads();
-		spread_rows(ib, Fx, Fy, fx, fy, true, ny * t / nt, ny * (t + 1) / nt);
+		spread_band(ib, Fx, Fy, fx, fy, true, ny * t / nt, ny * (t + 1) / nt, set);
 	}
+}
+
+/* Contract: as hct_ibm_spread, threads >= 1 (bands of rows). */
+void hct_ibm_spread_threads(const struct hct_ibm *ib, const double *Fx, const double *Fy,
+			    double *fx, double *fy, int threads)
+{
+	spread_threads(ib, Fx, Fy, fx, fy, threads, false);
+}
+
+/* Contract: f = 0, then as hct_ibm_spread_threads (each thread clears its
+ * own band: no pass of one thread over the whole field). */
+void hct_ibm_spread_set(const struct hct_ibm *ib, const double *Fx, const double *Fy, double *fx,
+			double *fy, int threads)
+{
+	spread_threads(ib, Fx, Fy, fx, fy, threads, true);
 }
 
 /* GCC's vector extensions (any target: without AVX a vector is two SSE2

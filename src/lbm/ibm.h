@@ -83,6 +83,9 @@ int hct_ibm_weights_threads(struct hct_ibm *ib, size_t n, const double *x, const
  * are the bits of the one-thread calls above for any thread count. */
 void hct_ibm_spread_threads(const struct hct_ibm *ib, const double *Fx, const double *Fy,
 			    double *fx, double *fy, int threads);
+/* f = 0 then the spread of hct_ibm_spread_threads. */
+void hct_ibm_spread_set(const struct hct_ibm *ib, const double *Fx, const double *Fy, double *fx,
+			double *fy, int threads);
 void hct_ibm_interpolate_split(const struct hct_ibm *ib, const double *u, const double *v,
 			       double *Ux, double *Uy, int threads);
 void hct_ibm_fluid_velocity_split(const struct hct_ibm *ib, const struct hct_lbm *lb, double *u,

@@ -1,7 +1,8 @@
 /* bench_cells.c — what the red cells cost beside the fluid: the coupled
  * immersed-boundary step (membrane forces, repulsion through the cell
- * list, kernel weights, spreading, the fluid velocity, interpolation,
- * advection and guards) against the bare fluid step with a force field on
+ * list, kernel weights, spreading with the clearing of the field, the
+ * fluid velocity, interpolation, advection and guards) against the bare
+ * fluid step with a force field on
  * the same lattice, and where the time goes.
  *
  * Default case (issue: H_t = 0.45, R = 6, W = 14.8 R): 32 cells of R = 6
@@ -137,7 +138,7 @@ int main(int argc, char **argv)
 		tm[5][r] = (now(clk) - t0) / (double)steps;
 		t0 = now(clk);
 		for (long s = 0; s < steps; s++)
-			hct_ibm_spread_threads(ib, hct_cells_fx(c), hct_cells_fy(c), Fx, Fy, T);
+			hct_ibm_spread_set(ib, hct_cells_fx(c), hct_cells_fy(c), Fx, Fy, T);
 		tm[6][r] = (now(clk) - t0) / (double)steps;
 		t0 = now(clk);
 		for (long s = 0; s < steps; s++)
