@@ -307,6 +307,85 @@ void hct_membrane_geometry(const struct hct_membrane_rest *rest, const double *x
 	g->strain_max = smax;
 }
 
+/* Contours of up to MBUF nodes take the array passes below. */
+#define MBUF 256
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
+#define HCT_MEMBRANE_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define HCT_MEMBRANE_CLONES
+#endif
+
+/* The forces of hct_membrane_forces (energies not asked for) as passes
+ * over arrays, each quantity by the expression of the one-pass loop
+ * there, so the same bits: edges and lengths, turning angles (atan2, one
+ * by one), dual lengths and theta/s, the edge gradients, and last the
+ * additions to the nodes in the loop's order.  The divisions vectorise
+ * (correctly rounded in every lane); the square roots stay scalar, as
+ * errno keeps them.  Returns the shoelace sum of the area (twice the area). */
+HCT_MEMBRANE_CLONES static double
+forces_arrays(const struct hct_membrane_params *p, const struct hct_membrane_rest *rest,
+	      const double *x, const double *y, double *fx, double *fy)
+{
+	const long M = rest->nodes;
+	const double kappa = p->kappa, ks = p->ks, l0 = rest->l0;
+	double ex[MBUF], ey[MBUF], l[MBUF], th[MBUF], ts[MBUF + 1], ts2[MBUF + 1];
+	double gx[MBUF], gy[MBUF];
+	/* Edge i from node i to node i+1. */
+#pragma omp simd
+	for (long i = 0; i < M - 1; i++) {
+		ex[i] = x[i + 1] - x[i];
+		ey[i] = y[i + 1] - y[i];
+		l[i] = sqrt(ex[i] * ex[i] + ey[i] * ey[i]);
+	}
+	ex[M - 1] = x[0] - x[M - 1];
+	ey[M - 1] = y[0] - y[M - 1];
+	l[M - 1] = sqrt(ex[M - 1] * ex[M - 1] + ey[M - 1] * ey[M - 1]);
+	/* Node i between edges i-1 and i. */
+	th[0] = atan2(ex[M - 1] * ey[0] - ey[M - 1] * ex[0], ex[M - 1] * ex[0] + ey[M - 1] * ey[0]);
+	for (long i = 1; i < M; i++)
+		th[i] = atan2(ex[i - 1] * ey[i] - ey[i - 1] * ex[i],
+			      ex[i - 1] * ex[i] + ey[i - 1] * ey[i]);
+	{
+		const double s = 0.5 * (l[M - 1] + l[0]);
+		ts[0] = th[0] / s;
+		ts2[0] = th[0] * th[0] / (s * s);
+	}
+#pragma omp simd
+	for (long i = 1; i < M; i++) {
+		const double s = 0.5 * (l[i - 1] + l[i]);
+		ts[i] = th[i] / s;
+		ts2[i] = th[i] * th[i] / (s * s);
+	}
+	ts[M] = ts[0];
+	ts2[M] = ts2[0];
+	/* Edge i's gradient from its two nodes i and i+1 (two loops: a
+	 * condition in the loop keeps it scalar). */
+#define HCT_MEMBRANE_GRADIENT(STRETCH)                                            \
+	_Pragma("omp simd") for (long i = 0; i < M; i++)                          \
+	{                                                                         \
+		const double a = kappa * (ts[i] - ts[i + 1]) / (l[i] * l[i]);     \
+		const double b = -0.25 * kappa * (ts2[i] + ts2[i + 1]) / l[i] + (STRETCH); \
+		gx[i] = -a * ey[i] + b * ex[i];                                   \
+		gy[i] = a * ex[i] + b * ey[i];                                    \
+	}
+	if (l0 > 0.0)
+		HCT_MEMBRANE_GRADIENT(ks * (l[i] - l0) / (l0 * l[i]))
+	else
+		HCT_MEMBRANE_GRADIENT(0.0)
+#undef HCT_MEMBRANE_GRADIENT
+	double area = 0.0;
+	for (long i = 0; i < M; i++) {
+		const long k = i + 1 == M ? 0 : i + 1;
+		area += x[i] * y[k] - x[k] * y[i];
+		fx[i] += gx[i];
+		fy[i] += gy[i];
+		fx[k] -= gx[i];
+		fy[k] -= gy[i];
+	}
+	return area;
+}
+
 void hct_membrane_forces(const struct hct_membrane_params *p, const struct hct_membrane_rest *rest,
 			 const double *x, const double *y, double *fx, double *fy,
 			 struct hct_membrane_energy *e)
@@ -314,64 +393,68 @@ void hct_membrane_forces(const struct hct_membrane_params *p, const struct hct_m
 	const long M = rest->nodes;
 	const double kappa = p->kappa, ks = p->ks, l0 = rest->l0;
 	double eb = 0.0, es = 0.0, area = 0.0;
-	/* Node i's turning angle and dual length need edges i-1 and i; edge i's
-	 * gradient needs nodes i and i+1.  One pass over the edges keeps the
-	 * previous node's values; node 0's are computed first and reused at
-	 * the end, so every quantity is computed once. */
-	double exm = x[0] - x[M - 1], eym = y[0] - y[M - 1];
-	double lm = sqrt(exm * exm + eym * eym);
-	double ex = x[1] - x[0], ey = y[1] - y[0];
-	double l = sqrt(ex * ex + ey * ey);
-	const double ex0 = ex, ey0 = ey, l_0 = l;
-	double th = atan2(exm * ey - eym * ex, exm * ex + eym * ey);
-	double s = 0.5 * (lm + l);
-	/* theta/s and theta^2/s^2 of a node serve both its edges: carried
-	 * from one edge to the next rather than divided twice. */
-	double ts = th / s, ts2 = th * th / (s * s);
-	const double th0 = th, s0 = s, ts0 = ts, ts20 = ts2;
-	for (long i = 0; i < M; i++) {
-		const long k = i + 1 == M ? 0 : i + 1, k2 = k + 1 == M ? 0 : k + 1;
-		/* Edge k (the next one) and node k's angle and dual length. */
-		double exn, eyn, ln, thn, sn, tsn, tsn2;
-		if (k == 0) {
-			exn = ex0;
-			eyn = ey0;
-			ln = l_0;
-			thn = th0;
-			sn = s0;
-			tsn = ts0;
-			tsn2 = ts20;
-		} else {
-			exn = x[k2] - x[k];
-			eyn = y[k2] - y[k];
-			ln = sqrt(exn * exn + eyn * eyn);
-			thn = atan2(ex * eyn - ey * exn, ex * exn + ey * eyn);
-			sn = 0.5 * (l + ln);
-			tsn = thn / sn;
-			tsn2 = thn * thn / (sn * sn);
+	if (fx && !e && M <= MBUF) {
+		area = forces_arrays(p, rest, x, y, fx, fy);
+	} else {
+		/* Node i's turning angle and dual length need edges i-1 and i; edge i's
+		 * gradient needs nodes i and i+1.  One pass over the edges keeps the
+		 * previous node's values; node 0's are computed first and reused at
+		 * the end, so every quantity is computed once. */
+		double exm = x[0] - x[M - 1], eym = y[0] - y[M - 1];
+		double lm = sqrt(exm * exm + eym * eym);
+		double ex = x[1] - x[0], ey = y[1] - y[0];
+		double l = sqrt(ex * ex + ey * ey);
+		const double ex0 = ex, ey0 = ey, l_0 = l;
+		double th = atan2(exm * ey - eym * ex, exm * ex + eym * ey);
+		double s = 0.5 * (lm + l);
+		/* theta/s and theta^2/s^2 of a node serve both its edges: carried
+		 * from one edge to the next rather than divided twice. */
+		double ts = th / s, ts2 = th * th / (s * s);
+		const double th0 = th, s0 = s, ts0 = ts, ts20 = ts2;
+		for (long i = 0; i < M; i++) {
+			const long k = i + 1 == M ? 0 : i + 1, k2 = k + 1 == M ? 0 : k + 1;
+			/* Edge k (the next one) and node k's angle and dual length. */
+			double exn, eyn, ln, thn, sn, tsn, tsn2;
+			if (k == 0) {
+				exn = ex0;
+				eyn = ey0;
+				ln = l_0;
+				thn = th0;
+				sn = s0;
+				tsn = ts0;
+				tsn2 = ts20;
+			} else {
+				exn = x[k2] - x[k];
+				eyn = y[k2] - y[k];
+				ln = sqrt(exn * exn + eyn * eyn);
+				thn = atan2(ex * eyn - ey * exn, ex * exn + ey * eyn);
+				sn = 0.5 * (l + ln);
+				tsn = thn / sn;
+				tsn2 = thn * thn / (sn * sn);
+			}
+			if (e) {
+				eb += th * th / s;
+				es += (l - l0) * (l - l0);
+			}
+			area += x[i] * y[k] - x[k] * y[i];
+			if (fx) {
+				const double a = kappa * (ts - tsn) / (l * l);
+				const double b = -0.25 * kappa * (ts2 + tsn2) / l +
+						 (l0 > 0.0 ? ks * (l - l0) / (l0 * l) : 0.0);
+				const double gx = -a * ey + b * ex, gy = a * ex + b * ey;
+				fx[i] += gx;
+				fy[i] += gy;
+				fx[k] -= gx;
+				fy[k] -= gy;
+			}
+			ex = exn;
+			ey = eyn;
+			l = ln;
+			th = thn;
+			s = sn;
+			ts = tsn;
+			ts2 = tsn2;
 		}
-		if (e) {
-			eb += th * th / s;
-			es += (l - l0) * (l - l0);
-		}
-		area += x[i] * y[k] - x[k] * y[i];
-		if (fx) {
-			const double a = kappa * (ts - tsn) / (l * l);
-			const double b = -0.25 * kappa * (ts2 + tsn2) / l +
-					 (l0 > 0.0 ? ks * (l - l0) / (l0 * l) : 0.0);
-			const double gx = -a * ey + b * ex, gy = a * ex + b * ey;
-			fx[i] += gx;
-			fy[i] += gy;
-			fx[k] -= gx;
-			fy[k] -= gy;
-		}
-		ex = exn;
-		ey = eyn;
-		l = ln;
-		th = thn;
-		s = sn;
-		ts = tsn;
-		ts2 = tsn2;
 	}
 	area *= 0.5;
 	const double A0 = rest->A0;
