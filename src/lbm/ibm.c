@@ -224,12 +224,27 @@ ALWAYS_INLINE void node_weights(struct hct_ibm *ib, size_t i, double X, double Y
 	}
 }
 
-/* Nodes [i0, i1); the clones round floor() in one instruction. */
-HCT_IBM_CLONES static void weights_range(struct hct_ibm *ib, long i0, long i1, const double *x,
-					 const double *y)
+/* Nodes [i0, i1), and with mark their rows into touched; the first node
+ * outside the channel or not finite (its weights not computed), or -1.
+ * The clones round floor() in one instruction. */
+HCT_IBM_CLONES static long weights_range(struct hct_ibm *ib, long i0, long i1, const double *x,
+					 const double *y, bool mark)
 {
-	for (long i = i0; i < i1; i++)
+	const long ny = ib->ny;
+	const int w = ib->n;
+	const double W = (double)ny;
+	for (long i = i0; i < i1; i++) {
+		if (!isfinite(x[i]) || !(y[i] >= 0.0 && y[i] <= W))
+			return i;
 		node_weights(ib, (size_t)i, x[i], y[i]);
+		if (mark) {
+			const long j0 = ib->row0[i];
+			for (int a = 0; a < w; a++)
+				if (j0 + a >= 0 && j0 + a < ny)
+					ib->touched[j0 + a] = 1;
+		}
+	}
+	return -1;
 }
 
 /* Contract: see ibm.h. */
@@ -242,35 +257,43 @@ int hct_ibm_weights(struct hct_ibm *ib, size_t n, const double *x, const double 
 int hct_ibm_weights_threads(struct hct_ibm *ib, size_t n, const double *x, const double *y,
 			    int threads)
 {
-	const long ny = ib->ny;
+	enum { TMAX = 64 };
+	const long ny = ib->ny, nn = (long)n;
 	const int w = ib->n;
-	const double W = (double)ny;
 	if (n > ib->cap)
 		return hct_error(HCT_EINVAL, "%zu IBM nodes: at most %zu", n, ib->cap);
 	ib->nodes = 0;
-	for (size_t i = 0; i < n; i++)
-		if (!isfinite(x[i]) || !(y[i] >= 0.0 && y[i] <= W))
-			return hct_error(HCT_EDOMAIN,
-					 "membrane node %zu at (%.10g, %.10g) is outside the channel "
-					 "0 <= y <= %g",
-					 i, x[i], y[i], W);
-	const long nn = (long)n;
+	memset(ib->touched, 0, (size_t)ny);
+	long bad = -1;
 	if (threads <= 1) {
-		weights_range(ib, 0, nn, x, y);
+		bad = weights_range(ib, 0, nn, x, y, true);
 	} else {
-#pragma omp parallel num_threads(threads)
+		long first[TMAX];
+		int got = 1;
+#pragma omp parallel num_threads(threads < TMAX ? threads : TMAX)
 		{
 			const long t = omp_get_thread_num(), nt = omp_get_num_threads();
-			weights_range(ib, nn * t / nt, nn * (t + 1) / nt, x, y);
+			if (t == 0)
+				got = (int)nt;
+			first[t] = weights_range(ib, nn * t / nt, nn * (t + 1) / nt, x, y, false);
 		}
+		/* The bands are in node order: the first band with a bad node
+		 * has the first one. */
+		for (int t = 0; t < got && bad < 0; t++)
+			bad = first[t];
+		if (bad < 0)
+			for (size_t i = 0; i < n; i++) {
+				const long j0 = ib->row0[i];
+				for (int a = 0; a < w; a++)
+					if (j0 + a >= 0 && j0 + a < ny)
+						ib->touched[j0 + a] = 1;
+			}
 	}
-	memset(ib->touched, 0, (size_t)ny);
-	for (size_t i = 0; i < n; i++) {
-		const long j0 = ib->row0[i];
-		for (int a = 0; a < w; a++)
-			if (j0 + a >= 0 && j0 + a < ny)
-				ib->touched[j0 + a] = 1;
-	}
+	if (bad >= 0)
+		return hct_error(HCT_EDOMAIN,
+				 "membrane node %ld at (%.10g, %.10g) is outside the channel "
+				 "0 <= y <= %g",
+				 bad, x[bad], y[bad], (double)ny);
 	ib->nodes = n;
 	return HCT_OK;
 }

@@ -2,8 +2,8 @@
  * immersed-boundary step (membrane forces, repulsion through the cell
  * list, kernel weights, spreading with the clearing of the field, the
  * fluid velocity, interpolation, advection and guards) against the bare
- * fluid step with a force field on
- * the same lattice, and where the time goes.
+ * fluid step with a force field on the same lattice, and where the time
+ * goes.
  *
  * Default case (issue: H_t = 0.45, R = 6, W = 14.8 R): 32 cells of R = 6
  * (37 nodes) placed at random in an 89 x 89 channel, tau = 1, one thread.

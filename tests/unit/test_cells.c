@@ -4,7 +4,8 @@
  * at gammadot/2; suspensions at Ca = 0.09 and Ca = 90 stay finite;
  * placement up to H_t = 0.6 without overlap, reproducible from the seed;
  * the cell list finds the same repulsion as all pairs and the wall pushes
- * back; the same bits on one and two threads; the capillary number both
+ * back; the same bits on one, two and three threads (with repulsion
+ * pairs too); the capillary number both
  * ways, the stability limits and every refusal.
  */
 #include <setjmp.h>
@@ -386,7 +387,8 @@ static void test_repulsion(void **state)
 }
 
 /* The coupled step gives the same bits on one and two lattice threads
- * (the cells' work is serial, in a fixed order). */
+ * (the cells' work runs on the lattice's threads, each sum in a fixed
+ * order). */
 static void test_threads(void **state)
 {
 	(void)state;
@@ -409,6 +411,64 @@ static void test_threads(void **state)
 	assert_memory_equal(hct_lbm_state(lb[0]), hct_lbm_state(lb[1]),
 			    hct_lbm_state_size(lb[0]) * sizeof(double));
 	for (int k = 0; k < 2; k++) {
+		hct_cells_free(c[k]);
+		hct_lbm_free(lb[k]);
+	}
+}
+
+/* Four cells pushed into each other's repulsion range (a node pair of
+ * cells 0 and 1 closer than d0 = 1, and of 0 and 2): 40 steps give the
+ * same bits on 1, 2 and 3 threads, the repulsion pairs found in bands of
+ * nodes and added in node order. */
+static void test_threads_contact(void **state)
+{
+	(void)state;
+	struct hct_cells *c[3];
+	struct hct_lbm *lb[3];
+	for (int k = 0; k < 3; k++) {
+		struct hct_lbm_params lp = lattice(60, 60, 1.0);
+		struct hct_cells_params p = hct_cells_params_default();
+		lp.gx = 3e-6;
+		lp.threads = k + 1;
+		assert_ok(hct_lbm_alloc(&lb[k], &lp));
+		assert_ok(hct_cells_alloc(&c[k], &p, 4, &lp));
+		assert_ok(hct_cells_place_one(c[k], 0, 20.0, 20.0, 0.0));
+		const long M = hct_cells_rest(c[k])->nodes;
+		double *x = hct_cells_xmut(c[k]), *y = hct_cells_ymut(c[k]);
+		double hw = 0.0, hh = 0.0;
+		for (long i = 0; i < M; i++) {
+			hw = fmax(hw, x[i] - 20.0);
+			hh = fmax(hh, y[i] - 20.0);
+		}
+		assert_ok(hct_cells_place_one(c[k], 1, 20.0 + 2.0 * hw + 1.1, 20.0, 0.0));
+		assert_ok(hct_cells_place_one(c[k], 2, 20.0, 20.0 + 2.0 * hh + 1.1, 0.0));
+		assert_ok(hct_cells_place_one(c[k], 3, 20.0 + 2.0 * hw + 1.1, 20.0 + 2.0 * hh + 1.1,
+					      0.05));
+		for (long i = 0; i < M; i++) {
+			x[M + i] -= 0.6;
+			y[2 * M + i] -= 0.7;
+			x[3 * M + i] -= 0.5;
+			y[3 * M + i] -= 0.6;
+		}
+		double d01 = INFINITY, d02 = INFINITY;
+		for (long i = 0; i < M; i++)
+			for (long j = 0; j < M; j++) {
+				d01 = fmin(d01, hypot(x[i] - x[M + j], y[i] - y[M + j]));
+				d02 = fmin(d02, hypot(x[i] - x[2 * M + j], y[i] - y[2 * M + j]));
+			}
+		assert_true(d01 < 1.0 && d02 < 1.0);
+		assert_ok(hct_cells_step(c[k], lb[k], 40));
+	}
+	const size_t bytes = (size_t)(4 * hct_cells_rest(c[0])->nodes) * sizeof(double);
+	for (int k = 1; k < 3; k++) {
+		assert_memory_equal(hct_cells_x(c[0]), hct_cells_x(c[k]), bytes);
+		assert_memory_equal(hct_cells_y(c[0]), hct_cells_y(c[k]), bytes);
+		assert_memory_equal(hct_cells_fx(c[0]), hct_cells_fx(c[k]), bytes);
+		assert_memory_equal(hct_cells_fy(c[0]), hct_cells_fy(c[k]), bytes);
+		assert_memory_equal(hct_lbm_state(lb[0]), hct_lbm_state(lb[k]),
+				    hct_lbm_state_size(lb[0]) * sizeof(double));
+	}
+	for (int k = 0; k < 3; k++) {
 		hct_cells_free(c[k]);
 		hct_lbm_free(lb[k]);
 	}
@@ -580,6 +640,7 @@ int main(void)
 		cmocka_unit_test(test_repulsion),
 		cmocka_unit_test(test_wall_repulsion),
 		cmocka_unit_test(test_threads),
+		cmocka_unit_test(test_threads_contact),
 		cmocka_unit_test(test_place_random),
 		cmocka_unit_test(test_spread_balance),
 		cmocka_unit_test(test_relax_at_rest),

@@ -3,7 +3,8 @@
  * forces (1e-12) anywhere in the channel including on the walls and across
  * the periodic seam, interpolation exact for uniform (everywhere) and
  * linear (away from walls) fields, spreading the adjoint of interpolation
- * (power balance), the velocity read from the lattice, and the refusals.
+ * (power balance), the velocity read from the lattice, the threaded and
+ * split calls bit for bit the serial ones, and the refusals.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -11,6 +12,7 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -258,6 +260,77 @@ static void test_fluid_velocity(void **state)
 	hct_lbm_free(lb);
 }
 
+/* The split and threaded calls against the one-thread ones, bit for bit:
+ * nodes anywhere (walls, seam, beyond the periodic ends), weights on 1, 2
+ * and 3 threads, spreading into a cleared field in bands of rows (the
+ * terms of every fluid node added in node order), interpolation from the
+ * two fields, the velocity of the rows the stencils touch; a node outside
+ * is named the first in order whatever the thread count. */
+static void test_threads(void **state)
+{
+	(void)state;
+	gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+	struct hct_lbm_params p = hct_lbm_params_default();
+	struct hct_lbm *lb;
+	double x[NODES], y[NODES], Fx[NODES], Fy[NODES], U[NODES], V[NODES], U2[NODES], V2[NODES];
+	static double fx[NX * NY], fy[NX * NY], gx[NX * NY], gy[NX * NY], uv[2 * NX * NY];
+	static double u[NX * NY], v[NX * NY];
+	p.nx = NX;
+	p.ny = NY;
+	p.gx = 3.7e-6;
+	assert_ok(hct_lbm_alloc(&lb, &p));
+	double *Lx, *Ly;
+	assert_ok(hct_lbm_force_field(lb, &Lx, &Ly));
+	for (int k = 0; k < 3; k++) {
+		struct hct_ibm *ib;
+		assert_ok(hct_ibm_alloc(&ib, NX, NY, kernels[k], NODES));
+		for (int i = 0; i < NODES; i++) {
+			x[i] = -30.0 + 90.0 * gsl_rng_uniform(rng);
+			y[i] = i % 9 == 0 ? 0.0 : i % 9 == 1 ? NY : NY * gsl_rng_uniform(rng);
+			Fx[i] = gsl_rng_uniform(rng) - 0.5;
+			Fy[i] = gsl_rng_uniform(rng) - 0.5;
+		}
+		assert_ok(hct_ibm_weights(ib, NODES, x, y));
+		for (int m = 0; m < NX * NY; m++)
+			fx[m] = fy[m] = 0.0;
+		hct_ibm_spread(ib, Fx, Fy, fx, fy);
+		memcpy(Lx, fx, sizeof fx);
+		memcpy(Ly, fy, sizeof fy);
+		hct_lbm_step(lb, 3 + k);
+		hct_ibm_fluid_velocity(ib, lb, uv);
+		hct_ibm_interpolate(ib, uv, U, V);
+		for (int t = 1; t <= 3; t++) {
+			for (int m = 0; m < NX * NY; m++)
+				gx[m] = gy[m] = 1e300;
+			assert_ok(hct_ibm_weights_threads(ib, NODES, x, y, t));
+			hct_ibm_spread_set(ib, Fx, Fy, gx, gy, t);
+			assert_memory_equal(gx, fx, sizeof fx);
+			assert_memory_equal(gy, fy, sizeof fy);
+			for (int m = 0; m < NX * NY; m++)
+				gx[m] = gy[m] = 0.0;
+			hct_ibm_spread_threads(ib, Fx, Fy, gx, gy, t);
+			assert_memory_equal(gx, fx, sizeof fx);
+			hct_ibm_fluid_velocity_split(ib, lb, u, v, t);
+			hct_ibm_interpolate_split(ib, u, v, U2, V2, t);
+			assert_memory_equal(U2, U, sizeof U);
+			assert_memory_equal(V2, V, sizeof V);
+		}
+		double yb[NODES];
+		memcpy(yb, y, sizeof y);
+		yb[NODES - 3] = -0.5;
+		yb[NODES / 2 + 1] = NY + 1e-9;
+		for (int t = 1; t <= 3; t++) {
+			assert_int_equal(hct_ibm_weights_threads(ib, NODES, x, yb, t), HCT_EDOMAIN);
+			char want[32];
+			snprintf(want, sizeof want, "node %d ", NODES / 2 + 1);
+			assert_non_null(strstr(hct_errmsg(), want));
+		}
+		hct_ibm_free(ib);
+	}
+	hct_lbm_free(lb);
+	gsl_rng_free(rng);
+}
+
 static void test_refused(void **state)
 {
 	(void)state;
@@ -290,6 +363,7 @@ int main(void)
 		cmocka_unit_test(test_weights_are_kernel),
 		cmocka_unit_test(test_interpolate),
 		cmocka_unit_test(test_fluid_velocity),
+		cmocka_unit_test(test_threads),
 		cmocka_unit_test(test_refused),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
