@@ -26,6 +26,14 @@
  * the wall.  Pairs are found with a cell list of bins of side >= d0,
  * visited in a fixed order: the forces do not depend on thread count.
  *
+ * Threads.  The cells' part of the step runs on the lattice's threads
+ * (its threads parameter; 0: one thread below 2^14 nodes, all above, as
+ * the fluid step): membrane forces cell by cell, the repulsion pairs
+ * searched in bands of nodes and then added in node order, weights and
+ * interpolation node by node, spreading in bands of rows with every
+ * thread taking the nodes in order.  Each sum is formed in the order of
+ * one thread, so the results are the same bits on any thread count.
+ *
  * Capillary number Ca = eta gammadot R^3 / kappa, with the shear rate
  * gammadot = 2 U_max / W of the channel (or the wall shear rate of simple
  * shear).
@@ -170,7 +178,8 @@ int hct_cells_place_random(struct hct_cells *c, unsigned long seed);
 int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n);
 
 /* Node forces of the current positions into the internal arrays (step 1
- * alone), and the arrays: cell k's nodes start at k * M. */
+ * alone, on the threads of the last step: one before the first), and the
+ * arrays: cell k's nodes start at k * M. */
 void hct_cells_forces(struct hct_cells *c);
 const double *hct_cells_x(const struct hct_cells *c);
 const double *hct_cells_y(const struct hct_cells *c);

@@ -5,8 +5,8 @@
  * placement up to H_t = 0.6 without overlap, reproducible from the seed;
  * the cell list finds the same repulsion as all pairs and the wall pushes
  * back; the same bits on one, two and three threads (with repulsion
- * pairs too); the capillary number both
- * ways, the stability limits and every refusal.
+ * pairs too); the capillary number both ways, the stability limits and
+ * every refusal.
  */
 #include <setjmp.h>
 #include <stdarg.h>
