@@ -1,7 +1,8 @@
 /* test_membrane.c — the membrane's forces against central finite
  * differences of its energies, their invariance (zero net force and
  * torque), the rest shape (area pi R^2, the asked reduced area, equal
- * edges), closed-form energies of a circle, and the refused parameters.
+ * edges), closed-form energies of a circle, the forces alone the bits of
+ * the forces with the energies, and the refused parameters.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -174,6 +175,36 @@ static void test_circle_energy(void **state)
 			    fabs(fx[i] * y[i] - fy[i] * x[i]) < 1e-10 * hypot(fx[i], fy[i]) * 4.7);
 }
 
+/* The forces alone (the array passes, for contours up to 256 nodes) are
+ * the bits of the forces computed with the energies (the one-pass loop),
+ * for contours of 8 to 300 nodes, with and without stretching. */
+static void test_forces_alone(void **state)
+{
+	(void)state;
+	gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+	static const long Ms[] = {8, 37, 101, 256, 300};
+	enum { MB = 300 };
+	static double x[MB], y[MB], f1x[MB], f1y[MB], f2x[MB], f2y[MB];
+	for (size_t m = 0; m < sizeof Ms / sizeof Ms[0]; m++)
+		for (int k = 0; k < 2; k++) {
+			const long M = Ms[m];
+			struct hct_membrane_rest rest;
+			struct hct_membrane_params p = {.kappa = 0.0137, .ks = k ? 0.29 : 0.0,
+							.ka = 0.041};
+			struct hct_membrane_energy e;
+			perturbed(M, 0.21 * (double)M, 0.73, rng, &rest, x, y);
+			for (long i = 0; i < M; i++) {
+				f1x[i] = f2x[i] = 0.25 * (double)i;
+				f1y[i] = f2y[i] = -0.5;
+			}
+			hct_membrane_forces(&p, &rest, x, y, f1x, f1y, NULL);
+			hct_membrane_forces(&p, &rest, x, y, f2x, f2y, &e);
+			assert_memory_equal(f1x, f2x, (size_t)M * sizeof(double));
+			assert_memory_equal(f1y, f2y, (size_t)M * sizeof(double));
+		}
+	gsl_rng_free(rng);
+}
+
 static void test_refused(void **state)
 {
 	(void)state;
@@ -210,6 +241,7 @@ int main(void)
 		cmocka_unit_test(test_invariance),
 		cmocka_unit_test(test_shape),
 		cmocka_unit_test(test_circle_energy),
+		cmocka_unit_test(test_forces_alone),
 		cmocka_unit_test(test_refused),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
