@@ -29,6 +29,7 @@
 #include "core/status.h"
 
 #include <math.h>
+#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -45,6 +46,12 @@
  * 3-point kernels leave gaps between nodes through which fluid leaks. */
 #define DS_MAX 2.0
 
+/* A repulsion pair: nodes i < j and their separation x_i - x_j. */
+struct pair {
+	long i, j;
+	double dx, dy;
+};
+
 struct hct_cells {
 	struct hct_cells_params p;    /* moduli resolved */
 	long N, M, nx, ny;
@@ -60,7 +67,11 @@ struct hct_cells {
 	double *uv;                   /* fluid velocity, nx * ny (u_x, u_y) pairs */
 	long nbx, nby;                /* cell list */
 	double bx, by;
-	long *head, *next, *bin;
+	long *head, *next, *bin, *binx, *biny;
+	struct pair *pairs;           /* repulsion pairs found on several threads */
+	long pcap;
+	unsigned char *bad;           /* N flags of the guards */
+	int nt;                       /* threads of the last step (1 before) */
 	long step;
 };
 
@@ -338,7 +349,16 @@ int hct_cells_alloc(struct hct_cells **out, const struct hct_cells_params *p, lo
 	c->head = malloc((size_t)(c->nbx * c->nby) * sizeof(long));
 	c->next = malloc(nn * sizeof(long));
 	c->bin = malloc(nn * sizeof(long));
-	if (!c->tx || !c->ty || !c->sx || !c->sy || !c->x || !c->y || !c->fx || !c->fy || !c->ux ||
+	c->binx = malloc(nn * sizeof(long));
+	c->biny = malloc(nn * sizeof(long));
+	c->bad = calloc((size_t)count + 1, 1);
+	c->pcap = 4 * (long)nn + 64;
+	c->pairs = malloc((size_t)c->pcap * sizeof *c->pairs);
+	c->nt = 1;
+	if (c->head)
+		for (long b = 0; b < c->nbx * c->nby; b++)
+			c->head[b] = -1;
+	if (!c->binx || !c->biny || !c->bad || !c->pairs || !c->tx || !c->ty || !c->sx || !c->sy || !c->x || !c->y || !c->fx || !c->fy || !c->ux ||
 	    !c->uy || !c->placed || !c->ccx || !c->ccy || !c->uv || !c->head || !c->next || !c->bin) {
 		hct_cells_free(c);
 		return hct_error(HCT_ENOMEM, "no memory for %ld cells of %ld nodes", count, c->M);
@@ -376,6 +396,10 @@ void hct_cells_free(struct hct_cells *c)
 	free(c->head);
 	free(c->next);
 	free(c->bin);
+	free(c->binx);
+	free(c->biny);
+	free(c->bad);
+	free(c->pairs);
 	hct_ibm_free(c->ib);
 	free(c);
 }
@@ -723,48 +747,68 @@ static inline void repel(double *fx, double *fy, long i, long j, double dx, doub
 	fy[j] -= f * dy;
 }
 
-void hct_cells_forces(struct hct_cells *c)
+/* Membrane and wall forces of cells [k0, k1) into fx, fy (zeroed first),
+ * and the bins of their nodes. */
+static void cell_forces(struct hct_cells *c, long k0, long k1)
 {
-	const long N = c->N, M = c->M, n = N * M;
+	const long M = c->M;
 	const double L = (double)c->nx, W = (double)c->ny, d0 = c->p.range, eps = c->p.strength;
-	memset(c->fx, 0, (size_t)n * sizeof(double));
-	memset(c->fy, 0, (size_t)n * sizeof(double));
-	for (long k = 0; k < N; k++)
-		hct_membrane_forces(&c->p.membrane, &c->rest, c->x + k * M, c->y + k * M, c->fx + k * M,
-				    c->fy + k * M, NULL);
-	/* Walls. */
-	for (long i = 0; i < n; i++) {
-		double y = c->y[i];
-		if (y < d0) {
-			double s = 1.0 - y / d0;
-			c->fy[i] += eps * s * s;
-		} else if (W - y < d0) {
-			double s = 1.0 - (W - y) / d0;
-			c->fy[i] -= eps * s * s;
+	for (long k = k0; k < k1; k++) {
+		double *fx = c->fx + k * M, *fy = c->fy + k * M;
+		const double *y = c->y + k * M;
+		for (long i = 0; i < M; i++)
+			fx[i] = fy[i] = 0.0;
+		hct_membrane_forces(&c->p.membrane, &c->rest, c->x + k * M, y, fx, fy, NULL);
+		for (long i = 0; i < M; i++) {
+			if (y[i] < d0) {
+				double s = 1.0 - y[i] / d0;
+				fy[i] += eps * s * s;
+			} else if (W - y[i] < d0) {
+				double s = 1.0 - (W - y[i]) / d0;
+				fy[i] -= eps * s * s;
+			}
 		}
 	}
-	/* Cell list: nodes pushed on the head of their bin in reverse order,
-	 * so each bin lists its nodes in increasing order. */
-	const long nb = c->nbx * c->nby;
-	for (long b = 0; b < nb; b++)
-		c->head[b] = -1;
-	for (long i = n - 1; i >= 0; i--) {
-		double xr = c->x[i] - L * floor(c->x[i] / L);
+	for (long i = k0 * M; i < k1 * M; i++) {
+		const double x = c->x[i];
+		double xr = x >= 0.0 && x < L ? x : x - L * floor(x / L);
 		long bx = (long)(xr / c->bx), by = (long)(c->y[i] / c->by);
 		bx = bx < 0 ? 0 : bx >= c->nbx ? c->nbx - 1 : bx;
 		by = by < 0 ? 0 : by >= c->nby ? c->nby - 1 : by;
+		c->binx[i] = bx;
+		c->biny[i] = by;
 		c->bin[i] = by * c->nbx + bx;
+	}
+}
+
+/* Cell list: nodes pushed on the head of their bin in reverse order, so
+ * each bin lists its nodes in increasing order.  The heads are -1
+ * between calls: only the bins used are reset after. */
+static void link_bins(struct hct_cells *c)
+{
+	for (long i = c->N * c->M - 1; i >= 0; i--) {
 		c->next[i] = c->head[c->bin[i]];
 		c->head[c->bin[i]] = i;
 	}
-	/* Each node against the nodes of higher index in its bin and the
-	 * neighbouring bins (each pair of bins once: distinct bins only, so
-	 * narrow lattices with fewer than 3 bins across are right too).  No
-	 * division in the loop: the cell and the contour index of a node come
-	 * from the running counters. */
-	const long nbx = c->nbx;
-	for (long i = 0, ki = 0, ii = 0; i < n; i++) {
-		const long bx = c->bin[i] % nbx, by = c->bin[i] / nbx;
+}
+
+/* The repulsion of nodes [i0, i1) against the nodes of higher index in
+ * their bin and the neighbouring bins (each pair of bins once: distinct
+ * bins only, so narrow lattices with fewer than 3 bins across are right
+ * too), in a fixed order: nodes in turn, bin columns outer, rows inner,
+ * each bin's list in order.  With buf NULL the forces are added at once;
+ * otherwise the pairs go to buf (at most cap: the count, or -1 when they
+ * do not fit), to be applied in the same order.  No division in the loop:
+ * the cell and the contour index of a node come from running counters. */
+static long repulsion(struct hct_cells *c, long i0, long i1, struct pair *buf, long cap)
+{
+	const long M = c->M, nbx = c->nbx, nby = c->nby;
+	const double L = (double)c->nx, d0 = c->p.range, eps = c->p.strength;
+	const long *head = c->head, *next = c->next;
+	const double *X = c->x, *Y = c->y;
+	long np = 0;
+	for (long i = i0, ki = i0 / M, ii = i0 % M; i < i1; i++) {
+		const long bx = c->binx[i], by = c->biny[i];
 		long qxs[3] = {bx == 0 ? nbx - 1 : bx - 1, bx, bx == nbx - 1 ? 0 : bx + 1};
 		int nq = 3;
 		if (nbx == 1)
@@ -772,36 +816,160 @@ void hct_cells_forces(struct hct_cells *c)
 		else if (nbx == 2)
 			nq = 2, qxs[0] = 0, qxs[1] = 1;
 		const long cstart = ki * M, cend = cstart + M;
-		for (int a = 0; a < nq; a++) {
-			const long qx = qxs[a];
-			for (long qy = by > 0 ? by - 1 : 0; qy <= by + 1 && qy < c->nby; qy++) {
-				for (long j = c->head[qy * nbx + qx]; j >= 0; j = c->next[j]) {
-					if (j <= i)
-						continue;
-					if (j < cend) {
-						/* Same cell: skip the two contour neighbours
-						 * on either side. */
-						long sep = j - cstart - ii;
-						if (sep > M / 2)
-							sep = M - sep;
-						if (sep <= 2)
-							continue;
-					}
-					double dy = c->y[i] - c->y[j];
-					if (fabs(dy) >= d0)
-						continue;
-					double dx = min_image(c->x[i] - c->x[j], L);
-					if (fabs(dx) >= d0)
-						continue;
-					repel(c->fx, c->fy, i, j, dx, dy, d0, eps);
-				}
+		const long qy0 = by > 0 ? by - 1 : 0, qy1 = by + 1 < nby ? by + 1 : nby - 1;
+		const double xi = X[i], yi = Y[i];
+		/* Node i against the list starting at j. */
+#define HCT_CELLS_BIN(J0)                                                           \
+	for (long j = (J0); j >= 0; j = next[j]) {                                  \
+		if (j <= i)                                                         \
+			continue;                                                   \
+		if (j < cend) {                                                     \
+			/* Same cell: skip the two contour neighbours on either     \
+			 * side. */                                                 \
+			long sep = j - cstart - ii;                                 \
+			if (sep > M / 2)                                            \
+				sep = M - sep;                                      \
+			if (sep <= 2)                                               \
+				continue;                                           \
+		}                                                                   \
+		double dy = yi - Y[j];                                              \
+		if (fabs(dy) >= d0)                                                 \
+			continue;                                                   \
+		double dx = min_image(xi - X[j], L);                                \
+		if (fabs(dx) >= d0)                                                 \
+			continue;                                                   \
+		if (!buf) {                                                         \
+			repel(c->fx, c->fy, i, j, dx, dy, d0, eps);                 \
+		} else {                                                            \
+			if (np == cap)                                              \
+				return -1;                                          \
+			buf[np++] = (struct pair){i, j, dx, dy};                    \
+		}                                                                   \
+	}
+		if (nq == 3 && by > 0 && by + 1 < nby) {
+			/* The usual case, unrolled in the same order. */
+			const long *h = head + (by - 1) * nbx;
+			for (int a = 0; a < 3; a++) {
+				const long *hq = h + qxs[a];
+				HCT_CELLS_BIN(hq[0])
+				HCT_CELLS_BIN(hq[nbx])
+				HCT_CELLS_BIN(hq[2 * nbx])
 			}
+		} else {
+			for (int a = 0; a < nq; a++)
+				for (long qy = qy0; qy <= qy1; qy++)
+					HCT_CELLS_BIN(head[qy * nbx + qxs[a]])
 		}
+#undef HCT_CELLS_BIN
 		if (++ii == M) {
 			ii = 0;
 			ki++;
 		}
 	}
+	return np;
+}
+
+void hct_cells_forces(struct hct_cells *c)
+{
+	const long N = c->N, n = N * c->M;
+	const double d0 = c->p.range, eps = c->p.strength;
+	if (c->nt <= 1) {
+		cell_forces(c, 0, N);
+		link_bins(c);
+		repulsion(c, 0, n, NULL, 0);
+	} else {
+		/* Each cell's own forces touch only its nodes; the pairs are
+		 * searched in bands of nodes, each thread into its slice of
+		 * the buffer, and added here in node order: the serial order,
+		 * whatever the number of threads. */
+		enum { TMAX = 64 };
+		const int want = c->nt < TMAX ? c->nt : TMAX;
+		long cnt[TMAX];
+		int nth = 1;
+#pragma omp parallel num_threads(want)
+		{
+			const long t = omp_get_thread_num(), nt = omp_get_num_threads();
+			if (t == 0)
+				nth = (int)nt;
+			cell_forces(c, N * t / nt, N * (t + 1) / nt);
+#pragma omp barrier
+#pragma omp single
+			link_bins(c);
+			const long p0 = c->pcap * t / nt, p1 = c->pcap * (t + 1) / nt;
+			cnt[t] = repulsion(c, n * t / nt, n * (t + 1) / nt, c->pairs + p0, p1 - p0);
+		}
+		bool full = false;
+		for (int t = 0; t < nth; t++)
+			full = full || cnt[t] < 0;
+		if (full) {
+			repulsion(c, 0, n, NULL, 0);
+		} else {
+			for (int t = 0; t < nth; t++) {
+				const struct pair *q = c->pairs + c->pcap * t / nth;
+				for (long m = 0; m < cnt[t]; m++)
+					repel(c->fx, c->fy, q[m].i, q[m].j, q[m].dx, q[m].dy, d0, eps);
+			}
+		}
+	}
+	for (long i = 0; i < n; i++)
+		c->head[c->bin[i]] = -1;
+}
+
+/* X += U for cells [k0, k1), each shifted by L as a whole when its node 0
+ * leaves [0, L). */
+static void advect(struct hct_cells *c, long k0, long k1, double L)
+{
+	const long M = c->M;
+	for (long k = k0; k < k1; k++) {
+		double *x = c->x + k * M, *y = c->y + k * M;
+		const double *u = c->ux + k * M, *v = c->uy + k * M;
+		for (long i = 0; i < M; i++) {
+			x[i] += u[i];
+			y[i] += v[i];
+		}
+		double sh = x[0] >= L ? -L : x[0] < 0.0 ? L : 0.0;
+		if (sh != 0.0)
+			for (long i = 0; i < M; i++)
+				x[i] += sh;
+	}
+}
+
+/* The guards of cells [k0, k1) into c->bad: the strain and area change of
+ * hct_membrane_geometry (the same area sum, and the largest |l - l0| over
+ * l0, which is the largest quotient: division is monotonic). */
+static void guards(struct hct_cells *c, long k0, long k1)
+{
+	const long M = c->M;
+	const double l0 = c->rest.l0, A0 = c->rest.A0;
+	for (long k = k0; k < k1; k++) {
+		const double *x = c->x + k * M, *y = c->y + k * M;
+		const double x0 = x[0], y0 = y[0];
+		double a = 0.0, dmax = 0.0;
+		for (long i = 0; i < M; i++) {
+			const long m = i + 1 == M ? 0 : i + 1;
+			const double xi = x[i] - x0, yi = y[i] - y0, xk = x[m] - x0, yk = y[m] - y0;
+			const double l = sqrt((xk - xi) * (xk - xi) + (yk - yi) * (yk - yi));
+			a += xi * yk - xk * yi;
+			const double d = fabs(l - l0);
+			/* A non-finite length is the worst. */
+			if (!(d <= dmax))
+				dmax = d;
+		}
+		const double strain = l0 > 0.0 ? dmax / l0 : 0.0;
+		const double da = fabs(0.5 * a - A0) / A0;
+		c->bad[k] = !(strain <= c->p.strain_max) || !(da <= c->p.area_max);
+	}
+}
+
+/* The threads of the cells' part of the step: the lattice's (its rule for
+ * the default 0: one below 2^14 nodes, where a barrier costs more than
+ * the work it shares). */
+static int threads(const struct hct_lbm *lb)
+{
+	const struct hct_lbm_params *p = hct_lbm_get_params(lb);
+	if (p->threads > 0)
+		return p->threads;
+	return p->nx * p->ny < 16384 ? 1 : omp_get_max_threads();
 }
 
 /* Contract: see cells.h. */
@@ -816,6 +984,8 @@ int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 	for (long k = 0; k < N; k++)
 		if (!c->placed[k])
 			return hct_error(HCT_EINVAL, "cell %ld has not been placed", k);
+	const int nt = c->nt = threads(lb);
+	double *u = c->uv, *v = c->uv + c->nx * c->ny;
 	for (long s = 0; s < n; s++) {
 		const long t = hct_lbm_time(lb);
 		for (long i = 0; i < nn; i++)
@@ -826,34 +996,35 @@ int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 						 "channel 0 <= y <= %g",
 						 t, i / M, i % M, c->x[i], c->y[i], W);
 		hct_cells_forces(c);
-		if ((st = hct_ibm_weights(c->ib, (size_t)nn, c->x, c->y)))
+		if ((st = hct_ibm_weights_threads(c->ib, (size_t)nn, c->x, c->y, nt)))
 			return st;
-		memset(Fx, 0, (size_t)(c->nx * c->ny) * sizeof(double));
-		memset(Fy, 0, (size_t)(c->nx * c->ny) * sizeof(double));
-		hct_ibm_spread(c->ib, c->fx, c->fy, Fx, Fy);
-		hct_ibm_fluid_velocity(c->ib, lb, c->uv);
-		hct_ibm_interpolate(c->ib, c->uv, c->ux, c->uy);
-		for (long i = 0; i < nn; i++) {
-			c->x[i] += c->ux[i];
-			c->y[i] += c->uy[i];
-		}
-		for (long k = 0; k < N; k++) {
-			double *x = c->x + k * M;
-			double sh = x[0] >= L ? -L : x[0] < 0.0 ? L : 0.0;
-			if (sh != 0.0)
-				for (long i = 0; i < M; i++)
-					x[i] += sh;
+		hct_ibm_spread_set(c->ib, c->fx, c->fy, Fx, Fy, nt);
+		hct_ibm_fluid_velocity_split(c->ib, lb, u, v, nt);
+		hct_ibm_interpolate_split(c->ib, u, v, c->ux, c->uy, nt);
+		/* The guards need the new positions only: computed with the
+		 * advection, reported after the lattice step as before. */
+		if (nt > 1) {
+#pragma omp parallel num_threads(nt)
+			{
+				const long th = omp_get_thread_num(), m = omp_get_num_threads();
+				advect(c, N * th / m, N * (th + 1) / m, L);
+				guards(c, N * th / m, N * (th + 1) / m);
+			}
+		} else {
+			advect(c, 0, N, L);
+			guards(c, 0, N);
 		}
 		hct_lbm_step(lb, 1);
 		for (long k = 0; k < N; k++) {
+			if (!c->bad[k])
+				continue;
 			struct hct_membrane_geom g;
 			hct_cells_geometry(c, k, &g);
 			double da = fabs(g.area - c->rest.A0) / c->rest.A0;
-			if (!(g.strain_max <= c->p.strain_max) || !(da <= c->p.area_max))
-				return hct_error(HCT_EUNSTABLE,
-						 "step %ld: cell %ld diverged (edge strain %.3g, guard %g; "
-						 "area change %.3g, guard %g)",
-						 t + 1, k, g.strain_max, c->p.strain_max, da, c->p.area_max);
+			return hct_error(HCT_EUNSTABLE,
+					 "step %ld: cell %ld diverged (edge strain %.3g, guard %g; "
+					 "area change %.3g, guard %g)",
+					 t + 1, k, g.strain_max, c->p.strain_max, da, c->p.area_max);
 		}
 	}
 	return HCT_OK;
