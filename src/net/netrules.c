@@ -10,11 +10,14 @@
  * solvers assemble from them.  The rules take a workspace (struct
  * rule_ws), one per thread of the fixed point's sweep.
  */
-#include "net/netsolver_impl.h"
+#include "net/netrules.h"
 #include "core/status.h"
 
 #include <math.h>
+#include <omp.h>
 #include <stdbool.h>
+#include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* ---- forward-mode arithmetic over K local variables ------------------- */
@@ -68,7 +71,7 @@ static void d_div(struct dual *out, const struct dual *a, const struct dual *c, 
  * H >= 0), the law is continued linearly from H = 0: plasma-skimmed
  * segments sit at H = 0 exactly, and a clamp there would put a kink in
  * the residual at every one of them. */
-int hct_netsolver_seg_law(const struct hct_netsolver *s, size_t k, double h, double *qt,
+int hct_netrules_seg_law(const struct hct_netsolver *s, size_t k, double h, double *qt,
 			  double *dqt, double *ht)
 {
 	const struct hct_law *law = &s->o.law;
@@ -101,11 +104,11 @@ int hct_netsolver_seg_law(const struct hct_netsolver *s, size_t k, double h, dou
 }
 
 /* G, dG, Q and H_t of segment k at (p, H). */
-int hct_netsolver_eval_flow(struct hct_netsolver *s, size_t k, const double *p, const double *H)
+int hct_netrules_eval_flow(struct hct_netsolver *s, size_t k, const double *p, const double *H)
 {
 	const struct hct_net_segment *sg = &s->net->seg[k];
 	double qt, dqt;
-	int st = hct_netsolver_seg_law(s, k, H[k], &qt, &dqt, &s->Ht[k]);
+	int st = hct_netrules_seg_law(s, k, H[k], &qt, &dqt, &s->Ht[k]);
 	if (st)
 		return st;
 	s->G[k] = s->c[k] * qt;
@@ -114,11 +117,11 @@ int hct_netsolver_eval_flow(struct hct_netsolver *s, size_t k, const double *p, 
 	return HCT_OK;
 }
 
-int hct_netsolver_eval_flows(struct hct_netsolver *s, const double *p, const double *H)
+int hct_netrules_eval_flows(struct hct_netsolver *s, const double *p, const double *H)
 {
 	int st = HCT_OK;
 	for (size_t k = 0; k < s->S && !st; k++)
-		st = hct_netsolver_eval_flow(s, k, p, H);
+		st = hct_netrules_eval_flow(s, k, p, H);
 	return st;
 }
 
@@ -129,7 +132,7 @@ int hct_netsolver_eval_flows(struct hct_netsolver *s, const double *p, const dou
  * (|Q| of segment k at 2k, its H at 2k+1, the boundary hematocrit at
  * 2 deg) when grad.  Flows (s->Q) must be current.  The count of
  * outflows goes to *nout, the boundary inflow to *bin. */
-int hct_netsolver_node_rule(const struct hct_netsolver *s, struct rule_ws *w, size_t i,
+int hct_netrules_node_rule(const struct hct_netsolver *s, struct rule_ws *w, size_t i,
 			    const double *H, bool grad, size_t *nout, double *bin)
 {
 	const struct hct_network *net = s->net;
@@ -271,7 +274,7 @@ int hct_netsolver_node_rule(const struct hct_netsolver *s, struct rule_ws *w, si
 /* ---- residual and Jacobian ---------------------------------------------- */
 
 /* The residual row of node i (flows current). */
-double hct_netsolver_res_node(const struct hct_netsolver *s, size_t i, const double *p)
+double hct_netrules_res_node(const struct hct_netsolver *s, size_t i, const double *p)
 {
 	const struct hct_network *net = s->net;
 	const struct hct_net_node *nd = &net->node[i];
@@ -286,13 +289,13 @@ double hct_netsolver_res_node(const struct hct_netsolver *s, size_t i, const dou
 }
 
 /* The rows of the outflows of node i: H_t - rule_i(t) (flows current). */
-int hct_netsolver_res_rules(struct hct_netsolver *s, int wt, size_t i, const double *H, double *F)
+int hct_netrules_res_rules(struct hct_netsolver *s, int wt, size_t i, const double *H, double *F)
 {
 	const struct hct_network *net = s->net;
 	struct rule_ws *w = &s->ws[wt];
 	size_t m;
 	double bin;
-	int st = hct_netsolver_node_rule(s, w, i, H, false, &m, &bin);
+	int st = hct_netrules_node_rule(s, w, i, H, false, &m, &bin);
 	if (st)
 		return st;
 	for (size_t j = 0; j < m; j++) {
@@ -302,7 +305,7 @@ int hct_netsolver_res_rules(struct hct_netsolver *s, int wt, size_t i, const dou
 	return HCT_OK;
 }
 
-double *hct_netsolver_jpos(struct hct_netsolver *s, double *val, size_t row, size_t col)
+double *hct_netrules_jpos(struct hct_netsolver *s, double *val, size_t row, size_t col)
 {
 	sunindextype lo = s->rowptr[row], hi = s->rowptr[row + 1];
 	while (lo < hi) {
@@ -321,53 +324,53 @@ static void add_absq(struct hct_netsolver *s, double *val, size_t row, size_t t,
 {
 	const struct hct_net_segment *sg = &s->net->seg[t];
 	double sigma = s->Q[t] < 0 ? -1 : 1, w = g * sigma;
-	*hct_netsolver_jpos(s, val, row, sg->from) += w * s->G[t];
-	*hct_netsolver_jpos(s, val, row, sg->to) -= w * s->G[t];
-	*hct_netsolver_jpos(s, val, row, s->N + t) += w * s->dG[t] * (p[sg->from] - p[sg->to]);
+	*hct_netrules_jpos(s, val, row, sg->from) += w * s->G[t];
+	*hct_netrules_jpos(s, val, row, sg->to) -= w * s->G[t];
+	*hct_netrules_jpos(s, val, row, s->N + t) += w * s->dG[t] * (p[sg->from] - p[sg->to]);
 }
 
 /* The Jacobian at u into val (CSR values of the fixed pattern); flows
  * are re-evaluated at u.  dhr (may be NULL) gets dF/dhr. */
 /* Row i of the Jacobian, added into val (flows current). */
-void hct_netsolver_jac_node(struct hct_netsolver *s, size_t i, const double *p, double *val)
+void hct_netrules_jac_node(struct hct_netsolver *s, size_t i, const double *p, double *val)
 {
 	const struct hct_network *net = s->net;
 	if (net->node[i].bc == HCT_BC_PRESSURE) {
-		*hct_netsolver_jpos(s, val, i, i) = 1;
+		*hct_netrules_jpos(s, val, i, i) = 1;
 		return;
 	}
 	for (size_t k = net->adj_ptr[i]; k < net->adj_ptr[i + 1]; k++) {
 		size_t t = net->adj[k];
 		const struct hct_net_segment *sg = &net->seg[t];
 		double w = sg->to == i ? 1 : -1;
-		*hct_netsolver_jpos(s, val, i, sg->from) += w * s->G[t];
-		*hct_netsolver_jpos(s, val, i, sg->to) -= w * s->G[t];
-		*hct_netsolver_jpos(s, val, i, s->N + t) += w * s->dG[t] * (p[sg->from] - p[sg->to]);
+		*hct_netrules_jpos(s, val, i, sg->from) += w * s->G[t];
+		*hct_netrules_jpos(s, val, i, sg->to) -= w * s->G[t];
+		*hct_netrules_jpos(s, val, i, s->N + t) += w * s->dG[t] * (p[sg->from] - p[sg->to]);
 	}
 }
 
 /* The rows of the outflows of node i, added into val; their dF/dhr into
  * dhr (may be NULL). */
-int hct_netsolver_jac_rules(struct hct_netsolver *s, int wt, size_t i, const double *p,
+int hct_netrules_jac_rules(struct hct_netsolver *s, int wt, size_t i, const double *p,
 			    const double *H, double *val, double *dhr)
 {
 	const struct hct_network *net = s->net;
 	size_t m, b0 = net->adj_ptr[i], deg = net->adj_ptr[i + 1] - b0;
 	struct rule_ws *w = &s->ws[wt];
 	double bin;
-	int st = hct_netsolver_node_rule(s, w, i, H, true, &m, &bin);
+	int st = hct_netrules_node_rule(s, w, i, H, true, &m, &bin);
 	if (st)
 		return st;
 	for (size_t j = 0; j < m; j++) {
 		size_t k = w->olist[j], t = net->adj[b0 + k], row = s->N + t;
 		const double *d = w->out[k].d;
-		*hct_netsolver_jpos(s, val, row, row) += 1;
+		*hct_netrules_jpos(s, val, row, row) += 1;
 		for (size_t kk = 0; kk < deg; kk++) {
 			size_t tt = net->adj[b0 + kk];
 			if (d[2 * kk] != 0)
 				add_absq(s, val, row, tt, p, -d[2 * kk]);
 			if (d[2 * kk + 1] != 0)
-				*hct_netsolver_jpos(s, val, row, s->N + tt) -= d[2 * kk + 1];
+				*hct_netrules_jpos(s, val, row, s->N + tt) -= d[2 * kk + 1];
 		}
 		if (dhr && !isnan(s->hr))
 			dhr[row] = -d[2 * deg];
@@ -378,14 +381,14 @@ int hct_netsolver_jac_rules(struct hct_netsolver *s, int wt, size_t i, const dou
 /* The conductances of H and their derivatives into s->G, s->dG, on the
  * sweep's threads.  A law that fails reports its first segment, as one
  * thread would. */
-int hct_netsolver_eval_conductances(struct hct_netsolver *s, const double *H)
+int hct_netrules_eval_conductances(struct hct_netsolver *s, const double *H)
 {
 	struct hct_first_failure f;
 	hct_first_failure_init(&f);
 #pragma omp parallel for schedule(static) num_threads(s->nws) if (s->nws > 1)
 	for (size_t k = 0; k < s->S; k++) {
 		double qt, dqt;
-		int st = hct_netsolver_seg_law(s, k, H[k], &qt, &dqt, NULL);
+		int st = hct_netrules_seg_law(s, k, H[k], &qt, &dqt, NULL);
 		if (st) {
 			hct_first_failure_note(&f, k, st);
 			continue;
@@ -394,4 +397,243 @@ int hct_netsolver_eval_conductances(struct hct_netsolver *s, const double *H)
 		s->dG[k] = s->c[k] * dqt;  /* for the sweep's local split */
 	}
 	return hct_first_failure_status(&f);
+}
+
+/* Contract in netrules.h. */
+int hct_netrules_residual(struct hct_netsolver *s, const double *u, double *F)
+{
+	const double *p = u, *H = u + s->N;
+	int st;
+	if ((st = hct_netrules_eval_flows(s, p, H)))
+		return st;
+	for (size_t i = 0; i < s->N; i++)
+		F[i] = hct_netrules_res_node(s, i, p);
+	for (size_t i = 0; i < s->N; i++)
+		if ((st = hct_netrules_res_rules(s, 0, i, H, F)))
+			return st;
+	return HCT_OK;
+}
+
+
+/* Contract in netrules.h. */
+int hct_netrules_jacobian(struct hct_netsolver *s, const double *u, double *val, double *dhr)
+{
+	const double *p = u, *H = u + s->N;
+	int st;
+	if ((st = hct_netrules_eval_flows(s, p, H)))
+		return st;
+	memset(val, 0, s->nnz * sizeof *val);
+	if (dhr)
+		memset(dhr, 0, s->n * sizeof *dhr);
+	for (size_t i = 0; i < s->N; i++)
+		hct_netrules_jac_node(s, i, p, val);
+	for (size_t i = 0; i < s->N; i++)
+		if ((st = hct_netrules_jac_rules(s, 0, i, p, H, val, dhr)))
+			return st;
+	return HCT_OK;
+}
+
+/* ---- sparsity patterns ----------------------------------------------------- */
+
+struct colbuf {
+	sunindextype *v;
+	size_t n, cap;
+};
+
+static int cb_push(struct colbuf *b, sunindextype c)
+{
+	if (b->n == b->cap) {
+		size_t nc = b->cap ? 2 * b->cap : 1024;
+		sunindextype *q = realloc(b->v, nc * sizeof *q);
+		if (!q)
+			return hct_error(HCT_ENOMEM, "out of memory for the Jacobian pattern");
+		b->v = q;
+		b->cap = nc;
+	}
+	b->v[b->n++] = c;
+	return HCT_OK;
+}
+
+static int cmp_idx(const void *a, const void *b)
+{
+	sunindextype x = *(const sunindextype *)a, y = *(const sunindextype *)b;
+	return (x > y) - (x < y);
+}
+
+/* Add column c to the row under construction, once (mark holds the row
+ * stamp of each column). */
+static int add_col(struct colbuf *b, size_t *mark, size_t stamp, size_t c)
+{
+	if (mark[c] == stamp)
+		return HCT_OK;
+	mark[c] = stamp;
+	return cb_push(b, (sunindextype)c);
+}
+
+/* Contract in netrules.h.  The pattern is fixed for the whole solve, so
+ * that KLU's symbolic analysis is done once and flow reversal never
+ * changes it. */
+int hct_netrules_pattern(struct hct_netsolver *s)
+{
+	const struct hct_network *net = s->net;
+	struct colbuf b = {0};
+	size_t *mark = malloc(s->n * sizeof *mark);
+	int st = HCT_OK;
+	s->rowptr = malloc((s->n + 1) * sizeof *s->rowptr);
+	if (!mark || !s->rowptr) {
+		free(mark);
+		return hct_error(HCT_ENOMEM, "out of memory for the Jacobian pattern");
+	}
+	for (size_t i = 0; i < s->n; i++)
+		mark[i] = SIZE_MAX;
+	for (size_t r = 0; r < s->n && !st; r++) {
+		size_t start = b.n;
+		s->rowptr[r] = (sunindextype)start;
+		if (r < s->N) {
+			st = add_col(&b, mark, r, r);
+			if (net->node[r].bc != HCT_BC_PRESSURE)
+				for (size_t k = net->adj_ptr[r]; k < net->adj_ptr[r + 1] && !st; k++) {
+					size_t t = net->adj[k];
+					if ((st = add_col(&b, mark, r, net->seg[t].from)) ||
+					    (st = add_col(&b, mark, r, net->seg[t].to)))
+						break;
+					st = add_col(&b, mark, r, s->N + t);
+				}
+		} else {
+			size_t t = r - s->N, ends[2] = {net->seg[t].from, net->seg[t].to};
+			st = add_col(&b, mark, r, r);
+			for (int e = 0; e < 2 && !st; e++)
+				for (size_t k = net->adj_ptr[ends[e]]; k < net->adj_ptr[ends[e] + 1];
+				     k++) {
+					size_t tt = net->adj[k];
+					if ((st = add_col(&b, mark, r, s->N + tt)) ||
+					    (st = add_col(&b, mark, r, net->seg[tt].from)) ||
+					    (st = add_col(&b, mark, r, net->seg[tt].to)))
+						break;
+				}
+		}
+		if (!st)
+			qsort(b.v + start, b.n - start, sizeof *b.v, cmp_idx);
+	}
+	free(mark);
+	if (st) {
+		free(b.v);
+		return st;
+	}
+	s->rowptr[s->n] = (sunindextype)b.n;
+	s->colidx = b.v;
+	s->nnz = b.n;
+	return HCT_OK;
+}
+
+/* ---- the linear flow problem ------------------------------------------- */
+
+/* The fixed point's pressure solves: conjugate gradients preconditioned
+ * with the last factorisation of the Laplacian, to this relative
+ * residual in at most this many iterations, else a factorisation (and
+ * the next solve factors at once).  Near convergence the conductances
+ * move on a few segments only, a perturbation of low rank that a few
+ * iterations resolve, so most factorisations are saved. */
+#define CG_RTOL 1e-13
+#define CG_MAXIT 6
+
+
+/* Contract in netrules.h: CHOLMOD on the pressure Laplacian, with lagged
+ * by conjugate gradients (hct_laplace_solve_cg). */
+int hct_netrules_solve_pressure(struct hct_netsolver *s, const double *H, double *p, bool lagged)
+{
+	const struct hct_network *net = s->net;
+	int st;
+	if ((st = hct_netrules_eval_conductances(s, H)))
+		return st;
+	for (size_t i = 0; i < s->N; i++) {
+		const struct hct_net_node *nd = &net->node[i];
+		s->nb[i] = nd->bc == HCT_BC_FLOW ? nd->value : 0;
+		s->npbc[i] = nd->value;
+	}
+	if (lagged && hct_laplace_factored(s->lap) && !s->cg_refactor) {
+		int it;
+		st = hct_laplace_solve_cg(s->lap, s->G, s->nb, s->npbc, p, CG_RTOL, CG_MAXIT, &it);
+		s->cg_iters += it;
+		if (st != HCT_ENOCONV && st != HCT_OK)
+			return hct_error_prefix(st, "the linear flow problem: ");
+		s->cg_refactor = st == HCT_ENOCONV;
+	} else {
+		s->cg_refactor = false;
+		st = HCT_ENOCONV;
+	}
+	if (st == HCT_ENOCONV) {
+		if ((st = hct_laplace_factor(s->lap, s->G)) ||
+		    (st = hct_laplace_solve(s->lap, s->nb, s->npbc, p)))
+			return hct_error_prefix(st, "the linear flow problem: ");
+		s->factorisations++;
+	}
+	for (size_t i = 0; i < s->N; i++)
+		if (!isfinite(p[i]))
+			return hct_error(HCT_EUNSTABLE, "the linear flow problem is singular: "
+					 "pressure at node %ld is not finite", net->node[i].id);
+	return HCT_OK;
+}
+
+/* ---- workspaces ----------------------------------------------------------- */
+
+/* The sweep runs on more threads (opts.threads) from this many nodes:
+ * below, a second thread gains nothing measurable. */
+#define SWEEP_PAR_NODES 4096
+/* Most threads opts.threads = 0 takes: each has a workspace of the
+ * relaxation of the size of the system (peak RSS at 1e5 segments, seed
+ * 2: 185 MB on one thread, 192 on two), and a level of 124 nodes keeps
+ * no more than a few busy. */
+#define SWEEP_AUTO_THREADS 8
+
+/* Contract in netrules.h. */
+int hct_netrules_threads(int threads, size_t N)
+{
+	int nt = threads > 0 ? threads : omp_get_max_threads();
+	if (threads == 0 && nt > SWEEP_AUTO_THREADS)
+		nt = SWEEP_AUTO_THREADS;
+	if (nt < 1 || N < SWEEP_PAR_NODES)
+		nt = 1;
+	return nt;
+}
+
+/* Contract in netrules.h. */
+int hct_netrules_ws_alloc(struct hct_netsolver *s, int threads)
+{
+	const struct hct_network *net = s->net;
+	const size_t ndual = 11 + net->maxdeg, m = net->maxdeg + 1;
+	const int nt = hct_netrules_threads(threads, s->N);
+	if (!(s->ws = calloc((size_t)nt, sizeof *s->ws)))
+		return HCT_ENOMEM;
+	s->nws = nt;
+	for (int t = 0; t < nt; t++) {
+		struct rule_ws *w = &s->ws[t];
+		w->tmp = malloc(ndual * sizeof *w->tmp);
+		w->pool = malloc(ndual * s->maxK * sizeof *w->pool);
+		w->isout = malloc(m);
+		w->olist = malloc(m * sizeof *w->olist);
+		w->mat = malloc(m * m * sizeof *w->mat);
+		w->rhs = malloc(m * sizeof *w->rhs);
+		if (!w->tmp || !w->pool || !w->isout || !w->olist || !w->mat || !w->rhs)
+			return HCT_ENOMEM;
+		for (size_t k = 0; k < ndual; k++)
+			w->tmp[k].d = w->pool + k * s->maxK;
+		w->out = w->tmp + 11;  /* one per incident segment */
+	}
+	return HCT_OK;
+}
+
+/* Contract in netrules.h. */
+void hct_netrules_ws_free(struct hct_netsolver *s)
+{
+	for (int t = 0; s->ws && t < s->nws; t++) {
+		free(s->ws[t].tmp);
+		free(s->ws[t].pool);
+		free(s->ws[t].isout);
+		free(s->ws[t].olist);
+		free(s->ws[t].mat);
+		free(s->ws[t].rhs);
+	}
+	free(s->ws);
+	s->ws = NULL;
 }

@@ -1,4 +1,4 @@
-/* netsweep.c — the fixed point's sweep of the node rules (network_solve.c).
+/* netsweep.c — the fixed point's sweep of the node rules (netsweep.h).
  *
  * G(H), after the pressures: the node rules applied at the current flows
  * in order of decreasing pressure, so that every inflow of a node is
@@ -9,7 +9,9 @@
  * the bit.  Also the node order and the small dense solves, which the
  * block preconditioner shares.
  */
-#include "net/netsolver_impl.h"
+#include "net/netsweep.h"
+#include "net/netlevels.h"
+#include "net/netrules.h"
 #include "core/status.h"
 
 #include <math.h>
@@ -20,7 +22,7 @@
 
 /* y = M^-1 y for a dense m x m M (row-major, overwritten): Gaussian
  * elimination with partial pivoting; nonzero when M is singular. */
-int hct_netsolver_dense_solve(double *M, double *y, size_t m)
+int hct_netsweep_dense_solve(double *M, double *y, size_t m)
 {
 	for (size_t c = 0; c < m; c++) {
 		size_t piv = c;
@@ -63,7 +65,7 @@ static int cmp_pkey(const void *a, const void *b)
 	return (x->i > y->i) - (x->i < y->i);
 }
 
-/* Moves an insertion sort may make, per node, before hct_netsolver_order
+/* Moves an insertion sort may make, per node, before hct_netsweep_order
  * hands over to qsort. */
 #define ORDER_MOVES 4
 
@@ -72,7 +74,7 @@ static int cmp_pkey(const void *a, const void *b)
  * move little from one evaluation to the next): an insertion sort
  * repairs it in linear time, and qsort takes over if it is far out.  The
  * order is total, so the result is the same either way. */
-void hct_netsolver_order(struct hct_netsolver *s, const double *p)
+void hct_netsweep_order(struct hct_netsolver *s, const double *p)
 {
 	struct pkey *a = s->order;
 	size_t budget = ORDER_MOVES * s->N;
@@ -124,7 +126,7 @@ static int local_split(struct hct_netsolver *s, struct rule_ws *w, size_t i, con
 	int st;
 	bool fresh = false;  /* w->out holds the rule at the current H */
 	for (int it = 0; it < LOCAL_MAXITER; it++) {
-		if ((st = hct_netsolver_node_rule(s, w, i, H, true, &m, &bin)))
+		if ((st = hct_netrules_node_rule(s, w, i, H, true, &m, &bin)))
 			return st;
 		fresh = true;
 		double rmax = 0;
@@ -146,14 +148,14 @@ static int local_split(struct hct_netsolver *s, struct rule_ws *w, size_t i, con
 					       w->out[kj].d[2 * kq + 1];
 			}
 		}
-		if (hct_netsolver_dense_solve(M, y, m))
+		if (hct_netsweep_dense_solve(M, y, m))
 			break;  /* singular: keep the plain assignment below */
 		fresh = false;
 		for (size_t j = 0; j < m; j++) {
 			size_t tj = net->adj[b0 + w->olist[j]];
 			double qt, dqt;
 			H[tj] += y[j];
-			if ((st = hct_netsolver_seg_law(s, tj, H[tj], &qt, &dqt, NULL)))
+			if ((st = hct_netrules_seg_law(s, tj, H[tj], &qt, &dqt, NULL)))
 				return st;
 			s->G[tj] = s->c[tj] * qt;
 			s->dG[tj] = s->c[tj] * dqt;
@@ -163,7 +165,7 @@ static int local_split(struct hct_netsolver *s, struct rule_ws *w, size_t i, con
 	/* The values of the rule with gradients are those without: evaluate
 	 * again only if H moved since (a third of the sweep's rule
 	 * evaluations at 1e5 segments). */
-	if (!fresh && (st = hct_netsolver_node_rule(s, w, i, H, false, &m, &bin)))
+	if (!fresh && (st = hct_netrules_node_rule(s, w, i, H, false, &m, &bin)))
 		return st;
 	for (size_t j = 0; j < m; j++)
 		H[net->adj[b0 + w->olist[j]]] = w->out[w->olist[j]].v;
@@ -192,7 +194,7 @@ static int sweep_node(struct hct_netsolver *s, struct rule_ws *w, size_t i, bool
 	int st;
 	if (split)
 		return local_split(s, w, i, p, H);
-	if ((st = hct_netsolver_node_rule(s, w, i, H, false, &m, &bin)))
+	if ((st = hct_netrules_node_rule(s, w, i, H, false, &m, &bin)))
 		return st;
 	for (size_t j = 0; j < m; j++) {
 		size_t k = w->olist[j], t = net->adj[net->adj_ptr[i] + k];
@@ -201,84 +203,10 @@ static int sweep_node(struct hct_netsolver *s, struct rule_ws *w, size_t i, bool
 	return HCT_OK;
 }
 
-/* The sweep runs on more threads (opts.threads) from this many nodes:
- * below, a second thread gains nothing measurable. */
-#define SWEEP_PAR_NODES 4096
-/* ... and with at least this many nodes a level on average: each level
- * ends at a barrier, 1.3 us on two threads here, and a node costs 0.3-1
- * us.  The 1e5-segment honeycombs have some 540 levels of 124 nodes. */
+/* The sweep runs level by level on several threads (netlevels.h) with at
+ * least this many nodes a level on average: each level ends at a
+ * barrier, 1.3 us on two threads here, and a node costs 0.3-1 us.  The 1e5-segment honeycombs have some 540 levels of 124 nodes. */
 #define SWEEP_PAR_WIDTH 32
-/* Most threads opts.threads = 0 takes: each has a workspace of the
- * relaxation of the size of the system (peak RSS at 1e5 segments, seed
- * 2: 185 MB on one thread, 192 on two), and a level of 124 nodes keeps
- * no more than a few busy. */
-#define SWEEP_AUTO_THREADS 8
-
-/* The levels of the flow graph, built along s->order: a node's level is
- * one more than the highest of the nodes its inflows come from, so that
- * the nodes of a level depend on none of each other (a rule reads the
- * hematocrits and flows of its node's inflows and writes those of its
- * outflows only).  Within a level the nodes keep their order.  False
- * when the order is not one of the flows (an outflow into a node placed
- * before: equal pressures at the two ends of a segment without flow);
- * the sweep then runs in order on one thread.  The levels depend on the
- * flow directions only, which are recorded in s->ldir. */
-static bool sweep_levels(struct hct_netsolver *s)
-{
-	const struct hct_network *net = s->net;
-	const size_t N = s->N;
-	size_t L = 0;
-	memset(s->lev, 0, N * sizeof *s->lev);
-	memset(s->lflag, 0, N);
-	for (size_t r = 0; r < N; r++) {
-		size_t i = s->order[r].i, m = 0;
-		s->lflag[i] |= 2;
-		for (size_t b = net->adj_ptr[i]; b < net->adj_ptr[i + 1]; b++) {
-			size_t t = net->adj[b];
-			if (!hct_netsolver_leaves(s, i, t))
-				continue;
-			size_t j = net->seg[t].from == i ? net->seg[t].to : net->seg[t].from;
-			if (s->lflag[j] & 2)
-				return false;
-			if (s->lev[j] < s->lev[i] + 1)
-				s->lev[j] = s->lev[i] + 1;
-			m++;
-		}
-		s->lflag[i] |= m > 1;
-		if (s->lev[i] + 1 > L)
-			L = s->lev[i] + 1;
-	}
-	/* Counting sort by level, stable. */
-	memset(s->lptr, 0, (L + 1) * sizeof *s->lptr);
-	for (size_t i = 0; i < N; i++)
-		s->lptr[s->lev[i] + 1]++;
-	for (size_t l = 0; l < L; l++)
-		s->lptr[l + 1] += s->lptr[l];
-	for (size_t r = 0; r < N; r++) {
-		size_t i = s->order[r].i;
-		s->lnode[s->lptr[s->lev[i]]++] = i;
-	}
-	for (size_t l = L; l > 0; l--)
-		s->lptr[l] = s->lptr[l - 1];
-	s->lptr[0] = 0;
-	s->nlev = L;
-	for (size_t t = 0; t < s->S; t++)
-		s->ldir[t] = hct_netsolver_leaves(s, net->seg[t].from, t);
-	return true;
-}
-
-/* The levels hold for the current flows: no segment has changed
- * direction since they were built (on the 1e5-segment honeycombs
- * building them took a tenth of a sweep). */
-static bool levels_hold(const struct hct_netsolver *s)
-{
-	if (!s->lvalid)
-		return false;
-	for (size_t t = 0; t < s->S; t++)
-		if (s->ldir[t] != hct_netsolver_leaves(s, s->net->seg[t].from, t))
-			return false;
-	return true;
-}
 
 /* The sweep level by level on s->nws threads.  The nodes of the lowest
  * level where a rule fails are all evaluated, and the failure reported
@@ -303,11 +231,11 @@ static int sweep_threads(struct hct_netsolver *s, size_t L, bool split, const do
 			 * of it (interleaved nodes, schedule(static, 1), share
 			 * cache lines of H, G and Q, which is slower) */
 #pragma omp for schedule(static)
-			for (size_t q = s->lptr[l]; q < s->lptr[l + 1]; q++) {
-				size_t i = s->lnode[q];
+			for (size_t q = s->lev->lptr[l]; q < s->lev->lptr[l + 1]; q++) {
+				size_t i = s->lev->lnode[q];
 				if (l > fl || failed)
 					continue;
-				int st = sweep_node(s, w, i, split && (s->lflag[i] & 1), p, H);
+				int st = sweep_node(s, w, i, split && (s->lev->lflag[i] & 1), p, H);
 				if (st) {
 					/* the thread's later nodes of the level
 					 * come after q; the later levels are
@@ -323,89 +251,29 @@ static int sweep_threads(struct hct_netsolver *s, size_t L, bool split, const do
 	return hct_first_failure_status(&f);
 }
 
-int hct_netsolver_sweep(struct hct_netsolver *s, const double *p, double *H)
+int hct_netsweep_sweep(struct hct_netsolver *s, const double *p, double *H)
 {
 	const bool split = s->o.phasesep != HCT_PHASESEP_NONE && !s->plain_split;
 	int st;
 	bool ordered = false;
 	s->sweeps++;
-	if (s->nws > 1) {
-		if (!levels_hold(s)) {
-			hct_netsolver_order(s, p);
+	if (s->lev) {
+		if (!hct_netlevels_hold(s->lev, s)) {
+			hct_netsweep_order(s, p);
 			ordered = true;
-			s->lvalid = sweep_levels(s);
+			hct_netlevels_build(s->lev, s);
 		}
-		if (s->lvalid && s->N >= SWEEP_PAR_WIDTH * s->nlev) {
+		if (s->lev->valid && s->N >= SWEEP_PAR_WIDTH * s->lev->nlev) {
 			s->par_sweeps++;
-			return sweep_threads(s, s->nlev, split, p, H);
+			return sweep_threads(s, s->lev->nlev, split, p, H);
 		}
 	}
 	if (!ordered)
-		hct_netsolver_order(s, p);
+		hct_netsweep_order(s, p);
 	for (size_t r = 0; r < s->N; r++) {
 		size_t i = s->order[r].i;
 		if ((st = sweep_node(s, s->ws, i, split && nout_of(s, i) > 1, p, H)))
 			return st;
 	}
 	return HCT_OK;
-}
-
-/* Contract in network_solve.h. */
-/* The node rules' workspaces: one, or one per thread of the sweep
- * (threads: opts.threads) with its levels on a network large enough. */
-int hct_netsolver_alloc_ws(struct hct_netsolver *s, int threads)
-{
-	const struct hct_network *net = s->net;
-	const size_t ndual = 11 + net->maxdeg, m = net->maxdeg + 1;
-	int nt = threads > 0 ? threads : omp_get_max_threads();
-	if (threads == 0 && nt > SWEEP_AUTO_THREADS)
-		nt = SWEEP_AUTO_THREADS;
-	if (nt < 1 || s->N < SWEEP_PAR_NODES)
-		nt = 1;
-	if (!(s->ws = calloc((size_t)nt, sizeof *s->ws)))
-		return HCT_ENOMEM;
-	s->nws = nt;
-	for (int t = 0; t < nt; t++) {
-		struct rule_ws *w = &s->ws[t];
-		w->tmp = malloc(ndual * sizeof *w->tmp);
-		w->pool = malloc(ndual * s->maxK * sizeof *w->pool);
-		w->isout = malloc(m);
-		w->olist = malloc(m * sizeof *w->olist);
-		w->mat = malloc(m * m * sizeof *w->mat);
-		w->rhs = malloc(m * sizeof *w->rhs);
-		if (!w->tmp || !w->pool || !w->isout || !w->olist || !w->mat || !w->rhs)
-			return HCT_ENOMEM;
-		for (size_t k = 0; k < ndual; k++)
-			w->tmp[k].d = w->pool + k * s->maxK;
-		w->out = w->tmp + 11;  /* one per incident segment */
-	}
-	if (nt > 1 && (!(s->lev = malloc(s->N * sizeof *s->lev)) ||
-		       !(s->lptr = malloc((s->N + 1) * sizeof *s->lptr)) ||
-		       !(s->lnode = malloc(s->N * sizeof *s->lnode)) || !(s->lflag = malloc(s->N)) ||
-		       !(s->ldir = malloc(s->S ? s->S : 1))))
-		return HCT_ENOMEM;
-	return HCT_OK;
-}
-
-/* Contract in netsolver_impl.h. */
-void hct_netsolver_free_ws(struct hct_netsolver *s)
-{
-	for (int t = 0; s->ws && t < s->nws; t++) {
-		free(s->ws[t].tmp);
-		free(s->ws[t].pool);
-		free(s->ws[t].isout);
-		free(s->ws[t].olist);
-		free(s->ws[t].mat);
-		free(s->ws[t].rhs);
-	}
-	free(s->ws);
-	free(s->lev);
-	free(s->lptr);
-	free(s->lnode);
-	free(s->lflag);
-	free(s->ldir);
-	s->ws = NULL;
-	s->lev = s->lptr = s->lnode = NULL;
-	s->lflag = s->ldir = NULL;
-	/* s->nws stays: the relaxation has as many workspaces (netrelax.c) */
 }

@@ -1,10 +1,9 @@
 /* network_solve.c — the network flow solver of network_solve.h: the
- * residuals and the exact Jacobian, KINSOL's Newton (KLU, or GMRES with
- * the block preconditioner), the fixed point's driver, the
- * pseudo-transient and phase-separation continuations, and the automatic
- * method that chains them (the method: hct-network(1), "Solver").  The
- * node rules are in netrules.c, the fixed point's sweep in netsweep.c,
- * its local relaxation in netrelax.c.
+ * core's alloc and free, the automatic method that chains the methods,
+ * the solution and its balances, the plasma reference, the delivery with
+ * its sensitivity, and the optimum (the method: hct-network(1),
+ * "Solver").  The parts it owns and the files they are in:
+ * netsolver_impl.h.
  *
  * Units inside: pressures and flows in the network's units, lengths in
  * µm, plasma viscosity in Pa s.  The plasma conductance of a segment,
@@ -14,32 +13,22 @@
  * Unknown vector u = (p_0 .. p_{N-1}, H_0 .. H_{S-1}).  Residuals:
  *     F_i   = sum_in Q - sum_out Q + q_i   (or p_i - P_i at pressure nodes)
  *     F_N+s = H_s - rule_u(s)
- * KINSOL sees them scaled (set_scales): node rows by 1/throughput of the
- * node in the initial guess, so that the tolerance is a relative
- * conservation error, pressures by 1/(pressure range).
- *
  * Jacobian: each node rule's gradient over its node's local variables
  * (netrules.c) chained to the global unknowns through
  *     d|Q_t| = sgn(Q_t) [G_t (dp_a - dp_b) + G_t'(H_t) (p_a - p_b) dH_t].
- * The sparsity pattern is the union over both flow directions of every
- * segment, fixed for the whole solve, so that KLU's symbolic analysis is
- * done once and flow reversal never changes the pattern.
  */
 #include "net/netsolver_impl.h"
+#include "net/netkin.h"
+#include "net/netlevels.h"
+#include "net/netprec.h"
+#include "net/netrelax.h"
+#include "net/netrules.h"
+#include "net/netsweep.h"
 #include "core/solve.h"
 #include "core/status.h"
 
 #include <kinsol/kinsol.h>
-#include <kinsol/kinsol_ls.h>
 #include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
-#include <sunmatrix/sunmatrix_sparse.h>
-/* sunlinsol_klu.h includes <klu.h>, which Debian keeps in suitesparse/. */
-#include <suitesparse/klu.h>
-#include <suitesparse/amd.h>
-#include <suitesparse/cholmod.h>
-#include <sunlinsol/sunlinsol_klu.h>
-#include <sunlinsol/sunlinsol_spgmr.h>
 
 #include <float.h>
 #include <math.h>
@@ -49,10 +38,6 @@
 #include <string.h>
 
 #define PI 3.14159265358979323846
-
-/* Above this many unknowns the automatic method starts with the fixed
- * point, with Anderson depth 2 instead of 5. */
-#define FP_FIRST_UNKNOWNS 100000
 
 /* The fixed point hands over to a Newton of at most FP_NEWTON_MAXITER
  * iterations when no hematocrit changes by more than FP_HANDOVER in a
@@ -69,17 +54,16 @@
  * tighter tolerances save no steps and cost more GMRES iterations. */
 #define FP_NEWTON_ETA 1e-2
 
-/* Above this many unknowns KLU orders by nested dissection, below by AMD:
- * on small networks METIS costs more than it saves (the crossover is
- * near 5e3 unknowns). */
-#define KLU_ND_UNKNOWNS 8000
-
 /* Newton iterations of the automatic method's first attempt. */
 #define NEWTON_FIRST_MAXITER 20
 
-/* Above this many unknowns the automatic linear solver is GMRES with the
- * block preconditioner instead of KLU on the whole Jacobian. */
-#define GMRES_UNKNOWNS FP_FIRST_UNKNOWNS
+/* Newton iterations of one continuation step: a step that needs more is
+ * better halved. */
+#define CONT_MAXITER 25
+
+/* GMRES: relative tolerance of the sensitivity solve (the derivative of
+ * the delivery that the optimiser uses). */
+#define SENS_RTOL 1e-10
 
 struct hct_netsolve_opts hct_netsolve_default(void)
 {
@@ -126,515 +110,18 @@ int hct_netsolve_check(const struct hct_netsolve_opts *o)
 	return HCT_OK;
 }
 
-static int residual(struct hct_netsolver *s, const double *u, double *F)
-{
-	const double *p = u, *H = u + s->N;
-	int st;
-	if ((st = hct_netsolver_eval_flows(s, p, H)))
-		return st;
-	for (size_t i = 0; i < s->N; i++)
-		F[i] = hct_netsolver_res_node(s, i, p);
-	for (size_t i = 0; i < s->N; i++)
-		if ((st = hct_netsolver_res_rules(s, 0, i, H, F)))
-			return st;
-	return HCT_OK;
-}
-
-
-static int jacobian(struct hct_netsolver *s, const double *u, double *val, double *dhr)
-{
-	const double *p = u, *H = u + s->N;
-	int st;
-	if ((st = hct_netsolver_eval_flows(s, p, H)))
-		return st;
-	memset(val, 0, s->nnz * sizeof *val);
-	if (dhr)
-		memset(dhr, 0, s->n * sizeof *dhr);
-	for (size_t i = 0; i < s->N; i++)
-		hct_netsolver_jac_node(s, i, p, val);
-	for (size_t i = 0; i < s->N; i++)
-		if ((st = hct_netsolver_jac_rules(s, 0, i, p, H, val, dhr)))
-			return st;
-	return HCT_OK;
-}
-
-/* ---- sparsity patterns ----------------------------------------------------- */
-
-struct colbuf {
-	sunindextype *v;
-	size_t n, cap;
-};
-
-static int cb_push(struct colbuf *b, sunindextype c)
-{
-	if (b->n == b->cap) {
-		size_t nc = b->cap ? 2 * b->cap : 1024;
-		sunindextype *q = realloc(b->v, nc * sizeof *q);
-		if (!q)
-			return hct_error(HCT_ENOMEM, "out of memory for the Jacobian pattern");
-		b->v = q;
-		b->cap = nc;
-	}
-	b->v[b->n++] = c;
-	return HCT_OK;
-}
-
-static int cmp_idx(const void *a, const void *b)
-{
-	sunindextype x = *(const sunindextype *)a, y = *(const sunindextype *)b;
-	return (x > y) - (x < y);
-}
-
-/* Add column c to the row under construction, once (mark holds the row
- * stamp of each column). */
-static int add_col(struct colbuf *b, size_t *mark, size_t stamp, size_t c)
-{
-	if (mark[c] == stamp)
-		return HCT_OK;
-	mark[c] = stamp;
-	return cb_push(b, (sunindextype)c);
-}
-
-static int build_pattern(struct hct_netsolver *s)
-{
-	const struct hct_network *net = s->net;
-	struct colbuf b = {0};
-	size_t *mark = malloc(s->n * sizeof *mark);
-	int st = HCT_OK;
-	s->rowptr = malloc((s->n + 1) * sizeof *s->rowptr);
-	if (!mark || !s->rowptr) {
-		free(mark);
-		return hct_error(HCT_ENOMEM, "out of memory for the Jacobian pattern");
-	}
-	for (size_t i = 0; i < s->n; i++)
-		mark[i] = SIZE_MAX;
-	for (size_t r = 0; r < s->n && !st; r++) {
-		size_t start = b.n;
-		s->rowptr[r] = (sunindextype)start;
-		if (r < s->N) {
-			st = add_col(&b, mark, r, r);
-			if (net->node[r].bc != HCT_BC_PRESSURE)
-				for (size_t k = net->adj_ptr[r]; k < net->adj_ptr[r + 1] && !st; k++) {
-					size_t t = net->adj[k];
-					if ((st = add_col(&b, mark, r, net->seg[t].from)) ||
-					    (st = add_col(&b, mark, r, net->seg[t].to)))
-						break;
-					st = add_col(&b, mark, r, s->N + t);
-				}
-		} else {
-			size_t t = r - s->N, ends[2] = {net->seg[t].from, net->seg[t].to};
-			st = add_col(&b, mark, r, r);
-			for (int e = 0; e < 2 && !st; e++)
-				for (size_t k = net->adj_ptr[ends[e]]; k < net->adj_ptr[ends[e] + 1];
-				     k++) {
-					size_t tt = net->adj[k];
-					if ((st = add_col(&b, mark, r, s->N + tt)) ||
-					    (st = add_col(&b, mark, r, net->seg[tt].from)) ||
-					    (st = add_col(&b, mark, r, net->seg[tt].to)))
-						break;
-				}
-		}
-		if (!st)
-			qsort(b.v + start, b.n - start, sizeof *b.v, cmp_idx);
-	}
-	free(mark);
-	if (st) {
-		free(b.v);
-		return st;
-	}
-	s->rowptr[s->n] = (sunindextype)b.n;
-	s->colidx = b.v;
-	s->nnz = b.n;
-	return HCT_OK;
-}
-
-/* The fixed point's pressure solves: conjugate gradients preconditioned
- * with the last factorisation of the Laplacian, to this relative
- * residual in at most this many iterations, else a factorisation (and
- * the next solve factors at once).  Near convergence the conductances
- * move on a few segments only, a perturbation of low rank that a few
- * iterations resolve, so most factorisations are saved. */
-#define CG_RTOL 1e-13
-#define CG_MAXIT 6
-
-
-/* Pressures of the linear flow problem at hematocrits H into p (CHOLMOD
- * on the pressure Laplacian); the conductances and their derivatives
- * are left in s->G, s->dG.  With lagged, by conjugate gradients on the
- * last factorisation when they converge fast (hct_laplace_solve_cg). */
-static int solve_pressure_lag(struct hct_netsolver *s, const double *H, double *p, bool lagged)
-{
-	const struct hct_network *net = s->net;
-	int st;
-	if ((st = hct_netsolver_eval_conductances(s, H)))
-		return st;
-	for (size_t i = 0; i < s->N; i++) {
-		const struct hct_net_node *nd = &net->node[i];
-		s->nb[i] = nd->bc == HCT_BC_FLOW ? nd->value : 0;
-		s->npbc[i] = nd->value;
-	}
-	if (lagged && hct_laplace_factored(s->lap) && !s->cg_refactor) {
-		int it;
-		st = hct_laplace_solve_cg(s->lap, s->G, s->nb, s->npbc, p, CG_RTOL, CG_MAXIT, &it);
-		s->cg_iters += it;
-		if (st != HCT_ENOCONV && st != HCT_OK)
-			return hct_error_prefix(st, "the linear flow problem: ");
-		s->cg_refactor = st == HCT_ENOCONV;
-	} else {
-		s->cg_refactor = false;
-		st = HCT_ENOCONV;
-	}
-	if (st == HCT_ENOCONV) {
-		if ((st = hct_laplace_factor(s->lap, s->G)) ||
-		    (st = hct_laplace_solve(s->lap, s->nb, s->npbc, p)))
-			return hct_error_prefix(st, "the linear flow problem: ");
-		s->factorisations++;
-	}
-	for (size_t i = 0; i < s->N; i++)
-		if (!isfinite(p[i]))
-			return hct_error(HCT_EUNSTABLE, "the linear flow problem is singular: "
-					 "pressure at node %ld is not finite", net->node[i].id);
-	return HCT_OK;
-}
-
-int hct_netsolver_solve_pressure(struct hct_netsolver *s, const double *H, double *p)
-{
-	return solve_pressure_lag(s, H, p, false);
-}
-
-/* ---- block preconditioner and GMRES ---------------------------------------
- *
- * J = [A B; C D] in (pressures, hematocrits).  A = -L(G) is the pressure
- * Laplacian (identity rows at pressure nodes); the hematocrit rows of the
- * outflows of a node depend on the hematocrits of that node's segments
- * only, so D is block lower triangular when the nodes are taken in order
- * of decreasing pressure (blood runs downhill), with one small block per
- * node (its outflows).  The preconditioner is the inverse of
- *     P = [A 0; C D_L + shift I]
- * (D_L: the blocks and what lies below them in that order): one CHOLMOD
- * solve for the pressures, then a forward sweep over the nodes, each a
- * dense solve of at most (degree - 1) unknowns.  P misses only B, the
- * change of conductance with hematocrit: the feedback that makes the
- * fixed point slow is what GMRES has left to resolve.
- */
-
-
-/* After jacobian() at the current iterate: factor A, order the groups. */
-static int prec_setup(struct hct_netsolver *s, const double *u, double shift)
-{
-	const struct hct_network *net = s->net;
-	int st;
-	s->shift = shift;
-	if ((st = hct_laplace_factor(s->lap, s->G)))
-		return st;
-	hct_netsolver_order(s, u);
-	size_t m = 0;
-	for (size_t r = 0; r < s->N; r++) {
-		size_t i = s->order[r].i;
-		s->gptr[r] = m;
-		for (size_t k = net->adj_ptr[i]; k < net->adj_ptr[i + 1]; k++) {
-			size_t t = net->adj[k];
-			if (hct_netsolver_leaves(s, i, t))  /* node i's rule writes row t */
-				s->gseg[m++] = t;
-		}
-	}
-	s->gptr[s->N] = m;
-	return m == s->S ? HCT_OK : hct_error(HCT_EUNSTABLE, "preconditioner: %zu of %zu "
-					      "hematocrit rows placed", m, s->S);
-}
-
-/* z = P^-1 r (may alias). */
-static int prec_solve(struct hct_netsolver *s, const double *r, double *z)
-{
-	const double *val = SUNSparseMatrix_Data(s->J);
-	const size_t N = s->N;
-	double *x = s->ptmp;
-	int st;
-	for (size_t i = 0; i < N; i++)
-		s->nb[i] = -r[i];  /* A = -L: -L x = r */
-	if ((st = hct_laplace_solve(s->lap, s->nb, r, x)))
-		return st;
-	for (size_t k = 0; k < s->S; k++)
-		x[N + k] = 0;
-	for (size_t g = 0; g < N; g++) {
-		size_t b0 = s->gptr[g], m = s->gptr[g + 1] - b0;
-		if (!m)
-			continue;
-		for (size_t j = 0; j < m; j++)
-			s->gmark[s->gseg[b0 + j]] = j + 1;
-		for (size_t j = 0; j < m; j++) {
-			size_t row = N + s->gseg[b0 + j];
-			double *Mj = s->gmat + j * m, rhs = r[row];
-			for (size_t q = 0; q < m; q++)
-				Mj[q] = 0;
-			Mj[j] = s->shift;
-			for (sunindextype e = s->rowptr[row]; e < s->rowptr[row + 1]; e++) {
-				size_t c = (size_t)s->colidx[e];
-				size_t in = c >= N ? s->gmark[c - N] : 0;
-				if (in)
-					Mj[in - 1] += val[e];
-				else
-					rhs -= val[e] * x[c];
-			}
-			s->grhs[j] = rhs;
-		}
-		for (size_t j = 0; j < m; j++)
-			s->gmark[s->gseg[b0 + j]] = 0;
-		if (hct_netsolver_dense_solve(s->gmat, s->grhs, m))
-			return hct_error(HCT_EUNSTABLE, "preconditioner: singular hematocrit "
-					 "block at node %ld", s->net->node[s->order[g].i].id);
-		for (size_t c = 0; c < m; c++)
-			x[N + s->gseg[b0 + c]] = s->grhs[c];
-	}
-	memcpy(z, x, s->n * sizeof *z);
-	return HCT_OK;
-}
-
-/* z = (J + shift on the hematocrit rows) v */
-static void jtimes(const struct hct_netsolver *s, const double *v, double *z)
-{
-	const double *val = SUNSparseMatrix_Data(s->J);
-	for (size_t r = 0; r < s->n; r++) {
-		double acc = r >= s->N ? s->shift * v[r] : 0;
-		for (sunindextype e = s->rowptr[r]; e < s->rowptr[r + 1]; e++)
-			acc += val[e] * v[s->colidx[e]];
-		z[r] = acc;
-	}
-}
-
-static int gm_atimes(void *data, N_Vector v, N_Vector z)
-{
-	jtimes(data, N_VGetArrayPointer(v), N_VGetArrayPointer(z));
-	return 0;
-}
-
-static int gm_psolve(void *data, N_Vector r, N_Vector z, realtype tol, int lr)
-{
-	struct hct_netsolver *s = data;
-	int st = prec_solve(s, N_VGetArrayPointer(r), N_VGetArrayPointer(z));
-	if (st && !s->status)
-		s->status = st;
-	return st ? -1 : 0;
-}
-
-/* GMRES: relative tolerance of the sensitivity solve (the derivative of
- * the delivery that the optimiser uses). */
-#define SENS_RTOL 1e-10
-
-/* GMRES iterations of one solve, and restarts. */
-#define GM_MAXL 60
-#define GM_RESTARTS 4
-
-/* x = (J + shift)^-1 b to a relative tolerance rtol of the scaled
- * residual, with J, the preconditioner (prec_setup) and the scales
- * current.  A solve that only reduces the residual is accepted (an
- * inexact step); none at all is an error. */
-static int gm_solve(struct hct_netsolver *s, const double *b, double *x, double rtol,
-		    bool strict)
-{
-	const double *fs = N_VGetArrayPointer(s->fscale);
-	double *bv = N_VGetArrayPointer(s->gb), *xv = N_VGetArrayPointer(s->gx), bn = 0;
-	for (size_t r = 0; r < s->n; r++) {
-		bv[r] = b[r];
-		xv[r] = 0;
-		bn += b[r] * fs[r] * b[r] * fs[r];
-	}
-	s->status = HCT_OK;
-	int f = SUNLinSolSolve(s->LSP, NULL, s->gx, s->gb, rtol * sqrt(bn));
-	s->lin_iters += SUNLinSolNumIters(s->LSP);
-	if (s->status)
-		return s->status;
-	if (f != SUNLS_SUCCESS && (strict || f != SUNLS_RES_REDUCED))
-		return hct_error(HCT_ENOCONV, "GMRES did not reach relative residual %g in %d "
-				 "iterations (SUNDIALS flag %d)", rtol, GM_MAXL * (GM_RESTARTS + 1), f);
-	memcpy(x, xv, s->n * sizeof *x);
-	return HCT_OK;
-}
-
-/* The Jacobian at u (values into s->J) and its linear solver, with shift
- * on the hematocrit diagonal: KLU factors it, GMRES sets up P. */
-static int lin_setup(struct hct_netsolver *s, const double *u, double shift, double *dhr)
-{
-	int st;
-	double *val = SUNSparseMatrix_Data(s->J);
-	memcpy(SUNSparseMatrix_IndexPointers(s->J), s->rowptr, (s->n + 1) * sizeof *s->rowptr);
-	memcpy(SUNSparseMatrix_IndexValues(s->J), s->colidx, s->nnz * sizeof *s->colidx);
-	if ((st = jacobian(s, u, val, dhr)))
-		return st;
-	if (s->use_gmres)
-		return prec_setup(s, u, shift);
-	s->shift = 0;
-	if (shift != 0)
-		for (size_t r = s->N; r < s->n; r++)
-			*hct_netsolver_jpos(s, val, r, r) += shift;
-	if (SUNLinSolSetup(s->LSK, s->J))
-		return hct_error(HCT_EUNSTABLE, "the Jacobian is singular (KLU)");
-	return HCT_OK;
-}
-
-/* x = (J + shift)^-1 b after lin_setup; GMRES to relative tolerance rtol
- * (strict: or fail). */
-static int lin_solve(struct hct_netsolver *s, const double *b, double *x, double rtol,
-		     bool strict)
-{
-	if (s->use_gmres)
-		return gm_solve(s, b, x, rtol, strict);
-	N_Vector xv = N_VMake_Serial((sunindextype)s->n, x, s->ctx);
-	N_Vector bv = N_VMake_Serial((sunindextype)s->n, (double *)b, s->ctx);
-	int f = !xv || !bv ? -1 : SUNLinSolSolve(s->LSK, s->J, xv, bv, 0);
-	if (xv)
-		N_VDestroy(xv);
-	if (bv)
-		N_VDestroy(bv);
-	return f ? hct_error(HCT_EUNSTABLE, "the Jacobian is singular (KLU)") : HCT_OK;
-}
-
-/* KLU's ordering (its user function): nested dissection of the pattern
- * of A + A^T by METIS through CHOLMOD, AMD where CHOLMOD has no METIS.
- * On large meshes it halves the factorisation's time and cuts its memory
- * by a third against AMD.  Returns 0 on failure (KLU's convention),
- * else 1. */
-static SuiteSparse_long klu_nd_order(SuiteSparse_long n, SuiteSparse_long *Ap,
-				     SuiteSparse_long *Ai, SuiteSparse_long *Perm,
-				     klu_l_common *kc)
-{
-	(void)kc;
-	cholmod_common c;
-	cholmod_l_start(&c);
-	c.print = 0;
-	c.error_handler = NULL;
-	cholmod_sparse A = {
-		.nrow = (size_t)n, .ncol = (size_t)n, .nzmax = (size_t)Ap[n], .p = Ap, .i = Ai,
-		.stype = 0, .itype = CHOLMOD_LONG, .xtype = CHOLMOD_PATTERN,
-		.dtype = CHOLMOD_DOUBLE, .sorted = 0, .packed = 1,
-	};
-	double one[2] = {1, 0};
-	cholmod_sparse *At = cholmod_l_transpose(&A, 0, &c), *S = NULL;
-	if (At)
-		S = cholmod_l_add(&A, At, one, one, 0, 1, &c);
-	int ok = 0;
-	if (S) {
-		S->stype = 1;
-		ok = cholmod_l_metis(S, NULL, 0, 1, Perm, &c);
-	}
-	cholmod_l_free_sparse(&At, &c);
-	cholmod_l_free_sparse(&S, &c);
-	cholmod_l_finish(&c);
-	if (!ok)
-		ok = amd_l_order(n, Ap, Ai, Perm, NULL, NULL) >= AMD_OK;
-	return ok ? 1 : 0;
-}
-
-/* ---- KINSOL callbacks --------------------------------------------------- */
-
-int hct_netsolver_cb_status(struct hct_netsolver *s, int st)
-{
-	if (st && !s->status)
-		s->status = st;
-	return st ? -1 : 0;
-}
-
-static int kin_fn(N_Vector u, N_Vector f, void *data)
-{
-	struct hct_netsolver *s = data;
-	return hct_netsolver_cb_status(s, residual(s, N_VGetArrayPointer(u), N_VGetArrayPointer(f)));
-}
-
-static int kin_jac(N_Vector u, N_Vector fu, SUNMatrix J, void *data, N_Vector t1, N_Vector t2)
-{
-	struct hct_netsolver *s = data;
-	memcpy(SUNSparseMatrix_IndexPointers(J), s->rowptr, (s->n + 1) * sizeof *s->rowptr);
-	memcpy(SUNSparseMatrix_IndexValues(J), s->colidx, s->nnz * sizeof *s->colidx);
-	return hct_netsolver_cb_status(s, jacobian(s, N_VGetArrayPointer(u), SUNSparseMatrix_Data(J),
-						   NULL));
-}
-
-static int kin_psetup(N_Vector u, N_Vector us, N_Vector f, N_Vector fs, void *data)
-{
-	struct hct_netsolver *s = data;
-	return hct_netsolver_cb_status(s, lin_setup(s, N_VGetArrayPointer(u), 0, NULL));
-}
-
-static int kin_psolve(N_Vector u, N_Vector us, N_Vector f, N_Vector fs, N_Vector v, void *data)
-{
-	struct hct_netsolver *s = data;
-	double *x = N_VGetArrayPointer(v);
-	return hct_netsolver_cb_status(s, prec_solve(s, x, x));
-}
-
-static int kin_jtimes(N_Vector v, N_Vector jv, N_Vector u, booleantype *new_u, void *data)
-{
-	jtimes(data, N_VGetArrayPointer(v), N_VGetArrayPointer(jv));
-	return 0;
-}
-
-
-/* Fixed point on the hematocrits: the linear flow problem at the
- * viscosities of H, then one ordered sweep of the rules. */
-static int kin_fp(N_Vector hv, N_Vector gv, void *data)
-{
-	struct hct_netsolver *s = data;
-	const double *H = N_VGetArrayPointer(hv);
-	double *g = N_VGetArrayPointer(gv), *u = N_VGetArrayPointer(s->u);
-	int st;
-	s->fp_evals++;
-	if ((st = solve_pressure_lag(s, H, u, true)))
-		return hct_netsolver_cb_status(s, st);
-	/* solve_pressure left the conductances of H in s->G: the sweep needs
-	 * only the flows, not the law again (a tenth of an iteration). */
-	for (size_t k = 0; k < s->S; k++)
-		s->Q[k] = s->G[k] * (u[s->net->seg[k].from] - u[s->net->seg[k].to]);
-	memcpy(g, H, s->S * sizeof *g);
-	if ((st = hct_netsolver_sweep(s, u, g)) ||
-	    (hct_netrelax_active(s) && (st = hct_netrelax_eliminate(s, H, u, g))))
-		return hct_netsolver_cb_status(s, st);
-	if (s->o.relax_radius > 0 && s->o.phasesep != HCT_PHASESEP_NONE && hct_netrelax_watch(s, H, g))
-		return -1;  /* stalled (or out of memory: s->status) */
-	return 0;
-}
-
-static void kin_err(int code, const char *module, const char *function, char *msg, void *data)
-{
-	struct hct_netsolver *s = data;
-	if (code < 0 || !s->kinmsg[0])
-		snprintf(s->kinmsg, sizeof s->kinmsg, "%s: %s", function, msg);
-}
-
-/* H >= 0 on (a copy in KINSOL) or off (all entries 0: no constraint;
- * KINSOL 6.4 double-frees after KINSetConstraints(NULL)). */
-static int set_constraints(struct hct_netsolver *s, bool on)
-{
-	double *cv = N_VGetArrayPointer(s->constr);
-	for (size_t i = 0; i < s->n; i++)
-		cv[i] = on && i >= s->N ? 1 : 0;
-	return KINSetConstraints(s->kmem, s->constr);
-}
-
 /* ---- allocation ------------------------------------------------------------ */
 
 void hct_netsolver_free(struct hct_netsolver *s)
 {
 	if (!s)
 		return;
-	if (s->kmem)
-		KINFree(&s->kmem);
-	if (s->kfp)
-		KINFree(&s->kfp);
-	if (s->LSK)
-		SUNLinSolFree(s->LSK);
-	if (s->LSG)
-		SUNLinSolFree(s->LSG);
-	if (s->LSP)
-		SUNLinSolFree(s->LSP);
-	if (s->J)
-		SUNMatDestroy(s->J);
-	N_Vector *vs[] = {&s->u,  &s->uscale, &s->fscale, &s->constr,
-			  &s->h,  &s->hscale, &s->gx,     &s->gb};
-	for (size_t k = 0; k < sizeof vs / sizeof *vs; k++)
-		if (*vs[k])
-			N_VDestroy(*vs[k]);
-	if (s->ctx)
-		SUNContext_Free(&s->ctx);
+	hct_netkin_free(s->kin);
+	hct_netrelax_free(s);
+	hct_netprec_free(s->prec);
+	hct_netlevels_free(s->lev);
+	hct_netrules_ws_free(s);
+	hct_laplace_free(s->lap);
 	free(s->c);
 	free(s->dlaw);
 	free(s->hcap);
@@ -645,16 +132,8 @@ void hct_netsolver_free(struct hct_netsolver *s)
 	free(s->Ht);
 	free(s->rowptr);
 	free(s->colidx);
-	hct_laplace_free(s->lap);
 	free(s->nb);
 	free(s->npbc);
-	free(s->gptr);
-	free(s->gseg);
-	free(s->gmark);
-	free(s->gmat);
-	free(s->grhs);
-	free(s->ptmp);
-	hct_netsolver_free_ws(s);
 	free(s->order);
 	free(s->sens);
 	free(s->p_out);
@@ -662,11 +141,57 @@ void hct_netsolver_free(struct hct_netsolver *s)
 	free(s->hd_out);
 	free(s->ht_out);
 	free(s->eta_out);
-	hct_netrelax_free(s);
 	free(s);
 }
 
+/* Per segment: the plasma conductance, the law's diameter and its
+ * hematocrit cap, checked against the law's and the phase separation's
+ * domains; and the law's diameter-only part once per segment, a third of
+ * the law's cost in the fixed point (1e5-segment honeycomb, in vivo
+ * 1994). */
+static int segment_data(struct hct_netsolver *s)
+{
+	const struct hct_network *net = s->net;
+	const struct hct_netsolve_opts *o = &s->o;
+	const double fmcv = cbrt(92.0 / o->mcv), mu = o->plasma_visc * 1e-3;
+	const double dmin_ps = hct_phasesep_dmin(o->phasesep);
+	int st;
+	for (size_t k = 0; k < s->S; k++) {
+		const struct hct_net_segment *g = &net->seg[k];
+		struct hct_interval iv;
+		double D = g->d;
+		s->dlaw[k] = D * fmcv;
+		/* pi D^4/(128 mu L): µm^3 -> m^3 is 1e-18. */
+		s->c[k] = PI * D * D * D * D / (128 * mu * g->l) * 1e-18 * net->pressure_unit /
+			  net->flow_unit;
+		if ((st = hct_law_domain(&o->law, s->dlaw[k], NULL, &iv)) == HCT_OK &&
+		    o->law.type->var == HCT_VAR_HT) {
+			/* the H_d interval of a H_t law */
+			struct hct_vessel v;
+			st = o->law.type->eval(o->law.params, s->dlaw[k], hct_interval_top(&iv), &v);
+			iv.hi = v.hd;
+			iv.hi_open = false;
+		}
+		if (st)
+			return hct_error_prefix(st, "segment %ld: diameter %g um (%g um in the law) "
+						"is not admissible: ", g->id, D, s->dlaw[k]);
+		s->hcap[k] = fmin(o->hd_cap, hct_interval_top(&iv));
+		if (D <= dmin_ps)
+			return hct_error(HCT_EINVAL, "segment %ld: diameter %g um is below the %g um "
+					 "the %s phase-separation law needs", g->id, D, dmin_ps,
+					 hct_phasesep_name(o->phasesep));
+	}
+	if (!(o->law.type->prepare && o->law.type->eval_aux && o->law.type->var == HCT_VAR_HD))
+		return HCT_OK;
+	if (!(s->aux = malloc((s->S ? s->S : 1) * HCT_LAW_AUX * sizeof *s->aux)))
+		return hct_error(HCT_ENOMEM, "out of memory for the network solver");
+	for (size_t k = 0; k < s->S; k++)
+		if ((st = o->law.type->prepare(o->law.params, s->dlaw[k], s->aux + k * HCT_LAW_AUX)))
+			return hct_error_prefix(st, "segment %ld: ", net->seg[k].id);
+	return HCT_OK;
+}
 
+/* Contract in network_solve.h. */
 int hct_netsolver_alloc(const struct hct_network *net, const struct hct_netsolve_opts *o,
 			struct hct_netsolver **out)
 {
@@ -686,7 +211,8 @@ int hct_netsolver_alloc(const struct hct_network *net, const struct hct_netsolve
 	s->n = s->N + s->S;
 	s->hr = NAN;
 	s->lambda = 1;
-	size_t S = s->S, N = s->N, n = s->n;
+	s->maxK = 2 * net->maxdeg + 1;
+	const size_t S = s->S, N = s->N, n = s->n;
 	s->c = malloc(S * sizeof *s->c);
 	s->dlaw = malloc(S * sizeof *s->dlaw);
 	s->hcap = malloc(S * sizeof *s->hcap);
@@ -700,354 +226,39 @@ int hct_netsolver_alloc(const struct hct_network *net, const struct hct_netsolve
 	s->hd_out = malloc(S * sizeof *s->hd_out);
 	s->ht_out = malloc(S * sizeof *s->ht_out);
 	s->eta_out = malloc(S * sizeof *s->eta_out);
-	s->maxK = 2 * net->maxdeg + 1;
 	s->order = malloc(N * sizeof *s->order);
 	s->nb = malloc(N * sizeof *s->nb);
 	s->npbc = malloc(N * sizeof *s->npbc);
-	s->gptr = malloc((N + 1) * sizeof *s->gptr);
-	s->gseg = malloc((S ? S : 1) * sizeof *s->gseg);
-	s->gmark = calloc(S ? S : 1, sizeof *s->gmark);
-	s->gmat = malloc((net->maxdeg + 1) * (net->maxdeg + 1) * sizeof *s->gmat);
-	s->grhs = malloc((net->maxdeg + 1) * sizeof *s->grhs);
-	s->ptmp = malloc(n * sizeof *s->ptmp);
+	const bool use_gmres = o->linsol == HCT_NETSOLVE_GMRES ||
+			       (o->linsol == HCT_NETSOLVE_LSAUTO && n > HCT_NETSOLVER_LARGE);
 	if (!s->c || !s->dlaw || !s->hcap || !s->G || !s->dG || !s->Q || !s->Ht || !s->sens ||
 	    !s->p_out || !s->q_out || !s->hd_out || !s->ht_out || !s->eta_out || !s->order ||
-	    !s->nb || !s->npbc || !s->gptr || !s->gseg || !s->gmark || !s->gmat || !s->grhs ||
-	    !s->ptmp || (st = hct_netsolver_alloc_ws(s, o->threads))) {
-		hct_netsolver_free(s);
-		return hct_error(HCT_ENOMEM, "out of memory for the network solver (%zu unknowns)",
-				 n);
+	    !s->nb || !s->npbc || hct_netrules_ws_alloc(s, o->threads) ||
+	    (s->nws > 1 && hct_netlevels_alloc(N, S, &s->lev)) ||
+	    (use_gmres && hct_netprec_alloc(net, n, &s->prec)) ||
+	    (o->relax_radius > 0 && o->phasesep != HCT_PHASESEP_NONE &&
+	     hct_netrelax_alloc(s, &s->relax))) {
+		st = hct_error(HCT_ENOMEM, "out of memory for the network solver (%zu unknowns)", n);
+		goto fail;
 	}
 	for (size_t i = 0; i < N; i++)
-		s->order[i] = (struct pkey){0, i};  /* hct_netsolver_order() reorders it */
-	const double fmcv = cbrt(92.0 / o->mcv), mu = o->plasma_visc * 1e-3;
-	const double dmin_ps = hct_phasesep_dmin(o->phasesep);
-	for (size_t k = 0; k < S; k++) {
-		const struct hct_net_segment *g = &net->seg[k];
-		struct hct_interval iv;
-		double D = g->d;
-		s->dlaw[k] = D * fmcv;
-		/* pi D^4/(128 mu L): µm^3 -> m^3 is 1e-18. */
-		s->c[k] = PI * D * D * D * D / (128 * mu * g->l) * 1e-18 * net->pressure_unit /
-			  net->flow_unit;
-		if ((st = hct_law_domain(&o->law, s->dlaw[k], NULL, &iv)) == HCT_OK &&
-		    o->law.type->var == HCT_VAR_HT) {
-			/* the H_d interval of a H_t law */
-			struct hct_vessel v;
-			st = o->law.type->eval(o->law.params, s->dlaw[k], hct_interval_top(&iv), &v);
-			iv.hi = v.hd;
-			iv.hi_open = false;
-		}
-		if (st) {
-			hct_error_prefix(st, "segment %ld: diameter %g um (%g um in the law) is not "
-					 "admissible: ", g->id, D, s->dlaw[k]);
-			hct_netsolver_free(s);
-			return st;
-		}
-		s->hcap[k] = fmin(o->hd_cap, hct_interval_top(&iv));
-		if (D <= dmin_ps) {
-			st = hct_error(HCT_EINVAL, "segment %ld: diameter %g um is below the %g um the "
-				       "%s phase-separation law needs", g->id, D, dmin_ps,
-				       hct_phasesep_name(o->phasesep));
-			hct_netsolver_free(s);
-			return st;
-		}
-	}
-	/* The law's diameter-only part once per segment: a third of the law's
-	 * cost in the fixed point (1e5-segment honeycomb, in vivo 1994). */
-	if (o->law.type->prepare && o->law.type->eval_aux && o->law.type->var == HCT_VAR_HD) {
-		if (!(s->aux = malloc((S ? S : 1) * HCT_LAW_AUX * sizeof *s->aux))) {
-			hct_netsolver_free(s);
-			return hct_error(HCT_ENOMEM, "out of memory for the network solver");
-		}
-		for (size_t k = 0; k < S; k++)
-			if ((st = o->law.type->prepare(o->law.params, s->dlaw[k],
-						       s->aux + k * HCT_LAW_AUX))) {
-				hct_error_prefix(st, "segment %ld: ", net->seg[k].id);
-				hct_netsolver_free(s);
-				return st;
-			}
-	}
-	s->use_gmres = o->linsol == HCT_NETSOLVE_GMRES ||
-		       (o->linsol == HCT_NETSOLVE_LSAUTO && n > GMRES_UNKNOWNS);
-	if ((st = build_pattern(s)) || (st = hct_laplace_alloc(net, &s->lap))) {
-		hct_netsolver_free(s);
-		return st;
-	}
-	if (SUNContext_Create(NULL, &s->ctx)) {
-		hct_netsolver_free(s);
-		return hct_error(HCT_ENOMEM, "SUNDIALS: no context");
-	}
-	s->u = N_VNew_Serial((sunindextype)n, s->ctx);
-	s->uscale = N_VNew_Serial((sunindextype)n, s->ctx);
-	s->fscale = N_VNew_Serial((sunindextype)n, s->ctx);
-	s->gx = N_VNew_Serial((sunindextype)n, s->ctx);
-	s->gb = N_VNew_Serial((sunindextype)n, s->ctx);
-	s->constr = N_VNew_Serial((sunindextype)n, s->ctx);
-	s->h = N_VNew_Serial((sunindextype)S, s->ctx);
-	s->hscale = N_VNew_Serial((sunindextype)S, s->ctx);
-	s->J = SUNSparseMatrix((sunindextype)n, (sunindextype)n, (sunindextype)s->nnz, CSR_MAT,
-			       s->ctx);
-	if (!s->u || !s->uscale || !s->fscale || !s->gx || !s->gb || !s->constr || !s->h ||
-	    !s->hscale || !s->J) {
-		hct_netsolver_free(s);
-		return hct_error(HCT_ENOMEM, "out of memory for SUNDIALS vectors (%zu unknowns, "
-				 "%zu Jacobian entries)", n, s->nnz);
-	}
-	memcpy(SUNSparseMatrix_IndexPointers(s->J), s->rowptr, (n + 1) * sizeof *s->rowptr);
-	memcpy(SUNSparseMatrix_IndexValues(s->J), s->colidx, s->nnz * sizeof *s->colidx);
-	if (s->use_gmres) {
-		s->LSG = SUNLinSol_SPGMR(s->u, SUN_PREC_RIGHT, GM_MAXL, s->ctx);
-		s->LSP = SUNLinSol_SPGMR(s->u, SUN_PREC_RIGHT, GM_MAXL, s->ctx);
-		if (s->LSG && s->LSP &&
-		    (SUNLinSol_SPGMRSetMaxRestarts(s->LSG, GM_RESTARTS) ||
-		     SUNLinSol_SPGMRSetMaxRestarts(s->LSP, GM_RESTARTS) ||
-		     SUNLinSolSetATimes(s->LSP, s, gm_atimes) ||
-		     SUNLinSolSetPreconditioner(s->LSP, s, NULL, gm_psolve) ||
-		     SUNLinSolSetScalingVectors(s->LSP, s->fscale, s->uscale) ||
-		     SUNLinSolInitialize(s->LSP))) {
-			hct_netsolver_free(s);
-			return hct_error(HCT_ENOMEM, "SUNDIALS: cannot set up GMRES");
-		}
-	} else if ((s->LSK = SUNLinSol_KLU(s->u, s->J, s->ctx))) {
-		/* AMD halves the fill and the time of KLU's default COLAMD on
-		 * honeycombs; nested dissection (klu_nd_order) does better above
-		 * KLU_ND_UNKNOWNS */
-		SUNLinSol_KLUSetOrdering(s->LSK, 0);
-		if (n > KLU_ND_UNKNOWNS) {
-			klu_l_common *kc = SUNLinSol_KLUGetCommon(s->LSK);
-			kc->ordering = 3;
-			kc->user_order = klu_nd_order;
-		}
-	}
-	if (s->use_gmres ? !s->LSG || !s->LSP : !s->LSK) {
-		hct_netsolver_free(s);
-		return hct_error(HCT_ENOMEM, "SUNDIALS: no linear solver");
-	}
-	/* Newton.  The H >= 0 constraint is set for the first attempt only:
-	 * it keeps Newton out of the non-physical region (on a 1e3-segment
-	 * honeycomb: 10 iterations with it, none converging without), but
-	 * plasma-skimmed segments sit at H = 0 and the constraint cuts every
-	 * step that would move one below to nothing, so on larger meshes that
-	 * attempt stops at once; every later Newton runs without it, on the
-	 * law continued below 0 (seg_law); a solution is non-negative by
-	 * itself. */
-	if (!(s->kmem = KINCreate(s->ctx)) || KINInit(s->kmem, kin_fn, s->u) ||
-	    KINSetUserData(s->kmem, s) || KINSetErrHandlerFn(s->kmem, kin_err, s) ||
-	    set_constraints(s, false) || KINSetFuncNormTol(s->kmem, o->tol) ||
-	    KINSetScaledStepTol(s->kmem, o->tol * 1e-3) ||
-	    KINSetNumMaxIters(s->kmem, o->maxiter)) {
-		hct_netsolver_free(s);
-		return hct_error(HCT_ENOMEM, "KINSOL: cannot set up the Newton solver");
-	}
-	if (!s->use_gmres) {
-		if (KINSetLinearSolver(s->kmem, s->LSK, s->J) || KINSetJacFn(s->kmem, kin_jac) ||
-		    KINSetMaxSetupCalls(s->kmem, 1)) {
-			hct_netsolver_free(s);
-			return hct_error(HCT_ENOMEM, "KINSOL: cannot attach KLU");
-		}
-	} else if (KINSetLinearSolver(s->kmem, s->LSG, NULL) ||
-		   KINSetPreconditioner(s->kmem, kin_psetup, kin_psolve) ||
-		   KINSetJacTimesVecFn(s->kmem, kin_jtimes) || KINSetMaxSetupCalls(s->kmem, 1)) {
-		hct_netsolver_free(s);
-		return hct_error(HCT_ENOMEM, "KINSOL: cannot attach GMRES");
-	}
-	/* Fixed point with Anderson acceleration (KINSetMAA before KINInit). */
-	/* Automatic depth: 5, and 2 above FP_FIRST_UNKNOWNS.  Deep histories
-	 * can mix iterates from either side of the switches (cut-offs, flow
-	 * reversals) and stall: on the largest honeycombs only depth 2
-	 * converged, on smaller ones depth 5 costs fewer iterations. */
-	long maa = o->maa >= 0 ? o->maa : n > FP_FIRST_UNKNOWNS ? 2 : 5;
-	if (!(s->kfp = KINCreate(s->ctx)) || KINSetMAA(s->kfp, maa) ||
-	    KINInit(s->kfp, kin_fp, s->h) || KINSetUserData(s->kfp, s) ||
-	    KINSetErrHandlerFn(s->kfp, kin_err, s) || KINSetFuncNormTol(s->kfp, o->tol) ||
-	    KINSetNumMaxIters(s->kfp, o->fp_maxiter)) {
-		hct_netsolver_free(s);
-		return hct_error(HCT_ENOMEM, "KINSOL: cannot set up the fixed-point solver");
-	}
+		s->order[i] = (struct pkey){0, i};  /* hct_netsweep_order() reorders it */
+	if ((st = segment_data(s)) || (st = hct_netrules_pattern(s)) ||
+	    (st = hct_laplace_alloc(net, &s->lap)) || (st = hct_netkin_alloc(s, use_gmres, &s->kin)))
+		goto fail;
 	*out = s;
 	return HCT_OK;
+fail:
+	hct_netsolver_free(s);
+	return st;
 }
 
 /* ---- solve ----------------------------------------------------------------- */
 
-/* Node throughput and boundary inflow b_i at the flows s->Q. */
-static void node_flows(const struct hct_netsolver *s, size_t i, double *in, double *out)
-{
-	const struct hct_network *net = s->net;
-	*in = *out = 0;
-	for (size_t k = net->adj_ptr[i]; k < net->adj_ptr[i + 1]; k++) {
-		size_t t = net->adj[k];
-		double f = net->seg[t].to == i ? s->Q[t] : -s->Q[t];  /* into i */
-		if (f > 0)
-			*in += f;
-		else
-			*out -= f;
-	}
-}
-
-static int initial_guess(struct hct_netsolver *s)
-{
-	const struct hct_network *net = s->net;
-	double *u = N_VGetArrayPointer(s->u), h0 = 0, w = 0;
-	int st;
-	if (!isnan(s->hr))
-		h0 = s->hr;
-	else {
-		for (size_t i = 0; i < s->N; i++)
-			if (net->node[i].bc != HCT_BC_NONE && !isnan(net->node[i].hd)) {
-				h0 += net->node[i].hd;
-				w += 1;
-			}
-		h0 = w > 0 ? h0 / w : 0;
-	}
-	for (size_t k = 0; k < s->S; k++)
-		u[s->N + k] = h0;
-	if ((st = hct_netsolver_solve_pressure(s, u + s->N, u)) ||
-	    (st = hct_netsolver_eval_flows(s, u, u + s->N)))
-		return st;
-	/* Hematocrits consistent with these flows, then the flows of those
-	 * hematocrits: two steps of the fixed point. */
-	for (int pass = 0; pass < 2; pass++)
-		if ((st = hct_netsolver_sweep(s, u, u + s->N)) ||
-		    (st = hct_netsolver_solve_pressure(s, u + s->N, u)) ||
-		    (st = hct_netsolver_eval_flows(s, u, u + s->N)))
-			return st;
-	return HCT_OK;
-}
-
-/* Scales: pressures by their range, node residuals by the node's
- * throughput (floored at 1e-9 of the largest flow). */
-static void set_scales(struct hct_netsolver *s)
-{
-	double *u = N_VGetArrayPointer(s->u), *us = N_VGetArrayPointer(s->uscale),
-	       *fs = N_VGetArrayPointer(s->fscale), *hs = N_VGetArrayPointer(s->hscale);
-	double pmin = INFINITY, pmax = -INFINITY, qmax = 0;
-	for (size_t i = 0; i < s->N; i++) {
-		pmin = fmin(pmin, u[i]);
-		pmax = fmax(pmax, u[i]);
-	}
-	for (size_t k = 0; k < s->S; k++)
-		qmax = fmax(qmax, fabs(s->Q[k]));
-	s->pscale = pmax > pmin ? pmax - pmin : fmax(fabs(pmax), 1);
-	s->qscale = qmax > 0 ? qmax : 1;
-	for (size_t i = 0; i < s->N; i++) {
-		double in, out;
-		node_flows(s, i, &in, &out);
-		us[i] = 1 / s->pscale;
-		if (s->net->node[i].bc == HCT_BC_PRESSURE)
-			fs[i] = 1 / s->pscale;
-		else
-			fs[i] = 1 / fmax(fmax(in, out), 1e-9 * s->qscale);
-	}
-	for (size_t k = 0; k < s->S; k++) {
-		us[s->N + k] = 1;
-		fs[s->N + k] = 1;
-		hs[k] = 1;
-	}
-}
-
-/* Max-norm of the scaled residual at s->u; its row in *where. */
-static int residual_norm(struct hct_netsolver *s, double *norm, size_t *where)
-{
-	double *u = N_VGetArrayPointer(s->u), *fs = N_VGetArrayPointer(s->fscale);
-	double *F = s->sens;  /* scratch */
-	int st = residual(s, u, F);
-	if (st)
-		return st;
-	*norm = 0;
-	*where = 0;
-	for (size_t r = 0; r < s->n; r++) {
-		double v = fabs(F[r] * fs[r]);
-		if (!(v <= *norm)) {
-			*norm = v;
-			*where = r;
-			if (isnan(v))
-				break;
-		}
-	}
-	return HCT_OK;
-}
-
-static int run_newton(struct hct_netsolver *s, struct hct_netsol *sol, int *flag)
-{
-	long nni = 0, nfe = 0, nje = 0, nli = 0, nbt = 0;
-	s->status = HCT_OK;
-	*flag = KINSol(s->kmem, s->u, KIN_LINESEARCH, s->uscale, s->fscale);
-	KINGetNumNonlinSolvIters(s->kmem, &nni);
-	KINGetNumFuncEvals(s->kmem, &nfe);
-	KINGetNumBacktrackOps(s->kmem, &nbt);
-	KINGetNumLinIters(s->kmem, &nli);
-	if (!s->use_gmres)
-		KINGetNumJacEvals(s->kmem, &nje);
-	else
-		KINGetNumPrecEvals(s->kmem, &nje);
-	sol->newton_iters += nni;
-	sol->fevals += nfe;
-	sol->jevals += nje;
-	sol->lin_iters += nli;
-	sol->backtracks += nbt;
-	return s->status;
-}
-
-static int run_fp(struct hct_netsolver *s, struct hct_netsol *sol, int *flag)
-{
-	long nni = 0;
-	double *u = N_VGetArrayPointer(s->u);
-	int st = HCT_OK;
-	s->status = HCT_OK;
-	memcpy(N_VGetArrayPointer(s->h), u + s->N, s->S * sizeof *u);
-	s->fp_evals = 0;
-	const long f0 = s->factorisations, c0 = s->cg_iters;
-	const long r0 = s->relax_solves, rs0 = s->relax_steps, rc0 = s->relax_converged;
-	long left = s->o.fp_maxiter;
-	for (;;) {
-		s->stalled = false;
-		s->st_ref = INFINITY;
-		s->st_since = 0;
-		KINSetNumMaxIters(s->kfp, left);
-		*flag = KINSol(s->kfp, s->h, KIN_FP, s->hscale, s->hscale);
-		KINGetNumNonlinSolvIters(s->kfp, &nni);
-		sol->fp_iters += nni;
-		left -= nni;
-		if (!s->stalled || s->status)
-			break;
-		s->kinmsg[0] = 0;  /* KINSOL's note of the stop we asked for */
-		if ((st = hct_netrelax_run(s)))
-			break;
-		if (left <= 0) {
-			*flag = KIN_MAXITER_REACHED;
-			break;
-		}
-	}
-	KINSetNumMaxIters(s->kfp, s->o.fp_maxiter);
-	sol->relax_solves += s->relax_solves - r0;
-	sol->relax_steps += s->relax_steps - rs0;
-	sol->relax_converged += s->relax_converged - rc0;
-	sol->fp_factorisations += s->factorisations - f0;
-	sol->fp_cg_iters += s->cg_iters - c0;
-	if (st)
-		return st;
-	sol->fevals += s->fp_evals;
-	sol->used_fp = true;
-	if (s->status)
-		return s->status;
-	memcpy(u + s->N, N_VGetArrayPointer(s->h), s->S * sizeof *u);
-	/* Anderson's iterate is a combination of rule outputs with
-	 * coefficients of either sign: a hematocrit of zero may come back as
-	 * -1e-15.  Project onto H >= 0 (the residual is checked after). */
-	for (size_t k = 0; k < s->S; k++)
-		if (u[s->N + k] < 0)
-			u[s->N + k] = 0;
-	if ((st = hct_netsolver_solve_pressure(s, u + s->N, u)))
-		return st;
-	return HCT_OK;
-}
-
 static int fill_solution(struct hct_netsolver *s, struct hct_netsol *sol)
 {
 	const struct hct_network *net = s->net;
-	double *u = N_VGetArrayPointer(s->u);
+	double *u = N_VGetArrayPointer(s->kin->u);
 	const double *p = u, *H = u + s->N;
 	int st;
 	/* A plasma-skimmed segment's hematocrit is zero to the tolerance of
@@ -1056,7 +267,7 @@ static int fill_solution(struct hct_netsolver *s, struct hct_netsol *sol)
 	for (size_t k = 0; k < s->S; k++)
 		if (u[s->N + k] < 0 && u[s->N + k] >= -s->o.tol)
 			u[s->N + k] = 0;
-	if ((st = hct_netsolver_eval_flows(s, p, H)))
+	if ((st = hct_netrules_eval_flows(s, p, H)))
 		return st;
 	memcpy(s->p_out, p, s->N * sizeof *p);
 	memcpy(s->q_out, s->Q, s->S * sizeof *p);
@@ -1128,7 +339,7 @@ static int no_convergence(struct hct_netsolver *s, const struct hct_netsol *sol,
 {
 	double norm;
 	size_t r;
-	int st = residual_norm(s, &norm, &r);
+	int st = hct_netkin_residual_norm(s, &norm, &r);
 	const char *what;
 	long id;
 	if (st)
@@ -1147,39 +358,8 @@ static int no_convergence(struct hct_netsolver *s, const struct hct_netsol *sol,
 		       "last KINSOL flag %s): largest scaled residual %.3g > %g at %s %ld (%s)%s%s",
 		       sol->newton_iters, sol->fp_iters, sol->ptc_iters, sol->continuation_steps,
 		       fname ? fname : "?", norm, s->o.tol, r < s->N ? "node" : "segment", id,
-		       what, s->kinmsg[0] ? "; KINSOL: " : "", s->kinmsg);
+		       what, s->kin->kinmsg[0] ? "; KINSOL: " : "", s->kin->kinmsg);
 	free(fname);
-	return st;
-}
-
-/* Newton iterations of one continuation step: a step that needs more is
- * better halved. */
-#define CONT_MAXITER 25
-
-/* Newton at the current lambda; ok when the scaled residual (with scales
- * from the starting point) is below tol. */
-static int newton_ok(struct hct_netsolver *s, struct hct_netsol *sol, double tol, long maxiter,
-		     bool *ok)
-{
-	double norm;
-	size_t where;
-	int st, flag;
-	double *u = N_VGetArrayPointer(s->u);
-	*ok = false;
-	if ((st = hct_netsolver_eval_flows(s, u, u + s->N)))
-		return st;
-	set_scales(s);
-	KINSetFuncNormTol(s->kmem, tol);
-	KINSetNumMaxIters(s->kmem, maxiter);
-	st = run_newton(s, sol, &flag);
-	KINSetFuncNormTol(s->kmem, s->o.tol);
-	KINSetNumMaxIters(s->kmem, s->o.maxiter);
-	if (st == HCT_EDOMAIN || st == HCT_EUNSTABLE)
-		return HCT_OK;
-	if (st)
-		return st;
-	if (flag >= 0 && !(st = residual_norm(s, &norm, &where)) && norm <= tol)
-		*ok = true;
 	return st;
 }
 
@@ -1188,7 +368,7 @@ static int newton_ok(struct hct_netsolver *s, struct hct_netsol *sol, double tol
  * Newton solve starting from the last, the step halved on failure. */
 static int run_continuation(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
 {
-	double lam = 0, step = 0.25, *u = N_VGetArrayPointer(s->u);
+	double lam = 0, step = 0.25, *u = N_VGetArrayPointer(s->kin->u);
 	double ctol = fmax(s->o.tol, 1e-8);
 	double *save = malloc(s->n * sizeof *save);
 	int st;
@@ -1196,14 +376,14 @@ static int run_continuation(struct hct_netsolver *s, struct hct_netsol *sol, boo
 	if (!save)
 		return hct_error(HCT_ENOMEM, "out of memory for the continuation");
 	s->lambda = 0;
-	if ((st = initial_guess(s)) || (st = newton_ok(s, sol, ctol, s->o.maxiter, ok)) || !*ok)
+	if ((st = hct_netkin_initial_guess(s)) || (st = hct_netkin_newton_ok(s, sol, ctol, s->o.maxiter, ok)) || !*ok)
 		goto done;
 	while (lam < 1) {
 		double next = fmin(1, lam + step);
 		memcpy(save, u, s->n * sizeof *save);
 		s->lambda = next;
 		sol->continuation_steps++;
-		if ((st = newton_ok(s, sol, next < 1 ? ctol : s->o.tol, CONT_MAXITER, ok)))
+		if ((st = hct_netkin_newton_ok(s, sol, next < 1 ? ctol : s->o.tol, CONT_MAXITER, ok)))
 			goto done;
 		if (*ok) {
 			lam = next;
@@ -1226,22 +406,22 @@ done:
  * there unless it already meets the tolerance. */
 static int fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
 {
-	double *u = N_VGetArrayPointer(s->u), norm;
+	double *u = N_VGetArrayPointer(s->kin->u), norm;
 	size_t where;
 	int st, flag;
 	*ok = false;
-	if ((st = initial_guess(s)) || (st = hct_netsolver_eval_flows(s, u, u + s->N)))
+	if ((st = hct_netkin_initial_guess(s)) || (st = hct_netrules_eval_flows(s, u, u + s->N)))
 		return st;
-	set_scales(s);
+	hct_netkin_scales(s);
 	/* Near a solution the fixed point converges linearly and slowly (0.7
 	 * a step on a 1e4-segment mesh), Newton quadratically: the fixed
 	 * point runs to FP_HANDOVER, Newton from there; if Newton fails, the
 	 * fixed point goes on to the tolerance from where it stopped. */
 	double hand = fmax(s->o.tol, FP_HANDOVER);
-	KINSetFuncNormTol(s->kfp, hand);
-	st = run_fp(s, sol, &flag);
-	KINSetFuncNormTol(s->kfp, s->o.tol);
-	if (st || (st = hct_netsolver_eval_flows(s, u, u + s->N)))
+	KINSetFuncNormTol(s->kin->kfp, hand);
+	st = hct_netkin_fixed_point(s, sol, &flag);
+	KINSetFuncNormTol(s->kin->kfp, s->o.tol);
+	if (st || (st = hct_netrules_eval_flows(s, u, u + s->N)))
 		return st;
 	/* A part of the eliminated region missed its tolerance: the map
 	 * returns its best iterate, which can stand still where the part has
@@ -1252,23 +432,23 @@ static int fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok
 	 * measured.  Newton is not tried first: from most such points it
 	 * failed, and its steps cost more than the plain split saves where it
 	 * succeeds. */
-	if (flag >= 0 && hand > s->o.tol && !s->plain_split && hct_netrelax_unsettled(s))
+	if (flag >= 0 && hand > s->o.tol && !s->plain_split && hct_netrelax_unsettled(s->relax))
 		return HCT_OK;
 	if (flag >= 0 && hand > s->o.tol) {
 		double *save = malloc(s->n * sizeof *save);
 		if (!save)
 			return hct_error(HCT_ENOMEM, "out of memory for the fixed point");
 		memcpy(save, u, s->n * sizeof *save);
-		KINSetEtaForm(s->kmem, KIN_ETACONSTANT);
-		KINSetEtaConstValue(s->kmem, FP_NEWTON_ETA);
-		st = newton_ok(s, sol, s->o.tol, FP_NEWTON_MAXITER, ok);
-		KINSetEtaForm(s->kmem, KIN_ETACHOICE1);
+		KINSetEtaForm(s->kin->kmem, KIN_ETACONSTANT);
+		KINSetEtaConstValue(s->kin->kmem, FP_NEWTON_ETA);
+		st = hct_netkin_newton_ok(s, sol, s->o.tol, FP_NEWTON_MAXITER, ok);
+		KINSetEtaForm(s->kin->kmem, KIN_ETACHOICE1);
 		if (!st && !*ok) {
 			memcpy(u, save, s->n * sizeof *save);
-			if (!(st = hct_netsolver_eval_flows(s, u, u + s->N))) {
-				set_scales(s);
-				if (!(st = run_fp(s, sol, &flag)))
-					st = hct_netsolver_eval_flows(s, u, u + s->N);
+			if (!(st = hct_netrules_eval_flows(s, u, u + s->N))) {
+				hct_netkin_scales(s);
+				if (!(st = hct_netkin_fixed_point(s, sol, &flag)))
+					st = hct_netrules_eval_flows(s, u, u + s->N);
 			}
 		}
 		free(save);
@@ -1277,15 +457,15 @@ static int fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok
 	}
 	if (flag < 0)
 		return HCT_OK;
-	set_scales(s);
-	if ((st = residual_norm(s, &norm, &where)))
+	hct_netkin_scales(s);
+	if ((st = hct_netkin_residual_norm(s, &norm, &where)))
 		return st;
 	if (norm <= s->o.tol)
 		return *ok = true, HCT_OK;
 	/* From a false fixed point (above) Newton needs no more than the
 	 * handover's steps to fail. */
-	return newton_ok(s, sol, s->o.tol,
-			 hct_netrelax_unsettled(s) ? FP_NEWTON_MAXITER : s->o.maxiter, ok);
+	return hct_netkin_newton_ok(s, sol, s->o.tol,
+			 hct_netrelax_unsettled(s->relax) ? FP_NEWTON_MAXITER : s->o.maxiter, ok);
 }
 
 /* The fixed point with the local split, and if it fails, with the split
@@ -1321,7 +501,7 @@ static int fixed_points(struct hct_netsolver *s, struct hct_netsol *sol, bool *o
 
 static int run_ptc(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
 {
-	double *u = N_VGetArrayPointer(s->u), *fs = N_VGetArrayPointer(s->fscale);
+	double *u = N_VGetArrayPointer(s->kin->u), *fs = N_VGetArrayPointer(s->kin->fscale);
 	double *F = malloc(2 * s->n * sizeof *F), *du = F + s->n;
 	double dt = 1, fprev = -1, best = INFINITY;
 	long since = 0;
@@ -1330,9 +510,9 @@ static int run_ptc(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
 	if (!F)
 		return hct_error(HCT_ENOMEM, "out of memory for the continuation");
 	sol->used_ptc = true;
-	const long lin0 = s->lin_iters;
+	const long lin0 = s->kin->lin_iters;
 	for (long it = 0; it <= PTC_MAXITER; it++) {
-		if ((st = residual(s, u, F)))
+		if ((st = hct_netrules_residual(s, u, F)))
 			break;
 		double fmax_ = 0, f2 = 0;
 		for (size_t r = 0; r < s->n; r++) {
@@ -1362,8 +542,8 @@ static int run_ptc(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
 		fprev = f2;
 		for (size_t r = 0; r < s->n; r++)
 			F[r] = -F[r];
-		if ((st = lin_setup(s, u, 1 / dt, NULL)) ||
-		    (st = lin_solve(s, F, du, PTC_RTOL, false)))
+		if ((st = hct_netkin_lin_setup(s, u, 1 / dt, NULL)) ||
+		    (st = hct_netkin_lin_solve(s, F, du, PTC_RTOL, false)))
 			break;
 		for (size_t r = 0; r < s->n; r++)
 			u[r] += du[r];
@@ -1371,7 +551,7 @@ static int run_ptc(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
 		sol->jevals++;
 	}
 	sol->fevals += sol->ptc_iters + 1;
-	sol->lin_iters += s->lin_iters - lin0;
+	sol->lin_iters += s->kin->lin_iters - lin0;
 	free(F);
 	/* A hematocrit of zero may come back as -1e-20: project. */
 	for (size_t k = 0; k < s->S; k++)
@@ -1382,13 +562,6 @@ static int run_ptc(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
 	if (st == HCT_EDOMAIN || st == HCT_EUNSTABLE || st == HCT_ENOCONV)
 		st = HCT_OK;
 	return st;
-}
-
-/* The flows at the current iterate s->u. */
-static int eval_flows_at_u(struct hct_netsolver *s)
-{
-	double *u = N_VGetArrayPointer(s->u);
-	return hct_netsolver_eval_flows(s, u, u + s->N);
 }
 
 /* Contract in network_solve.h. */
@@ -1410,22 +583,23 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 						 "hematocrit", nd->id);
 		}
 	s->hr = hr;
-	s->kinmsg[0] = 0;
+	s->kin->kinmsg[0] = 0;
 	s->status = HCT_OK;
 	const long sw0 = s->sweeps, ps0 = s->par_sweeps;
-	hct_netrelax_reset(s);
-	if (!s->have_solution && (st = initial_guess(s)))
+	if (s->relax)
+		hct_netrelax_reset(s);
+	if (!s->have_solution && (st = hct_netkin_initial_guess(s)))
 		return st;
-	if ((st = eval_flows_at_u(s)))
+	if ((st = hct_netkin_eval_flows(s)))
 		return st;
-	set_scales(s);
+	hct_netkin_scales(s);
 	bool ok = false;
 	const enum hct_netsolve_method m = s->o.method;
 	/* Large networks start with the fixed point: its factorisation is of
 	 * the pressure Laplacian only (CHOLMOD), where a Newton or
 	 * pseudo-transient step factors the whole Jacobian, some hundred
 	 * times as costly at 1e5 segments. */
-	const bool fp_first = m == HCT_NETSOLVE_AUTO && s->n > FP_FIRST_UNKNOWNS &&
+	const bool fp_first = m == HCT_NETSOLVE_AUTO && s->n > HCT_NETSOLVER_LARGE &&
 			      !s->have_solution;
 	sol->fp_first = fp_first;
 	if (fp_first && (st = fixed_points(s, sol, &ok)))
@@ -1434,9 +608,9 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 		/* A Newton first, which solves trees and real networks in a few
 		 * steps and on meshes gives up at once. */
 		long maxit = m == HCT_NETSOLVE_AUTO ? NEWTON_FIRST_MAXITER : s->o.maxiter;
-		set_constraints(s, true);
-		st = newton_ok(s, sol, s->o.tol, maxit, &ok);
-		set_constraints(s, false);
+		hct_netkin_constraints(s, true);
+		st = hct_netkin_newton_ok(s, sol, s->o.tol, maxit, &ok);
+		hct_netkin_constraints(s, false);
 		if (st)
 			return st;
 	}
@@ -1448,11 +622,11 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	    (st = fixed_points(s, sol, &ok)))
 		return st;
 	if (!ok && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_PTC)) {
-		if ((st = initial_guess(s)))
+		if ((st = hct_netkin_initial_guess(s)))
 			return st;
-		if ((st = eval_flows_at_u(s)))
+		if ((st = hct_netkin_eval_flows(s)))
 			return st;
-		set_scales(s);
+		hct_netkin_scales(s);
 		if ((st = run_ptc(s, sol, &ok)))
 			return st;
 	}
@@ -1466,14 +640,14 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	 * whose flow grew small.  Rescale and polish (quadratic: one or two
 	 * steps) until it does not. */
 	for (int pass = 0; ok && pass < 3; pass++) {
-		if ((st = eval_flows_at_u(s)))
+		if ((st = hct_netkin_eval_flows(s)))
 			return st;
-		set_scales(s);
-		if ((st = residual_norm(s, &norm, &where)))
+		hct_netkin_scales(s);
+		if ((st = hct_netkin_residual_norm(s, &norm, &where)))
 			return st;
 		if (norm <= s->o.tol)
 			break;
-		if ((st = run_newton(s, sol, &flag)))
+		if ((st = hct_netkin_newton(s, sol, &flag)))
 			return st;
 		ok = flag >= 0;
 	}
@@ -1484,7 +658,7 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 		s->have_solution = false;
 		return no_convergence(s, sol, flag);
 	}
-	if ((st = residual_norm(s, &norm, &where)))
+	if ((st = hct_netkin_residual_norm(s, &norm, &where)))
 		return st;
 	sol->fnorm = norm;
 	if ((st = fill_solution(s, sol))) {
@@ -1532,13 +706,13 @@ int hct_netsolver_plasma_inflow(const struct hct_network *net,
 
 const char *hct_netsolver_linear_solver(const struct hct_netsolver *s)
 {
-	return s->use_gmres ? "gmres" : "klu";
+	return s->kin->use_gmres ? "gmres" : "klu";
 }
 
 /* Contract in network_solve.h. */
 int hct_netsolver_guess(struct hct_netsolver *s, const double *hd, double hr)
 {
-	double *u = N_VGetArrayPointer(s->u);
+	double *u = N_VGetArrayPointer(s->kin->u);
 	s->hr = hr;
 	for (size_t k = 0; k < s->S; k++) {
 		if (!(hd[k] >= 0 && hd[k] < 1))
@@ -1546,7 +720,7 @@ int hct_netsolver_guess(struct hct_netsolver *s, const double *hd, double hr)
 					 s->net->seg[k].id, hd[k]);
 		u[s->N + k] = hd[k];
 	}
-	int st = hct_netsolver_solve_pressure(s, u + s->N, u);
+	int st = hct_netrules_solve_pressure(s, u + s->N, u, false);
 	s->have_solution = st == HCT_OK;
 	return st;
 }
@@ -1555,12 +729,12 @@ int hct_netsolver_guess(struct hct_netsolver *s, const double *hd, double hr)
 int hct_netsolver_residual(struct hct_netsolver *s, double *norm, long *id, bool *is_node)
 {
 	size_t r;
-	double *u = N_VGetArrayPointer(s->u);
-	int st = hct_netsolver_eval_flows(s, u, u + s->N);
+	double *u = N_VGetArrayPointer(s->kin->u);
+	int st = hct_netrules_eval_flows(s, u, u + s->N);
 	if (st)
 		return st;
-	set_scales(s);
-	if ((st = residual_norm(s, norm, &r)))
+	hct_netkin_scales(s);
+	if ((st = hct_netkin_residual_norm(s, norm, &r)))
 		return st;
 	*is_node = r < s->N;
 	*id = r < s->N ? s->net->node[r].id : s->net->seg[r - s->N].id;
@@ -1582,17 +756,17 @@ int hct_netsolver_delivery(struct hct_netsolver *s, double hr, double *delivery,
 	if (!ddelivery)
 		return HCT_OK;
 	/* Sensitivity: J du = -dF/dhr, at the solution. */
-	double *u = N_VGetArrayPointer(s->u);
+	double *u = N_VGetArrayPointer(s->kin->u);
 	double *rhs = malloc(s->n * sizeof *rhs), *du = malloc(s->n * sizeof *du);
 	if (!rhs || !du) {
 		free(rhs);
 		free(du);
 		return hct_error(HCT_ENOMEM, "out of memory for the sensitivity");
 	}
-	if (!(st = lin_setup(s, u, 0, du))) {
+	if (!(st = hct_netkin_lin_setup(s, u, 0, du))) {
 		for (size_t r = 0; r < s->n; r++)
 			rhs[r] = -du[r];
-		if ((st = lin_solve(s, rhs, du, SENS_RTOL, true)))
+		if ((st = hct_netkin_lin_solve(s, rhs, du, SENS_RTOL, true)))
 			hct_error_prefix(st, "the sensitivity system: ");
 	}
 	free(rhs);

@@ -19,7 +19,8 @@
 #include "core/status.h"
 #include "net/network_gen.h"
 #include "net/network_solve.h"
-#include "net/netsolver_impl.h"
+#include "net/netkin.h"
+#include "net/netrules.h"
 #include "rheo/pries.h"
 #include "../testutil.h"
 #include "../nettest.h"
@@ -106,10 +107,10 @@ static void test_diverged_iterate(void **state)
 		}
 	}
 	assert_true(node < net.nnode);
-	const double *H = N_VGetArrayPointer(sv->u) + sv->N;
-	assert_ok(hct_netsolver_res_rules(sv, 0, node, H, F));
+	const double *H = N_VGetArrayPointer(sv->kin->u) + sv->N;
+	assert_ok(hct_netrules_res_rules(sv, 0, node, H, F));
 	sv->Q[in] = net.seg[in].from == node ? -INFINITY : INFINITY;
-	assert_int_equal(hct_netsolver_res_rules(sv, 0, node, H, F), HCT_EUNSTABLE);
+	assert_int_equal(hct_netrules_res_rules(sv, 0, node, H, F), HCT_EUNSTABLE);
 	assert_non_null(strstr(hct_errmsg(), "diverged"));
 	free(hd);
 	free(F);
