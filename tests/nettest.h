@@ -34,7 +34,7 @@ static void same_equations(const struct hct_network *net, struct hct_netsolve_op
 {
 	struct hct_netsolver *sv;
 	struct hct_netsol s;
-	o.method = HCT_NETSOLVE_NEWTON;
+	o.method[0] = hct_netmethod_newton;
 	o.tol = fmax(o.tol, 1e-10);  /* a restart lands on the round-off floor, 1.03e-11 */
 	assert_ok(hct_netsolver_alloc(net, &o, &sv));
 	assert_ok(hct_netsolver_guess(sv, ref->hd, NAN));

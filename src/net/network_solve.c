@@ -20,6 +20,7 @@
 #include "net/netsolver_impl.h"
 #include "net/netkin.h"
 #include "net/netlevels.h"
+#include "net/netmethod.h"
 #include "net/netprec.h"
 #include "net/netrelax.h"
 #include "net/netrules.h"
@@ -39,28 +40,6 @@
 
 #define PI 3.14159265358979323846
 
-/* The fixed point hands over to a Newton of at most FP_NEWTON_MAXITER
- * iterations when no hematocrit changes by more than FP_HANDOVER in a
- * step (fixed_point): the fixed point's tail is linear and slow, Newton's
- * quadratic.  A Newton from there that converges needs a few steps; one
- * that needs more has usually failed, and a larger cap is spent in full.
- * The handover was tuned together with the relaxation's window
- * (netrelax.c), in fixed-point iterations on 1e5-segment honeycombs. */
-#define FP_HANDOVER 1e-5
-#define FP_NEWTON_MAXITER 5
-/* The forcing term of that Newton's GMRES: a constant relative tolerance,
- * since it starts in the quadratic basin, where Eisenstat and Walker's
- * first choice (KINSOL's default) starts loose and takes twice the steps;
- * tighter tolerances save no steps and cost more GMRES iterations. */
-#define FP_NEWTON_ETA 1e-2
-
-/* Newton iterations of the automatic method's first attempt. */
-#define NEWTON_FIRST_MAXITER 20
-
-/* Newton iterations of one continuation step: a step that needs more is
- * better halved. */
-#define CONT_MAXITER 25
-
 /* GMRES: relative tolerance of the sensitivity solve (the derivative of
  * the delivery that the optimiser uses). */
 #define SENS_RTOL 1e-10
@@ -76,7 +55,7 @@ struct hct_netsolve_opts hct_netsolve_default(void)
 		.maxiter = 100,
 		.fp_maxiter = 2000,
 		.maa = -1,
-		.method = HCT_NETSOLVE_AUTO,
+		.method = {NULL},
 		.linsol = HCT_NETSOLVE_LSAUTO,
 		.hd_cap = 0.999,
 		.relax_radius = 4,
@@ -107,7 +86,7 @@ int hct_netsolve_check(const struct hct_netsolve_opts *o)
 	if (o->threads < 0 || o->threads > HCT_NETSOLVE_MAXTHREADS)
 		return hct_error(HCT_EINVAL, "thread count %d is not in [0, %d]", o->threads,
 				 HCT_NETSOLVE_MAXTHREADS);
-	return HCT_OK;
+	return hct_netmethod_check(o);
 }
 
 /* ---- allocation ------------------------------------------------------------ */
@@ -363,207 +342,6 @@ static int no_convergence(struct hct_netsolver *s, const struct hct_netsol *sol,
 	return st;
 }
 
-/* Continuation in the strength of phase separation: from none (lambda =
- * 0, where flow directions settle) to the full law (lambda = 1), each
- * Newton solve starting from the last, the step halved on failure. */
-static int run_continuation(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
-{
-	double lam = 0, step = 0.25, *u = N_VGetArrayPointer(s->kin->u);
-	double ctol = fmax(s->o.tol, 1e-8);
-	double *save = malloc(s->n * sizeof *save);
-	int st;
-	*ok = false;
-	if (!save)
-		return hct_error(HCT_ENOMEM, "out of memory for the continuation");
-	s->lambda = 0;
-	if ((st = hct_netkin_initial_guess(s)) || (st = hct_netkin_newton_ok(s, sol, ctol, s->o.maxiter, ok)) || !*ok)
-		goto done;
-	while (lam < 1) {
-		double next = fmin(1, lam + step);
-		memcpy(save, u, s->n * sizeof *save);
-		s->lambda = next;
-		sol->continuation_steps++;
-		if ((st = hct_netkin_newton_ok(s, sol, next < 1 ? ctol : s->o.tol, CONT_MAXITER, ok)))
-			goto done;
-		if (*ok) {
-			lam = next;
-			step = fmin(0.5, 1.5 * step);
-		} else {
-			memcpy(u, save, s->n * sizeof *save);
-			step *= 0.5;
-			if (step < 1.0 / 64)
-				break;
-		}
-	}
-done:
-	s->lambda = 1;
-	*ok = *ok && lam == 1;
-	free(save);
-	return st;
-}
-
-/* The Anderson fixed point from the initial guess, then Newton from
- * there unless it already meets the tolerance. */
-static int fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
-{
-	double *u = N_VGetArrayPointer(s->kin->u), norm;
-	size_t where;
-	int st, flag;
-	*ok = false;
-	if ((st = hct_netkin_initial_guess(s)) || (st = hct_netrules_eval_flows(s, u, u + s->N)))
-		return st;
-	hct_netkin_scales(s);
-	/* Near a solution the fixed point converges linearly and slowly (0.7
-	 * a step on a 1e4-segment mesh), Newton quadratically: the fixed
-	 * point runs to FP_HANDOVER, Newton from there; if Newton fails, the
-	 * fixed point goes on to the tolerance from where it stopped. */
-	double hand = fmax(s->o.tol, FP_HANDOVER);
-	KINSetFuncNormTol(s->kin->kfp, hand);
-	st = hct_netkin_fixed_point(s, sol, &flag);
-	KINSetFuncNormTol(s->kin->kfp, s->o.tol);
-	if (st || (st = hct_netrules_eval_flows(s, u, u + s->N)))
-		return st;
-	/* A part of the eliminated region missed its tolerance: the map
-	 * returns its best iterate, which can stand still where the part has
-	 * no steady state, so the fixed point's convergence is not a
-	 * solution.  Going on from there ends at the same false fixed point,
-	 * and the Newton after it fails; the fixed point with the plain split
-	 * (fixed_points) starts afresh instead, and solved every such mesh
-	 * measured.  Newton is not tried first: from most such points it
-	 * failed, and its steps cost more than the plain split saves where it
-	 * succeeds. */
-	if (flag >= 0 && hand > s->o.tol && !s->plain_split && hct_netrelax_unsettled(s->relax))
-		return HCT_OK;
-	if (flag >= 0 && hand > s->o.tol) {
-		double *save = malloc(s->n * sizeof *save);
-		if (!save)
-			return hct_error(HCT_ENOMEM, "out of memory for the fixed point");
-		memcpy(save, u, s->n * sizeof *save);
-		KINSetEtaForm(s->kin->kmem, KIN_ETACONSTANT);
-		KINSetEtaConstValue(s->kin->kmem, FP_NEWTON_ETA);
-		st = hct_netkin_newton_ok(s, sol, s->o.tol, FP_NEWTON_MAXITER, ok);
-		KINSetEtaForm(s->kin->kmem, KIN_ETACHOICE1);
-		if (!st && !*ok) {
-			memcpy(u, save, s->n * sizeof *save);
-			if (!(st = hct_netrules_eval_flows(s, u, u + s->N))) {
-				hct_netkin_scales(s);
-				if (!(st = hct_netkin_fixed_point(s, sol, &flag)))
-					st = hct_netrules_eval_flows(s, u, u + s->N);
-			}
-		}
-		free(save);
-		if (st || *ok)
-			return st;
-	}
-	if (flag < 0)
-		return HCT_OK;
-	hct_netkin_scales(s);
-	if ((st = hct_netkin_residual_norm(s, &norm, &where)))
-		return st;
-	if (norm <= s->o.tol)
-		return *ok = true, HCT_OK;
-	/* From a false fixed point (above) Newton needs no more than the
-	 * handover's steps to fail. */
-	return hct_netkin_newton_ok(s, sol, s->o.tol,
-			 hct_netrelax_unsettled(s->relax) ? FP_NEWTON_MAXITER : s->o.maxiter, ok);
-}
-
-/* The fixed point with the local split, and if it fails, with the split
- * at fixed flows: the local split removes the circling that stalls it on
- * most meshes, but on some the plain one converges where it does not. */
-static int fixed_points(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
-{
-	int st = fixed_point(s, sol, ok);
-	if (st || *ok || s->o.phasesep == HCT_PHASESEP_NONE)
-		return st;
-	s->plain_split = true;
-	st = fixed_point(s, sol, ok);
-	s->plain_split = false;
-	return st;
-}
-
-/* Pseudo-transient continuation (Kelley & Keyes 1998): Newton steps on
- *     (J + I_H / dt) du = -F
- * with I_H the identity on the hematocrit rows, i.e. implicit Euler steps
- * of the relaxation dH/dt = rule(H) - H with the flows kept in balance.
- * Small dt follows the relaxation (robust where Newton's line search
- * stalls at the kinks of flow reversal and of the cut-offs of phase
- * separation), large dt is Newton.  dt by switched evolution relaxation
- * on the RMS of the scaled residual: dt *= min(4, |F_prev| / |F|) (the
- * RMS, not the max-norm: the max-norm, dominated by one node, needs
- * many times the steps). */
-#define PTC_MAXITER 1000
-#define PTC_STALL 10
-/* GMRES's relative tolerance in a step: inexact steps make the path
- * erratic (the step count jumps by tens of times between nearby
- * tolerances), near-exact ones follow the exact steps of KLU. */
-#define PTC_RTOL 1e-8
-
-static int run_ptc(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
-{
-	double *u = N_VGetArrayPointer(s->kin->u), *fs = N_VGetArrayPointer(s->kin->fscale);
-	double *F = malloc(2 * s->n * sizeof *F), *du = F + s->n;
-	double dt = 1, fprev = -1, best = INFINITY;
-	long since = 0;
-	int st = HCT_OK;
-	*ok = false;
-	if (!F)
-		return hct_error(HCT_ENOMEM, "out of memory for the continuation");
-	sol->used_ptc = true;
-	const long lin0 = s->kin->lin_iters;
-	for (long it = 0; it <= PTC_MAXITER; it++) {
-		if ((st = hct_netrules_residual(s, u, F)))
-			break;
-		double fmax_ = 0, f2 = 0;
-		for (size_t r = 0; r < s->n; r++) {
-			double v = F[r] * fs[r];
-			fmax_ = fmax(fmax_, fabs(v));
-			f2 += v * v;
-		}
-		f2 = sqrt(f2 / (double)s->n);
-		if (!isfinite(f2))
-			break;
-		if (fmax_ <= s->o.tol) {
-			*ok = true;
-			break;
-		}
-		/* No progress in Newton's regime (large dt), or for long: the
-		 * residual has reached its round-off floor above tol, or the
-		 * path circles. */
-		if (fmax_ < 0.99 * best) {
-			best = fmax_;
-			since = 0;
-		} else if ((++since > PTC_STALL && dt > 1e3) || since > 20 * PTC_STALL)
-			break;
-		if (it == PTC_MAXITER)
-			break;
-		if (fprev > 0)
-			dt = fmin(1e12, dt * fmin(4, fprev / f2));
-		fprev = f2;
-		for (size_t r = 0; r < s->n; r++)
-			F[r] = -F[r];
-		if ((st = hct_netkin_lin_setup(s, u, 1 / dt, NULL)) ||
-		    (st = hct_netkin_lin_solve(s, F, du, PTC_RTOL, false)))
-			break;
-		for (size_t r = 0; r < s->n; r++)
-			u[r] += du[r];
-		sol->ptc_iters++;
-		sol->jevals++;
-	}
-	sol->fevals += sol->ptc_iters + 1;
-	sol->lin_iters += s->kin->lin_iters - lin0;
-	free(F);
-	/* A hematocrit of zero may come back as -1e-20: project. */
-	for (size_t k = 0; k < s->S; k++)
-		if (u[s->N + k] < 0)
-			u[s->N + k] = 0;
-	/* A step into a law's or the phase separation's domain error, or a
-	 * singular system, ends the continuation unconverged. */
-	if (st == HCT_EDOMAIN || st == HCT_EUNSTABLE || st == HCT_ENOCONV)
-		st = HCT_OK;
-	return st;
-}
-
 /* Contract in network_solve.h. */
 int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *sol)
 {
@@ -593,48 +371,14 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	if ((st = hct_netkin_eval_flows(s)))
 		return st;
 	hct_netkin_scales(s);
-	bool ok = false;
-	const enum hct_netsolve_method m = s->o.method;
-	/* Large networks start with the fixed point: its factorisation is of
-	 * the pressure Laplacian only (CHOLMOD), where a Newton or
-	 * pseudo-transient step factors the whole Jacobian, some hundred
-	 * times as costly at 1e5 segments. */
-	const bool fp_first = m == HCT_NETSOLVE_AUTO && s->n > HCT_NETSOLVER_LARGE &&
-			      !s->have_solution;
+	bool ok = false, fp_first;
+	const struct hct_netmethod *const *list;
+	size_t nm;
+	hct_netmethod_list(s, &list, &nm, &fp_first);
 	sol->fp_first = fp_first;
-	if (fp_first && (st = fixed_points(s, sol, &ok)))
-		return st;
-	if (!ok && !fp_first && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_NEWTON)) {
-		/* A Newton first, which solves trees and real networks in a few
-		 * steps and on meshes gives up at once. */
-		long maxit = m == HCT_NETSOLVE_AUTO ? NEWTON_FIRST_MAXITER : s->o.maxiter;
-		hct_netkin_constraints(s, true);
-		st = hct_netkin_newton_ok(s, sol, s->o.tol, maxit, &ok);
-		hct_netkin_constraints(s, false);
-		if (st)
+	for (size_t j = 0; !ok && j < nm; j++)
+		if (list[j]->applies(s) && (st = list[j]->run(s, j + 1 == nm, sol, &ok)))
 			return st;
-	}
-	/* Where it stalls, the fixed point (fast where it converges: a tenth
-	 * of the pseudo-transient continuation's time at 1e4 segments), then
-	 * the pseudo-transient continuation (which converges on some meshes
-	 * where the fixed point wanders). */
-	if (!ok && !fp_first && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_FIXEDPOINT) &&
-	    (st = fixed_points(s, sol, &ok)))
-		return st;
-	if (!ok && (m == HCT_NETSOLVE_AUTO || m == HCT_NETSOLVE_PTC)) {
-		if ((st = hct_netkin_initial_guess(s)))
-			return st;
-		if ((st = hct_netkin_eval_flows(s)))
-			return st;
-		hct_netkin_scales(s);
-		if ((st = run_ptc(s, sol, &ok)))
-			return st;
-	}
-	if (!ok && s->o.method == HCT_NETSOLVE_AUTO && s->o.phasesep != HCT_PHASESEP_NONE) {
-		if ((st = run_continuation(s, sol, &ok)))
-			return st;
-		sol->used_continuation = true;
-	}
 	/* The scales came from the initial guess: measured against the
 	 * solution's own throughputs, the residual may exceed tol at nodes
 	 * whose flow grew small.  Rescale and polish (quadratic: one or two

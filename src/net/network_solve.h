@@ -36,16 +36,27 @@
 #include "net/phasesep.h"
 #include "rheo/law.h"
 
-enum hct_netsolve_method {
-	HCT_NETSOLVE_AUTO,       /* Newton, then the fixed point, then
-	                            pseudo-transient continuation, then
-	                            continuation in the phase separation, each
-	                            only if the last failed (the fixed point
-	                            first above 1e5 unknowns) */
-	HCT_NETSOLVE_NEWTON,
-	HCT_NETSOLVE_PTC,        /* pseudo-transient continuation */
-	HCT_NETSOLVE_FIXEDPOINT  /* Anderson fixed point, then Newton polish */
-};
+/* A method of the solver (netmethod.c), a type object in GSL's style:
+ * its name, whether it applies to a solver, and its run.  opts.method
+ * lists the methods to try in turn, each from the state the last left,
+ * until one converges; an empty list is the automatic choice "auto":
+ * Newton (a first attempt of at most 20 iterations), then the fixed
+ * point, then pseudo-transient continuation, then continuation in the
+ * phase separation, each only if the last failed (the fixed point first
+ * above 1e5 unknowns, without Newton). */
+struct hct_netmethod;
+extern const struct hct_netmethod *const hct_netmethod_newton;        /* KINSOL's Newton */
+extern const struct hct_netmethod *const hct_netmethod_fixedpoint;    /* Anderson, then Newton */
+extern const struct hct_netmethod *const hct_netmethod_ptc;           /* pseudo-transient */
+extern const struct hct_netmethod *const hct_netmethod_continuation;  /* in the phase separation,
+                                                                         none without one */
+/* Most methods a list holds: each at most once. */
+#define HCT_NETSOLVE_MAXMETHODS 4
+
+/* "newton", "fixedpoint", "ptc", "continuation". */
+const char *hct_netmethod_name(const struct hct_netmethod *m);
+/* The method of that name, or NULL. */
+const struct hct_netmethod *hct_netmethod_find(const char *name);
 
 enum hct_netsolve_linsol {
 	HCT_NETSOLVE_LSAUTO,     /* KLU up to 1e5 unknowns, GMRES above */
@@ -67,7 +78,8 @@ struct hct_netsolve_opts {
 	long fp_maxiter;           /* fixed-point iterations (2000) */
 	long maa;                  /* Anderson depth (-1: automatic, 5 below 1e5
 	                              unknowns, 2 above) */
-	enum hct_netsolve_method method;
+	/* the methods in turn, method[0 .. first NULL); none: automatic */
+	const struct hct_netmethod *method[HCT_NETSOLVE_MAXMETHODS];
 	enum hct_netsolve_linsol linsol;
 	double hd_cap;             /* the law sees min(H_d, hd_cap) (0.999) */
 	long relax_radius;         /* the fixed point's local relaxation of a
@@ -82,6 +94,14 @@ struct hct_netsolve_opts {
 struct hct_netsolve_opts hct_netsolve_default(void);
 int hct_netsolve_check(const struct hct_netsolve_opts *o);
 
+/* o->method from "auto" or a comma list of method names, each at most
+ * once ("newton,ptc"); HCT_EINVAL naming a bad name.  o is unchanged on
+ * failure. */
+int hct_netsolve_methods_parse(struct hct_netsolve_opts *o, const char *list);
+/* The methods of o as the parser takes them ("auto", "newton,ptc") into
+ * buf of size n (truncated if short); buf. */
+char *hct_netsolve_methods_str(const struct hct_netsolve_opts *o, char *buf, size_t n);
+
 /* The solution and what it cost. Arrays belong to the solver. */
 struct hct_netsol {
 	const double *p;          /* node pressures, network units */
@@ -94,7 +114,7 @@ struct hct_netsol {
 	size_t worst_blood, worst_rbc;  /* nodes where they are largest */
 	double fnorm;             /* final scaled residual (max norm) */
 	long newton_iters, fp_iters, fevals, jevals, lin_iters, backtracks;
-	bool used_continuation;   /* Newton needed the continuation */
+	bool used_continuation;   /* the continuation in the phase separation ran */
 	long continuation_steps;
 	bool used_fp;             /* the fixed point was needed */
 	long fp_factorisations;   /* its factorisations of the pressure Laplacian */
@@ -105,7 +125,8 @@ struct hct_netsol {
 	long sweeps, par_sweeps;  /* its sweeps of the node rules, and those run
 	                             level by level on several threads */
 	int threads;              /* the threads of those */
-	bool fp_first;            /* tried first (large network, automatic method) */
+	bool fp_first;            /* tried first (large network, automatic method,
+	                             no previous solution) */
 	bool used_ptc;            /* pseudo-transient continuation was needed */
 	long ptc_iters;
 	size_t nzero;             /* segments with zero flow */

@@ -80,7 +80,8 @@ static void help(void)
 	      "      --hr-min H, --hr-max H  interval of --optimum (0.01, 0.95)\n\n"
 	      "Solver:\n"
 	      "      --tol TOL              scaled residual (relative conservation) (1e-10)\n"
-	      "      --method auto|newton|ptc|fixedpoint   (default auto: Newton, then the\n"
+	      "      --method auto|LIST     methods in turn, LIST of newton, fixedpoint, ptc,\n"
+	      "                             continuation (default auto: Newton, then the\n"
 	      "                             Anderson fixed point, then pseudo-transient\n"
 	      "                             continuation, each if the last fails)\n"
 	      "      --linear-solver auto|klu|gmres   KLU on the Jacobian, or GMRES with a\n"
@@ -223,19 +224,8 @@ static int finish(struct opts *o)
 				     "none)", o->ps);
 		o->so.phasesep = (enum hct_phasesep)k;
 	}
-	if (o->method) {
-		if (!strcmp(o->method, "auto"))
-			o->so.method = HCT_NETSOLVE_AUTO;
-		else if (!strcmp(o->method, "newton"))
-			o->so.method = HCT_NETSOLVE_NEWTON;
-		else if (!strcmp(o->method, "ptc"))
-			o->so.method = HCT_NETSOLVE_PTC;
-		else if (!strcmp(o->method, "fixedpoint"))
-			o->so.method = HCT_NETSOLVE_FIXEDPOINT;
-		else
-			return usage("--method: unknown method '%s' (auto, newton, ptc, fixedpoint)",
-				     o->method);
-	}
+	if (o->method && hct_netsolve_methods_parse(&o->so, o->method))
+		return usage("--method: %s", hct_errmsg());
 	if (o->linsol) {
 		if (!strcmp(o->linsol, "auto"))
 			o->so.linsol = HCT_NETSOLVE_LSAUTO;
@@ -306,10 +296,9 @@ static void describe(const struct opts *o, const struct hct_network *net,
 	hct_table_comment(t, "plasma viscosity = %.10g cP, mcv = %.10g fL (law diameter factor "
 			  "%.10g), phase separation = %s", o->so.plasma_visc, o->so.mcv,
 			  cbrt(92.0 / o->so.mcv), hct_phasesep_name(o->so.phasesep));
+	char methods[128];
 	hct_table_comment(t, "solver: tol = %.3g, method = %s, linear solver = %s", o->so.tol,
-			  o->so.method == HCT_NETSOLVE_AUTO ? "auto" :
-			  o->so.method == HCT_NETSOLVE_NEWTON ? "newton" :
-			  o->so.method == HCT_NETSOLVE_PTC ? "ptc" : "fixedpoint",
+			  hct_netsolve_methods_str(&o->so, methods, sizeof methods),
 			  hct_netsolver_linear_solver(sv));
 	hct_table_comment(t, "units: D, L um; Q %s; p, dP %s; v mm/s; tau_w dyn/cm^2",
 			  net->flow_name, net->pressure_name);
@@ -551,7 +540,7 @@ int hct_network_file_main(int argc, char **argv)
 	if (o.optimum || o.hr_arg)
 		st = delivery_tables(&o, sv, &net, &t);
 	else if (!(st = hct_netsolver_solve(sv, NAN, &s))) {
-		stats(&net, &s, now() - t0, o.so.method == HCT_NETSOLVE_AUTO, &t);
+		stats(&net, &s, now() - t0, !o.so.method[0], &t);
 		if (!o.quiet && s.nzero)
 			fprintf(stderr, PROG ": warning: %zu segments carry no flow (segment %ld "
 				"first): their hematocrit is arbitrary\n", s.nzero,

@@ -108,7 +108,14 @@ t_usage $T --generate mesh --segments 5
 t_grep 'segments' "$T_ERR"
 t_usage $T --generate tree --segments 100
 t_usage $T --file "$DATA" --method magic
-t_grep "unknown method 'magic' \(auto, newton, ptc, fixedpoint\)" "$T_ERR"
+t_grep "unknown method 'magic' \(auto, newton, ptc, fixedpoint, continuation, or a comma list" "$T_ERR"
+# a list names each method once, and "auto" stands alone
+for m in newton,magic newton, ,ptc auto,newton ''; do
+	t_usage $T --file "$DATA" --method "$m"
+	t_grep "^hct-network: --method: unknown method '(magic|auto|)' " "$T_ERR"
+done
+t_usage $T --file "$DATA" --method ptc,newton,ptc
+t_grep "^hct-network: --method: method 'ptc' given twice" "$T_ERR"
 t_usage $T --file "$DATA" --linear-solver lu
 t_grep "unknown solver 'lu' \(auto, klu, gmres\)" "$T_ERR"
 t_usage $T --file "$DATA" --relax-radius 51
@@ -169,6 +176,23 @@ for m in newton ptc fixedpoint; do
 			END { exit bad || n != 1130 }' "$T_TMP/got"
 	done
 done
+# a list of methods: "auto" is newton,fixedpoint,ptc,continuation, and
+# Newton followed by another method is a first attempt (20 iterations)
+t_exit 0 $T --generate mesh --segments 3000 --seed 1 --solve --method auto
+printf '%s\n' "$T_OUT" | grep -v '^# solve' | sed 's/method = auto/method = M/' >"$T_TMP/auto"
+t_exit 0 $T --generate mesh --segments 3000 --seed 1 --solve --method newton,fixedpoint,ptc,continuation
+t_grep '^# solver: tol = 1e-10, method = newton,fixedpoint,ptc,continuation, linear solver = klu$' "$T_OUT"
+t_grep '^# solve: [1-9][0-9]* Newton iterations, 0 pseudo-transient steps, [1-9][0-9]* fixed-point iterations, ' "$T_OUT"
+printf '%s\n' "$T_OUT" | grep -v '^# solve' | sed 's/method = [a-z,]*/method = M/' >"$T_TMP/list"
+t_ok "auto and its list: the same table" cmp -s "$T_TMP/auto" "$T_TMP/list"
+# the first that converges ends the list; the continuation needs phase
+# separation, and a list of it alone fails without
+t_exit 0 $T --file "$DATA" $NF --quiet --method ptc,newton
+t_grep ' 0 Newton iterations, [1-9][0-9]* pseudo-transient steps' "$T_OUT"
+t_exit 0 $T --file "$DATA" $NF --quiet --method continuation
+t_grep '^# continuation in the phase separation: [1-9][0-9]* steps$' "$T_OUT"
+t_exit 1 $T --file "$DATA" $NF --quiet --method continuation --phase-separation none
+t_grep 'did not converge' "$T_ERR"
 # a failed computation: exit 1, nothing on stdout
 t_exit 1 $T --file "$DATA" $NF --maxiter 1 --method newton
 t_ok "failed solve prints nothing" [ -z "$T_OUT" ]

@@ -49,7 +49,7 @@ static void test_relaxation_small(void **state)
 	struct hct_network net;
 	struct hct_netsolver *sv;
 	struct hct_netsol s;
-	o.method = HCT_NETSOLVE_FIXEDPOINT;
+	o.method[0] = hct_netmethod_fixedpoint;
 	mesh_solver(6, 3, &o, &net, &sv);
 	assert_ok(hct_netsolver_solve(sv, NAN, &s));
 	/* measured: one relaxation, 96 pseudo-transient steps in all */

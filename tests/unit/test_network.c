@@ -123,7 +123,7 @@ static void test_mesh_conservation(void **state)
 		struct hct_netsolve_opts of = o;
 		struct hct_netsolver *sf;
 		struct hct_netsol f;
-		of.method = ps ? HCT_NETSOLVE_PTC : HCT_NETSOLVE_FIXEDPOINT;
+		of.method[0] = ps ? hct_netmethod_ptc : hct_netmethod_fixedpoint;
 		assert_ok(hct_netsolver_alloc(&net, &of, &sf));
 		assert_ok(hct_netsolver_solve(sf, NAN, &f));
 		check_conservation(&net, &f, 0, 1e-11);
@@ -155,7 +155,7 @@ static void test_mesh_ptc(void **state)
 		struct hct_netsol s, a;
 		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
 		o.tol = 1e-10;  /* seed 4 floors at 1.03e-11 (test_mesh_conservation) */
-		o.method = HCT_NETSOLVE_PTC;
+		o.method[0] = hct_netmethod_ptc;
 		o.linsol = seed == 4 ? HCT_NETSOLVE_GMRES : HCT_NETSOLVE_KLU;
 		g.seed = seed;
 		assert_ok(hct_netgen_mesh(&g, &net));
@@ -171,7 +171,7 @@ static void test_mesh_ptc(void **state)
 		assert_rel(s.rbc_in, s.rbc_out, 1e-10);
 		for (size_t k = 0; k < net.nseg; k++)
 			assert_true(s.hd[k] >= 0 && s.hd[k] < 1);
-		o.method = HCT_NETSOLVE_AUTO;
+		o.method[0] = NULL;
 		o.linsol = HCT_NETSOLVE_KLU;
 		assert_ok(hct_netsolver_alloc(&net, &o, &sa));
 		assert_ok(hct_netsolver_solve(sa, NAN, &a));
@@ -211,7 +211,7 @@ static void test_mesh_relaxation(void **state)
 		struct hct_netsol s;
 		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
 		o.tol = 1e-10;
-		o.method = HCT_NETSOLVE_FIXEDPOINT;
+		o.method[0] = hct_netmethod_fixedpoint;
 		o.relax_radius = on ? 4 : 0;
 		assert_ok(hct_netsolver_alloc(&net, &o, &sv));
 		assert_ok(hct_netsolver_solve(sv, NAN, &s));
@@ -251,7 +251,7 @@ static void test_sweep_threads(void **state)
 	for (int t = 0; t < 3; t++) {
 		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
 		o.tol = 1e-10;
-		o.method = HCT_NETSOLVE_FIXEDPOINT;
+		o.method[0] = hct_netmethod_fixedpoint;
 		o.threads = t + 1;
 		assert_ok(hct_netsolver_alloc(&net, &o, &sv[t]));
 		assert_ok(hct_netsolver_solve(sv[t], NAN, &s[t]));
@@ -308,7 +308,7 @@ static char *failed_solve(const struct hct_network *net, int threads, double bou
 	struct hct_netsolver *sv;
 	struct hct_netsol s;
 	o.law = (struct hct_law){&refuse_law, NULL};
-	o.method = HCT_NETSOLVE_FIXEDPOINT;
+	o.method[0] = hct_netmethod_fixedpoint;
 	o.threads = threads;
 	refuse_above = 2;  /* admissible at every diameter */
 	assert_ok(hct_netsolver_alloc(net, &o, &sv));
@@ -375,7 +375,7 @@ static void test_block_preconditioner_exact(void **state)
 	struct hct_netsol s, k;
 	struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
 	o.law = (struct hct_law){&flat_law, NULL};
-	o.method = HCT_NETSOLVE_NEWTON;
+	o.method[0] = hct_netmethod_newton;
 	o.linsol = HCT_NETSOLVE_GMRES;
 	o.tol = 1e-11;
 	g.segments = 3000;
@@ -662,6 +662,44 @@ static void expect_read(const char *text, const char *needle)
 	}
 }
 
+/* The methods by name: a list parsed, printed back, checked; bad lists
+ * rejected with the options unchanged. */
+static void test_method_list(void **state)
+{
+	struct hct_netsolve_opts o = hct_netsolve_default();
+	char buf[64];
+	o.law = (struct hct_law){&hct_law_vivo1994, NULL};
+	assert_null(o.method[0]);
+	assert_string_equal(hct_netsolve_methods_str(&o, buf, sizeof buf), "auto");
+	assert_ok(hct_netsolve_methods_parse(&o, "ptc,newton"));
+	assert_ptr_equal(o.method[0], hct_netmethod_ptc);
+	assert_ptr_equal(o.method[1], hct_netmethod_newton);
+	assert_null(o.method[2]);
+	assert_string_equal(hct_netsolve_methods_str(&o, buf, sizeof buf), "ptc,newton");
+	assert_string_equal(hct_netsolve_methods_str(&o, buf, 6), "ptc,n");
+	assert_ok(hct_netsolve_check(&o));
+	const char *bad[] = {"magic", "newton,", "", "auto,newton", "newton,newton",
+			     "fixedpoint,ptc,newton,continuation,ptc"};
+	for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
+		assert_int_equal(hct_netsolve_methods_parse(&o, bad[k]), HCT_EINVAL);
+		assert_ptr_equal(o.method[0], hct_netmethod_ptc);
+		assert_ptr_equal(o.method[1], hct_netmethod_newton);
+	}
+	assert_ok(hct_netsolve_methods_parse(&o, "fixedpoint,ptc,newton,continuation"));
+	assert_string_equal(hct_netsolve_methods_str(&o, buf, sizeof buf),
+			    "fixedpoint,ptc,newton,continuation");
+	assert_ptr_equal(hct_netmethod_find("continuation"), hct_netmethod_continuation);
+	assert_string_equal(hct_netmethod_name(hct_netmethod_fixedpoint), "fixedpoint");
+	assert_null(hct_netmethod_find("auto"));
+	/* set by hand: a method twice is refused by the check */
+	o.method[1] = hct_netmethod_fixedpoint;
+	assert_int_equal(hct_netsolve_check(&o), HCT_EINVAL);
+	assert_non_null(strstr(hct_errmsg(), "'fixedpoint' given twice"));
+	assert_ok(hct_netsolve_methods_parse(&o, "auto"));
+	assert_null(o.method[0]);
+	assert_ok(hct_netsolve_check(&o));
+}
+
 static void test_native_reader(void **state)
 {
 	struct hct_network net, back;
@@ -751,6 +789,7 @@ int main(void)
 		cmocka_unit_test(test_successive_bifurcations),
 		cmocka_unit_test(test_delivery_derivative),
 		cmocka_unit_test(test_validation),
+		cmocka_unit_test(test_method_list),
 		cmocka_unit_test(test_native_reader),
 		cmocka_unit_test(test_netflow_reader),
 	};
