@@ -61,7 +61,7 @@ static int gm_psolve(void *data, N_Vector r, N_Vector z, realtype tol, int lr)
 #define GM_RESTARTS 4
 
 /* x = (J + shift)^-1 b to a relative tolerance rtol of the scaled
- * residual, with J, the preconditioner (prec_setup) and the scales
+ * residual, with J, the preconditioner (hct_netprec_setup) and the scales
  * current.  A solve that only reduces the residual is accepted (an
  * inexact step); none at all is an error. */
 static int gm_solve(struct hct_netsolver *s, const double *b, double *x, double rtol,
@@ -106,7 +106,7 @@ int hct_netkin_lin_setup(struct hct_netsolver *s, const double *u, double shift,
 	return HCT_OK;
 }
 
-/* x = (J + shift)^-1 b after lin_setup; GMRES to relative tolerance rtol
+/* x = (J + shift)^-1 b after hct_netkin_lin_setup; GMRES to relative tolerance rtol
  * (strict: or fail). */
 int hct_netkin_lin_solve(struct hct_netsolver *s, const double *b, double *x, double rtol,
 		     bool strict)

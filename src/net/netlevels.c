@@ -13,8 +13,6 @@ int hct_netlevels_alloc(size_t N, size_t S, struct hct_netlevels **out)
 	*out = NULL;
 	if (!lv)
 		return HCT_ENOMEM;
-	lv->N = N;
-	lv->S = S;
 	if (!(lv->lev = malloc((N ? N : 1) * sizeof *lv->lev)) ||
 	    !(lv->lptr = malloc((N + 1) * sizeof *lv->lptr)) ||
 	    !(lv->lnode = malloc((N ? N : 1) * sizeof *lv->lnode)) ||

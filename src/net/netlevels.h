@@ -12,7 +12,6 @@
  * than one outflow, bit 2: placed (while building); ldir: the flow
  * directions they were built for (1: from -> to), valid while valid. */
 struct hct_netlevels {
-	size_t N, S;
 	size_t *lev, *lptr, *lnode, nlev;
 	unsigned char *lflag, *ldir;
 	bool valid;

@@ -33,7 +33,7 @@
  *
  * The window (RELAX_WINDOW) and the largest spot (RELAX_MAXBAD) were
  * tuned on honeycombs of 1e4 and 1e5 segments, together with the
- * fixed point's handover to Newton (network_solve.c): shorter windows
+ * fixed point's handover to Newton (netmethod.c): shorter windows
  * relax too early, longer ones waste iterations circling, and spots of
  * up to 1024 segments catch the stalls that smaller caps missed.
  */

@@ -1,4 +1,4 @@
-/* netrules.c — the network's equations, node by node (network_solve.h).
+/* netrules.c — the network's equations, node by node (netrules.h).
  *
  * The conductance of a segment, G = c Q_T/Q_0(D f_mcv, H_d), from the
  * viscosity law (continued linearly below H_d = 0, capped above
@@ -7,8 +7,9 @@
  * successive bifurcations beyond two, evaluated in forward mode over the
  * node's local variables (|Q| and H of each incident segment, the
  * boundary inflow hematocrit); and the residual and Jacobian rows the
- * solvers assemble from them.  The rules take a workspace (struct
- * rule_ws), one per thread of the fixed point's sweep.
+ * solvers assemble from them, with the Jacobian's fixed pattern; the
+ * linear flow problem at given hematocrits.  The rules take a workspace
+ * (struct rule_ws), one per thread of the fixed point's sweep.
  */
 #include "net/netrules.h"
 #include "core/status.h"

@@ -695,6 +695,10 @@ static void test_method_list(void **state)
 	o.method[1] = hct_netmethod_fixedpoint;
 	assert_int_equal(hct_netsolve_check(&o), HCT_EINVAL);
 	assert_non_null(strstr(hct_errmsg(), "'fixedpoint' given twice"));
+	/* and a pointer that is no method (compared, not followed) */
+	o.method[1] = (const struct hct_netmethod *)&o;
+	assert_int_equal(hct_netsolve_check(&o), HCT_EINVAL);
+	assert_non_null(strstr(hct_errmsg(), "method 2 is not a method"));
 	assert_ok(hct_netsolve_methods_parse(&o, "auto"));
 	assert_null(o.method[0]);
 	assert_ok(hct_netsolve_check(&o));
