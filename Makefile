@@ -5,9 +5,25 @@
 #   $(BUILD)/bin/hct-*     one tool per src/tools/hct-*.c; other files in
 #                          src/tools/ are front-end code shared by the tools
 #   $(BUILD)/tests/        cmocka unit and hard-case tests (tests/unit, tests/hard)
+#                          and the slow ones (tests/slow)
 # Shell tests in tests/cli/*.sh drive the built tools; tests/bench/*.sh and
 # tests/demo/*.sh are the benchmark and demo jobs.  New modules need no edit
 # here: drop the file into its folder.
+#
+# Tests:
+#   make check             the fast suite (unit, hard, cli, man-page lint):
+#                          seconds, for every change
+#   make check-slow        the tests too slow for that (tests/slow: large
+#                          meshes); CI runs both
+#   make unit | cli | lint-man   one part of make check
+#   make check T=test_pries      one test alone, by name: a cmocka program
+#                          (fast or slow) or a shell test (T=pries runs
+#                          tests/cli/pries.sh); T may list several
+#   make unit T=test_tree_hard, make check-slow T=..., make cli T=pries
+#                          the same within one suite (memcheck and sanitize
+#                          take T too)
+#   make sanitize          unit, cli and check-slow under ASan and UBSan
+#   make memcheck          the fast cmocka tests under valgrind
 
 VERSION    = 0.1.0
 PREFIX    ?= /usr/local
@@ -45,18 +61,28 @@ LIB_SRC   := $(sort $(wildcard src/core/*.c src/rheo/*.c src/net/*.c src/lbm/*.c
 TOOL_SRC  := $(sort $(wildcard src/tools/hct-*.c))
 FRONT_SRC := $(sort $(filter-out $(TOOL_SRC),$(wildcard src/tools/*.c)))
 TEST_SRC  := $(sort $(wildcard tests/unit/test_*.c tests/hard/test_*.c))
+SLOW_SRC  := $(sort $(wildcard tests/slow/test_*.c))
+CLI_SRC   := $(sort $(filter-out %/lib.sh %/run.sh,$(wildcard tests/cli/*.sh)))
 BENCH_SRC := $(sort $(wildcard tests/bench/*.c))
 
 LIB_OBJ   := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 FRONT_OBJ := $(FRONT_SRC:%.c=$(BUILD)/obj/%.o)
 TOOLS     := $(TOOL_SRC:src/tools/%.c=$(BUILD)/bin/%)
 TESTS     := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+SLOW      := $(SLOW_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCHES   := $(BENCH_SRC:tests/bench/%.c=$(BUILD)/bench/%)
 MANPAGES  := $(sort $(wildcard man/*.[157]))
 LIBHCT    := $(BUILD)/libhct.a
 FRONT     := $(BUILD)/libhct-front.a
 
-.PHONY: all check unit cli lint-man bench demo install uninstall clean deps sanitize figures
+.PHONY: all check check-slow unit cli lint-man bench demo install uninstall clean deps \
+        sanitize memcheck figures
+
+# The objects of the tools, tests and benchmarks are reached only through
+# the pattern rules that link them: without this make would delete them
+# after the first build, and rebuild them all the next time.
+.SECONDARY: $(TOOL_SRC:%.c=$(BUILD)/obj/%.o) $(TEST_SRC:%.c=$(BUILD)/obj/%.o) \
+            $(SLOW_SRC:%.c=$(BUILD)/obj/%.o) $(BENCH_SRC:%.c=$(BUILD)/obj/%.o)
 
 all: $(TOOLS)
 
@@ -85,15 +111,47 @@ $(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(FRONT) $(LIBHCT)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(FRONT) $(LIBHCT) $(LIBS)
 
 # ---- tests ---------------------------------------------------------------
-check: unit cli lint-man
+# The names of the cmocka tests are unique across the suites, so that
+# MEMCHECK_SKIP and T (see the header) name one program.
+TEST_DUPS := $(foreach n,$(sort $(notdir $(TESTS) $(SLOW))),\
+               $(if $(word 2,$(filter %/$(n),$(TESTS) $(SLOW))),$(n)))
+ifneq ($(strip $(TEST_DUPS)),)
+$(error cmocka tests of the same name in two folders: $(strip $(TEST_DUPS)))
+endif
+pick = $(if $(T),$(filter $(addprefix %/,$(T) $(addsuffix .sh,$(T))),$(1)),$(1))
+UNIT_RUN := $(call pick,$(TESTS))
+SLOW_RUN := $(call pick,$(SLOW))
+CLI_RUN  := $(call pick,$(CLI_SRC))
 
-unit: $(TESTS)
-	@fail=0; for t in $(TESTS); do \
-	  echo "== $$t"; $$t || fail=1; done; \
-	test $$fail = 0 || { echo "unit tests FAILED"; exit 1; }
+# run-tests LIST,SUITE: every program of LIST, then fail if one failed
+define run-tests
+@fail=0; for t in $(1); do echo "== $$t"; $$t || fail=1; done; \
+test $$fail = 0 || { echo "$(2) tests FAILED"; exit 1; }
+endef
+# nothing-named SUITE: a T that names no test of the suite is an error
+nothing-named = @echo "$(1): no test named '$(T)'"; exit 2
+
+ifeq ($(T),)
+check: unit cli lint-man
+else
+# one test or a few, from whichever suite has them
+check: $(UNIT_RUN) $(SLOW_RUN) $(if $(CLI_RUN),$(TOOLS))
+	$(if $(UNIT_RUN)$(SLOW_RUN)$(CLI_RUN),,$(call nothing-named,check))
+	$(if $(UNIT_RUN)$(SLOW_RUN),$(call run-tests,$(UNIT_RUN) $(SLOW_RUN),cmocka))
+	$(if $(CLI_RUN),@HCT_BIN=$(abspath $(BUILD)/bin) sh tests/cli/run.sh $(CLI_RUN))
+endif
+
+unit: $(UNIT_RUN)
+	$(if $(UNIT_RUN),$(call run-tests,$(UNIT_RUN),unit),$(call nothing-named,unit))
+
+check-slow: $(SLOW_RUN)
+	$(if $(SLOW_RUN),$(call run-tests,$(SLOW_RUN),slow),$(call nothing-named,check-slow))
 
 cli: $(TOOLS)
-	@HCT_BIN=$(abspath $(BUILD)/bin) sh tests/cli/run.sh tests/cli/*.sh
+	$(if $(CLI_RUN),,$(call nothing-named,cli))
+	@HCT_BIN=$(abspath $(BUILD)/bin) sh tests/cli/run.sh $(CLI_RUN)
+
+-include $(SLOW_SRC:%.c=$(BUILD)/obj/%.d)
 
 lint-man:
 	@fail=0; for m in $(MANPAGES); do \
@@ -102,11 +160,12 @@ lint-man:
 	test $$fail = 0 && echo "man pages: $(words $(MANPAGES)) lint clean" || \
 	  { echo "man pages: lint FAILED"; exit 1; }
 
-# The same suite under AddressSanitizer and UBSan, in its own build tree.
+# The cmocka and shell tests, the slow ones too, under AddressSanitizer
+# and UBSan, in their own build tree.
 sanitize:
 	$(MAKE) BUILD=build-san \
 	  CFLAGS='-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer' \
-	  LDFLAGS='-fsanitize=address,undefined' unit cli
+	  LDFLAGS='-fsanitize=address,undefined' $(if $(T),check,unit cli check-slow)
 
 # Benchmarks: tests/bench/*.sh (or those named in BENCH_SH), with the
 # tools in HCT_BIN and the bench programs built from tests/bench/*.c in
@@ -156,12 +215,13 @@ uninstall:
 	  rm -f $(DESTDIR)$(MANDIR)/man$$s/$$(basename $$m); done
 
 # Reads of uninitialised memory, which the sanitizers do not see, under
-# valgrind's memcheck: every unit and hard test but the slow ones (a
-# product with uninitialised garbage times 0 broke a CG solve once, and
-# only on some machines).
-MEMCHECK_SKIP = test_network
-memcheck: $(TESTS)
-	@n=0; for t in $(TESTS); do \
+# valgrind's memcheck: every unit and hard test but those named in
+# MEMCHECK_SKIP; not tests/slow, whose meshes would take valgrind many
+# minutes (a product with uninitialised garbage times 0 broke a CG solve
+# once, and only on some machines).
+MEMCHECK_SKIP =
+memcheck: $(UNIT_RUN)
+	@n=0; for t in $(UNIT_RUN); do \
 	  case " $(MEMCHECK_SKIP) " in *" $${t##*/} "*) continue;; esac; \
 	  valgrind -q --error-exitcode=9 $$t >/dev/null 2>$(BUILD)/memcheck.log || \
 	    { cat $(BUILD)/memcheck.log; echo "memcheck FAILED: $$t"; exit 1; }; \

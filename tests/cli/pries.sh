@@ -9,7 +9,7 @@
 . "$(dirname "$0")/lib.sh"
 T=hct-pries
 
-rows() { printf '%s\n' "$1" | grep -vc '^#'; }
+rows() { printf '%s\n' "$1" | grep -vc '^#\|^$'; }
 
 # --help and --version
 t_exit 0 $T --help; t_grep '^Usage: hct-pries' "$T_OUT"
@@ -141,6 +141,51 @@ t_usage $T -d 20 -x 0.45
 t_usage $T -d 8:100:10 -x 0.45 -o
 t_usage $T -d 100:8:10 -x 0.45
 t_usage $T -d 20 -o --hd 0.3
+# The row limit counts rows printed: --crossing prints one per crossing,
+# whatever the number of scan diameters (all but a few below W here)
+t_usage $T -d 1:2:104167
+t_grep '104167 diameters x 96 hematocrits is more than 10000000 rows' "$T_ERR"
+t_exit 0 $T -q --law vivo1994 -d 0.5:1.1000001:104200 -x 0.45
+t_grep 'scanned on 104200 diameters' "$T_OUT"
+# --ht and --hd are alternatives (the last one silently won)
+t_usage $T -d 20 --ht 0.3 --hd 0.3
+t_grep "^hct-pries: --ht and --hd are alternatives: give one of them$" "$T_ERR"
+t_usage $T -d 20 --hd 0.3 -t 0.3
+t_grep "--ht and --hd are alternatives" "$T_ERR"
+t_exit 0 $T -d 20 --hd 0.2 --hd 0.3
+t_ok "the same option twice: the last" [ "$(rows "$T_OUT")" -eq 1 ]
+
+# Subnormal numbers are doubles: taken (strtod's ERANGE there is no
+# overflow); beyond the range of a double the message says the range
+t_exit 0 $T -q -d 1e-310 --ht 0.3
+t_grep '^1e-310 0\.3 ' "$T_OUT"
+t_exit 0 $T -q -d 20 --hd 1e-310
+t_grep '^20 [0-9.e-]+ 1e-310 1 1e-310$' "$T_OUT"
+t_usage $T -d 1e400
+t_grep "'1e400' is outside the range of a double \(magnitude at most 1\.797693135e\+308\)" "$T_ERR"
+t_usage $T -d 1e-400
+t_grep "'1e-400' is too small for a double \(nonzero magnitudes from 4\.9e-324\)" "$T_ERR"
+
+# gnuplot's data convention: one block per diameter, two blank lines
+# between blocks, every note above the column line
+t_exit 0 $T -d 2.385,23.85,151.2 --ht 0.1,0.3,0.5
+t_layout 3 "$T_OUT"
+t_ok "9 rows" [ "$(rows "$T_OUT")" -eq 9 ]
+t_grep 'warning: 1 diameters in \[2\.385' "$T_OUT"
+t_exit 0 $T -d 23.85
+t_layout 1 "$T_OUT"
+t_ok "one diameter: no blank line" [ "$(printf '%s\n' "$T_OUT" | grep -c '^$')" -eq 0 ]
+# --optimum, --reservoir, --crossing: one row per diameter, one block
+t_exit 0 $T -d 2.385,23.85,151.2 -o -r 0.45
+t_layout 1 "$T_OUT"
+t_exit 0 $T -d 8:100:10 -x 0.45
+t_layout 1 "$T_OUT"
+# A diameter left out leaves no empty block: vivo1994 needs D > W
+t_exit 0 $T --law vivo1994 -d 1,20,0.5,151.2 --hd 0.2385
+t_layout 2 "$T_OUT"
+t_grep '^# skipped: D = 0\.5: ' "$T_OUT"
+t_exit 0 $T --law vivo1994 -d 20,1 --hd 0.2385
+t_layout 1 "$T_OUT"
 
 # The README's gnuplot one-liner reads the table as it is
 if command -v gnuplot >/dev/null 2>&1; then
@@ -148,7 +193,26 @@ if command -v gnuplot >/dev/null 2>&1; then
 	t_exit 0 gnuplot -e "set terminal dumb 80 25; plot for [d in '6 10 20 100'] '$T_TMP/q.tsv' using 2:(\$1==d+0 ? \$5 : 1/0) with lines title d.' um'"
 	t_grep '100 um' "$T_OUT"
 	t_ok "gnuplot quiet" [ -z "$T_ERR" ]
+	# index N is the N-th diameter; with lines, one curve per block
+	t_exit 0 gnuplot -e "set table '$T_TMP/i2.tsv'; plot '$T_TMP/q.tsv' index 2 using 1:5 with lines"
+	t_ok "index 2: 96 points" [ "$(grep -c ' i$' "$T_TMP/i2.tsv")" -eq 96 ]
+	t_ok "index 2: all at D = 20" [ "$(awk '/ i$/ && $1 != 20' "$T_TMP/i2.tsv" | wc -l)" -eq 0 ]
+	# gnuplot's own table breaks the curve between blocks: 4 pieces
+	t_exit 0 gnuplot -e "set table '$T_TMP/all.tsv'; plot '$T_TMP/q.tsv' using 2:5 with lines"
+	t_ok "4 pieces" [ "$(awk '/ i$/ { if (gap) n++; gap = 0; seen = 1 } /^$/ { gap = seen } END { print n + 1 }' "$T_TMP/all.tsv")" -eq 4 ]
 fi
+
+# The ESL law up to the largest double, as the others (W_max (D - D_off)
+# overflowed above 6.9e307 and every row was NaN)
+for l in vitro vivo1994 vivo2005; do
+	t_exit 0 $T -q --law $l -d 6.9e307,1e308,1.7976931348623157e308 --optimum
+	t_ok "$l: 3 optima at huge D" [ "$(rows "$T_OUT")" -eq 3 ]
+	t_exit 0 $T -q --law $l -d 1.7976931348623157e308 --hd 0.2385
+	t_grep '^1\.797693135e\+308 0\.2385 0\.2385 ' "$T_OUT"
+done
+# No "nan" or "inf" in any message or table of these runs
+t_run $T --law vivo2005 -d 1e308 --optimum
+t_ok "no nan in a message" sh -c '! printf "%s\n%s\n" "$1" "$2" | grep -qiE "nan|inf([^o]|$)"' _ "$T_OUT" "$T_ERR"
 
 # A full disk is a failed computation
 if [ -w /dev/full ]; then

@@ -36,6 +36,21 @@ static void test_numbers(void **state)
 		assert_true(x == 42);
 		assert_true(strlen(hct_errmsg()) > 0);
 	}
+	/* Subnormal numbers are doubles (strtod's ERANGE there is no
+	 * overflow); overflow and underflow to 0 are refused, saying the range. */
+	assert_int_equal(hct_parse_double("1e-310", &x), HCT_OK);
+	assert_true(x == 1e-310 && x > 0);
+	assert_int_equal(hct_parse_double("-4.9e-324", &x), HCT_OK);
+	assert_true(x < 0 && x == -4.9e-324);
+	assert_int_equal(hct_parse_double("1.7976931348623157e308", &x), HCT_OK);
+	assert_int_equal(hct_parse_double("0e-400", &x), HCT_OK);
+	assert_true(x == 0);
+	assert_int_equal(hct_parse_double("1e999", &x), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "'1e999' is outside the range of a double (magnitude at "
+			    "most 1.797693135e+308)");
+	assert_int_equal(hct_parse_double("-1e-400", &x), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "'-1e-400' is too small for a double (nonzero "
+			    "magnitudes from 4.9e-324)");
 	assert_int_equal(hct_parse_long("96", &n), HCT_OK);
 	assert_int_equal(n, 96);
 	assert_int_not_equal(hct_parse_long("9.6", &n), HCT_OK);
@@ -56,6 +71,12 @@ static void test_bounds(void **state)
 	assert_int_equal(hct_parse_bounded("-0.5", &b, &x), HCT_EINVAL);
 	struct hct_bounds nob = {"x", NAN, NAN, false, false};
 	assert_int_equal(hct_parse_bounded("-1e300", &nob, &x), HCT_OK);
+	/* A value from a computation, not a string: named without "nan". */
+	assert_int_equal(hct_check_value(NAN, &b), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "--hmax: the value is not a number");
+	assert_int_equal(hct_check_value(-INFINITY, &b), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "--hmax: the value is negative infinity");
+	assert_string_equal(hct_nonfinite_name(2.385), "finite");
 }
 
 static void test_lists(void **state)
@@ -112,8 +133,11 @@ static void test_table(void **state)
 	assert_int_equal(hct_table_columns(&t, 2, cols), HCT_OK);
 	assert_int_equal(hct_table_row(&t, (double[]){8, 1.0 / 3}), HCT_OK);
 	assert_int_equal(hct_table_row(&t, (double[]){8, NAN}), HCT_EDOMAIN);
-	assert_non_null(strstr(hct_errmsg(), "column Q"));
+	assert_string_equal(hct_errmsg(), "column Q: the value is not a number");
+	assert_int_equal(hct_table_row(&t, (double[]){8, -NAN}), HCT_EDOMAIN);
+	assert_string_equal(hct_errmsg(), "column Q: the value is not a number");
 	assert_int_equal(hct_table_row(&t, (double[]){INFINITY, 1}), HCT_EDOMAIN);
+	assert_string_equal(hct_errmsg(), "column D: the value is positive infinity");
 	assert_int_equal(hct_table_finish(&t), HCT_OK);
 	fclose(f);
 	assert_string_equal(buf, "# tool 1\n# D Q\n8 0.3333333333\n");
@@ -160,6 +184,63 @@ static void test_table_buffered(void **state)
 		hct_table_columns(&t, 1, cols);
 		for (int i = 0; i < 5000; i++)
 			hct_table_row(&t, (double[]){i});
+		assert_int_equal(hct_table_commit(&t, dst), HCT_EIO);
+		fclose(dst);
+	}
+}
+
+/* Notes first: comments written while rows are computed still go above
+ * the column line; blocks are separated by two blank lines, written only
+ * between blocks that have rows. */
+static void test_table_blocks(void **state)
+{
+	(void)state;
+	static const char *const cols[] = {"D", "H"};
+	struct hct_table t;
+	char *buf = NULL;
+	size_t len = 0;
+	FILE *dst = open_memstream(&buf, &len);
+	assert_ok(hct_table_buffered_notes_first(&t));
+	hct_table_comment(&t, "tool");
+	hct_table_columns(&t, 2, cols);
+	hct_table_block(&t);              /* no separator before the first */
+	assert_ok(hct_table_row(&t, (double[]){6, 0.1}));
+	assert_ok(hct_table_row(&t, (double[]){6, 0.2}));
+	hct_table_comment(&t, "note %d", 1);
+	hct_table_block(&t);              /* an empty block: no separator */
+	hct_table_block(&t);
+	assert_ok(hct_table_row(&t, (double[]){8, 0.1}));
+	hct_table_block(&t);              /* a trailing empty block: nothing */
+	hct_table_comment(&t, "note 2");
+	assert_ok(hct_table_commit(&t, dst));
+	fclose(dst);
+	assert_string_equal(buf, "# tool\n# note 1\n# note 2\n# D H\n6 0.1\n6 0.2\n\n\n8 0.1\n");
+	free(buf);
+
+	/* A plain table: blocks alike, comments where they are written. */
+	buf = NULL;
+	dst = open_memstream(&buf, &len);
+	hct_table_init(&t, dst);
+	hct_table_columns(&t, 2, cols);
+	assert_ok(hct_table_row(&t, (double[]){6, 0.1}));
+	hct_table_block(&t);
+	assert_ok(hct_table_row(&t, (double[]){8, 0.1}));
+	assert_ok(hct_table_finish(&t));
+	fclose(dst);
+	assert_string_equal(buf, "# D H\n6 0.1\n\n\n8 0.1\n");
+	free(buf);
+
+	/* Discarded, and a full disk. */
+	assert_ok(hct_table_buffered_notes_first(&t));
+	hct_table_columns(&t, 2, cols);
+	hct_table_row(&t, (double[]){6, 0.1});
+	hct_table_discard(&t);
+	dst = fopen("/dev/full", "w");
+	if (dst) {
+		assert_ok(hct_table_buffered_notes_first(&t));
+		hct_table_columns(&t, 2, cols);
+		for (int i = 0; i < 5000; i++)
+			hct_table_row(&t, (double[]){i, i});
 		assert_int_equal(hct_table_commit(&t, dst), HCT_EIO);
 		fclose(dst);
 	}
@@ -229,7 +310,8 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_numbers), cmocka_unit_test(test_bounds),
 		cmocka_unit_test(test_lists),   cmocka_unit_test(test_table),
-		cmocka_unit_test(test_table_buffered), cmocka_unit_test(test_status),
+		cmocka_unit_test(test_table_buffered), cmocka_unit_test(test_table_blocks),
+		cmocka_unit_test(test_status),
 		cmocka_unit_test(test_first_failure),
 		cmocka_unit_test(test_resize),
 	};

@@ -202,6 +202,38 @@ static void test_optimum(void **state)
 	assert_true(o.ho > 1 - 1e-14);
 }
 
+/* A broken law whose H_t is NaN at the top of its interval: hct_law_at
+ * names that, never printing the NaN. */
+static int nan_domain(const void *p, double D, struct hct_interval *iv)
+{
+	(void)p;
+	(void)D;
+	*iv = (struct hct_interval){0, 1, false, true};
+	return HCT_OK;
+}
+
+static int nan_eval(const void *p, double D, double x, struct hct_vessel *v)
+{
+	(void)p;
+	(void)D;
+	*v = (struct hct_vessel){x < 0.5 ? x : NAN, x, 1, 1, 1, 0};
+	return HCT_OK;
+}
+
+static void test_nonfinite_law(void **state)
+{
+	static const struct hct_law_type broken = {
+		.name = "broken", .var = HCT_VAR_HD, .fit_dmin = NAN, .fit_dmax = NAN,
+		.domain = nan_domain, .eval = nan_eval,
+	};
+	struct hct_law law = {&broken, NULL};
+	struct hct_vessel v;
+	(void)state;
+	assert_int_equal(hct_law_at(&law, 23.85, HCT_VAR_HT, 0.3, 1e-12, &v), HCT_EDOMAIN);
+	assert_string_equal(hct_errmsg(), "the law gives H_t = not a number at the upper end of "
+			    "its interval at D = 23.85");
+}
+
 /* Where the formulas break, the domain says so with the inequality. */
 static void test_domains(void **state)
 {
@@ -236,11 +268,16 @@ static void test_domains(void **state)
 	assert_int_equal(hct_law_domain(&vitro, -2.385, &iv, NULL), HCT_EINVAL);
 	assert_int_equal(hct_law_domain(&vitro, INFINITY, &iv, NULL), HCT_EINVAL);
 	assert_int_equal(hct_law_domain(&vitro, NAN, &iv, NULL), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "diameter is not a number");
+	/* What an optimiser gone astray would pass: named, not printed. */
+	assert_int_equal(vitro.type->eval(vitro.params, 23.85, NAN, &v), HCT_EDOMAIN);
+	assert_string_equal(hct_errmsg(), "H_d is not a number at D = 23.85");
 	p.w = -1;
 	assert_int_equal(hct_pries_check(&p), HCT_EINVAL);
 	assert_int_equal(hct_law_domain(&v94, 23.85, &iv, NULL), HCT_EINVAL);
 	p.w = NAN;
 	assert_int_equal(hct_pries_check(&p), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "layer width W is not a number");
 	p = hct_pries_default();
 	p.fahraeus = (enum hct_fahraeus)7;
 	assert_int_equal(hct_pries_check(&p), HCT_EINVAL);
@@ -248,6 +285,7 @@ static void test_domains(void **state)
 	p = hct_pries_default();
 	assert_int_equal(hct_law_at(&vitro, 23.85, HCT_VAR_HD, -0.1, 1e-12, &v), HCT_EDOMAIN);
 	assert_int_equal(hct_law_at(&vitro, 23.85, HCT_VAR_HD, NAN, 1e-12, &v), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "H_d is not a number");
 	assert_int_equal(hct_law_at(&vitro, 23.85, HCT_VAR_HT, 1.0, 1e-12, &v), HCT_EDOMAIN);
 }
 
@@ -351,6 +389,7 @@ int main(void)
 		cmocka_unit_test(test_flux_identity),
 		cmocka_unit_test(test_optimum),
 		cmocka_unit_test(test_domains),
+		cmocka_unit_test(test_nonfinite_law),
 		cmocka_unit_test(test_formula_domains),
 		cmocka_unit_test(test_crossing),
 		cmocka_unit_test(test_prepared),
