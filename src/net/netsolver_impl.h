@@ -13,8 +13,9 @@
  *     netmethod.h  the methods (Newton, fixed point, pseudo-transient and
  *                  phase-separation continuation)
  *
- * Each includes only those above it in this list, and network_solve.c
- * includes them all.  Internal to src/net: tools and tests use
+ * The headers include only this one; each .c file includes and calls
+ * only the headers above its own in this list, and network_solve.c all
+ * of them: the calls form a chain without cycles.  Internal to src/net: tools and tests use
  * network_solve.h.
  */
 #ifndef HCT_NETSOLVER_IMPL_H
