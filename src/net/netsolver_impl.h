@@ -1,7 +1,8 @@
 /* netsolver_impl.h — the network solver's core state (network_solve.h):
  * what every part of the solver reads, the network's per-segment data,
  * the current flows and the Jacobian's pattern, and the sub-objects the
- * core owns, each with its own file, header, alloc and free:
+ * core owns (levels, preconditioner, relaxation, KINSOL state), each
+ * with its own alloc and free.  Every part has its own file and header:
  *
  *     netrules.h   the equations node by node, their workspaces
  *     netlevels.h  the levels of the flow graph (the sweep on threads)
@@ -13,10 +14,10 @@
  *     netmethod.h  the methods (Newton, fixed point, pseudo-transient and
  *                  phase-separation continuation)
  *
- * The headers include only this one; each .c file includes and calls
- * only the headers above its own in this list, and network_solve.c all
- * of them: the calls form a chain without cycles.  Internal to src/net: tools and tests use
- * network_solve.h.
+ * Their headers include this one (and none of each other); each .c file
+ * includes and calls only the headers above its own in this list, and
+ * network_solve.c all of them: the calls form a chain without cycles.
+ * Internal to src/net: tools and tests use network_solve.h.
  */
 #ifndef HCT_NETSOLVER_IMPL_H
 #define HCT_NETSOLVER_IMPL_H
