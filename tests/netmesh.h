@@ -43,7 +43,7 @@ static void mesh_conservation(size_t segments, const unsigned long long seed[2],
 		struct hct_netsolve_opts of = o;
 		struct hct_netsolver *sf;
 		struct hct_netsol f;
-		of.method = ps ? HCT_NETSOLVE_PTC : HCT_NETSOLVE_FIXEDPOINT;
+		of.method[0] = ps ? hct_netmethod_ptc : hct_netmethod_fixedpoint;
 		assert_ok(hct_netsolver_alloc(&net, &of, &sf));
 		assert_ok(hct_netsolver_solve(sf, NAN, &f));
 		check_conservation(&net, &f, 0, 1e-11);

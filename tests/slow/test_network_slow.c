@@ -59,7 +59,7 @@ static void test_mesh_ptc(void **state)
 		struct hct_netsol s, a;
 		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
 		o.tol = 1e-10;  /* seed 4 floors at 1.03e-11 (test_mesh_conservation) */
-		o.method = HCT_NETSOLVE_PTC;
+		o.method[0] = hct_netmethod_ptc;
 		o.linsol = seed == 4 ? HCT_NETSOLVE_GMRES : HCT_NETSOLVE_KLU;
 		g.seed = seed;
 		assert_ok(hct_netgen_mesh(&g, &net));
@@ -75,7 +75,7 @@ static void test_mesh_ptc(void **state)
 		assert_rel(s.rbc_in, s.rbc_out, 1e-10);
 		for (size_t k = 0; k < net.nseg; k++)
 			assert_true(s.hd[k] >= 0 && s.hd[k] < 1);
-		o.method = HCT_NETSOLVE_AUTO;
+		o.method[0] = NULL;
 		o.linsol = HCT_NETSOLVE_KLU;
 		assert_ok(hct_netsolver_alloc(&net, &o, &sa));
 		assert_ok(hct_netsolver_solve(sa, NAN, &a));
@@ -115,7 +115,7 @@ static void test_mesh_relaxation(void **state)
 		struct hct_netsol s;
 		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
 		o.tol = 1e-10;
-		o.method = HCT_NETSOLVE_FIXEDPOINT;
+		o.method[0] = hct_netmethod_fixedpoint;
 		o.relax_radius = on ? 4 : 0;
 		assert_ok(hct_netsolver_alloc(&net, &o, &sv));
 		assert_ok(hct_netsolver_solve(sv, NAN, &s));
@@ -155,7 +155,7 @@ static void test_sweep_threads(void **state)
 	for (int t = 0; t < 3; t++) {
 		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
 		o.tol = 1e-10;
-		o.method = HCT_NETSOLVE_FIXEDPOINT;
+		o.method[0] = hct_netmethod_fixedpoint;
 		o.threads = t + 1;
 		assert_ok(hct_netsolver_alloc(&net, &o, &sv[t]));
 		assert_ok(hct_netsolver_solve(sv[t], NAN, &s[t]));

@@ -143,7 +143,7 @@ static char *failed_solve(const struct hct_network *net, int threads, double bou
 	struct hct_netsolver *sv;
 	struct hct_netsol s;
 	o.law = (struct hct_law){&refuse_law, NULL};
-	o.method = HCT_NETSOLVE_FIXEDPOINT;
+	o.method[0] = hct_netmethod_fixedpoint;
 	o.threads = threads;
 	refuse_above = 2;  /* admissible at every diameter */
 	assert_ok(hct_netsolver_alloc(net, &o, &sv));
@@ -210,7 +210,7 @@ static void test_block_preconditioner_exact(void **state)
 	struct hct_netsol s, k;
 	struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
 	o.law = (struct hct_law){&flat_law, NULL};
-	o.method = HCT_NETSOLVE_NEWTON;
+	o.method[0] = hct_netmethod_newton;
 	o.linsol = HCT_NETSOLVE_GMRES;
 	o.tol = 1e-11;
 	g.segments = 3000;
@@ -497,6 +497,48 @@ static void expect_read(const char *text, const char *needle)
 	}
 }
 
+/* The methods by name: a list parsed, printed back, checked; bad lists
+ * rejected with the options unchanged. */
+static void test_method_list(void **state)
+{
+	struct hct_netsolve_opts o = hct_netsolve_default();
+	char buf[64];
+	o.law = (struct hct_law){&hct_law_vivo1994, NULL};
+	assert_null(o.method[0]);
+	assert_string_equal(hct_netsolve_methods_str(&o, buf, sizeof buf), "auto");
+	assert_ok(hct_netsolve_methods_parse(&o, "ptc,newton"));
+	assert_ptr_equal(o.method[0], hct_netmethod_ptc);
+	assert_ptr_equal(o.method[1], hct_netmethod_newton);
+	assert_null(o.method[2]);
+	assert_string_equal(hct_netsolve_methods_str(&o, buf, sizeof buf), "ptc,newton");
+	assert_string_equal(hct_netsolve_methods_str(&o, buf, 6), "ptc,n");
+	assert_ok(hct_netsolve_check(&o));
+	const char *bad[] = {"magic", "newton,", "", "auto,newton", "newton,newton",
+			     "fixedpoint,ptc,newton,continuation,ptc"};
+	for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
+		assert_int_equal(hct_netsolve_methods_parse(&o, bad[k]), HCT_EINVAL);
+		assert_ptr_equal(o.method[0], hct_netmethod_ptc);
+		assert_ptr_equal(o.method[1], hct_netmethod_newton);
+	}
+	assert_ok(hct_netsolve_methods_parse(&o, "fixedpoint,ptc,newton,continuation"));
+	assert_string_equal(hct_netsolve_methods_str(&o, buf, sizeof buf),
+			    "fixedpoint,ptc,newton,continuation");
+	assert_ptr_equal(hct_netmethod_find("continuation"), hct_netmethod_continuation);
+	assert_string_equal(hct_netmethod_name(hct_netmethod_fixedpoint), "fixedpoint");
+	assert_null(hct_netmethod_find("auto"));
+	/* set by hand: a method twice is refused by the check */
+	o.method[1] = hct_netmethod_fixedpoint;
+	assert_int_equal(hct_netsolve_check(&o), HCT_EINVAL);
+	assert_non_null(strstr(hct_errmsg(), "'fixedpoint' given twice"));
+	/* and a pointer that is no method (compared, not followed) */
+	o.method[1] = (const struct hct_netmethod *)&o;
+	assert_int_equal(hct_netsolve_check(&o), HCT_EINVAL);
+	assert_non_null(strstr(hct_errmsg(), "method 2 is not a method"));
+	assert_ok(hct_netsolve_methods_parse(&o, "auto"));
+	assert_null(o.method[0]);
+	assert_ok(hct_netsolve_check(&o));
+}
+
 static void test_native_reader(void **state)
 {
 	struct hct_network net, back;
@@ -583,6 +625,7 @@ int main(void)
 		cmocka_unit_test(test_successive_bifurcations),
 		cmocka_unit_test(test_delivery_derivative),
 		cmocka_unit_test(test_validation),
+		cmocka_unit_test(test_method_list),
 		cmocka_unit_test(test_native_reader),
 		cmocka_unit_test(test_netflow_reader),
 	};
