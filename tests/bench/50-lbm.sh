@@ -53,13 +53,13 @@ echo
 echo "# hct-lbm bench 2: steady Poiseuille, BGK tau = 0.8, umax = 5e-4, L = 8,"
 echo "# run to the steady state (sample 100, tol 1e-11): error and cost against W"
 echo "# command: hct-lbm S -o DIR  (S: [lattice] W L tau collision=bgk, [run] sample=100 tol=1e-11, [output])"
-echo "# W steps wall_s MLUPS err_max order   (one run a row)"
+echo "# W steps wall_s MLUPS err_max order   (one run a row; order - for the first W)"
 prev=
 for W in 8 16 32 64 128; do
 	scene "$W" 8 0.8 bgk 0.0005 5000000 'sample = 100\ntol = 1e-11\n[output]\nseries = no'
 	$T -q -o "$TMP/o" "$TMP/s.scene" >/dev/null || exit 1
 	e=$(maxerr 0.0005)
-	o=$(awk -v a="$prev" -v b="$e" 'BEGIN { if (a == "") print "nan"; else printf "%.4g", log(a / b) / log(2) }')
+	o=$(awk -v a="$prev" -v b="$e" 'BEGIN { if (a == "") print "-"; else printf "%.4g", log(a / b) / log(2) }')
 	echo "$W $(col 10) $(col 18) $(col 17) $e $o"
 	prev=$e
 done
@@ -68,7 +68,7 @@ echo
 echo "# hct-lbm bench 3: impulsively started channel, TRT tau = 0.8, umax = 5e-4, L = 8:"
 echo "# error against the Fourier series at diffusive times T = nu t / W^2, against W"
 echo "# command: hct-lbm S -o DIR -s run.steps=T*W^2/nu"
-echo "# W T steps wall_s err_max order   (one run a row)"
+echo "# W T steps wall_s err_max order   (one run a row; order - for the first W)"
 for T_ in 0.02 0.08 0.3; do
 	prev=
 	for W in 16 32 64 128; do
@@ -76,7 +76,7 @@ for T_ in 0.02 0.08 0.3; do
 		scene "$W" 8 0.8 trt 0.0005 "$n" '[output]\nseries = no'
 		$T -q -o "$TMP/o" "$TMP/s.scene" >/dev/null || exit 1
 		e=$(maxerr 0.0005)
-		o=$(awk -v a="$prev" -v b="$e" 'BEGIN { if (a == "") print "nan"; else printf "%.4g", log(a / b) / log(2) }')
+		o=$(awk -v a="$prev" -v b="$e" 'BEGIN { if (a == "") print "-"; else printf "%.4g", log(a / b) / log(2) }')
 		echo "$W $T_ $n $(col 18) $e $o"
 		prev=$e
 	done
