@@ -41,6 +41,13 @@ static uint64_t finish(uint64_t h)
 	return h;
 }
 
+/* The file's checksum of the n bytes at p (the bytes from offset 40 on,
+ * in one piece: every part the writer mixes is a multiple of 8 bytes). */
+uint64_t hct_lbm_ckpt_checksum(const void *p, size_t n)
+{
+	return finish(mix(0xcbf29ce484222325ull, p, n));
+}
+
 static void put64(unsigned char *b, uint64_t v)
 {
 	memcpy(b, &v, 8);

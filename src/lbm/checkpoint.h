@@ -25,10 +25,17 @@
 #ifndef HCT_LBM_CHECKPOINT_H
 #define HCT_LBM_CHECKPOINT_H
 
+#include <stddef.h>
+#include <stdint.h>
+
 #include "lbm/lattice.h"
 
 #define HCT_LBM_CKPT_VERSION 1
 #define HCT_LBM_CKPT_VERSION_EXT 2
+
+/* The checksum a checkpoint stores at bytes 32..39, of its bytes from
+ * 40 to the end (for tools and tests that repair or forge a file). */
+uint64_t hct_lbm_ckpt_checksum(const void *p, size_t n);
 
 /* What the run loop needs besides the populations to continue exactly. */
 struct hct_lbm_ckpt_meta {

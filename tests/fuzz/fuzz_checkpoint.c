@@ -38,28 +38,6 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
 	return 0;
 }
 
-/* The checksum of checkpoint.c: FNV-1a over 8-byte words, the bytes
- * left over one by one, then an avalanche. */
-static uint64_t checksum(const unsigned char *p, size_t n)
-{
-	uint64_t h = 0xcbf29ce484222325ull;
-	size_t k = 0;
-	for (; k + 8 <= n; k += 8) {
-		uint64_t w;
-		memcpy(&w, p + k, 8);
-		h = (h ^ w) * 0x100000001b3ull;
-		h ^= h >> 29;
-	}
-	for (; k < n; k++)
-		h = (h ^ p[k]) * 0x100000001b3ull;
-	h ^= h >> 33;
-	h *= 0xff51afd7ed558ccdull;
-	h ^= h >> 33;
-	h *= 0xc4ceb9fe1a85ec53ull;
-	h ^= h >> 33;
-	return h;
-}
-
 static void restart(const uint8_t *file, size_t size, const uint8_t *data, size_t dsize)
 {
 	struct hct_lbm_sim *sim;
@@ -88,7 +66,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	if (!fixed)
 		FUZZ_FAIL("out of memory for %zu bytes", size);
 	memcpy(fixed, data, size);
-	uint64_t h = checksum(fixed + 40, size - 40);
+	uint64_t h = hct_lbm_ckpt_checksum(fixed + 40, size - 40);
 	memcpy(fixed + 32, &h, 8);
 	if (memcmp(fixed, data, size) != 0)
 		restart(fixed, size, fixed, size);

@@ -305,6 +305,14 @@ static void test_checkpoint_refused(void **state)
 	size_t n = fread(buf, 1, sizeof buf, f);
 	fclose(f);
 	assert_int_equal(n, 128 + 9 * 35 * 8);
+	/* The stored checksum is the exported one of the bytes after it; a
+	 * flipped bit changes it. */
+	uint64_t stored;
+	memcpy(&stored, buf + 32, 8);
+	assert_true(stored == hct_lbm_ckpt_checksum(buf + 40, n - 40));
+	buf[777] ^= 4;
+	assert_true(stored != hct_lbm_ckpt_checksum(buf + 40, n - 40));
+	buf[777] ^= 4;
 
 	assert_ok(hct_lbm_alloc(&other, &p));
 	size_t bytes = hct_lbm_state_size(other) * sizeof(double);
