@@ -4,8 +4,9 @@
  * simulation is assembled, a restart bitwise the uninterrupted run (with
  * the same summary), 1 and 2 threads bitwise, a cell at rest that keeps
  * its area and perimeter, a centred cell that stays on the centreline,
- * the membranes' VTK file, the measurements, simple shear, and the
- * absent-stage rule for the cells.
+ * the membranes' VTK file, the measurements, simple shear (with the
+ * walls' stress by their bounce-back links), the momentum budget of two
+ * cells in shear step by step, and the absent-stage rule for the cells.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -526,6 +527,28 @@ static void test_measurements(void **state)
 	hct_lbm_sim_free(sim);
 }
 
+/* The x-momentum the two walls gave the fluid in the step that ended at
+ * the current time t, by the bounce-back links (lattice.h): a population
+ * f*_qbar leaving towards a wall comes back as f_q = f*_qbar + 6 w_q c_q.u_w,
+ * so the fluid gains c_qx (f_q + f*_qbar) per link.  From the state in the
+ * AA layout (populations less w_q): at even t slot q of a wall row holds
+ * the reflected f_q, at odd t it holds f*_qbar; over the two diagonal
+ * links of a wall node the w_q cancel and the wall terms add to
+ * -+ u_w / 3.  Directions: 5 = (1, 1), 6 = (-1, 1), 7 = (-1, -1),
+ * 8 = (1, -1). */
+static void wall_exchange(struct hct_lbm *lb, double *lo, double *hi)
+{
+	const struct hct_lbm_params *p = hct_lbm_get_params(lb);
+	const double *h = hct_lbm_state(lb);
+	const size_t n = (size_t)(p->nx * p->ny), top = (size_t)((p->ny - 1) * p->nx);
+	const double sgn = hct_lbm_time(lb) % 2 == 0 ? -1.0 : 1.0;
+	*lo = *hi = 0.0;
+	for (size_t x = 0; x < (size_t)p->nx; x++) {
+		*lo += 2.0 * (h[5 * n + x] - h[6 * n + x]) + sgn * p->wall_u[0] / 3.0;
+		*hi += 2.0 * (h[8 * n + top + x] - h[7 * n + top + x]) + sgn * p->wall_u[1] / 3.0;
+	}
+}
+
 /* Simple shear: the steady profile between the walls at -U and +U is
  * the line -U + 2 U y / W, which profile.tsv gives as u_exact; with a
  * cell, H_r and eta_app are written as 0 (no net flux). */
@@ -552,6 +575,13 @@ static void test_shear(void **state)
 	fclose(f);
 	assert_int_equal(rows, 16);
 	assert_close(r.obs.flux, 0.0, 1e-12);
+	/* The walls' bounce-back links give the fluid the wall shear stress
+	 * times L each step, -eta gammadot L at y = 0 (moving at -U) and
+	 * +eta gammadot L at y = W: they balance in the steady state. */
+	double lo, hi;
+	wall_exchange(hct_lbm_sim_lattice(sim), &lo, &hi);
+	assert_rel(lo, -(1.0 / 6.0) * 1.2e-3 * 4, 1e-8);
+	assert_rel(hi, (1.0 / 6.0) * 1.2e-3 * 4, 1e-8);
 	hct_lbm_sim_free(sim);
 
 	run_text("[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\nshear = 2e-4\n[run]\n"
@@ -574,6 +604,88 @@ static void test_shear(void **state)
 	hct_lbm_sim_free(sim);
 }
 
+/* The raw x-momentum sum_nodes sum_q c_qx f_q: the observed sum of rho u
+ * less half the force now in the field (u carries F/2, lattice.h). */
+static double raw_momentum(struct hct_lbm *lb, double *field_sum)
+{
+	const struct hct_lbm_params *p = hct_lbm_get_params(lb);
+	struct hct_lbm_obs o;
+	double *fx, *fy, s = 0.0;
+	assert_ok(hct_lbm_force_field(lb, &fx, &fy));
+	for (long i = 0; i < p->nx * p->ny; i++)
+		s += fx[i];
+	hct_lbm_observe(lb, &o);
+	*field_sum = s;
+	return o.momx - 0.5 * (s + p->gx * (double)(p->nx * p->ny));
+}
+
+/* Momentum conservation of the closed system in simple shear: two cells
+ * sheared into contact (the upper one starts upstream of the lower), far
+ * from the walls.  Every coupled step, (1) the node forces (membranes
+ * and the repulsion between the cells: internal forces) sum to zero and
+ * the force spread into the fluid sums to them; (2) the raw fluid
+ * momentum changes by that force plus what the two walls gave through
+ * their bounce-back links, and by nothing else.  Tolerances 1e-12 of the
+ * magnitudes summed (measured: 2e-15 for the forces, 7e-14 for the
+ * budget).  The links' sum is
+ * checked against the wall stress in test_shear. */
+static void test_momentum_shear(void **state)
+{
+	(void)state;
+	struct hct_lbm_scene sc;
+	struct hct_lbm_sim *sim;
+	assert_ok(scene("[lattice]\nW = 30\nL = 48\ntau = 0.8\n[drive]\nshear = 2e-3\n"
+			"[run]\nsteps = 1\n[cells]\nx = 11,31\ny = 17.1,12.8\nR = 5\n"
+			"angle = 10,-15\n[membrane]\nCa = 0.7\n[interaction]\nrange = 4\n", &sc));
+	assert_ok(hct_lbm_sim_alloc(&sim, &sc, tmpdir));
+	struct hct_lbm *lb = hct_lbm_sim_lattice(sim);
+	struct hct_cells *c = hct_lbm_sim_cells(sim);
+	const long M = hct_cells_rest(c)->nodes, nn = 2 * M;
+	double S, P0 = raw_momentum(lb, &S), lo_sum = 0.0, worst_f = 0.0, worst_p = 0.0;
+	double dmin = INFINITY;
+	for (int k = 0; k < 4000; k++) {
+		assert_ok(hct_cells_step(c, lb, 1));
+		const double *fx = hct_cells_fx(c);
+		double fs = 0.0, fa = 0.0, lo, hi;
+		for (long i = 0; i < nn; i++) {
+			fs += fx[i];
+			fa += fabs(fx[i]);
+		}
+		const double P1 = raw_momentum(lb, &S);
+		wall_exchange(lb, &lo, &hi);
+		lo_sum += lo;
+		if (fabs(fs) > 1e-12 * fa || fabs(S - fs) > 1e-12 * fa)
+			fail_msg("step %d: node forces sum to %g, the field to %g (|F| %g)", k, fs, S,
+				 fa);
+		const double scale = fabs(P0) + fabs(P1) + fabs(lo) + fabs(hi) + fa;
+		const double res = P1 - P0 - S - lo - hi;
+		if (fabs(res) > 1e-12 * scale)
+			fail_msg("step %d: momentum change %g, force %g + walls %g %g: residual %g", k,
+				 P1 - P0, S, lo, hi, res);
+		worst_f = fmax(worst_f, fabs(fs) / fa);
+		worst_p = fmax(worst_p, fabs(res) / scale);
+		P0 = P1;
+		/* The closest approach of the two membranes. */
+		const double *x = hct_cells_x(c), *y = hct_cells_y(c);
+		for (long i = 0; i < M; i += 2)
+			for (long j = M; j < nn; j += 2) {
+				double dx = fmod(fabs(x[i] - x[j]), 48.0);
+				dx = fmin(dx, 48.0 - dx);
+				dmin = fmin(dmin, hypot(dx, y[i] - y[j]));
+			}
+	}
+	/* The cells came within the repulsion's range (4), so its pairs
+	 * were part of the forces checked. */
+	if (!(dmin < 4.0))
+		fail_msg("the membranes came no closer than %g", dmin);
+	/* The flow starts from rest: the walls drag the fluid their way, the
+	 * lower one (at -U) with a negative force. */
+	assert_true(lo_sum < 0.0);
+	print_message("momentum budget: worst |sum F|/sum|F| %.2g, residual/scale %.2g, "
+		      "closest approach %.3g\n", worst_f, worst_p, dmin);
+	hct_lbm_sim_free(sim);
+}
+
 int main(void)
 {
 	gsl_set_error_handler_off();
@@ -588,6 +700,7 @@ int main(void)
 		cmocka_unit_test(test_centreline),
 		cmocka_unit_test(test_measurements),
 		cmocka_unit_test(test_shear),
+		cmocka_unit_test(test_momentum_shear),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }
