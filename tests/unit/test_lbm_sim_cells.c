@@ -6,7 +6,8 @@
  * its area and perimeter, a centred cell that stays on the centreline,
  * the membranes' VTK file, the measurements, simple shear (with the
  * walls' stress by their bounce-back links), the momentum budget of two
- * cells in shear step by step, and the absent-stage rule for the cells.
+ * cells in shear step by step, the [run] rel_err stop, and the
+ * absent-stage rule for the cells.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -686,6 +687,68 @@ static void test_momentum_shear(void **state)
 	hct_lbm_sim_free(sim);
 }
 
+/* The summary row's values (all 37 columns). */
+static void summary_values(struct hct_lbm_sim *sim, const struct hct_lbm_result *r, double *v)
+{
+	FILE *f = tmpfile();
+	char line[4096] = "", last[4096] = "";
+	assert_non_null(f);
+	assert_ok(hct_lbm_sim_summary(sim, r, f, "test"));
+	rewind(f);
+	while (fgets(line, sizeof line, f))
+		if (line[0] != '#')
+			strcpy(last, line);
+	fclose(f);
+	int k = 0;
+	for (char *tok = strtok(last, " \n"); tok && k < 37; tok = strtok(NULL, " \n"), k++)
+		v[k] = strtod(tok, NULL);
+	assert_int_equal(k, 37);
+}
+
+/* The [run] rel_err stop.  A rigid-like circle (nu2d = 1) on the
+ * centreline, sampled after the flow's start-up (warmup 3000 steps, the
+ * diffusion time W^2/(pi^2 nu) is 350): its Q_rbc oscillates as it
+ * crosses the lattice, a stationary series whose relative error falls
+ * below 1e-2 after about 4000 steps.  The run stops there: converged = 1
+ * in the result and the summary, Q_rbc_err <= rel_err Q_rbc, resting on
+ * at least 16 blocks.  With rel_err = 1e-9 it runs all its steps, and
+ * converged = 0.  (The 2-point kernel: with the 4-point one the circle's
+ * Q_rbc drifts by 2e-4 over 2e4 steps, which the warm-up test sees as a
+ * series not yet stationary, and the run does not stop.) */
+static void test_rel_err_stop(void **state)
+{
+	(void)state;
+	struct hct_lbm_sim *sim;
+	struct hct_lbm_result r;
+	double v[37];
+	const char *text = "[lattice]\nW = 24\nL = 40\ntau = 1\n[drive]\numax = 0.005\n[run]\n"
+			   "steps = 20000\nwarmup = 3000\nsample = 7\nrel_err = %s\n[cells]\n"
+			   "x = 20\ny = 12\nR = 4\nnu2d = 1\n[membrane]\nCa = 1\nkernel = 2\n";
+	char buf[512];
+	snprintf(buf, sizeof buf, text, "0.01");
+	run_text(buf, &sim, &r, NULL);
+	assert_true(r.converged);
+	assert_true(r.step < 20000);
+	summary_values(sim, &r, v);
+	const double q = v[20], qerr = v[21], blocks = v[32], samples = v[33];
+	assert_true(v[36] == 1.0);
+	assert_true(q > 0.0 && qerr > 0.0 && qerr <= 0.01 * q);
+	assert_true(blocks >= 16);
+	assert_true(v[7] == (double)r.step);
+	print_message("rel_err 0.01: stopped at step %ld, Q_rbc %.6g +- %.3g on %g blocks of %g "
+		      "samples\n", r.step, q, qerr, blocks, samples);
+	hct_lbm_sim_free(sim);
+
+	snprintf(buf, sizeof buf, text, "1e-9");
+	run_text(buf, &sim, &r, NULL);
+	assert_false(r.converged);
+	assert_int_equal(r.step, 20000);
+	summary_values(sim, &r, v);
+	assert_true(v[36] == 0.0);
+	assert_true(v[21] > 1e-9 * v[20]);
+	hct_lbm_sim_free(sim);
+}
+
 int main(void)
 {
 	gsl_set_error_handler_off();
@@ -701,6 +764,7 @@ int main(void)
 		cmocka_unit_test(test_measurements),
 		cmocka_unit_test(test_shear),
 		cmocka_unit_test(test_momentum_shear),
+		cmocka_unit_test(test_rel_err_stop),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }
