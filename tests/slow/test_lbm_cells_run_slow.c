@@ -1,6 +1,7 @@
 /* test_lbm_cells_run_slow.c — physics of the cells through scenes and
  * the run loop (make check-slow): a deformable cell placed off-centre in
- * Poiseuille flow migrates towards the centreline; in the dilute limit
+ * Poiseuille flow migrates towards the centreline, a nearly round one
+ * faster at larger Ca; in the dilute limit
  * (H_t = 0.01, one cell) the sampled red-cell flux is A v_c / L with v_c
  * the cell's own velocity from its displacement, and Q_RBC / Q_0 lies
  * between H_t (a cell at the mean flow speed) and 1.5 H_t (at the
@@ -89,6 +90,57 @@ static void test_migration(void **state)
 		fail_msg("the cell is %g from the centreline, started at %g", d, y0);
 }
 
+/* The distance from the centreline of a cell of reduced area nu2d
+ * started 7 below it (W = 40, R = 5) after the strain 2 U_max t / W = 12
+ * at U_max = 0.001 (240000 steps; Re = 0.12, and no capillary number of
+ * the study is beyond the bending limit at this drive, so every run has
+ * the same drive, and only kappa differs). */
+static double migrate_slow(double ca, double nu2d)
+{
+	char text[512];
+	struct hct_lbm_scene sc;
+	struct hct_lbm_sim *sim;
+	struct hct_lbm_result r;
+	struct hct_membrane_geom g;
+	snprintf(text, sizeof text,
+		 "[lattice]\nW = 40\nL = 60\ntau = 1.5\n[drive]\numax = 0.001\n[run]\n"
+		 "steps = 240000\n[cells]\nx = 30\ny = 13\nR = 5\nnu2d = %g\n[membrane]\n"
+		 "Ca = %g\n", nu2d, ca);
+	make_sim(text, &sc, &sim);
+	assert_false(sc.cells.lowered);
+	assert_ok(hct_lbm_sim_run(sim, NULL, &r));
+	assert_int_equal(r.step, 240000);
+	hct_cells_geometry(hct_lbm_sim_cells(sim), 0, &g);
+	hct_lbm_sim_free(sim);
+	return fabs(g.cy - 20.0);
+}
+
+/* Faster migration at larger Ca.  A nearly round cell (nu2d = 0.95)
+ * deforms as much as Ca lets it, and its lift grows with the deformation:
+ * over the same strain (12) it comes nearer the centreline the larger Ca,
+ * from 0.09 (almost rigid) to 9.  Measured (the distance covered, from 7):
+ * 1.257, 1.438, 1.549 for Ca = 0.09, 0.9, 9; over a strain of 23, 2.02,
+ * 2.30, 2.50 and 2.51 at Ca = 90: the effect saturates once the cell
+ * takes its flow shape.  Asserted: the order, and at least 15 %
+ * more at Ca = 9 than at 0.09.  A healthy cell (nu2d = 0.7) shows no such
+ * trend at this resolution: over a strain of 23 it covers 3.61, 3.70,
+ * 3.59, 3.19 at Ca = 0.09, 0.9, 9, 90; its deflated rest shape, not Ca,
+ * sets its lift, and the most deformable one is slower. */
+static void test_migration_ca(void **state)
+{
+	(void)state;
+	const double ca[] = {0.09, 0.9, 9.0};
+	double dist[3];
+	for (int k = 0; k < 3; k++) {
+		dist[k] = 7.0 - migrate_slow(ca[k], 0.95);
+		print_message("Ca = %g: %.4f nearer the centreline\n", ca[k], dist[k]);
+	}
+	assert_true(dist[0] > 0.5);
+	if (!(dist[1] > dist[0] && dist[2] > dist[1] && dist[2] > 1.15 * dist[0]))
+		fail_msg("migration over strain 12: %g, %g, %g at Ca = 0.09, 0.9, 9", dist[0],
+			 dist[1], dist[2]);
+}
+
 /* One cell, H_t = 0.01: the mean of the sampled Q_rbc (every step) is
  * A v_c / L with v_c the displacement of the nodes' centroid over the
  * run divided by its duration (the node velocities of the samples are the
@@ -151,6 +203,7 @@ int main(void)
 	gsl_set_error_handler_off();
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_migration),
+		cmocka_unit_test(test_migration_ca),
 		cmocka_unit_test(test_dilute),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
