@@ -177,9 +177,10 @@ static int get_list(struct hct_ini *ini, const char *key, const struct hct_bound
 		return hct_ini_error(ini, "cells", key, st, "%s", msg);
 	}
 	if (l.n > HCT_LBM_CELLS_PLACED_MAX) {
+		const size_t given = l.n;   /* hct_list_free() clears it */
 		hct_list_free(&l);
 		return hct_ini_error(ini, "cells", key, HCT_EINVAL,
-				     "%zu values: at most %d cells are placed by position", l.n,
+				     "%zu values: at most %d cells are placed by position", given,
 				     HCT_LBM_CELLS_PLACED_MAX);
 	}
 	for (size_t i = 0; i < l.n; i++)
@@ -217,6 +218,13 @@ static int read_cells(struct hct_ini *ini, const struct hct_lbm_params *lat,
 		snprintf(msg, sizeof msg, "%s", hct_errmsg());
 		return hct_ini_error(ini, "cells", p->nodes > 0 ? "nodes" : "R", st, "%s", msg);
 	}
+	char rat[1100];
+	if (2.0 * p->R + 2.0 * p->range > (double)lat->ny && 2.0 * p->R < (double)lat->ny &&
+	    *hct_ini_where(ini, "interaction", "range", rat, sizeof rat))
+		return hct_ini_error(ini, "interaction", "range", HCT_EDOMAIN,
+				     "range %.6g: cells of radius R = %.6g do not fit across the "
+				     "channel of width %ld with this range (2 R + 2 range = %.6g)",
+				     p->range, p->R, lat->ny, 2.0 * p->R + 2.0 * p->range);
 	if (2.0 * p->R + 2.0 * p->range > (double)lat->ny)
 		return hct_ini_error(ini, "cells", "R", HCT_EDOMAIN,
 				     "cells of radius %.6g do not fit across the channel of width "

@@ -1,5 +1,6 @@
 # lbm_cells.sh — hct-lbm with red cells: refused cell scenes (exit 2,
-# file:line:key), the lowered drive's notice, the shipped cell models in
+# file:line:key; every bound of the new keys), the lowered drive's notice,
+# the [run] rel_err stop, the shipped cell models in
 # short runs (summary columns, series, profile, membranes' VTK, no NaN),
 # the hard cases (H_t = 0.6, single file, Ca = 0.09 and 90, near contact,
 # touching a wall), a diverging run stopped naming step and cell, and a
@@ -43,6 +44,40 @@ cells '[membrane]\nCa = 1'
 t_usage $T "$S"; t_grep "s.scene:9: \[membrane\]: needs a \[cells\] section" "$T_ERR"
 t_usage $T "$MODELS/healthy.scene" -s cells.count=40
 t_grep "healthy.scene:[0-9]+: \[cells\] ht: conflicts with \[cells\] count at -s" "$T_ERR"
+# Bounds of the keys without a check above, each at its file, line and key
+cells '[cells]\ncount = 1\nseed = 4294967296'
+t_usage $T "$S"; t_grep "s.scene:11: \[cells\] seed: 4294967296 is outside 0..4294967295" "$T_ERR"
+cells '[cells]\ncount = 1\nseed = -1'
+t_usage $T "$S"; t_grep "s.scene:11: \[cells\] seed: -1 is outside 0..4294967295" "$T_ERR"
+cells '[cells]\ncount = 1\nnodes = 100001'
+t_usage $T "$S"; t_grep "s.scene:11: \[cells\] nodes: 100001 is outside 0..100000" "$T_ERR"
+cells '[cells]\ncount = 1\nR = 1.9'
+t_usage $T "$S"; t_grep "s.scene:11: \[cells\] R: " "$T_ERR"
+cells '[cells]\ncount = 1\nnu2d = 0.29'
+t_usage $T "$S"; t_grep "s.scene:11: \[cells\] nu2d: " "$T_ERR"
+cells '[cells]\nht = 0.91'
+t_usage $T "$S"; t_grep "s.scene:10: \[cells\] ht: " "$T_ERR"
+cells "[cells]\nx = $(seq -s, 1 65)\ny = 15"
+t_usage $T "$S"; t_grep "s.scene:10: \[cells\] x: 65 values: at most 64 cells are placed by position" "$T_ERR"
+cells '[cells]\nx = nan\ny = 15'
+t_usage $T "$S"; t_grep "s.scene:10: \[cells\] x: .*'nan' is not a number" "$T_ERR"
+cells '[cells]\nx = 10\ny = 15\nangle = 1e999'
+t_usage $T "$S"; t_grep "s.scene:12: \[cells\] angle: " "$T_ERR"
+cells '[cells]\ncount = 1\n[membrane]\nCa = 0'
+t_usage $T "$S"; t_grep "s.scene:12: \[membrane\] Ca: " "$T_ERR"
+cells '[cells]\ncount = 1\n[membrane]\nkernel = 1'
+t_usage $T "$S"; t_grep "s.scene:12: \[membrane\] kernel: '1' is not one of 2\|3\|4" "$T_ERR"
+cells '[cells]\ncount = 1\n[interaction]\nrange = 0'
+t_usage $T "$S"; t_grep "s.scene:12: \[interaction\] range: " "$T_ERR"
+cells '[cells]\ncount = 1\n[interaction]\nrange = 10'
+t_usage $T "$S"; t_grep "s.scene:12: \[interaction\] range: range 10: cells of radius R = 6 do not fit across the channel of width 30 with this range \(2 R \+ 2 range = 32\)" "$T_ERR"
+cells '[cells]\ncount = 1\nR = 14.5'
+t_usage $T "$S"; t_grep "s.scene:11: \[cells\] R: cells of radius 14.5 do not fit across the channel of width 30 \(2 R \+ 2 range = 31\)" "$T_ERR"
+cells 'sample = 5\nrel_err = -0.1\n[cells]\ncount = 1'
+t_usage $T "$S"; t_grep "s.scene:10: \[run\] rel_err: " "$T_ERR"
+printf '[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\nshear = 0\n[run]\nsteps = 1\n' >"$S"
+t_usage $T "$S"; t_grep "s.scene:6: \[drive\] shear: " "$T_ERR"
+t_ok "nothing on stdout" [ -z "$T_OUT" ]
 t_ok "no nan in the messages" nonan "$T_ERR"
 
 # -s cells.count=40 in place of ht
@@ -87,6 +122,15 @@ t_grep '^POINTS 1554 double$' "$(cat "$V")"
 t_grep '^LINES 42 1638$' "$(cat "$V")"
 t_ok "42 lines of 38 indices, first = last" awk '/^LINES/ { on = 1; next } /^CELL_DATA/ { on = 0 } on { if ($1 != 38 || $2 != $NF) exit 1; n++ } END { exit n != 42 }' "$V"
 t_ok "row hematocrit sums to about H_t W" awk '!/^#/ { s += $6 } END { exit !(s > 0.29 * 89 * 0.97 && s < 0.3 * 89 * 1.03) }' "$T_TMP/healthy/profile.tsv"
+
+# [run] rel_err: a circle on the centreline stops early (converged = 1,
+# Q_rbc_err <= rel_err Q_rbc on >= 16 blocks); at 1e-9 it runs to the end
+printf '[lattice]\nW = 24\nL = 40\ntau = 1\n[drive]\numax = 0.005\n[run]\nsteps = 20000\nwarmup = 3000\nsample = 7\nrel_err = 0.01\n[cells]\nx = 20\ny = 12\nR = 4\nnu2d = 1\n[membrane]\nCa = 1\nkernel = 2\n[output]\nprofile = no\n' >"$S"
+t_exit 0 $T -q -o "$T_TMP/relerr" "$S"
+t_ok "rel_err: stopped early, converged" awk '!/^#/ { exit !($8 < 20000 && $37 == 1 && $22 <= 0.01 * $21 && $33 >= 16) }' "$T_TMP/relerr/summary.tsv"
+t_grep '^# stop: when the relative error of Q_rbc <= rel_err = 0.01$' "$T_OUT"
+t_exit 0 $T -q -o "$T_TMP/relerr" "$S" -s run.rel_err=1e-9
+t_ok "rel_err 1e-9: all steps, not converged" awk '!/^#/ { exit !($8 == 20000 && $37 == 0) }' "$T_TMP/relerr/summary.tsv"
 
 # Hard cases: crowded, near contact, touching a wall: a result, no NaN
 D=$T_TMP/crowd
