@@ -1,0 +1,564 @@
+/* hct-calibrate — the slit two-fluid model's cell-free layer e0,
+ * intrinsic viscosity [eta] and maximal packing H_m fitted to hct-lbm
+ * runs with cells (their summary.tsv files, or a table of such rows),
+ * weighted by the runs' error bars; a parameter file for hct-twofluid
+ * and hct-network out.  Rows in, points made (lengths over the cell
+ * radius R), fit (fit/calibrate.h), tables and the file out.
+ */
+#include "core/parse.h"
+#include "core/sha256.h"
+#include "core/status.h"
+#include "core/table.h"
+#include "core/tabread.h"
+#include "fit/calibrate.h"
+#include "tools/cli.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <gsl/gsl_errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *prog = "hct-calibrate";
+static bool quiet;
+
+static const char *const PNAME[HCT_CALIB_NPAR] = {"e0", "intrinsic", "hmax"};
+
+/* Where each point came from. */
+struct origin {
+	const char *file;
+	long line;
+};
+
+struct input {
+	const char *path;
+	char sha[65];
+	size_t rows;
+	unsigned flagged;   /* rows whose flags column is not 0 */
+};
+
+static int fail(int code, const char *fmt, ...)
+{
+	va_list ap;
+	fprintf(stderr, "%s: error: ", prog);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fputc('\n', stderr);
+	return code;
+}
+
+static void warn(const char *fmt, ...)
+{
+	va_list ap;
+	if (quiet)
+		return;
+	fprintf(stderr, "%s: warning: ", prog);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fputc('\n', stderr);
+}
+
+static void help(void)
+{
+	fputs("Usage: hct-calibrate [OPTION]... FILE...\n"
+	      "Fit the slit two-fluid model's cell-free layer e0, intrinsic viscosity\n"
+	      "[eta] and maximal packing H_m to hct-lbm runs with cells: each FILE a\n"
+	      "summary.tsv, or a table of such rows (one per run), with the columns\n"
+	      "Ht R W Q_0 Q_rbc Q_rbc_err H_r H_r_err e e_err (Ca, nu2d, flags read\n"
+	      "when present).  Weighted least squares over Q_rbc/Q_0, H_r and e/R.\n\n"
+	      "  -f, --fix NAME[=VALUE]     hold e0, intrinsic or hmax fixed at VALUE, at\n"
+	      "                             its --start value, or at the two-fluid default\n"
+	      "                             (e0 = 2 um, intrinsic 2.5, hmax 1); repeatable\n"
+	      "  -s, --start NAME=VALUE[,NAME=VALUE]...\n"
+	      "                             starting values (default: from the data)\n"
+	      "                             e0 in units of R throughout\n"
+	      "  -R, --radius-um R          the cells' radius in um, for e0 in um (2.7)\n"
+	      "  -m, --allow-mixed          fit runs of different W/R, Ca or nu2d together\n"
+	      "  -o, --output PARAMS        write the fitted [twofluid] parameter file\n"
+	      "      --window N             distinct H_t on each side of the data's\n"
+	      "                             largest Q_rbc/Q_0 in its quadratic (2)\n"
+	      "      --tol X                step and gradient tolerance of the fit (1e-10)\n"
+	      "      --maxiter N            iterations of the fit (500)\n"
+	      "  -q, --quiet                no warnings on stderr\n"
+	      "  -h, --help                 this help\n"
+	      "  -V, --version              the version\n\n"
+	      "Output: the estimates, errors, correlations, chi2/dof and the optimum H_o\n"
+	      "(fitted model and data) as comments, then one row per run:\n"
+	      "Ht W_R Q_rbc Q_rbc_err Q_model r_Q H_r H_r_err H_r_model r_Hr e e_err\n"
+	      "e_model r_e used\n"
+	      "Exit status: 0 success, 1 the fit failed, 2 bad usage or input.\n"
+	      "See hct-calibrate(1).\n", stdout);
+}
+
+static int param_index(const char *name, size_t len)
+{
+	for (int j = 0; j < HCT_CALIB_NPAR; j++)
+		if (strlen(PNAME[j]) == len && strncmp(name, PNAME[j], len) == 0)
+			return j;
+	return -1;
+}
+
+/* NAME=VALUE (value required) or NAME[=VALUE] for --fix. */
+static int name_value(const char *opt, const char *s, size_t len, bool need, int *j,
+		      double *v)
+{
+	const char *eq = memchr(s, '=', len);
+	size_t nl = eq ? (size_t)(eq - s) : len;
+	char buf[64];
+	if ((*j = param_index(s, nl)) < 0)
+		return hct_cli_usage(prog, "%s: '%.*s' is not e0, intrinsic or hmax", opt, (int)nl, s);
+	if (!eq) {
+		if (need)
+			return hct_cli_usage(prog, "%s: '%.*s' needs a value (NAME=VALUE)", opt,
+					     (int)len, s);
+		*v = NAN;
+		return 0;
+	}
+	size_t vl = len - nl - 1;
+	if (vl >= sizeof buf)
+		return hct_cli_usage(prog, "%s: %s: the value is too long", opt, PNAME[*j]);
+	memcpy(buf, eq + 1, vl);
+	buf[vl] = '\0';
+	if (hct_parse_double(buf, v))
+		return hct_cli_usage(prog, "%s: %s: %s", opt, PNAME[*j], hct_errmsg());
+	return 0;
+}
+
+/* The rows of one file as points. */
+static int read_input(struct input *in, struct hct_calib_point **pts, struct origin **org,
+		      double **ca, double **nu, size_t *n)
+{
+	static const char *const need[] = {"Ht", "R", "W", "Q_0", "Q_rbc", "Q_rbc_err",
+					   "H_r", "H_r_err", "e", "e_err"};
+	enum { HT, R, W, Q0, Q, QE, HR, HRE, E, EE, NNEED };
+	struct hct_tabread t;
+	long col[NNEED], cca, cnu, cfl;
+	int st;
+
+	if ((st = hct_sha256_file(in->path, in->sha)) || (st = hct_tabread_file(in->path, &t)))
+		return fail(2, "%s", hct_errmsg());
+	for (int k = 0; k < NNEED; k++)
+		if ((col[k] = hct_tabread_col(&t, need[k])) < 0) {
+			hct_tabread_free(&t);
+			return fail(2, "%s: no column %s: not a summary of an hct-lbm run with cells",
+				    in->path, need[k]);
+		}
+	cca = hct_tabread_col(&t, "Ca");
+	cnu = hct_tabread_col(&t, "nu2d");
+	cfl = hct_tabread_col(&t, "flags");
+	size_t m = *n + t.nrow;
+	struct hct_calib_point *p = realloc(*pts, m * sizeof *p);
+	if (p)
+		*pts = p;
+	struct origin *o = p ? realloc(*org, m * sizeof *o) : NULL;
+	if (o)
+		*org = o;
+	double *a = o ? realloc(*ca, m * sizeof *a) : NULL;
+	if (a)
+		*ca = a;
+	double *b = a ? realloc(*nu, m * sizeof *b) : NULL;
+	if (b)
+		*nu = b;
+	if (!b) {
+		hct_tabread_free(&t);
+		return fail(1, "no memory for the rows of %s", in->path);
+	}
+	for (size_t i = 0; i < t.nrow; i++) {
+		const double r = hct_tabread_at(&t, i, (size_t)col[R]);
+		const double w = hct_tabread_at(&t, i, (size_t)col[W]);
+		const double q0 = hct_tabread_at(&t, i, (size_t)col[Q0]);
+		const char *bad = !(r > 0) ? "R" : !(w > 0) ? "W" : !(q0 > 0) ? "Q_0" : NULL;
+		if (bad) {
+			fail(2, "%s:%ld: %s = %.10g must be positive", in->path, t.line[i], bad,
+			     bad[0] == 'R' ? r : bad[0] == 'W' ? w : q0);
+			hct_tabread_free(&t);
+			return 2;
+		}
+#define AT(k) hct_tabread_at(&t, i, (size_t)col[k])
+		p[*n + i] = (struct hct_calib_point){AT(HT), AT(Q) / q0, AT(QE) / q0, AT(HR), AT(HRE),
+						     AT(E) / r, AT(EE) / r, w / r};
+#undef AT
+		o[*n + i] = (struct origin){in->path, t.line[i]};
+		a[*n + i] = cca >= 0 ? hct_tabread_at(&t, i, (size_t)cca) : NAN;
+		b[*n + i] = cnu >= 0 ? hct_tabread_at(&t, i, (size_t)cnu) : NAN;
+		if (cfl >= 0 && hct_tabread_at(&t, i, (size_t)cfl) != 0)
+			in->flagged++;
+	}
+	in->rows = t.nrow;
+	*n = m;
+	hct_tabread_free(&t);
+	return 0;
+}
+
+/* One fit is of one Ca and one nu2d, unless mixing is allowed. */
+static int check_same(const char *what, const double *v, const struct origin *org, size_t n)
+{
+	for (size_t i = 1; i < n; i++)
+		if (!isnan(v[i]) && !isnan(v[0]) && fabs(v[i] - v[0]) > 1e-9 * fabs(v[0]))
+			return fail(2, "%s:%ld: %s = %.10g differs from %s = %.10g of %s:%ld: one fit "
+				    "is of one W/R, Ca and nu2d (--allow-mixed fits them together)",
+				    org[i].file, org[i].line, what, v[i], what, v[0], org[0].file,
+				    org[0].line);
+	return 0;
+}
+
+struct report {
+	const struct hct_calib_fit *fit;
+	const struct hct_calib_opts *opts;
+	double radius;
+	const struct input *in;
+	size_t nin;
+};
+
+static void estimates(FILE *f, const char *pre, const struct report *r)
+{
+	const struct hct_calib_fit *fit = r->fit;
+	const char *pair[3][2] = {{"e0", "intrinsic"}, {"e0", "hmax"}, {"intrinsic", "hmax"}};
+	const int ij[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+	for (int j = 0; j < HCT_CALIB_NPAR; j++) {
+		fprintf(f, "%sestimate: %s%s = %.10g", pre, PNAME[j], j ? "" : "/R", fit->theta[j]);
+		if (fit->fixed[j])
+			fputs(" (held)", f);
+		else
+			fprintf(f, " +- %.6g", fit->err[j]);
+		if (j == HCT_CALIB_E0) {
+			fprintf(f, ", e0 = %.10g", fit->theta[j] * r->radius);
+			if (!fit->fixed[j])
+				fprintf(f, " +- %.6g", fit->err[j] * r->radius);
+			fputs(" um", f);
+		}
+		if (fit->at_bound[j])
+			fputs(" (on its bound: the error is not a normal one)", f);
+		fputc('\n', f);
+	}
+	if (fit->nfree >= 2) {
+		fprintf(f, "%scorrelation:", pre);
+		for (int k = 0, first = 1; k < 3; k++)
+			if (!fit->fixed[ij[k][0]] && !fit->fixed[ij[k][1]]) {
+				fprintf(f, "%s %s-%s = %.4f", first ? "" : ",", pair[k][0], pair[k][1],
+					fit->corr[ij[k][0]][ij[k][1]]);
+				first = 0;
+			}
+		fputc('\n', f);
+	}
+	fprintf(f, "%schi2 = %.6g, dof = %zu, chi2/dof = %.4g, p = %.3g (the errors above are "
+		"from the unscaled covariance)\n", pre, fit->chi2, fit->dof, fit->chi2_dof,
+		fit->p_value);
+}
+
+static void provenance(FILE *f, const char *pre, const struct report *r)
+{
+	for (size_t k = 0; k < r->nin; k++)
+		fprintf(f, "%sinput: %s sha256 %s (%zu %s)\n", pre, r->in[k].path, r->in[k].sha,
+			r->in[k].rows, r->in[k].rows == 1 ? "row" : "rows");
+}
+
+/* The estimates as comment lines of the table (through a memory stream:
+ * the same text goes to the parameter file). */
+static int comment_block(struct hct_table *t, const struct report *r,
+			 void (*fn)(FILE *, const char *, const struct report *))
+{
+	char *buf = NULL;
+	size_t len = 0;
+	FILE *m = open_memstream(&buf, &len);
+	if (!m)
+		return hct_error(HCT_ENOMEM, "no memory for the output");
+	fn(m, "", r);
+	fclose(m);
+	int st = HCT_OK;
+	for (char *line = strtok(buf, "\n"); line && !st; line = strtok(NULL, "\n"))
+		st = hct_table_comment(t, "%s", line);
+	free(buf);
+	return st;
+}
+
+static int write_params(const char *path, const struct report *r, const char *optimum)
+{
+	const struct hct_twofluid_params p = hct_calib_params(r->fit, r->radius);
+	FILE *f = fopen(path, "w");
+	if (!f)
+		return fail(1, "%s: cannot create: %s", path, strerror(errno));
+	fprintf(f, "# %s %s: the slit two-fluid model fitted to hct-lbm runs\n", prog, HCT_VERSION);
+	fputs("# read by hct-twofluid --params and hct-network --law twofluid --params; the\n"
+	      "# tube with the same layer in um: hct-twofluid --params FILE --geometry tube\n", f);
+	provenance(f, "# ", r);
+	fprintf(f, "# lengths over the cells' radius R = %.10g um; W/R = %.10g (W = %.10g um)%s\n",
+		r->radius, r->fit->w_over_r, r->fit->w_over_r * r->radius,
+		r->opts->allow_mixed ? " and others (mixed)" : "");
+	estimates(f, "# ", r);
+	if (optimum)
+		fprintf(f, "# %s\n", optimum);
+	fprintf(f, "[twofluid]\ngeometry = slit\n"
+		"e0 = %.17g  # um: e0/R = %.17g times R\n"
+		"intrinsic = %.17g\nhmax = %.17g\n", p.e0, r->fit->theta[HCT_CALIB_E0], p.intrinsic,
+		p.hmax);
+	if (fflush(f) != 0 || ferror(f)) {
+		fclose(f);
+		return fail(1, "%s: write error", path);
+	}
+	if (fclose(f) != 0)
+		return fail(1, "%s: write error", path);
+	return 0;
+}
+
+/* Each distinct width once: the model's H_o with its error beside the
+ * data's.  The first line is also the parameter file's. */
+static int optima(struct hct_table *t, const struct hct_calib_point *pts, size_t n,
+		  const struct report *r, char *first, size_t size)
+{
+	struct hct_calib_point *grp = malloc(n * sizeof *grp);
+	bool *done = calloc(n, sizeof *done);
+	int st = HCT_OK;
+	first[0] = '\0';
+	if (!grp || !done) {
+		free(grp);
+		free(done);
+		return hct_error(HCT_ENOMEM, "no memory for the optima");
+	}
+	for (size_t i = 0; i < n && !st; i++) {
+		const double w = pts[i].w_over_r;
+		struct hct_calib_optimum mo;
+		struct hct_calib_data_optimum d;
+		char line[600], data[300];
+		size_t m = 0;
+		if (done[i])
+			continue;
+		for (size_t k = i; k < n; k++)
+			if (!done[k] && fabs(pts[k].w_over_r - w) <= r->opts->w_rtol * w) {
+				grp[m++] = pts[k];
+				done[k] = true;
+			}
+		if ((st = hct_calib_model_optimum(r->fit, r->opts, w, &mo)))
+			break;
+		if (hct_calib_data_optimum(grp, m, r->opts->data_halfwidth, &d) == HCT_OK)
+			snprintf(data, sizeof data, "data %.6g +- %.3g (Q_rbc/Q_0 = %.6g, a quadratic "
+				 "through %zu points on H_t in [%.6g, %.6g])", d.ho, d.ho_err, d.q_max,
+				 d.npts, d.ht_lo, d.ht_hi);
+		else
+			snprintf(data, sizeof data, "data: none (%s)", hct_errmsg());
+		snprintf(line, sizeof line, "optimum at W/R = %.6g (W = %.6g um): H_o model %.6g +- "
+			 "%.3g (Q_rbc/Q_0 = %.6g%s), %s", w, w * r->radius, mo.ho, mo.ho_err,
+			 mo.q_opt, mo.edge ? ", on the end of the admissible H_t" : "", data);
+		if (!first[0])
+			snprintf(first, size, "%s", line);
+		st = hct_table_comment(t, "%s", line);
+	}
+	free(grp);
+	free(done);
+	return st;
+}
+
+int main(int argc, char **argv)
+{
+	enum { OPT_WINDOW = 1000, OPT_TOL, OPT_MAXITER };
+	static const struct option longopts[] = {
+		{"fix", required_argument, NULL, 'f'},
+		{"start", required_argument, NULL, 's'},
+		{"radius-um", required_argument, NULL, 'R'},
+		{"allow-mixed", no_argument, NULL, 'm'},
+		{"output", required_argument, NULL, 'o'},
+		{"window", required_argument, NULL, OPT_WINDOW},
+		{"tol", required_argument, NULL, OPT_TOL},
+		{"maxiter", required_argument, NULL, OPT_MAXITER},
+		{"quiet", no_argument, NULL, 'q'},
+		{"help", no_argument, NULL, 'h'},
+		{"version", no_argument, NULL, 'V'},
+		{NULL, 0, NULL, 0},
+	};
+	static const char shortopts[] = "f:s:R:mo:qhV";
+	static const struct hct_bounds radius_b = {"--radius-um", 0, NAN, true, false};
+	static const struct hct_bounds tol_b = {"--tol", 0, 1e-2, true, false};
+	struct hct_calib_opts o = hct_calib_opts_default();
+	double radius = 2.7, fixval[HCT_CALIB_NPAR] = {NAN, NAN, NAN};
+	const char *radius_arg = NULL, *output = NULL;
+	struct hct_calib_point *pts = NULL;
+	struct hct_calib_resid *res = NULL;
+	struct origin *org = NULL;
+	double *ca = NULL, *nu = NULL;
+	struct input *in = NULL;
+	size_t n = 0, nin = 0;
+	long l;
+	int c, r = 0;
+
+	gsl_set_error_handler_off();
+	opterr = 0;
+	while ((c = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1) {
+		int j;
+		double v;
+		switch (c) {
+		case 'h':
+			help();
+			return hct_cli_written(prog);
+		case 'V':
+			printf("%s %s\n", prog, HCT_VERSION);
+			return hct_cli_written(prog);
+		case 'f':
+			if ((r = name_value("--fix", optarg, strlen(optarg), false, &j, &v)))
+				return r;
+			o.fixed[j] = true;
+			if (!isnan(v))
+				fixval[j] = v;
+			break;
+		case 's':
+			for (const char *s = optarg;; ) {
+				size_t len = strcspn(s, ",");
+				if ((r = name_value("--start", s, len, true, &j, &v)))
+					return r;
+				o.start[j] = v;
+				if (!s[len])
+					break;
+				s += len + 1;
+			}
+			break;
+		case 'R': radius_arg = optarg; break;
+		case 'm': o.allow_mixed = true; break;
+		case 'o': output = optarg; break;
+		case 'q': quiet = true; break;
+		case OPT_WINDOW:
+			if (hct_parse_long(optarg, &l) || l < 1 || l > 1000)
+				return hct_cli_usage(prog, "--window: '%s' is not an integer in 1..1000",
+						     optarg);
+			o.data_halfwidth = (int)l;
+			break;
+		case OPT_TOL:
+			if (hct_parse_bounded(optarg, &tol_b, &o.xtol))
+				return hct_cli_usage(prog, "%s", hct_errmsg());
+			o.gtol = o.xtol;
+			break;
+		case OPT_MAXITER:
+			if (hct_parse_long(optarg, &l) || l < 1 || l > 1000000)
+				return hct_cli_usage(prog, "--maxiter: '%s' is not an integer in "
+						     "1..1000000", optarg);
+			o.maxiter = (int)l;
+			break;
+		case '?':
+		default:
+			return hct_cli_bad_option(prog, argv[optind - 1], shortopts);
+		}
+	}
+	if (optind >= argc)
+		return hct_cli_usage(prog, "no input file (a summary.tsv of an hct-lbm run)");
+	if (radius_arg && hct_parse_bounded(radius_arg, &radius_b, &radius))
+		return hct_cli_usage(prog, "%s", hct_errmsg());
+	/* held values: given, else the start, else the two-fluid defaults */
+	for (int j = 0; j < HCT_CALIB_NPAR; j++)
+		if (o.fixed[j]) {
+			const double def[HCT_CALIB_NPAR] = {2.0 / radius, 2.5, 1.0};
+			o.start[j] = !isnan(fixval[j]) ? fixval[j] : !isnan(o.start[j]) ? o.start[j]
+											 : def[j];
+		}
+
+	nin = (size_t)(argc - optind);
+	if (!(in = calloc(nin, sizeof *in)))
+		return fail(1, "no memory");
+	for (size_t k = 0; k < nin; k++) {
+		in[k].path = argv[optind + (int)k];
+		if ((r = read_input(&in[k], &pts, &org, &ca, &nu, &n)))
+			goto out;
+	}
+	if (!o.allow_mixed && ((r = check_same("Ca", ca, org, n)) ||
+			       (r = check_same("nu2d", nu, org, n))))
+		goto out;
+	if (!(res = malloc(n * sizeof *res))) {
+		r = fail(1, "no memory");
+		goto out;
+	}
+
+	struct hct_calib_fit fit;
+	int st = hct_calib_fit(pts, n, &o, &fit, res);
+	if (st) {
+		const int code = st == HCT_EINVAL || st == HCT_EDOMAIN ? 2 : 1;
+		if (fit.bad_point >= 0)
+			r = fail(code, "%s:%ld: %s", org[fit.bad_point].file, org[fit.bad_point].line,
+				 hct_errmsg());
+		else
+			r = fail(code, "%s", hct_errmsg());
+		goto out;
+	}
+
+	const struct report rep = {&fit, &o, radius, in, nin};
+	static const char *const cols[] = {"Ht", "W_R", "Q_rbc", "Q_rbc_err", "Q_model", "r_Q",
+					   "H_r", "H_r_err", "H_r_model", "r_Hr", "e", "e_err",
+					   "e_model", "r_e", "used"};
+	struct hct_table t;
+	char first[600];
+	unsigned flagged = 0;
+	if (hct_table_buffered_notes_first(&t)) {
+		r = fail(1, "%s", hct_errmsg());
+		goto out;
+	}
+	for (size_t k = 0; k < nin; k++)
+		flagged += in[k].flagged;
+	hct_table_comment(&t, "%s %s: the slit two-fluid model fitted to %zu %s", prog,
+			  HCT_VERSION, fit.npoints, fit.npoints == 1 ? "run" : "runs");
+	comment_block(&t, &rep, provenance);
+	hct_table_comment(&t, "model: slit of width W, layer e = e0 (1 - H_t/H_m) at each wall, "
+			  "core viscosity (1 - H/H_m)^(-[eta] H_m); lengths over the cells' radius "
+			  "R = %.10g um", radius);
+	hct_table_comment(&t, "fit: weighted least squares of (model - data)/err over Q_rbc/Q_0, "
+			  "H_r and e/R (GSL trust region, Levenberg-Marquardt; central-difference "
+			  "Jacobian); %zu residuals, %zu free parameters, %d iterations", fit.nres,
+			  fit.nfree, fit.iterations);
+	comment_block(&t, &rep, estimates);
+	if ((st = optima(&t, pts, n, &rep, first, sizeof first))) {
+		hct_table_discard(&t);
+		r = fail(1, "%s", hct_errmsg());
+		goto out;
+	}
+	if (flagged) {
+		const char *v = flagged == 1 ? "run has" : "runs have";
+		hct_table_comment(&t, "note: %u %s nonzero flags: their errors are conservative "
+				  "ones (run longer)", flagged, v);
+		warn("%u %s nonzero flags: their errors are conservative ones", flagged, v);
+	}
+	for (int j = 0; j < HCT_CALIB_NPAR; j++)
+		if (fit.at_bound[j])
+			warn("%s = %.10g%s is on its bound: its error is not a normal one", PNAME[j],
+			     fit.theta[j] * (j ? 1 : radius), j ? "" : " um");
+	if (fit.p_value < 1e-3) {
+		hct_table_comment(&t, "note: chi2/dof = %.4g (p = %.3g): the error bars or the model "
+				  "do not describe the data; the errors assume they do",
+				  fit.chi2_dof, fit.p_value);
+		warn("chi2/dof = %.4g (p = %.3g): the error bars or the model do not describe the "
+		     "data", fit.chi2_dof, fit.p_value);
+	}
+	hct_table_comment(&t, "rows: one per run; r_* = (model - data)/err; e in units of R; "
+			  "used = 1 Q_rbc + 2 H_r + 4 e (the observables fitted; 0 for a missing "
+			  "one's value)");
+	hct_table_columns(&t, sizeof cols / sizeof *cols, cols);
+	for (size_t i = 0; i < n && !st; i++) {
+		const struct hct_calib_point *p = &pts[i];
+		const struct hct_calib_resid *q = &res[i];
+		const unsigned u = q->used;
+#define OBS(bit, x) ((u & (bit)) ? (x) : 0.0)
+		double row[] = {p->ht, p->w_over_r, OBS(1, p->q_rbc), OBS(1, p->q_rbc_err), q->q_rbc,
+				q->r_q, OBS(2, p->h_r), OBS(2, p->h_r_err), q->h_r, q->r_hr,
+				OBS(4, p->e), OBS(4, p->e_err), q->e, q->r_e, (double)u};
+#undef OBS
+		st = hct_table_row(&t, row);
+	}
+	if (st) {
+		hct_table_discard(&t);
+		r = fail(1, "%s", hct_errmsg());
+		goto out;
+	}
+	if (output && (r = write_params(output, &rep, first[0] ? first : NULL))) {
+		hct_table_discard(&t);
+		goto out;
+	}
+	if (hct_table_commit(&t, stdout))
+		r = fail(1, "%s", hct_errmsg());
+out:
+	free(pts);
+	free(res);
+	free(org);
+	free(ca);
+	free(nu);
+	free(in);
+	return r;
+}
