@@ -15,6 +15,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <gsl/gsl_blas.h>
@@ -252,9 +253,30 @@ static double step_of(const double *th, const double *lo, const double *hi, int 
  * of the weighted residuals in theta (nres x nfree, overwritten), by the
  * SVD of J with unit-norm columns; the data must determine every
  * direction: smallest / largest singular value >= rank_tol. */
-static int covariance(gsl_matrix *J, const struct ctx *c, double rank_tol,
-		      double cov[HCT_CALIB_NPAR][HCT_CALIB_NPAR])
+/* " (at the estimate hmax = 1 is on its bound)" when parameters sit on
+ * their bounds: the usual reason why the others stop mattering. */
+static const char *bound_note(const struct hct_calib_fit *fit, char *buf, size_t size)
 {
+	size_t len = 0, k = 0, nb = 0;
+	buf[0] = '\0';
+	for (int j = 0; j < HCT_CALIB_NPAR; j++)
+		nb += fit->at_bound[j];
+	for (int j = 0; j < HCT_CALIB_NPAR && len < size; j++)
+		if (fit->at_bound[j]) {
+			k++;
+			len += (size_t)snprintf(buf + len, size - len, "%s%s = %.10g%s",
+						k == 1 ? " (at the estimate " : k == nb ? " and " : ", ",
+						NAME[j], fit->theta[j],
+						k < nb ? "" : nb == 1 ? " is on its bound)"
+								  : " are on their bounds)");
+		}
+	return buf;
+}
+
+static int covariance(gsl_matrix *J, const struct ctx *c, const struct hct_calib_fit *fit,
+		      double rank_tol, double cov[HCT_CALIB_NPAR][HCT_CALIB_NPAR])
+{
+	char note[256];
 	const size_t p = c->nfree;
 	double d[HCT_CALIB_NPAR];
 	gsl_matrix *V = gsl_matrix_alloc(p, p);
@@ -269,7 +291,9 @@ static int covariance(gsl_matrix *J, const struct ctx *c, double rank_tol,
 		d[a] = gsl_blas_dnrm2(&col.vector);
 		if (!(d[a] > 0) || !isfinite(d[a])) {
 			st = hct_error(HCT_EINVAL, "the data do not determine %s: the residuals do "
-				       "not depend on it; hold it fixed", NAME[c->free_idx[a]]);
+				       "not depend on it at %s = %.10g%s; hold it fixed",
+				       NAME[c->free_idx[a]], NAME[c->free_idx[a]],
+				       fit->theta[c->free_idx[a]], bound_note(fit, note, sizeof note));
 			goto out;
 		}
 		gsl_vector_scale(&col.vector, 1 / d[a]);
@@ -288,8 +312,8 @@ static int covariance(gsl_matrix *J, const struct ctx *c, double rank_tol,
 				big = a;
 		st = hct_error(HCT_EINVAL, "the data do not determine the free parameters apart "
 			       "(condition number of the scaled Jacobian %.3g > 1/%.3g, mostly along "
-			       "%s): hold one fixed", smax / fmax(smin, DBL_MIN), rank_tol,
-			       NAME[c->free_idx[big]]);
+			       "%s)%s: hold one fixed", smax / fmax(smin, DBL_MIN), rank_tol,
+			       NAME[c->free_idx[big]], bound_note(fit, note, sizeof note));
 		goto out;
 	}
 	for (size_t a = 0; a < p; a++)
@@ -564,7 +588,7 @@ int hct_calib_fit(const struct hct_calib_point *pts, size_t n, const struct hct_
 		if (st)
 			goto out;
 	}
-	if ((st = covariance(J, &c, o->rank_tol, fit->cov)))
+	if ((st = covariance(J, &c, fit, o->rank_tol, fit->cov)))
 		goto out;
 	for (int a = 0; a < HCT_CALIB_NPAR; a++) {
 		fit->err[a] = o->fixed[a] ? 0 : sqrt(fit->cov[a][a]);

@@ -130,12 +130,47 @@ t_exit 1 $T --maxiter 1 --start intrinsic=8 "$D"/w20/*.tsv
 t_grep 'error: the fit did not converge within 1 iterations' "$T_ERR"
 t_ok "no stdout" [ -z "$T_OUT" ]
 
+# a real summary of hct-lbm (a short run with cells) is read by its
+# column names: the row is its H_t, W/R, Q_rbc/Q_0, H_r and e/R; with all
+# three held the fit is the chi2 of the given model
+cat >"$D/tiny.scene" <<EOF
+[lattice]
+W = 30
+L = 60
+tau = 1
+[drive]
+umax = 0.004
+[run]
+steps = 400
+sample = 20
+[cells]
+ht = 0.3
+R = 4
+nu2d = 0.7
+seed = 1
+[membrane]
+Ca = 0.9
+stretching = inextensible
+[interaction]
+range = 1
+[output]
+vtk = 0
+EOF
+t_exit 0 hct-lbm "$D/tiny.scene" -q -o "$D/tiny"
+t_exit 0 $T -q --fix e0 --fix intrinsic --fix hmax "$D/tiny/summary.tsv"
+t_grep 'chi2 = [0-9.e+-]+, dof = 3, ' "$T_OUT"
+want=$(awk '/^# W L / { for (i = 2; i <= NF; i++) c[$i] = i - 1; next }
+	!/^#/ { printf "%.10g %.10g %.10g %.10g %.10g", $c["Ht"], $c["W"] / $c["R"],
+		$c["Q_rbc"] / $c["Q_0"], $c["H_r"], $c["e"] / $c["R"] }' "$D/tiny/summary.tsv")
+got=$(printf '%s\n' "$T_OUT" | awk '!/^#/ { printf "%s %s %s %s %s", $1, $2, $3, $7, $11 }')
+t_ok "the summary's row as a point: '$got' = '$want'" [ "$got" = "$want" ]
+
 # bad files
 t_exit 2 $T "$D/none.tsv"
 t_grep "error: $D/none.tsv: cannot open" "$T_ERR"
 t_exit 2 $T "$D"
 t_grep "error: $D: read error" "$T_ERR"
-hct-lbm "$(dirname "$0")/../../models/poiseuille.scene" -s run.steps=10 -q >"$D/nocells.tsv" 2>/dev/null
+hct-lbm "$(dirname "$0")/../../models/poiseuille.scene" -s run.steps=10 -q -o "$D/nocells" >"$D/nocells.tsv" 2>/dev/null
 t_exit 2 $T "$D/nocells.tsv"
 t_grep "error: $D/nocells.tsv: no column Ht: not a summary of an hct-lbm run with cells" "$T_ERR"
 sed 's/^40 5.4 0.15 /40 5.4 nan /' "$D/w20/03.tsv" >"$D/nan.tsv"

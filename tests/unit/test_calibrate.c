@@ -414,7 +414,8 @@ static void test_errors(void **state)
 	memcpy(q, p, sizeof q);
 	for (int i = 0; i < NPT; i++)
 		q[i].q_rbc = q[i].h_r = NAN;
-	expect(q, NPT, &o, HCT_EINVAL, "the data do not determine intrinsic", -1);
+	expect(q, NPT, &o, HCT_EINVAL, "the data do not determine intrinsic: the residuals do "
+	       "not depend on it at intrinsic = 2.5", -1);
 	/* e0 and H_m from e alone are determined, [eta] held */
 	x = o;
 	x.fixed[HCT_CALIB_INTRINSIC] = true;
