@@ -376,8 +376,8 @@ static int check_points(struct ctx *c, const struct hct_calib_opts *o, struct hc
 		const double w0 = pts[first].w_over_r;
 		if (!o->allow_mixed && fabs(p->w_over_r - w0) > o->w_rtol * w0)
 			return hct_error(HCT_EINVAL, "H_t = %.10g: W/R = %.10g differs from W/R = "
-					 "%.10g of the first point: one fit is of one width (or "
-					 "allow mixed widths)", p->ht, p->w_over_r, w0);
+					 "%.10g of the first point: one fit is of one width, unless "
+					 "mixed widths are allowed", p->ht, p->w_over_r, w0);
 		if (imax < 0 || p->ht > pts[imax].ht)
 			imax = (long)i;
 		if (p->ht != pts[first].ht)

@@ -199,7 +199,8 @@ static int read_input(struct input *in, struct hct_calib_point **pts, struct ori
 static int check_same(const char *what, const double *v, const struct origin *org, size_t n)
 {
 	for (size_t i = 1; i < n; i++)
-		if (!isnan(v[i]) && !isnan(v[0]) && fabs(v[i] - v[0]) > 1e-9 * fabs(v[0]))
+		if (!isnan(v[i]) && !isnan(v[0]) &&
+		    fabs(v[i] - v[0]) > hct_calib_opts_default().w_rtol * fabs(v[0]))
 			return fail(2, "%s:%ld: %s = %.10g differs from %s = %.10g of %s:%ld: one fit "
 				    "is of one W/R, Ca and nu2d (--allow-mixed fits them together)",
 				    org[i].file, org[i].line, what, v[i], what, v[0], org[0].file,
@@ -335,10 +336,15 @@ static int optima(struct hct_table *t, const struct hct_calib_point *pts, size_t
 			}
 		if ((st = hct_calib_model_optimum(r->fit, r->opts, w, &mo)))
 			break;
-		if (hct_calib_data_optimum(grp, m, r->opts->data_halfwidth, &d) == HCT_OK)
-			snprintf(data, sizeof data, "data %.6g +- %.3g (Q_rbc/Q_0 = %.6g, a quadratic "
-				 "through %zu points on H_t in [%.6g, %.6g])", d.ho, d.ho_err, d.q_max,
-				 d.npts, d.ht_lo, d.ht_hi);
+		if (hct_calib_data_optimum(grp, m, r->opts->data_halfwidth, &d) == HCT_OK) {
+			const double s = hypot(mo.ho_err, d.ho_err);
+			int k = snprintf(data, sizeof data, "data %.6g +- %.3g (Q_rbc/Q_0 = %.6g, a "
+					 "quadratic through %zu points on H_t in [%.6g, %.6g])", d.ho,
+					 d.ho_err, d.q_max, d.npts, d.ht_lo, d.ht_hi);
+			if (s > 0 && k > 0 && (size_t)k < sizeof data)
+				snprintf(data + k, sizeof data - (size_t)k, ", model - data = %.3g "
+					 "sigma", (mo.ho - d.ho) / s);
+		}
 		else
 			snprintf(data, sizeof data, "data: none (%s)", hct_errmsg());
 		snprintf(line, sizeof line, "optimum at W/R = %.6g (W = %.6g um): H_o model %.6g +- "
@@ -379,7 +385,7 @@ int main(int argc, char **argv)
 	struct hct_calib_point *pts = NULL;
 	struct hct_calib_resid *res = NULL;
 	struct origin *org = NULL;
-	double *ca = NULL, *nu = NULL;
+	double *ca = NULL, *nu = NULL, *wr = NULL;
 	struct input *in = NULL;
 	size_t n = 0, nin = 0;
 	long l;
@@ -461,13 +467,16 @@ int main(int argc, char **argv)
 		if ((r = read_input(&in[k], &pts, &org, &ca, &nu, &n)))
 			goto out;
 	}
-	if (!o.allow_mixed && ((r = check_same("Ca", ca, org, n)) ||
-			       (r = check_same("nu2d", nu, org, n))))
-		goto out;
-	if (!(res = malloc(n * sizeof *res))) {
+	if (!(res = malloc(n * sizeof *res)) || !(wr = malloc(n * sizeof *wr))) {
 		r = fail(1, "no memory");
 		goto out;
 	}
+	for (size_t i = 0; i < n; i++)
+		wr[i] = pts[i].w_over_r;
+	if (!o.allow_mixed && ((r = check_same("W/R", wr, org, n)) ||
+			       (r = check_same("Ca", ca, org, n)) ||
+			       (r = check_same("nu2d", nu, org, n))))
+		goto out;
 
 	struct hct_calib_fit fit;
 	int st = hct_calib_fit(pts, n, &o, &fit, res);
@@ -502,8 +511,10 @@ int main(int argc, char **argv)
 			  "R = %.10g um", radius);
 	hct_table_comment(&t, "fit: weighted least squares of (model - data)/err over Q_rbc/Q_0, "
 			  "H_r and e/R (GSL trust region, Levenberg-Marquardt; central-difference "
-			  "Jacobian); %zu residuals, %zu free parameters, %d iterations", fit.nres,
-			  fit.nfree, fit.iterations);
+			  "Jacobian); %zu residuals, %zu free parameters, %d iterations%s", fit.nres,
+			  fit.nfree, fit.iterations, fit.nfree == 0 ? " (all held)" : fit.info == 1 ?
+			  ", stopped by the step test" : fit.info == 2 ? ", stopped by the gradient "
+			  "test" : ", stopped by the change of chi2");
 	comment_block(&t, &rep, estimates);
 	if ((st = optima(&t, pts, n, &rep, first, sizeof first))) {
 		hct_table_discard(&t);
@@ -559,6 +570,7 @@ out:
 	free(org);
 	free(ca);
 	free(nu);
+	free(wr);
 	free(in);
 	return r;
 }

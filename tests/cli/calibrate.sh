@@ -42,7 +42,7 @@ t_ok "hmax recovered" near "$(est "$FIT" hmax)" 0.8716 1e-6
 t_grep '^# estimate: e0/R = 0\.618[0-9]* \+- 0\.006[0-9]*, e0 = 1\.669[0-9]* \+- [0-9.]* um$' "$FIT"
 t_grep '^# correlation: e0-intrinsic = -?0\.[0-9]+, e0-hmax = -?0\.[0-9]+, intrinsic-hmax = -?0\.[0-9]+$' "$FIT"
 t_grep '^# chi2 = [0-9.e-]+, dof = 33, chi2/dof = ' "$FIT"
-t_grep '^# optimum at W/R = 7\.40741 \(W = 20 um\): H_o model 0\.36[0-9]* \+- 0\.00[0-9]+ .*, data 0\.36[0-9]* \+- 0\.0[0-9]+ .*a quadratic through 5 points on H_t in \[0\.25, 0\.45\]' "$FIT"
+t_grep '^# optimum at W/R = 7\.40741 \(W = 20 um\): H_o model 0\.36[0-9]* \+- 0\.00[0-9]+ .*, data 0\.36[0-9]* \+- 0\.0[0-9]+ .*a quadratic through 5 points on H_t in \[0\.25, 0\.45\]\), model - data = -?[0-9.]+ sigma$' "$FIT"
 # the residuals of noise-free data vanish; every observable used
 t_ok "residuals ~ 0" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ { for (i = 6; i <= 14; i += 4) if (\$i > 1e-6 || \$i < -1e-6) exit 1; if (\$15 != 7) exit 1 }'" _ "$FIT"
 # provenance: each file's digest as sha256sum has it
@@ -70,6 +70,10 @@ t_grep 'geometry = slit, e0 = 1\.669[0-9]* um' "$TF"
 t_ok "Q_rbc read back" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ && NF { print \$6 }' >\"\$3/q1\"; printf '%s\n' \"\$2\" | awk '!/^#/ { print \$5 }' >\"\$3/q2\"; paste \"\$3/q1\" \"\$3/q2\" | awk '{ d = \$1 - \$2; if (d < 0) d = -d; if (d > 1e-9 * \$2) exit 1; n++ } END { exit n != 12 }'" _ "$TF" "$FIT" "$D"
 t_exit 0 hct-twofluid --params "$D/w20.params" --geometry tube -d 20 -o
 t_exit 0 hct-network --law twofluid --params "$D/w20.params" --generate tree --levels 2
+
+# runs below the optimum only: no optimum of the data, the model's still
+t_exit 0 $T "$D"/w20/0[1-6].tsv
+t_grep '^# optimum at W/R = 7\.40741 \(W = 20 um\): H_o model 0\.36[0-9]* \+- [0-9.]+ .*, data: none \(the largest Q_RBC/Q_0 of the data, 0\.188[0-9]*, is at the largest H_t, 0\.3: no maximum inside the range of the data\)$' "$T_OUT"
 
 # held parameters
 t_exit 0 $T --fix hmax "$D"/w20/*.tsv
@@ -106,7 +110,7 @@ t_grep 'warning: chi2/dof = ' "$T_ERR"
 summ "$D/w40" 0.1:0.5:5 80
 summ "$D/ca" 0.1:0.5:5 40 5
 t_exit 2 $T "$D"/w20/*.tsv "$D"/w40/*.tsv
-t_grep "error: $D/w40/01.tsv:3: H_t = 0.1: W/R = 14.81481481 differs from W/R = 7.407407407" "$T_ERR"
+t_grep "error: $D/w40/01.tsv:3: W/R = 14.81481481 differs from W/R = 7.407407407 of $D/w20/01.tsv:3: one fit is of one W/R, Ca and nu2d \(--allow-mixed fits them together\)" "$T_ERR"
 t_ok "no stdout" [ -z "$T_OUT" ]
 t_exit 0 $T --allow-mixed "$D"/w20/*.tsv "$D"/w40/*.tsv
 t_grep '^# optimum at W/R = 14\.8148 \(W = 40 um\)' "$T_OUT"
