@@ -253,6 +253,19 @@ static void test_optimum_closed_form(void **state)
 	near_rel(m.grad[HCT_CALIB_INTRINSIC], -d, 1e-6, "dH_o/d[eta]");
 	near_rel(m.ho_err, d * f.err[HCT_CALIB_INTRINSIC], 1e-6, "propagated error of H_o");
 	assert_int_equal(m.edge, 0);
+	/* the parameter set in um, and a bad step of the gradient */
+	const struct hct_twofluid_params tp = hct_calib_params(&f, 2.7);
+	assert_true(tp.geometry == HCT_GEOM_SLIT && tp.e0 == 0 && tp.hmax == 0.83);
+	assert_true(tp.intrinsic == f.theta[HCT_CALIB_INTRINSIC]);
+	o.ho_step = 0;
+	assert_int_equal(hct_calib_model_optimum(&f, &o, WR, &m), HCT_EINVAL);
+	assert_non_null(strstr(hct_errmsg(), "the step of the gradient of H_o"));
+	/* a width the layer does not fit in */
+	struct hct_calib_fit g = f;
+	g.theta[HCT_CALIB_E0] = 1;
+	o = hct_calib_opts_default();
+	assert_int_equal(hct_calib_model_optimum(&g, &o, 1.5, &m), HCT_EDOMAIN);
+	assert_non_null(strstr(hct_errmsg(), "the optimum of the fitted model at W/R = 1.5: "));
 }
 
 /* The data's optimum: three points of an exact parabola, symmetric about
