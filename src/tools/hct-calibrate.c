@@ -252,11 +252,22 @@ static void estimates(FILE *f, const char *pre, const struct report *r)
 		fit->p_value);
 }
 
+/* A file name inside a comment line: control characters (a newline
+ * would end the comment) as '?'. */
+static void put_name(FILE *f, const char *s)
+{
+	for (; *s; s++)
+		fputc((unsigned char)*s < 0x20 || *s == 0x7f ? '?' : *s, f);
+}
+
 static void provenance(FILE *f, const char *pre, const struct report *r)
 {
-	for (size_t k = 0; k < r->nin; k++)
-		fprintf(f, "%sinput: %s sha256 %s (%zu %s)\n", pre, r->in[k].path, r->in[k].sha,
-			r->in[k].rows, r->in[k].rows == 1 ? "row" : "rows");
+	for (size_t k = 0; k < r->nin; k++) {
+		fprintf(f, "%sinput: ", pre);
+		put_name(f, r->in[k].path);
+		fprintf(f, " sha256 %s (%zu %s)\n", r->in[k].sha, r->in[k].rows,
+			r->in[k].rows == 1 ? "row" : "rows");
+	}
 }
 
 /* The estimates as comment lines of the table (through a memory stream:

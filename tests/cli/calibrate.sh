@@ -75,6 +75,14 @@ t_exit 0 hct-network --law twofluid --params "$D/w20.params" --generate tree --l
 t_exit 0 $T "$D"/w20/0[1-6].tsv
 t_grep '^# optimum at W/R = 7\.40741 \(W = 20 um\): H_o model 0\.36[0-9]* \+- [0-9.]+ .*, data: none \(the largest Q_RBC/Q_0 of the data, 0\.188[0-9]*, is at the largest H_t, 0\.3: no maximum inside the range of the data\)$' "$T_OUT"
 
+# a file name with a newline stays on its comment line
+nl="$D/a
+b.tsv"
+cat "$D"/w20/*.tsv >"$nl"
+t_exit 0 $T "$nl" -o "$D/nl.params"
+t_grep '^# input: .*/a\?b.tsv sha256 ' "$T_OUT"
+t_exit 0 hct-twofluid --params "$D/nl.params" -d 20 -o
+
 # held parameters
 t_exit 0 $T --fix hmax "$D"/w20/*.tsv
 t_grep '^# estimate: hmax = 1 \(held\)$' "$T_OUT"
