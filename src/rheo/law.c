@@ -4,13 +4,22 @@
  * The optimum maximises Q_RBC/Q_0 = H_d Q_T/Q_0 over the law's own
  * variable; since H_t is a strictly increasing function of it, that is
  * the maximum over H_t too, without inverting anything.
+ *
+ * And the parameter tables: a law's parameters read, checked, set and
+ * described through its table of struct hct_law_param.
  */
 #include "rheo/law.h"
+#include "core/ini.h"
+#include "core/parse.h"
 #include "core/solve.h"
 #include "core/status.h"
+#include "rheo/pries.h"
+#include "rheo/twofluid.h"
 
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
+#include <string.h>
 
 /* The tightest relative tolerance the nested solves are asked for. */
 #define TOL_FLOOR (8 * DBL_EPSILON)
@@ -268,4 +277,257 @@ int hct_law_crossings(const struct hct_law *law, const double *d, size_t n, doub
 		dprev = d[i];
 	}
 	return HCT_OK;
+}
+
+/* ---- the laws and their parameters ------------------------------------ */
+
+static const struct hct_law_type *const all_laws[] = {
+	&hct_law_vitro, &hct_law_vivo1994, &hct_law_vivo2005, &hct_law_twofluid,
+};
+enum { NLAWS = sizeof all_laws / sizeof all_laws[0] };
+
+const struct hct_law_type *hct_law_nth(size_t i)
+{
+	return i < NLAWS ? all_laws[i] : NULL;
+}
+
+const struct hct_law_type *hct_law_find(const char *name)
+{
+	for (size_t i = 0; i < NLAWS; i++)
+		if (strcmp(all_laws[i]->name, name) == 0)
+			return all_laws[i];
+	return NULL;
+}
+
+int hct_law_param_index(const struct hct_law_type *t, const char *name)
+{
+	for (size_t i = 0; i < t->nparam; i++)
+		if (strcmp(t->param[i].name, name) == 0)
+			return (int)i;
+	return -1;
+}
+
+static size_t nchoices(const struct hct_law_param *p)
+{
+	size_t n = 0;
+	while (p->choices[n])
+		n++;
+	return n;
+}
+
+/* "tube or slit", "a, b or c". */
+static void choices_str(const struct hct_law_param *p, char *buf, size_t n)
+{
+	size_t k = 0, m = nchoices(p);
+	buf[0] = '\0';
+	for (size_t i = 0; i < m && k < n; i++)
+		k += (size_t)snprintf(buf + k, n - k, "%s%s", i == 0 ? "" : i + 1 == m ? " or " : ", ",
+				      p->choices[i]);
+}
+
+static double *real_at(void *params, const struct hct_law_param *p)
+{
+	return (double *)((char *)params + p->offset);
+}
+
+static int *choice_at(void *params, const struct hct_law_param *p)
+{
+	return (int *)((char *)params + p->offset);
+}
+
+static int param_get(const struct hct_law_param *p, const void *params, double *v)
+{
+	*v = p->kind == HCT_PARAM_REAL ? *real_at((void *)params, p)
+				       : (double)*choice_at((void *)params, p);
+	return HCT_OK;
+}
+
+/* The value v for p, checked; what names it in the message. */
+static int param_check(const struct hct_law_param *p, double v, const char *what)
+{
+	if (p->kind == HCT_PARAM_CHOICE) {
+		if (!(v >= 0 && v < (double)nchoices(p) && v == floor(v)))
+			return hct_error(HCT_EINVAL, "%s: %.10g is not the index of a choice "
+					 "(0..%zu)", what, v, nchoices(p) - 1);
+		return HCT_OK;
+	}
+	struct hct_bounds b = {what, p->lo, p->hi, p->lo_open, p->hi_open};
+	return hct_check_value(v, &b);
+}
+
+int hct_law_param_get(const struct hct_law_type *t, const void *params, size_t i, double *v)
+{
+	if (i >= t->nparam)
+		return hct_error(HCT_EINVAL, "the %s law has no parameter %zu (it has %zu)", t->name,
+				 i, t->nparam);
+	return param_get(&t->param[i], params, v);
+}
+
+int hct_law_param_set(const struct hct_law_type *t, void *params, size_t i, double v)
+{
+	int st;
+	if (i >= t->nparam)
+		return hct_error(HCT_EINVAL, "the %s law has no parameter %zu (it has %zu)", t->name,
+				 i, t->nparam);
+	const struct hct_law_param *p = &t->param[i];
+	if ((st = param_check(p, v, p->name)))
+		return st;
+	if (p->kind == HCT_PARAM_REAL)
+		*real_at(params, p) = v;
+	else
+		*choice_at(params, p) = (int)v;
+	return HCT_OK;
+}
+
+static int find_param(const struct hct_law_type *t, const char *name, size_t *i)
+{
+	int k = hct_law_param_index(t, name);
+	if (k < 0)
+		return hct_error(HCT_EINVAL, "the %s law has no parameter '%s'", t->name, name);
+	*i = (size_t)k;
+	return HCT_OK;
+}
+
+int hct_law_param_get_name(const struct hct_law_type *t, const void *params,
+			   const char *name, double *v)
+{
+	size_t i = 0;
+	int st = find_param(t, name, &i);
+	return st ? st : hct_law_param_get(t, params, i, v);
+}
+
+int hct_law_param_set_name(const struct hct_law_type *t, void *params, const char *name,
+			   double v)
+{
+	size_t i = 0;
+	int st = find_param(t, name, &i);
+	return st ? st : hct_law_param_set(t, params, i, v);
+}
+
+void hct_law_params_default(const struct hct_law_type *t, void *params)
+{
+	/* Members no parameter of t names (the layer width of the Pries
+	 * struct for the laws without it) are zero, not garbage. */
+	if (t->params_size)
+		memset(params, 0, t->params_size);
+	for (size_t i = 0; i < t->nparam; i++) {
+		const struct hct_law_param *p = &t->param[i];
+		if (p->kind == HCT_PARAM_REAL)
+			*real_at(params, p) = p->def;
+		else
+			*choice_at(params, p) = (int)p->def;
+	}
+}
+
+int hct_law_param_parse(const struct hct_law_type *t, void *params, size_t i, const char *text,
+			const char *what)
+{
+	if (i >= t->nparam)
+		return hct_error(HCT_EINVAL, "the %s law has no parameter %zu (it has %zu)", t->name,
+				 i, t->nparam);
+	const struct hct_law_param *p = &t->param[i];
+	if (p->kind == HCT_PARAM_CHOICE) {
+		char list[256];
+		for (size_t k = 0; p->choices[k]; k++)
+			if (strcmp(p->choices[k], text) == 0) {
+				*choice_at(params, p) = (int)k;
+				return HCT_OK;
+			}
+		choices_str(p, list, sizeof list);
+		return hct_error(HCT_EINVAL, "%s: '%s' is not %s", what, text, list);
+	}
+	struct hct_bounds b = {what, p->lo, p->hi, p->lo_open, p->hi_open};
+	return hct_parse_bounded(text, &b, real_at(params, p));
+}
+
+int hct_law_params_check(const struct hct_law_type *t, const void *params)
+{
+	int st;
+	for (size_t i = 0; i < t->nparam; i++) {
+		double v;
+		param_get(&t->param[i], params, &v);
+		if ((st = param_check(&t->param[i], v, t->param[i].name)))
+			return st;
+	}
+	return t->check ? t->check(params) : HCT_OK;
+}
+
+int hct_law_params_conf(const struct hct_law_type *t, struct hct_ini *ini, void *params)
+{
+	bool found;
+	int st;
+	for (size_t i = 0; i < t->nparam; i++) {
+		const struct hct_law_param *p = &t->param[i];
+		if (p->kind == HCT_PARAM_CHOICE) {
+			int k = *choice_at(params, p);
+			if ((st = hct_ini_get_choice(ini, t->section, p->name, p->choices, &k, &found)))
+				return st;
+			*choice_at(params, p) = k;
+		} else {
+			struct hct_bounds b = {NULL, p->lo, p->hi, p->lo_open, p->hi_open};
+			if ((st = hct_ini_get_double(ini, t->section, p->name, &b, real_at(params, p),
+						     &found)))
+				return st;
+		}
+	}
+	return hct_law_params_check(t, params);
+}
+
+int hct_law_params_describe(const struct hct_law_type *t, const void *params, char *buf,
+			    size_t n)
+{
+	int k = 0;
+	if (n)
+		buf[0] = '\0';
+	for (size_t i = 0; i < t->nparam; i++) {
+		const struct hct_law_param *p = &t->param[i];
+		const char *sep = i ? ", " : "";
+		size_t off = (size_t)k < n ? (size_t)k : n, left = n - off;
+		int w;
+		if (p->kind == HCT_PARAM_CHOICE) {
+			int c = *choice_at((void *)params, p);
+			if (p->choice_doc)
+				w = snprintf(buf + off, left, "%s%s = %s (%s)", sep, p->name,
+					     p->choices[c], p->choice_doc[c]);
+			else
+				w = snprintf(buf + off, left, "%s%s = %s", sep, p->name, p->choices[c]);
+		} else {
+			w = snprintf(buf + off, left, "%s%s = %.10g%s%s", sep, p->name,
+				     *real_at((void *)params, p), p->unit[0] ? " " : "", p->unit);
+		}
+		if (w < 0)
+			return w;
+		k += w;
+	}
+	return k;
+}
+
+/* ---- the diameters a law was fitted on ---------------------------------- */
+
+bool hct_law_fitted(const struct hct_law_type *t, double D)
+{
+	return isnan(t->fit_dmin) || (D >= t->fit_dmin && D <= t->fit_dmax);
+}
+
+void hct_fitrange_add(struct hct_fitrange *fr, const struct hct_law_type *t, double D)
+{
+	if (hct_law_fitted(t, D))
+		return;
+	if (fr->n++ == 0)
+		fr->dmin = fr->dmax = D;
+	fr->dmin = fmin(fr->dmin, D);
+	fr->dmax = fmax(fr->dmax, D);
+}
+
+bool hct_fitrange_message(const struct hct_fitrange *fr, const struct hct_law_type *t,
+			  const char *what, char *buf, size_t n)
+{
+	if (n)
+		buf[0] = '\0';
+	if (fr->n == 0)
+		return false;
+	snprintf(buf, n, "%zu %s in [%.10g, %.10g] are outside the range %.10g-%.10g um the %s "
+		 "law was fitted on: extrapolated", fr->n, what ? what : "diameters", fr->dmin,
+		 fr->dmax, t->fit_dmin, t->fit_dmax, t->name);
+	return true;
 }

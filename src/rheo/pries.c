@@ -42,6 +42,7 @@
 #include "core/status.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #define ESL_DOFF 2.4
@@ -397,9 +398,43 @@ static int pries_invert(const void *p, double D, double ht, double *hd)
 #define FIT_DMIN 3.3
 #define FIT_DMAX 1978.0
 
+static int law_check(const void *p)
+{
+	return hct_pries_check(p);
+}
+
+_Static_assert(sizeof(enum hct_fahraeus) == sizeof(int), "a choice is stored as an int");
+_Static_assert(sizeof(struct hct_pries_params) <= HCT_LAW_PARAMS_MAX,
+	       "HCT_LAW_PARAMS_MAX holds the parameters");
+
+static const char *const fahraeus_words[] = {"1992", "2005", NULL};
+static const char *const fahraeus_docs[] = {"Pries et al. 1992", "Pries & Secomb 2005"};
+
+/* The defaults are those of hct_pries_default(); every Pries law has the
+ * Fåhræus relation, the in vivo 1994 law its layer width too. */
+#define FAHRAEUS_PARAM                                                                      \
+	{.name = "fahraeus", .unit = "", .meta = "1992|2005",                               \
+	 .doc = "Fahraeus relation of the Pries laws", .kind = HCT_PARAM_CHOICE, \
+	 .def = HCT_FAHRAEUS_1992, .lo = NAN, .hi = NAN, .choices = fahraeus_words,          \
+	 .choice_doc = fahraeus_docs, .offset = offsetof(struct hct_pries_params, fahraeus)}
+
+static const struct hct_law_param params_common[] = {FAHRAEUS_PARAM};
+static const struct hct_law_param params_vivo1994[] = {
+	FAHRAEUS_PARAM,
+	{.name = "w", .unit = "um", .meta = "UM", .doc = "layer width of the vivo1994 law, um",
+	 .kind = HCT_PARAM_REAL, .def = 1.1, .lo = 0, .hi = NAN,
+	 .offset = offsetof(struct hct_pries_params, w)},
+};
+
+#define PRIES_PARAMS(table)                                                                 \
+	.section = "pries", .params_size = sizeof(struct hct_pries_params),                 \
+	.nparam = sizeof table / sizeof table[0], .param = table, .check = law_check
+
 const struct hct_law_type hct_law_vitro = {
 	.name = "vitro",
 	.var = HCT_VAR_HD,
+	.title = "Pries, Neuhaus & Gaehtgens 1992, in vitro",
+	PRIES_PARAMS(params_common),
 	.fit_dmin = FIT_DMIN,
 	.fit_dmax = FIT_DMAX,
 	.domain = vitro_domain,
@@ -412,6 +447,8 @@ const struct hct_law_type hct_law_vitro = {
 const struct hct_law_type hct_law_vivo1994 = {
 	.name = "vivo1994",
 	.var = HCT_VAR_HD,
+	.title = "Pries et al. 1994, in vivo",
+	PRIES_PARAMS(params_vivo1994),
 	.fit_dmin = FIT_DMIN,
 	.fit_dmax = FIT_DMAX,
 	.domain = vivo1994_domain,
@@ -424,6 +461,8 @@ const struct hct_law_type hct_law_vivo1994 = {
 const struct hct_law_type hct_law_vivo2005 = {
 	.name = "vivo2005",
 	.var = HCT_VAR_HD,
+	.title = "Pries & Secomb 2005, in vivo with endothelial surface layer",
+	PRIES_PARAMS(params_common),
 	.fit_dmin = FIT_DMIN,
 	.fit_dmax = FIT_DMAX,
 	.domain = vivo2005_domain,
@@ -437,8 +476,9 @@ const struct hct_law_type *hct_pries_law(const char *name)
 {
 	static const struct hct_law_type *const all[] = {&hct_law_vitro, &hct_law_vivo1994,
 							 &hct_law_vivo2005};
+	const struct hct_law_type *t = hct_law_find(name);
 	for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
-		if (strcmp(name, all[i]->name) == 0)
-			return all[i];
+		if (t == all[i])
+			return t;
 	return NULL;
 }

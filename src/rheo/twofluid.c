@@ -31,6 +31,7 @@
 #include "core/status.h"
 
 #include <math.h>
+#include <stddef.h>
 
 struct hct_twofluid_params hct_twofluid_default(void)
 {
@@ -58,19 +59,7 @@ int hct_twofluid_check(const struct hct_twofluid_params *p)
 
 int hct_twofluid_conf(struct hct_ini *ini, struct hct_twofluid_params *p)
 {
-	static const char *const geoms[] = {"tube", "slit", NULL};
-	static const struct hct_bounds nonneg = {NULL, 0, NAN, false, false};
-	static const struct hct_bounds pos = {NULL, 0, NAN, true, false};
-	static const struct hct_bounds packing = {NULL, HCT_TWOFLUID_HMAX_MIN, 1, false, false};
-	bool found;
-	int g = p->geometry, st;
-	if ((st = hct_ini_get_double(ini, "twofluid", "e0", &nonneg, &p->e0, &found)) ||
-	    (st = hct_ini_get_double(ini, "twofluid", "intrinsic", &pos, &p->intrinsic, &found)) ||
-	    (st = hct_ini_get_double(ini, "twofluid", "hmax", &packing, &p->hmax, &found)) ||
-	    (st = hct_ini_get_choice(ini, "twofluid", "geometry", geoms, &g, &found)))
-		return st;
-	p->geometry = (enum hct_geometry)g;
-	return hct_twofluid_check(p);
+	return hct_law_params_conf(&hct_law_twofluid, ini, p);
 }
 
 int hct_twofluid_domain(const struct hct_twofluid_params *p, double D,
@@ -189,9 +178,42 @@ static int law_eval(const void *p, double D, double ht, struct hct_vessel *v)
 	return HCT_OK;
 }
 
+static int law_check(const void *p)
+{
+	return hct_twofluid_check(p);
+}
+
+_Static_assert(sizeof(enum hct_geometry) == sizeof(int), "a choice is stored as an int");
+_Static_assert(sizeof(struct hct_twofluid_params) <= HCT_LAW_PARAMS_MAX,
+	       "HCT_LAW_PARAMS_MAX holds the parameters");
+
+static const char *const geometries[] = {"tube", "slit", NULL};
+
+/* The defaults are those of hct_twofluid_default(). */
+static const struct hct_law_param params[] = {
+	{.name = "geometry", .unit = "", .meta = "tube|slit", .doc = "two-fluid vessel geometry",
+	 .kind = HCT_PARAM_CHOICE, .def = HCT_GEOM_TUBE, .lo = NAN, .hi = NAN,
+	 .choices = geometries, .offset = offsetof(struct hct_twofluid_params, geometry)},
+	{.name = "e0", .unit = "um", .meta = "UM", .doc = "two-fluid cell-free layer at H_t = 0, um",
+	 .kind = HCT_PARAM_REAL, .def = 2.0, .lo = 0, .hi = NAN,
+	 .offset = offsetof(struct hct_twofluid_params, e0)},
+	{.name = "intrinsic", .unit = "", .meta = "K", .doc = "two-fluid intrinsic viscosity [eta]",
+	 .kind = HCT_PARAM_REAL, .def = 2.5, .lo = 0, .hi = NAN, .lo_open = true,
+	 .offset = offsetof(struct hct_twofluid_params, intrinsic)},
+	{.name = "hmax", .unit = "", .meta = "HM", .doc = "two-fluid maximal packing, 1e-100..1",
+	 .kind = HCT_PARAM_REAL, .def = 1.0, .lo = HCT_TWOFLUID_HMAX_MIN, .hi = 1,
+	 .offset = offsetof(struct hct_twofluid_params, hmax)},
+};
+
 const struct hct_law_type hct_law_twofluid = {
 	.name = "twofluid",
 	.var = HCT_VAR_HT,
+	.title = "two-fluid model, Krieger-Dougherty core in a cell-free layer",
+	.section = "twofluid",
+	.params_size = sizeof(struct hct_twofluid_params),
+	.nparam = sizeof params / sizeof params[0],
+	.param = params,
+	.check = law_check,
 	.fit_dmin = NAN,
 	.fit_dmax = NAN,
 	.domain = law_domain,

@@ -114,7 +114,7 @@ static void progress_done(struct progress *p)
 		fputs("\r\033[K", stderr);
 }
 
-static void help(void)
+static void help(const struct hct_lawopt *lo)
 {
 	fputs("Usage: " PROG " [OPTION]...\n"
 	      "Red-cell delivery of a symmetric bifurcating vascular tree, and the inflow\n"
@@ -129,7 +129,7 @@ static void help(void)
 	      "  -a, --a LIST|RANGE         radius exponent, 0..2 (default 1/3, Murray)\n"
 	      "  -b, --b LIST|RANGE         length exponent, 0..3 (default 0.5)\n\n"
 	      "Law:\n", stdout);
-	hct_lawopt_help(stdout);
+	hct_lawopt_help(lo, true, stdout);
 	fputs("\nTables:\n"
 	      "  -r, --hr LIST|RANGE        inflow discharge hematocrits, in [0, 1)\n"
 	      "                             (default " DEFAULT_HR ")\n"
@@ -262,8 +262,7 @@ static void fit_check(const struct opts *o, struct hct_table *t, const struct hc
 	if (isnan(ty->fit_dmin))
 		return;
 	for (size_t i = 1; i <= n; i++) {
-		double D = hct_tree_diameter(p, i);
-		if (D >= ty->fit_dmin && D <= ty->fit_dmax)
+		if (hct_law_fitted(ty, hct_tree_diameter(p, i)))
 			continue;
 		if (k++ == 0)
 			first = i;
@@ -477,8 +476,7 @@ static int run(struct opts *o)
 static int tree_main(int argc, char **argv)
 {
 	enum { OPT_D1 = 1000, OPT_DMIN, OPT_TOL, OPT_MAXEVAL };
-	static const struct option longopts[] = {
-		HCT_LAWOPT_LONGOPTS,
+	static const struct option tree_longopts[] = {
 		{"d1", required_argument, NULL, OPT_D1},
 		{"dmin", required_argument, NULL, OPT_DMIN},
 		{"levels", required_argument, NULL, 'n'},
@@ -495,18 +493,19 @@ static int tree_main(int argc, char **argv)
 		{NULL, 0, NULL, 0},
 	};
 	static const struct hct_bounds tol_b = {"--tol", 1e-15, 0.1, false, false};
-	static const char shortopts[] = "n:a:b:r:oLqhV" HCT_LAWOPT_SHORTOPTS;
 	struct opts o = {.tol = DEFAULT_TOL, .maxeval = DEFAULT_MAXEVAL};
 	int c, r;
 
-	hct_lawopt_init(&o.lo, "vitro");
+	hct_lawopt_init(&o.lo, NULL, "vitro");
+	const char *shortopts = hct_lawopt_shortopts(&o.lo, "n:a:b:r:oLqhV");
+	const struct option *longopts = hct_lawopt_longopts(&o.lo, tree_longopts);
 	opterr = 0;
 	while ((c = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1) {
-		if (hct_lawopt_option(&o.lo, c, optarg) == 0)
+		if (c != '?' && hct_lawopt_option(&o.lo, c, optarg) == 0)
 			continue;
 		switch (c) {
 		case 'h':
-			help();
+			help(&o.lo);
 			return hct_cli_written(PROG);
 		case 'V':
 			printf(PROG " %s\n", HCT_VERSION);

@@ -47,7 +47,7 @@ static int fail(int code)
 	return code;
 }
 
-static void help(void)
+static void help(const struct hct_lawopt *lo)
 {
 	fputs("Usage: hct-network --file NET [OPTION]...\n"
 	      "   or: hct-network --generate tree|mesh [--solve] [OPTION]...\n"
@@ -65,8 +65,8 @@ static void help(void)
 	      "        --seed N (1)\n"
 	      "  both: --p-in P (60 mmHg) --p-out P (20 mmHg) --hd H (0.45)\n\n"
 	      "Rheology:\n", stdout);
-	hct_lawopt_help(stdout);
-	fputs("                             (default law vivo1994)\n"
+	hct_lawopt_help(lo, false, stdout);
+	fputs(
 	      "      --plasma-viscosity CP  plasma viscosity, cP (default 1.2)\n"
 	      "      --mcv FL               mean cell volume, fL: diameters scaled by\n"
 	      "                             (92/mcv)^(1/3) in the law (default 92)\n"
@@ -454,8 +454,7 @@ static int delivery_tables(const struct opts *o, struct hct_netsolver *sv,
 
 int hct_network_file_main(int argc, char **argv)
 {
-	static const struct option longopts[] = {
-		HCT_LAWOPT_LONGOPTS,
+	static const struct option file_longopts[] = {
 		{"file", required_argument, NULL, O_FILE},
 		{"format", required_argument, NULL, O_FORMAT},
 		{"generate", required_argument, NULL, O_GENERATE},
@@ -503,13 +502,14 @@ int hct_network_file_main(int argc, char **argv)
 	o.so = hct_netsolve_default();
 	o.hr_min = 0.01;
 	o.hr_max = 0.95;
-	hct_lawopt_init(&o.lo, "vivo1994");
-	static const char shortopts[] = "f:or:qhVa:b:" HCT_LAWOPT_SHORTOPTS;
+	hct_lawopt_init(&o.lo, NULL, "vivo1994");
+	const char *shortopts = hct_lawopt_shortopts(&o.lo, "f:or:qhVa:b:");
+	const struct option *longopts = hct_lawopt_longopts(&o.lo, file_longopts);
 	optind = 1;
 	opterr = 0;
 	while ((c = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1) {
 		if (c == O_HELP) {
-			help();
+			help(&o.lo);
 			return hct_cli_written(PROG);
 		}
 		if (c == O_VERSION) {
@@ -571,6 +571,13 @@ int hct_network_file_main(int argc, char **argv)
 		hct_list_free(&o.hr);
 		return fail(2);
 	}
+	struct hct_fitrange fr = {0, 0, 0};
+	for (size_t k = 0; k < net.nseg; k++)
+		hct_fitrange_add(&fr, o.so.law.type, net.seg[k].d * cbrt(92.0 / o.so.mcv));
+	char fitmsg[512];
+	if (hct_fitrange_message(&fr, o.so.law.type, "segments of law diameter", fitmsg,
+				 sizeof fitmsg) && !o.quiet)
+		fprintf(stderr, PROG ": warning: %s\n", fitmsg);
 	if (!o.quiet && hct_network_count_multi(&net))
 		fprintf(stderr, PROG ": warning: %zu nodes join more than three segments: treated "
 			"as successive bifurcations\n", hct_network_count_multi(&net));
@@ -592,6 +599,8 @@ int hct_network_file_main(int argc, char **argv)
 	}
 	hct_table_init(&t, m);
 	describe(&o, &net, &info, sv, &t);
+	if (fitmsg[0])
+		hct_table_comment(&t, "warning: %s", fitmsg);
 	double t0 = now();
 	if (o.optimum || o.hr_arg)
 		st = delivery_tables(&o, sv, &net, &t);

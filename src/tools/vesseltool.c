@@ -192,33 +192,19 @@ static void interval_str(char *buf, size_t n, const struct hct_interval *iv)
 }
 
 /* Diameters outside the law's fitted range: counted, reported once. */
-struct fitrange {
-	size_t n;
-	double dmin, dmax;
-};
-
-static void fit_check(const struct hct_vt *vt, struct fitrange *fr, double D)
+static void fit_check(const struct hct_vt *vt, struct hct_fitrange *fr, double D)
 {
-	const struct hct_law_type *t = vt->law.type;
-	if (isnan(t->fit_dmin) || (D >= t->fit_dmin && D <= t->fit_dmax))
-		return;
-	if (fr->n++ == 0)
-		fr->dmin = fr->dmax = D;
-	fr->dmin = fmin(fr->dmin, D);
-	fr->dmax = fmax(fr->dmax, D);
+	hct_fitrange_add(fr, vt->law.type, D);
 }
 
-static void fit_report(const struct hct_vt *vt, struct hct_table *t, const struct fitrange *fr)
+static void fit_report(const struct hct_vt *vt, struct hct_table *t,
+		       const struct hct_fitrange *fr)
 {
-	if (fr->n == 0)
+	char msg[512];
+	if (!hct_fitrange_message(fr, vt->law.type, NULL, msg, sizeof msg))
 		return;
-	hct_table_comment(t, "warning: %zu diameters in [%.10g, %.10g] are outside the range "
-			  "%.10g-%.10g um the %s law was fitted on: extrapolated", fr->n, fr->dmin,
-			  fr->dmax, vt->law.type->fit_dmin, vt->law.type->fit_dmax,
-			  vt->law.type->name);
-	hct_vt_warn(vt, "%zu diameters in [%.10g, %.10g] are outside the range %.10g-%.10g um "
-		    "the %s law was fitted on: extrapolated", fr->n, fr->dmin, fr->dmax,
-		    vt->law.type->fit_dmin, vt->law.type->fit_dmax, vt->law.type->name);
+	hct_table_comment(t, "warning: %s", msg);
+	hct_vt_warn(vt, "%s", msg);
 }
 
 /* Diameters left out (or partly left out), and boundary optima: one
@@ -266,7 +252,7 @@ static void notes_report(const struct hct_vt *vt, const struct notes *nt)
 static int run_grid(struct hct_vt *vt, struct hct_table *t, size_t *nrows)
 {
 	double *row = malloc(vt->ncol * sizeof *row);
-	struct fitrange fr = {0, 0, 0};
+	struct hct_fitrange fr = {0, 0, 0};
 	struct notes skip = {"skipped", 0, 0, 0, ""};
 	int st = HCT_OK;
 	if (!row)
@@ -320,7 +306,7 @@ static int run_optimum(struct hct_vt *vt, struct hct_table *t, size_t *nrows)
 					   "Ht_HR", "Q_HR", "Q_HR_rel"};
 	static const char *const rcols[] = {"D", "Ht_HR", "Q_HR", "Q_HR_rel"};
 	const bool res = !isnan(vt->reservoir);
-	struct fitrange fr = {0, 0, 0};
+	struct hct_fitrange fr = {0, 0, 0};
 	struct notes skip = {"skipped", 0, 0, 0, ""};
 	struct notes edge = {"boundary optimum", 0, 0, 0, ""};
 	int st = HCT_OK;
@@ -424,7 +410,13 @@ static void header(const struct hct_vt *vt, struct hct_table *t)
 {
 	hct_table_comment(t, "%s %s (hct, the optimal-hematocrit toolkit)", vt->prog,
 			  HCT_VERSION);
-	hct_table_comment(t, "law = %s", vt->law.type->name);
+	if (vt->lo) {
+		char line[1024];
+		hct_lawopt_line(vt->lo, 0, line, sizeof line);
+		hct_table_comment(t, "law = %s", line);
+	} else {
+		hct_table_comment(t, "law = %s", vt->law.type->name);
+	}
 	if (vt->describe)
 		vt->describe(vt, t);
 	hct_table_comment(t, "diameter = %s um (%zu values)", vt->diameter_arg, vt->diam.n);

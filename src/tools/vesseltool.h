@@ -14,6 +14,7 @@
 #include "core/parse.h"
 #include "core/table.h"
 #include "rheo/law.h"
+#include "tools/lawopt.h"
 
 /* Option codes of the shared options (long options without a short form
  * use codes above 255). */
@@ -47,6 +48,7 @@ typedef int (*hct_vt_row_fn)(const struct hct_vt *vt, double D, const struct hct
 struct hct_vt {
 	const char *prog;
 	struct hct_law law;
+	const struct hct_lawopt *lo;  /* the law's options, for the header */
 
 	/* Options, as given. */
 	const char *diameter_arg, *grid_arg;

@@ -251,4 +251,14 @@ t_grep '^# 972 nodes, 1130 segments' "$T_OUT"
 t_exit 0 $T -f"$DATA" --quiet
 t_grep '^# 972 nodes, 1130 segments' "$T_OUT"
 
+# segments whose law diameter is outside the range the law was fitted on:
+# one warning (and a comment in the table), none with -q
+t_exit 0 $T --generate mesh --solve --segments 100 --dmin 3
+t_grep '^hct-network: warning: [0-9]+ segments of law diameter in \[3\.[0-9]+, 3\.[0-9]+\] are outside the range 3.3-1978 um the vivo1994 law was fitted on: extrapolated$' "$T_ERR"
+t_grep '^# warning: [0-9]+ segments of law diameter in ' "$T_OUT"
+t_exit 0 $T --generate mesh --solve --segments 100 --dmin 3 -q
+t_ok "-q: no fitted-range warning" [ -z "$T_ERR" ]
+t_exit 0 $T --generate mesh --solve --segments 100
+t_ok "within the fitted range: no warning" [ -z "$T_ERR" ]
+
 t_done

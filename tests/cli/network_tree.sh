@@ -68,12 +68,12 @@ fi
 # The sweep: a x b x law rows, law numbers with a legend
 t_exit 0 $T -o -a 0.3333333333,0.5 -b 0.17:1.4:5 --law vitro,vivo1994,vivo2005
 t_ok "30 rows" [ "$(rows "$T_OUT")" -eq 30 ]
-t_grep '^# law 2 = vivo1994 .*W = 1.1 um' "$T_OUT"
+t_grep '^# law 2 = vivo1994 .*, w = 1.1 um$' "$T_OUT"
 t_grep '^# law 3 = vivo2005 ' "$T_OUT"
 t_grep '^# a = 0.3333333333,0.5 \(2 values\)$' "$T_OUT"
 t_ok "laws 1..3, 10 rows each" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ { n[\$3]++ } END { exit !(n[1] == 10 && n[2] == 10 && n[3] == 10) }'" _ "$T_OUT"
 t_exit 0 $T -o --fahraeus 2005
-t_grep 'Fahraeus relation of Pries & Secomb 2005' "$T_OUT"
+t_grep 'fahraeus = 2005 \(Pries & Secomb 2005\)' "$T_OUT"
 
 # The level table: shares sum to 1, weights 2^((4a-b-1)(i-1))
 t_exit 0 $T -L --hr 0.45 -a 0.45 -b 0.9
@@ -133,7 +133,16 @@ t_usage $T --law twofluid -p "$T_TMP/bad1.params"
 t_grep "bad1.params:2: \[twofluid\] e0: '1.5x': trailing garbage" "$T_ERR"
 printf '[pries]\n' >"$T_TMP/bad2.params"
 t_usage $T --law twofluid -p "$T_TMP/bad2.params"
-t_grep 'unknown section' "$T_ERR"
+t_grep 'section \[pries\] holds parameters of vitro, vivo1994 and vivo2005, which --law twofluid does not name' "$T_ERR"
+printf '[twofluid]\n[kinetics]\n' >"$T_TMP/bad4.params"
+t_usage $T --law twofluid -p "$T_TMP/bad4.params"
+t_grep 'bad4.params:2: \[kinetics\]: unknown section' "$T_ERR"
+# a [pries] section for the Pries laws: options on the command line win
+printf '[pries]\nfahraeus = 2005\nw = 0.9\n' >"$T_TMP/p.params"
+t_exit 0 $T -o --law vivo1994 -p "$T_TMP/p.params" --w 1.3
+t_grep '^# law 1 = vivo1994 .*fahraeus = 2005 .*, w = 1.3 um, params = ' "$T_OUT"
+t_usage $T -o --law vitro -p "$T_TMP/p.params"
+t_grep 'p.params:3: \[pries\] w: unknown key' "$T_ERR"
 t_usage $T --law twofluid -p "$T_TMP/missing.params"
 t_grep 'missing.params: cannot open' "$T_ERR"
 
@@ -171,7 +180,7 @@ t_usage $T --law vitro --e0 1
 t_grep '^hct-network: --e0 applies to the twofluid law, which --law vitro does not name' "$T_ERR"
 t_usage $T --law vitro --params "$(dirname "$0")/../../models/default.params"
 t_usage $T --law twofluid --fahraeus 2005
-t_grep 'fahraeus applies to the Pries laws' "$T_ERR"
+t_grep '--fahraeus applies to the laws vitro, vivo1994 and vivo2005, which --law twofluid does not name' "$T_ERR"
 t_usage $T --fahraeus 1999
 for v in -1 nan 2x; do t_usage $T --law twofluid --e0 "$v"; done
 for v in 0 1.01 x; do t_usage $T --law twofluid --hmax "$v"; done

@@ -20,8 +20,8 @@ t_exit 0 $T --version; t_grep '^hct-pries [0-9]' "$T_OUT"
 # Default table: header, columns, 96 rows per diameter, numeric rows
 t_exit 0 $T -d 23.85
 t_grep '^# D Ht Hd eta_app Q_rbc$' "$T_OUT"
-t_grep '^# law = vitro$' "$T_OUT"
-t_grep '^# fahraeus = 1992 ' "$T_OUT"
+t_grep '^# law = vitro \(Pries, Neuhaus & Gaehtgens 1992, in vitro\): fahraeus = 1992 \(Pries et al. 1992\)$' "$T_OUT"
+t_grep '^# Fahraeus relation: .*0\.35 D.*0\.01 D' "$T_OUT"
 t_ok "96 rows" [ "$(rows "$T_OUT")" -eq 96 ]
 t_ok "5 numeric columns" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ { if (NF != 5) exit 1; for (i = 1; i <= NF; i++) if (\$i !~ /^-?[0-9.]+(e[-+][0-9]+)?\$/) exit 1 }'" _ "$T_OUT"
 # Q_rbc = H_d / eta_app on every row, and H_t <= H_d (Fåhræus effect)
@@ -36,12 +36,13 @@ t_exit 0 $T -d 23.85 --hd 0.2385
 t_grep '^23\.85 0\.1527251453 0\.2385 1\.256503525 0\.1898124401$' "$T_OUT"
 t_exit 0 $T -d 7.3 --hd 0.2385 --law vivo1994
 t_grep '^7\.3 0\.1611882836 0\.2385 4\.692719525 0\.05082340821$' "$T_OUT"
-t_grep 'in vivo, Pries et al. 1994, w = 1.1 um' "$T_OUT"
+t_grep '^# law = vivo1994 \(Pries et al. 1994, in vivo\): fahraeus = 1992 .*, w = 1.1 um$' "$T_OUT"
 t_exit 0 $T -d 7.3 --hd 0.2385 --law vivo2005
 t_grep '^7\.3 0\.1611882836 0\.2385 3\.947718017 0\.06041464942$' "$T_OUT"
 t_exit 0 $T -d 23.85 --hd 0.2385 --fahraeus 2005
 t_grep '^23\.85 0\.1546907537 0\.2385 ' "$T_OUT"
-t_grep '^# fahraeus = 2005 .*0\.415.*0\.011' "$T_OUT"
+t_grep '^# law = vitro .*fahraeus = 2005 \(Pries & Secomb 2005\)' "$T_OUT"
+t_grep '^# Fahraeus relation: .*0\.415 D.*0\.011 D' "$T_OUT"
 # By tube hematocrit: the inverse relation gives back H_d
 t_exit 0 $T -d 23.85 --ht 0.1527251453
 t_grep '^23\.85 0\.1527251453 0\.2385 1\.256503525 ' "$T_OUT"
@@ -124,7 +125,7 @@ t_usage $T -d 20 --fahraeus 1994
 t_grep "--fahraeus: '1994' is not 1992 or 2005" "$T_ERR"
 t_usage $T -d 20 --fahraeus 1992x
 t_usage $T -d 20 --w 1.1
-t_grep '--w is the layer width of --law vivo1994 only' "$T_ERR"
+t_grep '--w applies to the vivo1994 law, which --law vitro does not name' "$T_ERR"
 for w in -1 nan inf 1.1x ''; do t_usage $T -d 20 --law vivo1994 --w "$w"; done
 for x in 0 1 -0.2 nan 0.45x; do
 	t_usage $T -d 8:100:10 -x "$x"
@@ -220,5 +221,17 @@ if [ -w /dev/full ]; then
 	t_ok "write error exits 1" [ "$rc" -eq 1 ]
 	t_grep 'write error' "$(cat "$T_TMP/err")"
 fi
+
+# the law's parameters from a [pries] section; the options win
+printf '[pries]\nfahraeus = 2005\nw = 0.9\n' >"$T_TMP/p.params"
+t_exit 0 $T -d 7.3 --hd 0.2385 --law vivo1994 -p "$T_TMP/p.params" -w 1.3
+t_grep '^# law = vivo1994 .*fahraeus = 2005 \(Pries & Secomb 2005\), w = 1.3 um, params = ' "$T_OUT"
+t_exit 0 $T -d 7.3 --hd 0.2385 --law vivo1994 -f 2005 --w 0.9
+t_ok "-f/-w = the file's values" [ "$(printf '%s\n' "$T_OUT" | grep -v '^#')" = "$(hct-pries -d 7.3 --hd 0.2385 --law vivo1994 -p "$T_TMP/p.params" | grep -v '^#')" ]
+t_usage $T -d 7.3 -p "$T_TMP/p.params"
+t_grep 'p.params:3: \[pries\] w: unknown key' "$T_ERR"
+printf '[twofluid]\ne0 = 1\n' >"$T_TMP/t.params"
+t_usage $T -d 7.3 -p "$T_TMP/t.params"
+t_grep 'p.params:1: \[twofluid\]: unknown section|t.params:1: \[twofluid\]: unknown section' "$T_ERR"
 
 t_done
