@@ -17,6 +17,7 @@
 #include "net/netread.h"
 #include "net/network_gen.h"
 #include "net/network_solve.h"
+#include "net/segment.h"
 #include "tools/cli.h"
 #include "tools/lawopt.h"
 
@@ -308,7 +309,7 @@ static void describe(const struct opts *o, const struct hct_network *net,
 	hct_lawopt_describe(&o->lo, t);
 	hct_table_comment(t, "plasma viscosity = %.10g cP, mcv = %.10g fL (law diameter factor "
 			  "%.10g), phase separation = %s", o->so.plasma_visc, o->so.mcv,
-			  cbrt(92.0 / o->so.mcv), hct_phasesep_name(o->so.phasesep));
+			  hct_segment_mcv_factor(o->so.mcv), hct_phasesep_name(o->so.phasesep));
 	hct_table_comment(t, "solver: tol = %.3g, method = %s, linear solver = %s", o->so.tol,
 			  o->so.method == HCT_NETSOLVE_AUTO ? "auto" :
 			  o->so.method == HCT_NETSOLVE_NEWTON ? "newton" :
@@ -361,9 +362,8 @@ static int segment_table(const struct hct_network *net, const struct hct_netsol 
 	for (size_t k = 0; k < net->nseg; k++) {
 		const struct hct_net_segment *g = &net->seg[k];
 		double dp = s->p[g->from] - s->p[g->to];
-		double area = 0.25 * 3.14159265358979323846 * g->d * g->d * 1e-12; /* m^2 */
-		double v = s->q[k] * net->flow_unit / area * 1e3;
-		double tau = dp * net->pressure_unit * g->d / (4 * g->l) * 10;
+		double v = hct_segment_velocity(net, k, s->q[k]);
+		double tau = hct_segment_wall_shear(net, k, dp);
 		double row[] = {(double)g->id, (double)net->node[g->from].id,
 				(double)net->node[g->to].id, g->d, g->l, s->q[k], s->hd[k], s->ht[k],
 				s->eta[k], dp, v, tau};
@@ -388,7 +388,7 @@ static int segment_table(const struct hct_network *net, const struct hct_netsol 
  * the same (hct_netsolver_alloc) but knows no lines. */
 static int check_diameters(const struct opts *o, const struct hct_network *net)
 {
-	const double fmcv = cbrt(92.0 / o->so.mcv), dmin_ps = hct_phasesep_dmin(o->so.phasesep);
+	const double fmcv = hct_segment_mcv_factor(o->so.mcv), dmin_ps = hct_phasesep_dmin(o->so.phasesep);
 	for (size_t k = 0; k < net->nseg; k++) {
 		const struct hct_net_segment *g = &net->seg[k];
 		struct hct_interval iv;
@@ -573,7 +573,7 @@ int hct_network_file_main(int argc, char **argv)
 	}
 	struct hct_fitrange fr = {0, 0, 0};
 	for (size_t k = 0; k < net.nseg; k++)
-		hct_fitrange_add(&fr, o.so.law.type, net.seg[k].d * cbrt(92.0 / o.so.mcv));
+		hct_fitrange_add(&fr, o.so.law.type, net.seg[k].d * hct_segment_mcv_factor(o.so.mcv));
 	char fitmsg[512];
 	if (hct_fitrange_message(&fr, o.so.law.type, "segments of law diameter", fitmsg,
 				 sizeof fitmsg) && !o.quiet)
@@ -587,17 +587,14 @@ int hct_network_file_main(int argc, char **argv)
 		hct_list_free(&o.hr);
 		return fail(2);
 	}
-	char *mem = NULL;
-	size_t memlen = 0;
-	FILE *m = open_memstream(&mem, &memlen);
 	struct hct_table t;
 	struct hct_netsol s;
-	if (!m) {
+	if ((st = hct_table_buffered(&t))) {
 		hct_netsolver_free(sv);
 		hct_network_free(&net);
+		hct_list_free(&o.hr);
 		return fail(1);
 	}
-	hct_table_init(&t, m);
 	describe(&o, &net, &info, sv, &t);
 	if (fitmsg[0])
 		hct_table_comment(&t, "warning: %s", fitmsg);
@@ -612,13 +609,10 @@ int hct_network_file_main(int argc, char **argv)
 				net.seg[s.first_zero].id);
 		st = segment_table(&net, &s, o.nodes, &t);
 	}
-	fclose(m);
-	if (!st) {
-		fwrite(mem, 1, memlen, stdout);
-		if (fflush(stdout) || ferror(stdout))
-			st = hct_error(HCT_EIO, "write error on stdout");
-	}
-	free(mem);
+	if (st)
+		hct_table_discard(&t);
+	else
+		st = hct_table_commit(&t, stdout);
 	hct_netsolver_free(sv);
 	hct_network_free(&net);
 	hct_list_free(&o.hr);

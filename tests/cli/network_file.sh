@@ -261,4 +261,11 @@ t_ok "-q: no fitted-range warning" [ -z "$T_ERR" ]
 t_exit 0 $T --generate mesh --solve --segments 100
 t_ok "within the fitted range: no warning" [ -z "$T_ERR" ]
 
+# the table is buffered: a full disk is a failure, exit 1, named
+if [ -w /dev/full ]; then
+	hct-network --generate mesh --solve --segments 100 >/dev/full 2>"$T_TMP/err"; rc=$?
+	t_ok "solve > /dev/full exits 1" [ "$rc" -eq 1 ]
+	t_grep '^hct-network: error: write error' "$(cat "$T_TMP/err")"
+fi
+
 t_done
