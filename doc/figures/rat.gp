@@ -10,6 +10,6 @@ set logscale x
 set xrange [2:100]
 set yrange [0:*]
 set key top right
-rat = "hct-network -q --file data/rat-mesentery-netflow.dat --law vivo1994 " . \
+rat = "hct-network file data/rat-mesentery-netflow.dat -q --law vivo1994 " . \
       "--plasma-viscosity 1.0466 --mcv 55 --phase-separation pries2005"
 plot tool(rat) using 4:7 with points pt 7 ps 0.5 notitle

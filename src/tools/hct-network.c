@@ -116,7 +116,7 @@ static void progress_done(struct progress *p)
 
 static void help(const struct hct_lawopt *lo)
 {
-	fputs("Usage: " PROG " [OPTION]...\n"
+	fputs("Usage: " PROG " [tree] [OPTION]...\n"
 	      "Red-cell delivery of a symmetric bifurcating vascular tree, and the inflow\n"
 	      "hematocrit that maximises it.  Level i has 2^(i-1) vessels of radius\n"
 	      "2^(-a(i-1)) R(1) and length 2^(-b(i-1)) L(1); relative to the plasma-filled\n"
@@ -147,8 +147,9 @@ static void help(const struct hct_lawopt *lo)
 	      "--optimum: a b law N Ho Q_opt Q_T Hr_min Hr_max\n"
 	      "--levels-table: level D L weight eta_app share Ht\n"
 	      "Exit status: 0 success, 1 computation failed, 2 bad usage or input.\n\n"
-	      "General networks read from a file or generated (--file NET, --generate\n"
-	      "tree|mesh) have their own options: hct-network --generate tree --help.\n"
+	      "General networks read from a file or generated have their own options:\n"
+	      "hct-network file NET [OPTION]..., hct-network generate tree|mesh\n"
+	      "[OPTION]...; see hct-network file --help.\n"
 	      "See hct-network(1) and hct(7).\n", stdout);
 }
 
@@ -472,32 +473,35 @@ static int run(struct opts *o)
 }
 
 
+enum { OPT_D1 = 1000, OPT_DMIN, OPT_TOL, OPT_MAXEVAL };
+#define TREE_SHORTOPTS "n:a:b:r:oLqhV"
+
+static const struct option tree_longopts[] = {
+	{"d1", required_argument, NULL, OPT_D1},
+	{"dmin", required_argument, NULL, OPT_DMIN},
+	{"levels", required_argument, NULL, 'n'},
+	{"a", required_argument, NULL, 'a'},
+	{"b", required_argument, NULL, 'b'},
+	{"hr", required_argument, NULL, 'r'},
+	{"optimum", no_argument, NULL, 'o'},
+	{"levels-table", no_argument, NULL, 'L'},
+	{"tol", required_argument, NULL, OPT_TOL},
+	{"maxeval", required_argument, NULL, OPT_MAXEVAL},
+	{"quiet", no_argument, NULL, 'q'},
+	{"help", no_argument, NULL, 'h'},
+	{"version", no_argument, NULL, 'V'},
+	{NULL, 0, NULL, 0},
+};
+
 /* The symmetric tree: options in, tree built, table out. */
 static int tree_main(int argc, char **argv)
 {
-	enum { OPT_D1 = 1000, OPT_DMIN, OPT_TOL, OPT_MAXEVAL };
-	static const struct option tree_longopts[] = {
-		{"d1", required_argument, NULL, OPT_D1},
-		{"dmin", required_argument, NULL, OPT_DMIN},
-		{"levels", required_argument, NULL, 'n'},
-		{"a", required_argument, NULL, 'a'},
-		{"b", required_argument, NULL, 'b'},
-		{"hr", required_argument, NULL, 'r'},
-		{"optimum", no_argument, NULL, 'o'},
-		{"levels-table", no_argument, NULL, 'L'},
-		{"tol", required_argument, NULL, OPT_TOL},
-		{"maxeval", required_argument, NULL, OPT_MAXEVAL},
-		{"quiet", no_argument, NULL, 'q'},
-		{"help", no_argument, NULL, 'h'},
-		{"version", no_argument, NULL, 'V'},
-		{NULL, 0, NULL, 0},
-	};
 	static const struct hct_bounds tol_b = {"--tol", 1e-15, 0.1, false, false};
 	struct opts o = {.tol = DEFAULT_TOL, .maxeval = DEFAULT_MAXEVAL};
 	int c, r;
 
 	hct_lawopt_init(&o.lo, NULL, "vitro");
-	const char *shortopts = hct_lawopt_shortopts(&o.lo, "n:a:b:r:oLqhV");
+	const char *shortopts = hct_lawopt_shortopts(&o.lo, TREE_SHORTOPTS);
 	const struct option *longopts = hct_lawopt_longopts(&o.lo, tree_longopts);
 	opterr = 0;
 	while ((c = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1) {
@@ -546,15 +550,20 @@ static int tree_main(int argc, char **argv)
 	return r;
 }
 
+/* The modes: hct-network [tree] OPTION..., hct-network file NET
+ * OPTION..., hct-network generate tree|mesh OPTION...; without a
+ * subcommand, --file NET or --generate KIND among the options (the old
+ * spellings) select the general-network mode, else the tree. */
 int main(int argc, char **argv)
 {
 	gsl_set_error_handler_off();
-	/* General networks (--file, --generate) are dispatched from here,
-	 * before the tree's options are parsed. */
-	for (int i = 1; i < argc; i++)
-		if (!strcmp(argv[i], "--file") || !strncmp(argv[i], "--file=", 7) ||
-		    !strncmp(argv[i], "-f", 2) || !strcmp(argv[i], "--generate") ||
-		    !strncmp(argv[i], "--generate=", 11))
-			return hct_network_file_main(argc, argv);
+	if (argc > 1 && strcmp(argv[1], "tree") == 0)
+		return tree_main(argc - 1, argv + 1);
+	if (argc > 1 && strcmp(argv[1], "file") == 0)
+		return hct_network_file_main(argc - 1, argv + 1, HCT_NETMODE_FILE);
+	if (argc > 1 && strcmp(argv[1], "generate") == 0)
+		return hct_network_file_main(argc - 1, argv + 1, HCT_NETMODE_GENERATE);
+	if (hct_network_file_asked(argc, argv, TREE_SHORTOPTS, tree_longopts))
+		return hct_network_file_main(argc, argv, HCT_NETMODE_OPTION);
 	return tree_main(argc, argv);
 }

@@ -50,17 +50,18 @@ static int fail(int code)
 
 static void help(const struct hct_lawopt *lo)
 {
-	fputs("Usage: hct-network --file NET [OPTION]...\n"
-	      "   or: hct-network --generate tree|mesh [--solve] [OPTION]...\n"
+	fputs("Usage: hct-network file NET [OPTION]...\n"
+	      "   or: hct-network generate tree|mesh [--solve] [OPTION]...\n"
+	      "   (the old spellings --file NET and --generate tree|mesh still work)\n"
 	      "Blood flow, discharge hematocrit and phase separation in a vascular network\n"
 	      "(KINSOL Newton with a sparse exact Jacobian), and the inflow hematocrit that\n"
 	      "maximises its red-cell delivery.\n\n"
 	      "Network:\n"
-	      "  -f, --file NET             network file (hct-network(5), or NetFlowV2)\n"
+	      "  file NET                   a network file (hct-network(5), or NetFlowV2)\n"
 	      "      --format auto|native|netflow   file format (default auto)\n"
-	      "      --generate tree|mesh   build a synthetic network and print it in the\n"
+	      "  generate tree|mesh         build a synthetic network and print it in the\n"
 	      "                             native format (or solve it with --solve)\n"
-	      "      --solve                with --generate: solve instead of printing\n"
+	      "      --solve                with generate: solve instead of printing\n"
 	      "  tree: --d1 UM (100) --l1 UM (1000) --levels N (6) -a A (1/3) -b B (0.5)\n"
 	      "  mesh: --segments N (10000) --dmin UM (6) --dmax UM (30) --length UM (100)\n"
 	      "        --seed N (1)\n"
@@ -106,9 +107,9 @@ static void help(const struct hct_lawopt *lo)
 }
 
 enum {
-	O_FILE = 'f', O_OPT = 'o', O_HR = 'r', O_QUIET = 'q', O_HELP = 'h', O_VERSION = 'V',
+	O_OPT = 'o', O_HR = 'r', O_QUIET = 'q', O_HELP = 'h', O_VERSION = 'V',
 	O_A = 'a', O_B = 'b',
-	O_FORMAT = 3000, O_GENERATE, O_SOLVE, O_D1, O_L1, O_LEVELS, O_SEGMENTS, O_DMIN, O_DMAX,
+	O_FORMAT = 3000, O_FILE, O_GENERATE, O_SOLVE, O_D1, O_L1, O_LEVELS, O_SEGMENTS, O_DMIN, O_DMAX,
 	O_LENGTH, O_SEED, O_PIN, O_POUT, O_HD, O_PLASMA, O_MCV, O_PS, O_NODES, O_HRMIN, O_HRMAX,
 	O_TOL, O_METHOD, O_LINSOL, O_MAXITER, O_MAA, O_RELAX, O_THREADS,
 };
@@ -209,7 +210,8 @@ static int finish(struct opts *o)
 	int k;
 	if (!o->file == !o->generate)
 		return usage(o->file ? "--file and --generate exclude each other"
-				     : "give a network: --file NET or --generate tree|mesh");
+				     : "give a network: hct-network file NET or hct-network "
+				       "generate tree|mesh");
 	if (o->generate && strcmp(o->generate, "tree") && strcmp(o->generate, "mesh"))
 		return usage("--generate: unknown kind '%s' (tree, mesh)", o->generate);
 	if (o->generate && ((!strcmp(o->generate, "tree") && o->gen_opt_mesh) ||
@@ -452,9 +454,7 @@ static int delivery_tables(const struct opts *o, struct hct_netsolver *sv,
 	return HCT_OK;
 }
 
-int hct_network_file_main(int argc, char **argv)
-{
-	static const struct option file_longopts[] = {
+static const struct option file_longopts[] = {
 		{"file", required_argument, NULL, O_FILE},
 		{"format", required_argument, NULL, O_FORMAT},
 		{"generate", required_argument, NULL, O_GENERATE},
@@ -489,7 +489,37 @@ int hct_network_file_main(int argc, char **argv)
 		{"help", no_argument, NULL, O_HELP},
 		{"version", no_argument, NULL, O_VERSION},
 		{NULL, 0, NULL, 0},
-	};
+};
+
+/* The old spellings name the mode by an option (--file NET, --generate
+ * KIND): one getopt pass over every option of both modes (the tree's
+ * own too, so that their values are skipped as values) finds it. */
+bool hct_network_file_asked(int argc, char **argv, const char *tree_shortopts,
+			    const struct option *tree_longopts)
+{
+	struct option all[HCT_LAWOPT_NLONG];
+	struct hct_lawopt lo;
+	size_t k = 0;
+	bool asked = false;
+	int c;
+	hct_lawopt_init(&lo, NULL, "vivo1994");
+	const char *shortopts = hct_lawopt_shortopts(&lo, tree_shortopts);
+	for (size_t i = 0; file_longopts[i].name && k + 1 < HCT_LAWOPT_NLONG; i++)
+		all[k++] = file_longopts[i];
+	for (size_t i = 0; tree_longopts[i].name && k + 1 < HCT_LAWOPT_NLONG; i++)
+		all[k++] = tree_longopts[i];
+	all[k] = (struct option){NULL, 0, NULL, 0};
+	const struct option *longopts = hct_lawopt_longopts(&lo, all);
+	optind = 0;
+	opterr = 0;
+	while ((c = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1)
+		asked |= c == O_FILE || c == O_GENERATE;
+	optind = 0;
+	return asked;
+}
+
+int hct_network_file_main(int argc, char **argv, enum hct_netmode mode)
+{
 	struct opts o;
 	struct hct_network net;
 	struct hct_netread_info info;
@@ -503,9 +533,9 @@ int hct_network_file_main(int argc, char **argv)
 	o.hr_min = 0.01;
 	o.hr_max = 0.95;
 	hct_lawopt_init(&o.lo, NULL, "vivo1994");
-	const char *shortopts = hct_lawopt_shortopts(&o.lo, "f:or:qhVa:b:");
+	const char *shortopts = hct_lawopt_shortopts(&o.lo, "or:qhVa:b:");
 	const struct option *longopts = hct_lawopt_longopts(&o.lo, file_longopts);
-	optind = 1;
+	optind = 0;
 	opterr = 0;
 	while ((c = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1) {
 		if (c == O_HELP) {
@@ -522,6 +552,19 @@ int hct_network_file_main(int argc, char **argv)
 			continue;
 		if ((r = option(&o, c, optarg)) != 0)
 			return r < 0 ? usage("unexpected option") : r;
+	}
+	/* hct-network file NET, hct-network generate KIND: the operand */
+	if (mode != HCT_NETMODE_OPTION) {
+		const char **dst = mode == HCT_NETMODE_FILE ? &o.file : &o.generate;
+		const char *what = mode == HCT_NETMODE_FILE ? "--file" : "--generate";
+		if (*dst)
+			return usage("%s: %s names a second network: give it once, as the operand",
+				     argv[0], what);
+		if (optind == argc)
+			return usage(mode == HCT_NETMODE_FILE ? "file: give the network: "
+					   "hct-network file NET" : "generate: give the kind: "
+					   "hct-network generate tree|mesh");
+		*dst = argv[optind++];
 	}
 	if (optind < argc)
 		return usage("unexpected argument '%s'", argv[optind]);
@@ -542,7 +585,7 @@ int hct_network_file_main(int argc, char **argv)
 	}
 	if (o.generate && !o.solve) {
 		char buf[512];
-		snprintf(buf, sizeof buf, PROG " " HCT_VERSION " --generate %s: %zu nodes, %zu "
+		snprintf(buf, sizeof buf, PROG " " HCT_VERSION " generate %s: %zu nodes, %zu "
 			 "segments", o.generate, net.nnode, net.nseg);
 		st = hct_netread_write(stdout, &net, buf);
 		hct_network_free(&net);

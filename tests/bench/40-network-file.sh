@@ -15,22 +15,22 @@ TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 solve_line() { grep '^# solve:' "$1" | sed 's/^# solve: //'; }
 
-echo "== hct-network --file: rat mesentery (1130 segments), NetFlowV2's settings"
-t=$(median_ms 11 "$N" --file "$RAT" $NF)
+echo "== hct-network file: rat mesentery (1130 segments), NetFlowV2's settings"
+t=$(median_ms 11 "$N" file "$RAT" $NF)
 f=$(median_ms 11 /bin/true)
-"$N" --file "$RAT" $NF >"$TMP/rat"
+"$N" file "$RAT" $NF >"$TMP/rat"
 echo "whole process, median of 11: $t ms, $(ratio "$t" "$f") x the process start floor (/bin/true: $f ms)"
 echo "solver: $(solve_line "$TMP/rat")"
 for ls in klu gmres; do
-	"$N" --file "$RAT" $NF --linear-solver $ls --tol 1e-10 >"$TMP/ls"
+	"$N" file "$RAT" $NF --linear-solver $ls --tol 1e-10 >"$TMP/ls"
 	echo "linear solver $ls: $(solve_line "$TMP/ls")"
 done
 
 echo "== accuracy against time (rat mesentery): max |Q - Q_ref|/max|Q|, Q_ref at tol 1e-12"
-"$N" --file "$RAT" $NF --tol 1e-12 | grep -v '^#' >"$TMP/ref"
+"$N" file "$RAT" $NF --tol 1e-12 | grep -v '^#' >"$TMP/ref"
 printf '%8s %12s %12s %s\n' tol flow_err hd_err solve
 for tol in 1e-2 1e-3 1e-4 1e-6 1e-8 1e-10 1e-11; do
-	"$N" --file "$RAT" $NF --tol $tol >"$TMP/o"
+	"$N" file "$RAT" $NF --tol $tol >"$TMP/o"
 	err=$(grep -v '^#' "$TMP/o" | paste - "$TMP/ref" | awk '{
 		d = $6 - $18; if (d < 0) d = -d; if (d > e) e = d
 		q = $18; if (q < 0) q = -q; if (q > m) m = q
@@ -51,7 +51,7 @@ sizes="1000:1:10:pries2005 3000:1:10:pries2005 3000:6:6:pries2005 10000:1:10:pri
 for spec in $sizes; do
 	set -- $(echo "$spec" | tr : ' ')
 	n=$1 seed=$2 dmin=$3 ps=$4
-	/usr/bin/time -f '%e %M' -o "$TMP/time" "$N" --generate mesh --segments $n --seed $seed \
+	/usr/bin/time -f '%e %M' -o "$TMP/time" "$N" generate mesh --segments $n --seed $seed \
 		--dmin $dmin --dmax 30 --phase-separation $ps --solve >"$TMP/m" 2>"$TMP/err" ||
 		{ echo "$n seed $seed $ps: $(cat "$TMP/err")"; continue; }
 	segs=$(sed -n 's/^# \([0-9]*\) nodes, \([0-9]*\) segments.*/\1 \2/p' "$TMP/m")
@@ -79,7 +79,7 @@ printf '%9s %4s %4s %6s %6s %5s %7s %8s\n' segments seed dmin radius fp relax st
 for spec in 3000:6:6 10000:2:10; do
 	set -- $(echo "$spec" | tr : ' ')
 	for r in 4 0; do
-		"$N" --generate mesh --segments $1 --seed $2 --dmin $3 --dmax 30 --method fixedpoint \
+		"$N" generate mesh --segments $1 --seed $2 --dmin $3 --dmax 30 --method fixedpoint \
 			--relax-radius $r --solve >"$TMP/m"
 		line=$(solve_line "$TMP/m")
 		fp=$(echo "$line" | sed 's/.*, \([0-9]*\) fixed-point.*/\1/')
@@ -95,7 +95,7 @@ if [ -n "$HCT_BENCH_BIG" ]; then
 	echo "== threads: 1e5 segments, seed 3, pries2005, solve time on 1 and 2 threads (3 runs each, alternating)"
 	for rep in 1 2 3; do
 		for j in 1 2; do
-			"$N" --generate mesh --segments 100000 --seed 3 --dmin 10 --dmax 30 \
+			"$N" generate mesh --segments 100000 --seed 3 --dmin 10 --dmax 30 \
 				--phase-separation pries2005 --solve --threads $j >"$TMP/t$j"
 			echo "$j $(solve_line "$TMP/t$j" | sed 's/.*iterations, \([0-9.e+-]*\) s$/\1/')"
 		done

@@ -9,7 +9,7 @@ DATA=$(cd "$(dirname "$0")/../.." && pwd)/data/rat-mesentery-netflow.dat
 NF="--plasma-viscosity 1.0466 --mcv 55 --law vivo1994 --phase-separation pries2005"
 rows() { printf '%s\n' "$1" | grep -vc '^#'; }
 
-t_exit 0 $T --file "$DATA" $NF
+t_exit 0 $T file "$DATA" $NF
 t_grep '^# seg from to D L Q Hd Ht eta_app dP v tau_w$' "$T_OUT"
 t_grep '^# file = .*format = netflow' "$T_OUT"
 t_grep '^# units: D, L um; Q nl/min; p, dP mmHg' "$T_OUT"
@@ -25,17 +25,17 @@ t_ok "rat: flows within 1%, Hd within 0.01 of NetFlowV2" awk -v f="$DATA" '
 t_ok "dP = 128 mu eta L Q/(pi D^4)" awk '!/^#/ {
 	q = $6 * 1e-12 / 60; r = 128 * 1.0466e-3 * $9 * $5 * 1e-6 / (3.14159265358979 * ($4 * 1e-6)^4)
 	dp = q * r / 133.322387415; e = dp - $10; if (e < 0) e = -e; if (e > 1e-8 * ($10 < 0 ? -$10 : $10) + 1e-14) exit 1 }' "$T_TMP/rat.out"
-t_exit 0 $T --file "$DATA" $NF --nodes
+t_exit 0 $T file "$DATA" $NF --nodes
 t_grep '^# node p$' "$T_OUT"
 t_grep '^825 13.8$' "$T_OUT"
 
 # generate, write, read back: the same table as solving directly
-t_exit 0 $T --generate mesh --segments 500 --seed 4 --phase-separation none --solve
+t_exit 0 $T generate mesh --segments 500 --seed 4 --phase-separation none --solve
 direct=$(printf '%s\n' "$T_OUT" | grep -v '^#')
-t_exit 0 $T --generate mesh --segments 500 --seed 4
+t_exit 0 $T generate mesh --segments 500 --seed 4
 printf '%s\n' "$T_OUT" >"$T_TMP/m.net"
 t_grep '^hct-network 1$' "$T_OUT"
-t_exit 0 $T --file "$T_TMP/m.net" --phase-separation none
+t_exit 0 $T file "$T_TMP/m.net" --phase-separation none
 printf '%s\n' "$direct" >"$T_TMP/direct"
 printf '%s\n' "$T_OUT" | grep -v '^#' >"$T_TMP/back"
 # the same solution to rounding (node numbering differs: KLU pivots differ)
@@ -45,43 +45,43 @@ t_ok "generated network read back gives the same solution" awk '
 		m = a[FNR, i]; if (m < 0) m = -m; if (d > 1e-9 * m + 1e-12) exit 1 } k++ }
 	END { exit k != n || n < 500 }' "$T_TMP/direct" "$T_TMP/back"
 # the symmetric tree: H_d conserved at every level, optimum interior
-t_exit 0 $T --generate tree --levels 5 --solve --hr 0.2,0.45
+t_exit 0 $T generate tree --levels 5 --solve --hr 0.2,0.45
 t_grep '^# Hr Q_rbc Q_in Q_rbc_rel$' "$T_OUT"
 t_ok "2 rows" [ "$(rows "$T_OUT")" -eq 2 ]
-t_exit 0 $T --generate tree --levels 5 --solve --optimum
+t_exit 0 $T generate tree --levels 5 --solve --optimum
 t_grep '^# Ho Q_rbc Q_in Q_rbc_rel$' "$T_OUT"
 t_grep '^# optimum over .*interior' "$T_OUT"
 
 # a symmetric bridge carries no flow: solved, with a warning naming it
 printf 'hct-network 1\nseg 1 1 2 10 100\nseg 2 1 3 10 100\nseg 3 2 4 10 100\nseg 4 3 4 10 100\nseg 5 2 3 8 50\npressure 1 20 0.4\npressure 4 10 0.4\n' >"$T_TMP/zero.net"
-t_exit 0 $T --file "$T_TMP/zero.net"
+t_exit 0 $T file "$T_TMP/zero.net"
 t_grep 'warning: 1 segments carry no flow \(segment 5 first\)' "$T_ERR"
 t_grep '^# 0 segments with reversed flow \(to -> from\), 1 with zero flow$' "$T_OUT"
-t_exit 0 $T --file "$T_TMP/zero.net" --quiet
+t_exit 0 $T file "$T_TMP/zero.net" --quiet
 t_ok "--quiet: no warning" [ -z "$T_ERR" ]
 # no pressure difference at all: zero flow is exact (the rat mesentery with
 # every boundary at 30 mmHg did not converge), with the same warning; no
 # delivery to tabulate or optimise (exit 2: the input's doing)
 awk 'NR >= 2115 { $2 = 0; $3 = 30 } { print }' "$DATA" >"$T_TMP/still.dat"
-t_exit 0 $T --file "$T_TMP/still.dat" --nodes
+t_exit 0 $T file "$T_TMP/still.dat" --nodes
 t_grep 'warning: 1130 segments carry no flow \(segment 1 first\)' "$T_ERR"
 t_grep '^# final scaled residual = 0;' "$T_OUT"
 t_grep '^# blood in = 0, out = 0; red cells in = 0, out = 0 \(nl/min\)$' "$T_OUT"
 t_ok "every Q 0, every p 30" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ && NF == 12 { if (\$6 != 0) exit 1; n++ } !/^#/ && NF == 2 { if (\$2 != 30) exit 1; m++ } END { exit n != 1130 || m != 972 }'" _ "$T_OUT"
 printf 'hct-network 1\nseg 1 1 2 10 100\nseg 2 2 3 10 100\nseg 3 2 4 10 100\npressure 1 30 0.4\npressure 3 30 0.4\nflow 4 0 0.4\n' >"$T_TMP/still.net"
-t_exit 0 $T --file "$T_TMP/still.net"
+t_exit 0 $T file "$T_TMP/still.net"
 t_grep 'warning: 3 segments carry no flow' "$T_ERR"
 for f in still.net still.dat; do
-	t_usage $T --file "$T_TMP/$f" --hr 0.45
+	t_usage $T file "$T_TMP/$f" --hr 0.45
 	t_grep "$f: no flow: every pressure boundary is at 30 mmHg and no flow boundary carries any, so no red cells are delivered and there is no delivery to tabulate" "$T_ERR"
-	t_usage $T --file "$T_TMP/$f" --optimum
+	t_usage $T file "$T_TMP/$f" --optimum
 	t_grep "$f: no flow: .* no delivery to optimise" "$T_ERR"
 done
 
 # bad files: exit 2, file:line in the message, nothing on stdout
 bad() {  # bad NAME CONTENT PATTERN
 	printf '%b' "$2" >"$T_TMP/$1"
-	t_usage $T --file "$T_TMP/$1"
+	t_usage $T file "$T_TMP/$1"
 	t_grep "$3" "$T_ERR"
 }
 bad b1.net 'hct-network 1\nseg 1 1 2 10 x\n' "b1.net:2: length: 'x' is not a number"
@@ -95,7 +95,7 @@ bad b8.net 'just a title\n' 'cannot tell the format'
 bad b9.net 'hct-network 1\nseg 1 1 2 1.5 5\npressure 1 20 0.4\npressure 2 10 0.4\n' 'b9.net:2: segment 1: diameter 1.5 um is below the 1.928 um the pries2005 phase-separation law needs'
 # a diameter the viscosity law does not admit: the same answer (exit 2, the line)
 printf 'hct-network 1\nseg 1 1 2 1.5 5\npressure 1 20 0.4\npressure 2 10 0.4\n' >"$T_TMP/b10.net"
-t_usage $T --file "$T_TMP/b10.net" --law twofluid --phase-separation none
+t_usage $T file "$T_TMP/b10.net" --law twofluid --phase-separation none
 t_grep 'b10.net:2: segment 1: diameter 1.5 um \(1.5 um in the law\) is not admissible: ' "$T_ERR"
 # values outside the bounds of hct-network(5): refused with file and line
 bad v1.net 'hct-network 1\nseg 1 1 2 1.5e14 5\n' 'v1.net:2: segment 1: diameter 1.5e\+14 um is outside \[0.1, 100000\] um'
@@ -106,91 +106,91 @@ bad v5.net 'hct-network 1\nseg 1 1 2 10 5\npressure 1 1e308 0.4\n' 'v5.net:3: no
 bad v6.net 'hct-network 1\nunits Pa nl/min\nseg 1 1 2 10 5\nseg 2 2 3 10 5\nflow 2 1e308 0.4\n' 'v6.net:5: node 2: flow 1e\+308 nl/min is beyond \+-6e\+10 nl/min \(0.001 m\^3/s\)'
 bad v7.net 'hct-network 1\nunits Pa nl/min\nseg 1 1 2 10 5\npressure 1 2e7\n' 'v7.net:4: node 1: pressure 2e\+07 Pa is beyond \+-1e\+07 Pa'
 sed '12s/ 5 / 5x /' "$DATA" >"$T_TMP/n1.dat"
-t_usage $T --file "$T_TMP/n1.dat"
+t_usage $T file "$T_TMP/n1.dat"
 t_grep 'n1.dat:12: segment type' "$T_ERR"
 # a count more than the lines that follow it: refused before anything is
 # allocated for it (2^61 + 1 segments wrapped the allocation's size)
 head -n 100 "$DATA" >"$T_TMP/n2.dat"
-t_usage $T --file "$T_TMP/n2.dat"
+t_usage $T file "$T_TMP/n2.dat"
 t_grep 'n2.dat:7: 1130 segments, but the file has only 92 lines after line 8' "$T_ERR"
 sed '7s/^1130/2305843009213693953/' "$DATA" >"$T_TMP/n3.dat"
-t_usage $T --file "$T_TMP/n3.dat"
+t_usage $T file "$T_TMP/n3.dat"
 t_grep 'n3.dat:7: 2305843009213693953 segments, but the file has only 2142 lines after line 8' "$T_ERR"
 for n in 2305843009213693951 9223372036854775807 1011; do
 	sed "1139s/^972/$n/" "$DATA" >"$T_TMP/n4.dat"
-	t_usage $T --file "$T_TMP/n4.dat"
+	t_usage $T file "$T_TMP/n4.dat"
 	t_grep "n4.dat:1139: $n nodes, but the file has only 1010 lines after line 1140" "$T_ERR"
 done
 sed '2113s/^36/37/' "$DATA" >"$T_TMP/n5.dat"
-t_usage $T --file "$T_TMP/n5.dat"
+t_usage $T file "$T_TMP/n5.dat"
 t_grep 'n5.dat:2113: 37 boundary nodes, but the file has only 36 lines after line 2114' "$T_ERR"
 sed '2113s/^36/1152921504606846977/' "$DATA" >"$T_TMP/n5.dat"
-t_usage $T --file "$T_TMP/n5.dat"
+t_usage $T file "$T_TMP/n5.dat"
 t_grep 'n5.dat:2113: 1152921504606846977 boundary nodes, but' "$T_ERR"
 # NetFlowV2: a segment name twice, values outside the bounds, with the line
 sed '10s/^2 5 /1 5 /' "$DATA" >"$T_TMP/n6.dat"
-t_usage $T --file "$T_TMP/n6.dat"
+t_usage $T file "$T_TMP/n6.dat"
 t_grep 'n6.dat:10: segment 1 is defined twice \(first on line 9\)' "$T_ERR"
 sed '9s/27\.650000/1.5e14/' "$DATA" >"$T_TMP/n7.dat"
-t_usage $T --file "$T_TMP/n7.dat" --optimum --linear-solver gmres
+t_usage $T file "$T_TMP/n7.dat" --optimum --linear-solver gmres
 t_grep 'n7.dat:9: segment 1: diameter 1.5e\+14 um is outside \[0.1, 100000\] um' "$T_ERR"
 awk 'NR == 1141 { $2 = "9e18" } { print }' "$DATA" >"$T_TMP/n8.dat"
-t_usage $T --file "$T_TMP/n8.dat" --nodes --linear-solver gmres
+t_usage $T file "$T_TMP/n8.dat" --nodes --linear-solver gmres
 t_grep 'n8.dat:1141: node 1: coordinate x = 9e\+18 um is beyond \+-1e\+06 um' "$T_ERR"
 awk 'NR == 2115 { $3 = "1e308" } { print }' "$DATA" >"$T_TMP/n9.dat"
-t_usage $T --file "$T_TMP/n9.dat" --optimum
+t_usage $T file "$T_TMP/n9.dat" --optimum
 t_grep 'n9.dat:2115: node 801: flow 1e\+308 nl/min is beyond \+-6e\+10 nl/min' "$T_ERR"
 awk 'NR == 2139 { $2 = 0; $3 = "-1e300" } { print }' "$DATA" >"$T_TMP/n9.dat"
-t_usage $T --file "$T_TMP/n9.dat"
+t_usage $T file "$T_TMP/n9.dat"
 t_grep 'n9.dat:2139: node 827: pressure -1e\+300 mmHg is beyond' "$T_ERR"
-t_usage $T --file "$T_TMP/nonexistent.net"
+t_usage $T file "$T_TMP/nonexistent.net"
 t_grep 'nonexistent.net: No such file' "$T_ERR"
 
 # bad options: exit 2, the option named, nothing on stdout
-t_usage $T --file "$DATA" --phase-separation pries
+t_usage $T file "$DATA" --phase-separation pries
 t_grep "phase-separation: unknown law 'pries'" "$T_ERR"
-t_usage $T --file "$DATA" --format xml
+t_usage $T file "$DATA" --format xml
 t_grep "format: unknown format 'xml'" "$T_ERR"
-t_usage $T --file "$DATA" --mcv -3
+t_usage $T file "$DATA" --mcv -3
 t_grep 'mcv' "$T_ERR"
-t_usage $T --file "$DATA" --plasma-viscosity 0
+t_usage $T file "$DATA" --plasma-viscosity 0
 t_grep 'plasma-viscosity' "$T_ERR"
-t_usage $T --file "$DATA" --tol 1
+t_usage $T file "$DATA" --tol 1
 t_grep 'tol' "$T_ERR"
-t_usage $T --file "$DATA" --law water
+t_usage $T file "$DATA" --law water
 t_grep 'water' "$T_ERR"
-t_usage $T --file "$DATA" --hr 0.3,1.2
+t_usage $T file "$DATA" --hr 0.3,1.2
 t_grep 'hr' "$T_ERR"
-t_usage $T --file "$DATA" --optimum --hr 0.3
-t_usage $T --file "$DATA" --generate tree
-t_usage $T --file "$DATA" --levels 4
-t_usage $T --generate star
+t_usage $T file "$DATA" --optimum --hr 0.3
+t_usage $T file "$DATA" --generate tree
+t_usage $T file "$DATA" --levels 4
+t_usage $T generate star
 t_grep "generate: unknown kind 'star'" "$T_ERR"
-t_usage $T --generate mesh --segments 5
+t_usage $T generate mesh --segments 5
 t_grep 'segments' "$T_ERR"
 # the generators' geometry and pressures within the bounds of hct-network(5)
-t_usage $T --generate tree --d1 2e5
+t_usage $T generate tree --d1 2e5
 t_grep "d1" "$T_ERR"
-t_usage $T --generate mesh --length 1e-4
+t_usage $T generate mesh --length 1e-4
 t_grep "length" "$T_ERR"
-t_usage $T --generate mesh --dmax 1e308
-t_usage $T --generate tree --p-in 1e6
+t_usage $T generate mesh --dmax 1e308
+t_usage $T generate tree --p-in 1e6
 t_grep "p-in" "$T_ERR"
-t_usage $T --generate tree --levels 22 -a 1 --solve
+t_usage $T generate tree --levels 22 -a 1 --solve
 t_grep 'diameter .* um is outside \[0.1, 100000\] um' "$T_ERR"
-t_usage $T --generate tree --segments 100
-t_usage $T --file "$DATA" --method magic
+t_usage $T generate tree --segments 100
+t_usage $T file "$DATA" --method magic
 t_grep "unknown method 'magic' \(auto, newton, ptc, fixedpoint\)" "$T_ERR"
-t_usage $T --file "$DATA" --linear-solver lu
+t_usage $T file "$DATA" --linear-solver lu
 t_grep "unknown solver 'lu' \(auto, klu, gmres\)" "$T_ERR"
-t_usage $T --file "$DATA" --relax-radius 51
+t_usage $T file "$DATA" --relax-radius 51
 t_grep "relax-radius: '51' must be an integer in 0\.\.50" "$T_ERR"
-t_usage $T --file "$DATA" --relax-radius -1
-t_usage $T --file "$DATA" extra
+t_usage $T file "$DATA" --relax-radius -1
+t_usage $T file "$DATA" extra
 # the fixed point's local relaxation, on and off (3e3 segments, D 6-30,
 # seed 6: one relaxation, and without it four times the iterations)
 for r in 4 0; do
-	t_exit 0 $T --generate mesh --segments 3000 --dmin 6 --seed 6 --solve --method fixedpoint --relax-radius $r
+	t_exit 0 $T generate mesh --segments 3000 --dmin 6 --seed 6 --solve --method fixedpoint --relax-radius $r
 	fp=$(printf '%s\n' "$T_OUT" | sed -n 's/^# solve: .*, \([0-9]*\) fixed-point iterations.*/\1/p')
 	if [ $r = 4 ]; then
 		t_grep '^# fixed point: .*; [1-9][0-9]* local relaxations of stalled spots \([1-9][0-9]* converged\)' "$T_OUT"
@@ -203,27 +203,27 @@ done
 # the sweep of the node rules on threads: the same table on one and two
 # (1e4 segments, 6.7e3 nodes: large enough for the parallel sweep; a
 # small network sweeps on one whatever it is given), bad counts refused
-t_usage $T --file "$DATA" --threads 257
+t_usage $T file "$DATA" --threads 257
 t_grep "threads: '257' must be an integer in 0\.\.256" "$T_ERR"
-t_usage $T --file "$DATA" --threads -1
+t_usage $T file "$DATA" --threads -1
 for j in 1 2; do
-	t_exit 0 $T --generate mesh --segments 10000 --seed 2 --solve --method fixedpoint --threads $j
+	t_exit 0 $T generate mesh --segments 10000 --seed 2 --solve --method fixedpoint --threads $j
 	printf '%s\n' "$T_OUT" | grep -v '^# solve:' | sed 's/; [0-9]* of [0-9]* sweeps .*//' >"$T_TMP/threads$j"
 	[ $j = 2 ] || t_grep '^# fixed point: .*; 0 of [1-9][0-9]* sweeps of the node rules on 1 thread$' "$T_OUT"
 done
 t_grep '^# fixed point: .*; ([1-9][0-9]*) of \1 sweeps of the node rules on 2 threads$' "$T_OUT"
 t_ok "one and two threads, the same table" cmp -s "$T_TMP/threads1" "$T_TMP/threads2"
-t_exit 0 $T --file "$DATA" --help
-t_grep '^Usage: hct-network --file NET' "$T_OUT"
+t_exit 0 $T file "$DATA" --help
+t_grep "^Usage: hct-network file NET" "$T_OUT"
 
 # every method and linear solver reaches the same rat-mesentery solution;
 # the header names the solver in use (auto: klu at this size)
-t_exit 0 $T --file "$DATA" $NF --quiet
+t_exit 0 $T file "$DATA" $NF --quiet
 t_grep '^# solver: tol = 1e-10, method = auto, linear solver = klu$' "$T_OUT"
 printf '%s\n' "$T_OUT" | grep -v '^#' >"$T_TMP/ref"
 for m in newton ptc fixedpoint; do
 	for ls in klu gmres; do
-		t_exit 0 $T --file "$DATA" $NF --quiet --method $m --linear-solver $ls
+		t_exit 0 $T file "$DATA" $NF --quiet --method $m --linear-solver $ls
 		t_grep "^# solver: tol = 1e-10, method = $m, linear solver = $ls\$" "$T_OUT"
 		[ $m != ptc ] || t_grep ' 0 Newton iterations, [1-9][0-9]* pseudo-transient steps' "$T_OUT"
 		# the fixed point counts its pressure factorisations, the
@@ -242,28 +242,57 @@ for m in newton ptc fixedpoint; do
 	done
 done
 # a failed computation: exit 1, nothing on stdout
-t_exit 1 $T --file "$DATA" $NF --maxiter 1 --method newton
+t_exit 1 $T file "$DATA" $NF --maxiter 1 --method newton
 t_ok "failed solve prints nothing" [ -z "$T_OUT" ]
 t_grep 'did not converge.*largest scaled residual .* at (node|segment) [0-9]+' "$T_ERR"
-# The short -f reaches the network mode too, with or without a space
-t_exit 0 $T -f "$DATA" --quiet
+# The modes: subcommands, and the old spellings --file and --generate,
+# found by getopt wherever they are and however they are bundled
+t_exit 0 $T file "$DATA" --quiet
 t_grep '^# 972 nodes, 1130 segments' "$T_OUT"
-t_exit 0 $T -f"$DATA" --quiet
-t_grep '^# 972 nodes, 1130 segments' "$T_OUT"
+def=$(printf '%s\n' "$T_OUT" | grep -v '^# solve:')
+for a in "--file $DATA -q" "-q --file $DATA" "-q --file=$DATA" "--law vivo1994 -q --file $DATA"; do
+	t_exit 0 $T $a
+	t_ok "$a = file NET" [ "$(printf '%s\n' "$T_OUT" | grep -v '^# solve:')" = "$def" ]
+done
+t_exit 0 $T generate mesh --segments 100
+gen=$T_OUT
+t_exit 0 $T --segments 100 --generate=mesh
+t_ok "--generate=mesh = generate mesh" [ "$T_OUT" = "$gen" ]
+# -f is --fahraeus here as in every tool: a file after it is a bad value
+t_usage $T -qf "$DATA"
+t_grep "^hct-network: --fahraeus: '.*rat-mesentery-netflow.dat' is not 1992 or 2005" "$T_ERR"
+t_exit 0 $T file "$DATA" -q -f 2005
+t_grep '^# law 1 = vivo1994 .*fahraeus = 2005 ' "$T_OUT"
+t_exit 0 $T file "$DATA" -q -w 0.9
+t_grep '^# law 1 = vivo1994 .*w = 0.9 um' "$T_OUT"
+# the operand: exactly one
+t_usage $T file
+t_grep 'file: give the network: hct-network file NET' "$T_ERR"
+t_usage $T file "$DATA" "$DATA"
+t_grep "unexpected argument" "$T_ERR"
+t_usage $T file "$DATA" --file "$DATA"
+t_grep 'file: --file names a second network' "$T_ERR"
+t_usage $T generate
+t_grep 'generate: give the kind' "$T_ERR"
+t_usage $T generate cube
+t_grep "unknown kind 'cube'" "$T_ERR"
+# a tree option is not a general network's
+t_usage $T file "$DATA" --maxeval 100
+t_grep "unknown option '--maxeval'" "$T_ERR"
 
 # segments whose law diameter is outside the range the law was fitted on:
 # one warning (and a comment in the table), none with -q
-t_exit 0 $T --generate mesh --solve --segments 100 --dmin 3
+t_exit 0 $T generate mesh --solve --segments 100 --dmin 3
 t_grep '^hct-network: warning: [0-9]+ segments of law diameter in \[3\.[0-9]+, 3\.[0-9]+\] are outside the range 3.3-1978 um the vivo1994 law was fitted on: extrapolated$' "$T_ERR"
 t_grep '^# warning: [0-9]+ segments of law diameter in ' "$T_OUT"
-t_exit 0 $T --generate mesh --solve --segments 100 --dmin 3 -q
+t_exit 0 $T generate mesh --solve --segments 100 --dmin 3 -q
 t_ok "-q: no fitted-range warning" [ -z "$T_ERR" ]
-t_exit 0 $T --generate mesh --solve --segments 100
+t_exit 0 $T generate mesh --solve --segments 100
 t_ok "within the fitted range: no warning" [ -z "$T_ERR" ]
 
 # the table is buffered: a full disk is a failure, exit 1, named
 if [ -w /dev/full ]; then
-	hct-network --generate mesh --solve --segments 100 >/dev/full 2>"$T_TMP/err"; rc=$?
+	hct-network generate mesh --solve --segments 100 >/dev/full 2>"$T_TMP/err"; rc=$?
 	t_ok "solve > /dev/full exits 1" [ "$rc" -eq 1 ]
 	t_grep '^hct-network: error: write error' "$(cat "$T_TMP/err")"
 fi

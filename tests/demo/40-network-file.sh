@@ -12,15 +12,15 @@ RAT="$(cd "$(dirname "$0")/../.." && pwd)/data/rat-mesentery-netflow.dat"
 NF="--plasma-viscosity 1.0466 --mcv 55 --law vivo1994"
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
-echo "== hct-network --file rat-mesentery-netflow.dat $NF --phase-separation pries2005"
-hct-network --file "$RAT" $NF --phase-separation pries2005 >"$TMP/ps"
+echo "== hct-network file rat-mesentery-netflow.dat $NF --phase-separation pries2005"
+hct-network file "$RAT" $NF --phase-separation pries2005 >"$TMP/ps"
 grep '^#' "$TMP/ps"
 echo "first segments:"
 grep -v '^#' "$TMP/ps" | head -n 5
 echo
 echo "== against NetFlowV2's stored solution (flows within 1%, hematocrits within 0.01)"
 for ps in pries2005 none; do
-	hct-network --file "$RAT" $NF --phase-separation $ps | grep -v '^#' >"$TMP/o"
+	hct-network file "$RAT" $NF --phase-separation $ps | grep -v '^#' >"$TMP/o"
 	awk -v f="$RAT" -v ps=$ps '
 		BEGIN { while ((getline l < f) > 0) { n++; if (n >= 9 && n <= 1138) { split(l, a); q[a[1]] = a[6]; h[a[1]] = a[7] } } }
 		{ e = ($6 - q[$1]) / q[$1]; if (e < 0) e = -e; if (e > eq) eq = e
@@ -30,8 +30,8 @@ for ps in pries2005 none; do
 done
 echo
 echo "== delivery against a common inflow hematocrit (rat mesentery)"
-hct-network --file "$RAT" $NF --hr 0.1:0.7:7 | grep -v '^# \(law\|solver\|units\|972\)'
-hct-network --file "$RAT" $NF --optimum | tail -n 3
+hct-network file "$RAT" $NF --hr 0.1:0.7:7 | grep -v '^# \(law\|solver\|units\|972\)'
+hct-network file "$RAT" $NF --optimum | tail -n 3
 echo
 echo "== the same question for a 10-level tree with pressure boundaries"
-hct-network --generate tree --levels 10 --d1 200 --solve --optimum --law vivo1994 | tail -n 3
+hct-network generate tree --levels 10 --d1 200 --solve --optimum --law vivo1994 | tail -n 3
