@@ -19,20 +19,17 @@
 #include "core/status.h"
 #include "core/table.h"
 #include "net/tree.h"
-#include "tools/cli.h"
+#include "tools/front.h"
 #include "tools/lawopt.h"
 #include "tools/network_file.h"
 
 #include <getopt.h>
-#include <gsl/gsl_errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-#include <unistd.h>
 
 #define PROG "hct-network"
 #define DEFAULT_HR "0.01:0.95:95"
@@ -53,66 +50,20 @@ struct opts {
 	struct hct_list a, b, hr;
 };
 
+/* The tree mode's front end (usage, warnings, progress, the table). */
+static struct hct_front fe;
+
 static int usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 static int usage_error(const char *fmt, ...)
 {
 	va_list ap;
 	va_start(ap, fmt);
-	hct_cli_vusage(PROG, fmt, ap);
+	hct_front_vusage(&fe, fmt, ap);
 	va_end(ap);
 	return 2;
 }
 
-static void warn(const struct opts *o, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void warn(const struct opts *o, const char *fmt, ...)
-{
-	va_list ap;
-	if (o->quiet)
-		return;
-	fprintf(stderr, PROG ": warning: ");
-	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
-	va_end(ap);
-	fputc('\n', stderr);
-}
-
-/* Progress on stderr for long runs: only to a terminal, only after the
- * first second, never with --quiet. */
-struct progress {
-	bool on, shown;
-	size_t n;
-	double next;
-};
-
-static double now(void)
-{
-	struct timespec t;
-	clock_gettime(CLOCK_MONOTONIC, &t);
-	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static void progress_init(struct progress *p, const struct opts *o, size_t n)
-{
-	p->on = !o->quiet && n > 1 && isatty(STDERR_FILENO);
-	p->shown = false;
-	p->n = n;
-	p->next = p->on ? now() + 1.0 : 0;
-}
-
-static void progress_step(struct progress *p, size_t done)
-{
-	if (!p->on || now() < p->next)
-		return;
-	fprintf(stderr, "\r" PROG ": %zu of %zu rows", done, p->n);
-	p->shown = true;
-	p->next = now() + 0.5;
-}
-
-static void progress_done(struct progress *p)
-{
-	if (p->shown)
-		fputs("\r\033[K", stderr);
-}
+#define warn(o, ...) ((void)(o), hct_front_warn(&fe, __VA_ARGS__))
 
 static void help(const struct hct_lawopt *lo)
 {
@@ -316,18 +267,17 @@ static int run_hr(const struct opts *o, struct hct_table *t, size_t *nrows, bool
 	struct hct_interval iv;
 	size_t nskip = 0;
 	double slo = 0, shi = 0;
-	struct progress pr;
 	int st = tree_alloc(&o->tree, law, &tree, bad);
 	if (st)
 		return st;
 	fit_check(o, t, law, &o->tree, hct_tree_size(tree));
 	hct_tree_hr_domain(tree, &iv);
 	hct_table_columns(t, 3, cols);
-	progress_init(&pr, o, o->hr.n);
+	hct_front_progress_start(&fe, "rows", o->hr.n);
 	for (size_t i = 0; i < o->hr.n && !st; i++) {
 		struct hct_tree_state s;
 		double h = o->hr.v[i];
-		progress_step(&pr, i);
+		hct_front_progress(&fe, i);
 		st = hct_tree_eval(tree, h, o->tol, &s);
 		if (st == HCT_EDOMAIN && (h < iv.lo || h > iv.hi || h == iv.lo || h == iv.hi)) {
 			slo = nskip ? fmin(slo, h) : h;
@@ -342,7 +292,7 @@ static int run_hr(const struct opts *o, struct hct_table *t, size_t *nrows, bool
 		if (!(st = hct_table_row(t, row)))
 			(*nrows)++;
 	}
-	progress_done(&pr);
+	hct_front_progress_end(&fe);
 	if (!st && nskip) {
 		char msg[512];
 		snprintf(msg, sizeof msg, "%zu rows with H_r in [%.10g, %.10g] are outside the "
@@ -361,10 +311,9 @@ static int run_optimum(const struct opts *o, struct hct_table *t, size_t *nrows,
 {
 	static const char *const cols[] = {"a", "b", "law", "N", "Ho", "Q_opt", "Q_T",
 					   "Hr_min", "Hr_max"};
-	struct progress pr;
 	int st = HCT_OK;
 	hct_table_columns(t, sizeof cols / sizeof cols[0], cols);
-	progress_init(&pr, o, o->lo.n * o->a.n * o->b.n);
+	hct_front_progress_start(&fe, "rows", o->lo.n * o->a.n * o->b.n);
 	for (size_t k = 0; k < o->lo.n && !st; k++)
 		for (size_t i = 0; i < o->a.n && !st; i++)
 			for (size_t j = 0; j < o->b.n && !st; j++) {
@@ -374,7 +323,7 @@ static int run_optimum(const struct opts *o, struct hct_table *t, size_t *nrows,
 				struct hct_tree_optimum m;
 				p.a = o->a.v[i];
 				p.b = o->b.v[j];
-				progress_step(&pr, (k * o->a.n + i) * o->b.n + j);
+				hct_front_progress(&fe, (k * o->a.n + i) * o->b.n + j);
 				if ((st = tree_alloc(&p, law, &tree, bad)))
 					break;
 				st = hct_tree_optimum(tree, o->tol, (int)o->maxeval, &m);
@@ -393,7 +342,7 @@ static int run_optimum(const struct opts *o, struct hct_table *t, size_t *nrows,
 				if (!(st = hct_table_row(t, row)))
 					(*nrows)++;
 			}
-	progress_done(&pr);
+	hct_front_progress_end(&fe);
 	return st;
 }
 
@@ -453,23 +402,17 @@ static int run(struct opts *o)
 	size_t nrows = 0;
 	struct hct_table t;
 	bool bad = false;
-	int st = hct_table_buffered(&t);
-	if (!st) {
-		header(o, &t);
-		if (o->levels_table)
-			st = run_levels(o, &t, &nrows, &bad);
-		else if (o->optimum)
-			st = run_optimum(o, &t, &nrows, &bad);
-		else
-			st = run_hr(o, &t, &nrows, &bad);
-		if (st)
-			hct_table_discard(&t);
-		else
-			st = hct_table_commit(&t, stdout);
-	}
+	int st = hct_front_table(&fe, &t, false);
 	if (st)
-		fprintf(stderr, PROG ": error: %s\n", hct_errmsg());
-	return st ? (bad ? 2 : 1) : 0;
+		return hct_front_fail(&fe, 1);
+	header(o, &t);
+	if (o->levels_table)
+		st = run_levels(o, &t, &nrows, &bad);
+	else if (o->optimum)
+		st = run_optimum(o, &t, &nrows, &bad);
+	else
+		st = run_hr(o, &t, &nrows, &bad);
+	return hct_front_commit(&fe, &t, st, bad ? 2 : 1);
 }
 
 
@@ -510,10 +453,9 @@ static int tree_main(int argc, char **argv)
 		switch (c) {
 		case 'h':
 			help(&o.lo);
-			return hct_cli_written(PROG);
+			return hct_front_written(&fe);
 		case 'V':
-			printf(PROG " %s\n", HCT_VERSION);
-			return hct_cli_written(PROG);
+			return hct_front_version(&fe);
 		case OPT_D1: o.d1_arg = optarg; break;
 		case OPT_DMIN: o.dmin_arg = optarg; break;
 		case 'n': o.levels_arg = optarg; break;
@@ -522,7 +464,7 @@ static int tree_main(int argc, char **argv)
 		case 'r': o.hr_arg = optarg; break;
 		case 'o': o.optimum = true; break;
 		case 'L': o.levels_table = true; break;
-		case 'q': o.quiet = true; break;
+		case 'q': o.quiet = fe.quiet = true; break;
 		case OPT_TOL:
 			if (hct_parse_bounded(optarg, &tol_b, &o.tol))
 				return usage_error("%s", hct_errmsg());
@@ -536,7 +478,7 @@ static int tree_main(int argc, char **argv)
 			break;
 		}
 		default:
-			return hct_cli_bad_option(PROG, argv[optind - 1], shortopts);
+			return hct_front_bad_option(&fe, argv[optind - 1], shortopts);
 		}
 	}
 	if (optind < argc)
@@ -556,7 +498,7 @@ static int tree_main(int argc, char **argv)
  * spellings) select the general-network mode, else the tree. */
 int main(int argc, char **argv)
 {
-	gsl_set_error_handler_off();
+	hct_front_init(&fe, PROG);
 	if (argc > 1 && strcmp(argv[1], "tree") == 0)
 		return tree_main(argc - 1, argv + 1);
 	if (argc > 1 && strcmp(argv[1], "file") == 0)

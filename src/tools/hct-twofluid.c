@@ -8,7 +8,6 @@
 #include "tools/lawopt.h"
 #include "tools/vesseltool.h"
 
-#include <gsl/gsl_errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -74,7 +73,6 @@ int main(int argc, char **argv)
 	struct hct_vt vt;
 	int c, r;
 
-	gsl_set_error_handler_off();
 	hct_vt_init(&vt, "hct-twofluid");
 	hct_lawopt_init(&lo, "twofluid", "twofluid");
 	const char *shortopts = hct_lawopt_shortopts(&lo, HCT_VT_SHORTOPTS);
@@ -86,12 +84,11 @@ int main(int argc, char **argv)
 		switch (c) {
 		case 'h':
 			help(&lo);
-			return hct_cli_written(vt.prog);
+			return hct_front_written(&vt.fe);
 		case 'V':
-			printf("hct-twofluid %s\n", HCT_VERSION);
-			return hct_cli_written(vt.prog);
+			return hct_front_version(&vt.fe);
 		case '?':
-			return hct_cli_bad_option(vt.prog, argv[optind - 1], shortopts);
+			return hct_front_bad_option(&vt.fe, argv[optind - 1], shortopts);
 		default:
 			if ((r = hct_vt_option(&vt, c, optarg)) != 0)
 				return r == 1 ? hct_vt_usage_error(&vt, "unhandled option") : r;

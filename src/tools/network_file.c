@@ -18,11 +18,10 @@
 #include "net/network_gen.h"
 #include "net/network_solve.h"
 #include "net/segment.h"
-#include "tools/cli.h"
+#include "tools/front.h"
 #include "tools/lawopt.h"
 
 #include <getopt.h>
-#include <gsl/gsl_errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -32,20 +31,22 @@
 
 #define PROG "hct-network"
 
+/* The general-network modes' front end. */
+static struct hct_front fe;
+
 static int usage(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 static int usage(const char *fmt, ...)
 {
 	va_list ap;
 	va_start(ap, fmt);
-	hct_cli_vusage(PROG, fmt, ap);
+	hct_front_vusage(&fe, fmt, ap);
 	va_end(ap);
 	return 2;
 }
 
 static int fail(int code)
 {
-	fprintf(stderr, PROG ": error: %s\n", hct_errmsg());
-	return code;
+	return hct_front_fail(&fe, code);
 }
 
 static void help(const struct hct_lawopt *lo)
@@ -157,7 +158,7 @@ static int option(struct opts *o, int c, const char *arg)
 	case O_NODES: o->nodes = true; break;
 	case O_OPT: o->optimum = true; break;
 	case O_HR: o->hr_arg = arg; break;
-	case O_QUIET: o->quiet = true; break;
+	case O_QUIET: o->quiet = fe.quiet = true; break;
 	case O_METHOD: o->method = arg; break;
 	case O_LINSOL: o->linsol = arg; break;
 	case O_PS: o->ps = arg; break;
@@ -525,7 +526,7 @@ int hct_network_file_main(int argc, char **argv, enum hct_netmode mode)
 	struct hct_netread_info info;
 	int c, r;
 
-	gsl_set_error_handler_off();
+	hct_front_init(&fe, PROG);
 	memset(&o, 0, sizeof o);
 	o.tree = hct_netgen_tree_default();
 	o.mesh = hct_netgen_mesh_default();
@@ -540,14 +541,13 @@ int hct_network_file_main(int argc, char **argv, enum hct_netmode mode)
 	while ((c = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1) {
 		if (c == O_HELP) {
 			help(&o.lo);
-			return hct_cli_written(PROG);
+			return hct_front_written(&fe);
 		}
 		if (c == O_VERSION) {
-			puts(PROG " " HCT_VERSION);
-			return hct_cli_written(PROG);
+			return hct_front_version(&fe);
 		}
 		if (c == '?')
-			return hct_cli_bad_option(PROG, argv[optind - 1], shortopts);
+			return hct_front_bad_option(&fe, argv[optind - 1], shortopts);
 		if (hct_lawopt_option(&o.lo, c, optarg) == 0)
 			continue;
 		if ((r = option(&o, c, optarg)) != 0)
@@ -587,9 +587,14 @@ int hct_network_file_main(int argc, char **argv, enum hct_netmode mode)
 		char buf[512];
 		snprintf(buf, sizeof buf, PROG " " HCT_VERSION " generate %s: %zu nodes, %zu "
 			 "segments", o.generate, net.nnode, net.nseg);
-		st = hct_netread_write(stdout, &net, buf);
+		struct hct_table t;
+		if ((st = hct_front_table(&fe, &t, false))) {
+			hct_network_free(&net);
+			return fail(1);
+		}
+		st = hct_netread_write(t.out, &net, buf);
 		hct_network_free(&net);
-		return st ? fail(1) : 0;
+		return hct_front_commit(&fe, &t, st, 1);
 	}
 	bool need_hd = !o.optimum && !o.hr_arg;
 	if ((st = hct_network_check(&net, need_hd))) {
@@ -619,11 +624,11 @@ int hct_network_file_main(int argc, char **argv, enum hct_netmode mode)
 		hct_fitrange_add(&fr, o.so.law.type, net.seg[k].d * hct_segment_mcv_factor(o.so.mcv));
 	char fitmsg[512];
 	if (hct_fitrange_message(&fr, o.so.law.type, "segments of law diameter", fitmsg,
-				 sizeof fitmsg) && !o.quiet)
-		fprintf(stderr, PROG ": warning: %s\n", fitmsg);
-	if (!o.quiet && hct_network_count_multi(&net))
-		fprintf(stderr, PROG ": warning: %zu nodes join more than three segments: treated "
-			"as successive bifurcations\n", hct_network_count_multi(&net));
+				 sizeof fitmsg))
+		hct_front_warn(&fe, "%s", fitmsg);
+	if (hct_network_count_multi(&net))
+		hct_front_warn(&fe, "%zu nodes join more than three segments: treated "
+			"as successive bifurcations", hct_network_count_multi(&net));
 	struct hct_netsolver *sv;
 	if ((st = hct_netsolver_alloc(&net, &o.so, &sv))) {
 		hct_network_free(&net);
@@ -632,7 +637,7 @@ int hct_network_file_main(int argc, char **argv, enum hct_netmode mode)
 	}
 	struct hct_table t;
 	struct hct_netsol s;
-	if ((st = hct_table_buffered(&t))) {
+	if ((st = hct_front_table(&fe, &t, false))) {
 		hct_netsolver_free(sv);
 		hct_network_free(&net);
 		hct_list_free(&o.hr);
@@ -646,18 +651,14 @@ int hct_network_file_main(int argc, char **argv, enum hct_netmode mode)
 		st = delivery_tables(&o, sv, &net, &t);
 	else if (!(st = hct_netsolver_solve(sv, NAN, &s))) {
 		stats(&net, &s, now() - t0, o.so.method == HCT_NETSOLVE_AUTO, &t);
-		if (!o.quiet && s.nzero)
-			fprintf(stderr, PROG ": warning: %zu segments carry no flow (segment %ld "
-				"first): their hematocrit is arbitrary\n", s.nzero,
+		if (s.nzero)
+			hct_front_warn(&fe, "%zu segments carry no flow (segment %ld "
+				"first): their hematocrit is arbitrary", s.nzero,
 				net.seg[s.first_zero].id);
 		st = segment_table(&net, &s, o.nodes, &t);
 	}
-	if (st)
-		hct_table_discard(&t);
-	else
-		st = hct_table_commit(&t, stdout);
 	hct_netsolver_free(sv);
 	hct_network_free(&net);
 	hct_list_free(&o.hr);
-	return st ? fail(1) : 0;
+	return hct_front_commit(&fe, &t, st, 1);
 }

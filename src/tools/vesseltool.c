@@ -25,6 +25,7 @@ void hct_vt_init(struct hct_vt *vt, const char *prog)
 {
 	memset(vt, 0, sizeof *vt);
 	vt->prog = prog;
+	hct_front_init(&vt->fe, prog);
 	vt->grid_var = HCT_VAR_HT;
 	vt->reservoir = NAN;
 	vt->crossing = NAN;
@@ -43,20 +44,12 @@ int hct_vt_usage_error(const struct hct_vt *vt, const char *fmt, ...)
 
 void hct_vt_warn(const struct hct_vt *vt, const char *fmt, ...)
 {
+	char msg[2048];
 	va_list ap;
-	if (vt->quiet)
-		return;
-	fprintf(stderr, "%s: warning: ", vt->prog);
 	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
+	vsnprintf(msg, sizeof msg, fmt, ap);
 	va_end(ap);
-	fputc('\n', stderr);
-}
-
-static int fail(const struct hct_vt *vt)
-{
-	fprintf(stderr, "%s: error: %s\n", vt->prog, hct_errmsg());
-	return 1;
+	hct_front_warn(&vt->fe, "%s", msg);
 }
 
 static int option_value(struct hct_vt *vt, const char *name, const char *arg,
@@ -94,7 +87,7 @@ int hct_vt_option(struct hct_vt *vt, int c, const char *arg)
 		vt->optimum = true;
 		return 0;
 	case 'q':
-		vt->quiet = true;
+		vt->quiet = vt->fe.quiet = true;
 		return 0;
 	case 'r':
 		return option_value(vt, "--reservoir", arg, &hr_b, &vt->reservoir);
@@ -208,14 +201,10 @@ static void fit_report(const struct hct_vt *vt, struct hct_table *t,
 }
 
 /* Diameters left out (or partly left out), and boundary optima: one
- * comment line per diameter in the table, but on stderr one line per kind,
- * so that a range of a thousand diameters does not bury the terminal. */
-struct notes {
-	const char *what;   /* "skipped", "boundary optimum" */
-	size_t n;
-	double dmin, dmax;
-	char first[1200];
-};
+ * comment line per diameter in the table, but on stderr one line per kind
+ * (struct hct_front_kind), so that a range of a thousand diameters does
+ * not bury the terminal. */
+#define notes hct_front_kind
 
 /* The last skip message, for the error when nothing was admissible. */
 static char last_skip[1200];
@@ -230,30 +219,20 @@ static void note(struct notes *nt, struct hct_table *t, double D, const char *fm
 	vsnprintf(msg, sizeof msg, fmt, ap);
 	va_end(ap);
 	hct_table_comment(t, "%s: %s", nt->what, msg);
-	if (nt->n++ == 0) {
-		memcpy(nt->first, msg, sizeof nt->first);
-		nt->dmin = nt->dmax = D;
-	}
-	nt->dmin = fmin(nt->dmin, D);
-	nt->dmax = fmax(nt->dmax, D);
+	hct_front_kind_add(nt, D, msg);
 	memcpy(last_skip, msg, sizeof last_skip);
 }
 
 static void notes_report(const struct hct_vt *vt, const struct notes *nt)
 {
-	if (nt->n == 1)
-		hct_vt_warn(vt, "%s: %s", nt->what, nt->first);
-	else if (nt->n > 1)
-		hct_vt_warn(vt, "%s at %zu diameters in [%.10g, %.10g], each named in a comment "
-			    "of the table; the first: %s", nt->what, nt->n, nt->dmin, nt->dmax,
-			    nt->first);
+	hct_front_kind_report(&vt->fe, nt);
 }
 
 static int run_grid(struct hct_vt *vt, struct hct_table *t, size_t *nrows)
 {
 	double *row = malloc(vt->ncol * sizeof *row);
 	struct hct_fitrange fr = {0, 0, 0};
-	struct notes skip = {"skipped", 0, 0, 0, ""};
+	struct notes skip = {"skipped", "diameters", 0, 0, 0, ""};
 	int st = HCT_OK;
 	if (!row)
 		return hct_error(HCT_ENOMEM, "no memory");
@@ -307,8 +286,8 @@ static int run_optimum(struct hct_vt *vt, struct hct_table *t, size_t *nrows)
 	static const char *const rcols[] = {"D", "Ht_HR", "Q_HR", "Q_HR_rel"};
 	const bool res = !isnan(vt->reservoir);
 	struct hct_fitrange fr = {0, 0, 0};
-	struct notes skip = {"skipped", 0, 0, 0, ""};
-	struct notes edge = {"boundary optimum", 0, 0, 0, ""};
+	struct notes skip = {"skipped", "diameters", 0, 0, 0, ""};
+	struct notes edge = {"boundary optimum", "diameters", 0, 0, 0, ""};
 	int st = HCT_OK;
 	if (vt->optimum)
 		hct_table_columns(t, res ? 9 : 6, cols);
@@ -383,7 +362,7 @@ static int run_crossing(struct hct_vt *vt, struct hct_table *t, size_t *nrows)
 	if (count > MAXROOTS)
 		return hct_error(HCT_EINVAL, "%zu crossings: more than %d, refine the question", count,
 				 MAXROOTS);
-	struct notes sk = {"skipped", 0, 0, 0, ""};
+	struct notes sk = {"skipped", "diameters", 0, 0, 0, ""};
 	if (skip)
 		note(&sk, t, vt->diam.v[0], "%zu of the %zu scan diameters are not admissible (no optimum or no "
 			"tube hematocrit for H_d = %.10g there)", skip, vt->diam.n, vt->crossing);
@@ -436,10 +415,10 @@ int hct_vt_run(struct hct_vt *vt)
 {
 	size_t nrows = 0;
 	struct hct_table t;
-	int st = hct_table_buffered_notes_first(&t);
+	int st = hct_front_table(&vt->fe, &t, true);
 	if (st) {
 		hct_vt_free(vt);
-		return fail(vt);
+		return hct_front_fail(&vt->fe, 1);
 	}
 	header(vt, &t);
 	if (!isnan(vt->crossing))
@@ -450,10 +429,6 @@ int hct_vt_run(struct hct_vt *vt)
 		st = run_grid(vt, &t, &nrows);
 	if (!st && nrows == 0 && isnan(vt->crossing))
 		st = hct_error(HCT_EDOMAIN, "no admissible row: %s", last_skip);
-	if (st)
-		hct_table_discard(&t);
-	else
-		st = hct_table_commit(&t, stdout);
 	hct_vt_free(vt);
-	return st ? fail(vt) : 0;
+	return hct_front_commit(&vt->fe, &t, st, 1);
 }

@@ -14,6 +14,7 @@
 #include "core/parse.h"
 #include "core/table.h"
 #include "rheo/law.h"
+#include "tools/front.h"
 #include "tools/lawopt.h"
 
 /* Option codes of the shared options (long options without a short form
@@ -47,6 +48,7 @@ typedef int (*hct_vt_row_fn)(const struct hct_vt *vt, double D, const struct hct
 
 struct hct_vt {
 	const char *prog;
+	struct hct_front fe;          /* usage, warnings, the table */
 	struct hct_law law;
 	const struct hct_lawopt *lo;  /* the law's options, for the header */
 
@@ -69,6 +71,7 @@ struct hct_vt {
 	const void *ctx;
 };
 
+/* Also initialises vt->fe (hct_front_init: GSL's error handler off). */
 void hct_vt_init(struct hct_vt *vt, const char *prog);
 
 /* Handle one shared option: 0 handled, 1 not a shared option, 2 bad
