@@ -35,6 +35,14 @@ double hct_interval_bottom(const struct hct_interval *iv)
 	return iv->lo_open ? iv->lo + 4 * DBL_EPSILON * fmax(fabs(iv->lo), DBL_MIN) : iv->lo;
 }
 
+void hct_law_limits(const struct hct_law *law, enum hct_var which, struct hct_interval *iv)
+{
+	if (law->type->limits)
+		law->type->limits(law->params, which, iv);
+	else
+		*iv = (struct hct_interval){0, 1, false, false};
+}
+
 static double of_var(const struct hct_vessel *v, enum hct_var which)
 {
 	return which == HCT_VAR_HT ? v->ht : v->hd;

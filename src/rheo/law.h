@@ -99,6 +99,10 @@ struct hct_law_type {
 	int (*domain)(const void *params, double D, struct hct_interval *iv);
 	/* The state at var = x, x inside the domain. */
 	int (*eval)(const void *params, double D, double x, struct hct_vessel *v);
+	/* Optional: the interval of H_t (which == HCT_VAR_HT) or H_d that
+	 * contains every diameter's admissible interval, from the parameters
+	 * alone (the two-fluid model: [0, H_m)); NULL: [0, 1]. */
+	void (*limits)(const void *params, enum hct_var which, struct hct_interval *iv);
 	/* Optional: the value of var at which the other hematocrit is y (y in
 	 * its admissible interval), when the law has it in closed form; NULL
 	 * to have hct_law_at() solve for it. */
@@ -200,6 +204,10 @@ int hct_law_domain(const struct hct_law *law, double D, struct hct_interval *var
 /* The admissible interval of H_t (which == HCT_VAR_HT) or H_d at D. */
 int hct_law_interval(const struct hct_law *law, double D, enum hct_var which,
 		     struct hct_interval *iv);
+
+/* The hematocrits (which: H_t or H_d) the law may admit at some diameter:
+ * a value outside is never admissible (type->limits, or [0, 1]). */
+void hct_law_limits(const struct hct_law *law, enum hct_var which, struct hct_interval *iv);
 
 /* The largest value of var the solvers use: hi itself, or just below an
  * open upper end. */

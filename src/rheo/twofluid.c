@@ -183,6 +183,14 @@ static int law_check(const void *p)
 	return hct_twofluid_check(p);
 }
 
+/* The core hematocrit stays below H_m, and both H_t and H_d stay below
+ * it (the plasma layer only dilutes): [0, H_m) whatever the diameter. */
+static void law_limits(const void *p, enum hct_var which, struct hct_interval *iv)
+{
+	(void)which;
+	*iv = (struct hct_interval){0, ((const struct hct_twofluid_params *)p)->hmax, false, true};
+}
+
 _Static_assert(sizeof(enum hct_geometry) == sizeof(int), "a choice is stored as an int");
 _Static_assert(sizeof(struct hct_twofluid_params) <= HCT_LAW_PARAMS_MAX,
 	       "HCT_LAW_PARAMS_MAX holds the parameters");
@@ -214,6 +222,7 @@ const struct hct_law_type hct_law_twofluid = {
 	.nparam = sizeof params / sizeof params[0],
 	.param = params,
 	.check = law_check,
+	.limits = law_limits,
 	.fit_dmin = NAN,
 	.fit_dmax = NAN,
 	.domain = law_domain,

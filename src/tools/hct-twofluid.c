@@ -25,28 +25,6 @@ static int row(const struct hct_vt *vt, double D, const struct hct_vessel *v, do
 	return HCT_OK;
 }
 
-/* H_t >= H_m is never admissible: an asked-for value there is bad input;
- * the default grid is simply cut at H_m. */
-static int check_grid(struct hct_vt *vt, const struct hct_twofluid_params *p)
-{
-	if (vt->grid_arg) {
-		for (size_t i = 0; i < vt->grid.n; i++)
-			if (!(vt->grid.v[i] < p->hmax))
-				return hct_vt_usage_error(vt, "--ht: %.10g >= hmax = %.10g: the model "
-							  "needs H_t < H_m", vt->grid.v[i], p->hmax);
-	} else {
-		size_t n = 0;
-		for (size_t i = 0; i < vt->grid.n; i++)
-			if (vt->grid.v[i] < p->hmax)
-				vt->grid.v[n++] = vt->grid.v[i];
-		vt->grid.n = n;
-	}
-	if (!isnan(vt->reservoir) && !(vt->reservoir < p->hmax))
-		return hct_vt_usage_error(vt, "--reservoir: %.10g >= hmax = %.10g", vt->reservoir,
-					  p->hmax);
-	return 0;
-}
-
 static void help(const struct hct_lawopt *lo)
 {
 	fputs("Usage: hct-twofluid --diameter LIST|RANGE [OPTION]...\n"
@@ -101,10 +79,6 @@ int main(int argc, char **argv)
 		return hct_vt_usage_error(&vt, "%s", hct_errmsg());
 	if ((r = hct_vt_finish(&vt)))
 		return r;
-	if ((r = check_grid(&vt, lo.law[0].params))) {
-		hct_vt_free(&vt);
-		return r;
-	}
 	vt.law = lo.law[0];
 	vt.lo = &lo;
 	vt.ncol = sizeof cols / sizeof cols[0];

@@ -411,11 +411,57 @@ static void header(const struct hct_vt *vt, struct hct_table *t)
 			  "gradient; Ht_max is the supremum of an interval open at the top");
 }
 
+static bool admits(const struct hct_interval *iv, double x)
+{
+	return x >= iv->lo && x <= iv->hi && !(iv->lo_open && x == iv->lo) &&
+	       !(iv->hi_open && x == iv->hi);
+}
+
+/* The law decides what is bad input: a hematocrit asked for (--ht, --hd,
+ * --reservoir) that no diameter admits (hct_law_limits) is a usage error
+ * naming it; one some diameters admit is a row skipped at the others,
+ * with a note.  The default grid is cut to the limits.  0 or 2. */
+static int check_grid(struct hct_vt *vt)
+{
+	const bool table = !vt->optimum && isnan(vt->reservoir) && isnan(vt->crossing);
+	const enum hct_var var = table ? vt->grid_var : HCT_VAR_HD;
+	struct hct_interval lim;
+	char ivs[128];
+	if (!table && isnan(vt->reservoir))
+		return 0;
+	hct_law_limits(&vt->law, var, &lim);
+	interval_str(ivs, sizeof ivs, &lim);
+	if (!table) {
+		if (!admits(&lim, vt->reservoir))
+			return hct_vt_usage_error(vt, "--reservoir: %.10g is outside %s: the %s law "
+						  "admits H_d there at no diameter", vt->reservoir, ivs,
+						  vt->law.type->name);
+		return 0;
+	}
+	size_t keep = 0;
+	for (size_t j = 0; j < vt->grid.n; j++) {
+		double h = vt->grid.v[j];
+		if (admits(&lim, h))
+			vt->grid.v[keep++] = h;
+		else if (vt->grid_arg)
+			return hct_vt_usage_error(vt, "%s: %.10g is outside %s: the %s law admits %s "
+						  "there at no diameter", var == HCT_VAR_HT ? "--ht" : "--hd",
+						  h, ivs, vt->law.type->name, hname(var));
+	}
+	vt->grid.n = keep;
+	return 0;
+}
+
 int hct_vt_run(struct hct_vt *vt)
 {
 	size_t nrows = 0;
 	struct hct_table t;
-	int st = hct_front_table(&vt->fe, &t, true);
+	int st;
+	if ((st = check_grid(vt))) {
+		hct_vt_free(vt);
+		return st;
+	}
+	st = hct_front_table(&vt->fe, &t, true);
 	if (st) {
 		hct_vt_free(vt);
 		return hct_front_fail(&vt->fe, 1);

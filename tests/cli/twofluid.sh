@@ -117,7 +117,14 @@ for d in -8 0 nan inf -inf 8x '' 1e999 0x10 , 8,,9 5:2000 5:2000:0 5:2000:-1 \
 done
 for h in -0.1 1 1.5 nan 0.2x 0:1:5 0:0.5:0 ''; do t_usage $T -d 20 --ht "$h"; done
 t_usage $T -d 20 --ht 0.85 --hmax 0.8
-t_grep 'needs H_t < H_m' "$T_ERR"
+t_grep '^hct-twofluid: --ht: 0.85 is outside \[0, 0.8\): the twofluid law admits H_t there at no diameter$' "$T_ERR"
+t_usage $T -d 20 -o --reservoir 0.85 --hmax 0.8
+t_grep '^hct-twofluid: --reservoir: 0.85 is outside \[0, 0.8\): the twofluid law admits H_d there at no diameter$' "$T_ERR"
+t_usage $T -d 20 -p "$(dirname "$0")/../../models/default.params" --hmax 0.6 --ht 0.6
+# the default grid is cut where no diameter admits H_t: no row, no note
+t_exit 0 $T -d 20 --hmax 0.5
+t_ok "default grid cut at H_m" [ "$(printf '%s\n' "$T_OUT" | awk '!/^#/ && NF && $2 > 0.5' | wc -l)" -eq 0 ]
+t_ok "default grid cut at H_m: no note" [ -z "$T_ERR" ]
 for m in 0 -0.1 1.01 nan 0.9y; do t_usage $T -d 20 --hmax "$m"; done
 for e in -1 nan 2x inf; do t_usage $T -d 20 --e0 "$e"; done
 for k in 0 -2.5 nan; do t_usage $T -d 20 --intrinsic "$k"; done

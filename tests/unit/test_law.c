@@ -199,6 +199,29 @@ static void test_fitrange(void **state)
 			    "the vitro law was fitted on: extrapolated");
 }
 
+/* Every diameter's admissible interval lies inside the law's limits. */
+static void test_limits(void **state)
+{
+	(void)state;
+	struct hct_twofluid_params p = hct_twofluid_default();
+	struct hct_pries_params pp = hct_pries_default();
+	struct hct_law tf = {&hct_law_twofluid, &p}, vi = {&hct_law_vitro, &pp};
+	struct hct_interval lim, iv;
+	p.hmax = 0.8385;
+	hct_law_limits(&tf, HCT_VAR_HT, &lim);
+	assert_true(lim.lo == 0 && lim.hi == 0.8385 && !lim.lo_open && lim.hi_open);
+	for (double D = 4.1; D < 1e4; D *= 1.385)
+		for (int w = 0; w < 2; w++) {
+			enum hct_var v = w ? HCT_VAR_HD : HCT_VAR_HT;
+			hct_law_limits(&tf, v, &lim);
+			assert_ok(hct_law_interval(&tf, D, v, &iv));
+			assert_true(iv.lo >= lim.lo && iv.hi <= lim.hi);
+		}
+	/* a law without limits: [0, 1] */
+	hct_law_limits(&vi, HCT_VAR_HD, &lim);
+	assert_true(lim.lo == 0 && lim.hi == 1 && !lim.lo_open && !lim.hi_open);
+}
+
 int main(void)
 {
 	gsl_set_error_handler_off();
@@ -210,6 +233,7 @@ int main(void)
 		cmocka_unit_test(test_conf),
 		cmocka_unit_test(test_describe),
 		cmocka_unit_test(test_fitrange),
+		cmocka_unit_test(test_limits),
 	};
 	return cmocka_run_group_tests_name("law", tests, NULL, NULL);
 }
