@@ -5,8 +5,8 @@
  * and is one Newton accepts at once; and a diverged iterate (flows that
  * overflow) is an instability to the rules, which the relaxation and
  * Newton answer with their best iterate, not an error of the input.
- * test_network.c has the larger meshes and the comparison with the
- * relaxation off. */
+ * tests/slow/test_network_slow.c has the larger meshes and the
+ * comparison with the relaxation off. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -19,7 +19,8 @@
 #include "core/status.h"
 #include "net/network_gen.h"
 #include "net/network_solve.h"
-#include "net/netsolver_impl.h"
+#include "net/netkin.h"
+#include "net/netrules.h"
 #include "rheo/pries.h"
 #include "../testutil.h"
 #include "../nettest.h"
@@ -48,7 +49,7 @@ static void test_relaxation_small(void **state)
 	struct hct_network net;
 	struct hct_netsolver *sv;
 	struct hct_netsol s;
-	o.method = HCT_NETSOLVE_FIXEDPOINT;
+	o.method[0] = hct_netmethod_fixedpoint;
 	mesh_solver(6, 3, &o, &net, &sv);
 	assert_ok(hct_netsolver_solve(sv, NAN, &s));
 	/* measured: one relaxation, 96 pseudo-transient steps in all */
@@ -106,10 +107,10 @@ static void test_diverged_iterate(void **state)
 		}
 	}
 	assert_true(node < net.nnode);
-	const double *H = N_VGetArrayPointer(sv->u) + sv->N;
-	assert_ok(hct_netsolver_res_rules(sv, 0, node, H, F));
+	const double *H = N_VGetArrayPointer(sv->kin->u) + sv->N;
+	assert_ok(hct_netrules_res_rules(sv, 0, node, H, F));
 	sv->Q[in] = net.seg[in].from == node ? -INFINITY : INFINITY;
-	assert_int_equal(hct_netsolver_res_rules(sv, 0, node, H, F), HCT_EUNSTABLE);
+	assert_int_equal(hct_netrules_res_rules(sv, 0, node, H, F), HCT_EUNSTABLE);
 	assert_non_null(strstr(hct_errmsg(), "diverged"));
 	free(hd);
 	free(F);
