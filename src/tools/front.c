@@ -53,6 +53,17 @@ int hct_front_fail(const struct hct_front *fe, int code)
 	return code;
 }
 
+int hct_front_failf(const struct hct_front *fe, int code, const char *fmt, ...)
+{
+	va_list ap;
+	fprintf(stderr, "%s: error: ", fe->prog);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fputc('\n', stderr);
+	return code;
+}
+
 void hct_front_warn(const struct hct_front *fe, const char *fmt, ...)
 {
 	va_list ap;
@@ -108,6 +119,18 @@ void hct_front_progress(struct hct_front *fe, size_t done)
 	fprintf(stderr, "\r%s: %s %zu of %zu", fe->prog, fe->prog_what, done, fe->prog_n);
 	fe->prog_shown = true;
 	fe->prog_next = now() + 0.5;
+}
+
+void hct_front_progressf(struct hct_front *fe, const char *fmt, ...)
+{
+	va_list ap;
+	if (!fe->prog_on)
+		return;
+	fprintf(stderr, "\r%s: ", fe->prog);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fe->prog_shown = true;
 }
 
 void hct_front_progress_end(struct hct_front *fe)

@@ -63,6 +63,10 @@ int hct_front_bad_option(const struct hct_front *fe, const char *arg, const char
 /* "PROG: error: <hct_errmsg()>" on stderr; returns code. */
 int hct_front_fail(const struct hct_front *fe, int code);
 
+/* "PROG: error: message" on stderr; returns code. */
+int hct_front_failf(const struct hct_front *fe, int code, const char *fmt, ...)
+	__attribute__((format(printf, 3, 4)));
+
 /* "PROG: warning: message" on stderr, unless quiet. */
 void hct_front_warn(const struct hct_front *fe, const char *fmt, ...)
 	__attribute__((format(printf, 2, 3)));
@@ -79,6 +83,11 @@ void hct_front_kind_report(const struct hct_front *fe, const struct hct_front_ki
 void hct_front_progress_start(struct hct_front *fe, const char *what, size_t n);
 void hct_front_progress(struct hct_front *fe, size_t done);
 void hct_front_progress_end(struct hct_front *fe);
+/* A line of the caller's own ("step 10/100  80 MLUPS ...") instead of
+ * "WHAT DONE of N", under the same rules (after progress_start), for a
+ * caller that paces its reports itself: shown at once. */
+void hct_front_progressf(struct hct_front *fe, const char *fmt, ...)
+	__attribute__((format(printf, 2, 3)));
 
 /* The table in memory (core/table.h): notes_first puts every comment
  * above the column line.  HCT_ENOMEM when there is no memory for it. */

@@ -12,19 +12,18 @@
 #include "lbm/bench.h"
 #include "lbm/scene.h"
 #include "lbm/sim.h"
-#include "tools/cli.h"
+#include "tools/front.h"
 
 #include <getopt.h>
-#include <gsl/gsl_errno.h>
 #include <omp.h>
 #include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 static const char *prog = "hct-lbm";
+static struct hct_front fe;
 static volatile sig_atomic_t stop_signal;
 
 static void on_signal(int sig)
@@ -34,25 +33,17 @@ static void on_signal(int sig)
 	signal(sig, SIG_DFL);
 }
 
+static int usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 static int usage_error(const char *fmt, ...)
 {
 	va_list ap;
 	va_start(ap, fmt);
-	hct_cli_vusage(prog, fmt, ap);
+	hct_front_vusage(&fe, fmt, ap);
 	va_end(ap);
 	return 2;
 }
 
-static int fail(int code, const char *fmt, ...)
-{
-	va_list ap;
-	fprintf(stderr, "%s: error: ", prog);
-	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
-	va_end(ap);
-	fputc('\n', stderr);
-	return code;
-}
+#define fail(code, ...) hct_front_failf(&fe, code, __VA_ARGS__)
 
 static void help(void)
 {
@@ -87,16 +78,12 @@ static void help(void)
 	      "See hct-lbm(1), hct-scene(5) and hct(7).\n", stdout);
 }
 
-struct progress_ctx {
-	bool shown;
-};
-
+/* The run paces its reports (hooks.interval); the front end shows them. */
 static void progress(void *ctx, const struct hct_lbm_progress *p)
 {
-	struct progress_ctx *c = ctx;
-	fprintf(stderr, "\r%s: step %ld/%ld  %.1f MLUPS  %.0f s left   ", prog, p->step, p->steps,
-		p->mlups, p->eta);
-	c->shown = true;
+	(void)ctx;
+	hct_front_progressf(&fe, "step %ld/%ld  %.1f MLUPS  %.0f s left   ", p->step, p->steps,
+			    p->mlups, p->eta);
 }
 
 static int parse_size(const char *s, long *nx, long *ny)
@@ -143,7 +130,8 @@ static int bench(const char *size, long threads, long steps, long repeat)
 	double v[] = {(double)b.nx, (double)b.ny, (double)threads, (double)b.steps,
 		      (double)b.repeat, b.kernel, b.copy_inplace, b.copy_2array,
 		      b.copy_inplace * 144e-3, b.ratio_inplace, b.ratio_2array, b.kernel_best};
-	hct_table_init(&t, stdout);
+	if (hct_front_table(&fe, &t, false))
+		return fail(1, "%s", hct_errmsg());
 	hct_table_comment(&t, "%s %s: kernel speed against the memory-bandwidth limit", prog,
 			  HCT_VERSION);
 	hct_table_comment(&t, "kernel: D2Q9 TRT + Guo force, fused stream-collide, SoA, in place "
@@ -153,10 +141,7 @@ static int bench(const char *size, long threads, long steps, long repeat)
 			  "GBps_inplace = copy_inplace_MLUPS * 144 B; ratios = medians of "
 			  "kernel/copy per block; threads 0 = OpenMP default");
 	hct_table_columns(&t, sizeof cols / sizeof *cols, cols);
-	hct_table_row(&t, v);
-	if (hct_table_finish(&t))
-		return fail(1, "%s", hct_errmsg());
-	return 0;
+	return hct_front_commit(&fe, &t, hct_table_row(&t, v), 1);
 }
 
 static int run(int argc, char **argv, const char **sets)
@@ -177,7 +162,7 @@ static int run(int argc, char **argv, const char **sets)
 		{NULL, 0, NULL, 0},
 	};
 	const char *dir = ".", *restart = NULL, *bench_size = NULL;
-	bool force = false, quiet = false;
+	bool force = false;
 	long threads = -1, steps = 0, repeat = 5;
 	int c, nsets = 0;
 
@@ -188,7 +173,7 @@ static int run(int argc, char **argv, const char **sets)
 		case 'o': dir = optarg; break;
 		case 'r': restart = optarg; break;
 		case 'f': force = true; break;
-		case 'q': quiet = true; break;
+		case 'q': fe.quiet = true; break;
 		case 'j':
 			if (hct_parse_long(optarg, &threads) || threads < 0 || threads > 4096)
 				return usage_error("--threads '%s': expected an integer in 0..4096",
@@ -207,12 +192,11 @@ static int run(int argc, char **argv, const char **sets)
 			break;
 		case 'h':
 			help();
-			return hct_cli_written(prog);
+			return hct_front_written(&fe);
 		case 'V':
-			printf("%s %s\n", prog, HCT_VERSION);
-			return hct_cli_written(prog);
+			return hct_front_version(&fe);
 		default:
-			return hct_cli_bad_option(prog, argv[optind - 1], ":s:o:r:fj:qhV");
+			return hct_front_bad_option(&fe, argv[optind - 1], ":s:o:r:fj:qhV");
 		}
 	}
 	if (bench_size) {
@@ -289,14 +273,13 @@ static int run(int argc, char **argv, const char **sets)
 	sigaction(SIGINT, &sa, NULL);
 	sigaction(SIGTERM, &sa, NULL);
 
-	struct progress_ctx pc = {false};
-	struct hct_lbm_hooks hooks = {&stop_signal, NULL, &pc, 0.5};
-	if (!quiet && isatty(STDERR_FILENO))
+	struct hct_lbm_hooks hooks = {&stop_signal, NULL, NULL, 0.5};
+	hct_front_progress_start(&fe, "steps", (size_t)sc.run.steps);
+	if (fe.prog_on)
 		hooks.progress = progress;
 	struct hct_lbm_result r;
 	st = hct_lbm_sim_run(sim, &hooks, &r);
-	if (pc.shown)
-		fputc('\n', stderr);
+	hct_front_progress_end(&fe);
 	if (st) {
 		hct_lbm_sim_free(sim);
 		if (st == HCT_EINTR)
@@ -304,18 +287,22 @@ static int run(int argc, char **argv, const char **sets)
 				    hct_errmsg());
 		return fail(1, "%s", hct_errmsg());
 	}
-	st = hct_lbm_sim_summary(sim, &r, stdout, prog);
+	/* The summary reaches stdout whole or not at all. */
+	struct hct_table t;
+	if ((st = hct_front_table(&fe, &t, false))) {
+		hct_lbm_sim_free(sim);
+		return fail(1, "%s", hct_errmsg());
+	}
+	st = hct_lbm_sim_summary(sim, &r, t.out, prog);
 	hct_lbm_sim_free(sim);
-	if (st || fflush(stdout) != 0 || ferror(stdout))
-		return fail(1, "write error on standard output");
-	return 0;
+	return hct_front_commit(&fe, &t, st, 1);
 }
 
 int main(int argc, char **argv)
 {
 	/* The -s assignments, at most one per argument. */
 	const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-	gsl_set_error_handler_off();
+	hct_front_init(&fe, prog);
 	if (!sets)
 		return fail(1, "no memory");
 	int rc = run(argc, argv, sets);

@@ -194,4 +194,17 @@ for f in "$FUZZ"/crashes/checkpoint/*.ckpt; do
 	t_ok "no nan in: $msg" sh -c '! printf "%s" "$1" | grep -qi nan' sh "$msg"
 done
 
+# the summary and the benchmark row reach stdout whole or not at all: a
+# full disk is a failure, exit 1, named
+if [ -w /dev/full ]; then
+	scene 8 16 0.8 'g = 1e-6' 20
+	mkdir -p "$T_TMP/full"
+	hct-lbm -q -o "$T_TMP/full" "$S" >/dev/full 2>"$T_TMP/err"; rc=$?
+	t_ok "summary > /dev/full exits 1" [ "$rc" -eq 1 ]
+	t_grep '^hct-lbm: error: write error' "$(cat "$T_TMP/err")"
+	hct-lbm --bench 64x32 --steps 5 --repeat 1 --threads 1 >/dev/full 2>"$T_TMP/err"; rc=$?
+	t_ok "--bench > /dev/full exits 1" [ "$rc" -eq 1 ]
+	t_grep '^hct-lbm: error: write error' "$(cat "$T_TMP/err")"
+fi
+
 t_done
