@@ -17,11 +17,11 @@
 #include "net/netread.h"
 #include "net/network_gen.h"
 #include "net/network_solve.h"
-#include "tools/cli.h"
+#include "net/segment.h"
+#include "tools/front.h"
 #include "tools/lawopt.h"
 
 #include <getopt.h>
-#include <gsl/gsl_errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -31,42 +31,45 @@
 
 #define PROG "hct-network"
 
+/* The general-network modes' front end. */
+static struct hct_front fe;
+
 static int usage(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 static int usage(const char *fmt, ...)
 {
 	va_list ap;
 	va_start(ap, fmt);
-	hct_cli_vusage(PROG, fmt, ap);
+	hct_front_vusage(&fe, fmt, ap);
 	va_end(ap);
 	return 2;
 }
 
 static int fail(int code)
 {
-	fprintf(stderr, PROG ": error: %s\n", hct_errmsg());
-	return code;
+	return hct_front_fail(&fe, code);
 }
 
-static void help(void)
+static void help(const struct hct_lawopt *lo)
 {
-	fputs("Usage: hct-network --file NET [OPTION]...\n"
-	      "   or: hct-network --generate tree|mesh [--solve] [OPTION]...\n"
+	fputs("Usage: hct-network file NET [OPTION]...\n"
+	      "   or: hct-network generate tree|mesh [--solve] [OPTION]...\n"
+	      "   (the old spellings --file NET and --generate tree|mesh still work)\n"
 	      "Blood flow, discharge hematocrit and phase separation in a vascular network\n"
 	      "(KINSOL Newton with a sparse exact Jacobian), and the inflow hematocrit that\n"
 	      "maximises its red-cell delivery.\n\n"
 	      "Network:\n"
-	      "  -f, --file NET             network file (hct-network(5), or NetFlowV2)\n"
+	      "  file NET                   a network file (hct-network(5), or NetFlowV2)\n"
 	      "      --format auto|native|netflow   file format (default auto)\n"
-	      "      --generate tree|mesh   build a synthetic network and print it in the\n"
+	      "  generate tree|mesh         build a synthetic network and print it in the\n"
 	      "                             native format (or solve it with --solve)\n"
-	      "      --solve                with --generate: solve instead of printing\n"
+	      "      --solve                with generate: solve instead of printing\n"
 	      "  tree: --d1 UM (100) --l1 UM (1000) --levels N (6) -a A (1/3) -b B (0.5)\n"
 	      "  mesh: --segments N (10000) --dmin UM (6) --dmax UM (30) --length UM (100)\n"
 	      "        --seed N (1)\n"
 	      "  both: --p-in P (60 mmHg) --p-out P (20 mmHg) --hd H (0.45)\n\n"
 	      "Rheology:\n", stdout);
-	hct_lawopt_help(stdout);
-	fputs("                             (default law vivo1994)\n"
+	hct_lawopt_help(lo, false, stdout);
+	fputs(
 	      "      --plasma-viscosity CP  plasma viscosity, cP (default 1.2)\n"
 	      "      --mcv FL               mean cell volume, fL: diameters scaled by\n"
 	      "                             (92/mcv)^(1/3) in the law (default 92)\n"
@@ -106,9 +109,9 @@ static void help(void)
 }
 
 enum {
-	O_FILE = 'f', O_OPT = 'o', O_HR = 'r', O_QUIET = 'q', O_HELP = 'h', O_VERSION = 'V',
+	O_OPT = 'o', O_HR = 'r', O_QUIET = 'q', O_HELP = 'h', O_VERSION = 'V',
 	O_A = 'a', O_B = 'b',
-	O_FORMAT = 3000, O_GENERATE, O_SOLVE, O_D1, O_L1, O_LEVELS, O_SEGMENTS, O_DMIN, O_DMAX,
+	O_FORMAT = 3000, O_FILE, O_GENERATE, O_SOLVE, O_D1, O_L1, O_LEVELS, O_SEGMENTS, O_DMIN, O_DMAX,
 	O_LENGTH, O_SEED, O_PIN, O_POUT, O_HD, O_PLASMA, O_MCV, O_PS, O_NODES, O_HRMIN, O_HRMAX,
 	O_TOL, O_METHOD, O_LINSOL, O_MAXITER, O_MAA, O_RELAX, O_THREADS,
 };
@@ -156,7 +159,7 @@ static int option(struct opts *o, int c, const char *arg)
 	case O_NODES: o->nodes = true; break;
 	case O_OPT: o->optimum = true; break;
 	case O_HR: o->hr_arg = arg; break;
-	case O_QUIET: o->quiet = true; break;
+	case O_QUIET: o->quiet = fe.quiet = true; break;
 	case O_METHOD: o->method = arg; break;
 	case O_LINSOL: o->linsol = arg; break;
 	case O_PS: o->ps = arg; break;
@@ -209,7 +212,8 @@ static int finish(struct opts *o)
 	int k;
 	if (!o->file == !o->generate)
 		return usage(o->file ? "--file and --generate exclude each other"
-				     : "give a network: --file NET or --generate tree|mesh");
+				     : "give a network: hct-network file NET or hct-network "
+				       "generate tree|mesh");
 	if (o->generate && strcmp(o->generate, "tree") && strcmp(o->generate, "mesh"))
 		return usage("--generate: unknown kind '%s' (tree, mesh)", o->generate);
 	if (o->generate && ((!strcmp(o->generate, "tree") && o->gen_opt_mesh) ||
@@ -298,7 +302,7 @@ static void describe(const struct opts *o, const struct hct_network *net,
 	hct_lawopt_describe(&o->lo, t);
 	hct_table_comment(t, "plasma viscosity = %.10g cP, mcv = %.10g fL (law diameter factor "
 			  "%.10g), phase separation = %s", o->so.plasma_visc, o->so.mcv,
-			  cbrt(92.0 / o->so.mcv), hct_phasesep_name(o->so.phasesep));
+			  hct_segment_mcv_factor(o->so.mcv), hct_phasesep_name(o->so.phasesep));
 	char methods[128];
 	hct_table_comment(t, "solver: tol = %.3g, method = %s, linear solver = %s", o->so.tol,
 			  hct_netsolve_methods_str(&o->so, methods, sizeof methods),
@@ -350,9 +354,8 @@ static int segment_table(const struct hct_network *net, const struct hct_netsol 
 	for (size_t k = 0; k < net->nseg; k++) {
 		const struct hct_net_segment *g = &net->seg[k];
 		double dp = s->p[g->from] - s->p[g->to];
-		double area = 0.25 * 3.14159265358979323846 * g->d * g->d * 1e-12; /* m^2 */
-		double v = s->q[k] * net->flow_unit / area * 1e3;
-		double tau = dp * net->pressure_unit * g->d / (4 * g->l) * 10;
+		double v = hct_segment_velocity(net, k, s->q[k]);
+		double tau = hct_segment_wall_shear(net, k, dp);
 		double row[] = {(double)g->id, (double)net->node[g->from].id,
 				(double)net->node[g->to].id, g->d, g->l, s->q[k], s->hd[k], s->ht[k],
 				s->eta[k], dp, v, tau};
@@ -377,7 +380,7 @@ static int segment_table(const struct hct_network *net, const struct hct_netsol 
  * the same (hct_netsolver_alloc) but knows no lines. */
 static int check_diameters(const struct opts *o, const struct hct_network *net)
 {
-	const double fmcv = cbrt(92.0 / o->so.mcv), dmin_ps = hct_phasesep_dmin(o->so.phasesep);
+	const double fmcv = hct_segment_mcv_factor(o->so.mcv), dmin_ps = hct_phasesep_dmin(o->so.phasesep);
 	for (size_t k = 0; k < net->nseg; k++) {
 		const struct hct_net_segment *g = &net->seg[k];
 		struct hct_interval iv;
@@ -441,10 +444,7 @@ static int delivery_tables(const struct opts *o, struct hct_netsolver *sv,
 	return HCT_OK;
 }
 
-int hct_network_file_main(int argc, char **argv)
-{
-	static const struct option longopts[] = {
-		HCT_LAWOPT_LONGOPTS,
+static const struct option file_longopts[] = {
 		{"file", required_argument, NULL, O_FILE},
 		{"format", required_argument, NULL, O_FORMAT},
 		{"generate", required_argument, NULL, O_GENERATE},
@@ -479,38 +479,81 @@ int hct_network_file_main(int argc, char **argv)
 		{"help", no_argument, NULL, O_HELP},
 		{"version", no_argument, NULL, O_VERSION},
 		{NULL, 0, NULL, 0},
-	};
+};
+
+/* The old spellings name the mode by an option (--file NET, --generate
+ * KIND): one getopt pass over every option of both modes (the tree's
+ * own too, so that their values are skipped as values) finds it. */
+bool hct_network_file_asked(int argc, char **argv, const char *tree_shortopts,
+			    const struct option *tree_longopts)
+{
+	struct option all[HCT_LAWOPT_NLONG];
+	struct hct_lawopt lo;
+	size_t k = 0;
+	bool asked = false;
+	int c;
+	hct_lawopt_init(&lo, NULL, "vivo1994");
+	const char *shortopts = hct_lawopt_shortopts(&lo, tree_shortopts);
+	for (size_t i = 0; file_longopts[i].name && k + 1 < HCT_LAWOPT_NLONG; i++)
+		all[k++] = file_longopts[i];
+	for (size_t i = 0; tree_longopts[i].name && k + 1 < HCT_LAWOPT_NLONG; i++)
+		all[k++] = tree_longopts[i];
+	all[k] = (struct option){NULL, 0, NULL, 0};
+	const struct option *longopts = hct_lawopt_longopts(&lo, all);
+	optind = 0;
+	opterr = 0;
+	while ((c = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1)
+		asked |= c == O_FILE || c == O_GENERATE;
+	optind = 0;
+	return asked;
+}
+
+int hct_network_file_main(int argc, char **argv, enum hct_netmode mode)
+{
 	struct opts o;
 	struct hct_network net;
 	struct hct_netread_info info;
 	int c, r;
 
-	gsl_set_error_handler_off();
+	hct_front_init(&fe, PROG);
 	memset(&o, 0, sizeof o);
 	o.tree = hct_netgen_tree_default();
 	o.mesh = hct_netgen_mesh_default();
 	o.so = hct_netsolve_default();
 	o.hr_min = 0.01;
 	o.hr_max = 0.95;
-	hct_lawopt_init(&o.lo, "vivo1994");
-	static const char shortopts[] = "f:or:qhVa:b:" HCT_LAWOPT_SHORTOPTS;
-	optind = 1;
+	hct_lawopt_init(&o.lo, NULL, "vivo1994");
+	const char *shortopts = hct_lawopt_shortopts(&o.lo, "or:qhVa:b:");
+	const struct option *longopts = hct_lawopt_longopts(&o.lo, file_longopts);
+	optind = 0;
 	opterr = 0;
 	while ((c = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1) {
 		if (c == O_HELP) {
-			help();
-			return hct_cli_written(PROG);
+			help(&o.lo);
+			return hct_front_written(&fe);
 		}
 		if (c == O_VERSION) {
-			puts(PROG " " HCT_VERSION);
-			return hct_cli_written(PROG);
+			return hct_front_version(&fe);
 		}
 		if (c == '?')
-			return hct_cli_bad_option(PROG, argv[optind - 1], shortopts);
+			return hct_front_bad_option(&fe, argv[optind - 1], shortopts);
 		if (hct_lawopt_option(&o.lo, c, optarg) == 0)
 			continue;
 		if ((r = option(&o, c, optarg)) != 0)
 			return r < 0 ? usage("unexpected option") : r;
+	}
+	/* hct-network file NET, hct-network generate KIND: the operand */
+	if (mode != HCT_NETMODE_OPTION) {
+		const char **dst = mode == HCT_NETMODE_FILE ? &o.file : &o.generate;
+		const char *what = mode == HCT_NETMODE_FILE ? "--file" : "--generate";
+		if (*dst)
+			return usage("%s: %s names a second network: give it once, as the operand",
+				     argv[0], what);
+		if (optind == argc)
+			return usage(mode == HCT_NETMODE_FILE ? "file: give the network: "
+					   "hct-network file NET" : "generate: give the kind: "
+					   "hct-network generate tree|mesh");
+		*dst = argv[optind++];
 	}
 	if (optind < argc)
 		return usage("unexpected argument '%s'", argv[optind]);
@@ -531,11 +574,16 @@ int hct_network_file_main(int argc, char **argv)
 	}
 	if (o.generate && !o.solve) {
 		char buf[512];
-		snprintf(buf, sizeof buf, PROG " " HCT_VERSION " --generate %s: %zu nodes, %zu "
+		snprintf(buf, sizeof buf, PROG " " HCT_VERSION " generate %s: %zu nodes, %zu "
 			 "segments", o.generate, net.nnode, net.nseg);
-		st = hct_netread_write(stdout, &net, buf);
+		struct hct_table t;
+		if ((st = hct_front_table(&fe, &t, false))) {
+			hct_network_free(&net);
+			return fail(1);
+		}
+		st = hct_netread_write(t.out, &net, buf);
 		hct_network_free(&net);
-		return st ? fail(1) : 0;
+		return hct_front_commit(&fe, &t, st, 1);
 	}
 	bool need_hd = !o.optimum && !o.hr_arg;
 	if ((st = hct_network_check(&net, need_hd))) {
@@ -560,47 +608,46 @@ int hct_network_file_main(int argc, char **argv)
 		hct_list_free(&o.hr);
 		return fail(2);
 	}
-	if (!o.quiet && hct_network_count_multi(&net))
-		fprintf(stderr, PROG ": warning: %zu nodes join more than three segments: treated "
-			"as successive bifurcations\n", hct_network_count_multi(&net));
+	struct hct_fitrange fr = {0, 0, 0};
+	for (size_t k = 0; k < net.nseg; k++)
+		hct_fitrange_add(&fr, o.so.law.type, net.seg[k].d * hct_segment_mcv_factor(o.so.mcv));
+	char fitmsg[512];
+	if (hct_fitrange_message(&fr, o.so.law.type, "segments of law diameter", fitmsg,
+				 sizeof fitmsg))
+		hct_front_warn(&fe, "%s", fitmsg);
+	if (hct_network_count_multi(&net))
+		hct_front_warn(&fe, "%zu nodes join more than three segments: treated "
+			"as successive bifurcations", hct_network_count_multi(&net));
 	struct hct_netsolver *sv;
 	if ((st = hct_netsolver_alloc(&net, &o.so, &sv))) {
 		hct_network_free(&net);
 		hct_list_free(&o.hr);
 		return fail(2);
 	}
-	char *mem = NULL;
-	size_t memlen = 0;
-	FILE *m = open_memstream(&mem, &memlen);
 	struct hct_table t;
 	struct hct_netsol s;
-	if (!m) {
+	if ((st = hct_front_table(&fe, &t, false))) {
 		hct_netsolver_free(sv);
 		hct_network_free(&net);
+		hct_list_free(&o.hr);
 		return fail(1);
 	}
-	hct_table_init(&t, m);
 	describe(&o, &net, &info, sv, &t);
+	if (fitmsg[0])
+		hct_table_comment(&t, "warning: %s", fitmsg);
 	double t0 = now();
 	if (o.optimum || o.hr_arg)
 		st = delivery_tables(&o, sv, &net, &t);
 	else if (!(st = hct_netsolver_solve(sv, NAN, &s))) {
 		stats(&net, &s, now() - t0, !o.so.method[0], &t);
-		if (!o.quiet && s.nzero)
-			fprintf(stderr, PROG ": warning: %zu segments carry no flow (segment %ld "
-				"first): their hematocrit is arbitrary\n", s.nzero,
+		if (s.nzero)
+			hct_front_warn(&fe, "%zu segments carry no flow (segment %ld "
+				"first): their hematocrit is arbitrary", s.nzero,
 				net.seg[s.first_zero].id);
 		st = segment_table(&net, &s, o.nodes, &t);
 	}
-	fclose(m);
-	if (!st) {
-		fwrite(mem, 1, memlen, stdout);
-		if (fflush(stdout) || ferror(stdout))
-			st = hct_error(HCT_EIO, "write error on stdout");
-	}
-	free(mem);
 	hct_netsolver_free(sv);
 	hct_network_free(&net);
 	hct_list_free(&o.hr);
-	return st ? fail(1) : 0;
+	return hct_front_commit(&fe, &t, st, 1);
 }
