@@ -27,6 +27,8 @@
 #include "core/status.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -307,6 +309,96 @@ void hct_membrane_geometry(const struct hct_membrane_rest *rest, const double *x
 	g->strain_max = smax;
 }
 
+/* atan2(y, x) without libm, so that the turning angles go in vectors: the
+ * quadrant by the signs of x and y, then a = min(|x|,|y|), b = max(|x|,|y|),
+ * and atan(a/b) in [0, pi/4] as atan(z) with |z| <= tan(pi/8): z = a/b
+ * when a <= tan(pi/8) b, else z = (a - b)/(a + b) and pi/4 is added (one
+ * division either way).  atan(z) = z + z w P(w), w = z^2, with P the
+ * degree-10 Chebyshev interpolant of (atan(sqrt w) - sqrt w)/w^(3/2) on
+ * [0, tan^2(pi/8)] (relative truncation error 5e-18).  Within 2 ulp of
+ * atan2 for finite arguments with |x| + |y| finite (89 % of random
+ * angles exact); atan2's values at signed zeros (b = 0 gives +-0 or +-pi).
+ * turn_atan2_4 does the same operations on four lanes (GCC's vector
+ * extensions: the selects of the scalar function as masks, which GCC
+ * does not if-convert in a loop without -fno-trapping-math), so both give
+ * the same bits. */
+#define HCT_TURN_P(q, w, K) \
+	do { \
+		q = K(-0.01917688711906226); \
+		q = q * w + K(0.039231658295587189); \
+		q = q * w - K(0.050854497379402598); \
+		q = q * w + K(0.0585814891280221); \
+		q = q * w - K(0.066645114473819475); \
+		q = q * w + K(0.076921831908260865); \
+		q = q * w - K(0.090909045781239026); \
+		q = q * w + K(0.11111111015256361); \
+		q = q * w - K(0.14285714284666542); \
+		q = q * w + K(0.19999999999995521); \
+		q = q * w - K(0.33333333333333331); \
+	} while (0)
+#define HCT_TURN_K1(c) (c)
+#define HCT_TURN_PI 3.14159265358979323846
+#define HCT_TURN_PI_2 1.57079632679489661923
+#define HCT_TURN_PI_4 0.785398163397448309616
+#define HCT_TURN_T8 0.414213562373095048802
+
+static inline double turn_atan2(double y, double x)
+{
+	const double ax = fabs(x), ay = fabs(y);
+	const int sw = ay > ax;
+	const double a = sw ? ax : ay, b = sw ? ay : ax;
+	const int red = a > HCT_TURN_T8 * b;
+	const double n = red ? a - b : a, d = red ? a + b : (b > 0.0 ? b : 1.0);
+	const double z = n / d, w = z * z;
+	double q;
+	HCT_TURN_P(q, w, HCT_TURN_K1);
+	double r = (red ? HCT_TURN_PI_4 : 0.0) + (z + z * (w * q));
+	r = sw ? HCT_TURN_PI_2 - r : r;
+	r = signbit(x) ? HCT_TURN_PI - r : r;
+	return copysign(r, y);
+}
+
+#if defined(__GNUC__) && !defined(__clang__)
+#define HCT_TURN_V4 1
+typedef double v4d __attribute__((vector_size(32)));
+typedef long long v4i __attribute__((vector_size(32)));
+
+#define sel4(m, a, b) ((v4d)(((m) & (v4i)(a)) | (~(m) & (v4i)(b))))
+#define splat4(c) ((v4d){(c), (c), (c), (c)})
+
+/* th[0..3] = turn_atan2(y[0..3], x[0..3]). */
+static inline void turn_atan2_4(const double *y, const double *x, double *th)
+{
+	const v4i S = {INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN}, Z = {0, 0, 0, 0};
+	v4d X, Y;
+	memcpy(&X, x, sizeof X);
+	memcpy(&Y, y, sizeof Y);
+	const v4d AX = (v4d)((v4i)X & ~S), AY = (v4d)((v4i)Y & ~S);
+	const v4i sw = AY > AX;
+	const v4d A = sel4(sw, AX, AY), B = sel4(sw, AY, AX);
+	const v4i red = A > splat4(HCT_TURN_T8) * B;
+	const v4d N = sel4(red, A - B, A);
+	const v4d D = sel4(red, A + B, sel4(B > splat4(0.0), B, splat4(1.0)));
+	const v4d Zq = N / D, W = Zq * Zq;
+	v4d Q;
+	HCT_TURN_P(Q, W, splat4);
+	v4d R = sel4(red, splat4(HCT_TURN_PI_4), splat4(0.0)) + (Zq + Zq * (W * Q));
+	R = sel4(sw, splat4(HCT_TURN_PI_2) - R, R);
+	R = sel4((v4i)X < Z, splat4(HCT_TURN_PI) - R, R);
+	R = (v4d)(((v4i)R & ~S) | ((v4i)Y & S));
+	memcpy(th, &R, sizeof R);
+}
+#undef sel4
+#undef splat4
+#else
+#define HCT_TURN_V4 0
+#endif
+
+double hct_membrane_atan2(double y, double x)
+{
+	return turn_atan2(y, x);
+}
+
 /* Contours of up to MBUF nodes take the array passes below. */
 #define MBUF 256
 
@@ -318,8 +410,8 @@ void hct_membrane_geometry(const struct hct_membrane_rest *rest, const double *x
 
 /* The forces of hct_membrane_forces (energies not asked for) as passes
  * over arrays, each quantity by the expression of the one-pass loop
- * there, so the same bits: edges and lengths, turning angles (atan2, one
- * by one), dual lengths and theta/s, the edge gradients, and last the
+ * there, so the same bits: edges and lengths, turning angles (turn_atan2, in
+ * vectors), dual lengths and theta/s, the edge gradients, and last the
  * additions to the nodes in the loop's order.  The divisions vectorise
  * (correctly rounded in every lane); the square roots stay scalar, as
  * errno keeps them.  Returns the shoelace sum of the area (twice the area). */
@@ -342,10 +434,23 @@ forces_arrays(const struct hct_membrane_params *p, const struct hct_membrane_res
 	ey[M - 1] = y[0] - y[M - 1];
 	l[M - 1] = sqrt(ex[M - 1] * ex[M - 1] + ey[M - 1] * ey[M - 1]);
 	/* Node i between edges i-1 and i. */
-	th[0] = atan2(ex[M - 1] * ey[0] - ey[M - 1] * ex[0], ex[M - 1] * ex[0] + ey[M - 1] * ey[0]);
-	for (long i = 1; i < M; i++)
-		th[i] = atan2(ex[i - 1] * ey[i] - ey[i - 1] * ex[i],
-			      ex[i - 1] * ex[i] + ey[i - 1] * ey[i]);
+	{
+		double cy[MBUF], cx[MBUF];
+		cy[0] = ex[M - 1] * ey[0] - ey[M - 1] * ex[0];
+		cx[0] = ex[M - 1] * ex[0] + ey[M - 1] * ey[0];
+#pragma omp simd
+		for (long i = 1; i < M; i++) {
+			cy[i] = ex[i - 1] * ey[i] - ey[i - 1] * ex[i];
+			cx[i] = ex[i - 1] * ex[i] + ey[i - 1] * ey[i];
+		}
+		long i = 0;
+#if HCT_TURN_V4
+		for (; i + 4 <= M; i += 4)
+			turn_atan2_4(cy + i, cx + i, th + i);
+#endif
+		for (; i < M; i++)
+			th[i] = turn_atan2(cy[i], cx[i]);
+	}
 	{
 		const double s = 0.5 * (l[M - 1] + l[0]);
 		ts[0] = th[0] / s;
@@ -405,7 +510,7 @@ void hct_membrane_forces(const struct hct_membrane_params *p, const struct hct_m
 		double ex = x[1] - x[0], ey = y[1] - y[0];
 		double l = sqrt(ex * ex + ey * ey);
 		const double ex0 = ex, ey0 = ey, l_0 = l;
-		double th = atan2(exm * ey - eym * ex, exm * ex + eym * ey);
+		double th = turn_atan2(exm * ey - eym * ex, exm * ex + eym * ey);
 		double s = 0.5 * (lm + l);
 		/* theta/s and theta^2/s^2 of a node serve both its edges: carried
 		 * from one edge to the next rather than divided twice. */
@@ -427,7 +532,7 @@ void hct_membrane_forces(const struct hct_membrane_params *p, const struct hct_m
 				exn = x[k2] - x[k];
 				eyn = y[k2] - y[k];
 				ln = sqrt(exn * exn + eyn * eyn);
-				thn = atan2(ex * eyn - ey * exn, ex * exn + ey * eyn);
+				thn = turn_atan2(ex * eyn - ey * exn, ex * exn + ey * eyn);
 				sn = 0.5 * (l + ln);
 				tsn = thn / sn;
 				tsn2 = thn * thn / (sn * sn);

@@ -82,6 +82,11 @@ struct hct_membrane_geom {
 void hct_membrane_geometry(const struct hct_membrane_rest *rest, const double *x, const double *y,
 			   struct hct_membrane_geom *g);
 
+/* atan2(y, x) as the forces compute the turning angles: within a few ulp
+ * of libm's atan2 for finite x, y with |x| + |y| finite, its values at
+ * signed zeros. */
+double hct_membrane_atan2(double y, double x);
+
 /* The regular M-gon's 4 pi A / p^2 = pi / (M tan(pi/M)). */
 double hct_membrane_polygon_nu(long nodes);
 

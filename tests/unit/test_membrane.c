@@ -2,13 +2,15 @@
  * differences of its energies, their invariance (zero net force and
  * torque), the rest shape (area pi R^2, the asked reduced area, equal
  * edges), closed-form energies of a circle, the forces alone the bits of
- * the forces with the energies, and the refused parameters.
+ * the forces with the energies, the turning angles' atan2 against libm's,
+ * and the refused parameters.
  */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <cmocka.h>
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -205,6 +207,65 @@ static void test_forces_alone(void **state)
 	gsl_rng_free(rng);
 }
 
+/* Distance in units in the last place between two finite doubles. */
+static long long ulps(double a, double b)
+{
+	long long ia, ib;
+	memcpy(&ia, &a, sizeof ia);
+	memcpy(&ib, &b, sizeof ib);
+	if (ia < 0)
+		ia = LLONG_MIN - ia;
+	if (ib < 0)
+		ib = LLONG_MIN - ib;
+	return ia > ib ? ia - ib : ib - ia;
+}
+
+/* The turning angles' atan2 against libm's: random directions and
+ * magnitudes over the whole circle, tiny angles, angles next to +-pi and
+ * +-pi/2, the switch points of the reduction (tan(pi/8), 1), signed
+ * zeros, subnormal and huge arguments: at most 2 ulp apart. */
+static void test_atan2(void **state)
+{
+	(void)state;
+	gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+	long long worst = 0;
+	for (long n = 0; n < 400000; n++) {
+		const double t = M_PI * (2.0 * gsl_rng_uniform(rng) - 1.0);
+		const double m = pow(10.0, 40.0 * gsl_rng_uniform(rng) - 20.0);
+		const double x = m * cos(t), y = m * sin(t);
+		const long long d = ulps(hct_membrane_atan2(y, x), atan2(y, x));
+		worst = d > worst ? d : worst;
+	}
+	for (long n = 0; n < 100000; n++) {
+		/* Near the axes and near tan(pi/8) and 1, where the branches meet. */
+		const double e = pow(10.0, -300.0 * gsl_rng_uniform(rng)) *
+				 (gsl_rng_uniform(rng) < 0.5 ? -1.0 : 1.0);
+		static const double ref[] = {0.0, 0.41421356237309503, 0.41421356237309509, 1.0};
+		const double r = ref[n % 4] * (1.0 + 1e-15 * (gsl_rng_uniform(rng) - 0.5)) + e;
+		const double b = 3.7 * (1.0 + gsl_rng_uniform(rng));
+		const double xs[] = {b, -b, r * b, -r * b}, ys[] = {r * b, r * b, -b, b};
+		for (int k = 0; k < 4; k++) {
+			const long long d = ulps(hct_membrane_atan2(ys[k], xs[k]), atan2(ys[k], xs[k]));
+			worst = d > worst ? d : worst;
+		}
+	}
+	static const double edge[][2] = {
+		{0.0, 1.0}, {-0.0, 1.0}, {0.0, -1.0}, {-0.0, -1.0}, {1.0, 0.0}, {-1.0, 0.0},
+		{1.0, -0.0}, {-1.0, -0.0}, {0.0, 0.0}, {-0.0, 0.0}, {0.0, -0.0}, {-0.0, -0.0},
+		{1e-17, -1.0}, {-1e-17, -1.0}, {1e-300, 2.0}, {4.9e-324, 1.0}, {4.9e-324, -1.0},
+		{1.0, 4.9e-324}, {-1.0, -4.9e-324}, {2.2e-308, 3.3e-308}, {1e307, -3e307},
+		{-8e307, 8e307}, {1.0, 1.0}, {-1.0, -1.0}, {0.41421356237309503, 1.0},
+	};
+	for (size_t k = 0; k < sizeof edge / sizeof edge[0]; k++) {
+		const double y = edge[k][0], x = edge[k][1], a = hct_membrane_atan2(y, x);
+		assert_true(signbit(a) == signbit(atan2(y, x)));
+		const long long d = ulps(a, atan2(y, x));
+		worst = d > worst ? d : worst;
+	}
+	assert_true(worst <= 2);
+	gsl_rng_free(rng);
+}
+
 static void test_refused(void **state)
 {
 	(void)state;
@@ -242,6 +303,7 @@ int main(void)
 		cmocka_unit_test(test_shape),
 		cmocka_unit_test(test_circle_energy),
 		cmocka_unit_test(test_forces_alone),
+		cmocka_unit_test(test_atan2),
 		cmocka_unit_test(test_refused),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
