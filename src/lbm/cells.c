@@ -999,10 +999,13 @@ int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 		if ((st = hct_ibm_weights_threads(c->ib, (size_t)nn, c->x, c->y, nt)))
 			return st;
 		hct_ibm_spread_set(c->ib, c->fx, c->fy, Fx, Fy, nt);
-		hct_ibm_fluid_velocity_split(c->ib, lb, u, v, nt);
+		/* The lattice step leaves the velocity of the state it started
+		 * from, with the half-force of the field just spread: the
+		 * velocity at X(t) of step 3, taken from the collision rather
+		 * than from a pass of its own; the positions are moved after
+		 * the fluid, which does not read them. */
+		hct_lbm_step_velocity(lb, u, v);
 		hct_ibm_interpolate_split(c->ib, u, v, c->ux, c->uy, nt);
-		/* The guards need the new positions only: computed with the
-		 * advection, reported after the lattice step as before. */
 		if (nt > 1) {
 #pragma omp parallel num_threads(nt)
 			{
@@ -1014,7 +1017,6 @@ int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 			advect(c, 0, N, L);
 			guards(c, 0, N);
 		}
-		hct_lbm_step(lb, 1);
 		for (long k = 0; k < N; k++) {
 			if (!c->bad[k])
 				continue;

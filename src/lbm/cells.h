@@ -18,6 +18,9 @@
  *   3. the fluid velocity with the half-force correction of that field,
  *      interpolated with the same weights: U(X(t));
  *   4. X(t+1) = X(t) + U;  5. one lattice step.
+ * The velocity of 3 is the one the collision of 5 computes (the lattice
+ * stores it during the step), so 5 runs before 3 and 4, which it does
+ * not depend on: the same sequence of states.
  *
  * Repulsion.  Two nodes of different cells (or of one cell, more than two
  * nodes apart along its contour) closer than the range d0 repel with the

@@ -63,6 +63,7 @@ struct hct_lbm {
 	double wallc[HCT_LBM_Q];  /* 6 w_q c_q.u_w of the wall population q comes from */
 	long t;
 	double *rowsum;           /* 6 * ny partial sums for hct_lbm_observe */
+	double *uo, *vo;          /* where hct_lbm_step_velocity's step puts u, else NULL */
 };
 
 struct hct_lbm_params hct_lbm_params_default(void)
@@ -196,7 +197,8 @@ static int nthreads(const struct hct_lbm *lb)
 ALWAYS_INLINE void collide(double *restrict h0, double *restrict h1, double *restrict h2,
 			   double *restrict h3, double *restrict h4, double *restrict h5,
 			   double *restrict h6, double *restrict h7, double *restrict h8,
-			   double Fx, double Fy, double wp, double wm, double ap, double am)
+			   double Fx, double Fy, double wp, double wm, double ap, double am,
+			   double *restrict uxo, double *restrict uyo)
 {
 	const double drho = H(0) + H(1) + H(2) + H(3) + H(4) + H(5) + H(6) + H(7) + H(8);
 	const double rho = 1.0 + drho;
@@ -204,6 +206,8 @@ ALWAYS_INLINE void collide(double *restrict h0, double *restrict h1, double *res
 	const double my = H(2) - H(4) + H(5) + H(6) - H(7) - H(8);
 	const double ir = 1.0 / rho;
 	const double ux = (mx + 0.5 * Fx) * ir, uy = (my + 0.5 * Fy) * ir;
+	*uxo = ux;
+	*uyo = uy;
 	const double usq = 1.5 * (ux * ux + uy * uy);
 	const double uF = 3.0 * (ux * Fx + uy * Fy);
 	/* The relaxation written with the per-node factors of each weight
@@ -234,9 +238,9 @@ ALWAYS_INLINE void collide(double *restrict h0, double *restrict h1, double *res
 #undef HCT_LBM_PAIR
 }
 #undef H
-#define COLLIDE_ARRAY(f, Fx, Fy, lb)                                                  \
+#define COLLIDE_ARRAY(f, Fx, Fy, lb, uxo, uyo)                                        \
 	collide(&(f)[0], &(f)[1], &(f)[2], &(f)[3], &(f)[4], &(f)[5], &(f)[6], &(f)[7], \
-		&(f)[8], Fx, Fy, (lb)->wp, (lb)->wm, (lb)->ap, (lb)->am)
+		&(f)[8], Fx, Fy, (lb)->wp, (lb)->wm, (lb)->ap, (lb)->am, uxo, uyo)
 
 /* The kernel is compute-bound at SSE2 width on recent x86 cores, so the
  * row functions are also compiled for AVX2 and AVX-512 and chosen at load
@@ -254,9 +258,10 @@ ALWAYS_INLINE void collide(double *restrict h0, double *restrict h1, double *res
 #define FORCE_Y(lb, field, i) ((field) ? (lb)->p.gy + (lb)->fy[i] : (lb)->p.gy)
 
 /* Even step, row j: local collision, each f*_q stored in slot qbar.
- * With collide false (the copy reference) it only swaps the slots. */
+ * With collide false (the copy reference) it only swaps the slots; with
+ * store the collision's velocity goes to lb->uo, lb->vo. */
 ALWAYS_INLINE void even_row(const struct hct_lbm *lb, double *A, long j, bool field,
-			    bool do_collide)
+			    bool do_collide, bool store)
 {
 	const size_t N = lb->n, r = (size_t)j * lb->nx;
 	double *restrict a0 = A + r, *restrict a1 = A + N + r, *restrict a2 = A + 2 * N + r;
@@ -265,6 +270,7 @@ ALWAYS_INLINE void even_row(const struct hct_lbm *lb, double *A, long j, bool fi
 	double *restrict a7 = A + 7 * N + r, *restrict a8 = A + 8 * N + r;
 	const double *restrict fxr = field ? lb->fx + r : NULL;
 	const double *restrict fyr = field ? lb->fy + r : NULL;
+	double *restrict uor = store ? lb->uo + r : NULL, *restrict vor = store ? lb->vo + r : NULL;
 	const double gx = lb->p.gx, gy = lb->p.gy;
 	const double wp = lb->wp, wm = lb->wm, ap = lb->ap, am = lb->am;
 #pragma omp simd
@@ -272,12 +278,17 @@ ALWAYS_INLINE void even_row(const struct hct_lbm *lb, double *A, long j, bool fi
 		double h0 = a0[x], h1 = a1[x], h2 = a2[x], h3 = a3[x], h4 = a4[x];
 		double h5 = a5[x], h6 = a6[x], h7 = a7[x], h8 = a8[x];
 		if (do_collide) {
-			double Fx = gx, Fy = gy;
+			double Fx = gx, Fy = gy, ux, uy;
 			if (field) {
 				Fx += fxr[x];
 				Fy += fyr[x];
 			}
-			collide(&h0, &h1, &h2, &h3, &h4, &h5, &h6, &h7, &h8, Fx, Fy, wp, wm, ap, am);
+			collide(&h0, &h1, &h2, &h3, &h4, &h5, &h6, &h7, &h8, Fx, Fy, wp, wm, ap, am,
+				&ux, &uy);
+			if (store) {
+				uor[x] = ux;
+				vor[x] = uy;
+			}
 		}
 		a0[x] = h0;
 		a3[x] = h1;
@@ -319,30 +330,36 @@ static inline long wrap(long x, long nx)
 
 ALWAYS_INLINE void odd_node(const struct hct_lbm *lb, double *A, const double **rd,
 			    const size_t *wr, const bool *rwall, const bool *wwall, long j, long x,
-			    bool field, bool do_collide)
+			    bool field, bool do_collide, bool store)
 {
 	const long nx = lb->nx;
 	const size_t i = (size_t)j * nx + x;
 	double f[HCT_LBM_Q];
 	for (int q = 0; q < HCT_LBM_Q; q++)
 		f[q] = rd[q][rwall[q] ? x : wrap(x - cx[q], nx)];
-	if (do_collide)
-		COLLIDE_ARRAY(f, FORCE_X(lb, field, i), FORCE_Y(lb, field, i), lb);
+	if (do_collide) {
+		double ux, uy;
+		COLLIDE_ARRAY(f, FORCE_X(lb, field, i), FORCE_Y(lb, field, i), lb, &ux, &uy);
+		if (store) {
+			lb->uo[i] = ux;
+			lb->vo[i] = uy;
+		}
+	}
 	for (int q = 0; q < HCT_LBM_Q; q++)
 		A[wr[q] + (size_t)(wwall[q] ? x : wrap(x + cx[q], nx))] = f[q];
 }
 
 ALWAYS_INLINE void odd_row(const struct hct_lbm *lb, double *A, long j, bool field,
-			   bool do_collide)
+			   bool do_collide, bool store)
 {
 	const double *rd[HCT_LBM_Q];
 	size_t wr[HCT_LBM_Q];
 	bool rwall[HCT_LBM_Q], wwall[HCT_LBM_Q];
 	const long nx = lb->nx;
 	odd_slots(lb, A, j, rd, wr, rwall, wwall);
-	odd_node(lb, A, rd, wr, rwall, wwall, j, 0, field, do_collide);
+	odd_node(lb, A, rd, wr, rwall, wwall, j, 0, field, do_collide, store);
 	if (nx > 1)
-		odd_node(lb, A, rd, wr, rwall, wwall, j, nx - 1, field, do_collide);
+		odd_node(lb, A, rd, wr, rwall, wwall, j, nx - 1, field, do_collide, store);
 	/* Interior columns: the row pointers shifted by -c_q (reads) and +c_q
 	 * (writes) unless the link crosses a wall.  Reads and writes of
 	 * different nodes never meet (see the top of the file), so the
@@ -359,6 +376,8 @@ ALWAYS_INLINE void odd_row(const struct hct_lbm *lb, double *A, long j, bool fie
 	double *d5 = d[5], *d6 = d[6], *d7 = d[7], *d8 = d[8];
 	const double *fxr = field ? lb->fx + (size_t)j * nx : NULL;
 	const double *fyr = field ? lb->fy + (size_t)j * nx : NULL;
+	double *uor = store ? lb->uo + (size_t)j * nx : NULL;
+	double *vor = store ? lb->vo + (size_t)j * nx : NULL;
 	const double gx = lb->p.gx, gy = lb->p.gy;
 	const double wp = lb->wp, wm = lb->wm, ap = lb->ap, am = lb->am;
 #pragma omp simd
@@ -366,12 +385,17 @@ ALWAYS_INLINE void odd_row(const struct hct_lbm *lb, double *A, long j, bool fie
 		double h0 = s0[x], h1 = s1[x], h2 = s2[x], h3 = s3[x], h4 = s4[x];
 		double h5 = s5[x], h6 = s6[x], h7 = s7[x], h8 = s8[x];
 		if (do_collide) {
-			double Fx = gx, Fy = gy;
+			double Fx = gx, Fy = gy, ux, uy;
 			if (field) {
 				Fx += fxr[x];
 				Fy += fyr[x];
 			}
-			collide(&h0, &h1, &h2, &h3, &h4, &h5, &h6, &h7, &h8, Fx, Fy, wp, wm, ap, am);
+			collide(&h0, &h1, &h2, &h3, &h4, &h5, &h6, &h7, &h8, Fx, Fy, wp, wm, ap, am,
+				&ux, &uy);
+			if (store) {
+				uor[x] = ux;
+				vor[x] = uy;
+			}
 		}
 		d0[x] = h0;
 		d1[x] = h1;
@@ -408,32 +432,52 @@ static void wall_term(const struct hct_lbm *lb, double *A, long j)
 
 HCT_LBM_CLONES static void even_uniform(const struct hct_lbm *lb, double *A, long j)
 {
-	even_row(lb, A, j, false, true);
+	even_row(lb, A, j, false, true, false);
 }
 
 HCT_LBM_CLONES static void even_field(const struct hct_lbm *lb, double *A, long j)
 {
-	even_row(lb, A, j, true, true);
+	even_row(lb, A, j, true, true, false);
 }
 
 HCT_LBM_CLONES static void odd_uniform(const struct hct_lbm *lb, double *A, long j)
 {
-	odd_row(lb, A, j, false, true);
+	odd_row(lb, A, j, false, true, false);
 }
 
 HCT_LBM_CLONES static void odd_field(const struct hct_lbm *lb, double *A, long j)
 {
-	odd_row(lb, A, j, true, true);
+	odd_row(lb, A, j, true, true, false);
 }
 
 HCT_LBM_CLONES static void even_nocollide(const struct hct_lbm *lb, double *A, long j)
 {
-	even_row(lb, A, j, false, false);
+	even_row(lb, A, j, false, false, false);
 }
 
 HCT_LBM_CLONES static void odd_nocollide(const struct hct_lbm *lb, double *A, long j)
 {
-	odd_row(lb, A, j, false, false);
+	odd_row(lb, A, j, false, false, false);
+}
+
+HCT_LBM_CLONES static void even_uniform_u(const struct hct_lbm *lb, double *A, long j)
+{
+	even_row(lb, A, j, false, true, true);
+}
+
+HCT_LBM_CLONES static void even_field_u(const struct hct_lbm *lb, double *A, long j)
+{
+	even_row(lb, A, j, true, true, true);
+}
+
+HCT_LBM_CLONES static void odd_uniform_u(const struct hct_lbm *lb, double *A, long j)
+{
+	odd_row(lb, A, j, false, true, true);
+}
+
+HCT_LBM_CLONES static void odd_field_u(const struct hct_lbm *lb, double *A, long j)
+{
+	odd_row(lb, A, j, true, true, true);
 }
 
 static void run_steps(struct hct_lbm *lb, long n, row_fn *even, row_fn *odd, bool walls)
@@ -468,6 +512,24 @@ void hct_lbm_step(struct hct_lbm *lb, long n)
 	else
 		run_steps(lb, n, even_uniform, odd_uniform, true);
 	lb->t += n;
+}
+
+/* Contract: one step as hct_lbm_step(lb, 1), which also leaves in ux, uy
+ * (nx*ny each, row-major) the velocity of the state before it, the one
+ * the collision relaxes to: what hct_lbm_velocity_row gave before the
+ * step, within one rounding (the collision multiplies by 1/rho where the
+ * moments divide).  The immersed boundary reads it after the step, so the
+ * separate pass over the populations is saved. */
+void hct_lbm_step_velocity(struct hct_lbm *lb, double *ux, double *uy)
+{
+	lb->uo = ux;
+	lb->vo = uy;
+	if (lb->fx)
+		run_steps(lb, 1, even_field_u, odd_field_u, true);
+	else
+		run_steps(lb, 1, even_uniform_u, odd_uniform_u, true);
+	lb->uo = lb->vo = NULL;
+	lb->t += 1;
 }
 
 /* The in-place copy reference: the kernel's access pattern without the

@@ -76,6 +76,13 @@ bool hct_lbm_has_force_field(const struct hct_lbm *lb);
 void hct_lbm_step(struct hct_lbm *lb, long n);
 long hct_lbm_time(const struct hct_lbm *lb);
 
+/* One step, as hct_lbm_step(lb, 1), that also stores in ux, uy (nx*ny
+ * each, row-major) the velocity of the state it started from, with the
+ * half-force correction of the field it applied: hct_lbm_velocity_row's
+ * numbers before the step, within one rounding (u = (m + F/2) (1/rho),
+ * not (m + F/2)/rho).  No allocation. */
+void hct_lbm_step_velocity(struct hct_lbm *lb, double *ux, double *uy);
+
 /* The raw state (AA layout at the current step), HCT_LBM_Q * nx * ny
  * doubles, for checkpoints: with the step number it is all there is. */
 double *hct_lbm_state(struct hct_lbm *lb);

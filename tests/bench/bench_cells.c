@@ -3,7 +3,8 @@
  * list, kernel weights, spreading with the clearing of the field, the
  * fluid velocity, interpolation, advection and guards) against the bare
  * fluid step with a force field on the same lattice, and where the time
- * goes.
+ * goes.  The fluid velocity is stored by the lattice step itself:
+ * velocity_us is what that step costs over the bare one.
  *
  * Default case (issue: H_t = 0.45, R = 6, W = 14.8 R): 32 cells of R = 6
  * (37 nodes) placed at random in an 89 x 89 channel, tau = 1, one thread.
@@ -92,7 +93,7 @@ int main(int argc, char **argv)
 	double *Fx, *Fy;
 	hct_lbm_force_field(lb, &Fx, &Fy);
 	/* fluid, coupled, coupled on 1 thread, forces, membrane, weights,
-	 * spread, velocity, interpolation. */
+	 * spread, fluid step storing the velocity, interpolation. */
 	double tm[NPART][RMAX];
 	for (int r = 0; r < rep; r++) {
 		double t0 = now(clk);
@@ -142,7 +143,7 @@ int main(int argc, char **argv)
 		tm[6][r] = (now(clk) - t0) / (double)steps;
 		t0 = now(clk);
 		for (long s = 0; s < steps; s++)
-			hct_ibm_fluid_velocity_split(ib, lb, u, v, T);
+			hct_lbm_step_velocity(fluid, u, v);
 		tm[7][r] = (now(clk) - t0) / (double)steps;
 		t0 = now(clk);
 		for (long s = 0; s < steps; s++)
@@ -154,7 +155,8 @@ int main(int argc, char **argv)
 		med[k] = 1e6 * hct_median(tm[k], (size_t)rep);
 	const double f = med[0], cc = med[1], cells = cc - f;
 	const double memb = med[4], repul = med[3] - med[4];
-	const double other = cells - med[3] - med[5] - med[6] - med[7] - med[8];
+	const double vel = med[7] - med[0];
+	const double other = cells - med[3] - med[5] - med[6] - vel - med[8];
 	const double lups = (double)(L * W);
 	printf("# bench_cells: %ld cells of R = %g (%ld nodes, H_t = %.3g), %d-point kernel, "
 	       "%ld x %ld, %d thread%s, %ld steps x %d blocks, %s time, medians (us per step)\n",
@@ -165,7 +167,7 @@ int main(int argc, char **argv)
 	       "velocity_us interp_us other_us speedup\n");
 	printf("%ld %d %ld %ld %d %.4g %.4g %.4g %.4g %.3g %.3g %.4g %.4g %.4g %.4g %.4g %.4g %.4g ",
 	       N, K, n, L, T, f, cc, lups / f, lups / cc, f / cc, cells / cc, memb, repul, med[5],
-	       med[6], med[7], med[8], other);
+	       med[6], vel, med[8], other);
 	if (T > 1)
 		printf("%.3g\n", med[2] / cc);
 	else

@@ -1,8 +1,8 @@
 /* test_lbm_lattice.c — verification of the D2Q9 channel kernel against
  * closed forms: steady Poiseuille (TRT exact to round-off, BGK second
  * order in W), the impulsively started channel (Fourier series), the flux
- * g W^3/(12 nu), mass conservation, the force-field entry, and the
- * independence of the result from the number of threads.
+ * g W^3/(12 nu), mass conservation, the force-field entry, the velocity
+ * the step leaves for the immersed boundary, and the independence of the result from the number of threads.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -263,6 +263,60 @@ static void test_threads(void **state)
 	hct_lbm_free(lb[1]);
 }
 
+/* hct_lbm_step_velocity: the same state as hct_lbm_step, and the
+ * velocity of the state before the step, hct_lbm_velocity_row's to one
+ * rounding, on even and odd steps, at the moving walls and the periodic
+ * ends, with and without the force field; the same bits on 1 and 3
+ * threads. */
+static void test_step_velocity(void **state)
+{
+	(void)state;
+	enum { NX = 23, NY = 17, N = NX * NY };
+	static double ur[N], vr[N], u[3][N], v[3][N];
+	for (int field = 0; field < 2; field++) {
+		struct hct_lbm *lb[3];
+		for (int k = 0; k < 3; k++) {
+			struct hct_lbm_params p = hct_lbm_params_default();
+			p.nx = NX;
+			p.ny = NY;
+			p.tau = 0.73;
+			p.gx = 2.3e-6;
+			p.gy = -0.7e-6;
+			p.wall_u[0] = 0.0131;
+			p.wall_u[1] = -0.0057;
+			p.threads = k == 2 ? 3 : 1;
+			assert_ok(hct_lbm_alloc(&lb[k], &p));
+			if (field) {
+				double *fx, *fy;
+				assert_ok(hct_lbm_force_field(lb[k], &fx, &fy));
+				for (long i = 0; i < N; i++) {
+					fx[i] = 3e-5 * sin(0.31 * (double)i);
+					fy[i] = 2e-5 * cos(0.17 * (double)i);
+				}
+			}
+			assert_ok(hct_lbm_init(lb[k], 1.0, 0.002, -0.001));
+		}
+		for (int s = 0; s < 40; s++) {
+			for (long j = 0; j < NY; j++)
+				hct_lbm_velocity_row(lb[0], j, ur + j * NX, vr + j * NX);
+			hct_lbm_step(lb[0], 1);
+			hct_lbm_step_velocity(lb[1], u[1], v[1]);
+			hct_lbm_step_velocity(lb[2], u[2], v[2]);
+			assert_memory_equal(hct_lbm_state(lb[0]), hct_lbm_state(lb[1]),
+					    hct_lbm_state_size(lb[0]) * sizeof(double));
+			assert_memory_equal(u[1], u[2], sizeof u[1]);
+			assert_memory_equal(v[1], v[2], sizeof v[1]);
+			assert_int_equal(hct_lbm_time(lb[1]), s + 1);
+			for (long i = 0; i < N; i++) {
+				assert_true(fabs(u[1][i] - ur[i]) <= 2.3e-16 * fabs(ur[i]));
+				assert_true(fabs(v[1][i] - vr[i]) <= 2.3e-16 * fabs(vr[i]));
+			}
+		}
+		for (int k = 0; k < 3; k++)
+			hct_lbm_free(lb[k]);
+	}
+}
+
 /* The in-place copy (the kernel's access pattern without collision) is a
  * permutation of the populations: two steps stream every population one
  * link on, bouncing those that meet a wall, and the mass is unchanged.  A
@@ -394,6 +448,7 @@ int main(void)
 		cmocka_unit_test(test_mass_conservation),
 		cmocka_unit_test(test_force_field_entry),
 		cmocka_unit_test(test_threads),
+		cmocka_unit_test(test_step_velocity),
 		cmocka_unit_test(test_copy_references),
 		cmocka_unit_test(test_init_and_copy),
 		cmocka_unit_test(test_params_refused),
