@@ -792,14 +792,17 @@ static void link_bins(struct hct_cells *c)
 	}
 }
 
-/* The repulsion of nodes [i0, i1) against the nodes of higher index in
- * their bin and the neighbouring bins (each pair of bins once: distinct
- * bins only, so narrow lattices with fewer than 3 bins across are right
- * too), in a fixed order: nodes in turn, bin columns outer, rows inner,
- * each bin's list in order.  With buf NULL the forces are added at once;
- * otherwise the pairs go to buf (at most cap: the count, or -1 when they
- * do not fit), to be applied in the same order.  No division in the loop:
- * the cell and the contour index of a node come from running counters. */
+/* The repulsion of nodes [i0, i1) against their neighbours, each pair
+ * once, in a fixed order (nodes in turn, each bin's list in order).  With
+ * at least 3 bins across, node i takes the nodes of higher index in its
+ * own bin and all the nodes of the four bins ahead of it, (bx+1, by-1),
+ * (bx+1, by), (bx+1, by+1) and (bx, by+1): every pair of neighbouring bins
+ * once.  With fewer (the periodic neighbours are not distinct) it takes
+ * the nodes of higher index in its bin and the neighbouring distinct bins.
+ * With buf NULL the forces are added at once; otherwise the pairs go to
+ * buf (at most cap: the count, or -1 when they do not fit), to be applied
+ * in the same order.  No division in the loop: the cell and the contour
+ * index of a node come from running counters. */
 static long repulsion(struct hct_cells *c, long i0, long i1, struct pair *buf, long cap)
 {
 	const long M = c->M, nbx = c->nbx, nby = c->nby;
@@ -809,24 +812,19 @@ static long repulsion(struct hct_cells *c, long i0, long i1, struct pair *buf, l
 	long np = 0;
 	for (long i = i0, ki = i0 / M, ii = i0 % M; i < i1; i++) {
 		const long bx = c->binx[i], by = c->biny[i];
-		long qxs[3] = {bx == 0 ? nbx - 1 : bx - 1, bx, bx == nbx - 1 ? 0 : bx + 1};
-		int nq = 3;
-		if (nbx == 1)
-			nq = 1, qxs[0] = 0;
-		else if (nbx == 2)
-			nq = 2, qxs[0] = 0, qxs[1] = 1;
 		const long cstart = ki * M, cend = cstart + M;
-		const long qy0 = by > 0 ? by - 1 : 0, qy1 = by + 1 < nby ? by + 1 : nby - 1;
 		const double xi = X[i], yi = Y[i];
-		/* Node i against the list starting at j. */
-#define HCT_CELLS_BIN(J0)                                                           \
+		/* Node i against the list starting at j (ALL: every node of
+		 * it, else those of higher index). */
+#define HCT_CELLS_BIN(J0, ALL)                                                      \
 	for (long j = (J0); j >= 0; j = next[j]) {                                  \
-		if (j <= i)                                                         \
+		if (!(ALL) && j <= i)                                               \
 			continue;                                                   \
-		if (j < cend) {                                                     \
+		if (j < cend && j >= cstart) {                                      \
 			/* Same cell: skip the two contour neighbours on either     \
 			 * side. */                                                 \
 			long sep = j - cstart - ii;                                 \
+			sep = sep < 0 ? -sep : sep;                                 \
 			if (sep > M / 2)                                            \
 				sep = M - sep;                                      \
 			if (sep <= 2)                                               \
@@ -846,19 +844,23 @@ static long repulsion(struct hct_cells *c, long i0, long i1, struct pair *buf, l
 			buf[np++] = (struct pair){i, j, dx, dy};                    \
 		}                                                                   \
 	}
-		if (nq == 3 && by > 0 && by + 1 < nby) {
-			/* The usual case, unrolled in the same order. */
-			const long *h = head + (by - 1) * nbx;
-			for (int a = 0; a < 3; a++) {
-				const long *hq = h + qxs[a];
-				HCT_CELLS_BIN(hq[0])
-				HCT_CELLS_BIN(hq[nbx])
-				HCT_CELLS_BIN(hq[2 * nbx])
+		if (nbx >= 3) {
+			const long *h = head + by * nbx, bxp = bx == nbx - 1 ? 0 : bx + 1;
+			HCT_CELLS_BIN(h[bx], 0)
+			if (by > 0)
+				HCT_CELLS_BIN(h[bxp - nbx], 1)
+			HCT_CELLS_BIN(h[bxp], 1)
+			if (by + 1 < nby) {
+				HCT_CELLS_BIN(h[bxp + nbx], 1)
+				HCT_CELLS_BIN(h[bx + nbx], 1)
 			}
 		} else {
+			long qxs[2] = {0, 1};
+			const int nq = (int)nbx;
+			const long qy0 = by > 0 ? by - 1 : 0, qy1 = by + 1 < nby ? by + 1 : nby - 1;
 			for (int a = 0; a < nq; a++)
 				for (long qy = qy0; qy <= qy1; qy++)
-					HCT_CELLS_BIN(head[qy * nbx + qxs[a]])
+					HCT_CELLS_BIN(head[qy * nbx + qxs[a]], 0)
 		}
 #undef HCT_CELLS_BIN
 		if (++ii == M) {
