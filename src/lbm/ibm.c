@@ -177,17 +177,17 @@ ALWAYS_INLINE long stencil(enum hct_ibm_kernel k, double X, double *w)
 	return (long)i0;
 }
 
-/* The weights of node i at (X, Y), Y in [0, W]; its rows inside are
- * marked touched by the caller. */
-ALWAYS_INLINE void node_weights(struct hct_ibm *ib, size_t i, double X, double Y)
+/* The weights of node i at (X, Y), Y in [0, W] (w the kernel width);
+ * its rows inside are marked touched by the caller. */
+ALWAYS_INLINE void node_weights(struct hct_ibm *ib, size_t i, double X, double Y, const int w)
 {
 	const long nx = ib->nx, ny = ib->ny;
-	const int w = ib->n;
 	const double L = (double)nx;
 	double *wx = ib->wx + i * KMAX, *wy = ib->wy + i * KMAX;
 	/* X itself when in [0, L): then X / L < 1 and the formula gives X. */
 	const double xr = X >= 0.0 && X < L ? X : X - L * floor(X / L);
-	const long i0 = stencil(ib->k, xr, wx), j0 = stencil(ib->k, Y, wy);
+	const enum hct_ibm_kernel k = (enum hct_ibm_kernel)w; /* the width names the kernel */
+	const long i0 = stencil(k, xr, wx), j0 = stencil(k, Y, wy);
 	ib->row0[i] = j0;
 	if (i0 >= 0 && i0 + w <= nx && j0 >= 0 && j0 + w <= ny) {
 		ib->base[i] = j0 * nx + i0;
@@ -226,25 +226,45 @@ ALWAYS_INLINE void node_weights(struct hct_ibm *ib, size_t i, double X, double Y
 
 /* Nodes [i0, i1), and with mark their rows into touched; the first node
  * outside the channel or not finite (its weights not computed), or -1.
- * The clones round floor() in one instruction. */
-HCT_IBM_CLONES static long weights_range(struct hct_ibm *ib, long i0, long i1, const double *x,
-					 const double *y, bool mark)
+ * The kernel width a constant (the stencil loops unroll; a stencil inside
+ * marks its rows unchecked). */
+ALWAYS_INLINE long weights_range_w(struct hct_ibm *ib, long i0, long i1, const double *x,
+				   const double *y, bool mark, const int w)
 {
 	const long ny = ib->ny;
-	const int w = ib->n;
 	const double W = (double)ny;
+	unsigned char *touched = ib->touched;
 	for (long i = i0; i < i1; i++) {
 		if (!isfinite(x[i]) || !(y[i] >= 0.0 && y[i] <= W))
 			return i;
-		node_weights(ib, (size_t)i, x[i], y[i]);
+		node_weights(ib, (size_t)i, x[i], y[i], w);
 		if (mark) {
 			const long j0 = ib->row0[i];
-			for (int a = 0; a < w; a++)
-				if (j0 + a >= 0 && j0 + a < ny)
-					ib->touched[j0 + a] = 1;
+			if (j0 >= 0 && j0 + w <= ny) {
+				for (int a = 0; a < w; a++)
+					touched[j0 + a] = 1;
+			} else {
+				for (int a = 0; a < w; a++)
+					if (j0 + a >= 0 && j0 + a < ny)
+						touched[j0 + a] = 1;
+			}
 		}
 	}
 	return -1;
+}
+
+/* The clones round floor() in one instruction. */
+HCT_IBM_CLONES static long weights_range(struct hct_ibm *ib, long i0, long i1, const double *x,
+					 const double *y, bool mark)
+{
+	switch (ib->n) {
+	case 2:
+		return weights_range_w(ib, i0, i1, x, y, mark, 2);
+	case 3:
+		return weights_range_w(ib, i0, i1, x, y, mark, 3);
+	default:
+		return weights_range_w(ib, i0, i1, x, y, mark, 4);
+	}
 }
 
 /* Contract: see ibm.h. */
