@@ -11,19 +11,17 @@
 #include "core/table.h"
 #include "core/tabread.h"
 #include "fit/calibrate.h"
-#include "tools/cli.h"
+#include "tools/front.h"
 
 #include <errno.h>
 #include <getopt.h>
-#include <gsl/gsl_errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static const char *prog = "hct-calibrate";
-static bool quiet;
+/* The front end (front.h): set up first thing in main. */
+static struct hct_front fe;
 
 static const char *const PNAME[HCT_CALIB_NPAR] = {"e0", "intrinsic", "hmax"};
 
@@ -39,29 +37,6 @@ struct input {
 	size_t rows;
 	unsigned flagged;   /* rows whose flags column is not 0 */
 };
-
-static int fail(int code, const char *fmt, ...)
-{
-	va_list ap;
-	fprintf(stderr, "%s: error: ", prog);
-	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
-	va_end(ap);
-	fputc('\n', stderr);
-	return code;
-}
-
-static void warn(const char *fmt, ...)
-{
-	va_list ap;
-	if (quiet)
-		return;
-	fprintf(stderr, "%s: warning: ", prog);
-	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
-	va_end(ap);
-	fputc('\n', stderr);
-}
 
 static void help(void)
 {
@@ -111,21 +86,22 @@ static int name_value(const char *opt, const char *s, size_t len, bool need, int
 	size_t nl = eq ? (size_t)(eq - s) : len;
 	char buf[64];
 	if ((*j = param_index(s, nl)) < 0)
-		return hct_cli_usage(prog, "%s: '%.*s' is not e0, intrinsic or hmax", opt, (int)nl, s);
+		return hct_front_usage(&fe, "%s: '%.*s' is not e0, intrinsic or hmax", opt,
+				       (int)nl, s);
 	if (!eq) {
 		if (need)
-			return hct_cli_usage(prog, "%s: '%.*s' needs a value (NAME=VALUE)", opt,
-					     (int)len, s);
+			return hct_front_usage(&fe, "%s: '%.*s' needs a value (NAME=VALUE)",
+					       opt, (int)len, s);
 		*v = NAN;
 		return 0;
 	}
 	size_t vl = len - nl - 1;
 	if (vl >= sizeof buf)
-		return hct_cli_usage(prog, "%s: %s: the value is too long", opt, PNAME[*j]);
+		return hct_front_usage(&fe, "%s: %s: the value is too long", opt, PNAME[*j]);
 	memcpy(buf, eq + 1, vl);
 	buf[vl] = '\0';
 	if (hct_parse_double(buf, v))
-		return hct_cli_usage(prog, "%s: %s: %s", opt, PNAME[*j], hct_errmsg());
+		return hct_front_usage(&fe, "%s: %s: %s", opt, PNAME[*j], hct_errmsg());
 	return 0;
 }
 
@@ -141,12 +117,12 @@ static int read_input(struct input *in, struct hct_calib_point **pts, struct ori
 	int st;
 
 	if ((st = hct_sha256_file(in->path, in->sha)) || (st = hct_tabread_file(in->path, &t)))
-		return fail(2, "%s", hct_errmsg());
+		return hct_front_fail(&fe, 2);
 	for (int k = 0; k < NNEED; k++)
 		if ((col[k] = hct_tabread_col(&t, need[k])) < 0) {
 			hct_tabread_free(&t);
-			return fail(2, "%s: no column %s: not a summary of an hct-lbm run with cells",
-				    in->path, need[k]);
+			return hct_front_failf(&fe, 2, "%s: no column %s: not a summary of an "
+					       "hct-lbm run with cells", in->path, need[k]);
 		}
 	cca = hct_tabread_col(&t, "Ca");
 	cnu = hct_tabread_col(&t, "nu2d");
@@ -166,7 +142,7 @@ static int read_input(struct input *in, struct hct_calib_point **pts, struct ori
 		*nu = b;
 	if (!b) {
 		hct_tabread_free(&t);
-		return fail(1, "no memory for the rows of %s", in->path);
+		return hct_front_failf(&fe, 1, "no memory for the rows of %s", in->path);
 	}
 	for (size_t i = 0; i < t.nrow; i++) {
 		const double r = hct_tabread_at(&t, i, (size_t)col[R]);
@@ -174,8 +150,8 @@ static int read_input(struct input *in, struct hct_calib_point **pts, struct ori
 		const double q0 = hct_tabread_at(&t, i, (size_t)col[Q0]);
 		const char *bad = !(r > 0) ? "R" : !(w > 0) ? "W" : !(q0 > 0) ? "Q_0" : NULL;
 		if (bad) {
-			fail(2, "%s:%ld: %s = %.10g must be positive", in->path, t.line[i], bad,
-			     bad[0] == 'R' ? r : bad[0] == 'W' ? w : q0);
+			hct_front_failf(&fe, 2, "%s:%ld: %s = %.10g must be positive", in->path,
+					t.line[i], bad, bad[0] == 'R' ? r : bad[0] == 'W' ? w : q0);
 			hct_tabread_free(&t);
 			return 2;
 		}
@@ -201,10 +177,11 @@ static int check_same(const char *what, const double *v, const struct origin *or
 	for (size_t i = 1; i < n; i++)
 		if (!isnan(v[i]) && !isnan(v[0]) &&
 		    fabs(v[i] - v[0]) > hct_calib_opts_default().w_rtol * fabs(v[0]))
-			return fail(2, "%s:%ld: %s = %.10g differs from %s = %.10g of %s:%ld: one fit "
-				    "is of one W/R, Ca and nu2d (--allow-mixed fits them together)",
-				    org[i].file, org[i].line, what, v[i], what, v[0], org[0].file,
-				    org[0].line);
+			return hct_front_failf(&fe, 2, "%s:%ld: %s = %.10g differs from %s = %.10g "
+					       "of %s:%ld: one fit is of one W/R, Ca and nu2d "
+					       "(--allow-mixed fits them together)", org[i].file,
+					       org[i].line, what, v[i], what, v[0], org[0].file,
+					       org[0].line);
 	return 0;
 }
 
@@ -294,8 +271,9 @@ static int write_params(const char *path, const struct report *r, const char *op
 	const struct hct_twofluid_params p = hct_calib_params(r->fit, r->radius);
 	FILE *f = fopen(path, "w");
 	if (!f)
-		return fail(1, "%s: cannot create: %s", path, strerror(errno));
-	fprintf(f, "# %s %s: the slit two-fluid model fitted to hct-lbm runs\n", prog, HCT_VERSION);
+		return hct_front_failf(&fe, 1, "%s: cannot create: %s", path, strerror(errno));
+	fprintf(f, "# %s %s: the slit two-fluid model fitted to hct-lbm runs\n", fe.prog,
+		HCT_VERSION);
 	fputs("# read by hct-twofluid --params and hct-network --law twofluid --params; the\n"
 	      "# tube with the same layer in um: hct-twofluid --params FILE --geometry tube\n", f);
 	provenance(f, "# ", r);
@@ -311,10 +289,10 @@ static int write_params(const char *path, const struct report *r, const char *op
 		p.hmax);
 	if (fflush(f) != 0 || ferror(f)) {
 		fclose(f);
-		return fail(1, "%s: write error", path);
+		return hct_front_failf(&fe, 1, "%s: write error", path);
 	}
 	if (fclose(f) != 0)
-		return fail(1, "%s: write error", path);
+		return hct_front_failf(&fe, 1, "%s: write error", path);
 	return 0;
 }
 
@@ -402,7 +380,7 @@ int main(int argc, char **argv)
 	long l;
 	int c, r = 0;
 
-	gsl_set_error_handler_off();
+	hct_front_init(&fe, "hct-calibrate");
 	opterr = 0;
 	while ((c = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1) {
 		int j;
@@ -410,10 +388,9 @@ int main(int argc, char **argv)
 		switch (c) {
 		case 'h':
 			help();
-			return hct_cli_written(prog);
+			return hct_front_written(&fe);
 		case 'V':
-			printf("%s %s\n", prog, HCT_VERSION);
-			return hct_cli_written(prog);
+			return hct_front_version(&fe);
 		case 'f':
 			if ((r = name_value("--fix", optarg, strlen(optarg), false, &j, &v)))
 				return r;
@@ -435,33 +412,33 @@ int main(int argc, char **argv)
 		case 'R': radius_arg = optarg; break;
 		case 'm': o.allow_mixed = true; break;
 		case 'o': output = optarg; break;
-		case 'q': quiet = true; break;
+		case 'q': fe.quiet = true; break;
 		case OPT_WINDOW:
 			if (hct_parse_long(optarg, &l) || l < 1 || l > 1000)
-				return hct_cli_usage(prog, "--window: '%s' is not an integer in 1..1000",
-						     optarg);
+				return hct_front_usage(&fe, "--window: '%s' is not an integer in 1..1000",
+						       optarg);
 			o.data_halfwidth = (int)l;
 			break;
 		case OPT_TOL:
 			if (hct_parse_bounded(optarg, &tol_b, &o.xtol))
-				return hct_cli_usage(prog, "%s", hct_errmsg());
+				return hct_front_usage(&fe, "%s", hct_errmsg());
 			o.gtol = o.xtol;
 			break;
 		case OPT_MAXITER:
 			if (hct_parse_long(optarg, &l) || l < 1 || l > 1000000)
-				return hct_cli_usage(prog, "--maxiter: '%s' is not an integer in "
-						     "1..1000000", optarg);
+				return hct_front_usage(&fe, "--maxiter: '%s' is not an integer in "
+						       "1..1000000", optarg);
 			o.maxiter = (int)l;
 			break;
 		case '?':
 		default:
-			return hct_cli_bad_option(prog, argv[optind - 1], shortopts);
+			return hct_front_bad_option(&fe, argv[optind - 1], shortopts);
 		}
 	}
 	if (optind >= argc)
-		return hct_cli_usage(prog, "no input file (a summary.tsv of an hct-lbm run)");
+		return hct_front_usage(&fe, "no input file (a summary.tsv of an hct-lbm run)");
 	if (radius_arg && hct_parse_bounded(radius_arg, &radius_b, &radius))
-		return hct_cli_usage(prog, "%s", hct_errmsg());
+		return hct_front_usage(&fe, "%s", hct_errmsg());
 	/* held values: given, else the start, else the two-fluid defaults */
 	for (int j = 0; j < HCT_CALIB_NPAR; j++)
 		if (o.fixed[j]) {
@@ -472,14 +449,14 @@ int main(int argc, char **argv)
 
 	nin = (size_t)(argc - optind);
 	if (!(in = calloc(nin, sizeof *in)))
-		return fail(1, "no memory");
+		return hct_front_failf(&fe, 1, "no memory");
 	for (size_t k = 0; k < nin; k++) {
 		in[k].path = argv[optind + (int)k];
 		if ((r = read_input(&in[k], &pts, &org, &ca, &nu, &n)))
 			goto out;
 	}
 	if (!(res = malloc(n * sizeof *res)) || !(wr = malloc(n * sizeof *wr))) {
-		r = fail(1, "no memory");
+		r = hct_front_failf(&fe, 1, "no memory");
 		goto out;
 	}
 	for (size_t i = 0; i < n; i++)
@@ -494,10 +471,10 @@ int main(int argc, char **argv)
 	if (st) {
 		const int code = st == HCT_EINVAL || st == HCT_EDOMAIN ? 2 : 1;
 		if (fit.bad_point >= 0)
-			r = fail(code, "%s:%ld: %s", org[fit.bad_point].file, org[fit.bad_point].line,
-				 hct_errmsg());
+			r = hct_front_failf(&fe, code, "%s:%ld: %s", org[fit.bad_point].file,
+					    org[fit.bad_point].line, hct_errmsg());
 		else
-			r = fail(code, "%s", hct_errmsg());
+			r = hct_front_fail(&fe, code);
 		goto out;
 	}
 
@@ -508,13 +485,13 @@ int main(int argc, char **argv)
 	struct hct_table t;
 	char first[600];
 	unsigned flagged = 0;
-	if (hct_table_buffered_notes_first(&t)) {
-		r = fail(1, "%s", hct_errmsg());
+	if (hct_front_table(&fe, &t, true)) {
+		r = hct_front_fail(&fe, 1);
 		goto out;
 	}
 	for (size_t k = 0; k < nin; k++)
 		flagged += in[k].flagged;
-	hct_table_comment(&t, "%s %s: the slit two-fluid model fitted to %zu %s", prog,
+	hct_table_comment(&t, "%s %s: the slit two-fluid model fitted to %zu %s", fe.prog,
 			  HCT_VERSION, fit.npoints, fit.npoints == 1 ? "run" : "runs");
 	comment_block(&t, &rep, provenance);
 	hct_table_comment(&t, "model: slit of width W, layer e = e0 (1 - H_t/H_m) at each wall, "
@@ -528,26 +505,27 @@ int main(int argc, char **argv)
 			  "test" : ", stopped by the change of chi2");
 	comment_block(&t, &rep, estimates);
 	if ((st = optima(&t, pts, n, &rep, first, sizeof first))) {
-		hct_table_discard(&t);
-		r = fail(1, "%s", hct_errmsg());
+		r = hct_front_commit(&fe, &t, st, 1);
 		goto out;
 	}
 	if (flagged) {
 		const char *v = flagged == 1 ? "run has" : "runs have";
 		hct_table_comment(&t, "note: %u %s nonzero flags: their errors are conservative "
 				  "ones (run longer)", flagged, v);
-		warn("%u %s nonzero flags: their errors are conservative ones", flagged, v);
+		hct_front_warn(&fe, "%u %s nonzero flags: their errors are conservative ones",
+			       flagged, v);
 	}
 	for (int j = 0; j < HCT_CALIB_NPAR; j++)
 		if (fit.at_bound[j])
-			warn("%s = %.10g%s is on its bound: its error is not a normal one", PNAME[j],
-			     fit.theta[j] * (j ? 1 : radius), j ? "" : " um");
+			hct_front_warn(&fe, "%s = %.10g%s is on its bound: its error is not a "
+				       "normal one", PNAME[j], fit.theta[j] * (j ? 1 : radius),
+				       j ? "" : " um");
 	if (fit.p_value < 1e-3) {
 		hct_table_comment(&t, "note: chi2/dof = %.4g (p = %.3g): the error bars or the model "
 				  "do not describe the data; the errors assume they do",
 				  fit.chi2_dof, fit.p_value);
-		warn("chi2/dof = %.4g (p = %.3g): the error bars or the model do not describe the "
-		     "data", fit.chi2_dof, fit.p_value);
+		hct_front_warn(&fe, "chi2/dof = %.4g (p = %.3g): the error bars or the model do "
+			       "not describe the data", fit.chi2_dof, fit.p_value);
 	}
 	hct_table_comment(&t, "rows: one per run; r_* = (model - data)/err; e in units of R; "
 			  "used = 1 Q_rbc + 2 H_r + 4 e (the observables fitted; 0 for a missing "
@@ -565,16 +543,14 @@ int main(int argc, char **argv)
 		st = hct_table_row(&t, row);
 	}
 	if (st) {
-		hct_table_discard(&t);
-		r = fail(1, "%s", hct_errmsg());
+		r = hct_front_commit(&fe, &t, st, 1);
 		goto out;
 	}
 	if (output && (r = write_params(output, &rep, first[0] ? first : NULL))) {
 		hct_table_discard(&t);
 		goto out;
 	}
-	if (hct_table_commit(&t, stdout))
-		r = fail(1, "%s", hct_errmsg());
+	r = hct_front_commit(&fe, &t, HCT_OK, 1);
 out:
 	free(pts);
 	free(res);
