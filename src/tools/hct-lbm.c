@@ -62,7 +62,7 @@ static void help(void)
 	      "  -f, --force                  run despite Mach > 0.1 or Re > 1\n"
 	      "                               (same as -s run.unsafe=yes)\n"
 	      "  -j, --threads N              OpenMP threads (same as -s run.threads=N)\n"
-	      "  -q, --quiet                  no progress line on stderr\n"
+	      "  -q, --quiet                  no progress line, no warning on stderr\n"
 	      "      --bench NXxNY            time the kernel against 9-read/9-write\n"
 	      "                               copies (144 B per node update)\n"
 	      "      --steps N                steps per timed block, 1..2^36 (default:\n"
@@ -242,13 +242,15 @@ static int run(int argc, char **argv, const char **sets)
 		return fail(2, "%s", hct_errmsg());
 	}
 	hct_ini_free(ini);
+	/* A warning (none with --quiet): the summary's comment lines say the
+	 * same (the factor, U_max and steps asked, and those run). */
 	if (sc.has_cells && sc.cells.lowered)
-		fprintf(stderr, "%s: notice: Ca = %.6g asks for kappa = eta gammadot R^3/Ca beyond the "
-			"bending limit of the explicit coupling at U_max = %.6g: the drive is lowered "
-			"%.4g times to U_max = %.6g (kappa = %.6g), and steps, warmup and sample "
-			"raised as many times (steps %ld -> %ld) for the same strain\n", prog,
-			sc.cells.ca, sc.cells.umax_asked, sc.cells.factor, sc.umax,
-			sc.cells.p.membrane.kappa, sc.cells.steps_asked, sc.run.steps);
+		hct_front_warn(&fe, "Ca = %.6g asks for kappa = eta gammadot R^3/Ca beyond the "
+			       "bending limit of the explicit coupling at U_max = %.6g: the drive is "
+			       "lowered %.4g times to U_max = %.6g (kappa = %.6g), and steps, warmup "
+			       "and sample raised as many times (steps %ld -> %ld) for the same "
+			       "strain", sc.cells.ca, sc.cells.umax_asked, sc.cells.factor, sc.umax,
+			       sc.cells.p.membrane.kappa, sc.cells.steps_asked, sc.run.steps);
 
 	/* Without an explicit thread count, let the OpenMP runtime use fewer
 	 * threads when the machine is busy: a step synchronises every thread

@@ -1,5 +1,5 @@
 # lbm_cells.sh — hct-lbm with red cells: refused cell scenes (exit 2,
-# file:line:key; every bound of the new keys), the lowered drive's notice,
+# file:line:key; every bound of the new keys), the lowered drive's warning,
 # the [run] rel_err stop, the shipped cell models in
 # short runs (summary columns, series, profile, membranes' VTK, no NaN),
 # the hard cases (H_t = 0.6, single file, Ca = 0.09 and 90, near contact,
@@ -86,18 +86,29 @@ sed '/^ht = /d' "$MODELS/healthy.scene" >"$T_TMP/nh.scene"
 t_exit 0 $T -q -o "$D" "$T_TMP/nh.scene" -s cells.count=40 -s run.steps=20 -s output.vtk=0
 t_grep '^# cells: N = 40 R = 6 nu2d = 0.7 ' "$T_OUT"
 
-# Ca = 0.09: the drive lowered at the same Ca, the steps raised, a notice
+# Ca = 0.09: the drive lowered at the same Ca, the steps raised, a warning
+# (none with -q)
 D=$T_TMP/ca009
 t_exit 0 $T -o "$D" "$MODELS/healthy.scene" -s membrane.Ca=0.09 -s run.steps=100 -s output.vtk=0
-t_grep "^hct-lbm: notice: Ca = 0.09 asks for kappa = eta gammadot R\^3/Ca beyond the bending limit of the explicit coupling at U_max = 0.004: the drive is lowered 3.08[0-9]* times to U_max = 0.0012979" "$T_ERR"
+t_grep "^hct-lbm: warning: Ca = 0.09 asks for kappa = eta gammadot R\^3/Ca beyond the bending limit of the explicit coupling at U_max = 0.004: the drive is lowered 3.08[0-9]* times to U_max = 0.0012979" "$T_ERR"
 t_grep "steps 100 -> 309" "$T_ERR"
 t_grep '^# drive lowered 3.08[0-9]* times for the bending stability at this Ca: U_max asked = 0.004, steps asked = 100' "$T_OUT"
 t_grep '^# membrane: Ca = 0.09 kappa = 0.028 \(Ca given' "$T_OUT"
 t_ok "no nan at Ca = 0.09" nonan "$T_OUT"
 t_ok "309 steps" awk '!/^#/ { exit !($8 == 309) }' "$D/summary.tsv"
+# the same run with -q: no warning, the same summary (the comment lines
+# keep the factor, U_max and steps asked, and those run)
+OUT009=$T_OUT
+t_exit 0 $T -q -o "$T_TMP/ca009q" "$MODELS/healthy.scene" -s membrane.Ca=0.09 -s run.steps=100 -s output.vtk=0
+t_ok "no warning with -q" [ -z "$T_ERR" ]
+t_grep '^# drive: umax = 0.004 .* U_max = 0.00129791' "$T_OUT"
+t_grep '^# run: steps = 309 ' "$T_OUT"
+rows() { printf '%s\n' "$1" | awk '!/^#/ { $13 = $14 = ""; print }'; } # no MLUPS, wall_s
+t_ok "-q: the same rows" [ "$(rows "$OUT009")" = "$(rows "$T_OUT")" ]
+t_ok "-q: the same comments" [ "$(printf '%s\n' "$OUT009" | grep '^#')" = "$(printf '%s\n' "$T_OUT" | grep '^#')" ]
 D=$T_TMP/ca90
 t_exit 0 $T -o "$D" "$MODELS/healthy.scene" -s membrane.Ca=90 -s run.steps=200 -s output.vtk=0
-t_ok "no notice at Ca = 90" [ -z "$T_ERR" ]
+t_ok "no warning at Ca = 90" [ -z "$T_ERR" ]
 t_ok "no nan at Ca = 90" nonan "$T_OUT"
 
 # The shipped models run (short), with every output
