@@ -16,6 +16,12 @@ int hct_cli_vusage(const char *prog, const char *fmt, va_list ap);
  * a value or takes none.  Returns 2. */
 int hct_cli_bad_option(const char *prog, const char *arg, const char *shortopts);
 
+/* The same with the hint naming HELP's --help ("hct-network file"): for
+ * a mode of a tool with a help of its own. */
+int hct_cli_vusage_for(const char *prog, const char *help, const char *fmt, va_list ap);
+int hct_cli_bad_option_for(const char *prog, const char *help, const char *arg,
+			   const char *shortopts);
+
 /* The exit status after --help or --version: 0 when stdout took the
  * text, else 1 with "PROG: error: write error ..." on stderr (a full disk
  * is a failure for help as for a table). */

@@ -30,21 +30,21 @@ int hct_front_version(const struct hct_front *fe)
 
 int hct_front_vusage(const struct hct_front *fe, const char *fmt, va_list ap)
 {
-	return hct_cli_vusage(fe->prog, fmt, ap);
+	return hct_cli_vusage_for(fe->prog, fe->help ? fe->help : fe->prog, fmt, ap);
 }
 
 int hct_front_usage(const struct hct_front *fe, const char *fmt, ...)
 {
 	va_list ap;
 	va_start(ap, fmt);
-	hct_cli_vusage(fe->prog, fmt, ap);
+	hct_front_vusage(fe, fmt, ap);
 	va_end(ap);
 	return 2;
 }
 
 int hct_front_bad_option(const struct hct_front *fe, const char *arg, const char *shortopts)
 {
-	return hct_cli_bad_option(fe->prog, arg, shortopts);
+	return hct_cli_bad_option_for(fe->prog, fe->help ? fe->help : fe->prog, arg, shortopts);
 }
 
 int hct_front_fail(const struct hct_front *fe, int code)

@@ -28,6 +28,8 @@
 
 struct hct_front {
 	const char *prog;
+	const char *help;     /* whose --help the usage hint names: prog when
+			       * NULL; "hct-network file" for a mode's own */
 	bool quiet;           /* --quiet: no warnings, no progress */
 	/* the progress line */
 	bool prog_on, prog_shown;

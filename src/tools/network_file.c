@@ -516,6 +516,7 @@ int hct_network_file_main(int argc, char **argv, enum hct_netmode mode)
 	int c, r;
 
 	hct_front_init(&fe, PROG);
+	fe.help = PROG " file";  /* this help, not the tree's */
 	memset(&o, 0, sizeof o);
 	o.tree = hct_netgen_tree_default();
 	o.mesh = hct_netgen_mesh_default();

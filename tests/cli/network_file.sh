@@ -321,4 +321,17 @@ if [ -w /dev/full ]; then
 	t_grep '^hct-network: error: write error' "$(cat "$T_TMP/err")"
 fi
 
+# a usage error of the file and generate modes points to their own help,
+# in every spelling; the tree's to the tree's
+for m in "file $DATA" "generate tree" "--file $DATA"; do
+	t_usage $T $m --bogus
+	t_grep "^Try 'hct-network file --help' for more information\.$" "$T_ERR"
+done
+t_usage $T file
+t_grep "^Try 'hct-network file --help'" "$T_ERR"
+t_exit 0 $T file --help; t_grep '^Usage: hct-network file NET' "$T_OUT"
+t_exit 0 $T generate --help; t_grep '^Usage: hct-network file NET' "$T_OUT"
+t_usage $T --bogus
+t_grep "^Try 'hct-network --help' for more information\.$" "$T_ERR"
+
 t_done
