@@ -25,6 +25,7 @@
 #include "net/netrelax.h"
 #include "net/netrules.h"
 #include "net/netsweep.h"
+#include "net/segment.h"
 #include "core/solve.h"
 #include "core/status.h"
 
@@ -132,7 +133,7 @@ static int segment_data(struct hct_netsolver *s)
 {
 	const struct hct_network *net = s->net;
 	const struct hct_netsolve_opts *o = &s->o;
-	const double fmcv = cbrt(92.0 / o->mcv), mu = o->plasma_visc * 1e-3;
+	const double fmcv = hct_segment_mcv_factor(o->mcv), mu = o->plasma_visc * 1e-3;
 	const double dmin_ps = hct_phasesep_dmin(o->phasesep);
 	int st;
 	for (size_t k = 0; k < s->S; k++) {
