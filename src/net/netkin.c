@@ -161,9 +161,28 @@ static SuiteSparse_long klu_nd_order(SuiteSparse_long n, SuiteSparse_long *Ap,
 
 /* ---- KINSOL callbacks --------------------------------------------------- */
 
+/* opts.progress at the first evaluation after an iteration of KINSOL
+ * (kmem's iteration count grown since the last): read-only calls. */
+static void kin_progress(struct hct_netsolver *s, void *kmem)
+{
+	long nni = 0;
+	double fnorm = 0;
+	if (!s->o.progress)
+		return;
+	KINGetNumNonlinSolvIters(kmem, &nni);
+	if (nni <= s->prog_nni)
+		return;
+	s->prog_nni = nni;
+	KINGetFuncNorm(kmem, &fnorm);
+	const struct hct_netprogress p = {s->prog_method ? s->prog_method : "newton",
+					  ++s->prog_iter, fnorm};
+	s->o.progress(s->o.progress_ctx, &p);
+}
+
 static int kin_fn(N_Vector u, N_Vector f, void *data)
 {
 	struct hct_netsolver *s = data;
+	kin_progress(s, s->kin->kmem);
 	return hct_netsolver_cb_status(s, hct_netrules_residual(s, N_VGetArrayPointer(u), N_VGetArrayPointer(f)));
 }
 
@@ -207,6 +226,7 @@ static int kin_fp(N_Vector hv, N_Vector gv, void *data)
 	const double *H = N_VGetArrayPointer(hv);
 	double *g = N_VGetArrayPointer(gv), *u = N_VGetArrayPointer(s->kin->u);
 	int st;
+	kin_progress(s, s->kin->kfp);
 	s->fp_evals++;
 	if ((st = hct_netrules_solve_pressure(s, H, u, true)))
 		return hct_netsolver_cb_status(s, st);
@@ -488,6 +508,7 @@ int hct_netkin_newton(struct hct_netsolver *s, struct hct_netsol *sol, int *flag
 {
 	long nni = 0, nfe = 0, nje = 0, nli = 0, nbt = 0;
 	s->status = HCT_OK;
+	s->prog_nni = 0;
 	*flag = KINSol(s->kin->kmem, s->kin->u, KIN_LINESEARCH, s->kin->uscale, s->kin->fscale);
 	KINGetNumNonlinSolvIters(s->kin->kmem, &nni);
 	KINGetNumFuncEvals(s->kin->kmem, &nfe);
@@ -522,6 +543,7 @@ int hct_netkin_fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, int 
 		if (rx)
 			hct_netrelax_watch_start(rx);
 		KINSetNumMaxIters(s->kin->kfp, left);
+		s->prog_nni = 0;
 		*flag = KINSol(s->kin->kfp, s->kin->h, KIN_FP, s->kin->hscale, s->kin->hscale);
 		KINGetNumNonlinSolvIters(s->kin->kfp, &nni);
 		sol->fp_iters += nni;

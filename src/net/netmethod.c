@@ -204,6 +204,11 @@ static int ptc(struct hct_netsolver *s, struct hct_netsol *sol, bool *ok)
 		f2 = sqrt(f2 / (double)s->n);
 		if (!isfinite(f2))
 			break;
+		if (s->o.progress && it > 0) {
+			const struct hct_netprogress p = {s->prog_method ? s->prog_method : "ptc",
+							  ++s->prog_iter, fmax_};
+			s->o.progress(s->o.progress_ctx, &p);
+		}
 		if (fmax_ <= s->o.tol) {
 			*ok = true;
 			break;

@@ -59,6 +59,10 @@ struct hct_netsolver {
 	double hr;                   /* common inflow hematocrit or NAN */
 	double lambda;               /* continuation in the phase separation, 1 */
 	int status;                  /* first failure inside a callback */
+	/* opts.progress: the method running, its iterations reported in this
+	 * solve, and KINSOL's iteration count of the call under way */
+	const char *prog_method;
+	long prog_iter, prog_nni;
 	sunindextype *rowptr, *colidx;  /* the Jacobian's pattern, CSR */
 	size_t nnz;
 	/* The node rules' workspaces (netrules.h): ws[0] for every caller,

@@ -398,9 +398,12 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	size_t nm;
 	hct_netmethod_list(s, &list, &nm, &fp_first);
 	sol->fp_first = fp_first;
-	for (size_t j = 0; !ok && j < nm; j++)
+	for (size_t j = 0; !ok && j < nm; j++) {
+		s->prog_method = hct_netmethod_name(list[j]);
+		s->prog_iter = 0;
 		if (list[j]->applies(s) && (st = list[j]->run(s, j + 1 == nm, sol, &ok)))
 			return st;
+	}
 	/* The scales came from the initial guess: measured against the
 	 * solution's own throughputs, the residual may exceed tol at nodes
 	 * whose flow grew small.  Rescale and polish (quadratic: one or two

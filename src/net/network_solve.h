@@ -65,6 +65,18 @@ enum hct_netsolve_linsol {
 	                            pressures, a sweep for the hematocrits) */
 };
 
+/* One iteration of a method, for a progress line: the method's name
+ * (hct_netmethod_name), its iterations so far in this solve, and the
+ * iteration's change: KINSOL's scaled residual norm for Newton and the
+ * fixed point (and the Newton steps inside the fixed point and the
+ * continuation, reported under their names), the max-norm of the scaled
+ * residual for pseudo-transient continuation. */
+struct hct_netprogress {
+	const char *method;
+	long iter;
+	double change;
+};
+
 /* Most threads opts.threads may ask for. */
 #define HCT_NETSOLVE_MAXTHREADS 256
 
@@ -89,6 +101,10 @@ struct hct_netsolve_opts {
 	                              node rules, conductances and relaxed parts
 	                              (0: OpenMP's default, at most 8); the
 	                              results do not depend on it */
+	/* Called once per iteration of each method (NULL: not; the default);
+	 * it sees, never changes, the state: the results are the same. */
+	void (*progress)(void *ctx, const struct hct_netprogress *p);
+	void *progress_ctx;
 };
 
 struct hct_netsolve_opts hct_netsolve_default(void);

@@ -49,6 +49,24 @@ static int fail(int code)
 	return hct_front_fail(&fe, code);
 }
 
+/* The solver's iterations (opts.progress) on the progress line: after a
+ * second of work, twice a second, only on a terminal (front.h). */
+static void show_progress(void *ctx, const struct hct_netprogress *p)
+{
+	struct hct_front *f = ctx;
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	const double t = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+	if (!f->prog_on || t < f->prog_next)
+		return;
+	if (p->change > 0)
+		hct_front_progressf(f, "%s iteration %ld, change %.3g\033[K", p->method,
+				    p->iter, p->change);
+	else
+		hct_front_progressf(f, "%s iteration %ld\033[K", p->method, p->iter);
+	f->prog_next = t + 0.5;
+}
+
 static void help(const struct hct_lawopt *lo)
 {
 	fputs("Usage: hct-network file NET [OPTION]...\n"
@@ -620,6 +638,11 @@ int hct_network_file_main(int argc, char **argv, enum hct_netmode mode)
 		hct_front_warn(&fe, "%zu nodes join more than three segments: treated "
 			"as successive bifurcations", hct_network_count_multi(&net));
 	struct hct_netsolver *sv;
+	hct_front_progress_start(&fe, "iterations", 2);
+	if (fe.prog_on) {
+		o.so.progress = show_progress;
+		o.so.progress_ctx = &fe;
+	}
 	if ((st = hct_netsolver_alloc(&net, &o.so, &sv))) {
 		hct_network_free(&net);
 		hct_list_free(&o.hr);
@@ -637,9 +660,11 @@ int hct_network_file_main(int argc, char **argv, enum hct_netmode mode)
 	if (fitmsg[0])
 		hct_table_comment(&t, "warning: %s", fitmsg);
 	double t0 = now();
-	if (o.optimum || o.hr_arg)
+	if (o.optimum || o.hr_arg) {
 		st = delivery_tables(&o, sv, &net, &t);
-	else if (!(st = hct_netsolver_solve(sv, NAN, &s))) {
+		hct_front_progress_end(&fe);
+	} else if (!(st = hct_netsolver_solve(sv, NAN, &s))) {
+		hct_front_progress_end(&fe);
 		stats(&net, &s, now() - t0, !o.so.method[0], &t);
 		if (s.nzero)
 			hct_front_warn(&fe, "%zu segments carry no flow (segment %ld "
@@ -647,6 +672,7 @@ int hct_network_file_main(int argc, char **argv, enum hct_netmode mode)
 				net.seg[s.first_zero].id);
 		st = segment_table(&net, &s, o.nodes, &t);
 	}
+	hct_front_progress_end(&fe);
 	hct_netsolver_free(sv);
 	hct_network_free(&net);
 	hct_list_free(&o.hr);

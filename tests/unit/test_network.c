@@ -539,6 +539,71 @@ static void test_method_list(void **state)
 	assert_ok(hct_netsolve_check(&o));
 }
 
+/* opts.progress: once per iteration of each method, its iterations
+ * counted from 1 in each method, names from the method list, a finite
+ * change; and the solution bit for bit that without it. */
+struct progress_log {
+	long calls, bad;
+	long last_iter;
+	const char *last_method;
+	bool seen[3];   /* newton, fixedpoint, ptc */
+};
+
+static void progress_count(void *ctx, const struct hct_netprogress *p)
+{
+	struct progress_log *g = ctx;
+	static const char *const names[3] = {"newton", "fixedpoint", "ptc"};
+	bool known = false;
+	for (int k = 0; k < 3; k++)
+		if (strcmp(p->method, names[k]) == 0)
+			known = g->seen[k] = true;
+	if (!known || !isfinite(p->change) || p->change < 0)
+		g->bad++;
+	/* within a method the count goes up by one; a new method starts at 1 */
+	if (g->last_method && strcmp(g->last_method, p->method) == 0 ? p->iter != g->last_iter + 1
+								       : p->iter != 1)
+		g->bad++;
+	g->last_method = p->method;
+	g->last_iter = p->iter;
+	g->calls++;
+}
+
+static void test_progress(void **state)
+{
+	struct hct_network net;
+	honeycomb(200, hct_netgen_mesh_default().dmin, 7, &net);
+	const char *lists[] = {"newton", "fixedpoint", "ptc"};
+	for (int k = 0; k < 3; k++) {
+		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
+		struct hct_netsolver *sv, *sp;
+		struct hct_netsol a, b;
+		struct progress_log g = {0};
+		assert_ok(hct_netsolve_methods_parse(&o, lists[k]));
+		assert_null(o.progress);
+		assert_ok(hct_netsolver_alloc(&net, &o, &sv));
+		assert_ok(hct_netsolver_solve(sv, NAN, &a));
+		o.progress = progress_count;
+		o.progress_ctx = &g;
+		assert_ok(hct_netsolver_alloc(&net, &o, &sp));
+		assert_ok(hct_netsolver_solve(sp, NAN, &b));
+		assert_true(g.calls >= 1);
+		assert_int_equal(g.bad, 0);
+		assert_true(g.seen[k]);
+		if (k == 0)
+			assert_true(g.calls <= b.newton_iters);
+		if (k == 2)
+			assert_true(g.calls >= b.ptc_iters && b.ptc_iters > 0);
+		assert_memory_equal(a.p, b.p, net.nnode * sizeof *a.p);
+		assert_memory_equal(a.q, b.q, net.nseg * sizeof *a.q);
+		assert_memory_equal(a.hd, b.hd, net.nseg * sizeof *a.hd);
+		assert_true(a.fnorm == b.fnorm && a.newton_iters == b.newton_iters &&
+			    a.fp_iters == b.fp_iters && a.ptc_iters == b.ptc_iters);
+		hct_netsolver_free(sv);
+		hct_netsolver_free(sp);
+	}
+	hct_network_free(&net);
+}
+
 static void test_native_reader(void **state)
 {
 	struct hct_network net, back;
@@ -626,6 +691,7 @@ int main(void)
 		cmocka_unit_test(test_delivery_derivative),
 		cmocka_unit_test(test_validation),
 		cmocka_unit_test(test_method_list),
+		cmocka_unit_test(test_progress),
 		cmocka_unit_test(test_native_reader),
 		cmocka_unit_test(test_netflow_reader),
 	};
