@@ -25,6 +25,7 @@
 #include "net/netrelax.h"
 #include "net/netrules.h"
 #include "net/netsweep.h"
+#include "net/segment.h"
 #include "core/solve.h"
 #include "core/status.h"
 
@@ -132,7 +133,7 @@ static int segment_data(struct hct_netsolver *s)
 {
 	const struct hct_network *net = s->net;
 	const struct hct_netsolve_opts *o = &s->o;
-	const double fmcv = cbrt(92.0 / o->mcv), mu = o->plasma_visc * 1e-3;
+	const double fmcv = hct_segment_mcv_factor(o->mcv), mu = o->plasma_visc * 1e-3;
 	const double dmin_ps = hct_phasesep_dmin(o->phasesep);
 	int st;
 	for (size_t k = 0; k < s->S; k++) {
@@ -397,9 +398,12 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	size_t nm;
 	hct_netmethod_list(s, &list, &nm, &fp_first);
 	sol->fp_first = fp_first;
-	for (size_t j = 0; !ok && j < nm; j++)
+	for (size_t j = 0; !ok && j < nm; j++) {
+		s->prog_method = hct_netmethod_name(list[j]);
+		s->prog_iter = 0;
 		if (list[j]->applies(s) && (st = list[j]->run(s, j + 1 == nm, sol, &ok)))
 			return st;
+	}
 	/* The scales came from the initial guess: measured against the
 	 * solution's own throughputs, the residual may exceed tol at nodes
 	 * whose flow grew small.  Rescale and polish (quadratic: one or two
