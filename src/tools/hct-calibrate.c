@@ -46,14 +46,14 @@ static void help(void)
 	      "summary.tsv, or a table of such rows (one per run), with the columns\n"
 	      "Ht R W Q_0 Q_rbc Q_rbc_err H_r H_r_err e e_err (Ca, nu2d, flags read\n"
 	      "when present).  Weighted least squares over Q_rbc/Q_0, H_r and e/R.\n\n"
-	      "  -f, --fix NAME[=VALUE]     hold e0, intrinsic or hmax fixed at VALUE, at\n"
+	      "      --fix NAME[=VALUE]     hold e0, intrinsic or hmax fixed at VALUE, at\n"
 	      "                             its --start value, or at the two-fluid default\n"
 	      "                             (e0 = 2 um, intrinsic 2.5, hmax 1); repeatable\n"
-	      "  -s, --start NAME=VALUE[,NAME=VALUE]...\n"
+	      "      --start NAME=VALUE[,NAME=VALUE]...\n"
 	      "                             starting values (default: from the data);\n"
 	      "                             e0 in units of R here and in --fix\n"
 	      "  -R, --radius-um R          the cells' radius in um, for e0 in um (2.7)\n"
-	      "  -m, --allow-mixed          fit runs of different W/R, Ca or nu2d together\n"
+	      "      --allow-mixed          fit runs of different W/R, Ca or nu2d together\n"
 	      "  -o, --output PARAMS        write the fitted [twofluid] parameter file\n"
 	      "      --window N             distinct H_t on each side of the data's\n"
 	      "                             largest Q_rbc/Q_0 in its quadratic (2)\n"
@@ -350,12 +350,12 @@ static int optima(struct hct_table *t, const struct hct_calib_point *pts, size_t
 
 int main(int argc, char **argv)
 {
-	enum { OPT_WINDOW = 1000, OPT_TOL, OPT_MAXITER };
+	enum { OPT_WINDOW = 1000, OPT_TOL, OPT_MAXITER, OPT_FIX, OPT_START, OPT_MIXED };
 	static const struct option longopts[] = {
-		{"fix", required_argument, NULL, 'f'},
-		{"start", required_argument, NULL, 's'},
+		{"fix", required_argument, NULL, OPT_FIX},
+		{"start", required_argument, NULL, OPT_START},
 		{"radius-um", required_argument, NULL, 'R'},
-		{"allow-mixed", no_argument, NULL, 'm'},
+		{"allow-mixed", no_argument, NULL, OPT_MIXED},
 		{"output", required_argument, NULL, 'o'},
 		{"window", required_argument, NULL, OPT_WINDOW},
 		{"tol", required_argument, NULL, OPT_TOL},
@@ -365,7 +365,7 @@ int main(int argc, char **argv)
 		{"version", no_argument, NULL, 'V'},
 		{NULL, 0, NULL, 0},
 	};
-	static const char shortopts[] = "f:s:R:mo:qhV";
+	static const char shortopts[] = "R:o:qhV";
 	static const struct hct_bounds radius_b = {"--radius-um", 0, NAN, true, false};
 	static const struct hct_bounds tol_b = {"--tol", 0, 1e-2, true, false};
 	struct hct_calib_opts o = hct_calib_opts_default();
@@ -391,14 +391,14 @@ int main(int argc, char **argv)
 			return hct_front_written(&fe);
 		case 'V':
 			return hct_front_version(&fe);
-		case 'f':
+		case OPT_FIX:
 			if ((r = name_value("--fix", optarg, strlen(optarg), false, &j, &v)))
 				return r;
 			o.fixed[j] = true;
 			if (!isnan(v))
 				fixval[j] = v;
 			break;
-		case 's':
+		case OPT_START:
 			for (const char *s = optarg;; ) {
 				size_t len = strcspn(s, ",");
 				if ((r = name_value("--start", s, len, true, &j, &v)))
@@ -410,7 +410,7 @@ int main(int argc, char **argv)
 			}
 			break;
 		case 'R': radius_arg = optarg; break;
-		case 'm': o.allow_mixed = true; break;
+		case OPT_MIXED: o.allow_mixed = true; break;
 		case 'o': output = optarg; break;
 		case 'q': fe.quiet = true; break;
 		case OPT_WINDOW:

@@ -124,7 +124,7 @@ t_exit 0 $T --allow-mixed "$D"/w20/*.tsv "$D"/w40/*.tsv
 t_grep '^# optimum at W/R = 14\.8148 \(W = 40 um\)' "$T_OUT"
 t_exit 2 $T "$D"/w20/*.tsv "$D"/ca/*.tsv
 t_grep "error: $D/ca/01.tsv:3: Ca = 5 differs from Ca = 0.5 of $D/w20/01.tsv:3" "$T_ERR"
-t_exit 0 $T -m "$D"/w20/*.tsv "$D"/ca/*.tsv
+t_exit 0 $T --allow-mixed "$D"/w20/*.tsv "$D"/ca/*.tsv
 
 # ill-posed fits
 t_exit 2 $T "$D/w20/01.tsv" "$D/w20/02.tsv"
