@@ -20,40 +20,11 @@
 #include "lbm/cells.h"
 #include "lbm/lattice.h"
 #include "../testutil.h"
+#include "../celltest.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
-
-static struct hct_lbm_params lattice(long nx, long ny, double tau)
-{
-	struct hct_lbm_params p = hct_lbm_params_default();
-	p.nx = nx;
-	p.ny = ny;
-	p.tau = tau;
-	return p;
-}
-
-/* Plane Couette flow u = gd (y - W/2) as the state at t = 0. */
-static void init_shear(struct hct_lbm *lb, double gd)
-{
-	static const int cx[9] = {0, 1, 0, -1, 0, 1, -1, -1, 1};
-	static const double w[9] = {4. / 9, 1. / 9, 1. / 9, 1. / 9, 1. / 9,
-				    1. / 36, 1. / 36, 1. / 36, 1. / 36};
-	const struct hct_lbm_params *p = hct_lbm_get_params(lb);
-	const size_t N = (size_t)(p->nx * p->ny);
-	double *A = hct_lbm_state(lb);
-	hct_lbm_set_time(lb, 0);
-	for (long j = 0; j < p->ny; j++) {
-		double vx = gd * (j + 0.5 - 0.5 * p->ny);
-		for (long x = 0; x < p->nx; x++)
-			for (int q = 0; q < 9; q++) {
-				double cu = cx[q] * vx;
-				A[q * N + (size_t)(j * p->nx + x)] =
-					w[q] * (3.0 * cu + 4.5 * cu * cu - 1.5 * vx * vx);
-			}
-	}
-}
 
 /* Angle of the long axis (radians, in (-pi/2, pi/2]) from the second
  * moments of the nodes about the centroid. */
@@ -104,36 +75,15 @@ static void test_disc_shear_wide(void **state)
 	(void)state;
 	const long W = 120;
 	const double U = 0.0125, gd = 2.0 * U / W;
-	struct hct_lbm_params lp = lattice(96, W, 1.0);
-	lp.wall_u[0] = -U;
-	lp.wall_u[1] = U;
 	struct hct_lbm *lb;
 	struct hct_cells *c;
-	struct hct_cells_params p = hct_cells_params_default();
-	struct hct_cells_limits lim;
-	p.R = 5.0;
-	p.nu2d = 1.0;
-	assert_ok(hct_cells_limits(&p, hct_lbm_viscosity(lp.tau), &lim));
-	p.membrane.kappa = 0.5 * lim.kappa_max;
-	assert_ok(hct_lbm_alloc(&lb, &lp));
-	init_shear(lb, gd);
-	assert_ok(hct_cells_alloc(&c, &p, 1, &lp));
-	assert_ok(hct_cells_place_one(c, 0, 48.0, 60.0, 0.0));
+	disc_in_shear(96, W, U, &lb, &c);
 	assert_ok(hct_cells_step(c, lb, 2000));
-	const long M = hct_cells_rest(c)->nodes;
 	double om = 0;
 	const int n = 40;
 	for (int k = 0; k < n; k++) {
 		assert_ok(hct_cells_step(c, lb, 50));
-		struct hct_membrane_geom g;
-		hct_cells_geometry(c, 0, &g);
-		double num = 0, den = 0;
-		for (long i = 0; i < M; i++) {
-			double rx = hct_cells_x(c)[i] - g.cx, ry = hct_cells_y(c)[i] - g.cy;
-			num += rx * hct_cells_uy(c)[i] - ry * hct_cells_ux(c)[i];
-			den += rx * rx + ry * ry;
-		}
-		om += num / den / n;
+		om += disc_omega(c) / n;
 	}
 	near_rel(-om, 0.5 * gd, 0.02, "rotation rate");
 	hct_cells_free(c);
@@ -158,7 +108,7 @@ static void test_tank_treading(void **state)
 	p.membrane.kappa = hct_cells_kappa(eta, gd, p.R, 1.0);
 	assert_ok(hct_cells_check(&p, eta));
 	assert_ok(hct_lbm_alloc(&lb, &lp));
-	init_shear(lb, gd);
+	init_profile(lb, linear, (const double[2]){gd, 0.5 * W});
 	assert_ok(hct_cells_alloc(&c, &p, 1, &lp));
 	assert_ok(hct_cells_place_one(c, 0, 48.0, 48.0, 0.0));
 	assert_ok(hct_cells_step(c, lb, (long)(6.0 / gd)));

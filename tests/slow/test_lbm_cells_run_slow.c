@@ -26,23 +26,7 @@
 #include "lbm/scene.h"
 #include "lbm/sim.h"
 #include "../testutil.h"
-
-static char tmpdir[64];
-
-static int setup(void **state)
-{
-	(void)state;
-	strcpy(tmpdir, "/tmp/hct-cells-slow.XXXXXX");
-	return mkdtemp(tmpdir) ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-	(void)state;
-	char cmd[128];
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-	return system(cmd) == 0 ? 0 : -1;
-}
+#include "../lbmtest.h"
 
 static void make_sim(const char *text, struct hct_lbm_scene *sc, struct hct_lbm_sim **sim)
 {

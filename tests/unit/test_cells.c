@@ -23,42 +23,11 @@
 #include "lbm/cells.h"
 #include "lbm/lattice.h"
 #include "../testutil.h"
+#include "../celltest.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
-
-static struct hct_lbm_params lattice(long nx, long ny, double tau)
-{
-	struct hct_lbm_params p = hct_lbm_params_default();
-	p.nx = nx;
-	p.ny = ny;
-	p.tau = tau;
-	return p;
-}
-
-/* The equilibrium of u_x = u(y_j), u_y = 0 at rho = 1 as the state at t =
- * 0, the Guo shift of the uniform force included (the field is zero). */
-static void init_profile(struct hct_lbm *lb, double (*u)(double y, const void *), const void *ctx)
-{
-	static const int cx[9] = {0, 1, 0, -1, 0, 1, -1, -1, 1};
-	static const double w[9] = {4. / 9, 1. / 9, 1. / 9, 1. / 9, 1. / 9,
-				    1. / 36, 1. / 36, 1. / 36, 1. / 36};
-	const struct hct_lbm_params *p = hct_lbm_get_params(lb);
-	const size_t N = (size_t)(p->nx * p->ny);
-	double *A = hct_lbm_state(lb);
-	hct_lbm_set_time(lb, 0);
-	for (long j = 0; j < p->ny; j++) {
-		double vx = u(j + 0.5, ctx) - 0.5 * p->gx, vy = -0.5 * p->gy;
-		for (long x = 0; x < p->nx; x++)
-			for (int q = 0; q < 9; q++) {
-				static const int cy[9] = {0, 0, 1, 0, -1, 1, 1, -1, -1};
-				double cu = cx[q] * vx + cy[q] * vy;
-				A[q * N + (size_t)(j * p->nx + x)] =
-					w[q] * (3.0 * cu + 4.5 * cu * cu - 1.5 * (vx * vx + vy * vy));
-			}
-	}
-}
 
 static double max_rel(double a, double b)
 {
@@ -147,12 +116,6 @@ static void test_spread_balance(void **state)
 	}
 }
 
-static double linear(double y, const void *ctx)
-{
-	const double *a = ctx;
-	return a[0] * (y - a[1]);
-}
-
 /* A stiff circle (nu2d = 1, inextensible, bending at its limit) in the
  * middle of a plane Couette flow u = gammadot (y - W/2) turns at
  * gammadot/2 (a torque-free disc) within 3 %, and its centre stays put.
@@ -164,36 +127,16 @@ static void test_disc_in_shear(void **state)
 	(void)state;
 	const long W = 96;
 	const double U = 0.01, gd = 2.0 * U / W;
-	struct hct_lbm_params lp = lattice(64, W, 1.0);
-	lp.wall_u[0] = -U;
-	lp.wall_u[1] = U;
 	struct hct_lbm *lb;
 	struct hct_cells *c;
-	struct hct_cells_params p = hct_cells_params_default();
-	struct hct_cells_limits lim;
-	p.R = 5.0;
-	p.nu2d = 1.0;
-	assert_ok(hct_cells_limits(&p, hct_lbm_viscosity(lp.tau), &lim));
-	p.membrane.kappa = 0.5 * lim.kappa_max;
-	assert_ok(hct_lbm_alloc(&lb, &lp));
-	double prof[2] = {gd, 0.5 * W};
-	init_profile(lb, linear, prof);
-	assert_ok(hct_cells_alloc(&c, &p, 1, &lp));
-	assert_ok(hct_cells_place_one(c, 0, 32.0, 48.0, 0.0));
+	disc_in_shear(64, W, U, &lb, &c);
 	assert_ok(hct_cells_step(c, lb, 1500));
-	const long M = hct_cells_rest(c)->nodes;
 	double om = 0;
 	for (int k = 0; k < 10; k++) {
 		assert_ok(hct_cells_step(c, lb, 10));
 		struct hct_membrane_geom g;
 		hct_cells_geometry(c, 0, &g);
-		double num = 0, den = 0;
-		for (long i = 0; i < M; i++) {
-			double rx = hct_cells_x(c)[i] - g.cx, ry = hct_cells_y(c)[i] - g.cy;
-			num += rx * hct_cells_uy(c)[i] - ry * hct_cells_ux(c)[i];
-			den += rx * rx + ry * ry;
-		}
-		om += num / den / 10.0;
+		om += disc_omega(c) / 10.0;
 		near_abs(g.cy, 48.0, 0.05, "centre stays");
 	}
 	/* Clockwise: omega = -gammadot/2. */

@@ -22,35 +22,7 @@
 #include "lbm/scene.h"
 #include "lbm/sim.h"
 #include "../testutil.h"
-
-static char tmpdir[64];
-
-static int setup(void **state)
-{
-	(void)state;
-	strcpy(tmpdir, "/tmp/hct-lbm-test.XXXXXX");
-	return mkdtemp(tmpdir) ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-	(void)state;
-	char cmd[128];
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-	return system(cmd) == 0 ? 0 : -1;
-}
-
-/* Parse text as scene "t.scene"; returns the status, the scene in *sc. */
-static int scene(const char *text, struct hct_lbm_scene *sc)
-{
-	struct hct_ini *ini;
-	assert_ok(hct_ini_alloc(&ini));
-	int st = hct_ini_read_string(ini, text, "t.scene");
-	if (!st)
-		st = hct_lbm_scene_from_ini(ini, "t.scene", sc);
-	hct_ini_free(ini);
-	return st;
-}
+#include "../lbmtest.h"
 
 #define X16 "xxxxxxxxxxxxxxxx"
 #define X256 X16 X16 X16 X16 X16 X16 X16 X16 X16 X16 X16 X16 X16 X16 X16 X16

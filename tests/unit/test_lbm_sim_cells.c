@@ -29,38 +29,11 @@
 #include "lbm/scene.h"
 #include "lbm/sim.h"
 #include "../testutil.h"
+#include "../lbmtest.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
-
-static char tmpdir[64];
-
-static int setup(void **state)
-{
-	(void)state;
-	strcpy(tmpdir, "/tmp/hct-cells-test.XXXXXX");
-	return mkdtemp(tmpdir) ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-	(void)state;
-	char cmd[128];
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-	return system(cmd) == 0 ? 0 : -1;
-}
-
-static int scene(const char *text, struct hct_lbm_scene *sc)
-{
-	struct hct_ini *ini;
-	assert_ok(hct_ini_alloc(&ini));
-	int st = hct_ini_read_string(ini, text, "t.scene");
-	if (!st)
-		st = hct_lbm_scene_from_ini(ini, "t.scene", sc);
-	hct_ini_free(ini);
-	return st;
-}
 
 /* Lines 1-8: lattice, drive, run. */
 #define BASE "[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.004\n[run]\nsteps = 20\n"
