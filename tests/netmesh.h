@@ -5,6 +5,21 @@
 #ifndef HCT_NETMESH_H
 #define HCT_NETMESH_H
 
+static struct hct_pries_params mesh_pp;
+
+/* The options the network tests solve with: the 1994 in vivo law, plasma
+ * viscosity 1.137, tolerance 1e-12, phase separation ps. */
+static inline struct hct_netsolve_opts mesh_opts(enum hct_phasesep ps)
+{
+	struct hct_netsolve_opts o = hct_netsolve_default();
+	mesh_pp = hct_pries_default();
+	o.law = (struct hct_law){&hct_law_vivo1994, &mesh_pp};
+	o.phasesep = ps;
+	o.plasma_visc = 1.137;
+	o.tol = 1e-12;
+	return o;
+}
+
 /* Two honeycombs of `segments` segments, seed[0] without phase separation
  * and seed[1] with it; opts gives the solver's options for a kind. */
 static void mesh_conservation(size_t segments, const unsigned long long seed[2],

@@ -25,23 +25,10 @@
 #include "../nettest.h"
 #include "../netmesh.h"
 
-static struct hct_pries_params pp;
-
-static struct hct_netsolve_opts opts(enum hct_phasesep ps)
-{
-	struct hct_netsolve_opts o = hct_netsolve_default();
-	pp = hct_pries_default();
-	o.law = (struct hct_law){&hct_law_vivo1994, &pp};
-	o.phasesep = ps;
-	o.plasma_visc = 1.137;
-	o.tol = 1e-12;
-	return o;
-}
-
 /* Seeds 7 and 1 (4, 5, 6: test_mesh_ptc). */
 static void test_mesh_conservation(void **state)
 {
-	mesh_conservation(3000, (const unsigned long long[2]){7, 1}, opts);
+	mesh_conservation(3000, (const unsigned long long[2]){7, 1}, mesh_opts);
 }
 
 /* Honeycombs on which Newton (line search), the Anderson fixed point and
@@ -57,7 +44,7 @@ static void test_mesh_ptc(void **state)
 		struct hct_network net;
 		struct hct_netsolver *sv, *sa;
 		struct hct_netsol s, a;
-		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
+		struct hct_netsolve_opts o = mesh_opts(HCT_PHASESEP_PRIES2005);
 		o.tol = 1e-10;  /* seed 4 floors at 1.03e-11 (test_mesh_conservation) */
 		o.method[0] = hct_netmethod_ptc;
 		o.linsol = seed == 4 ? HCT_NETSOLVE_GMRES : HCT_NETSOLVE_KLU;
@@ -113,7 +100,7 @@ static void test_mesh_relaxation(void **state)
 	for (int on = 0; on < 2; on++) {
 		struct hct_netsolver *sv;
 		struct hct_netsol s;
-		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
+		struct hct_netsolve_opts o = mesh_opts(HCT_PHASESEP_PRIES2005);
 		o.tol = 1e-10;
 		o.method[0] = hct_netmethod_fixedpoint;
 		o.relax_radius = on ? 4 : 0;
@@ -153,7 +140,7 @@ static void test_sweep_threads(void **state)
 	struct hct_netsolver *sv[3];
 	struct hct_netsol s[3];
 	for (int t = 0; t < 3; t++) {
-		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
+		struct hct_netsolve_opts o = mesh_opts(HCT_PHASESEP_PRIES2005);
 		o.tol = 1e-10;
 		o.method[0] = hct_netmethod_fixedpoint;
 		o.threads = t + 1;

@@ -29,19 +29,6 @@
 #include "../nettest.h"
 #include "../netmesh.h"
 
-static struct hct_pries_params pp;
-
-static struct hct_netsolve_opts opts(enum hct_phasesep ps)
-{
-	struct hct_netsolve_opts o = hct_netsolve_default();
-	pp = hct_pries_default();
-	o.law = (struct hct_law){&hct_law_vivo1994, &pp};
-	o.phasesep = ps;
-	o.plasma_visc = 1.137;
-	o.tol = 1e-12;
-	return o;
-}
-
 static void test_tree_closed_form(void **state)
 {
 	struct hct_netgen_tree g = hct_netgen_tree_default();
@@ -61,7 +48,7 @@ static void test_tree_closed_form(void **state)
 	tp.a = g.a;
 	tp.b = g.b;
 	for (int ps = 0; ps < 2; ps++) {
-		struct hct_netsolve_opts o = opts(ps ? HCT_PHASESEP_PRIES2005 : HCT_PHASESEP_NONE);
+		struct hct_netsolve_opts o = mesh_opts(ps ? HCT_PHASESEP_PRIES2005 : HCT_PHASESEP_NONE);
 		assert_ok(hct_netgen_tree(&g, &net));
 		assert_ok(hct_network_check(&net, true));
 		assert_ok(hct_netsolver_alloc(&net, &o, &sv));
@@ -96,7 +83,7 @@ static void test_tree_closed_form(void **state)
  * ones): seeds 7 and 3, on which every method converges at this size. */
 static void test_mesh_conservation(void **state)
 {
-	mesh_conservation(1000, (const unsigned long long[2]){7, 3}, opts);
+	mesh_conservation(1000, (const unsigned long long[2]){7, 3}, mesh_opts);
 }
 
 /* A checked honeycomb of about `segments` segments, D dmin-30 um. */
@@ -139,7 +126,7 @@ static const struct hct_law_type refuse_law = {
  * first segment, as one thread finds it. */
 static char *failed_solve(const struct hct_network *net, int threads, double bound)
 {
-	struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
+	struct hct_netsolve_opts o = mesh_opts(HCT_PHASESEP_PRIES2005);
 	struct hct_netsolver *sv;
 	struct hct_netsol s;
 	o.law = (struct hct_law){&refuse_law, NULL};
@@ -208,7 +195,7 @@ static void test_block_preconditioner_exact(void **state)
 	struct hct_network net;
 	struct hct_netsolver *sv, *sk;
 	struct hct_netsol s, k;
-	struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
+	struct hct_netsolve_opts o = mesh_opts(HCT_PHASESEP_PRIES2005);
 	o.law = (struct hct_law){&flat_law, NULL};
 	o.method[0] = hct_netmethod_newton;
 	o.linsol = HCT_NETSOLVE_GMRES;
@@ -263,7 +250,7 @@ static void test_flow_reversal(void **state)
 	struct hct_network net;
 	struct hct_netsolver *sv;
 	struct hct_netsol s;
-	struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
+	struct hct_netsolve_opts o = mesh_opts(HCT_PHASESEP_PRIES2005);
 	build_loop(&net, 0.45, 0.45);
 	assert_ok(hct_netsolver_alloc(&net, &o, &sv));
 	assert_ok(hct_netsolver_solve(sv, NAN, &s));
@@ -293,7 +280,7 @@ static void test_successive_bifurcations(void **state)
 	struct hct_network net;
 	struct hct_netsolver *sv;
 	struct hct_netsol s;
-	struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
+	struct hct_netsolve_opts o = mesh_opts(HCT_PHASESEP_PRIES2005);
 	const double d[4] = {7.1, 13.3, 9.2, 5.4};
 	hct_network_init(&net);
 	for (int i = 0; i < 6; i++)
@@ -329,7 +316,7 @@ static void test_delivery_derivative(void **state)
 	struct hct_network net;
 	struct hct_netsolver *sv;
 	struct hct_netsol s;
-	struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
+	struct hct_netsolve_opts o = mesh_opts(HCT_PHASESEP_PRIES2005);
 	o.tol = 1e-10;
 	g.segments = 400;
 	g.seed = 5;
@@ -435,14 +422,14 @@ static void test_validation(void **state)
 	small(&net);
 	net.seg[1].d = 1.05;
 	assert_ok(hct_network_check(&net, true));
-	struct hct_netsolve_opts o = opts(HCT_PHASESEP_NONE);
+	struct hct_netsolve_opts o = mesh_opts(HCT_PHASESEP_NONE);
 	struct hct_netsolver *sv;
 	assert_int_not_equal(hct_netsolver_alloc(&net, &o, &sv), HCT_OK);
 	assert_non_null(strstr(hct_errmsg(), "segment 2"));
 	hct_network_free(&net);
 
 	/* the Anderson depth: -1 (the default) chooses it, below is an error */
-	o = opts(HCT_PHASESEP_NONE);
+	o = mesh_opts(HCT_PHASESEP_NONE);
 	assert_int_equal(hct_netsolve_default().maa, -1);
 	assert_ok(hct_netsolve_check(&o));
 	o.maa = 0;
@@ -451,7 +438,7 @@ static void test_validation(void **state)
 	assert_int_equal(hct_netsolve_check(&o), HCT_EINVAL);
 	assert_non_null(strstr(hct_errmsg(), "Anderson depth -2"));
 	/* the relaxation radius: 4 by default, 0 (off) to 50 */
-	o = opts(HCT_PHASESEP_NONE);
+	o = mesh_opts(HCT_PHASESEP_NONE);
 	assert_int_equal(o.relax_radius, 4);
 	o.relax_radius = 0;
 	assert_ok(hct_netsolve_check(&o));
@@ -464,7 +451,7 @@ static void test_validation(void **state)
 						       : "relaxation radius -1"));
 	}
 	/* threads: 0 (OpenMP's default) to HCT_NETSOLVE_MAXTHREADS */
-	o = opts(HCT_PHASESEP_NONE);
+	o = mesh_opts(HCT_PHASESEP_NONE);
 	assert_int_equal(o.threads, 0);
 	o.threads = HCT_NETSOLVE_MAXTHREADS;
 	assert_ok(hct_netsolve_check(&o));
@@ -574,7 +561,7 @@ static void test_progress(void **state)
 	honeycomb(200, hct_netgen_mesh_default().dmin, 7, &net);
 	const char *lists[] = {"newton", "fixedpoint", "ptc"};
 	for (int k = 0; k < 3; k++) {
-		struct hct_netsolve_opts o = opts(HCT_PHASESEP_PRIES2005);
+		struct hct_netsolve_opts o = mesh_opts(HCT_PHASESEP_PRIES2005);
 		struct hct_netsolver *sv, *sp;
 		struct hct_netsol a, b;
 		struct progress_log g = {0};
