@@ -161,6 +161,20 @@ int hct_lbm_scene_check(const struct hct_lbm_scene *sc)
 				 "tau = %.4g, W = %ld): compressibility errors; lower the drive, "
 				 "or force the run ([run] unsafe = yes, --force)",
 				 sc->mach, sc->umax, sc->lattice.gx, sc->lattice.tau, sc->lattice.ny);
+	if (sc->has_cells) {
+		/* Inertia acts on a cell through its own Reynolds number, which
+		 * stays small in wide channels where U_max W/nu does not. */
+		const double R = sc->cells.p.R;
+		const double rep = hct_cells_shear_rate(sc->umax, sc->lattice.ny) * R * R / sc->nu;
+		if (rep > 0.1)
+			return hct_error(HCT_EDOMAIN,
+					 "cell Reynolds number gammadot R^2/nu = %.4g > 0.1 "
+					 "(gammadot = 2 U_max/W = %.4g, R = %.4g, nu = %.4g): inertia "
+					 "would move the cells; lower the drive, or force the run "
+					 "([run] unsafe = yes, --force)",
+					 rep, hct_cells_shear_rate(sc->umax, sc->lattice.ny), R, sc->nu);
+		return HCT_OK;
+	}
 	if (sc->reynolds > 1.0)
 		return hct_error(HCT_EDOMAIN,
 				 "Reynolds number U_max W/nu = %.4g > 1 (U_max = %.4g, W = %ld, "

@@ -150,6 +150,25 @@ static void test_scene_guards(void **state)
 	assert_ok(hct_lbm_scene_check(&sc));
 	assert_ok(scene(BASE "[run]\nsteps = 1\n", &sc));
 	assert_ok(hct_lbm_scene_check(&sc));
+	/* With cells the limit is the cells' Reynolds number: a wide channel
+	 * at U_max W/nu = 1.6 passes (gammadot R^2/nu = 0.0146), a fast drive
+	 * on big cells does not, whatever U_max W/nu is. */
+	const char *cells = "[run]\nsteps = 1\n[cells]\ncount = 1\nR = 6\n"
+			    "[membrane]\nkappa = 0.001\n";
+	char buf[512];
+	snprintf(buf, sizeof buf, "[lattice]\nW = 89\nL = 60\ntau = 2.5\n[drive]\n"
+		 "umax = 0.012\n%s", cells);
+	assert_ok(scene(buf, &sc));
+	assert_true(sc.reynolds > 1.0);
+	assert_ok(hct_lbm_scene_check(&sc));
+	snprintf(buf, sizeof buf, "[lattice]\nW = 20\nL = 20\ntau = 0.6\n[drive]\n"
+		 "umax = 0.005\n%s", cells);
+	assert_ok(scene(buf, &sc));
+	assert_true(sc.reynolds < 4.0);
+	assert_int_equal(hct_lbm_scene_check(&sc), HCT_EDOMAIN);
+	assert_non_null(strstr(hct_errmsg(), "cell Reynolds number gammadot R^2/nu = 0.54 > 0.1"));
+	sc.run.unsafe = true;
+	assert_ok(hct_lbm_scene_check(&sc));
 }
 
 /* The absent-stage rule: a fluid-only scene allocates no output, VTK or
