@@ -267,6 +267,7 @@ static int read_cells(struct hct_ini *ini, const struct hct_lbm_params *lat,
 						     "cell %ld at y = %.10g: outside the channel "
 						     "0 < y < %ld", i, c->y[i], lat->ny);
 		for (long i = 0; i < nx; i++) {
+			c->angle_deg[i] = has_a ? c->angle[i] : 0.0;
 			c->angle[i] = has_a ? c->angle[i] * M_PI / 180.0 : 0.0;
 			c->x[i] -= (double)lat->nx * floor(c->x[i] / (double)lat->nx);
 		}

@@ -70,6 +70,8 @@ static int derive_cells(struct hct_lbm_scene *sc, double nu, double *g, double *
 	c->factor = 1.0;
 	c->lowered = false;
 	c->steps_asked = sc->run.steps;
+	c->warmup_asked = sc->run.warmup;
+	c->sample_asked = sc->run.sample;
 	double gd = hct_cells_shear_rate(u, W);
 	if (c->ca_given) {
 		if (!(gd > 0.0))

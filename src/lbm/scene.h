@@ -32,6 +32,7 @@
 #define HCT_LBM_SCENE_H
 
 #include <stdbool.h>
+#include <stdio.h>
 
 #include "lbm/cells.h"
 #include "lbm/lattice.h"
@@ -87,6 +88,7 @@ struct hct_lbm_cells_opts {
 	long nplaced;               /* > 0: the cells at x, y, angle (count = nplaced) */
 	double x[HCT_LBM_CELLS_PLACED_MAX], y[HCT_LBM_CELLS_PLACED_MAX];
 	double angle[HCT_LBM_CELLS_PLACED_MAX];   /* radians */
+	double angle_deg[HCT_LBM_CELLS_PLACED_MAX];   /* the same as given, degrees */
 	bool ca_given;              /* Ca given and kappa derived, or the reverse */
 	double ca;                  /* capillary number (given or derived) */
 	double gammadot;            /* the shear rate of Ca */
@@ -94,6 +96,7 @@ struct hct_lbm_cells_opts {
 	double umax_asked;          /* U_max the drive asked for */
 	double factor;              /* umax_asked / umax, 1 if not lowered */
 	long steps_asked;           /* [run] steps before the strain scaling */
+	long warmup_asked, sample_asked;   /* [run] warmup, sample before it */
 	/* "FILE:LINE: [section] key: " of the key a placement failure goes
 	 * back to (the positions, count or ht), for the messages of the
 	 * simulation, which no longer sees the file. */
@@ -132,5 +135,20 @@ int hct_lbm_scene_check(const struct hct_lbm_scene *sc);
  * checked, unknown sections and keys refused with file, line and key. */
 struct hct_ini;
 int hct_lbm_scene_from_ini(struct hct_ini *ini, const char *name, struct hct_lbm_scene *sc);
+
+/* The writer (scene_write.c): a scene as a scene file that reads back
+ * into the same scene (every key written, the values as the file gave
+ * them: the drive, steps, warmup and sample asked, ht or count or the
+ * positions, Ca or kappa; numbers in the fewest digits that read back
+ * exactly).  HCT_LBM_SCENE_PHYSICS writes only what decides the
+ * results: [lattice], [drive], [run] without its guards, threads and
+ * unsafe, and the cells' sections; not [output] or [checkpoint].  That
+ * rendering is canonical: scenes of the same physics, however written
+ * (keys in any order, defaults given or not, -s overrides), give the
+ * same text, and its SHA-256 is the scene's hash.  HCT_EIO when f fails. */
+#define HCT_LBM_SCENE_PHYSICS 1u
+int hct_lbm_scene_write(const struct hct_lbm_scene *sc, unsigned flags, FILE *f);
+/* The hex SHA-256 of the canonical (PHYSICS) rendering. */
+void hct_lbm_scene_sha256(const struct hct_lbm_scene *sc, char hex[65]);
 
 #endif

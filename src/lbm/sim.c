@@ -451,6 +451,9 @@ static void comments(struct hct_table *t, const struct hct_lbm_sim *s, const cha
 			  sc->run.steps, sc->run.warmup, sc->run.sample, sc->run.tol,
 			  sc->run.check, sc->run.umax_stop, sc->run.mass_tol,
 			  sc->run.unsafe ? "yes" : "no", sc->run.threads);
+	char sha[65];
+	hct_lbm_scene_sha256(sc, sha);
+	hct_table_comment(t, "scene: sha256 = %s (of hct-lbm --canonical)", sha);
 	if (s->cells)
 		cells_comments(t, s);
 }
