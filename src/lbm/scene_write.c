@@ -8,14 +8,15 @@
  * those the file asked for, not the derived ones: the drive as given
  * (g, umax, reynolds or shear), the step counts before a lowered drive
  * scaled them, ht or count or the positions, Ca or kappa, angles in
- * degrees.  A double is written in the fewest significant digits (up to
- * 17) that read back to the same bits, so the rendering of a rendering is
- * the same text.
+ * degrees.  A double is written as a whole number when it is one, else
+ * in the fewest significant digits (up to 17) that read back to the same
+ * bits, so the rendering of a rendering is the same text.
  */
 #include "lbm/scene.h"
 #include "core/sha256.h"
 #include "core/status.h"
 
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -47,6 +48,10 @@ static void put(struct sink *k, const char *fmt, ...)
 /* x in the fewest %.Ng digits that strtod reads back exactly. */
 static const char *num(char buf[32], double x)
 {
+	if (x == floor(x) && fabs(x) < 1e15) {
+		snprintf(buf, 32, "%.0f", x);
+		return buf;
+	}
 	for (int p = 1; p <= 17; p++) {
 		snprintf(buf, 32, "%.*g", p, x);
 		if (strtod(buf, NULL) == x)

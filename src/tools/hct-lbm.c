@@ -12,8 +12,10 @@
 #include "lbm/bench.h"
 #include "lbm/scene.h"
 #include "lbm/sim.h"
+#include "lbm/sweep.h"
 #include "tools/front.h"
 
+#include <errno.h>
 #include <getopt.h>
 #include <omp.h>
 #include <signal.h>
@@ -21,6 +23,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 static const char *prog = "hct-lbm";
 static struct hct_front fe;
@@ -48,7 +51,10 @@ static int usage_error(const char *fmt, ...)
 static void help(void)
 {
 	fputs("Usage: hct-lbm SCENE [-s SECTION.KEY=VALUE]... [-o DIR] [--restart FILE]\n"
-	      "               [--force] [--quiet]\n"
+	      "               [--resume] [--force] [--quiet]\n"
+	      "       hct-lbm --sweep BASE -s SECTION.KEY=VALUES... -o RUNS [--force]\n"
+	      "       hct-lbm --collect RUN_OR_SUMMARY...\n"
+	      "       hct-lbm --canonical SCENE [-s SECTION.KEY=VALUE]...\n"
 	      "       hct-lbm --bench NXxNY [--threads N] [--steps N] [--repeat N]\n"
 
 	      "Flow in a 2D channel by the lattice-Boltzmann method (D2Q9, TRT or BGK,\n"
@@ -59,10 +65,20 @@ static void help(void)
 	      "  -o, --output DIR             directory of the output files and\n"
 	      "                               checkpoints (default .)\n"
 	      "  -r, --restart FILE           continue from a checkpoint of this scene\n"
+	      "      --resume                 skip a run whose DIR/summary.tsv is complete,\n"
+	      "                               restart one from its checkpoint, else run;\n"
+	      "                               DIR/summary.tsv is then written whole\n"
 	      "  -f, --force                  run despite Mach > 0.1 or Re > 1\n"
 	      "                               (same as -s run.unsafe=yes)\n"
 	      "  -j, --threads N              OpenMP threads (same as -s run.threads=N)\n"
 	      "  -q, --quiet                  no progress line, no warning on stderr\n"
+	      "      --sweep BASE             write a scene per point of the product of the\n"
+	      "                               -s keys' values (lists a,b,c or ranges\n"
+	      "                               START:STOP:N[:log]) as RUNS/NAME/scene, and\n"
+	      "                               print one command per run (for parallel)\n"
+	      "      --collect                join the runs' summaries into one table\n"
+	      "      --canonical              print the scene's canonical rendering (its\n"
+	      "                               sha256 is the summary's scene hash)\n"
 	      "      --bench NXxNY            time the kernel against 9-read/9-write\n"
 	      "                               copies (144 B per node update)\n"
 	      "      --steps N                steps per timed block, 1..2^36 (default:\n"
@@ -144,9 +160,198 @@ static int bench(const char *size, long threads, long steps, long repeat)
 	return hct_front_commit(&fe, &t, hct_table_row(&t, v), 1);
 }
 
+/* s for a shell command line: as it is when it holds only characters
+ * no shell treats specially, else in single quotes. */
+static void put_quoted(FILE *f, const char *s)
+{
+	if (*s && strspn(s, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
+			    "_./=+:,@%-") == strlen(s)) {
+		fputs(s, f);
+		return;
+	}
+	putc('\'', f);
+	for (; *s; s++)
+		if (*s == '\'')
+			fputs("'\\''", f);
+		else
+			putc(*s, f);
+	putc('\'', f);
+}
+
+/* --sweep: the scenes written, one command per run on stdout. */
+static int sweep(const char *prog0, const char *base, const char **sets, int nsets,
+		 const char *dir, bool force, long threads)
+{
+	struct hct_lbm_sweep *sw;
+	int st;
+	if (!dir)
+		return usage_error("--sweep needs -o RUNS, the directory of the runs");
+	if ((st = hct_lbm_sweep_alloc(&sw, base, prog)))
+		return fail(1, "%s", hct_errmsg());
+	for (int k = 0; k < nsets && !st; k++)
+		if ((st = hct_lbm_sweep_add(sw, sets[k])))
+			hct_error_prefix(st, "-s ");
+	char buf[64];
+	if (!st && force)
+		st = hct_lbm_sweep_add(sw, "run.unsafe=yes");
+	if (!st && threads >= 0) {
+		snprintf(buf, sizeof buf, "run.threads=%ld", threads);
+		st = hct_lbm_sweep_add(sw, buf);
+	}
+	if (!st)
+		st = hct_lbm_sweep_expand(sw);
+	if (st) {
+		hct_lbm_sweep_free(sw);
+		return fail(st == HCT_ENOMEM ? 1 : 2, "--sweep %s: %s", base, hct_errmsg());
+	}
+	/* The commands in memory first: nothing on stdout if the files fail. */
+	char *text = NULL;
+	size_t len = 0, kept = 0;
+	FILE *f = open_memstream(&text, &len);
+	if (!f) {
+		hct_lbm_sweep_free(sw);
+		return fail(1, "no memory");
+	}
+	const char *d = dir;
+	size_t dl = strlen(d);
+	while (dl > 1 && d[dl - 1] == '/')
+		dl--;
+	for (size_t i = 0; i < hct_lbm_sweep_count(sw); i++) {
+		char run[1100];
+		snprintf(run, sizeof run, "%.*s/%s", (int)dl, d, hct_lbm_sweep_name(sw, i));
+		put_quoted(f, prog0);
+		fputs(" --resume -o ", f);
+		put_quoted(f, run);
+		putc(' ', f);
+		snprintf(run + strlen(run), sizeof run - strlen(run), "/scene");
+		put_quoted(f, run);
+		putc('\n', f);
+	}
+	if (fclose(f) != 0) {
+		free(text);
+		hct_lbm_sweep_free(sw);
+		return fail(1, "no memory");
+	}
+	char runs[1100];
+	snprintf(runs, sizeof runs, "%.*s", (int)dl, d);
+	st = hct_lbm_sweep_write(sw, runs, &kept);
+	const size_t n = hct_lbm_sweep_count(sw);
+	hct_lbm_sweep_free(sw);
+	if (st) {
+		free(text);
+		return fail(st == HCT_EIO || st == HCT_ENOMEM ? 1 : 2, "--sweep: %s", hct_errmsg());
+	}
+	if (kept)
+		hct_front_warn(&fe, "%s: the same sweep: %zu of the %zu scenes were there and are "
+			       "kept", runs, kept, n);
+	fwrite(text, 1, len, stdout);
+	free(text);
+	if (fflush(stdout) != 0 || ferror(stdout))
+		return fail(1, "write error on stdout");
+	return 0;
+}
+
+/* --collect: the summaries joined, the missing runs named on stderr. */
+static int collect(char **args, int n)
+{
+	struct hct_lbm_collect_notes notes;
+	struct hct_table t;
+	int st;
+	if (n == 0)
+		return usage_error("--collect needs summary files, run directories or a sweep's "
+				   "directory");
+	if ((st = hct_front_table(&fe, &t, false)))
+		return fail(1, "%s", hct_errmsg());
+	st = hct_lbm_collect((const char *const *)args, (size_t)n, t.out, prog, &notes);
+	const size_t shown = notes.nmissing < 20 ? notes.nmissing : 20;
+	if (notes.nmissing)
+		hct_front_warn(&fe, "%zu runs missing or unfinished, not in the table%s", notes.nmissing,
+			       shown < notes.nmissing ? " (the first 20 below)" : ":");
+	for (size_t i = 0; i < shown; i++)
+		hct_front_warn(&fe, "  %s", notes.missing[i]);
+	hct_lbm_collect_notes_free(&notes);
+	return hct_front_commit(&fe, &t, st, st == HCT_ENOMEM ? 1 : 2);
+}
+
+/* --canonical: the rendering the scene hash is of. */
+static int canonical(const struct hct_lbm_scene *sc)
+{
+	char *text = NULL;
+	size_t len = 0;
+	FILE *f = open_memstream(&text, &len);
+	if (!f)
+		return fail(1, "no memory");
+	int st = hct_lbm_scene_write(sc, HCT_LBM_SCENE_PHYSICS, f);
+	if (fclose(f) != 0 && !st)
+		st = HCT_ENOMEM;
+	if (!st)
+		fwrite(text, 1, len, stdout);
+	free(text);
+	if (st)
+		return fail(1, "no memory");
+	if (fflush(stdout) != 0 || ferror(stdout))
+		return fail(1, "write error on stdout");
+	return 0;
+}
+
+/* --resume before the run: 0 to run (*restart set when a checkpoint of
+ * the run is there), 1 when the run is finished (its summary copied to
+ * stdout), -1 with *rc the exit status on failure. */
+static int resume(const struct hct_lbm_scene *sc, const char *dir, const char **restart,
+		  char *ckpt, size_t size, int *rc)
+{
+	char path[1100], sha[65], mine[65];
+	enum hct_lbm_run_state state;
+	struct stat sb;
+	if (snprintf(path, sizeof path, "%s/summary.tsv", dir) >= (int)sizeof path) {
+		*rc = fail(2, "-o %.60s...: path too long", dir);
+		return -1;
+	}
+	if (hct_lbm_summary_state(path, &state, sha)) {
+		*rc = fail(2, "--resume: %s", hct_errmsg());
+		return -1;
+	}
+	hct_lbm_scene_sha256(sc, mine);
+	if (state == HCT_LBM_RUN_DONE && strcmp(sha, mine) != 0) {
+		*rc = fail(2, "--resume: %s is the summary of another scene (sha256 %s, this "
+			   "scene's %s): remove it, or give another -o", path, sha, mine);
+		return -1;
+	}
+	if (state == HCT_LBM_RUN_DONE) {
+		FILE *f = fopen(path, "r");
+		char buf[4096];
+		size_t n;
+		if (!f) {
+			*rc = fail(2, "--resume: %s: %s", path, strerror(errno));
+			return -1;
+		}
+		while ((n = fread(buf, 1, sizeof buf, f)) > 0)
+			fwrite(buf, 1, n, stdout);
+		fclose(f);
+		if (!fe.quiet)
+			fprintf(stderr, "%s: %s: finished (its summary.tsv), skipped\n", prog, dir);
+		*rc = fflush(stdout) != 0 || ferror(stdout) ? fail(1, "write error on stdout") : 0;
+		return 1;
+	}
+	if (state == HCT_LBM_RUN_PARTIAL)
+		hct_front_warn(&fe, "%s: incomplete: the run is made again", path);
+	if (sc->has_checkpoint) {
+		const char *file = sc->checkpoint.file;
+		int n = file[0] == '/' ? snprintf(ckpt, size, "%s", file)
+				       : snprintf(ckpt, size, "%s/%s", dir, file);
+		if (n > 0 && (size_t)n < size && stat(ckpt, &sb) == 0) {
+			*restart = ckpt;
+			if (!fe.quiet)
+				fprintf(stderr, "%s: %s: restarting from %s\n", prog, dir, ckpt);
+		}
+	}
+	return 0;
+}
+
 static int run(int argc, char **argv, const char **sets)
 {
-	enum { OPT_BENCH = 256, OPT_STEPS, OPT_REPEAT };
+	enum { OPT_BENCH = 256, OPT_STEPS, OPT_REPEAT, OPT_SWEEP, OPT_COLLECT, OPT_RESUME,
+	       OPT_CANON };
 	static const struct option longopts[] = {
 		{"set", required_argument, NULL, 's'},
 		{"output", required_argument, NULL, 'o'},
@@ -157,12 +362,16 @@ static int run(int argc, char **argv, const char **sets)
 		{"bench", required_argument, NULL, OPT_BENCH},
 		{"steps", required_argument, NULL, OPT_STEPS},
 		{"repeat", required_argument, NULL, OPT_REPEAT},
+		{"sweep", required_argument, NULL, OPT_SWEEP},
+		{"collect", no_argument, NULL, OPT_COLLECT},
+		{"resume", no_argument, NULL, OPT_RESUME},
+		{"canonical", no_argument, NULL, OPT_CANON},
 		{"help", no_argument, NULL, 'h'},
 		{"version", no_argument, NULL, 'V'},
 		{NULL, 0, NULL, 0},
 	};
-	const char *dir = ".", *restart = NULL, *bench_size = NULL;
-	bool force = false;
+	const char *dir = NULL, *restart = NULL, *bench_size = NULL, *base = NULL;
+	bool force = false, do_collect = false, do_resume = false, do_canon = false;
 	long threads = -1, steps = 0, repeat = 5;
 	int c, nsets = 0;
 
@@ -180,6 +389,10 @@ static int run(int argc, char **argv, const char **sets)
 						   optarg);
 			break;
 		case OPT_BENCH: bench_size = optarg; break;
+		case OPT_SWEEP: base = optarg; break;
+		case OPT_COLLECT: do_collect = true; break;
+		case OPT_RESUME: do_resume = true; break;
+		case OPT_CANON: do_canon = true; break;
 		case OPT_STEPS:
 			if (hct_parse_long(optarg, &steps) || steps < 1 || steps > BENCH_MAX_UPDATES)
 				return usage_error("--steps '%s': expected an integer in 1..%ld",
@@ -199,6 +412,26 @@ static int run(int argc, char **argv, const char **sets)
 			return hct_front_bad_option(&fe, argv[optind - 1], ":s:o:r:fj:qhV");
 		}
 	}
+	const int nmodes = !!bench_size + !!base + do_collect + do_canon;
+	if (nmodes > 1)
+		return usage_error("--bench, --sweep, --collect and --canonical: give one");
+	if (do_resume && (nmodes || restart))
+		return usage_error("--resume is for a run (it finds the checkpoint itself): not with "
+				   "%s", restart ? "--restart" : base ? "--sweep" : do_collect ?
+				   "--collect" : do_canon ? "--canonical" : "--bench");
+	if (base) {
+		if (optind < argc)
+			return usage_error("--sweep takes one base scene ('%s' too)", argv[optind]);
+		return sweep(argv[0], base, sets, nsets, dir, force, threads);
+	}
+	if (do_collect) {
+		if (nsets || dir || restart)
+			return usage_error("--collect takes no %s", nsets ? "-s" : dir ? "-o" :
+					   "--restart");
+		return collect(argv + optind, argc - optind);
+	}
+	if (!dir)
+		dir = ".";
 	if (bench_size) {
 		if (optind < argc)
 			return usage_error("--bench takes no scene ('%s')", argv[optind]);
@@ -242,6 +475,16 @@ static int run(int argc, char **argv, const char **sets)
 		return fail(2, "%s", hct_errmsg());
 	}
 	hct_ini_free(ini);
+	if (do_canon)
+		return canonical(&sc);
+	char ckpt[1100];
+	if (do_resume) {
+		int rc, done;
+		if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+			return fail(1, "-o %s: cannot create the directory: %s", dir, strerror(errno));
+		if ((done = resume(&sc, dir, &restart, ckpt, sizeof ckpt, &rc)))
+			return rc;
+	}
 	/* A warning (none with --quiet): the summary's comment lines say the
 	 * same (the factor, U_max and steps asked, and those run). */
 	if (sc.has_cells && sc.cells.lowered)
@@ -296,6 +539,12 @@ static int run(int argc, char **argv, const char **sets)
 		return fail(1, "%s", hct_errmsg());
 	}
 	st = hct_lbm_sim_summary(sim, &r, t.out, prog);
+	/* The mark of a finished run for the next --resume: whole or absent. */
+	if (!st && do_resume && (st = hct_lbm_summary_write(sim, &r, dir, prog))) {
+		hct_lbm_sim_free(sim);
+		hct_table_discard(&t);
+		return fail(1, "%s", hct_errmsg());
+	}
 	hct_lbm_sim_free(sim);
 	return hct_front_commit(&fe, &t, st, 1);
 }
