@@ -234,7 +234,7 @@ clean:
 # ---- dependencies (Debian 12) ---------------------------------------------
 DEBIAN_PKGS = build-essential pkg-config libgsl-dev libnlopt-dev \
               libsundials-dev libsuitesparse-dev libcmocka-dev gnuplot-nox mandoc \
-              valgrind clang libclang-rt-14-dev libomp-dev
+              valgrind clang libclang-rt-14-dev libomp-dev parallel
 
 deps:
 	@missing=$$(for p in $(DEBIAN_PKGS); do \

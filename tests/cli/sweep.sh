@@ -1,0 +1,230 @@
+# sweep.sh — hct-lbm --sweep, --resume, --collect and --canonical, and the
+# runners in models/: the scenes and commands of a sweep, every refused
+# sweep (exit 2 with the key and the value, nothing written), a rerun
+# that keeps the runs and another sweep refused in the same directory,
+# the scene hash (the same physics written differently hashes the same),
+# an interrupted run restarted from its checkpoint bitwise the
+# uninterrupted one, a sweep run with GNU parallel and rerun (the finished
+# run skipped), collected and calibrated, the collect errors, and the
+# Slurm script's array logic.
+. "$(dirname "$0")/lib.sh"
+T=hct-lbm
+MODELS=$(cd "$(dirname "$0")/../../models" && pwd)
+B=$T_TMP/base.scene
+cd "$T_TMP" || exit 1
+
+# A channel of 20 x 40 with cells of R = 4: 200 steps, a tenth of a second.
+cat >"$B" <<EOF
+# the test's base
+[lattice]
+W = 20
+L = 40
+tau = 1
+[drive]
+umax = 0.004
+[run]
+steps = 200
+sample = 10
+[cells]
+ht = 0.2
+R = 4
+[membrane]
+Ca = 0.9
+stretching = inextensible
+EOF
+
+# usage
+t_usage $T --sweep "$B" -s cells.ht=0.1,0.2
+t_grep "error: --sweep needs -o RUNS|--sweep needs -o RUNS" "$T_ERR"
+t_usage $T --sweep "$B" --collect -o r
+t_grep "give one" "$T_ERR"
+t_usage $T --resume --restart x.ckpt "$B"
+t_grep "not with --restart" "$T_ERR"
+t_usage $T --collect
+t_usage $T --collect -s a.b=1 x
+t_usage $T --sweep "$B" -o r extra.scene
+t_exit 0 $T --help
+t_grep 'sweep BASE' "$T_OUT"
+
+# Refused sweeps: exit 2 naming the key and the value; nothing written
+t_usage $T --sweep "$B" -s cells.ht=0.1,0.95 -o bad
+t_grep "error: --sweep .*base.scene: cells.ht=0.95: -s cells.ht: .*0.95 must be <= 0.9" "$T_ERR"
+t_usage $T --sweep "$B" -s lattice.W=20:30:4 -o bad
+t_grep "lattice.W=23.33333333: -s lattice.W: '23.33333333': trailing garbage" "$T_ERR"
+t_usage $T --sweep "$B" -s cells.rr=1,2 -o bad
+t_grep "cells.rr=1: -s cells.rr: unknown key" "$T_ERR"
+t_usage $T --sweep "$B" -s drive.umax=0.004,0.2 -o bad
+t_grep "drive.umax=0.2: -s drive.umax: refused before the run: Reynolds number" "$T_ERR"
+t_usage $T --sweep "$B" -s checkpoint.file=/tmp/x.ckpt -o bad
+t_grep "checkpoint.file=/tmp/x.ckpt: .*need checkpoints of their own" "$T_ERR"
+t_usage $T --sweep "$B" -s cells.ht=0.1:0.3 -o bad
+t_grep "cells.ht=0.1:0.3: '0.1:0.3': a range is START:STOP:N" "$T_ERR"
+t_usage $T --sweep "$B" -s cells.ht -o bad
+t_grep "'cells.ht': expected SECTION.KEY=VALUES" "$T_ERR"
+t_usage $T --sweep "$B" -s cells.ht=0.1,,0.2 -o bad
+t_grep "empty value \(item 2\)" "$T_ERR"
+t_usage $T --sweep "$B" -s cells.ht=0.1,0.1 -o bad
+t_grep "the value '0.1' is given twice" "$T_ERR"
+t_usage $T --sweep "$B" -s cells.ht=0.1 -s cells.ht=0.2 -o bad
+t_grep "the key is swept twice" "$T_ERR"
+t_usage $T --sweep "$T_TMP/none.scene" -s cells.ht=0.1 -o bad
+t_grep "none.scene: cannot open" "$T_ERR"
+t_ok "nothing written by refused sweeps" [ ! -e bad ]
+mkdir full; : >full/x
+t_usage $T --sweep "$B" -s cells.ht=0.1 -o full
+t_grep "full: not empty, and no sweep's \(no sweep.tsv\)" "$T_ERR"
+
+# The scenes, the runs table and the commands
+t_exit 0 $T --sweep "$B" -s cells.ht=0.1:0.3:3 -s membrane.Ca=0.9 -o runs
+CMDS=$T_OUT
+printf '%s\n' "$CMDS" >cmds
+t_ok "3 commands" [ "$(wc -l <cmds)" -eq 3 ]
+t_grep "^hct-lbm --resume -o runs/ht=0.1 runs/ht=0.1/scene$" "$CMDS"
+t_grep "^hct-lbm --resume -o runs/ht=0.3 runs/ht=0.3/scene$" "$CMDS"
+t_grep "^# sweep: -s cells.ht=0.1:0.3:3 -s membrane.Ca=0.9$" "$(cat runs/sweep.tsv)"
+t_grep "$(printf '^ht=0.2\t0.2\t0.9$')" "$(cat runs/sweep.tsv)"
+t_grep "^# values: cells.ht=0.2, membrane.Ca=0.9$" "$(cat runs/ht=0.2/scene)"
+t_grep "^# base: .*base.scene \(sha256 $(sha256sum "$B" | cut -c1-64)\)$" "$(cat runs/ht=0.2/scene)"
+t_grep "^# \[checkpoint\]: added by the sweep" "$(cat runs/ht=0.2/scene)"
+# the scene whole: the same physics as the base with the values, the
+# same hash; -j (threads) changes nothing, a step count does
+h=$($T --canonical "$B" | sha256sum | cut -c1-64)
+t_exit 0 $T --canonical runs/ht=0.2/scene
+t_ok "the sweep's scene is the base's physics" [ "$(printf '%s\n' "$T_OUT" | sha256sum | cut -c1-64)" = "$h" ]
+t_ok "threads: the same hash" [ "$($T --canonical "$B" -j 2 | sha256sum | cut -c1-64)" = "$h" ]
+t_ok "steps: another hash" [ "$($T --canonical "$B" -s run.steps=201 | sha256sum | cut -c1-64)" != "$h" ]
+# the same physics written otherwise: keys reordered, defaults given
+cat >other.scene <<EOF
+[run]
+sample = 10
+steps = 200
+warmup = 0
+[drive]
+umax = 4e-3
+[lattice]
+tau = 1.0
+L = 40
+W = 20
+collision = trt
+[membrane]
+stretching = inextensible
+Ca = 0.90
+[cells]
+R = 4
+ht = 0.2
+seed = 1
+[output]
+EOF
+t_ok "another layout: the same hash" [ "$($T --canonical other.scene | sha256sum | cut -c1-64)" = "$h" ]
+# the same sweep again: nothing touched; another one refused
+touch -d '2000-01-01' runs/ht=0.1/scene
+t_exit 0 $T --sweep "$B" -s cells.ht=0.1,0.2,0.3 -s membrane.Ca=0.9 -o runs/
+t_ok "the same commands" [ "$T_OUT" = "$CMDS" ]
+t_grep "warning: runs: the same sweep: 3 of the 3 scenes were there and are kept" "$T_ERR"
+t_ok "a kept scene is not rewritten" [ "$(date -r runs/ht=0.1/scene +%Y)" = 2000 ]
+t_usage $T --sweep "$B" -s cells.ht=0.1,0.2 -o runs
+t_grep "error: --sweep: runs: holds another sweep \(runs/sweep.tsv: sweep sha256 [0-9a-f]{64}, this one's [0-9a-f]{64}\)" "$T_ERR"
+t_ok "the runs table kept" grep -q '^ht=0.3' runs/sweep.tsv
+
+# An interrupted run: its checkpoint at step 100 (written as SIGTERM
+# would), then --resume restarts from it, bitwise the uninterrupted run
+t_exit 0 $T -q -o runs/ht=0.1 runs/ht=0.1/scene -s run.steps=100 -s checkpoint.final=yes
+t_ok "a checkpoint, no summary" [ -f runs/ht=0.1/checkpoint.lbm ] && [ ! -e runs/ht=0.1/summary.tsv ]
+t_exit 0 $T --resume -o runs/ht=0.1 runs/ht=0.1/scene
+t_grep "^hct-lbm: runs/ht=0.1: restarting from runs/ht=0.1/checkpoint.lbm$" "$T_ERR"
+t_exit 0 $T -q -o ref runs/ht=0.1/scene
+rows() { awk '!/^#/ { $13 = $14 = ""; print }' "$@"; } # without MLUPS, wall_s
+t_ok "restarted = uninterrupted" [ "$(rows runs/ht=0.1/summary.tsv)" = "$(printf '%s\n' "$T_OUT" | rows)" ]
+t_grep "^# scene: sha256 = $($T --canonical runs/ht=0.1/scene | sha256sum | cut -c1-64) \(of hct-lbm --canonical\)$" "$(cat runs/ht=0.1/summary.tsv)"
+
+# The sweep with GNU parallel: the finished run is skipped, the others run
+t_exit 0 sh "$MODELS/sweep-parallel.sh" -j 2 <cmds
+t_grep "^hct-lbm: runs/ht=0.1: finished \(its summary.tsv\), skipped$" "$T_ERR"
+t_ok "one skipped" [ "$(printf '%s\n' "$T_ERR" | grep -c skipped)" -eq 1 ]
+t_ok "three summaries on stdout" [ "$(printf '%s\n' "$T_OUT" | grep -c '^# W L tau')" -eq 3 ]
+for r in 0.1 0.2 0.3; do t_ok "runs/ht=$r/summary.tsv" [ -s "runs/ht=$r/summary.tsv" ]; done
+t_ok "no temporary file left" [ -z "$(ls runs/*/ | grep tmp)" ]
+# all finished: a rerun runs nothing
+t_exit 0 sh "$MODELS/sweep-parallel.sh" <cmds
+t_ok "all skipped" [ "$(printf '%s\n' "$T_ERR" | grep -c skipped)" -eq 3 ]
+t_exit 0 env SWEEP_DRY_RUN=1 sh "$MODELS/sweep-parallel.sh" <cmds
+t_ok "dry run: the commands" [ "$(printf '%s\n' "$T_OUT" | sort)" = "$(sort cmds)" ]
+
+# A summary of another scene, and an incomplete one
+cp runs/ht=0.2/summary.tsv keep.tsv
+sed -i -E "s/^# scene: sha256 = [0-9a-f]{64}/# scene: sha256 = $(printf '%064d' 0)/" runs/ht=0.2/summary.tsv
+t_usage $T --resume -o runs/ht=0.2 runs/ht=0.2/scene
+t_grep "error: --resume: runs/ht=0.2/summary.tsv is the summary of another scene" "$T_ERR"
+head -c 300 keep.tsv >runs/ht=0.2/summary.tsv
+t_exit 0 $T --collect runs
+t_grep "warning: 1 runs missing or unfinished" "$T_ERR"
+t_grep "warning:   runs/ht=0.2/summary.tsv: incomplete" "$T_ERR"
+t_exit 0 $T --resume -q -o runs/ht=0.2 runs/ht=0.2/scene
+t_ok "incomplete: run again" [ "$(rows runs/ht=0.2/summary.tsv)" = "$(rows keep.tsv)" ]
+
+# --collect: one row per run, the swept values, each run's hash
+t_exit 0 $T --collect runs/*/summary.tsv
+COL=$T_OUT
+t_ok "the column line last" [ "$(printf '%s\n' "$COL" | grep '^#' | tail -n 1 | cut -c1-9)" = '# W L tau' ]
+t_ok "3 rows" [ "$(printf '%s\n' "$COL" | grep -vc '^#')" -eq 3 ]
+t_grep '^# W L tau g .* flags converged cells_ht membrane_Ca$' "$COL"
+t_grep '^# run 2: runs/ht=0.3/summary.tsv scene sha256 = [0-9a-f]{64}$' "$COL"
+t_grep '^# hct-lbm [0-9.]+: summary of a channel run with cells$' "$COL"
+t_grep '^# sweep: -s cells.ht=0.1:0.3:3 -s membrane.Ca=0.9$' "$COL"
+t_ok "one header" [ "$(printf '%s\n' "$COL" | grep -c 'lattice units')" -eq 1 ]
+t_ok "the swept values" [ "$(printf '%s\n' "$COL" | awk '!/^#/ { printf "%s,", $(NF - 1) }')" = "0.1,0.2,0.3," ]
+t_ok "a summary's row kept" [ "$(printf '%s\n' "$COL" | awk '!/^#/ { NF -= 2; print; exit }')" = "$(awk '!/^#/' runs/ht=0.1/summary.tsv)" ]
+t_exit 0 $T --collect runs
+t_ok "the sweep's directory: the same table" [ "$T_OUT" = "$COL" ]
+printf '%s\n' "$COL" >ht.tsv
+# read by hct-calibrate
+t_exit 0 hct-calibrate -q --fix intrinsic --fix hmax ht.tsv
+t_grep '^# estimate: e0/R = ' "$T_OUT"
+# a run missing: a warning, the others collected
+rm runs/ht=0.3/summary.tsv
+t_exit 0 $T --collect runs/*/summary.tsv
+t_grep "warning: 1 runs missing or unfinished, not in the table:" "$T_ERR"
+t_grep "warning:   runs/ht=0.3: not among the runs given" "$T_ERR"
+t_ok "2 rows" [ "$(printf '%s\n' "$T_OUT" | grep -vc '^#')" -eq 2 ]
+# a word as a swept value: its index, and which is which
+t_exit 0 $T --sweep "$B" -s lattice.collision=trt,bgk -s run.steps=20 -o coll
+printf '%s\n' "$T_OUT" | sh 2>/dev/null >/dev/null
+t_exit 0 $T --collect coll
+t_grep '^# lattice_collision: the index of the value, 0 = trt, 1 = bgk$' "$T_OUT"
+t_ok "the index" [ "$(printf '%s\n' "$T_OUT" | awk '!/^#/ { printf "%s,", $(NF - 1) }')" = "0,1," ]
+# collect errors: columns that differ (no cells), nothing finished
+$T -q "$MODELS/poiseuille.scene" -s run.steps=10 -s output.vtk=0 -o plain >/dev/null
+t_usage $T --collect runs/ht=0.1 plain
+t_grep "error: plain/summary.tsv: its columns differ from those of runs/ht=0.1/summary.tsv" "$T_ERR"
+t_usage $T --collect runs/ht=0.1 coll/collision=trt
+t_grep "error: coll/collision=trt/summary.tsv: its swept keys" "$T_ERR"
+t_usage $T --collect none/summary.tsv
+t_grep "error: no finished run among the 1 given" "$T_ERR"
+mkdir two
+cat runs/ht=0.1/summary.tsv >two/summary.tsv
+awk '!/^#/' runs/ht=0.2/summary.tsv >>two/summary.tsv
+t_usage $T --collect two
+t_grep "error: two/summary.tsv: 2 rows: a run's summary has one" "$T_ERR"
+
+# The runners are valid shell
+t_ok "sweep-parallel.sh: sh -n" sh -n "$MODELS/sweep-parallel.sh"
+t_ok "sweep.sbatch: bash -n" bash -n "$MODELS/sweep.sbatch"
+if command -v shellcheck >/dev/null 2>&1; then
+	t_ok "shellcheck" shellcheck "$MODELS/sweep-parallel.sh" "$MODELS/sweep.sbatch"
+fi
+# the Slurm array: task I runs line I (+ SWEEP_OFFSET)
+t_exit 0 env SLURM_ARRAY_TASK_ID=2 SWEEP_DRY_RUN=1 bash "$MODELS/sweep.sbatch" cmds
+t_ok "task 2: line 2" [ "$T_OUT" = "$(sed -n 2p cmds)" ]
+t_exit 0 env SLURM_ARRAY_TASK_ID=1 SWEEP_OFFSET=2 SWEEP_DRY_RUN=1 bash "$MODELS/sweep.sbatch" cmds
+t_ok "task 1 + 2: line 3" [ "$T_OUT" = "$(sed -n 3p cmds)" ]
+t_exit 2 env SLURM_ARRAY_TASK_ID=4 SWEEP_DRY_RUN=1 bash "$MODELS/sweep.sbatch" cmds
+t_grep "sweep.sbatch: cmds has no line 4 \(task 4, offset 0\): 3 commands" "$T_ERR"
+t_exit 2 env -u SLURM_ARRAY_TASK_ID bash "$MODELS/sweep.sbatch" cmds
+t_grep "not an array task" "$T_ERR"
+t_exit 2 env SLURM_ARRAY_TASK_ID=0 bash "$MODELS/sweep.sbatch" cmds
+t_exit 2 env SLURM_ARRAY_TASK_ID=1 bash "$MODELS/sweep.sbatch" none
+t_grep "none: cannot read the commands" "$T_ERR"
+# not a dry run: the task runs its line (finished here: skipped)
+t_exit 0 env SLURM_ARRAY_TASK_ID=1 bash "$MODELS/sweep.sbatch" cmds
+t_grep "runs/ht=0.1: finished \(its summary.tsv\), skipped" "$T_ERR"
+t_done
