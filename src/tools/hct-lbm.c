@@ -4,6 +4,9 @@
  * hct-scene(5)).  Scene in, simulation assembled, run, one summary row
  * on stdout; files in the output directory when the scene asks for them.
  * With --bench, the kernel's speed beside the memory-bandwidth limit.
+ * With --sweep, the scenes of a sweep written and one command per run
+ * printed; --resume makes such a command skip a finished run and restart
+ * an interrupted one; --collect joins the runs' summaries (lbm/sweep.h).
  */
 #include "core/ini.h"
 #include "core/parse.h"

@@ -192,6 +192,11 @@ printf '%s\n' "$T_OUT" | sh 2>/dev/null >/dev/null
 t_exit 0 $T --collect coll
 t_grep '^# lattice_collision: the index of the value, 0 = trt, 1 = bgk$' "$T_OUT"
 t_ok "the index" [ "$(printf '%s\n' "$T_OUT" | awk '!/^#/ { printf "%s,", $(NF - 1) }')" = "0,1," ]
+# a directory name the shell must quote: the commands quote it
+t_exit 0 $T --sweep "$B" -s run.steps=20 -o "sp ace's"
+t_ok "quoted" [ "$T_OUT" = "hct-lbm --resume -o 'sp ace'\\''s/run' 'sp ace'\\''s/run/scene'" ]
+printf '%s\n' "$T_OUT" | sh >/dev/null 2>&1
+t_ok "the quoted command ran" [ -s "sp ace's/run/summary.tsv" ]
 # collect errors: columns that differ (no cells), nothing finished
 $T -q "$MODELS/poiseuille.scene" -s run.steps=10 -s output.vtk=0 -o plain >/dev/null
 t_usage $T --collect runs/ht=0.1 plain
