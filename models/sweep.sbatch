@@ -62,5 +62,6 @@ if [ "${SWEEP_DRY_RUN:-0}" = 1 ]; then
 	exit 0
 fi
 export OMP_NUM_THREADS=${SLURM_CPUS_PER_TASK:-${OMP_NUM_THREADS:-1}}
-# exec: the run itself receives Slurm's SIGTERM and writes its checkpoint
-exec bash -c "exec $cmd"
+# exec, and bash -c of one command execs it: the run itself receives
+# Slurm's SIGTERM and writes its checkpoint
+exec bash -c "$cmd"

@@ -268,7 +268,8 @@ static int collect(char **args, int n)
 	st = hct_lbm_collect((const char *const *)args, (size_t)n, t.out, prog, &notes);
 	const size_t shown = notes.nmissing < 20 ? notes.nmissing : 20;
 	if (notes.nmissing)
-		hct_front_warn(&fe, "%zu runs missing or unfinished, not in the table%s", notes.nmissing,
+		hct_front_warn(&fe, "%zu run%s missing or unfinished, not in the table%s",
+			       notes.nmissing, notes.nmissing == 1 ? "" : "s",
 			       shown < notes.nmissing ? " (the first 20 below)" : ":");
 	for (size_t i = 0; i < shown; i++)
 		hct_front_warn(&fe, "  %s", notes.missing[i]);

@@ -157,7 +157,7 @@ t_usage $T --resume -o runs/ht=0.2 runs/ht=0.2/scene
 t_grep "error: --resume: runs/ht=0.2/summary.tsv is the summary of another scene" "$T_ERR"
 head -c 300 keep.tsv >runs/ht=0.2/summary.tsv
 t_exit 0 $T --collect runs
-t_grep "warning: 1 runs missing or unfinished" "$T_ERR"
+t_grep "warning: 1 run missing or unfinished" "$T_ERR"
 t_grep "warning:   runs/ht=0.2/summary.tsv: incomplete" "$T_ERR"
 t_exit 0 $T --resume -q -o runs/ht=0.2 runs/ht=0.2/scene
 t_ok "incomplete: run again" [ "$(rows runs/ht=0.2/summary.tsv)" = "$(rows keep.tsv)" ]
@@ -183,7 +183,7 @@ t_grep '^# estimate: e0/R = ' "$T_OUT"
 # a run missing: a warning, the others collected
 rm runs/ht=0.3/summary.tsv
 t_exit 0 $T --collect runs/*/summary.tsv
-t_grep "warning: 1 runs missing or unfinished, not in the table:" "$T_ERR"
+t_grep "warning: 1 run missing or unfinished, not in the table:" "$T_ERR"
 t_grep "warning:   runs/ht=0.3: not among the runs given" "$T_ERR"
 t_ok "2 rows" [ "$(printf '%s\n' "$T_OUT" | grep -vc '^#')" -eq 2 ]
 # a word as a swept value: its index, and which is which
