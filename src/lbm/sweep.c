@@ -290,6 +290,11 @@ static void sanitize(char *s)
 			*s = '_';
 }
 
+static int cmp_str(const void *a, const void *b)
+{
+	return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
 /* The directory names (sweep.h). */
 static int make_names(struct hct_lbm_sweep *sw)
 {
@@ -323,9 +328,16 @@ static int make_names(struct hct_lbm_sweep *sw)
 		if (!(sw->names[i] = dupstr(buf)))
 			return HCT_ENOMEM;
 	}
-	for (size_t i = 0; i < sw->npt && distinct; i++)
-		for (size_t j = 0; j < i && distinct; j++)
-			distinct = strcmp(sw->names[i], sw->names[j]) != 0;
+	if (distinct) {
+		char **sorted = malloc(sw->npt * sizeof *sorted);
+		if (!sorted)
+			return hct_error(HCT_ENOMEM, "no memory for a sweep");
+		memcpy(sorted, sw->names, sw->npt * sizeof *sorted);
+		qsort(sorted, sw->npt, sizeof *sorted, cmp_str);
+		for (size_t i = 1; i < sw->npt && distinct; i++)
+			distinct = strcmp(sorted[i - 1], sorted[i]) != 0;
+		free(sorted);
+	}
 	if (distinct)
 		return HCT_OK;
 	int width = 4;
@@ -432,8 +444,11 @@ static int join(char *buf, size_t size, const char *dir, const char *name)
 	return HCT_OK;
 }
 
-/* text written whole to path: PATH.tmp.PID, fsync, rename. */
-static int write_whole(const char *path, const char *text, size_t len)
+/* text written whole to path: PATH.tmp.PID, renamed over path; flushed
+ * to the disk before the rename when durable (a summary, the mark of a
+ * finished run; not every scene of a large sweep, which a rerun checks
+ * instead). */
+static int write_whole(const char *path, const char *text, size_t len, bool durable)
 {
 	char tmp[1200];
 	int n = snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
@@ -442,7 +457,8 @@ static int write_whole(const char *path, const char *text, size_t len)
 	FILE *f = fopen(tmp, "w");
 	if (!f)
 		return hct_error(HCT_EIO, "%s: cannot create: %s", tmp, strerror(errno));
-	bool ok = fwrite(text, 1, len, f) == len && fflush(f) == 0 && fsync(fileno(f)) == 0;
+	bool ok = fwrite(text, 1, len, f) == len && fflush(f) == 0 &&
+		  (!durable || fsync(fileno(f)) == 0);
 	if (fclose(f) != 0)
 		ok = false;
 	if (!ok || rename(tmp, path) != 0) {
@@ -530,7 +546,54 @@ static int write_runs_table(const struct hct_lbm_sweep *sw, const char *path)
 		free(buf);
 		return hct_error(HCT_ENOMEM, "no memory for sweep.tsv");
 	}
-	int st = write_whole(path, buf, len);
+	int st = write_whole(path, buf, len, true);
+	free(buf);
+	return st;
+}
+
+/* text past its leading comment and blank lines */
+static const char *body(const char *text)
+{
+	while (*text == '#' || *text == '\n') {
+		const char *nl = strchr(text, '\n');
+		if (!nl)
+			return text + strlen(text);
+		text = nl + 1;
+	}
+	return text;
+}
+
+/* The scene at path is the sweep's text but for its comment lines: HCT_OK,
+ * else HCT_EINVAL naming it. */
+static int same_scene(const char *path, const char *text)
+{
+	char *buf = NULL;
+	size_t cap = 0, len = 0, n;
+	FILE *f = fopen(path, "r");
+	if (!f)
+		return hct_error(HCT_EIO, "%s: cannot open: %s", path, strerror(errno));
+	do {
+		if (len + 4096 + 1 > cap) {
+			char *b = realloc(buf, cap = 2 * cap + 8192);
+			if (!b) {
+				free(buf);
+				fclose(f);
+				return hct_error(HCT_ENOMEM, "no memory");
+			}
+			buf = b;
+		}
+		n = fread(buf + len, 1, 4096, f);
+		len += n;
+	} while (n > 0);
+	bool err = ferror(f);
+	fclose(f);
+	buf[len] = '\0';
+	int st = HCT_OK;
+	if (err)
+		st = hct_error(HCT_EIO, "%s: read error", path);
+	else if (strcmp(body(buf), body(text)) != 0)
+		st = hct_error(HCT_EINVAL, "%s: not the scene this sweep has for the run (edited, "
+			       "or damaged): remove it, and the same sweep writes it again", path);
 	free(buf);
 	return st;
 }
@@ -565,10 +628,12 @@ int hct_lbm_sweep_write(const struct hct_lbm_sweep *sw, const char *dir, size_t 
 		    (st = join(sp, sizeof sp, rd, "scene")) || (st = make_dir(rd)))
 			return st;
 		if (stat(sp, &sb) == 0) {
+			if ((st = same_scene(sp, sw->text[i])))
+				return st;
 			(*kept)++;
 			continue;
 		}
-		if ((st = write_whole(sp, sw->text[i], strlen(sw->text[i]))))
+		if ((st = write_whole(sp, sw->text[i], strlen(sw->text[i]), false)))
 			return st;
 	}
 	return HCT_OK;
@@ -634,12 +699,22 @@ int hct_lbm_summary_write(const struct hct_lbm_sim *s, const struct hct_lbm_resu
 	if (fclose(f) != 0 && !st)
 		st = hct_error(HCT_ENOMEM, "no memory for the summary");
 	if (!st)
-		st = write_whole(path, buf, len);
+		st = write_whole(path, buf, len, true);
 	free(buf);
 	return st;
 }
 
 /* ---- --collect ---- */
+
+struct named {
+	const char *name;
+	size_t row;
+};
+
+static int cmp_named(const void *a, const void *b)
+{
+	return strcmp(((const struct named *)a)->name, ((const struct named *)b)->name);
+}
 
 struct runs {               /* a sweep.tsv */
 	char *dir;              /* the sweep's directory */
@@ -648,6 +723,7 @@ struct runs {               /* a sweep.tsv */
 	char **keys;            /* nkey */
 	char **cells;           /* nrun x (1 + nkey): name, values */
 	bool *seen;             /* nrun */
+	struct named *byname;   /* the rows by name, sorted */
 };
 
 struct run {                /* a summary read */
@@ -667,6 +743,7 @@ static void runs_free(struct runs *r)
 	free_strs(r->keys, r->nkey);
 	free_strs(r->cells, r->nrun * (1 + r->nkey));
 	free(r->seen);
+	free(r->byname);
 }
 
 static void strip_nl(char *s)
@@ -772,6 +849,15 @@ static int runs_read(const char *dir, const char *path, struct runs *r)
 	fclose(f);
 	if (!st && !r->keys)
 		st = hct_error(HCT_ESYNTAX, "%s: no runs", path);
+	if (!st && !(r->byname = malloc((r->nrun + 1) * sizeof *r->byname)))
+		st = hct_error(HCT_ENOMEM, "no memory");
+	if (!st) {
+		for (size_t i = 0; i < r->nrun; i++) {
+			r->byname[i].name = r->cells[i * (1 + r->nkey)];
+			r->byname[i].row = i;
+		}
+		qsort(r->byname, r->nrun, sizeof *r->byname, cmp_named);
+	}
 	if (st)
 		runs_free(r);
 	return st;
@@ -889,8 +975,10 @@ static int add_summary(struct collect *c, const char *path)
 		return st;
 	size_t at = 0;
 	if (sw) {
-		while (at < sw->nrun && strcmp(sw->cells[at * (1 + sw->nkey)], name) != 0)
-			at++;
+		const struct named key = {name, 0};
+		const struct named *hit = bsearch(&key, sw->byname, sw->nrun, sizeof *sw->byname,
+						  cmp_named);
+		at = hit ? hit->row : sw->nrun;
 		if (at == sw->nrun)
 			sw = NULL;
 		else if (sw->seen[at])
@@ -975,17 +1063,56 @@ static bool has_line(const struct run *r, const char *s)
 	return false;
 }
 
-/* Column k of the swept keys: numbers as they are, else the index of
- * the value among those met (vals, *nv). */
 static const struct runs *sweep_of(const struct collect *c, const struct run *r)
 {
 	return r->sw < 0 ? NULL : &c->sw[r->sw];
 }
 
+/* Run r's value of swept key k. */
 static const char *value_of(const struct collect *c, const struct run *r, size_t k)
 {
 	const struct runs *sw = sweep_of(c, r);
 	return sw->cells[r->at * (1 + sw->nkey) + 1 + k];
+}
+
+/* A swept key's column: its values as numbers, or (when one is not a
+ * number) the index of each run's value among the distinct ones in the
+ * order first met. */
+struct keycol {
+	char *name;             /* section_key */
+	bool numeric;
+	const char **dist;      /* the distinct values, when not numeric */
+	size_t ndist;
+	double *v;              /* one per run */
+};
+
+static int key_column(const struct collect *c, size_t k, struct keycol *kc)
+{
+	const struct runs *sw0 = sweep_of(c, &c->run[0]);
+	if (!(kc->name = dupstr(sw0->keys[k])))
+		return HCT_ENOMEM;
+	for (char *p = kc->name; *p; p++)
+		if (*p == '.')
+			*p = '_';
+	if (!(kc->v = calloc(c->nrun, sizeof *kc->v)) ||
+	    !(kc->dist = calloc(c->nrun, sizeof *kc->dist)))
+		return hct_error(HCT_ENOMEM, "no memory");
+	kc->numeric = true;
+	for (size_t i = 0; i < c->nrun && kc->numeric; i++)
+		kc->numeric = hct_parse_double(value_of(c, &c->run[i], k), &kc->v[i]) == HCT_OK;
+	hct_error_clear();
+	if (kc->numeric)
+		return HCT_OK;
+	for (size_t i = 0; i < c->nrun; i++) {
+		const char *s = value_of(c, &c->run[i], k);
+		size_t d = 0;
+		while (d < kc->ndist && strcmp(kc->dist[d], s) != 0)
+			d++;
+		if (d == kc->ndist)
+			kc->dist[kc->ndist++] = s;
+		kc->v[i] = (double)d;
+	}
+	return HCT_OK;
 }
 
 static int write_table(struct collect *c, FILE *out, const char *tool)
@@ -997,30 +1124,18 @@ static int write_table(struct collect *c, FILE *out, const char *tool)
 	struct hct_table t;
 	int st = HCT_OK;
 	const char **cols = calloc(ncol, sizeof *cols);
-	char **kcols = calloc(nk + 1, sizeof *kcols);
-	bool *numeric = calloc(nk + 1, sizeof *numeric);
+	struct keycol *kc = calloc(nk + 1, sizeof *kc);
 	double *v = calloc(ncol, sizeof *v);
-	if (!cols || !kcols || !numeric || !v) {
+	if (!cols || !kc || !v) {
 		st = hct_error(HCT_ENOMEM, "no memory");
 		goto out;
 	}
 	for (size_t j = 0; j < ns; j++)
 		cols[j] = r0->t.cols[j];
 	for (size_t k = 0; k < nk; k++) {
-		if (!(kcols[k] = dupstr(sw0->keys[k]))) {
-			st = HCT_ENOMEM;
+		if ((st = key_column(c, k, &kc[k])))
 			goto out;
-		}
-		for (char *p = kcols[k]; *p; p++)
-			if (*p == '.')
-				*p = '_';
-		cols[ns + k] = kcols[k];
-		numeric[k] = true;
-		for (size_t i = 0; i < c->nrun && numeric[k]; i++) {
-			double x;
-			numeric[k] = hct_parse_double(value_of(c, &c->run[i], k), &x) == HCT_OK;
-		}
-		hct_error_clear();
+		cols[ns + k] = kc[k].name;
 	}
 	hct_table_init(&t, out);
 	hct_table_comment(&t, "%s %s: %zu runs collected, one row each (--collect)", tool,
@@ -1040,64 +1155,39 @@ static int write_table(struct collect *c, FILE *out, const char *tool)
 		hct_table_comment(&t, "run %zu: %s scene sha256 = %s", i, c->run[i].path,
 				  c->run[i].sha);
 	for (size_t k = 0; k < nk; k++) {
-		if (numeric[k])
+		if (kc[k].numeric)
 			continue;
 		char buf[900];
 		size_t len = 0;
-		for (size_t i = 0; i < c->nrun; i++) {
-			const char *s = value_of(c, &c->run[i], k);
-			size_t idx = 0;
-			bool first = true;
-			for (size_t j = 0; j < i && first; j++)
-				first = strcmp(value_of(c, &c->run[j], k), s) != 0;
-			if (!first)
-				continue;
-			for (size_t j = 0; j < i; j++) {
-				bool f2 = true;
-				for (size_t m = 0; m < j && f2; m++)
-					f2 = strcmp(value_of(c, &c->run[m], k), value_of(c, &c->run[j], k)) != 0;
-				idx += f2;
+		for (size_t d = 0; d < kc[k].ndist; d++) {
+			int n = snprintf(buf + len, sizeof buf - len, "%s%zu = %s", d ? ", " : "", d,
+					 kc[k].dist[d]);
+			if (n < 0 || (size_t)n >= sizeof buf - len) {
+				snprintf(buf + len, sizeof buf - len, " ...");
+				break;
 			}
-			int n = snprintf(buf + len, sizeof buf - len, "%s%zu = %s", len ? ", " : "",
-					 idx, s);
-			if (n > 0 && (size_t)n < sizeof buf - len)
-				len += (size_t)n;
+			len += (size_t)n;
 		}
-		hct_table_comment(&t, "%s: the index of the value, %s", kcols[k], buf);
+		hct_table_comment(&t, "%s: the index of the value, %s", kc[k].name, buf);
 	}
 	hct_table_columns(&t, ncol, cols);
 	for (size_t i = 0; i < c->nrun && !st; i++) {
-		const struct run *r = &c->run[i];
 		for (size_t j = 0; j < ns; j++)
-			v[j] = hct_tabread_at(&r->t, 0, j);
-		for (size_t k = 0; k < nk; k++) {
-			const char *s = value_of(c, r, k);
-			if (numeric[k]) {
-				(void)hct_parse_double(s, &v[ns + k]);
-				continue;
-			}
-			/* the index among the distinct values met before */
-			double idx = 0;
-			for (size_t j = 0; j < c->nrun; j++) {
-				const char *o = value_of(c, &c->run[j], k);
-				bool first = true;
-				for (size_t m = 0; m < j && first; m++)
-					first = strcmp(value_of(c, &c->run[m], k), o) != 0;
-				if (strcmp(o, s) == 0)
-					break;
-				idx += first;
-			}
-			v[ns + k] = idx;
-		}
+			v[j] = hct_tabread_at(&c->run[i].t, 0, j);
+		for (size_t k = 0; k < nk; k++)
+			v[ns + k] = kc[k].v[i];
 		st = hct_table_row(&t, v);
 	}
 	if (!st)
 		st = hct_table_finish(&t);
 out:
 	free(cols);
-	if (kcols)
-		free_strs(kcols, nk);
-	free(numeric);
+	for (size_t k = 0; kc && k < nk; k++) {
+		free(kc[k].name);
+		free(kc[k].dist);
+		free(kc[k].v);
+	}
+	free(kc);
 	free(v);
 	return st;
 }

@@ -69,7 +69,9 @@ const char *hct_lbm_sweep_id(const struct hct_lbm_sweep *sw);
  * Over a DIR that holds the same sweep (the same id in its sweep.tsv),
  * the scenes that are there are kept (*kept counts them) and the others
  * written: a rerun never touches a run.  HCT_EINVAL when DIR holds
- * another sweep, or is not empty and holds none; HCT_EIO. */
+ * another sweep, or is not empty and holds none, or when a scene there
+ * is not the one the sweep has for the run but for its comment lines
+ * (edited, or damaged by a crash while it was written); HCT_EIO. */
 int hct_lbm_sweep_write(const struct hct_lbm_sweep *sw, const char *dir, size_t *kept);
 
 /* ---- a run's output directory ---- */

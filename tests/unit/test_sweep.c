@@ -203,6 +203,15 @@ static void test_sweep_points(void **state)
 	assert_ok(hct_lbm_sweep_write(sw, path("runs"), &kept));
 	assert_int_equal(kept, 5);
 	assert_int_equal(stat(path("runs/ht=0.1_Ca=9/scene"), &sb), 0);
+	/* a scene damaged or edited: named; its comments may differ */
+	write_file(path("runs/ht=0.2_Ca=9/scene"), "# other comments\n");
+	assert_int_equal(hct_lbm_sweep_write(sw, path("runs"), &kept), HCT_EINVAL);
+	assert_non_null(strstr(hct_errmsg(), "ht=0.2_Ca=9/scene: not the scene this sweep has"));
+	char text[8192];
+	snprintf(text, sizeof text, "# moved\n%s", strstr(hct_lbm_sweep_scene(sw, 3), "[lattice]"));
+	write_file(path("runs/ht=0.2_Ca=9/scene"), text);
+	assert_ok(hct_lbm_sweep_write(sw, path("runs"), &kept));
+	assert_int_equal(kept, 6);
 	hct_lbm_sweep_free(sw);
 	assert_ok(hct_lbm_sweep_alloc(&sw, base, "test"));
 	assert_ok(hct_lbm_sweep_add(sw, "cells.ht=0.1,0.2"));
