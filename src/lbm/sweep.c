@@ -107,12 +107,23 @@ static void fmt_point(char *buf, size_t size, double x)
 		snprintf(buf, size, "%.10g", x);
 }
 
-static int split_values(struct axis *a, const char *spec, const char *text)
+static int cmp_str(const void *a, const void *b)
+{
+	return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* The values of text into a; npt points so far, for the bound. */
+static int split_values(struct axis *a, const char *spec, const char *text, size_t npt)
 {
 	if (strchr(text, ':')) {
 		struct hct_list l;
 		if (hct_list_parse(text, NULL, &l))
 			return hct_error_prefix(HCT_EINVAL, "%s: ", spec);
+		if ((double)npt * (double)l.n > HCT_LBM_SWEEP_MAX) {
+			hct_list_free(&l);
+			return hct_error(HCT_EINVAL, "%s: %zu x %zu points, more than a sweep's %d",
+					 spec, npt, l.n, HCT_LBM_SWEEP_MAX);
+		}
 		if (!(a->val = calloc(l.n, sizeof *a->val))) {
 			hct_list_free(&l);
 			return hct_error(HCT_ENOMEM, "no memory for a sweep");
@@ -131,6 +142,9 @@ static int split_values(struct axis *a, const char *spec, const char *text)
 		size_t n = 1;
 		for (const char *p = text; *p; p++)
 			n += *p == ',';
+		if ((double)npt * (double)n > HCT_LBM_SWEEP_MAX)
+			return hct_error(HCT_EINVAL, "%s: %zu x %zu points, more than a sweep's %d",
+					 spec, npt, n, HCT_LBM_SWEEP_MAX);
 		if (!(a->val = calloc(n, sizeof *a->val)))
 			return hct_error(HCT_ENOMEM, "no memory for a sweep");
 		const char *p = text;
@@ -146,17 +160,22 @@ static int split_values(struct axis *a, const char *spec, const char *text)
 			p += len + (p[len] == ',');
 		}
 	}
-	for (size_t i = 0; i < a->n; i++) {
+	for (size_t i = 0; i < a->n; i++)
 		for (const char *p = a->val[i]; *p; p++)
 			if (isspace((unsigned char)*p) || *p == '#' || *p == ';')
 				return hct_error(HCT_EINVAL, "%s: '%s': a swept value holds no blank, "
 						 "'#' or ';'", spec, a->val[i]);
-		for (size_t j = 0; j < i; j++)
-			if (strcmp(a->val[i], a->val[j]) == 0)
-				return hct_error(HCT_EINVAL, "%s: the value '%s' is given twice", spec,
-						 a->val[i]);
-	}
-	return HCT_OK;
+	char **sorted = malloc(a->n * sizeof *sorted);
+	if (!sorted)
+		return hct_error(HCT_ENOMEM, "no memory for a sweep");
+	memcpy(sorted, a->val, a->n * sizeof *sorted);
+	qsort(sorted, a->n, sizeof *sorted, cmp_str);
+	int st = HCT_OK;
+	for (size_t i = 1; i < a->n && !st; i++)
+		if (strcmp(sorted[i - 1], sorted[i]) == 0)
+			st = hct_error(HCT_EINVAL, "%s: the value '%s' is given twice", spec, sorted[i]);
+	free(sorted);
+	return st;
 }
 
 int hct_lbm_sweep_add(struct hct_lbm_sweep *sw, const char *spec)
@@ -184,13 +203,8 @@ int hct_lbm_sweep_add(struct hct_lbm_sweep *sw, const char *spec)
 		goto fail;
 	memcpy(a->key, spec, (size_t)(eq - spec));
 	a->key[eq - spec] = '\0';
-	if ((st = split_values(a, spec, eq + 1)))
+	if ((st = split_values(a, spec, eq + 1, sw->npt)))
 		goto fail;
-	if ((double)sw->npt * (double)a->n > HCT_LBM_SWEEP_MAX) {
-		st = hct_error(HCT_EINVAL, "%s: %zu x %zu points, more than a sweep's %d", spec,
-			       sw->npt, a->n, HCT_LBM_SWEEP_MAX);
-		goto fail;
-	}
 	sw->npt *= a->n;
 	sw->nax++;
 	return HCT_OK;
@@ -288,11 +302,6 @@ static void sanitize(char *s)
 	for (; *s; s++)
 		if (!isalnum((unsigned char)*s) && *s != '.' && *s != '+' && *s != '-')
 			*s = '_';
-}
-
-static int cmp_str(const void *a, const void *b)
-{
-	return strcmp(*(char *const *)a, *(char *const *)b);
 }
 
 /* The directory names (sweep.h). */
