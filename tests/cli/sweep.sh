@@ -53,8 +53,8 @@ t_usage $T --sweep "$B" -s lattice.W=20:30:4 -o bad
 t_grep "lattice.W=23.33333333: -s lattice.W: '23.33333333': trailing garbage" "$T_ERR"
 t_usage $T --sweep "$B" -s cells.rr=1,2 -o bad
 t_grep "cells.rr=1: -s cells.rr: unknown key" "$T_ERR"
-t_usage $T --sweep "$B" -s drive.umax=0.004,0.2 -o bad
-t_grep "drive.umax=0.2: -s drive.umax: refused before the run: Reynolds number" "$T_ERR"
+t_usage $T --sweep "$B" -s membrane.Ca=1e4 -s drive.umax=0.004,0.15 -o bad
+t_grep "drive.umax=0.15: -s drive.umax: refused before the run: Mach number" "$T_ERR"
 t_usage $T --sweep "$B" -s checkpoint.file=/tmp/x.ckpt -o bad
 t_grep "checkpoint.file=/tmp/x.ckpt: .*need checkpoints of their own" "$T_ERR"
 t_usage $T --sweep "$B" -s cells.ht=0.1:0.3 -o bad
