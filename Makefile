@@ -76,7 +76,7 @@ LIBHCT    := $(BUILD)/libhct.a
 FRONT     := $(BUILD)/libhct-front.a
 
 .PHONY: all check check-slow unit cli lint-man bench demo install uninstall clean deps \
-        sanitize memcheck figures \
+        sanitize memcheck figures study \
         fuzz fuzz-short fuzz-regress fuzz-build fuzz-bins fuzz-corpus fuzz-clean
 
 # The objects of the tools, tests and benchmarks are reached only through
@@ -197,6 +197,14 @@ figures: $(TOOLS)
 	@for g in $(FIGURE_GP); do \
 	  gnuplot -e "bin='$(abspath $(BUILD)/bin)'; out='$${g%.gp}.png'" $$g || exit 1; \
 	  echo "figure $${g%.gp}.png"; done
+
+# The 2D study (models/study.sh): hct-lbm sweeps over H_t at several
+# widths and capillary numbers, fitted by hct-calibrate, into data/study
+# (QUICK=1: a coarse version into build/study-quick).  Resumable: run it
+# again after an interruption.
+study: $(TOOLS)
+	HCT_BIN=$(abspath $(BUILD)/bin) bash models/study.sh \
+	  $(if $(QUICK),$(BUILD)/study-quick quick,data/study full)
 
 demo: $(TOOLS)
 	@for d in $(sort $(wildcard tests/demo/*.sh)); do \

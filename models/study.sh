@@ -1,0 +1,134 @@
+#!/bin/bash
+# study.sh — the 2D study of the optimal hematocrit: hct-lbm sweeps of
+# H_t at several channel widths (Ca = 0.9) and several capillary numbers
+# (W = 20 um), their summaries collected, the slit two-fluid model fitted
+# to each series by hct-calibrate, and one table of the optima.
+#
+#   models/study.sh OUT [full|quick]        (make study, make study QUICK=1)
+#
+# Widths are in um for cells of R = 2.7 um: W = W_um/2.7 R lattice units,
+# L = 2 W.  Every run covers the strain gammadot t = STRAIN (see
+# models/study.scene for the drive), sampled 2000 times.
+#   full:  R = 6, STRAIN 250, W = 10 20 40 80 um, Ca = 0.09 0.3 0.9 3 9 90,
+#          H_t = 0.1 0.2 0.3 0.35 0.4 0.45 0.5 0.6
+#   quick: R = 4, STRAIN 150, W = 10 20 40 um, Ca = 0.09 0.9 9,
+#          H_t = 0.1 0.2 0.3 0.4 0.5 0.6
+# STUDY_WIDTHS, STUDY_CAS, STUDY_HTS, STUDY_R, STUDY_STRAIN override them.
+#
+# OUT gets runs/SERIES/ (one sweep per series, resumable: run the same
+# again after an interruption), SERIES.tsv (hct-lbm --collect),
+# SERIES.fit and SERIES.params (hct-calibrate), optima.tsv (one row per
+# series), commands (every run's command line), study.log (what ran, when,
+# with which tools).  The runs go through models/sweep-parallel.sh: one
+# per core here; SWEEP_ARGS adds GNU parallel options (e.g. --sshlogin).
+# STUDY_DRY_RUN=1 writes the scenes and prints the commands, runs nothing.
+# HCT_BIN is where the tools are (default build/bin).
+set -euo pipefail
+
+if [ $# -lt 1 ] || [ $# -gt 2 ]; then
+	echo "usage: study.sh OUT [full|quick]" >&2
+	exit 2
+fi
+out=$1
+mode=${2:-full}
+here=$(cd "$(dirname "$0")" && pwd)
+bin=$(cd "${HCT_BIN:-$here/../build/bin}" && pwd)
+base=$here/study.scene
+R_UM=2.7
+UMAX=0.02   # the drive study.scene asks for (lowered by hct-lbm per Ca)
+
+case $mode in
+full)
+	R=6 STRAIN=250 WIDTHS="10 20 40 80" CAS="0.09 0.3 0.9 3 9 90"
+	HTS=0.1,0.2,0.3,0.35,0.4,0.45,0.5,0.6 ;;
+quick)
+	R=4 STRAIN=150 WIDTHS="10 20 40" CAS="0.09 0.9 9"
+	HTS=0.1,0.2,0.3,0.4,0.5,0.6 ;;
+*)
+	echo "study.sh: mode '$mode' is neither full nor quick" >&2
+	exit 2 ;;
+esac
+R=${STUDY_R:-$R}
+STRAIN=${STUDY_STRAIN:-$STRAIN}
+WIDTHS=${STUDY_WIDTHS:-$WIDTHS}
+CAS=${STUDY_CAS:-$CAS}
+HTS=${STUDY_HTS:-$HTS}
+
+mkdir -p "$out/runs"
+out=$(cd "$out" && pwd)
+log=$out/study.log
+say() { printf '%s %s\n' "$(date -u '+%Y-%m-%dT%H:%M:%SZ')" "$*" | tee -a "$log" >&2; }
+
+# series NAME W_UM CA: the sweep of H_t at one width and Ca
+series_names=()
+series() {
+	local name=$1 wum=$2 ca=$3 W L steps sample
+	W=$(awk -v w="$wum" -v r="$R" -v u="$R_UM" 'BEGIN { printf "%d", w / u * r + 0.5 }')
+	L=$((2 * W))
+	steps=$(awk -v s="$STRAIN" -v w="$W" -v u="$UMAX" 'BEGIN { printf "%d", s * w / (2 * u) + 0.999999 }')
+	sample=$(( steps / 2000 > 1 ? steps / 2000 : 1 ))
+	"$bin/hct-lbm" --sweep "$base" -s lattice.W="$W" -s lattice.L="$L" \
+		-s cells.R="$R" -s run.steps="$steps" -s run.sample="$sample" \
+		-s membrane.Ca="$ca" -s cells.ht="$HTS" -o "$out/runs/$name" >>"$out/commands"
+	printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$wum" "$ca" "$W" "$L" "$steps" >>"$out/series.tsv"
+	series_names+=("$name")
+}
+
+: >"$out/commands"
+printf '# series W_um Ca W L steps (R = %s, strain %s, H_t = %s)\n' "$R" "$STRAIN" "$HTS" \
+	>"$out/series.tsv"
+say "study $mode: R = $R, strain $STRAIN, widths $WIDTHS um at Ca 0.9, Ca $CAS at 20 um," \
+    "H_t $HTS; $("$bin/hct-lbm" --version | head -1); $(git -C "$here" describe --always --dirty 2>/dev/null || echo 'no git')"
+for w in $WIDTHS; do
+	series "w${w}_ca0.9" "$w" 0.9
+done
+for ca in $CAS; do
+	[ "$ca" = 0.9 ] && case " $WIDTHS " in *" 20 "*) continue ;; esac
+	series "w20_ca$ca" 20 "$ca"
+done
+say "$(wc -l <"$out/commands") runs in ${#series_names[@]} series"
+if [ "${STUDY_DRY_RUN:-0}" = 1 ]; then
+	cat "$out/commands"
+	exit 0
+fi
+
+start=$(date +%s)
+# shellcheck disable=SC2086  # SWEEP_ARGS is a list of parallel's options
+PATH=$bin:$PATH "$here/sweep-parallel.sh" ${SWEEP_ARGS:-} --joblog "$out/joblog" \
+	<"$out/commands" >/dev/null || say "some runs failed: see $out/joblog"
+say "runs done in $(( $(date +%s) - start )) s of wall time"
+
+# One row per series: the fitted parameters and both optima, and the
+# H_t at which H_r = 0.45 (the model's) against H_o.
+fails=0
+{
+	echo "# hct study: one row per series; e0 in um (R = $R_UM um); H_o model from the fitted slit model, H_o data from a quadratic through the points nearest the largest Q_rbc/Q_0; Ht_Hr045 = the model's H_t whose H_r is 0.45"
+	echo "# series W_um Ca runs e0_um e0_err intrinsic intrinsic_err hmax hmax_err chi2_dof Ho_model Ho_model_err Ho_data Ho_data_err Ht_Hr045"
+} >"$out/optima.tsv"
+while IFS=$'\t' read -r name wum ca _; do
+	case $name in '#'*) continue ;; esac
+	"$bin/hct-lbm" --collect "$out/runs/$name" >"$out/$name.tsv" 2>>"$log" || {
+		say "$name: collect failed"; fails=$((fails + 1)); continue; }
+	if ! "$bin/hct-calibrate" -q -R "$R_UM" -o "$out/$name.params" "$out/$name.tsv" \
+		>"$out/$name.fit" 2>"$out/$name.fit.err"; then
+		say "$name: fit failed: $(cat "$out/$name.fit.err")"
+		fails=$((fails + 1))
+		continue
+	fi
+	hr=$("$bin/hct-twofluid" -q -p "$out/$name.params" -g slit -d "$wum" -o -r 0.45 |
+		awk '!/^#/ && NF { print $7; exit }')
+	awk -v name="$name" -v wum="$wum" -v ca="$ca" -v hr="$hr" '
+		/^# estimate: e0\/R/ { e0 = $10; e0e = $12 }
+		/^# estimate: intrinsic/ { k = $5; ke = $7 }
+		/^# estimate: hmax/ { hm = $5; hme = $7 }
+		/^# chi2 =/ { split($0, a, "chi2/dof = "); split(a[2], b, ","); chi = b[1] }
+		/^# optimum at/ { split($0, a, "H_o model "); split(a[2], m, " ");
+			split($0, c, "data "); split(c[2], d, " ");
+			hom = m[1]; home = m[3]; hod = d[1]; hode = d[3] }
+		!/^#/ && NF { n++ }
+		END { printf "%s %s %s %d %s %s %s %s %s %s %s %s %s %s %s %s\n", name, wum, ca, n,
+			e0, e0e, k, ke, hm, hme, chi, hom, home, hod, hode, hr }' \
+		"$out/$name.fit" >>"$out/optima.tsv"
+done <"$out/series.tsv"
+say "study $mode done in $(( $(date +%s) - start )) s; $fails series failed"
+exit $(( fails > 0 ))
