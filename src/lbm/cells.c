@@ -45,6 +45,16 @@
 /* The coarsest node spacing: beyond two lattice spacings the 2- and
  * 3-point kernels leave gaps between nodes through which fluid leaks. */
 #define DS_MAX 2.0
+/* The finest node spacing.  Measured with one cell (nu2d = 0.7, Ca = 0.9
+ * and 0.09, moduli automatic) in a 48 x 48 channel at U_max = 0.003 for
+ * 4000 steps: with the 4-point kernel it diverges within 50 steps at
+ * spacings 0.225 and below (R = 6, tau = 0.6; R = 12, tau = 1) and at
+ * 0.2 and below for every R in 3, 6, 12 and tau in 0.6, 1, 2; 0.25 ran
+ * in all of them; the 3-point kernel diverges at 0.225.  The node forces
+ * of the bending energy grow as kappa / ds^3 while the kernel, one
+ * lattice spacing wide whatever ds, cannot resolve the modes that carry
+ * them.  0.3 keeps a margin above the last failure. */
+#define DS_MIN 0.3
 
 /* A repulsion pair: nodes i < j and their separation x_i - x_j. */
 struct pair {
@@ -106,6 +116,16 @@ long hct_cells_nodes(const struct hct_cells_params *p)
 	return M < HCT_MEMBRANE_NODES_MIN ? HCT_MEMBRANE_NODES_MIN : M;
 }
 
+/* The most nodes whose spacing perimeter/M is at least DS_MIN (the
+ * perimeter of the polygon grows with M, towards that of the curve). */
+static long max_nodes(const struct hct_cells_params *p)
+{
+	long M = (long)floor(2.0 * M_PI * p->R / sqrt(p->nu2d) / DS_MIN) + 2;
+	while (M > HCT_MEMBRANE_NODES_MIN && perimeter(p, M) / (double)M < DS_MIN)
+		M--;
+	return M;
+}
+
 /* Contract: HCT_OK or an error naming the field and its value. */
 int hct_cells_params_check(const struct hct_cells_params *p)
 {
@@ -127,6 +147,12 @@ int hct_cells_params_check(const struct hct_cells_params *p)
 					 "(at least %ld nodes)",
 					 p->nodes, p->R, ds, DS_MAX,
 					 (long)ceil(2.0 * M_PI * p->R / sqrt(p->nu2d) / DS_MAX));
+		if (ds < DS_MIN)
+			return hct_error(HCT_EDOMAIN,
+					 "nodes = %ld are too many for R = %.10g: node spacing "
+					 "perimeter/nodes = %.4g < %g, where the explicit coupling "
+					 "diverges in the first steps (at most %ld nodes, or a larger R)",
+					 p->nodes, p->R, ds, DS_MIN, max_nodes(p));
 	}
 	if ((st = hct_membrane_params_check(&p->membrane)))
 		return st;

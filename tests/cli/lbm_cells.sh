@@ -26,6 +26,11 @@ t_usage $T "$MODELS/healthy.scene" -s cells.ht=0.85
 t_grep "\-s cells.ht: .* do not fit in the 178 x 89 channel" "$T_ERR"
 cells '[cells]\ncount = 1\nnodes = 12'
 t_usage $T "$S"; t_grep "s.scene:11: \[cells\] nodes: nodes = 12 are too few for R = 6: node spacing .* \(at least 23 nodes\)" "$T_ERR"
+cells '[cells]\ncount = 1\nnodes = 200'
+t_usage $T "$S"; t_grep "s.scene:11: \[cells\] nodes: nodes = 200 are too many for R = 6: node spacing perimeter/nodes = 0.2253 < 0.3, where the explicit coupling diverges in the first steps \(at most 150 nodes, or a larger R\)" "$T_ERR"
+t_usage $T "$MODELS/healthy.scene" -s cells.nodes=151
+t_grep "^hct-lbm: error: -s cells.nodes: nodes = 151 are too many for R = 6: .* \(at most 150 nodes, or a larger R\)" "$T_ERR"
+t_ok "nothing on stdout" [ -z "$T_OUT" ]
 cells '[cells]\ncount = 1\n[membrane]\nkappa = -0.01'
 t_usage $T "$S"; t_grep "s.scene:12: \[membrane\] kappa: .*-0.01 must be > 0" "$T_ERR"
 cells '[cells]\ncount = 1\n[membrane]\nstretching = -1'

@@ -521,6 +521,12 @@ static void test_refused(void **state)
 	BAD(nodes, 5, HCT_EDOMAIN, "nodes = 5");
 	BAD(nodes, -1, HCT_EDOMAIN, "nodes = -1");
 	BAD(nodes, 20, HCT_EDOMAIN, "too few for R = 6");
+	/* The finest spacing: R = 6, nu2d = 0.7 has a perimeter of 45.06, so
+	 * 151 nodes are 0.2984 apart (refused) and 150 are 0.3004 (accepted). */
+	BAD(nodes, 151, HCT_EDOMAIN, "nodes = 151 are too many for R = 6: node spacing "
+				     "perimeter/nodes = 0.2984 < 0.3, where the explicit coupling "
+				     "diverges in the first steps (at most 150 nodes, or a larger R)");
+	BAD(nodes, 100000, HCT_EDOMAIN, "at most 150 nodes");
 	BAD(membrane.kappa, -1.0, HCT_EDOMAIN, "kappa");
 	BAD(membrane.ks, -1.0, HCT_EDOMAIN, "ks");
 	BAD(kernel, (enum hct_ibm_kernel)5, HCT_EINVAL, "kernel 5");
@@ -530,6 +536,15 @@ static void test_refused(void **state)
 	BAD(strain_max, 0.0, HCT_EDOMAIN, "strain guard");
 	BAD(area_max, NAN, HCT_EDOMAIN, "area guard");
 #undef BAD
+	p = hct_cells_params_default();
+	p.nodes = 150;
+	assert_ok(hct_cells_params_check(&p));
+	p.R = 12.0;
+	p.nodes = 301;       /* 90.12 / 301 = 0.2994 */
+	assert_int_equal(hct_cells_params_check(&p), HCT_EDOMAIN);
+	assert_non_null(strstr(hct_errmsg(), "(at most 300 nodes"));
+	p.nodes = 300;
+	assert_ok(hct_cells_params_check(&p));
 	p = hct_cells_params_default();
 	p.nodes = 36;
 	assert_ok(hct_cells_params_check(&p));
