@@ -543,6 +543,13 @@ static bool is_shear(const struct hct_lbm_sim *s)
 	return s->sc.drive.kind == HCT_LBM_DRIVE_SHEAR;
 }
 
+/* A flux below this fraction of Q_0 is taken as no flow: far above the
+ * round-off of the node sum of a fluid at rest (1e-16 of Q_0 and below)
+ * and far below the flux after the first step of a channel started from
+ * rest, g W = Q_0 12 nu / W^2 (6e-4 Q_0 for healthy.scene; below 1e-12
+ * Q_0 only for W above 1.4e6 at tau = 1, a lattice no cell run uses). */
+#define FLUX_STARTED 1e-12
+
 /* One sample of the cells: v[CS_K], appended to the samples, and the
  * profile sums. */
 static int cells_sample(struct hct_lbm_sim *s, const struct hct_lbm_obs *o, double *v)
@@ -555,9 +562,11 @@ static int cells_sample(struct hct_lbm_sim *s, const struct hct_lbm_obs *o, doub
 		return st;
 	v[CS_QT] = o->flux;
 	v[CS_QRBC] = cells_flux(cs);
-	/* Simple shear carries no net flux: H_r and eta_app are not defined
-	 * there and are written as 0. */
-	const bool ok = !is_shear(s) && o->flux != 0.0;
+	/* Simple shear carries no net flux, and a flow not yet started (the
+	 * sample at t = 0 of a channel started from rest, whose Q_T is the
+	 * round-off of a sum of zeros, 1e-20) has none either: H_r and
+	 * eta_app are not defined there and are written as 0. */
+	const bool ok = !is_shear(s) && q0 != 0.0 && fabs(o->flux) > FLUX_STARTED * fabs(q0);
 	v[CS_HR] = ok ? v[CS_QRBC] / o->flux : 0.0;
 	v[CS_ETA] = ok ? q0 / o->flux : 0.0;
 	cells_layers(cs, &v[CS_ELO], &v[CS_EHI], true);
@@ -583,7 +592,17 @@ static int cells_sample(struct hct_lbm_sim *s, const struct hct_lbm_obs *o, doub
  * error is that of Q_T; e from the series of the two walls' mean.  flags
  * gathers the series module's flags of all of them (1 too short, 2 not
  * yet stationary, 4 fewer than 16 blocks): a flagged error is a
- * conservative one. */
+ * conservative one.  Two cases give no number at all, written as 0:
+ * - fewer samples than the analysis needs (flag 1; none taken, or fewer
+ *   than 2 x 16): a mean of a handful of correlated samples, the first
+ *   of them at the start from rest, is not an estimate, and its error,
+ *   the fallback of series.h, is a placeholder (|mean| for one sample);
+ * - no drive (Q_0 = 0), or a mean Q_T not above its own error (flag
+ *   CELLS_NOFLOW): H_r and eta_app, ratios over it, are not defined (a
+ *   channel sampled only at its start from rest would give
+ *   eta_app = Q_0 / 1e-20). */
+#define CELLS_NOFLOW 8u
+
 struct cells_summary {
 	struct hct_series_result qrbc, hr, e, elo, ehi, eta;
 	unsigned flags;
@@ -618,8 +637,10 @@ static int cells_stats(const struct hct_lbm_sim *s, struct cells_summary *c)
 	struct hct_series_result qt;
 	int st;
 	memset(c, 0, sizeof *c);
-	if (n == 0)
+	if (n == 0) {
+		c->flags = HCT_SERIES_SHORT;
 		return HCT_OK;
+	}
 	if ((st = hct_series_alloc(&a, n)) || (st = hct_series_alloc(&b, n)))
 		goto out;
 	if ((st = analyse(a, cs->smp, n, get_elo, &c->elo, &c->flags)) ||
@@ -628,9 +649,17 @@ static int cells_stats(const struct hct_lbm_sim *s, struct cells_summary *c)
 	    (st = analyse(b, cs->smp, n, get_qt, &qt, &c->flags)) ||
 	    (st = analyse(a, cs->smp, n, get_qrbc, &c->qrbc, &c->flags)))
 		goto out;
-	if (!is_shear(s) && qt.mean != 0.0) {
-		const double q0 = hct_lbm_poiseuille_flux(s->sc.lattice.gx, s->sc.nu,
-							  (double)s->sc.lattice.ny);
+	if (c->flags & HCT_SERIES_SHORT) {
+		const unsigned f = c->flags;
+		memset(c, 0, sizeof *c);
+		c->flags = f;
+		goto out;
+	}
+	const double q0 = hct_lbm_poiseuille_flux(s->sc.lattice.gx, s->sc.nu,
+						  (double)s->sc.lattice.ny);
+	if (!is_shear(s) && (q0 == 0.0 || !(fabs(qt.mean) > qt.err)))
+		c->flags |= CELLS_NOFLOW;
+	else if (!is_shear(s)) {
 		st = hct_series_ratio(a, b, &o, &c->hr);
 		c->flags |= c->hr.flags;
 		if (st == HCT_ENOCONV)
@@ -686,9 +715,11 @@ static int cells_summary(const struct hct_lbm_sim *s, const struct hct_lbm_resul
 			  "the mean by blocking (Flyvbjerg-Petersen levels, plateau by Jonsson's "
 			  "test), resting on blocks independent blocks for Q_rbc");
 	hct_table_comment(&t, "flags: 0 = every error rests on 16 or more blocks of a stationary "
-			  "series; 1 = too few samples, 2 = not yet stationary, 4 = fewer than 16 "
-			  "blocks (then the error is a conservative one): run longer; converged = 1 "
-			  "when [run] tol or rel_err stopped the run");
+			  "series; 1 = too few samples (fewer than 32: no mean and no error, written "
+			  "as 0), 2 = not yet stationary, 4 = fewer than 16 blocks (then the error is "
+			  "a conservative one), 8 = no flow (mean Q_T not above its error: H_r and "
+			  "eta_app written as 0): run longer; converged = 1 when [run] tol or rel_err "
+			  "stopped the run");
 	hct_table_columns(&t, sizeof cols / sizeof *cols, cols);
 	hct_table_row(&t, v);
 	return hct_table_finish(&t);

@@ -101,6 +101,11 @@ t_grep '^# drive lowered 3.08[0-9]* times for the bending stability at this Ca: 
 t_grep '^# membrane: Ca = 0.09 kappa = 0.028 \(Ca given' "$T_OUT"
 t_ok "no nan at Ca = 0.09" nonan "$T_OUT"
 t_ok "309 steps" awk '!/^#/ { exit !($8 == 309) }' "$D/summary.tsv"
+# Too few samples (one, at the start from rest, where Q_T is round-off):
+# no statistic, 0 in its columns and flags 1, never eta_app = Q_0/1e-20
+t_ok "309 steps: one sample, no statistic, flags 1" awk '!/^#/ { for (k = 21; k <= 33; k++) if ($k != 0) exit 1; exit !($34 == 1 && $36 == 1) }' "$D/summary.tsv"
+t_ok "309 steps: no ratio at t = 0 in series.tsv" awk '!/^#/ { exit !($1 == 0 && $8 == 0 && $9 == 0) }' "$D/series.tsv"
+t_grep '^# flags: .* 1 = too few samples \(fewer than 32: no mean and no error, written as 0\)' "$(cat "$D/summary.tsv")"
 # the same run with -q: no warning, the same summary (the comment lines
 # keep the factor, U_max and steps asked, and those run)
 OUT009=$T_OUT
@@ -157,7 +162,7 @@ cells '[cells]\nx = 10,10\ny = 8,16.4\n[output]'
 t_exit 0 $T -q -o "$T_TMP/near" "$S" -s run.steps=500
 t_ok "no nan near contact" nonan "$T_OUT"
 cells '[cells]\nx = 10\ny = 5\n[output]'
-t_exit 0 $T -q -o "$T_TMP/wall" "$S" -s run.steps=500 -s run.sample=50
+t_exit 0 $T -q -o "$T_TMP/wall" "$S" -s run.steps=500 -s run.sample=10
 t_ok "no nan at a wall" nonan "$T_OUT"
 t_ok "e_lo about 1 at the wall" awk '!/^#/ { exit !($27 > 0.9 && $27 < 3) }' "$T_TMP/wall/summary.tsv"
 

@@ -722,6 +722,72 @@ static void test_rel_err_stop(void **state)
 	hct_lbm_sim_free(sim);
 }
 
+/* No statistic from too few samples, and no ratio over a flux that is
+ * not there.  healthy.scene cut to 309 steps (its sample interval is
+ * 500) samples only t = 0, where the channel started from rest has
+ * Q_T = 1e-20 of round-off: eta_app was Q_0/Q_T = 1e19 +- 1e19.  Now the
+ * series row has H_r = eta_app = 0 there, and the summary has every mean
+ * and error of the cells 0, blocks and warmup_samples 0, flags 1 (too
+ * few samples); with no sample at all the same.  A run without a drive
+ * (g = 0, kappa given) with 41 samples, enough for the analysis, has
+ * flags 8 (no flow) and H_r = eta_app = 0.  No NaN nor infinity in any
+ * column. */
+static void test_too_few_samples(void **state)
+{
+	(void)state;
+	struct hct_lbm_sim *sim;
+	struct hct_lbm_result r;
+	double v[37];
+	const char *base = "[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\n%s\n[run]\nsteps = %s\n"
+			   "sample = %s\n[cells]\nx = 20\ny = 15\n[membrane]\n%s\n[output]\n";
+	char buf[512];
+	snprintf(buf, sizeof buf, base, "umax = 0.004", "309", "500", "Ca = 0.9");
+	run_text(buf, &sim, &r, NULL);
+	summary_values(sim, &r, v);
+	for (int k = 0; k < 37; k++)
+		assert_true(isfinite(v[k]));
+	for (int k = 20; k <= 31; k++)      /* Q_rbc .. eta_app_err */
+		assert_true(v[k] == 0.0);
+	assert_true(v[32] == 0.0 && v[33] == 1.0 && v[34] == 0.0);
+	assert_true(v[35] == 1.0);
+	assert_true(v[8] > 0.0);            /* the flux at the end is there */
+	char path[256], line[1024];
+	snprintf(path, sizeof path, "%s/series.tsv", tmpdir);
+	FILE *f = fopen(path, "r");
+	assert_non_null(f);
+	double w[11];
+	int rows = 0;
+	while (fgets(line, sizeof line, f))
+		if (line[0] != '#') {
+			assert_int_equal(sscanf(line, "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf",
+						&w[0], &w[1], &w[2], &w[3], &w[4], &w[5], &w[6],
+						&w[7], &w[8], &w[9], &w[10]), 11);
+			rows++;
+		}
+	fclose(f);
+	assert_int_equal(rows, 1);
+	assert_true(w[0] == 0.0 && fabs(w[1]) < 1e-15);
+	assert_true(w[7] == 0.0 && w[8] == 0.0);   /* H_r, eta_app at t = 0 */
+	hct_lbm_sim_free(sim);
+
+	snprintf(buf, sizeof buf, base, "umax = 0.004", "40", "0", "Ca = 0.9");
+	run_text(buf, &sim, &r, NULL);
+	summary_values(sim, &r, v);
+	assert_true(v[33] == 0.0 && v[35] == 1.0 && v[20] == 0.0 && v[31] == 0.0);
+	hct_lbm_sim_free(sim);
+
+	snprintf(buf, sizeof buf, base, "g = 0", "40", "1", "kappa = 0.005");
+	run_text(buf, &sim, &r, NULL);
+	summary_values(sim, &r, v);
+	for (int k = 0; k < 37; k++)
+		assert_true(isfinite(v[k]));
+	assert_true(v[33] == 41.0);
+	assert_true(((unsigned)v[35] & 8u) && !((unsigned)v[35] & 1u));
+	assert_true(v[22] == 0.0 && v[23] == 0.0 && v[30] == 0.0 && v[31] == 0.0);
+	assert_true(v[24] > 10.0);          /* e is measured all the same */
+	hct_lbm_sim_free(sim);
+}
+
 int main(void)
 {
 	gsl_set_error_handler_off();
@@ -738,6 +804,7 @@ int main(void)
 		cmocka_unit_test(test_shear),
 		cmocka_unit_test(test_momentum_shear),
 		cmocka_unit_test(test_rel_err_stop),
+		cmocka_unit_test(test_too_few_samples),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }
