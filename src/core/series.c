@@ -401,6 +401,20 @@ static int finish(const double *x, double *w, size_t n, size_t d, double mean,
 	return HCT_OK;
 }
 
+/* max - min of x[0..n-1] (0 for n = 0); HCT_EDOMAIN if it overflows. */
+static int spread_of(const double *x, size_t n, double *spread)
+{
+	double lo = n ? x[0] : 0.0, hi = lo;
+	for (size_t i = 1; i < n; i++) {
+		lo = fmin(lo, x[i]);
+		hi = fmax(hi, x[i]);
+	}
+	*spread = hi - lo;
+	if (!isfinite(*spread))
+		return hct_error(HCT_EDOMAIN, "the spread of the samples overflows a double");
+	return HCT_OK;
+}
+
 /* Contract in series.h. */
 int hct_series_analyse(struct hct_series *s, const struct hct_series_opts *o,
 		       struct hct_series_result *r)
@@ -413,6 +427,8 @@ int hct_series_analyse(struct hct_series *s, const struct hct_series_opts *o,
 	size_t d = warmup_of(s, o, &r->flags, &status);
 	double mean = 0.0;
 	if (s->n > d && (st = mean_of(s->x + d, s->n - d, &mean)))
+		return st;
+	if ((st = spread_of(s->x, s->n, &r->spread)))
 		return st;
 	if ((st = finish(s->x, s->w, s->n, d, mean, o, r)))
 		return st;
@@ -457,6 +473,15 @@ int hct_series_ratio(struct hct_series *num, const struct hct_series *den,
 	if (!isfinite(q))
 		return hct_error(HCT_EDOMAIN, "the ratio of the means (%g / %g) overflows a double",
 				 xm, ym);
+	double lo = 0.0, hi = 0.0;
+	for (size_t i = 0; i < n; i++) {
+		const double z = (num->x[i] - q * den->x[i]) / ym;
+		lo = i ? fmin(lo, z) : z;
+		hi = i ? fmax(hi, z) : z;
+	}
+	r->spread = hi - lo;
+	if (!isfinite(r->spread))
+		return hct_error(HCT_EDOMAIN, "the spread of the ratio's samples overflows a double");
 	for (size_t i = 0; i < m; i++)
 		num->w[i] = (num->x[d + i] - q * den->x[d + i]) / ym;
 	if ((st = finish(num->w, num->w, n, d, q, o, r)))
@@ -467,6 +492,10 @@ int hct_series_ratio(struct hct_series *num, const struct hct_series *den,
 /* Contract in series.h. */
 bool hct_series_precise(const struct hct_series_result *r, double rel_tol, size_t min_blocks)
 {
+	if (r->flags & HCT_SERIES_SHORT)
+		return false;
+	if (r->spread <= rel_tol * fabs(r->mean))
+		return true;
 	return r->flags == 0 && r->blocks >= min_blocks && r->blocks >= 2 &&
 	       r->err <= rel_tol * fabs(r->mean);
 }
@@ -487,10 +516,10 @@ int hct_series_stop(struct hct_series *s, const struct hct_series_opts *o, doubl
 	if (min_blocks < 2)
 		return hct_error(HCT_EINVAL, "series: min_blocks = %zu for the stopping rule: at "
 				 "least 2 blocks are needed", min_blocks);
+	/* Too short or not yet stationary: r holds the flagged fallback,
+	 * which the rule reads (the spread test may pass). */
 	int st = hct_series_analyse(s, o, r);
-	if (st == HCT_ENOCONV)
-		return HCT_OK;
-	if (st)
+	if (st && st != HCT_ENOCONV)
 		return st;
 	*stop = hct_series_precise(r, rel_tol, min_blocks);
 	return HCT_OK;

@@ -121,6 +121,8 @@ struct hct_series_result {
 	size_t blocks;      /* independent blocks err rests on */
 	size_t block_size;  /* samples per block */
 	unsigned flags;     /* HCT_SERIES_* */
+	double spread;      /* max - min of all n samples, warm-up included
+			     * (of the linearised samples for a ratio) */
 };
 
 struct hct_series;
@@ -175,12 +177,26 @@ int hct_series_analyse(struct hct_series *s, const struct hct_series_opts *o,
 int hct_series_ratio(struct hct_series *num, const struct hct_series *den,
 		     const struct hct_series_opts *o, struct hct_series_result *r);
 
-/* The stopping rule: *stop is true when the relative error
- * err <= rel_tol |mean| rests on at least min_blocks independent blocks
- * and r carries no flag (a mean of 0 stops only with err = 0).  A series
- * not yet analysable gives *stop = false and HCT_OK.  HCT_EINVAL unless
- * rel_tol is finite and > 0 and min_blocks >= 2; other failures of the
- * analysis are passed on.  r (may be NULL) gets the analysis. */
+/* The stopping rule: *stop is true when the series is long enough to
+ * analyse (no HCT_SERIES_SHORT) and either
+ * - the relative error err <= rel_tol |mean| rests on at least
+ *   min_blocks independent blocks and r carries no flag, or
+ * - every sample, from the first (the warm-up included), lies within
+ *   rel_tol |mean| of every other: spread <= rel_tol |mean|.
+ * The first is the statistical test; it cannot pass on a series that
+ * MSER finds drifting, however little, nor on one too short to
+ * decorrelate.  The second covers series that vary by less than the
+ * tolerance over the whole run (a deterministic, slowly settling
+ * observable: its error and its drift are both below the tolerance,
+ * whatever the blocking and MSER say); on a noisy series it is always
+ * harder to pass than the first, the range of n samples being many
+ * standard errors of their mean.  A fluctuation slower than the whole
+ * series is seen by neither.  A mean of 0 stops only with err = 0 or a
+ * constant series.  A series not yet analysable gives *stop = false and
+ * HCT_OK.  HCT_EINVAL unless rel_tol is finite and > 0 and
+ * min_blocks >= 2; other failures of the analysis are passed on.  r (may
+ * be NULL) gets the analysis, with its flags: a series stopped by the
+ * second rule may carry HCT_SERIES_TRANSIENT or HCT_SERIES_FEWBLOCKS. */
 int hct_series_stop(struct hct_series *s, const struct hct_series_opts *o, double rel_tol,
 		    size_t min_blocks, bool *stop, struct hct_series_result *r);
 

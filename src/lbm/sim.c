@@ -1027,9 +1027,15 @@ static long next_sample(const struct hct_lbm_run_opts *r, long t)
 	return m;
 }
 
-/* The [run] rel_err stop: the relative error of Q_rbc at most rel_err,
- * resting on at least 16 blocks of a stationary series
- * (hct_series_stop).  Tested when the sample count is a multiple of the
+/* The [run] rel_err stop (hct_series_stop): the relative error of Q_rbc
+ * at most rel_err, resting on at least 16 blocks of a stationary series,
+ * or all the samples of Q_rbc within rel_err of their mean of each other.
+ * A suspension's Q_rbc is correlated over tens of samples and settles
+ * over a long transient (the cell-free layer forming), so the first
+ * takes long; the second stops a single settling cell, whose drift and
+ * oscillation are far below any useful tolerance but keep MSER and
+ * blocking from calling its series stationary and decorrelated.  Tested
+ * when the sample count is a multiple of the
  * largest power of 2 not above 1/16 of it (every 6 to 12 % of growth, so
  * O(n log n) in all), which depends on the count alone: a restart tests
  * where the uninterrupted run did. */

@@ -1,5 +1,6 @@
 # lbm_cells.sh — hct-lbm with red cells: refused cell scenes (exit 2,
-# file:line:key; every bound of the new keys), the lowered drive's warning,
+# file:line:key; every bound of the new keys, the node spacing), the
+# lowered drive's warning, too few samples for a statistic,
 # the [run] rel_err stop, the shipped cell models in
 # short runs (summary columns, series, profile, membranes' VTK, no NaN),
 # the hard cases (H_t = 0.6, single file, Ca = 0.09 and 90, near contact,
@@ -144,11 +145,12 @@ t_grep '^LINES 42 1638$' "$(cat "$V")"
 t_ok "42 lines of 38 indices, first = last" awk '/^LINES/ { on = 1; next } /^CELL_DATA/ { on = 0 } on { if ($1 != 38 || $2 != $NF) exit 1; n++ } END { exit n != 42 }' "$V"
 t_ok "row hematocrit sums to about H_t W" awk '!/^#/ { s += $6 } END { exit !(s > 0.29 * 89 * 0.97 && s < 0.3 * 89 * 1.03) }' "$T_TMP/healthy/profile.tsv"
 
-# [run] rel_err: a circle on the centreline stops early (converged = 1,
-# Q_rbc_err <= rel_err Q_rbc on >= 16 blocks); at 1e-9 it runs to the end
-printf '[lattice]\nW = 24\nL = 40\ntau = 1\n[drive]\numax = 0.005\n[run]\nsteps = 20000\nwarmup = 3000\nsample = 7\nrel_err = 0.01\n[cells]\nx = 20\ny = 12\nR = 4\nnu2d = 1\n[membrane]\nCa = 1\nkernel = 2\n[output]\nprofile = no\n' >"$S"
+# [run] rel_err: a circle on the centreline, whose samples all lie within
+# 1e-4 of each other, stops at the first test, 32 samples (converged = 1,
+# Q_rbc_err <= rel_err Q_rbc); at 1e-9 it runs to the end
+printf '[lattice]\nW = 24\nL = 40\ntau = 1\n[drive]\numax = 0.005\n[run]\nsteps = 20000\nwarmup = 3000\nsample = 7\nrel_err = 0.01\n[cells]\nx = 20\ny = 12\nR = 4\nnu2d = 1\n[membrane]\nCa = 1\n[output]\nprofile = no\n' >"$S"
 t_exit 0 $T -q -o "$T_TMP/relerr" "$S"
-t_ok "rel_err: stopped early, converged" awk '!/^#/ { exit !($8 < 20000 && $37 == 1 && $22 <= 0.01 * $21 && $33 >= 16) }' "$T_TMP/relerr/summary.tsv"
+t_ok "rel_err: stopped early, converged" awk '!/^#/ { exit !($8 == 3220 && $37 == 1 && $22 <= 0.01 * $21 && $34 == 32) }' "$T_TMP/relerr/summary.tsv"
 t_grep '^# stop: when the relative error of Q_rbc <= rel_err = 0.01$' "$T_OUT"
 t_exit 0 $T -q -o "$T_TMP/relerr" "$S" -s run.rel_err=1e-9
 t_ok "rel_err 1e-9: all steps, not converged" awk '!/^#/ { exit !($8 == 20000 && $37 == 0) }' "$T_TMP/relerr/summary.tsv"

@@ -678,16 +678,20 @@ static void summary_values(struct hct_lbm_sim *sim, const struct hct_lbm_result 
 	assert_int_equal(k, 37);
 }
 
-/* The [run] rel_err stop.  A rigid-like circle (nu2d = 1) on the
- * centreline, sampled after the flow's start-up (warmup 3000 steps, the
- * diffusion time W^2/(pi^2 nu) is 350): its Q_rbc oscillates as it
- * crosses the lattice, a stationary series whose relative error falls
- * below 1e-2 after about 4000 steps.  The run stops there: converged = 1
- * in the result and the summary, Q_rbc_err <= rel_err Q_rbc, resting on
- * at least 16 blocks.  With rel_err = 1e-9 it runs all its steps, and
- * converged = 0.  (The 2-point kernel: with the 4-point one the circle's
- * Q_rbc drifts by 2e-4 over 2e4 steps, which the warm-up test sees as a
- * series not yet stationary, and the run does not stop.) */
+/* The [run] rel_err stop, and no step-to-step alternation.  A rigid-like
+ * circle (nu2d = 1) on the centreline, sampled every 7 steps after the
+ * flow's start-up (warmup 3000 steps, the diffusion time W^2/(pi^2 nu)
+ * is 350).  Its Q_rbc settles by 2e-4 over 2e4 steps and oscillates by
+ * 1e-4 as it crosses the lattice: MSER sees the drift and blocking finds
+ * no uncorrelated level, but all its samples lie within 1e-2 of each
+ * other, so with rel_err = 1e-2 the run stops at the first test (32
+ * samples, step 3220): converged = 1 in the result and the summary,
+ * Q_rbc_err <= rel_err Q_rbc.  With rel_err = 1e-9 it runs all its
+ * steps, converged = 0; and its series, sampled at odd and even steps in
+ * turn, has no alternation: over the last 200 samples (steps 18600 to
+ * 20000) |Q_rbc(i) - Q_rbc(i-1)| <= 2e-5 Q_rbc.  (With the 2-point kernel
+ * that difference was 5 % by 20000 steps; the 4-point kernel gives
+ * 5e-6.) */
 static void test_rel_err_stop(void **state)
 {
 	(void)state;
@@ -696,20 +700,21 @@ static void test_rel_err_stop(void **state)
 	double v[37];
 	const char *text = "[lattice]\nW = 24\nL = 40\ntau = 1\n[drive]\numax = 0.005\n[run]\n"
 			   "steps = 20000\nwarmup = 3000\nsample = 7\nrel_err = %s\n[cells]\n"
-			   "x = 20\ny = 12\nR = 4\nnu2d = 1\n[membrane]\nCa = 1\nkernel = 2\n";
+			   "x = 20\ny = 12\nR = 4\nnu2d = 1\n[membrane]\nCa = 1\n[output]\n"
+			   "profile = no\n";
 	char buf[512];
 	snprintf(buf, sizeof buf, text, "0.01");
 	run_text(buf, &sim, &r, NULL);
 	assert_true(r.converged);
-	assert_true(r.step < 20000);
+	assert_int_equal(r.step, 3003 + 31 * 7);
 	summary_values(sim, &r, v);
-	const double q = v[20], qerr = v[21], blocks = v[32], samples = v[33];
+	const double q = v[20], qerr = v[21], samples = v[33];
 	assert_true(v[36] == 1.0);
 	assert_true(q > 0.0 && qerr > 0.0 && qerr <= 0.01 * q);
-	assert_true(blocks >= 16);
+	assert_true(samples == 32.0);
 	assert_true(v[7] == (double)r.step);
-	print_message("rel_err 0.01: stopped at step %ld, Q_rbc %.6g +- %.3g on %g blocks of %g "
-		      "samples\n", r.step, q, qerr, blocks, samples);
+	print_message("rel_err 0.01: stopped at step %ld, Q_rbc %.6g +- %.3g on %g samples, "
+		      "flags %g\n", r.step, q, qerr, samples, v[35]);
 	hct_lbm_sim_free(sim);
 
 	snprintf(buf, sizeof buf, text, "1e-9");
@@ -719,6 +724,27 @@ static void test_rel_err_stop(void **state)
 	summary_values(sim, &r, v);
 	assert_true(v[36] == 0.0);
 	assert_true(v[21] > 1e-9 * v[20]);
+	char path[256], line[1024];
+	snprintf(path, sizeof path, "%s/series.tsv", tmpdir);
+	FILE *f = fopen(path, "r");
+	assert_non_null(f);
+	static double qs[4096];
+	long n = 0;
+	while (fgets(line, sizeof line, f))
+		if (line[0] != '#') {
+			double w[7];
+			assert_int_equal(sscanf(line, "%lf %lf %lf %lf %lf %lf %lf", &w[0], &w[1],
+						&w[2], &w[3], &w[4], &w[5], &w[6]), 7);
+			assert_true(n < 4096);
+			qs[n++] = w[6];
+		}
+	fclose(f);
+	assert_int_equal(n, (20000 - 3003) / 7 + 1);
+	double worst = 0.0;
+	for (long i = n - 200; i < n; i++)
+		worst = fmax(worst, fabs(qs[i] - qs[i - 1]) / qs[i]);
+	print_message("sample-to-sample change of Q_rbc, last 200 samples: %.3g\n", worst);
+	assert_true(worst <= 2e-5);
 	hct_lbm_sim_free(sim);
 }
 

@@ -20,6 +20,10 @@
 #include "core/status.h"
 #include "../testutil.h"
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 static const double MU = 2.385;
 
 /* n samples of the stationary AR(1) process x_t = MU + phi (x_{t-1} - MU)
@@ -204,7 +208,8 @@ static void test_transient(void **state)
 
 /* A series that never settles (a drift) is not yet stationary: status,
  * flag, message, the second half as fallback with a conservative error;
- * the stopping rule says no. */
+ * the stopping rule says no (at rel_tol = 0.5: its samples span 4.6, less
+ * than 1.0 times its mean of 5.4, which the spread test would accept). */
 static void test_drift(void **state)
 {
 	(void)state;
@@ -232,7 +237,7 @@ static void test_drift(void **state)
 		if (lv[k].blocks >= 4)
 			assert_true(r.err >= lv[k].err + lv[k].err_err);
 	bool stop = true;
-	assert_ok(hct_series_stop(s, &o, 1.0, 2, &stop, &r));
+	assert_ok(hct_series_stop(s, &o, 0.5, 2, &stop, &r));
 	assert_false(stop);
 	hct_series_free(s);
 	gsl_rng_free(rng);
@@ -462,7 +467,10 @@ static void test_options(void **state)
 
 /* A series too short to decorrelate (phi = 0.99, 512 samples, no
  * warm-up): flagged, its error at least every level's estimate plus its
- * uncertainty, and the stopping rule refuses it whatever the tolerance. */
+ * uncertainty, and the stopping rule refuses it at any tolerance below
+ * the spread of its samples (the statistical test cannot pass, however
+ * loose: 1e3 would, as spread / mean is 14 here); at the spread it
+ * stops, the samples then all being within the tolerance. */
 static void test_fewblocks(void **state)
 {
 	(void)state;
@@ -483,10 +491,19 @@ static void test_fewblocks(void **state)
 		for (size_t k = 0; k < nlv; k++)
 			if (lv[k].blocks >= 4)
 				assert_true(r.err >= lv[k].err + lv[k].err_err);
-		assert_false(hct_series_precise(&r, 1e3, 2));
+		double lo = INFINITY, hi = -INFINITY;
+		for (size_t i = 0; i < 512; i++) {
+			lo = fmin(lo, hct_series_data(s)[i]);
+			hi = fmax(hi, hct_series_data(s)[i]);
+		}
+		assert_true(r.spread == hi - lo);
+		const double below = 0.999 * r.spread / fabs(r.mean);
+		assert_true(below > 1.0);
+		assert_false(hct_series_precise(&r, below, 2));
 		bool stop = true;
-		assert_ok(hct_series_stop(s, &o, 1e3, 2, &stop, NULL));
+		assert_ok(hct_series_stop(s, &o, below, 2, &stop, NULL));
 		assert_false(stop);
+		assert_true(hct_series_precise(&r, 1.001 * r.spread / fabs(r.mean), 2));
 	}
 	hct_series_free(s);
 	gsl_rng_free(rng);
@@ -628,6 +645,74 @@ static void test_stop(void **state)
 	gsl_rng_free(rng);
 }
 
+/* The stopping rule on the two kinds of series a run can give, tested
+ * as a run does, every 1000 samples.
+ * - A slowly settling deterministic observable, like the flux of one
+ *   cell on the centreline with the 4-point kernel: an exponential
+ *   approach of relative size 2e-4 (time constant 300 samples) and an
+ *   oscillation of 1e-5 with a period of 31 samples (the cell crossing
+ *   the lattice).  MSER sees the drift and blocking finds no
+ *   uncorrelated level, so the statistical test never passes; its
+ *   samples all lie within 2.2e-4 of each other, and at rel_tol = 1e-2
+ *   it stops at the first test (flagged, but the mean is known to far
+ *   better than the tolerance); at rel_tol = 1e-4, below its spread, it
+ *   never stops.
+ * - A drifting noisy series, x = MU (1 + 2e-5 i) + AR(1) noise
+ *   (phi = 0.5, 0.2 % of MU): by 1000 samples the trend has moved 2 % of
+ *   the mean, twice rel_tol = 1e-2, while the noise alone would give an
+ *   error of 1e-4: it must never stop, up to 32000 samples (64 %). */
+static void test_stop_drift_or_settled(void **state)
+{
+	(void)state;
+	struct hct_series *s = new_series(0);
+	struct hct_series_opts o = hct_series_opts_default();
+	struct hct_series_result r;
+	bool stop = true;
+	for (int pass = 0; pass < 2; pass++) {
+		const double tol = pass ? 1e-4 : 1e-2;
+		hct_series_clear(s);
+		size_t stopped = 0;
+		for (size_t i = 0; i < 32000 && !stopped; i++) {
+			const double t = (double)i;
+			assert_ok(hct_series_push(s, MU * (1.0 + 2e-4 * exp(-t / 300.0) +
+							   1e-5 * sin(2.0 * M_PI * t / 31.0))));
+			if ((i + 1) % 1000 == 0) {
+				assert_ok(hct_series_stop(s, &o, tol, 16, &stop, &r));
+				if (stop)
+					stopped = i + 1;
+			}
+		}
+		if (pass == 0) {
+			assert_int_equal(stopped, 1000);
+			assert_true(r.flags != 0);
+			assert_true(r.spread <= 2.2e-4 * MU);
+			assert_true(fabs(r.mean - MU) <= 1e-2 * MU);
+		} else {
+			/* Not while it settles; once the exponential has gone
+			 * (e^-10 of it by 3000 samples) the statistical test
+			 * may pass, on a stationary series. */
+			assert_true(stopped == 0 || stopped > 3000);
+			if (stopped)
+				assert_true(r.flags == 0 && r.blocks >= 16 && r.err <= tol * MU);
+		}
+	}
+	gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+	gsl_rng_set(rng, 77);
+	hct_series_clear(s);
+	double y = 0.0;
+	for (size_t i = 0; i < 32000; i++) {
+		assert_ok(hct_series_push(s, MU * (1.0 + 2e-5 * (double)i) + y));
+		y = 0.5 * y + gsl_ran_gaussian(rng, 0.002 * MU * sqrt(0.75));
+		if ((i + 1) % 1000 == 0) {
+			assert_ok(hct_series_stop(s, &o, 1e-2, 16, &stop, &r));
+			assert_false(stop);
+		}
+	}
+	assert_true(r.flags & HCT_SERIES_TRANSIENT);
+	hct_series_free(s);
+	gsl_rng_free(rng);
+}
+
 int main(void)
 {
 	gsl_set_error_handler_off();
@@ -646,6 +731,7 @@ int main(void)
 		cmocka_unit_test(test_ratio),
 		cmocka_unit_test(test_ratio_refused),
 		cmocka_unit_test(test_stop),
+		cmocka_unit_test(test_stop_drift_or_settled),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
