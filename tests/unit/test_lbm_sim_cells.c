@@ -6,7 +6,9 @@
  * its area and perimeter, a centred cell that stays on the centreline,
  * the membranes' VTK file, the measurements, simple shear (with the
  * walls' stress by their bounce-back links), the momentum budget of two
- * cells in shear step by step, the [run] rel_err stop, and the
+ * cells in shear step by step, the [run] rel_err stop and no
+ * step-to-step alternation of Q_rbc (the 2- and 3-point kernels refused
+ * on long runs), no statistic from too few samples, and the
  * absent-stage rule for the cells.
  */
 #include <setjmp.h>
@@ -121,6 +123,21 @@ static void test_cells_refused(void **state)
 		{BASE "sample = 5\nrel_err = 0.02\n",
 		 "t.scene:10: [run] rel_err: the error test is on the red-cell flux: it needs [cells]"},
 		{BASE "sample = 5\nrel_err = -1\n[cells]\ncount = 1\n", "t.scene:10: [run] rel_err:"},
+		/* The 2- and 3-point kernels only for short runs (the lattice's
+		 * checkerboard mode, pumped by the membranes). */
+		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.001\n[run]\n"
+		 "steps = 6001\n[cells]\ncount = 1\n[membrane]\nkernel = 2\n",
+		 "t.scene:12: [membrane] kernel: the 2-point kernel is for runs of at most 6000 "
+		 "steps (this one has 6001): it couples the cells to the lattice's undamped "
+		 "checkerboard mode"},
+		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.001\n[run]\n"
+		 "steps = 12001\n[cells]\ncount = 1\n[membrane]\nkernel = 3\n",
+		 "t.scene:12: [membrane] kernel: the 3-point kernel is for runs of at most 12000 "
+		 "steps (this one has 12001)"},
+		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.004\n[run]\n"
+		 "steps = 2000\n[cells]\ncount = 1\n[membrane]\nCa = 0.05\nkernel = 2\n",
+		 "t.scene:13: [membrane] kernel: the 2-point kernel is for runs of at most 6000 "
+		 "steps (this one has 48506 at the lowered drive)"},
 		/* The lowered drive's steps beyond the largest count. */
 		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.004\n[run]\n"
 		 "steps = 1125899906842000\n[cells]\ncount = 1\n[membrane]\nCa = 0.001\n",
@@ -136,6 +153,12 @@ static void test_cells_refused(void **state)
 		if (strstr(hct_errmsg(), "nan") || strstr(hct_errmsg(), "inf"))
 			fail_msg("scene %zu: '%s'", i, hct_errmsg());
 	}
+	/* At the bounds the kernels are accepted. */
+	struct hct_lbm_scene sc;
+	assert_ok(scene("[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.001\n[run]\n"
+			"steps = 6000\n[cells]\ncount = 1\n[membrane]\nkernel = 2\n", &sc));
+	assert_ok(scene("[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.001\n[run]\n"
+			"steps = 12000\n[cells]\ncount = 1\n[membrane]\nkernel = 3\n", &sc));
 }
 
 /* Placements that cannot be made are found when the simulation is
@@ -690,8 +713,9 @@ static void summary_values(struct hct_lbm_sim *sim, const struct hct_lbm_result 
  * steps, converged = 0; and its series, sampled at odd and even steps in
  * turn, has no alternation: over the last 200 samples (steps 18600 to
  * 20000) |Q_rbc(i) - Q_rbc(i-1)| <= 2e-5 Q_rbc.  (With the 2-point kernel
- * that difference was 5 % by 20000 steps; the 4-point kernel gives
- * 5e-6.) */
+ * that difference was 5 % by 20000 steps, the lattice's checkerboard mode
+ * pumped by the membrane; such a run is refused now, see
+ * test_cells_refused, and the 4-point kernel gives 5e-6.) */
 static void test_rel_err_stop(void **state)
 {
 	(void)state;
