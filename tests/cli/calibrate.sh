@@ -154,7 +154,7 @@ tau = 1
 umax = 0.004
 [run]
 steps = 400
-sample = 20
+sample = 10
 [cells]
 ht = 0.3
 R = 4
