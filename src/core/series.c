@@ -492,7 +492,7 @@ int hct_series_ratio(struct hct_series *num, const struct hct_series *den,
 /* Contract in series.h. */
 bool hct_series_precise(const struct hct_series_result *r, double rel_tol, size_t min_blocks)
 {
-	if (r->flags & HCT_SERIES_SHORT)
+	if ((r->flags & HCT_SERIES_SHORT) || r->n < HCT_SERIES_STOP_MIN)
 		return false;
 	if (r->spread <= rel_tol * fabs(r->mean))
 		return true;

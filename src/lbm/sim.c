@@ -1029,7 +1029,8 @@ static long next_sample(const struct hct_lbm_run_opts *r, long t)
 
 /* The [run] rel_err stop (hct_series_stop): the relative error of Q_rbc
  * at most rel_err, resting on at least 16 blocks of a stationary series,
- * or all the samples of Q_rbc within rel_err of their mean of each other.
+ * or all the samples of Q_rbc within rel_err of their mean of each other,
+ * on at least HCT_SERIES_STOP_MIN = 1024 samples.
  * A suspension's Q_rbc is correlated over tens of samples and settles
  * over a long transient (the cell-free layer forming), so the first
  * takes long; the second stops a single settling cell, whose drift and

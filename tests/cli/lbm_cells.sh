@@ -154,11 +154,11 @@ t_ok "42 lines of 38 indices, first = last" awk '/^LINES/ { on = 1; next } /^CEL
 t_ok "row hematocrit sums to about H_t W" awk '!/^#/ { s += $6 } END { exit !(s > 0.29 * 89 * 0.97 && s < 0.3 * 89 * 1.03) }' "$T_TMP/healthy/profile.tsv"
 
 # [run] rel_err: a circle on the centreline, whose samples all lie within
-# 1e-4 of each other, stops at the first test, 32 samples (converged = 1,
+# 1e-4 of each other, stops at the first test on 1024 samples (converged = 1,
 # Q_rbc_err <= rel_err Q_rbc); at 1e-9 it runs to the end
 printf '[lattice]\nW = 24\nL = 40\ntau = 1\n[drive]\numax = 0.005\n[run]\nsteps = 20000\nwarmup = 3000\nsample = 7\nrel_err = 0.01\n[cells]\nx = 20\ny = 12\nR = 4\nnu2d = 1\n[membrane]\nCa = 1\n[output]\nprofile = no\n' >"$S"
 t_exit 0 $T -q -o "$T_TMP/relerr" "$S"
-t_ok "rel_err: stopped early, converged" awk '!/^#/ { exit !($8 == 3220 && $37 == 1 && $22 <= 0.01 * $21 && $34 == 32) }' "$T_TMP/relerr/summary.tsv"
+t_ok "rel_err: stopped early, converged" awk '!/^#/ { exit !($8 == 10164 && $37 == 1 && $22 <= 0.01 * $21 && $34 == 1024) }' "$T_TMP/relerr/summary.tsv"
 t_grep '^# stop: when the relative error of Q_rbc <= rel_err = 0.01$' "$T_OUT"
 t_exit 0 $T -q -o "$T_TMP/relerr" "$S" -s run.rel_err=1e-9
 t_ok "rel_err 1e-9: all steps, not converged" awk '!/^#/ { exit !($8 == 20000 && $37 == 0) }' "$T_TMP/relerr/summary.tsv"

@@ -707,8 +707,9 @@ static void summary_values(struct hct_lbm_sim *sim, const struct hct_lbm_result 
  * is 350).  Its Q_rbc settles by 2e-4 over 2e4 steps and oscillates by
  * 1e-4 as it crosses the lattice: MSER sees the drift and blocking finds
  * no uncorrelated level, but all its samples lie within 1e-2 of each
- * other, so with rel_err = 1e-2 the run stops at the first test (32
- * samples, step 3220): converged = 1 in the result and the summary,
+ * other, so with rel_err = 1e-2 the run stops at the first test on
+ * 1024 samples (the fewest the rule stops on; step 3003 + 1023 x 7 =
+ * 10164): converged = 1 in the result and the summary,
  * Q_rbc_err <= rel_err Q_rbc.  With rel_err = 1e-9 it runs all its
  * steps, converged = 0; and its series, sampled at odd and even steps in
  * turn, has no alternation: over the last 200 samples (steps 18600 to
@@ -730,12 +731,12 @@ static void test_rel_err_stop(void **state)
 	snprintf(buf, sizeof buf, text, "0.01");
 	run_text(buf, &sim, &r, NULL);
 	assert_true(r.converged);
-	assert_int_equal(r.step, 3003 + 31 * 7);
+	assert_int_equal(r.step, 3003 + 1023 * 7);
 	summary_values(sim, &r, v);
 	const double q = v[20], qerr = v[21], samples = v[33];
 	assert_true(v[36] == 1.0);
 	assert_true(q > 0.0 && qerr > 0.0 && qerr <= 0.01 * q);
-	assert_true(samples == 32.0);
+	assert_true(samples == 1024.0);
 	assert_true(v[7] == (double)r.step);
 	print_message("rel_err 0.01: stopped at step %ld, Q_rbc %.6g +- %.3g on %g samples, "
 		      "flags %g\n", r.step, q, qerr, samples, v[35]);

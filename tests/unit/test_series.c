@@ -256,7 +256,7 @@ static void test_constant(void **state)
 	const double values[] = {MU, 0.0, -1e-300};
 	for (size_t v = 0; v < 3; v++) {
 		hct_series_clear(s);
-		for (int i = 0; i < 1000; i++)
+		for (int i = 0; i < HCT_SERIES_STOP_MIN; i++)
 			assert_ok(hct_series_push(s, values[v]));
 		for (int rule = 0; rule < 2; rule++) {
 			o.plateau = rule ? HCT_SERIES_FP : HCT_SERIES_JONSSON;
@@ -467,10 +467,9 @@ static void test_options(void **state)
 
 /* A series too short to decorrelate (phi = 0.99, 512 samples, no
  * warm-up): flagged, its error at least every level's estimate plus its
- * uncertainty, and the stopping rule refuses it at any tolerance below
- * the spread of its samples (the statistical test cannot pass, however
- * loose: 1e3 would, as spread / mean is 14 here); at the spread it
- * stops, the samples then all being within the tolerance. */
+ * uncertainty, its spread that of its samples, and the stopping rule
+ * refuses it whatever the tolerance (fewer than HCT_SERIES_STOP_MIN
+ * samples). */
 static void test_fewblocks(void **state)
 {
 	(void)state;
@@ -497,13 +496,10 @@ static void test_fewblocks(void **state)
 			hi = fmax(hi, hct_series_data(s)[i]);
 		}
 		assert_true(r.spread == hi - lo);
-		const double below = 0.999 * r.spread / fabs(r.mean);
-		assert_true(below > 1.0);
-		assert_false(hct_series_precise(&r, below, 2));
+		assert_false(hct_series_precise(&r, 1e3, 2));
 		bool stop = true;
-		assert_ok(hct_series_stop(s, &o, below, 2, &stop, NULL));
+		assert_ok(hct_series_stop(s, &o, 1e3, 2, &stop, NULL));
 		assert_false(stop);
-		assert_true(hct_series_precise(&r, 1.001 * r.spread / fabs(r.mean), 2));
 	}
 	hct_series_free(s);
 	gsl_rng_free(rng);
@@ -646,7 +642,7 @@ static void test_stop(void **state)
 }
 
 /* The stopping rule on the two kinds of series a run can give, tested
- * as a run does, every 1000 samples.
+ * every 1024 samples (HCT_SERIES_STOP_MIN, the fewest it stops on).
  * - A slowly settling deterministic observable, like the flux of one
  *   cell on the centreline with the 4-point kernel: an exponential
  *   approach of relative size 2e-4 (time constant 300 samples) and an
@@ -654,13 +650,13 @@ static void test_stop(void **state)
  *   the lattice).  MSER sees the drift and blocking finds no
  *   uncorrelated level, so the statistical test never passes; its
  *   samples all lie within 2.2e-4 of each other, and at rel_tol = 1e-2
- *   it stops at the first test (flagged, but the mean is known to far
+ *   it stops at the first test, 1024 samples (flagged, but the mean is known to far
  *   better than the tolerance); at rel_tol = 1e-4, below its spread, it
  *   never stops.
  * - A drifting noisy series, x = MU (1 + 2e-5 i) + AR(1) noise
- *   (phi = 0.5, 0.2 % of MU): by 1000 samples the trend has moved 2 % of
+ *   (phi = 0.5, 0.2 % of MU): by 1024 samples the trend has moved 2 % of
  *   the mean, twice rel_tol = 1e-2, while the noise alone would give an
- *   error of 1e-4: it must never stop, up to 32000 samples (64 %). */
+ *   error of 1e-4: it must never stop, up to 32768 samples (64 %). */
 static void test_stop_drift_or_settled(void **state)
 {
 	(void)state;
@@ -672,18 +668,18 @@ static void test_stop_drift_or_settled(void **state)
 		const double tol = pass ? 1e-4 : 1e-2;
 		hct_series_clear(s);
 		size_t stopped = 0;
-		for (size_t i = 0; i < 32000 && !stopped; i++) {
+		for (size_t i = 0; i < 32768 && !stopped; i++) {
 			const double t = (double)i;
 			assert_ok(hct_series_push(s, MU * (1.0 + 2e-4 * exp(-t / 300.0) +
 							   1e-5 * sin(2.0 * M_PI * t / 31.0))));
-			if ((i + 1) % 1000 == 0) {
+			if ((i + 1) % HCT_SERIES_STOP_MIN == 0) {
 				assert_ok(hct_series_stop(s, &o, tol, 16, &stop, &r));
 				if (stop)
 					stopped = i + 1;
 			}
 		}
 		if (pass == 0) {
-			assert_int_equal(stopped, 1000);
+			assert_int_equal(stopped, HCT_SERIES_STOP_MIN);
 			assert_true(r.flags != 0);
 			assert_true(r.spread <= 2.2e-4 * MU);
 			assert_true(fabs(r.mean - MU) <= 1e-2 * MU);
@@ -700,15 +696,63 @@ static void test_stop_drift_or_settled(void **state)
 	gsl_rng_set(rng, 77);
 	hct_series_clear(s);
 	double y = 0.0;
-	for (size_t i = 0; i < 32000; i++) {
+	for (size_t i = 0; i < 32768; i++) {
 		assert_ok(hct_series_push(s, MU * (1.0 + 2e-5 * (double)i) + y));
 		y = 0.5 * y + gsl_ran_gaussian(rng, 0.002 * MU * sqrt(0.75));
-		if ((i + 1) % 1000 == 0) {
+		if ((i + 1) % HCT_SERIES_STOP_MIN == 0) {
 			assert_ok(hct_series_stop(s, &o, 1e-2, 16, &stop, &r));
 			assert_false(stop);
 		}
 	}
 	assert_true(r.flags & HCT_SERIES_TRANSIENT);
+	hct_series_free(s);
+	gsl_rng_free(rng);
+}
+
+/* No stop on a series not many times longer than its correlation time.
+ * 50 AR(1) series with tau_int = 112 samples and a relative spread of
+ * 3.8 % (like the red-cell flux of models/healthy.scene), tested as a run
+ * tests them, at rel_tol = 0.02.  Without a minimum length, 16 of 50
+ * stopped before 500 samples on blocking errors 13 times too small; now
+ * none stops before 1024 samples, and at most 3 (measured: 1 %) stop more
+ * than 2 rel_tol from the true mean, which a correct error would do in
+ * 5 % of the cases. */
+static void test_stop_correlated(void **state)
+{
+	(void)state;
+	gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+	gsl_rng_set(rng, 112);
+	struct hct_series *s = new_series(0);
+	struct hct_series_opts o = hct_series_opts_default();
+	const double tau = 112.0, phi = (2.0 * tau - 1.0) / (2.0 * tau + 1.0), sd = 0.038 * MU;
+	const double tol = 0.02;
+	int early = 0, wrong = 0, stops = 0;
+	for (int rep = 0; rep < 50; rep++) {
+		hct_series_clear(s);
+		double y = gsl_ran_gaussian(rng, sd);
+		bool stop = false;
+		struct hct_series_result r;
+		for (size_t n = 1; n <= 8192 && !stop; n++) {
+			assert_ok(hct_series_push(s, MU + y));
+			y = phi * y + gsl_ran_gaussian(rng, sd * sqrt(1.0 - phi * phi));
+			size_t p = 1;
+			while (2 * p <= n / 16)
+				p *= 2;
+			if (n % p == 0) {
+				assert_ok(hct_series_stop(s, &o, tol, 16, &stop, &r));
+				if (stop) {
+					stops++;
+					early += n < HCT_SERIES_STOP_MIN;
+					wrong += fabs(r.mean - MU) > 2.0 * tol * MU;
+				}
+			}
+		}
+	}
+	print_message("tau_int 112: %d of 50 stopped by 8192 samples, %d before %d, %d off by "
+		      "more than 2 rel_tol\n", stops, early, HCT_SERIES_STOP_MIN, wrong);
+	assert_int_equal(early, 0);
+	assert_true(wrong <= 3);
+	assert_true(stops >= 40);
 	hct_series_free(s);
 	gsl_rng_free(rng);
 }
@@ -732,6 +776,7 @@ int main(void)
 		cmocka_unit_test(test_ratio_refused),
 		cmocka_unit_test(test_stop),
 		cmocka_unit_test(test_stop_drift_or_settled),
+		cmocka_unit_test(test_stop_correlated),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
