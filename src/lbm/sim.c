@@ -1031,7 +1031,7 @@ static long next_sample(const struct hct_lbm_run_opts *r, long t)
  * at most rel_err, resting on at least 16 blocks of a stationary series,
  * or all the samples of Q_rbc within rel_err of their mean of each other,
  * on at least HCT_SERIES_STOP_MIN = 1024 samples.
- * A suspension's Q_rbc is correlated over tens of samples and settles
+ * A suspension's Q_rbc is correlated over a hundred samples and settles
  * over a long transient (the cell-free layer forming), so the first
  * takes long; the second stops a single settling cell, whose drift and
  * oscillation are far below any useful tolerance but keep MSER and
@@ -1050,7 +1050,7 @@ static int cells_precise(struct hct_lbm_sim *s, bool *converged)
 	int st;
 	while (2 * p <= n / 16)
 		p *= 2;
-	if (n % p != 0)
+	if (n % p != 0 || n < HCT_SERIES_STOP_MIN)
 		return HCT_OK;
 	if (!cs->sq && (st = hct_series_alloc(&cs->sq, n)))
 		return st;
