@@ -1,7 +1,9 @@
 /* test_series.c — the error of the mean of a correlated series against
  * AR(1) processes, whose variance of the mean is known in closed form;
  * warm-up detection, ratios against independent replicas, the stopping
- * rule and every refusal. */
+ * rule (stationary series stop, drifting ones do not, a settled
+ * deterministic one stops on its spread, none stops on fewer than 1024
+ * samples) and every refusal. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
