@@ -1,5 +1,7 @@
 # lbm_cells.sh — hct-lbm with red cells: refused cell scenes (exit 2,
-# file:line:key; every bound of the new keys), the lowered drive's warning,
+# file:line:key; every bound of the new keys, the node spacing, the 2- and
+# 3-point kernels on long runs), the lowered drive's warning, too few
+# samples for a statistic,
 # the [run] rel_err stop, the shipped cell models in
 # short runs (summary columns, series, profile, membranes' VTK, no NaN),
 # the hard cases (H_t = 0.6, single file, Ca = 0.09 and 90, near contact,
@@ -26,6 +28,18 @@ t_usage $T "$MODELS/healthy.scene" -s cells.ht=0.85
 t_grep "\-s cells.ht: .* do not fit in the 178 x 89 channel" "$T_ERR"
 cells '[cells]\ncount = 1\nnodes = 12'
 t_usage $T "$S"; t_grep "s.scene:11: \[cells\] nodes: nodes = 12 are too few for R = 6: node spacing .* \(at least 23 nodes\)" "$T_ERR"
+cells '[cells]\ncount = 1\nnodes = 200'
+t_usage $T "$S"; t_grep "s.scene:11: \[cells\] nodes: nodes = 200 are too many for R = 6: node spacing perimeter/nodes = 0.2253 < 0.3, where the explicit coupling diverges in the first steps \(at most 150 nodes, or a larger R\)" "$T_ERR"
+t_usage $T "$MODELS/healthy.scene" -s cells.nodes=151
+t_grep "^hct-lbm: error: -s cells.nodes: nodes = 151 are too many for R = 6: .* \(at most 150 nodes, or a larger R\)" "$T_ERR"
+t_ok "nothing on stdout" [ -z "$T_OUT" ]
+cells '[cells]\ncount = 1\n[membrane]\nkernel = 2'
+t_usage $T "$S" -s run.steps=6001 -s drive.umax=0.001
+t_grep "s.scene:12: \[membrane\] kernel: the 2-point kernel is for runs of at most 6000 steps \(this one has 6001\): it couples the cells to the lattice's undamped checkerboard mode .* use kernel = 4" "$T_ERR"
+t_ok "nothing on stdout" [ -z "$T_OUT" ]
+t_exit 0 $T -q "$S" -s run.steps=60 -s drive.umax=0.001
+t_usage $T "$MODELS/healthy.scene" -s membrane.kernel=3
+t_grep "^hct-lbm: error: -s membrane.kernel: the 3-point kernel is for runs of at most 12000 steps \(this one has 560000\)" "$T_ERR"
 cells '[cells]\ncount = 1\n[membrane]\nkappa = -0.01'
 t_usage $T "$S"; t_grep "s.scene:12: \[membrane\] kappa: .*-0.01 must be > 0" "$T_ERR"
 cells '[cells]\ncount = 1\n[membrane]\nstretching = -1'
@@ -96,6 +110,11 @@ t_grep '^# drive lowered 3.08[0-9]* times for the bending stability at this Ca: 
 t_grep '^# membrane: Ca = 0.09 kappa = 0.028 \(Ca given' "$T_OUT"
 t_ok "no nan at Ca = 0.09" nonan "$T_OUT"
 t_ok "309 steps" awk '!/^#/ { exit !($8 == 309) }' "$D/summary.tsv"
+# Too few samples (one, at the start from rest, where Q_T is round-off):
+# no statistic, 0 in its columns and flags 1, never eta_app = Q_0/1e-20
+t_ok "309 steps: one sample, no statistic, flags 1" awk '!/^#/ { for (k = 21; k <= 33; k++) if ($k != 0) exit 1; exit !($34 == 1 && $36 == 1) }' "$D/summary.tsv"
+t_ok "309 steps: no ratio at t = 0 in series.tsv" awk '!/^#/ { exit !($1 == 0 && $8 == 0 && $9 == 0) }' "$D/series.tsv"
+t_grep '^# flags: .* 1 = too few samples \(fewer than 32: no mean and no error, written as 0\)' "$(cat "$D/summary.tsv")"
 # the same run with -q: no warning, the same summary (the comment lines
 # keep the factor, U_max and steps asked, and those run)
 OUT009=$T_OUT
@@ -134,11 +153,12 @@ t_grep '^LINES 42 1638$' "$(cat "$V")"
 t_ok "42 lines of 38 indices, first = last" awk '/^LINES/ { on = 1; next } /^CELL_DATA/ { on = 0 } on { if ($1 != 38 || $2 != $NF) exit 1; n++ } END { exit n != 42 }' "$V"
 t_ok "row hematocrit sums to about H_t W" awk '!/^#/ { s += $6 } END { exit !(s > 0.29 * 89 * 0.97 && s < 0.3 * 89 * 1.03) }' "$T_TMP/healthy/profile.tsv"
 
-# [run] rel_err: a circle on the centreline stops early (converged = 1,
-# Q_rbc_err <= rel_err Q_rbc on >= 16 blocks); at 1e-9 it runs to the end
-printf '[lattice]\nW = 24\nL = 40\ntau = 1\n[drive]\numax = 0.005\n[run]\nsteps = 20000\nwarmup = 3000\nsample = 7\nrel_err = 0.01\n[cells]\nx = 20\ny = 12\nR = 4\nnu2d = 1\n[membrane]\nCa = 1\nkernel = 2\n[output]\nprofile = no\n' >"$S"
+# [run] rel_err: a circle on the centreline, whose samples all lie within
+# 1e-4 of each other, stops at the first test on 1024 samples (converged = 1,
+# Q_rbc_err <= rel_err Q_rbc); at 1e-9 it runs to the end
+printf '[lattice]\nW = 24\nL = 40\ntau = 1\n[drive]\numax = 0.005\n[run]\nsteps = 20000\nwarmup = 3000\nsample = 7\nrel_err = 0.01\n[cells]\nx = 20\ny = 12\nR = 4\nnu2d = 1\n[membrane]\nCa = 1\n[output]\nprofile = no\n' >"$S"
 t_exit 0 $T -q -o "$T_TMP/relerr" "$S"
-t_ok "rel_err: stopped early, converged" awk '!/^#/ { exit !($8 < 20000 && $37 == 1 && $22 <= 0.01 * $21 && $33 >= 16) }' "$T_TMP/relerr/summary.tsv"
+t_ok "rel_err: stopped early, converged" awk '!/^#/ { exit !($8 == 10164 && $37 == 1 && $22 <= 0.01 * $21 && $34 == 1024) }' "$T_TMP/relerr/summary.tsv"
 t_grep '^# stop: when the relative error of Q_rbc <= rel_err = 0.01$' "$T_OUT"
 t_exit 0 $T -q -o "$T_TMP/relerr" "$S" -s run.rel_err=1e-9
 t_ok "rel_err 1e-9: all steps, not converged" awk '!/^#/ { exit !($8 == 20000 && $37 == 0) }' "$T_TMP/relerr/summary.tsv"
@@ -152,7 +172,7 @@ cells '[cells]\nx = 10,10\ny = 8,16.4\n[output]'
 t_exit 0 $T -q -o "$T_TMP/near" "$S" -s run.steps=500
 t_ok "no nan near contact" nonan "$T_OUT"
 cells '[cells]\nx = 10\ny = 5\n[output]'
-t_exit 0 $T -q -o "$T_TMP/wall" "$S" -s run.steps=500 -s run.sample=50
+t_exit 0 $T -q -o "$T_TMP/wall" "$S" -s run.steps=500 -s run.sample=10
 t_ok "no nan at a wall" nonan "$T_OUT"
 t_ok "e_lo about 1 at the wall" awk '!/^#/ { exit !($27 > 0.9 && $27 < 3) }' "$T_TMP/wall/summary.tsv"
 

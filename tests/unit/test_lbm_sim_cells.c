@@ -6,7 +6,9 @@
  * its area and perimeter, a centred cell that stays on the centreline,
  * the membranes' VTK file, the measurements, simple shear (with the
  * walls' stress by their bounce-back links), the momentum budget of two
- * cells in shear step by step, the [run] rel_err stop, and the
+ * cells in shear step by step, the [run] rel_err stop and no
+ * step-to-step alternation of Q_rbc (the 2- and 3-point kernels refused
+ * on long runs), no statistic from too few samples, and the
  * absent-stage rule for the cells.
  */
 #include <setjmp.h>
@@ -121,6 +123,21 @@ static void test_cells_refused(void **state)
 		{BASE "sample = 5\nrel_err = 0.02\n",
 		 "t.scene:10: [run] rel_err: the error test is on the red-cell flux: it needs [cells]"},
 		{BASE "sample = 5\nrel_err = -1\n[cells]\ncount = 1\n", "t.scene:10: [run] rel_err:"},
+		/* The 2- and 3-point kernels only for short runs (the lattice's
+		 * checkerboard mode, pumped by the membranes). */
+		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.001\n[run]\n"
+		 "steps = 6001\n[cells]\ncount = 1\n[membrane]\nkernel = 2\n",
+		 "t.scene:12: [membrane] kernel: the 2-point kernel is for runs of at most 6000 "
+		 "steps (this one has 6001): it couples the cells to the lattice's undamped "
+		 "checkerboard mode"},
+		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.001\n[run]\n"
+		 "steps = 12001\n[cells]\ncount = 1\n[membrane]\nkernel = 3\n",
+		 "t.scene:12: [membrane] kernel: the 3-point kernel is for runs of at most 12000 "
+		 "steps (this one has 12001)"},
+		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.004\n[run]\n"
+		 "steps = 2000\n[cells]\ncount = 1\n[membrane]\nCa = 0.05\nkernel = 2\n",
+		 "t.scene:13: [membrane] kernel: the 2-point kernel is for runs of at most 6000 "
+		 "steps (this one has 48506 at the lowered drive)"},
 		/* The lowered drive's steps beyond the largest count. */
 		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.004\n[run]\n"
 		 "steps = 1125899906842000\n[cells]\ncount = 1\n[membrane]\nCa = 0.001\n",
@@ -136,6 +153,12 @@ static void test_cells_refused(void **state)
 		if (strstr(hct_errmsg(), "nan") || strstr(hct_errmsg(), "inf"))
 			fail_msg("scene %zu: '%s'", i, hct_errmsg());
 	}
+	/* At the bounds the kernels are accepted. */
+	struct hct_lbm_scene sc;
+	assert_ok(scene("[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.001\n[run]\n"
+			"steps = 6000\n[cells]\ncount = 1\n[membrane]\nkernel = 2\n", &sc));
+	assert_ok(scene("[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.001\n[run]\n"
+			"steps = 12000\n[cells]\ncount = 1\n[membrane]\nkernel = 3\n", &sc));
 }
 
 /* Placements that cannot be made are found when the simulation is
@@ -678,16 +701,22 @@ static void summary_values(struct hct_lbm_sim *sim, const struct hct_lbm_result 
 	assert_int_equal(k, 37);
 }
 
-/* The [run] rel_err stop.  A rigid-like circle (nu2d = 1) on the
- * centreline, sampled after the flow's start-up (warmup 3000 steps, the
- * diffusion time W^2/(pi^2 nu) is 350): its Q_rbc oscillates as it
- * crosses the lattice, a stationary series whose relative error falls
- * below 1e-2 after about 4000 steps.  The run stops there: converged = 1
- * in the result and the summary, Q_rbc_err <= rel_err Q_rbc, resting on
- * at least 16 blocks.  With rel_err = 1e-9 it runs all its steps, and
- * converged = 0.  (The 2-point kernel: with the 4-point one the circle's
- * Q_rbc drifts by 2e-4 over 2e4 steps, which the warm-up test sees as a
- * series not yet stationary, and the run does not stop.) */
+/* The [run] rel_err stop, and no step-to-step alternation.  A rigid-like
+ * circle (nu2d = 1) on the centreline, sampled every 7 steps after the
+ * flow's start-up (warmup 3000 steps, the diffusion time W^2/(pi^2 nu)
+ * is 350).  Its Q_rbc settles by 2e-4 over 2e4 steps and oscillates by
+ * 1e-4 as it crosses the lattice: MSER sees the drift and blocking finds
+ * no uncorrelated level, but all its samples lie within 1e-2 of each
+ * other, so with rel_err = 1e-2 the run stops at the first test on
+ * 1024 samples (the fewest the rule stops on; step 3003 + 1023 x 7 =
+ * 10164): converged = 1 in the result and the summary,
+ * Q_rbc_err <= rel_err Q_rbc.  With rel_err = 1e-9 it runs all its
+ * steps, converged = 0; and its series, sampled at odd and even steps in
+ * turn, has no alternation: over the last 200 samples (steps 18600 to
+ * 20000) |Q_rbc(i) - Q_rbc(i-1)| <= 2e-5 Q_rbc.  (With the 2-point kernel
+ * that difference was 5 % by 20000 steps, the lattice's checkerboard mode
+ * pumped by the membrane; such a run is refused now, see
+ * test_cells_refused, and the 4-point kernel gives 5e-6.) */
 static void test_rel_err_stop(void **state)
 {
 	(void)state;
@@ -696,20 +725,21 @@ static void test_rel_err_stop(void **state)
 	double v[37];
 	const char *text = "[lattice]\nW = 24\nL = 40\ntau = 1\n[drive]\numax = 0.005\n[run]\n"
 			   "steps = 20000\nwarmup = 3000\nsample = 7\nrel_err = %s\n[cells]\n"
-			   "x = 20\ny = 12\nR = 4\nnu2d = 1\n[membrane]\nCa = 1\nkernel = 2\n";
+			   "x = 20\ny = 12\nR = 4\nnu2d = 1\n[membrane]\nCa = 1\n[output]\n"
+			   "profile = no\n";
 	char buf[512];
 	snprintf(buf, sizeof buf, text, "0.01");
 	run_text(buf, &sim, &r, NULL);
 	assert_true(r.converged);
-	assert_true(r.step < 20000);
+	assert_int_equal(r.step, 3003 + 1023 * 7);
 	summary_values(sim, &r, v);
-	const double q = v[20], qerr = v[21], blocks = v[32], samples = v[33];
+	const double q = v[20], qerr = v[21], samples = v[33];
 	assert_true(v[36] == 1.0);
 	assert_true(q > 0.0 && qerr > 0.0 && qerr <= 0.01 * q);
-	assert_true(blocks >= 16);
+	assert_true(samples == 1024.0);
 	assert_true(v[7] == (double)r.step);
-	print_message("rel_err 0.01: stopped at step %ld, Q_rbc %.6g +- %.3g on %g blocks of %g "
-		      "samples\n", r.step, q, qerr, blocks, samples);
+	print_message("rel_err 0.01: stopped at step %ld, Q_rbc %.6g +- %.3g on %g samples, "
+		      "flags %g\n", r.step, q, qerr, samples, v[35]);
 	hct_lbm_sim_free(sim);
 
 	snprintf(buf, sizeof buf, text, "1e-9");
@@ -719,6 +749,93 @@ static void test_rel_err_stop(void **state)
 	summary_values(sim, &r, v);
 	assert_true(v[36] == 0.0);
 	assert_true(v[21] > 1e-9 * v[20]);
+	char path[256], line[1024];
+	snprintf(path, sizeof path, "%s/series.tsv", tmpdir);
+	FILE *f = fopen(path, "r");
+	assert_non_null(f);
+	static double qs[4096];
+	long n = 0;
+	while (fgets(line, sizeof line, f))
+		if (line[0] != '#') {
+			double w[7];
+			assert_int_equal(sscanf(line, "%lf %lf %lf %lf %lf %lf %lf", &w[0], &w[1],
+						&w[2], &w[3], &w[4], &w[5], &w[6]), 7);
+			assert_true(n < 4096);
+			qs[n++] = w[6];
+		}
+	fclose(f);
+	assert_int_equal(n, (20000 - 3003) / 7 + 1);
+	double worst = 0.0;
+	for (long i = n - 200; i < n; i++)
+		worst = fmax(worst, fabs(qs[i] - qs[i - 1]) / qs[i]);
+	print_message("sample-to-sample change of Q_rbc, last 200 samples: %.3g\n", worst);
+	assert_true(worst <= 2e-5);
+	hct_lbm_sim_free(sim);
+}
+
+/* No statistic from too few samples, and no ratio over a flux that is
+ * not there.  healthy.scene cut to 309 steps (its sample interval is
+ * 500) samples only t = 0, where the channel started from rest has
+ * Q_T = 1e-20 of round-off: eta_app was Q_0/Q_T = 1e19 +- 1e19.  Now the
+ * series row has H_r = eta_app = 0 there, and the summary has every mean
+ * and error of the cells 0, blocks and warmup_samples 0, flags 1 (too
+ * few samples); with no sample at all the same.  A run without a drive
+ * (g = 0, kappa given) with 41 samples, enough for the analysis, has
+ * flags 8 (no flow) and H_r = eta_app = 0.  No NaN nor infinity in any
+ * column. */
+static void test_too_few_samples(void **state)
+{
+	(void)state;
+	struct hct_lbm_sim *sim;
+	struct hct_lbm_result r;
+	double v[37];
+	const char *base = "[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\n%s\n[run]\nsteps = %s\n"
+			   "sample = %s\n[cells]\nx = 20\ny = 15\n[membrane]\n%s\n[output]\n";
+	char buf[512];
+	snprintf(buf, sizeof buf, base, "umax = 0.004", "309", "500", "Ca = 0.9");
+	run_text(buf, &sim, &r, NULL);
+	summary_values(sim, &r, v);
+	for (int k = 0; k < 37; k++)
+		assert_true(isfinite(v[k]));
+	for (int k = 20; k <= 31; k++)      /* Q_rbc .. eta_app_err */
+		assert_true(v[k] == 0.0);
+	assert_true(v[32] == 0.0 && v[33] == 1.0 && v[34] == 0.0);
+	assert_true(v[35] == 1.0);
+	assert_true(v[8] > 0.0);            /* the flux at the end is there */
+	char path[256], line[1024];
+	snprintf(path, sizeof path, "%s/series.tsv", tmpdir);
+	FILE *f = fopen(path, "r");
+	assert_non_null(f);
+	double w[11];
+	int rows = 0;
+	while (fgets(line, sizeof line, f))
+		if (line[0] != '#') {
+			assert_int_equal(sscanf(line, "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf",
+						&w[0], &w[1], &w[2], &w[3], &w[4], &w[5], &w[6],
+						&w[7], &w[8], &w[9], &w[10]), 11);
+			rows++;
+		}
+	fclose(f);
+	assert_int_equal(rows, 1);
+	assert_true(w[0] == 0.0 && fabs(w[1]) < 1e-15);
+	assert_true(w[7] == 0.0 && w[8] == 0.0);   /* H_r, eta_app at t = 0 */
+	hct_lbm_sim_free(sim);
+
+	snprintf(buf, sizeof buf, base, "umax = 0.004", "40", "0", "Ca = 0.9");
+	run_text(buf, &sim, &r, NULL);
+	summary_values(sim, &r, v);
+	assert_true(v[33] == 0.0 && v[35] == 1.0 && v[20] == 0.0 && v[31] == 0.0);
+	hct_lbm_sim_free(sim);
+
+	snprintf(buf, sizeof buf, base, "g = 0", "40", "1", "kappa = 0.005");
+	run_text(buf, &sim, &r, NULL);
+	summary_values(sim, &r, v);
+	for (int k = 0; k < 37; k++)
+		assert_true(isfinite(v[k]));
+	assert_true(v[33] == 41.0);
+	assert_true(((unsigned)v[35] & 8u) && !((unsigned)v[35] & 1u));
+	assert_true(v[22] == 0.0 && v[23] == 0.0 && v[30] == 0.0 && v[31] == 0.0);
+	assert_true(v[24] > 10.0);          /* e is measured all the same */
 	hct_lbm_sim_free(sim);
 }
 
@@ -738,6 +855,7 @@ int main(void)
 		cmocka_unit_test(test_shear),
 		cmocka_unit_test(test_momentum_shear),
 		cmocka_unit_test(test_rel_err_stop),
+		cmocka_unit_test(test_too_few_samples),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }
