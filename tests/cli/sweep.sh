@@ -24,7 +24,7 @@ tau = 1
 umax = 0.004
 [run]
 steps = 200
-sample = 10
+sample = 5
 [cells]
 ht = 0.2
 R = 4
@@ -96,7 +96,7 @@ t_ok "steps: another hash" [ "$($T --canonical "$B" -s run.steps=201 | sha256sum
 # the same physics written otherwise: keys reordered, defaults given
 cat >other.scene <<EOF
 [run]
-sample = 10
+sample = 5
 steps = 200
 warmup = 0
 [drive]
