@@ -162,7 +162,18 @@ static int read_input(struct input *in, struct hct_calib_point **pts, struct ori
 		o[*n + i] = (struct origin){in->path, t.line[i]};
 		a[*n + i] = cca >= 0 ? hct_tabread_at(&t, i, (size_t)cca) : NAN;
 		b[*n + i] = cnu >= 0 ? hct_tabread_at(&t, i, (size_t)cnu) : NAN;
-		if (cfl >= 0 && hct_tabread_at(&t, i, (size_t)cfl) != 0)
+		const double fl = cfl >= 0 ? hct_tabread_at(&t, i, (size_t)cfl) : 0.0;
+		/* flags 1 and 8: the summary holds no statistic to fit (all 0) */
+		const unsigned ufl = fl >= 0 && fl < 256 ? (unsigned)fl : 0;
+		if (ufl & 9u) {
+			hct_front_failf(&fe, 2, "%s:%ld: flags = %u: %s; run longer, or leave "
+					"this run out", in->path, t.line[i], ufl,
+					ufl & 1u ? "too few samples for a statistic (flag 1)"
+						 : "no mean flux above its error (flag 8)");
+			hct_tabread_free(&t);
+			return 2;
+		}
+		if (fl != 0)
 			in->flagged++;
 	}
 	in->rows = t.nrow;

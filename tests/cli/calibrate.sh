@@ -108,6 +108,14 @@ t_grep 'warning: 1 run has nonzero flags' "$T_ERR"
 t_exit 0 $T -q "$D"/e0/*.tsv
 t_ok "no warnings with -q" [ -z "$T_ERR" ]
 t_grep '^# note: 1 run has nonzero flags' "$T_OUT"
+# a summary without a statistic (too few samples, or no mean flux)
+sed 's/ 4$/ 5/' "$D/e0/03f.tsv" >"$D/e0/03g.tsv"
+t_usage $T "$D/e0/03g.tsv" "$D"/e0/0[4-9].tsv
+t_grep "error: .*/03g.tsv:3: flags = 5: too few samples for a statistic \(flag 1\); run longer, or leave this run out" "$T_ERR"
+sed 's/ 4$/ 8/' "$D/e0/03f.tsv" >"$D/e0/03g.tsv"
+t_usage $T "$D"/e0/0[4-9].tsv "$D/e0/03g.tsv"
+t_grep "error: .*/03g.tsv:3: flags = 8: no mean flux above its error \(flag 8\)" "$T_ERR"
+rm "$D/e0/03g.tsv"
 
 # a model that does not describe the runs: chi2/dof far above 1, noted
 t_exit 0 $T --fix e0=0.2 "$D"/w20/*.tsv
