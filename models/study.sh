@@ -13,7 +13,8 @@
 #          H_t = 0.1 0.2 0.3 0.35 0.4 0.45 0.5 0.6
 #   quick: R = 4, STRAIN 150, W = 10 20 40 um, Ca = 0.09 0.9 9,
 #          H_t = 0.1 0.2 0.3 0.4 0.5 0.6
-# STUDY_WIDTHS, STUDY_CAS, STUDY_HTS, STUDY_R, STUDY_STRAIN override them.
+# STUDY_WIDTHS, STUDY_CAS, STUDY_HTS, STUDY_R, STUDY_STRAIN override them;
+# STUDY_REL_ERR the relative error of Q_rbc that stops a run (0.01).
 #
 # OUT gets runs/SERIES/ (one sweep per series, resumable: run the same
 # again after an interruption), SERIES.tsv (hct-lbm --collect),
@@ -53,6 +54,7 @@ STRAIN=${STUDY_STRAIN:-$STRAIN}
 WIDTHS=${STUDY_WIDTHS:-$WIDTHS}
 CAS=${STUDY_CAS:-$CAS}
 HTS=${STUDY_HTS:-$HTS}
+REL_ERR=${STUDY_REL_ERR:-0.01}
 
 mkdir -p "$out/runs"
 out=$(cd "$out" && pwd)
@@ -69,13 +71,14 @@ series() {
 	sample=$(( steps / 2000 > 1 ? steps / 2000 : 1 ))
 	"$bin/hct-lbm" --sweep "$base" -s lattice.W="$W" -s lattice.L="$L" \
 		-s cells.R="$R" -s run.steps="$steps" -s run.sample="$sample" \
-		-s membrane.Ca="$ca" -s cells.ht="$HTS" -o "$out/runs/$name" >>"$out/commands"
+		-s run.rel_err="$REL_ERR" -s membrane.Ca="$ca" -s cells.ht="$HTS" -o "$out/runs/$name" >>"$out/commands"
 	printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$wum" "$ca" "$W" "$L" "$steps" >>"$out/series.tsv"
 	series_names+=("$name")
 }
 
 : >"$out/commands"
-printf '# series W_um Ca W L steps (R = %s, strain %s, H_t = %s)\n' "$R" "$STRAIN" "$HTS" \
+printf '# series W_um Ca W L steps (R = %s, strain %s, H_t = %s, rel_err %s)\n' "$R" "$STRAIN" \
+	"$HTS" "$REL_ERR" \
 	>"$out/series.tsv"
 say "study $mode: R = $R, strain $STRAIN, widths $WIDTHS um at Ca 0.9, Ca $CAS at 20 um," \
     "H_t $HTS; $("$bin/hct-lbm" --version | head -1); $(git -C "$here" describe --always --dirty 2>/dev/null || echo 'no git')"
