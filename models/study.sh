@@ -7,14 +7,16 @@
 #   models/study.sh OUT [full|quick]        (make study, make study QUICK=1)
 #
 # Widths are in um for cells of R = 2.7 um: W = W_um/2.7 R lattice units,
-# L = 2 W.  Every run covers the strain gammadot t = STRAIN (see
-# models/study.scene for the drive), sampled 2000 times.
+# L = 2 W.  Every run has the shear rate gammadot = 2 U_max/W = GDOT
+# (9e-5, lowered by hct-lbm where Ca needs it) and covers the strain
+# gammadot t = STRAIN, sampled 2000 times (see models/study.scene).
 #   full:  R = 6, STRAIN 250, W = 10 20 40 80 um, Ca = 0.09 0.3 0.9 3 9 90,
 #          H_t = 0.1 0.2 0.3 0.35 0.4 0.45 0.5 0.6
-#   quick: R = 4, STRAIN 150, W = 10 20 40 um, Ca = 0.09 0.9 9,
-#          H_t = 0.1 0.2 0.3 0.4 0.5 0.6
+#   quick: R = 4, STRAIN 100, W = 10 20 40 um, Ca = 0.09 0.9 9,
+#          H_t = 0.1 0.2 0.3 0.4 0.5
 # STUDY_WIDTHS, STUDY_CAS, STUDY_HTS, STUDY_R, STUDY_STRAIN override them;
-# STUDY_REL_ERR the relative error of Q_rbc that stops a run (0.01).
+# STUDY_REL_ERR the relative error of Q_rbc that stops a run (0.01);
+# STUDY_GDOT the shear rate (faster drives make crowded cells diverge).
 #
 # OUT gets runs/SERIES/ (one sweep per series, resumable: run the same
 # again after an interruption), SERIES.tsv (hct-lbm --collect),
@@ -36,15 +38,15 @@ here=$(cd "$(dirname "$0")" && pwd)
 bin=$(cd "${HCT_BIN:-$here/../build/bin}" && pwd)
 base=$here/study.scene
 R_UM=2.7
-UMAX=0.02   # the drive study.scene asks for (lowered by hct-lbm per Ca)
+GDOT=9e-5   # the shear rate of study.scene (lowered by hct-lbm per Ca)
 
 case $mode in
 full)
 	R=6 STRAIN=250 WIDTHS="10 20 40 80" CAS="0.09 0.3 0.9 3 9 90"
 	HTS=0.1,0.2,0.3,0.35,0.4,0.45,0.5,0.6 ;;
 quick)
-	R=4 STRAIN=150 WIDTHS="10 20 40" CAS="0.09 0.9 9"
-	HTS=0.1,0.2,0.3,0.4,0.5,0.6 ;;
+	R=4 STRAIN=100 WIDTHS="10 20 40" CAS="0.09 9"
+	HTS=0.1,0.2,0.3,0.4,0.5 ;;
 *)
 	echo "study.sh: mode '$mode' is neither full nor quick" >&2
 	exit 2 ;;
@@ -55,6 +57,7 @@ WIDTHS=${STUDY_WIDTHS:-$WIDTHS}
 CAS=${STUDY_CAS:-$CAS}
 HTS=${STUDY_HTS:-$HTS}
 REL_ERR=${STUDY_REL_ERR:-0.01}
+GDOT=${STUDY_GDOT:-$GDOT}
 
 mkdir -p "$out/runs"
 out=$(cd "$out" && pwd)
@@ -64,20 +67,22 @@ say() { printf '%s %s\n' "$(date -u '+%Y-%m-%dT%H:%M:%SZ')" "$*" | tee -a "$log"
 # series NAME W_UM CA: the sweep of H_t at one width and Ca
 series_names=()
 series() {
-	local name=$1 wum=$2 ca=$3 W L steps sample
+	local name=$1 wum=$2 ca=$3 W L steps sample umax
 	W=$(awk -v w="$wum" -v r="$R" -v u="$R_UM" 'BEGIN { printf "%d", w / u * r + 0.5 }')
 	L=$((2 * W))
-	steps=$(awk -v s="$STRAIN" -v w="$W" -v u="$UMAX" 'BEGIN { printf "%d", s * w / (2 * u) + 0.999999 }')
+	umax=$(awk -v g="$GDOT" -v w="$W" 'BEGIN { printf "%.6g", g * w / 2 }')
+	steps=$(awk -v s="$STRAIN" -v g="$GDOT" 'BEGIN { printf "%d", s / g + 0.999999 }')
 	sample=$(( steps / 2000 > 1 ? steps / 2000 : 1 ))
-	"$bin/hct-lbm" --sweep "$base" -s lattice.W="$W" -s lattice.L="$L" \
+	"$bin/hct-lbm" --sweep "$base" -s lattice.W="$W" -s lattice.L="$L" -s drive.umax="$umax" \
 		-s cells.R="$R" -s run.steps="$steps" -s run.sample="$sample" \
 		-s run.rel_err="$REL_ERR" -s membrane.Ca="$ca" -s cells.ht="$HTS" -o "$out/runs/$name" >>"$out/commands"
-	printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$wum" "$ca" "$W" "$L" "$steps" >>"$out/series.tsv"
+	printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$wum" "$ca" "$W" "$L" "$umax" "$steps" \
+		>>"$out/series.tsv"
 	series_names+=("$name")
 }
 
 : >"$out/commands"
-printf '# series W_um Ca W L steps (R = %s, strain %s, H_t = %s, rel_err %s)\n' "$R" "$STRAIN" \
+printf '# series W_um Ca W L umax steps (R = %s, strain %s, H_t = %s, rel_err %s)\n' "$R" "$STRAIN" \
 	"$HTS" "$REL_ERR" \
 	>"$out/series.tsv"
 say "study $mode: R = $R, strain $STRAIN, widths $WIDTHS um at Ca 0.9, Ca $CAS at 20 um," \

@@ -65,7 +65,10 @@
  * allows springs 8 times stiffer than the 3-point one, which is why it is
  * the default (an inextensible membrane is one with the stiffest stable
  * springs); the 2-point kernel's repulsion is too weak to keep crowded
- * cells apart.  Outside tau in [0.6, 2] the bounds are extrapolations.
+ * cells apart.  Outside tau in [0.6, 2] the bounds are extrapolations,
+ * and do not hold: at tau = 2.5, cells of R = 4 at H_t = 0.55 diverge
+ * within 300 steps at any drive, so scenes with cells are refused there
+ * (hct_lbm_scene_check).
  *
  * The action taken: the stretching modulus, the area penalty and the
  * repulsion strength, when not given (0), are set to the safety fraction
@@ -141,6 +144,10 @@ int hct_cells_check(const struct hct_cells_params *p, double eta);
 double hct_cells_ca(double eta, double gammadot, double R, double kappa);
 double hct_cells_kappa(double eta, double gammadot, double R, double ca);
 double hct_cells_shear_rate(double umax, double W);
+
+/* The relaxation times the stability limits were measured at. */
+#define HCT_CELLS_TAU_MIN 0.6
+#define HCT_CELLS_TAU_MAX 2.0
 
 /* The largest channel velocity U_max <= umax at which a cell of p
  * (kappa ignored) at capillary number ca is stable in a channel of width

@@ -164,6 +164,17 @@ int hct_lbm_scene_check(const struct hct_lbm_scene *sc)
 				 "or force the run ([run] unsafe = yes, --force)",
 				 sc->mach, sc->umax, sc->lattice.gx, sc->lattice.tau, sc->lattice.ny);
 	if (sc->has_cells) {
+		/* The stability limits of the cells (cells.h) were measured for
+		 * tau in [0.6, 2]; beyond, crowded cells diverge within a few
+		 * hundred steps even at a slow drive. */
+		const double tau = sc->lattice.tau;
+		if (tau < HCT_CELLS_TAU_MIN || tau > HCT_CELLS_TAU_MAX)
+			return hct_error(HCT_EDOMAIN,
+					 "tau = %.4g with cells: the stability limits of the "
+					 "membrane and the repulsion hold for tau in [%.4g, %.4g], "
+					 "where they were measured; choose tau there, or force the "
+					 "run ([run] unsafe = yes, --force)",
+					 tau, HCT_CELLS_TAU_MIN, HCT_CELLS_TAU_MAX);
 		/* Inertia acts on a cell through its own Reynolds number, which
 		 * stays small in wide channels where U_max W/nu does not. */
 		const double R = sc->cells.p.R;

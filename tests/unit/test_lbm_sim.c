@@ -151,16 +151,28 @@ static void test_scene_guards(void **state)
 	assert_ok(scene(BASE "[run]\nsteps = 1\n", &sc));
 	assert_ok(hct_lbm_scene_check(&sc));
 	/* With cells the limit is the cells' Reynolds number: a wide channel
-	 * at U_max W/nu = 1.6 passes (gammadot R^2/nu = 0.0146), a fast drive
-	 * on big cells does not, whatever U_max W/nu is. */
+	 * at U_max W/nu = 2.1 passes (gammadot R^2/nu = 0.0194), a fast drive
+	 * on big cells does not, whatever U_max W/nu is; and tau must be
+	 * where the cells' stability limits were measured. */
 	const char *cells = "[run]\nsteps = 1\n[cells]\ncount = 1\nR = 6\n"
 			    "[membrane]\nkappa = 0.001\n";
 	char buf[512];
-	snprintf(buf, sizeof buf, "[lattice]\nW = 89\nL = 60\ntau = 2.5\n[drive]\n"
+	snprintf(buf, sizeof buf, "[lattice]\nW = 89\nL = 60\ntau = 2\n[drive]\n"
 		 "umax = 0.012\n%s", cells);
 	assert_ok(scene(buf, &sc));
-	assert_true(sc.reynolds > 1.0);
+	assert_true(sc.reynolds > 2.0);
 	assert_ok(hct_lbm_scene_check(&sc));
+	const double taus[] = {0.5999, 2.0001, 2.5};
+	for (int k = 0; k < 3; k++) {
+		snprintf(buf, sizeof buf, "[lattice]\nW = 89\nL = 60\ntau = %.10g\n[drive]\n"
+			 "umax = 0.001\n%s", taus[k], cells);
+		assert_ok(scene(buf, &sc));
+		assert_int_equal(hct_lbm_scene_check(&sc), HCT_EDOMAIN);
+		assert_non_null(strstr(hct_errmsg(), "with cells: the stability limits of the "
+					"membrane and the repulsion hold for tau in [0.6, 2]"));
+		sc.run.unsafe = true;
+		assert_ok(hct_lbm_scene_check(&sc));
+	}
 	snprintf(buf, sizeof buf, "[lattice]\nW = 20\nL = 20\ntau = 0.6\n[drive]\n"
 		 "umax = 0.005\n%s", cells);
 	assert_ok(scene(buf, &sc));
