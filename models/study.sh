@@ -14,7 +14,8 @@
 #          H_t = 0.1 0.2 0.3 0.35 0.4 0.45 0.5 0.6
 #   quick: R = 4, STRAIN 100, W = 10 20 40 um, Ca = 0.09 0.9 9,
 #          H_t = 0.1 0.2 0.3 0.4 0.5
-# STUDY_WIDTHS, STUDY_CAS, STUDY_HTS, STUDY_R, STUDY_STRAIN override them;
+# STUDY_WIDTHS, STUDY_CAS (empty: no Ca series), STUDY_HTS, STUDY_R,
+# STUDY_STRAIN override them;
 # STUDY_REL_ERR the relative error of Q_rbc that stops a run (0.01);
 # STUDY_GDOT the shear rate (faster drives make crowded cells diverge).
 #
@@ -54,7 +55,7 @@ esac
 R=${STUDY_R:-$R}
 STRAIN=${STUDY_STRAIN:-$STRAIN}
 WIDTHS=${STUDY_WIDTHS:-$WIDTHS}
-CAS=${STUDY_CAS:-$CAS}
+CAS=${STUDY_CAS-$CAS}
 HTS=${STUDY_HTS:-$HTS}
 REL_ERR=${STUDY_REL_ERR:-0.01}
 GDOT=${STUDY_GDOT:-$GDOT}
