@@ -86,7 +86,7 @@ series() {
 printf '# series W_um Ca W L umax steps (R = %s, strain %s, H_t = %s, rel_err %s)\n' "$R" "$STRAIN" \
 	"$HTS" "$REL_ERR" \
 	>"$out/series.tsv"
-say "study $mode: R = $R, strain $STRAIN, widths $WIDTHS um at Ca 0.9, Ca $CAS at 20 um," \
+say "study $mode: R = $R, strain $STRAIN, widths $WIDTHS um at Ca 0.9, Ca ${CAS:-(none)} at 20 um," \
     "H_t $HTS; $("$bin/hct-lbm" --version | head -1); $(git -C "$here" describe --always --dirty 2>/dev/null || echo 'no git')"
 for w in $WIDTHS; do
 	series "w${w}_ca0.9" "$w" 0.9
@@ -108,35 +108,58 @@ PATH=$bin:$PATH "$here/sweep-parallel.sh" ${SWEEP_ARGS:-} --joblog "$out/joblog"
 say "runs done in $(( $(date +%s) - start )) s of wall time"
 
 # One row per series: the fitted parameters and both optima, and the
-# H_t at which H_r = 0.45 (the model's) against H_o.
+# H_t at which H_r = 0.45, the model's and the data's, against H_o.  A
+# fit that cannot determine [eta] (a core that moves as a plug) is
+# repeated with [eta] held at 2.5, and then with H_m held at 1 too; the
+# column held says which.
 fails=0
 {
-	echo "# hct study: one row per series; e0 in um (R = $R_UM um); H_o model from the fitted slit model, H_o data from a quadratic through the points nearest the largest Q_rbc/Q_0; Ht_Hr045 = the model's H_t whose H_r is 0.45"
-	echo "# series W_um Ca runs e0_um e0_err intrinsic intrinsic_err hmax hmax_err chi2_dof Ho_model Ho_model_err Ho_data Ho_data_err Ht_Hr045"
+	echo "# hct study: one row per series; e0 in um (R = $R_UM um); held = the parameters held fixed (their err 0); H_o model from the fitted slit model, H_o data from a quadratic through the points nearest the largest Q_rbc/Q_0 (0 0: the data have no interior maximum); Ht_Hr045 = the H_t whose H_r is 0.45, of the model and interpolated in the data (0: not reached)"
+	echo "# series W_um Ca runs held e0_um e0_err intrinsic intrinsic_err hmax hmax_err chi2_dof Ho_model Ho_model_err Ho_data Ho_data_err Ht_Hr045_model Ht_Hr045_data"
 } >"$out/optima.tsv"
-while IFS=$'\t' read -r name wum ca _; do
+while IFS=$'\t' read -r name wum ca W _; do
 	case $name in '#'*) continue ;; esac
 	"$bin/hct-lbm" --collect "$out/runs/$name" >"$out/$name.tsv" 2>>"$log" || {
 		say "$name: collect failed"; fails=$((fails + 1)); continue; }
-	if ! "$bin/hct-calibrate" -q -R "$R_UM" -o "$out/$name.params" "$out/$name.tsv" \
-		>"$out/$name.fit" 2>"$out/$name.fit.err"; then
-		say "$name: fit failed: $(cat "$out/$name.fit.err")"
+	held=
+	for fix in "" "--fix intrinsic" "--fix intrinsic --fix hmax"; do
+		# shellcheck disable=SC2086  # $fix is a list of options
+		if "$bin/hct-calibrate" -q -R "$R_UM" $fix -o "$out/$name.params" "$out/$name.tsv" \
+			>"$out/$name.fit" 2>"$out/$name.fit.err"; then
+			held=${fix:-none}
+			break
+		fi
+		say "$name: fit${fix:+ with $fix} failed: $(cat "$out/$name.fit.err")"
+	done
+	if [ -z "$held" ]; then
 		fails=$((fails + 1))
 		continue
 	fi
-	hr=$("$bin/hct-twofluid" -q -p "$out/$name.params" -g slit -d "$wum" -o -r 0.45 |
-		awk '!/^#/ && NF { print $7; exit }')
-	awk -v name="$name" -v wum="$wum" -v ca="$ca" -v hr="$hr" '
-		/^# estimate: e0\/R/ { e0 = $10; e0e = $12 }
-		/^# estimate: intrinsic/ { k = $5; ke = $7 }
-		/^# estimate: hmax/ { hm = $5; hme = $7 }
+	held=$(printf '%s\n' "$held" | sed 's/--fix //g; s/ /,/g')
+	# the model's H_t at H_r = 0.45, in the channel as simulated (W/R R_UM)
+	wact=$(awk -v w="$W" -v r="$R" -v u="$R_UM" 'BEGIN { printf "%.10g", w / r * u }')
+	hr=$("$bin/hct-twofluid" -q -p "$out/$name.params" -g slit -d "$wact" -o -r 0.45 \
+		2>>"$log" | awk '!/^#/ && NF { print $7; exit }') || hr=0
+	hrd=$(awk '/^# / { for (i = 2; i <= NF; i++) col[$i] = i - 1; next }
+		!/^#/ && NF { n++; ht[n] = $col["Ht"]; hr[n] = $col["H_r"] }
+		END { x = 0
+			for (i = 2; i <= n; i++)
+				if ((hr[i - 1] - 0.45) * (hr[i] - 0.45) <= 0 && hr[i] != hr[i - 1]) {
+					x = ht[i - 1] + (0.45 - hr[i - 1]) * (ht[i] - ht[i - 1]) / (hr[i] - hr[i - 1])
+					break }
+			printf "%.6g\n", x }' "$out/$name.tsv")
+	awk -v name="$name" -v wum="$wum" -v ca="$ca" -v held="$held" -v hr="$hr" -v hrd="$hrd" '
+		function num(v) { return v ~ /^[-+0-9.eE]+$/ ? v : 0 }
+		/^# estimate: e0\/R/ { e0 = $10; e0e = num($12) }
+		/^# estimate: intrinsic/ { k = $5; ke = num($7) }
+		/^# estimate: hmax/ { hm = $5; hme = num($7) }
 		/^# chi2 =/ { split($0, a, "chi2/dof = "); split(a[2], b, ","); chi = b[1] }
-		/^# optimum at/ { split($0, a, "H_o model "); split(a[2], m, " ");
-			split($0, c, "data "); split(c[2], d, " ");
-			hom = m[1]; home = m[3]; hod = d[1]; hode = d[3] }
+		/^# optimum at/ { split($0, a, "H_o model "); split(a[2], m, " ")
+			hom = m[1]; home = m[3]; hod = 0; hode = 0
+			if (split($0, c, ", data ") > 1) { split(c[2], d, " "); hod = d[1]; hode = d[3] } }
 		!/^#/ && NF { n++ }
-		END { printf "%s %s %s %d %s %s %s %s %s %s %s %s %s %s %s %s\n", name, wum, ca, n,
-			e0, e0e, k, ke, hm, hme, chi, hom, home, hod, hode, hr }' \
+		END { printf "%s %s %s %d %s %s %s %s %s %s %s %s %s %s %s %s %s %s\n", name, wum, ca,
+			n, held, e0, e0e, k, ke, hm, hme, chi, hom, home, hod, hode, num(hr), hrd }' \
 		"$out/$name.fit" >>"$out/optima.tsv"
 done <"$out/series.tsv"
 say "study $mode done in $(( $(date +%s) - start )) s; $fails series failed"
