@@ -91,6 +91,13 @@ $(BUILD)/obj/%.o: %.c
 	@mkdir -p $(@D)
 	$(CC) $(HCT_CFLAGS) $(CFLAGS) -c $< -o $@
 
+# The cells' kernels take square roots of many nodes in vector
+# instructions: without errno (never set there: no negative argument) and
+# with selects that ignore the floating-point flags (never read).  The
+# values are the same correctly rounded ones.
+$(BUILD)/obj/src/lbm/ibm.o $(BUILD)/obj/src/lbm/membrane.o $(BUILD)/obj/src/lbm/cells.o: \
+  HCT_CFLAGS += -fno-math-errno -fno-trapping-math
+
 $(LIBHCT): $(LIB_OBJ)
 	@mkdir -p $(@D)
 	rm -f $@ && $(AR) rcs $@ $^

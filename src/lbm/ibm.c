@@ -37,6 +37,7 @@
 #define HCT_IBM_CLONES
 #endif
 
+
 struct hct_ibm {
 	long nx, ny;
 	int n;                    /* kernel width */
@@ -139,60 +140,44 @@ size_t hct_ibm_nodes(const struct hct_ibm *ib)
 	return ib->nodes;
 }
 
-/* The n weights of the points i0 + a + 1/2 (a = 0..n-1) around X, with
- * i0 = floor(X + 1/2 - n/2) returned.  Each kernel's weights share one
+/* The n weights of one axis, at the points i0 + a + 1/2 (a = 0..n-1)
+ * around X, i0 = floor(X + 1/2 - n/2), from the offset t of X and the
+ * square root q (weights_range_w).  Each kernel's weights share that one
  * square root: with t the offset of X from the point the formulas of
  * ibm.h centre on, the arguments under the roots of all the branches are
- * the same polynomial in t. */
-ALWAYS_INLINE long stencil(enum hct_ibm_kernel k, double X, double *w)
+ * the same polynomial in t:
+ *   2-point  t = X - (i0 + 1/2) in [0, 1)
+ *   3-point  t = X - (i0 + 3/2) in [-1/2, 1/2), q = sqrt(1 - 3 t^2)
+ *   4-point  t = X - (i0 + 3/2) in [0, 1),      q = sqrt(1 + 4 t - 4 t^2). */
+ALWAYS_INLINE void stencil_tq(const int w, double t, double q, double *wt)
 {
-	double i0, t, q;
-	switch (k) {
-	case HCT_IBM_K2:
-		i0 = floor(X - 0.5);
-		t = X - (i0 + 0.5);               /* in [0, 1) */
-		w[0] = 1.0 - t;
-		w[1] = t;
+	switch (w) {
+	case 2:
+		wt[0] = 1.0 - t;
+		wt[1] = t;
 		break;
-	case HCT_IBM_K3:
-		i0 = floor(X - 1.0);
-		t = X - (i0 + 1.5);               /* in [-1/2, 1/2) */
-		q = 1.0 - 3.0 * t * t;
-		q = sqrt(q > 0.0 ? q : 0.0);
-		w[0] = (2.0 - 3.0 * t - q) / 6.0;  /* phi(1 + t) */
-		w[1] = (1.0 + q) / 3.0;            /* phi(t) */
-		w[2] = (2.0 + 3.0 * t - q) / 6.0;  /* phi(1 - t) */
+	case 3:
+		wt[0] = (2.0 - 3.0 * t - q) / 6.0;  /* phi(1 + t) */
+		wt[1] = (1.0 + q) / 3.0;            /* phi(t) */
+		wt[2] = (2.0 + 3.0 * t - q) / 6.0;  /* phi(1 - t) */
 		break;
 	default:
-		i0 = floor(X - 1.5);
-		t = X - (i0 + 1.5);               /* in [0, 1) */
-		q = 1.0 + 4.0 * t - 4.0 * t * t;
-		q = sqrt(q > 0.0 ? q : 0.0);
-		w[0] = (3.0 - 2.0 * t - q) / 8.0;  /* phi(1 + t) */
-		w[1] = (3.0 - 2.0 * t + q) / 8.0;  /* phi(t) */
-		w[2] = (1.0 + 2.0 * t + q) / 8.0;  /* phi(1 - t) */
-		w[3] = (1.0 + 2.0 * t - q) / 8.0;  /* phi(2 - t) */
+		wt[0] = (3.0 - 2.0 * t - q) / 8.0;  /* phi(1 + t) */
+		wt[1] = (3.0 - 2.0 * t + q) / 8.0;  /* phi(t) */
+		wt[2] = (1.0 + 2.0 * t + q) / 8.0;  /* phi(1 - t) */
+		wt[3] = (1.0 + 2.0 * t - q) / 8.0;  /* phi(2 - t) */
 		break;
 	}
-	return (long)i0;
 }
 
-/* The weights of node i at (X, Y), Y in [0, W] (w the kernel width);
- * its rows inside are marked touched by the caller. */
-ALWAYS_INLINE void node_weights(struct hct_ibm *ib, size_t i, double X, double Y, const int w)
+/* Node i's tables when its stencil (first column i0, first row j0)
+ * crosses the seam or reaches behind a wall: the columns wrapped, the
+ * rows clamped, the weights of the rows behind a wall zero and those
+ * inside sharing their sum. */
+static void edge_tables(struct hct_ibm *ib, size_t i, long i0, long j0, const int w)
 {
 	const long nx = ib->nx, ny = ib->ny;
-	const double L = (double)nx;
-	double *wx = ib->wx + i * KMAX, *wy = ib->wy + i * KMAX;
-	/* X itself when in [0, L): then X / L < 1 and the formula gives X. */
-	const double xr = X >= 0.0 && X < L ? X : X - L * floor(X / L);
-	const enum hct_ibm_kernel k = (enum hct_ibm_kernel)w; /* the width names the kernel */
-	const long i0 = stencil(k, xr, wx), j0 = stencil(k, Y, wy);
-	ib->row0[i] = j0;
-	if (i0 >= 0 && i0 + w <= nx && j0 >= 0 && j0 + w <= ny) {
-		ib->base[i] = j0 * nx + i0;
-		return;
-	}
+	double *wy = ib->wy + i * KMAX;
 	ib->base[i] = -1;
 	long *col = ib->col + i * KMAX, *row = ib->row + i * KMAX;
 	bool clipped = false;
@@ -224,38 +209,84 @@ ALWAYS_INLINE void node_weights(struct hct_ibm *ib, size_t i, double X, double Y
 	}
 }
 
-/* Nodes [i0, i1), and with mark their rows into touched; the first node
- * outside the channel or not finite (its weights not computed), or -1.
- * The kernel width a constant (the stencil loops unroll; a stencil inside
- * marks its rows unchecked). */
+/* Nodes per chunk of the vectorised first pass of the weights. */
+#define WCHUNK 64
+
+/* The weights of nodes [i0, i1) in chunks of WCHUNK: first, over the
+ * chunk's nodes in vectors, the floor of each axis's stencil origin, the
+ * offset t and the square root q of stencil() (square roots and floor in
+ * vector instructions: the Makefile compiles this file without errno);
+ * then node by node
+ * the n weights of each axis from t and q (the expressions of stencil(),
+ * in the same order: the same bits), the lattice index of the first point
+ * and, for the few stencils that cross the seam or reach behind a wall,
+ * the tables of node_weights.  With mark the rows are marked touched.
+ * The first node outside the channel or not finite (its weights and those
+ * after it not used), or -1. */
 ALWAYS_INLINE long weights_range_w(struct hct_ibm *ib, long i0, long i1, const double *x,
 				   const double *y, bool mark, const int w)
 {
-	const long ny = ib->ny;
-	const double W = (double)ny;
+	const long nx = ib->nx, ny = ib->ny;
+	const double L = (double)nx, W = (double)ny;
+	const double c = w == 2 ? 0.5 : w == 3 ? 1.0 : 1.5;  /* i0 = floor(X - c) */
+	const double o = w == 3 ? 1.5 : w == 2 ? 0.5 : 1.5;  /* t = X - (i0 + o) */
 	unsigned char *touched = ib->touched;
-	for (long i = i0; i < i1; i++) {
-		if (!isfinite(x[i]) || !(y[i] >= 0.0 && y[i] <= W))
-			return i;
-		node_weights(ib, (size_t)i, x[i], y[i], w);
-		if (mark) {
-			const long j0 = ib->row0[i];
-			if (j0 >= 0 && j0 + w <= ny) {
-				for (int a = 0; a < w; a++)
-					touched[j0 + a] = 1;
+	double fi[WCHUNK], fj[WCHUNK], ti[WCHUNK], tj[WCHUNK], qi[WCHUNK], qj[WCHUNK];
+	for (long k0 = i0; k0 < i1; k0 += WCHUNK) {
+		const long m = i1 - k0 < WCHUNK ? i1 - k0 : WCHUNK;
+		const double *xs = x + k0, *ys = y + k0;
+#pragma omp simd
+		for (long k = 0; k < m; k++) {
+			const double X = xs[k], Y = ys[k];
+			const double xw = X - L * floor(X / L);
+			const double xr = X >= 0.0 && X < L ? X : xw;
+			const double a = floor(xr - c), b = floor(Y - c);
+			const double ta = xr - (a + o), tb = Y - (b + o);
+			double qa, qb;
+			if (w == 3) {
+				qa = 1.0 - 3.0 * ta * ta;
+				qb = 1.0 - 3.0 * tb * tb;
 			} else {
+				qa = 1.0 + 4.0 * ta - 4.0 * ta * ta;
+				qb = 1.0 + 4.0 * tb - 4.0 * tb * tb;
+			}
+			fi[k] = a;
+			fj[k] = b;
+			ti[k] = ta;
+			tj[k] = tb;
+			qi[k] = w == 2 ? 0.0 : sqrt(qa > 0.0 ? qa : 0.0);
+			qj[k] = w == 2 ? 0.0 : sqrt(qb > 0.0 ? qb : 0.0);
+		}
+		for (long k = 0; k < m; k++) {
+			const size_t i = (size_t)(k0 + k);
+			if (!isfinite(xs[k]) || !(ys[k] >= 0.0 && ys[k] <= W))
+				return (long)i;
+			double *wx = ib->wx + i * KMAX, *wy = ib->wy + i * KMAX;
+			stencil_tq(w, ti[k], qi[k], wx);
+			stencil_tq(w, tj[k], qj[k], wy);
+			const long a0 = (long)fi[k], j0 = (long)fj[k];
+			ib->row0[i] = j0;
+			if (a0 >= 0 && a0 + w <= nx && j0 >= 0 && j0 + w <= ny) {
+				ib->base[i] = j0 * nx + a0;
+				if (mark)
+					for (int a = 0; a < w; a++)
+						touched[j0 + a] = 1;
+				continue;
+			}
+			edge_tables(ib, i, a0, j0, w);
+			if (mark)
 				for (int a = 0; a < w; a++)
 					if (j0 + a >= 0 && j0 + a < ny)
 						touched[j0 + a] = 1;
-			}
 		}
 	}
 	return -1;
 }
 
 /* The clones round floor() in one instruction. */
-HCT_IBM_CLONES static long weights_range(struct hct_ibm *ib, long i0, long i1, const double *x,
-					 const double *y, bool mark)
+HCT_IBM_CLONES static long weights_range(struct hct_ibm *ib, long i0, long i1,
+							 const double *x, const double *y,
+							 bool mark)
 {
 	switch (ib->n) {
 	case 2:
@@ -318,6 +349,26 @@ int hct_ibm_weights_threads(struct hct_ibm *ib, size_t n, const double *x, const
 	return HCT_OK;
 }
 
+/* GCC's vector extensions (any target: without AVX a vector is two SSE2
+ * halves) for the 4 x 4 stencils, element by element the operations of
+ * the scalar loops (the same bits); other compilers take the scalar
+ * loops. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define HCT_IBM_V4 1
+typedef double v4d __attribute__((vector_size(32)));
+
+/* memcpy rather than a cast: unaligned and without aliasing questions;
+ * a macro, as returning a vector by value warns about the ABI. */
+#define LOAD4(r, p) memcpy(&(r), (p), sizeof(v4d))
+
+ALWAYS_INLINE void store4(double *p, v4d r)
+{
+	memcpy(p, &r, sizeof r);
+}
+#else
+#define HCT_IBM_V4 0
+#endif
+
 /* Node i's terms into the rows [j0, j1) of fx, fy (the stencil in the
  * same order, rows outer, columns inner, on both paths). */
 ALWAYS_INLINE void spread_node(const struct hct_ibm *ib, size_t i, double Fx, double Fy,
@@ -331,6 +382,22 @@ ALWAYS_INLINE void spread_node(const struct hct_ibm *ib, size_t i, double Fx, do
 		const long r0 = ib->row0[i];
 		if (band && (r0 >= j1 || r0 + w <= j0))
 			return;
+#if HCT_IBM_V4
+		if (w == 4) {
+			v4d WX, PX, PY;
+			LOAD4(WX, wx);
+			for (int b = 0; b < 4; b++) {
+				if (band && (r0 + b < j0 || r0 + b >= j1))
+					continue;
+				double *px = fx + base + b * nx, *py = fy + base + b * nx;
+				LOAD4(PX, px);
+				LOAD4(PY, py);
+				store4(px, PX + WX * (wy[b] * Fx));
+				store4(py, PY + WX * (wy[b] * Fy));
+			}
+			return;
+		}
+#endif
 		for (int b = 0; b < w; b++) {
 			if (band && (r0 + b < j0 || r0 + b >= j1))
 				continue;
@@ -429,58 +496,12 @@ void hct_ibm_spread_set(const struct hct_ibm *ib, const double *Fx, const double
 	spread_threads(ib, Fx, Fy, fx, fy, threads, true);
 }
 
-/* GCC's vector extensions (any target: without AVX a vector is two SSE2
- * halves); other compilers take the scalar loop, which gives the same
- * bits. */
-#if defined(__GNUC__) && !defined(__clang__)
-#define HCT_IBM_V4 1
-typedef double v4d __attribute__((vector_size(32)));
-typedef long long v4i __attribute__((vector_size(32)));
-
-ALWAYS_INLINE void load4(v4d *r, const double *p)
-{
-	memcpy(r, p, sizeof *r);
-}
-
-/* sum_b wy_b sum_a wx_a f[b nx + a] for f = u and v, 4 x 4 points, in the
- * order of the scalar loops (a inner, b outer, each sum from 0): the four
- * row products are formed as vectors, transposed, and the column vectors
- * added in order, which sums every row in its own lane exactly as the
- * scalar loop does. */
-ALWAYS_INLINE void interp4(const double *wx, const double *wy, const double *u, const double *v,
-			   long nx, double *U, double *V)
-{
-	const v4d Z = {0.0, 0.0, 0.0, 0.0};
-	v4d WX, WY, R0, R1, R2, R3;
-	load4(&WX, wx);
-	load4(&WY, wy);
-	const v4i lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7}, l2 = {0, 1, 4, 5}, h2 = {2, 3, 6, 7};
-	const double *f[2] = {u, v};
-	double out[2];
-	for (int c = 0; c < 2; c++) {
-		const double *g = f[c];
-		load4(&R0, g);
-		load4(&R1, g + nx);
-		load4(&R2, g + 2 * nx);
-		load4(&R3, g + 3 * nx);
-		const v4d P0 = WX * R0, P1 = WX * R1, P2 = WX * R2, P3 = WX * R3;
-		const v4d T0 = __builtin_shuffle(P0, P1, lo), T1 = __builtin_shuffle(P0, P1, hi);
-		const v4d T2 = __builtin_shuffle(P2, P3, lo), T3 = __builtin_shuffle(P2, P3, hi);
-		const v4d C0 = __builtin_shuffle(T0, T2, l2), C2 = __builtin_shuffle(T0, T2, h2);
-		const v4d C1 = __builtin_shuffle(T1, T3, l2), C3 = __builtin_shuffle(T1, T3, h2);
-		const v4d S = (((Z + C0) + C1) + C2) + C3;
-		const v4d Q = WY * S;
-		out[c] = (((0.0 + Q[0]) + Q[1]) + Q[2]) + Q[3];
-	}
-	*U = out[0];
-	*V = out[1];
-}
-#else
-#define HCT_IBM_V4 0
-#endif
 
 /* Node i's velocity from the fields u, v at stride s (1: separate arrays,
- * 2: pairs). */
+ * 2: pairs): along each column a of the stencil the sum over its rows
+ * S_a = sum_b wy_b u(a, b), then U = sum_a wx_a S_a, each sum in index
+ * order from its first term.  The 4 x 4 stencils take the columns as the
+ * lanes of a vector: the same operations, the same bits. */
 ALWAYS_INLINE void interp_node(const struct hct_ibm *ib, size_t i, const double *restrict u,
 			       const double *restrict v, long s, double *Ux, double *Uy, const int w)
 {
@@ -490,33 +511,45 @@ ALWAYS_INLINE void interp_node(const struct hct_ibm *ib, size_t i, const double 
 	double U = 0.0, V = 0.0;
 #if HCT_IBM_V4
 	if (base >= 0 && w == 4 && s == 1) {
-		interp4(wx, wy, u + base, v + base, nx, &Ux[i], &Uy[i]);
+		const double *pu = u + base, *pv = v + base;
+		v4d U0, U1, U2, U3, V0, V1, V2, V3, WX;
+		LOAD4(U0, pu);
+		LOAD4(U1, pu + nx);
+		LOAD4(U2, pu + 2 * nx);
+		LOAD4(U3, pu + 3 * nx);
+		LOAD4(V0, pv);
+		LOAD4(V1, pv + nx);
+		LOAD4(V2, pv + 2 * nx);
+		LOAD4(V3, pv + 3 * nx);
+		LOAD4(WX, wx);
+		const v4d SU = ((wy[0] * U0 + wy[1] * U1) + wy[2] * U2) + wy[3] * U3;
+		const v4d SV = ((wy[0] * V0 + wy[1] * V1) + wy[2] * V2) + wy[3] * V3;
+		const v4d PU = WX * SU, PV = WX * SV;
+		Ux[i] = ((PU[0] + PU[1]) + PU[2]) + PU[3];
+		Uy[i] = ((PV[0] + PV[1]) + PV[2]) + PV[3];
 		return;
 	}
 #endif
+	long off[KMAX], col[KMAX];
 	if (base >= 0) {
 		for (int b = 0; b < w; b++) {
-			const double *ru = u + s * (base + b * nx), *rv = v + s * (base + b * nx);
-			double su = 0.0, sv = 0.0;
-			for (int a = 0; a < w; a++) {
-				su += wx[a] * ru[s * a];
-				sv += wx[a] * rv[s * a];
-			}
-			U += wy[b] * su;
-			V += wy[b] * sv;
+			off[b] = base + b * nx;
+			col[b] = b;
 		}
 	} else {
-		const long *col = ib->col + i * KMAX, *row = ib->row + i * KMAX;
 		for (int b = 0; b < w; b++) {
-			const double *ru = u + s * row[b] * nx, *rv = v + s * row[b] * nx;
-			double su = 0.0, sv = 0.0;
-			for (int a = 0; a < w; a++) {
-				su += wx[a] * ru[s * col[a]];
-				sv += wx[a] * rv[s * col[a]];
-			}
-			U += wy[b] * su;
-			V += wy[b] * sv;
+			off[b] = ib->row[i * KMAX + b] * nx;
+			col[b] = ib->col[i * KMAX + b];
 		}
+	}
+	for (int a = 0; a < w; a++) {
+		double su = wy[0] * u[s * (off[0] + col[a])], sv = wy[0] * v[s * (off[0] + col[a])];
+		for (int b = 1; b < w; b++) {
+			su += wy[b] * u[s * (off[b] + col[a])];
+			sv += wy[b] * v[s * (off[b] + col[a])];
+		}
+		U = a == 0 ? wx[0] * su : U + wx[a] * su;
+		V = a == 0 ? wx[0] * sv : V + wx[a] * sv;
 	}
 	Ux[i] = U;
 	Uy[i] = V;
