@@ -46,11 +46,8 @@
  * 3-point kernels leave gaps between nodes through which fluid leaks. */
 #define DS_MAX 2.0
 
-/* A repulsion pair: nodes i < j and their separation x_i - x_j. */
-struct pair {
-	long i, j;
-	double dx, dy;
-};
+/* The skin of the repulsion's pair list, in units of the range d0. */
+#define SKIN 0.5
 
 struct hct_cells {
 	struct hct_cells_params p;    /* moduli resolved */
@@ -65,11 +62,13 @@ struct hct_cells {
 	double *ccx, *ccy;            /* centroids of the placed cells */
 	struct hct_ibm *ib;
 	double *uv;                   /* fluid velocity, nx * ny (u_x, u_y) pairs */
-	long nbx, nby;                /* cell list */
+	long nbx, nby;                /* cell list, bins of side >= (1 + SKIN) d0 */
 	double bx, by;
 	long *head, *next, *bin, *binx, *biny;
-	struct pair *pairs;           /* repulsion pairs found on several threads */
-	long pcap;
+	long *pairs;                  /* the pair list: i, j pairs, i < j, in order */
+	long npairs, pcap;            /* pairs; room; npairs < 0: no list */
+	double *xref, *yref;          /* the positions the list was built at */
+	long cand[64];                /* one node's candidates, sorted */
 	unsigned char *bad;           /* N flags of the guards */
 	int nt;                       /* threads of the last step (1 before) */
 	long step;
@@ -338,8 +337,8 @@ int hct_cells_alloc(struct hct_cells **out, const struct hct_cells_params *p, lo
 	c->ccx = calloc((size_t)count + 1, sizeof(double));
 	c->ccy = calloc((size_t)count + 1, sizeof(double));
 	c->uv = calloc(2 * (size_t)(lp->nx * lp->ny), sizeof(double));
-	c->nbx = (long)floor((double)lp->nx / p->range);
-	c->nby = (long)floor((double)lp->ny / p->range);
+	c->nbx = (long)floor((double)lp->nx / ((1.0 + SKIN) * p->range));
+	c->nby = (long)floor((double)lp->ny / ((1.0 + SKIN) * p->range));
 	if (c->nbx < 1)
 		c->nbx = 1;
 	if (c->nby < 1)
@@ -352,13 +351,16 @@ int hct_cells_alloc(struct hct_cells **out, const struct hct_cells_params *p, lo
 	c->binx = malloc(nn * sizeof(long));
 	c->biny = malloc(nn * sizeof(long));
 	c->bad = calloc((size_t)count + 1, 1);
-	c->pcap = 4 * (long)nn + 64;
-	c->pairs = malloc((size_t)c->pcap * sizeof *c->pairs);
+	c->pcap = 8 * (long)nn + 64;
+	c->pairs = malloc(2 * (size_t)c->pcap * sizeof *c->pairs);
+	c->npairs = -1;
+	c->xref = malloc(nn * sizeof(double));
+	c->yref = malloc(nn * sizeof(double));
 	c->nt = 1;
 	if (c->head)
 		for (long b = 0; b < c->nbx * c->nby; b++)
 			c->head[b] = -1;
-	if (!c->binx || !c->biny || !c->bad || !c->pairs || !c->tx || !c->ty || !c->sx || !c->sy || !c->x || !c->y || !c->fx || !c->fy || !c->ux ||
+	if (!c->binx || !c->biny || !c->bad || !c->pairs || !c->xref || !c->yref || !c->tx || !c->ty || !c->sx || !c->sy || !c->x || !c->y || !c->fx || !c->fy || !c->ux ||
 	    !c->uy || !c->placed || !c->ccx || !c->ccy || !c->uv || !c->head || !c->next || !c->bin) {
 		hct_cells_free(c);
 		return hct_error(HCT_ENOMEM, "no memory for %ld cells of %ld nodes", count, c->M);
@@ -400,6 +402,8 @@ void hct_cells_free(struct hct_cells *c)
 	free(c->biny);
 	free(c->bad);
 	free(c->pairs);
+	free(c->xref);
+	free(c->yref);
 	hct_ibm_free(c->ib);
 	free(c);
 }
@@ -747,12 +751,11 @@ static inline void repel(double *fx, double *fy, long i, long j, double dx, doub
 	fy[j] -= f * dy;
 }
 
-/* Membrane and wall forces of cells [k0, k1) into fx, fy (zeroed first),
- * and the bins of their nodes. */
+/* Membrane and wall forces of cells [k0, k1) into fx, fy (zeroed first). */
 static void cell_forces(struct hct_cells *c, long k0, long k1)
 {
 	const long M = c->M;
-	const double L = (double)c->nx, W = (double)c->ny, d0 = c->p.range, eps = c->p.strength;
+	const double W = (double)c->ny, d0 = c->p.range, eps = c->p.strength;
 	for (long k = k0; k < k1; k++) {
 		double *fx = c->fx + k * M, *fy = c->fy + k * M;
 		const double *y = c->y + k * M;
@@ -769,7 +772,17 @@ static void cell_forces(struct hct_cells *c, long k0, long k1)
 			}
 		}
 	}
-	for (long i = k0 * M; i < k1 * M; i++) {
+}
+
+/* The bins of all nodes and the cell list: nodes pushed on the head of
+ * their bin in reverse order, so each bin lists its nodes in increasing
+ * order.  The heads are -1 between searches: only the bins used are reset
+ * after (unbin). */
+static void link_bins(struct hct_cells *c)
+{
+	const long n = c->N * c->M;
+	const double L = (double)c->nx;
+	for (long i = 0; i < n; i++) {
 		const double x = c->x[i];
 		double xr = x >= 0.0 && x < L ? x : x - L * floor(x / L);
 		long bx = (long)(xr / c->bx), by = (long)(c->y[i] / c->by);
@@ -779,142 +792,191 @@ static void cell_forces(struct hct_cells *c, long k0, long k1)
 		c->biny[i] = by;
 		c->bin[i] = by * c->nbx + bx;
 	}
-}
-
-/* Cell list: nodes pushed on the head of their bin in reverse order, so
- * each bin lists its nodes in increasing order.  The heads are -1
- * between calls: only the bins used are reset after. */
-static void link_bins(struct hct_cells *c)
-{
-	for (long i = c->N * c->M - 1; i >= 0; i--) {
+	for (long i = n - 1; i >= 0; i--) {
 		c->next[i] = c->head[c->bin[i]];
 		c->head[c->bin[i]] = i;
 	}
 }
 
-/* The repulsion of nodes [i0, i1) against their neighbours, each pair
- * once, in a fixed order (nodes in turn, each bin's list in order).  With
- * at least 3 bins across, node i takes the nodes of higher index in its
- * own bin and all the nodes of the four bins ahead of it, (bx+1, by-1),
- * (bx+1, by), (bx+1, by+1) and (bx, by+1): every pair of neighbouring bins
- * once.  With fewer (the periodic neighbours are not distinct) it takes
- * the nodes of higher index in its bin and the neighbouring distinct bins.
- * With buf NULL the forces are added at once; otherwise the pairs go to
- * buf (at most cap: the count, or -1 when they do not fit), to be applied
- * in the same order.  No division in the loop: the cell and the contour
- * index of a node come from running counters. */
-static long repulsion(struct hct_cells *c, long i0, long i1, struct pair *buf, long cap)
+static void unbin(struct hct_cells *c)
 {
-	const long M = c->M, nbx = c->nbx, nby = c->nby;
-	const double L = (double)c->nx, d0 = c->p.range, eps = c->p.strength;
-	const long *head = c->head, *next = c->next;
-	const double *X = c->x, *Y = c->y;
-	long np = 0;
-	for (long i = i0, ki = i0 / M, ii = i0 % M; i < i1; i++) {
-		const long bx = c->binx[i], by = c->biny[i];
-		const long cstart = ki * M, cend = cstart + M;
-		const double xi = X[i], yi = Y[i];
-		/* Node i against the list starting at j (ALL: every node of
-		 * it, else those of higher index). */
-#define HCT_CELLS_BIN(J0, ALL)                                                      \
-	for (long j = (J0); j >= 0; j = next[j]) {                                  \
-		if (!(ALL) && j <= i)                                               \
-			continue;                                                   \
-		if (j < cend && j >= cstart) {                                      \
-			/* Same cell: skip the two contour neighbours on either     \
-			 * side. */                                                 \
-			long sep = j - cstart - ii;                                 \
-			sep = sep < 0 ? -sep : sep;                                 \
-			if (sep > M / 2)                                            \
-				sep = M - sep;                                      \
-			if (sep <= 2)                                               \
-				continue;                                           \
-		}                                                                   \
-		double dy = yi - Y[j];                                              \
-		if (fabs(dy) >= d0)                                                 \
-			continue;                                                   \
-		double dx = min_image(xi - X[j], L);                                \
-		if (fabs(dx) >= d0)                                                 \
-			continue;                                                   \
-		if (!buf) {                                                         \
-			repel(c->fx, c->fy, i, j, dx, dy, d0, eps);                 \
-		} else {                                                            \
-			if (np == cap)                                              \
-				return -1;                                          \
-			buf[np++] = (struct pair){i, j, dx, dy};                    \
-		}                                                                   \
+	for (long i = 0; i < c->N * c->M; i++)
+		c->head[c->bin[i]] = -1;
+}
+
+/* Whether nodes i < j may repel: of different cells, or of one cell more
+ * than two nodes apart along its contour. */
+static inline bool may_repel(long M, long i, long j)
+{
+	const long ki = i / M, kj = j / M;
+	if (ki != kj)
+		return true;
+	long sep = j - i;
+	if (sep > M / 2)
+		sep = M - sep;
+	return sep > 2;
+}
+
+/* The pair i < j's repulsion eps (1 - d/d0)^2 along the separation, if
+ * they are closer than d0 (nothing at all otherwise: pairs beyond the
+ * range add no term, not even a zero). */
+static inline void repel_pair(struct hct_cells *c, long i, long j, double L, double d0,
+			      double eps)
+{
+	const double dy = c->y[i] - c->y[j];
+	if (fabs(dy) >= d0)
+		return;
+	const double dx = min_image(c->x[i] - c->x[j], L);
+	if (fabs(dx) >= d0)
+		return;
+	const double d2 = dx * dx + dy * dy;
+	if (d2 >= d0 * d0 || d2 == 0.0)
+		return;
+	const double d = sqrt(d2), s = 1.0 - d / d0, f = eps * s * s / d;
+	c->fx[i] += f * dx;
+	c->fy[i] += f * dy;
+	c->fx[j] -= f * dx;
+	c->fy[j] -= f * dy;
+}
+
+/* The candidates j > i of node i closer than rc along both axes (the bins
+ * around its own, every distinct one once), sorted, into c->cand: their
+ * count, or -1 when there are more than the room. */
+static int candidates(struct hct_cells *c, long i, double rc)
+{
+	enum { CMAX = (int)(sizeof c->cand / sizeof c->cand[0]) };
+	const long M = c->M, nbx = c->nbx, nby = c->nby, bx = c->binx[i], by = c->biny[i];
+	const double L = (double)c->nx, xi = c->x[i], yi = c->y[i];
+	long cols[3];
+	int nc = 0;
+	if (nbx >= 3) {
+		cols[0] = bx == 0 ? nbx - 1 : bx - 1;
+		cols[1] = bx;
+		cols[2] = bx == nbx - 1 ? 0 : bx + 1;
+		nc = 3;
+	} else {
+		for (long q = 0; q < nbx; q++)
+			cols[nc++] = q;
 	}
-		if (nbx >= 3) {
-			const long *h = head + by * nbx, bxp = bx == nbx - 1 ? 0 : bx + 1;
-			HCT_CELLS_BIN(h[bx], 0)
-			if (by > 0)
-				HCT_CELLS_BIN(h[bxp - nbx], 1)
-			HCT_CELLS_BIN(h[bxp], 1)
-			if (by + 1 < nby) {
-				HCT_CELLS_BIN(h[bxp + nbx], 1)
-				HCT_CELLS_BIN(h[bx + nbx], 1)
+	int m = 0;
+	for (long qy = by > 0 ? by - 1 : 0; qy <= by + 1 && qy < nby; qy++)
+		for (int a = 0; a < nc; a++)
+			for (long j = c->head[qy * nbx + cols[a]]; j >= 0; j = c->next[j]) {
+				if (j <= i || fabs(yi - c->y[j]) >= rc ||
+				    fabs(min_image(xi - c->x[j], L)) >= rc || !may_repel(M, i, j))
+					continue;
+				if (m == CMAX)
+					return -1;
+				/* Insertion: the lists are short. */
+				int p = m++;
+				while (p > 0 && c->cand[p - 1] > j) {
+					c->cand[p] = c->cand[p - 1];
+					p--;
+				}
+				c->cand[p] = j;
 			}
-		} else {
-			long qxs[2] = {0, 1};
-			const int nq = (int)nbx;
-			const long qy0 = by > 0 ? by - 1 : 0, qy1 = by + 1 < nby ? by + 1 : nby - 1;
-			for (int a = 0; a < nq; a++)
-				for (long qy = qy0; qy <= qy1; qy++)
-					HCT_CELLS_BIN(head[qy * nbx + qxs[a]], 0)
+	return m;
+}
+
+/* The pair list: every pair i < j that may repel and is closer than
+ * (1 + SKIN) d0 along both axes, in the order of i then j; npairs -1 when
+ * it does not fit (or a node has more candidates than the room). */
+static void build_pairs(struct hct_cells *c)
+{
+	const long n = c->N * c->M;
+	const double rc = (1.0 + SKIN) * c->p.range;
+	long np = 0;
+	link_bins(c);
+	for (long i = 0; i < n && np >= 0; i++) {
+		const int m = candidates(c, i, rc);
+		if (m < 0 || np + m > c->pcap) {
+			np = -1;
+			break;
 		}
-#undef HCT_CELLS_BIN
-		if (++ii == M) {
-			ii = 0;
-			ki++;
+		for (int a = 0; a < m; a++) {
+			c->pairs[2 * np] = i;
+			c->pairs[2 * np + 1] = c->cand[a];
+			np++;
 		}
 	}
-	return np;
+	unbin(c);
+	c->npairs = np;
+	memcpy(c->xref, c->x, (size_t)n * sizeof(double));
+	memcpy(c->yref, c->y, (size_t)n * sizeof(double));
+}
+
+/* Whether every node is still within SKIN d0 / 2 of where the list was
+ * built (then no pair outside the list has come within d0: each of its
+ * nodes moved less than half the skin).  Non-finite positions fail. */
+static bool list_valid(const struct hct_cells *c)
+{
+	if (c->npairs < 0)
+		return false;
+	const long n = c->N * c->M;
+	const double h = 0.5 * SKIN * c->p.range, h2 = h * h;
+	double worst = 0.0;
+	for (long i = 0; i < n; i++) {
+		const double dx = c->x[i] - c->xref[i], dy = c->y[i] - c->yref[i];
+		const double d2 = dx * dx + dy * dy;
+		worst = d2 > worst ? d2 : worst;
+	}
+	/* NaN compares false: a non-finite displacement is not < h2. */
+	bool ok = worst < h2;
+	for (long i = 0; i < n && ok; i++)
+		ok = isfinite(c->x[i]) && isfinite(c->y[i]);
+	return ok;
+}
+
+/* The repulsion of all pairs closer than d0, added in the order of i then
+ * j (i < j): from the pair list, rebuilt when a node has moved more than
+ * half the skin since it was built, or, when the list does not fit, from
+ * the same search done now.  Both give the terms in the same order, and
+ * the list only adds pairs that add nothing: the forces do not depend on
+ * when the list was built, so a restart gives the bits of an unbroken run,
+ * and the thread count does not enter. */
+static void repulsion(struct hct_cells *c)
+{
+	const double L = (double)c->nx, d0 = c->p.range, eps = c->p.strength;
+	if (!list_valid(c))
+		build_pairs(c);
+	if (c->npairs >= 0) {
+		const long *q = c->pairs;
+		for (long m = 0; m < c->npairs; m++)
+			repel_pair(c, q[2 * m], q[2 * m + 1], L, d0, eps);
+		return;
+	}
+	const long n = c->N * c->M;
+	link_bins(c);
+	for (long i = 0; i < n; i++) {
+		const int m = candidates(c, i, d0);
+		if (m >= 0) {
+			for (int a = 0; a < m; a++)
+				repel_pair(c, i, c->cand[a], L, d0, eps);
+			continue;
+		}
+		/* More than the room within d0 of one node: all of them, in
+		 * order, by a scan of the nodes above it. */
+		for (long j = i + 1; j < n; j++)
+			if (may_repel(c->M, i, j))
+				repel_pair(c, i, j, L, d0, eps);
+	}
+	unbin(c);
 }
 
 void hct_cells_forces(struct hct_cells *c)
 {
-	const long N = c->N, n = N * c->M;
-	const double d0 = c->p.range, eps = c->p.strength;
+	const long N = c->N;
 	if (c->nt <= 1) {
 		cell_forces(c, 0, N);
-		link_bins(c);
-		repulsion(c, 0, n, NULL, 0);
 	} else {
-		/* Each cell's own forces touch only its nodes; the pairs are
-		 * searched in bands of nodes, each thread into its slice of
-		 * the buffer, and added here in node order: the serial order,
-		 * whatever the number of threads. */
-		enum { TMAX = 64 };
-		const int want = c->nt < TMAX ? c->nt : TMAX;
-		long cnt[TMAX];
-		int nth = 1;
-#pragma omp parallel num_threads(want)
+		/* Each cell's own forces touch only its nodes. */
+#pragma omp parallel num_threads(c->nt)
 		{
 			const long t = omp_get_thread_num(), nt = omp_get_num_threads();
-			if (t == 0)
-				nth = (int)nt;
 			cell_forces(c, N * t / nt, N * (t + 1) / nt);
-#pragma omp barrier
-#pragma omp single
-			link_bins(c);
-			const long p0 = c->pcap * t / nt, p1 = c->pcap * (t + 1) / nt;
-			cnt[t] = repulsion(c, n * t / nt, n * (t + 1) / nt, c->pairs + p0, p1 - p0);
-		}
-		bool full = false;
-		for (int t = 0; t < nth; t++)
-			full = full || cnt[t] < 0;
-		if (full) {
-			repulsion(c, 0, n, NULL, 0);
-		} else {
-			for (int t = 0; t < nth; t++) {
-				const struct pair *q = c->pairs + c->pcap * t / nth;
-				for (long m = 0; m < cnt[t]; m++)
-					repel(c->fx, c->fy, q[m].i, q[m].j, q[m].dx, q[m].dy, d0, eps);
-			}
 		}
 	}
-	for (long i = 0; i < n; i++)
-		c->head[c->bin[i]] = -1;
+	repulsion(c);
 }
 
 /* X += U for cells [k0, k1), each shifted by L as a whole when its node 0
