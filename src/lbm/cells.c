@@ -998,30 +998,46 @@ static void advect(struct hct_cells *c, long k0, long k1, double L)
 	}
 }
 
-/* The guards of cells [k0, k1) into c->bad: the strain and area change of
- * hct_membrane_geometry (the same area sum, and the largest |l - l0| over
- * l0, which is the largest quotient: division is monotonic). */
+/* The guards of cells [k0, k1) into c->bad: bit 1 when the strain or the
+ * area change is beyond its guard (the largest |l - l0| over l0, the
+ * largest quotient as division is monotonic; any non-finite position
+ * makes the area non-finite and trips it), bit 2 when a node is outside
+ * 0 <= y <= W (the step's check then names it).  The lengths in vectors
+ * (the Makefile compiles this file without errno), the area in the four
+ * partial sums of the membrane's shoelace, relative to node 0 so that
+ * cells far from the origin keep their digits. */
 static void guards(struct hct_cells *c, long k0, long k1)
 {
 	const long M = c->M;
-	const double l0 = c->rest.l0, A0 = c->rest.A0;
+	const double l0 = c->rest.l0, A0 = c->rest.A0, W = (double)c->ny;
 	for (long k = k0; k < k1; k++) {
 		const double *x = c->x + k * M, *y = c->y + k * M;
 		const double x0 = x[0], y0 = y[0];
-		double a = 0.0, dmax = 0.0;
+		double dmax = 0.0, out = 0.0;
+#pragma omp simd reduction(max : dmax) reduction(+ : out)
+		for (long i = 0; i < M - 1; i++) {
+			const double dx = x[i + 1] - x[i], dy = y[i + 1] - y[i];
+			const double d = fabs(sqrt(dx * dx + dy * dy) - l0);
+			dmax = d > dmax ? d : dmax;
+			out += y[i] >= 0.0 && y[i] <= W ? 0.0 : 1.0;
+		}
+		{
+			const double dx = x[0] - x[M - 1], dy = y[0] - y[M - 1];
+			const double d = fabs(sqrt(dx * dx + dy * dy) - l0);
+			dmax = d > dmax ? d : dmax;
+			out += y[M - 1] >= 0.0 && y[M - 1] <= W ? 0.0 : 1.0;
+		}
+		double s[4] = {0.0, 0.0, 0.0, 0.0};
 		for (long i = 0; i < M; i++) {
 			const long m = i + 1 == M ? 0 : i + 1;
 			const double xi = x[i] - x0, yi = y[i] - y0, xk = x[m] - x0, yk = y[m] - y0;
-			const double l = sqrt((xk - xi) * (xk - xi) + (yk - yi) * (yk - yi));
-			a += xi * yk - xk * yi;
-			const double d = fabs(l - l0);
-			/* A non-finite length is the worst. */
-			if (!(d <= dmax))
-				dmax = d;
+			s[i & 3] += xi * yk - xk * yi;
 		}
+		const double a = (s[0] + s[1]) + (s[2] + s[3]);
 		const double strain = l0 > 0.0 ? dmax / l0 : 0.0;
 		const double da = fabs(0.5 * a - A0) / A0;
-		c->bad[k] = !(strain <= c->p.strain_max) || !(da <= c->p.area_max);
+		c->bad[k] = (unsigned char)((!(strain <= c->p.strain_max) || !(da <= c->p.area_max)) |
+					    (out != 0.0) << 1);
 	}
 }
 
@@ -1050,9 +1066,12 @@ int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 			return hct_error(HCT_EINVAL, "cell %ld has not been placed", k);
 	const int nt = c->nt = threads(lb);
 	double *u = c->uv, *v = c->uv + c->nx * c->ny;
+	/* The positions are checked before the first step; after that the
+	 * guards of the last step say whether a node is out. */
+	bool check = true;
 	for (long s = 0; s < n; s++) {
 		const long t = hct_lbm_time(lb);
-		for (long i = 0; i < nn; i++)
+		for (long i = 0; check && i < nn; i++)
 			if (!isfinite(c->x[i]) || !(c->y[i] >= 0.0 && c->y[i] <= W))
 				return hct_error(isfinite(c->x[i]) && isfinite(c->y[i]) ? HCT_EDOMAIN
 											 : HCT_EUNSTABLE,
@@ -1081,8 +1100,10 @@ int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 			advect(c, 0, N, L);
 			guards(c, 0, N);
 		}
+		check = false;
 		for (long k = 0; k < N; k++) {
-			if (!c->bad[k])
+			check = check || (c->bad[k] & 2);
+			if (!(c->bad[k] & 1))
 				continue;
 			struct hct_membrane_geom g;
 			hct_cells_geometry(c, k, &g);

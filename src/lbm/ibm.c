@@ -426,7 +426,9 @@ ALWAYS_INLINE void spread_node(const struct hct_ibm *ib, size_t i, double Fx, do
 }
 
 /* The nodes' terms into the rows [j0, j1), the kernel width a constant
- * of each branch so that the stencil loops unroll. */
+ * of each branch so that the stencil loops unroll.  (Taking the nodes of
+ * a block every 8th in turn, so that no two stencils in a row overlap,
+ * did not make it faster.) */
 HCT_IBM_CLONES static void spread_rows(const struct hct_ibm *ib, const double *Fx,
 				       const double *Fy, double *fx, double *fy, bool band, long j0,
 				       long j1)

@@ -399,6 +399,33 @@ double hct_membrane_atan2(double y, double x)
 	return turn_atan2(y, x);
 }
 
+/* Twice the enclosed area, the shoelace sum in four partial sums (nodes
+ * i = 0, 1, 2, 3 mod 4, added as (s0 + s1) + (s2 + s3)): a fourth of the
+ * latency of one running sum, and the same bits on every path and CPU. */
+static double shoelace(long M, const double *x, const double *y)
+{
+	double s[4] = {0.0, 0.0, 0.0, 0.0};
+	long i = 0;
+	for (; i + 4 <= M - 1; i += 4)
+		for (int r = 0; r < 4; r++)
+			s[r] += x[i + r] * y[i + r + 1] - x[i + r + 1] * y[i + r];
+	for (; i < M; i++) {
+		const long k = i + 1 == M ? 0 : i + 1;
+		s[i & 3] += x[i] * y[k] - x[k] * y[i];
+	}
+	return (s[0] + s[1]) + (s[2] + s[3]);
+}
+
+/* The coefficient of the area force: -(ka/2) (A - A0)/A0, 0 without one. */
+static double area_coef(const struct hct_membrane_params *p, const struct hct_membrane_rest *rest,
+			double area2)
+{
+	const double A0 = rest->A0;
+	if (!(p->ka > 0.0 && A0 > 0.0))
+		return 0.0;
+	return -0.5 * p->ka * ((0.5 * area2 - A0) / A0);
+}
+
 /* Contours of up to MBUF nodes take the array passes below. */
 #define MBUF 256
 
@@ -410,29 +437,34 @@ double hct_membrane_atan2(double y, double x)
 
 /* The forces of hct_membrane_forces (energies not asked for) as passes
  * over arrays, each quantity by the expression of the one-pass loop
- * there, so the same bits: edges and lengths, turning angles (turn_atan2, in
- * vectors), dual lengths and theta/s, the edge gradients, and last the
- * additions to the nodes in the loop's order.  The divisions vectorise
- * (correctly rounded in every lane); the square roots stay scalar, as
- * errno keeps them.  Returns the shoelace sum of the area (twice the area). */
-HCT_MEMBRANE_CLONES static double
+ * there, so the same bits: edges, lengths and their reciprocals, turning
+ * angles (turn_atan2, in vectors), theta/s and its square, the edge
+ * gradients g_i, and last each node's force g_i - g_{i-1} plus its area
+ * term.  One division per length and per dual length (the reciprocals
+ * serve every quotient), all in vectors with the square roots (the
+ * Makefile compiles this file without errno). */
+HCT_MEMBRANE_CLONES static void
 forces_arrays(const struct hct_membrane_params *p, const struct hct_membrane_rest *rest,
-	      const double *x, const double *y, double *fx, double *fy)
+	      const double *x, const double *y, double *fx, double *fy, double c)
 {
 	const long M = rest->nodes;
-	const double kappa = p->kappa, ks = p->ks, l0 = rest->l0;
-	double ex[MBUF], ey[MBUF], l[MBUF], th[MBUF], ts[MBUF + 1], ts2[MBUF + 1];
-	double gx[MBUF], gy[MBUF];
+	const double kappa = p->kappa, l0 = rest->l0, kl = l0 > 0.0 ? p->ks / l0 : 0.0;
+	const double qk = -0.25 * kappa;
+	double ex[MBUF], ey[MBUF], l[MBUF], il[MBUF], th[MBUF], ts[MBUF + 1], ts2[MBUF + 1];
+	double gx[MBUF + 1], gy[MBUF + 1];
 	/* Edge i from node i to node i+1. */
 #pragma omp simd
 	for (long i = 0; i < M - 1; i++) {
 		ex[i] = x[i + 1] - x[i];
 		ey[i] = y[i + 1] - y[i];
-		l[i] = sqrt(ex[i] * ex[i] + ey[i] * ey[i]);
 	}
 	ex[M - 1] = x[0] - x[M - 1];
 	ey[M - 1] = y[0] - y[M - 1];
-	l[M - 1] = sqrt(ex[M - 1] * ex[M - 1] + ey[M - 1] * ey[M - 1]);
+#pragma omp simd
+	for (long i = 0; i < M; i++) {
+		l[i] = sqrt(ex[i] * ex[i] + ey[i] * ey[i]);
+		il[i] = 1.0 / l[i];
+	}
 	/* Node i between edges i-1 and i. */
 	{
 		double cy[MBUF], cx[MBUF];
@@ -451,128 +483,125 @@ forces_arrays(const struct hct_membrane_params *p, const struct hct_membrane_res
 		for (; i < M; i++)
 			th[i] = turn_atan2(cy[i], cx[i]);
 	}
-	{
-		const double s = 0.5 * (l[M - 1] + l[0]);
-		ts[0] = th[0] / s;
-		ts2[0] = th[0] * th[0] / (s * s);
-	}
+	ts[0] = th[0] * (1.0 / (0.5 * (l[M - 1] + l[0])));
+	ts2[0] = ts[0] * ts[0];
 #pragma omp simd
 	for (long i = 1; i < M; i++) {
-		const double s = 0.5 * (l[i - 1] + l[i]);
-		ts[i] = th[i] / s;
-		ts2[i] = th[i] * th[i] / (s * s);
+		ts[i] = th[i] * (1.0 / (0.5 * (l[i - 1] + l[i])));
+		ts2[i] = ts[i] * ts[i];
 	}
 	ts[M] = ts[0];
 	ts2[M] = ts2[0];
-	/* Edge i's gradient from its two nodes i and i+1 (two loops: a
-	 * condition in the loop keeps it scalar). */
-#define HCT_MEMBRANE_GRADIENT(STRETCH)                                            \
-	_Pragma("omp simd") for (long i = 0; i < M; i++)                          \
-	{                                                                         \
-		const double a = kappa * (ts[i] - ts[i + 1]) / (l[i] * l[i]);     \
-		const double b = -0.25 * kappa * (ts2[i] + ts2[i + 1]) / l[i] + (STRETCH); \
-		gx[i] = -a * ey[i] + b * ex[i];                                   \
-		gy[i] = a * ex[i] + b * ey[i];                                    \
-	}
-	if (l0 > 0.0)
-		HCT_MEMBRANE_GRADIENT(ks * (l[i] - l0) / (l0 * l[i]))
-	else
-		HCT_MEMBRANE_GRADIENT(0.0)
-#undef HCT_MEMBRANE_GRADIENT
-	double area = 0.0;
+	/* Edge i's gradient from its two nodes i and i+1, stored at i+1 so
+	 * that gx[0] can hold edge M-1's for node 0. */
+#pragma omp simd
 	for (long i = 0; i < M; i++) {
-		const long k = i + 1 == M ? 0 : i + 1;
-		area += x[i] * y[k] - x[k] * y[i];
-		fx[i] += gx[i];
-		fy[i] += gy[i];
-		fx[k] -= gx[i];
-		fy[k] -= gy[i];
+		const double a = kappa * (ts[i] - ts[i + 1]) * (il[i] * il[i]);
+		const double b = (qk * (ts2[i] + ts2[i + 1]) + kl * (l[i] - l0)) * il[i];
+		gx[i + 1] = -a * ey[i] + b * ex[i];
+		gy[i + 1] = a * ex[i] + b * ey[i];
 	}
-	return area;
+	gx[0] = gx[M];
+	gy[0] = gy[M];
+	/* Node i: +g_i from edge i, -g_{i-1} from edge i-1, and the area term. */
+	fx[0] += (gx[1] - gx[0]) + c * (y[1] - y[M - 1]);
+	fy[0] += (gy[1] - gy[0]) + c * (x[M - 1] - x[1]);
+#pragma omp simd
+	for (long i = 1; i < M - 1; i++) {
+		fx[i] += (gx[i + 1] - gx[i]) + c * (y[i + 1] - y[i - 1]);
+		fy[i] += (gy[i + 1] - gy[i]) + c * (x[i - 1] - x[i + 1]);
+	}
+	fx[M - 1] += (gx[M] - gx[M - 1]) + c * (y[0] - y[M - 2]);
+	fy[M - 1] += (gy[M] - gy[M - 1]) + c * (x[M - 2] - x[0]);
 }
 
+/* Contract: see membrane.h (nodes >= 3). */
 void hct_membrane_forces(const struct hct_membrane_params *p, const struct hct_membrane_rest *rest,
 			 const double *x, const double *y, double *fx, double *fy,
 			 struct hct_membrane_energy *e)
 {
 	const long M = rest->nodes;
 	const double kappa = p->kappa, ks = p->ks, l0 = rest->l0;
-	double eb = 0.0, es = 0.0, area = 0.0;
+	const double area2 = shoelace(M, x, y), A0 = rest->A0;
+	const double c = area_coef(p, rest, area2);
 	if (fx && !e && M <= MBUF) {
-		area = forces_arrays(p, rest, x, y, fx, fy);
-	} else {
-		/* Node i's turning angle and dual length need edges i-1 and i; edge i's
-		 * gradient needs nodes i and i+1.  One pass over the edges keeps the
-		 * previous node's values; node 0's are computed first and reused at
-		 * the end, so every quantity is computed once. */
-		double exm = x[0] - x[M - 1], eym = y[0] - y[M - 1];
-		double lm = sqrt(exm * exm + eym * eym);
-		double ex = x[1] - x[0], ey = y[1] - y[0];
-		double l = sqrt(ex * ex + ey * ey);
-		const double ex0 = ex, ey0 = ey, l_0 = l;
-		double th = turn_atan2(exm * ey - eym * ex, exm * ex + eym * ey);
-		double s = 0.5 * (lm + l);
-		/* theta/s and theta^2/s^2 of a node serve both its edges: carried
-		 * from one edge to the next rather than divided twice. */
-		double ts = th / s, ts2 = th * th / (s * s);
-		const double th0 = th, s0 = s, ts0 = ts, ts20 = ts2;
-		for (long i = 0; i < M; i++) {
-			const long k = i + 1 == M ? 0 : i + 1, k2 = k + 1 == M ? 0 : k + 1;
-			/* Edge k (the next one) and node k's angle and dual length. */
-			double exn, eyn, ln, thn, sn, tsn, tsn2;
-			if (k == 0) {
-				exn = ex0;
-				eyn = ey0;
-				ln = l_0;
-				thn = th0;
-				sn = s0;
-				tsn = ts0;
-				tsn2 = ts20;
-			} else {
-				exn = x[k2] - x[k];
-				eyn = y[k2] - y[k];
-				ln = sqrt(exn * exn + eyn * eyn);
-				thn = turn_atan2(ex * eyn - ey * exn, ex * exn + ey * eyn);
-				sn = 0.5 * (l + ln);
-				tsn = thn / sn;
-				tsn2 = thn * thn / (sn * sn);
-			}
-			if (e) {
-				eb += th * th / s;
-				es += (l - l0) * (l - l0);
-			}
-			area += x[i] * y[k] - x[k] * y[i];
-			if (fx) {
-				const double a = kappa * (ts - tsn) / (l * l);
-				const double b = -0.25 * kappa * (ts2 + tsn2) / l +
-						 (l0 > 0.0 ? ks * (l - l0) / (l0 * l) : 0.0);
-				const double gx = -a * ey + b * ex, gy = a * ex + b * ey;
-				fx[i] += gx;
-				fy[i] += gy;
-				fx[k] -= gx;
-				fy[k] -= gy;
-			}
-			ex = exn;
-			ey = eyn;
-			l = ln;
-			th = thn;
-			s = sn;
-			ts = tsn;
-			ts2 = tsn2;
-		}
+		forces_arrays(p, rest, x, y, fx, fy, c);
+		return;
 	}
-	area *= 0.5;
-	const double A0 = rest->A0;
-	const double da = A0 > 0.0 ? (area - A0) / A0 : 0.0;
-	if (fx && p->ka > 0.0 && A0 > 0.0) {
-		const double c = -0.5 * p->ka * da;
-		for (long i = 0; i < M; i++) {
-			const long k = i + 1 == M ? 0 : i + 1, m = i == 0 ? M - 1 : i - 1;
-			fx[i] += c * (y[k] - y[m]);
-			fy[i] += c * (x[m] - x[k]);
+	/* Node i's turning angle and dual length need edges i-1 and i; edge i's
+	 * gradient needs nodes i and i+1, and node i's force edges i-1 and i.
+	 * One pass over the edges keeps the previous values; node 0's are
+	 * computed first and its force added at the end, so every quantity is
+	 * computed once, by the expressions of forces_arrays. */
+	const double kl = l0 > 0.0 ? ks / l0 : 0.0, qk = -0.25 * kappa;
+	double eb = 0.0, es = 0.0;
+	double exm = x[0] - x[M - 1], eym = y[0] - y[M - 1];
+	const double lm = sqrt(exm * exm + eym * eym);
+	double ex = x[1] - x[0], ey = y[1] - y[0];
+	double l = sqrt(ex * ex + ey * ey), il = 1.0 / l;
+	const double ex0 = ex, ey0 = ey, l_0 = l, il0 = il;
+	double th = turn_atan2(exm * ey - eym * ex, exm * ex + eym * ey);
+	double s = 0.5 * (lm + l);
+	double ts = th * (1.0 / s), ts2 = ts * ts;
+	const double th0 = th, s0 = s, ts0 = ts, ts20 = ts2;
+	double gx0 = 0.0, gy0 = 0.0, gxp = 0.0, gyp = 0.0;
+	for (long i = 0; i < M; i++) {
+		const long k = i + 1 == M ? 0 : i + 1, k2 = k + 1 == M ? 0 : k + 1;
+		/* Edge k (the next one) and node k's angle and dual length. */
+		double exn, eyn, ln, iln, thn, sn, tsn, tsn2;
+		if (k == 0) {
+			exn = ex0;
+			eyn = ey0;
+			ln = l_0;
+			iln = il0;
+			thn = th0;
+			sn = s0;
+			tsn = ts0;
+			tsn2 = ts20;
+		} else {
+			exn = x[k2] - x[k];
+			eyn = y[k2] - y[k];
+			ln = sqrt(exn * exn + eyn * eyn);
+			iln = 1.0 / ln;
+			thn = turn_atan2(ex * eyn - ey * exn, ex * exn + ey * eyn);
+			sn = 0.5 * (l + ln);
+			tsn = thn * (1.0 / sn);
+			tsn2 = tsn * tsn;
 		}
+		if (e) {
+			eb += th * th / s;
+			es += (l - l0) * (l - l0);
+		}
+		if (fx) {
+			const double a = kappa * (ts - tsn) * (il * il);
+			const double b = (qk * (ts2 + tsn2) + kl * (l - l0)) * il;
+			const double gx = -a * ey + b * ex, gy = a * ex + b * ey;
+			if (i == 0) {
+				gx0 = gx;
+				gy0 = gy;
+			} else {
+				const long m = i - 1;
+				fx[i] += (gx - gxp) + c * (y[k] - y[m]);
+				fy[i] += (gy - gyp) + c * (x[m] - x[k]);
+			}
+			gxp = gx;
+			gyp = gy;
+		}
+		ex = exn;
+		ey = eyn;
+		l = ln;
+		il = iln;
+		th = thn;
+		s = sn;
+		ts = tsn;
+		ts2 = tsn2;
+	}
+	if (fx) {
+		fx[0] += (gx0 - gxp) + c * (y[1] - y[M - 1]);
+		fy[0] += (gy0 - gyp) + c * (x[M - 1] - x[1]);
 	}
 	if (e) {
+		const double da = A0 > 0.0 ? (0.5 * area2 - A0) / A0 : 0.0;
 		e->bend = 0.5 * kappa * eb;
 		e->stretch = l0 > 0.0 ? 0.5 * ks * es / l0 : 0.0;
 		e->area = 0.5 * p->ka * da * da * A0;
