@@ -751,25 +751,26 @@ static inline void repel(double *fx, double *fy, long i, long j, double dx, doub
 	fy[j] -= f * dy;
 }
 
-/* Membrane and wall forces of cells [k0, k1) into fx, fy (zeroed first). */
+/* Membrane and wall forces of cells [k0, k1) into fx, fy (zeroed first):
+ * the membranes of all those cells in one call (its vector passes run
+ * over many cells at once), the walls node by node. */
 static void cell_forces(struct hct_cells *c, long k0, long k1)
 {
-	const long M = c->M;
+	const long M = c->M, i0 = k0 * M, i1 = k1 * M;
 	const double W = (double)c->ny, d0 = c->p.range, eps = c->p.strength;
-	for (long k = k0; k < k1; k++) {
-		double *fx = c->fx + k * M, *fy = c->fy + k * M;
-		const double *y = c->y + k * M;
-		for (long i = 0; i < M; i++)
-			fx[i] = fy[i] = 0.0;
-		hct_membrane_forces(&c->p.membrane, &c->rest, c->x + k * M, y, fx, fy, NULL);
-		for (long i = 0; i < M; i++) {
-			if (y[i] < d0) {
-				double s = 1.0 - y[i] / d0;
-				fy[i] += eps * s * s;
-			} else if (W - y[i] < d0) {
-				double s = 1.0 - (W - y[i]) / d0;
-				fy[i] -= eps * s * s;
-			}
+	double *fx = c->fx, *fy = c->fy;
+	const double *y = c->y;
+	for (long i = i0; i < i1; i++)
+		fx[i] = fy[i] = 0.0;
+	hct_membrane_forces_many(&c->p.membrane, &c->rest, k1 - k0, c->x + i0, y + i0, fx + i0,
+				 fy + i0);
+	for (long i = i0; i < i1; i++) {
+		if (y[i] < d0) {
+			double s = 1.0 - y[i] / d0;
+			fy[i] += eps * s * s;
+		} else if (W - y[i] < d0) {
+			double s = 1.0 - (W - y[i]) / d0;
+			fy[i] -= eps * s * s;
 		}
 	}
 }

@@ -435,84 +435,131 @@ static double area_coef(const struct hct_membrane_params *p, const struct hct_me
 #define HCT_MEMBRANE_CLONES
 #endif
 
-/* The forces of hct_membrane_forces (energies not asked for) as passes
- * over arrays, each quantity by the expression of the one-pass loop
- * there, so the same bits: edges, lengths and their reciprocals, turning
- * angles (turn_atan2, in vectors), theta/s and its square, the edge
- * gradients g_i, and last each node's force g_i - g_{i-1} plus its area
- * term.  One division per length and per dual length (the reciprocals
- * serve every quotient), all in vectors with the square roots (the
- * Makefile compiles this file without errno). */
+/* The forces of hct_membrane_forces (energies not asked for) of G
+ * contours of M nodes stored one after the other (G M <= MBUF; contour
+ * g's area coefficient cg[g]), as passes over arrays of all their nodes,
+ * each quantity by the expression of the one-pass loop there, so the same
+ * bits: edges, lengths and their reciprocals, turning angles (turn_atan2,
+ * in vectors), theta/s and its square, the edge gradients g_i, and last
+ * each node's force g_i - g_{i-1} plus its area term.  The passes run over
+ * the G M nodes at once (short contours make short loops) and then put
+ * right the values at each contour's ends, which close it on itself
+ * rather than on the next one.  One division per length and per dual
+ * length (the reciprocals serve every quotient), all in vectors with the
+ * square roots (the Makefile compiles this file without errno). */
 HCT_MEMBRANE_CLONES static void
-forces_arrays(const struct hct_membrane_params *p, const struct hct_membrane_rest *rest,
-	      const double *x, const double *y, double *fx, double *fy, double c)
+forces_arrays(const struct hct_membrane_params *p, const struct hct_membrane_rest *rest, long G,
+	      const double *x, const double *y, double *fx, double *fy, const double *cg)
 {
-	const long M = rest->nodes;
+	const long M = rest->nodes, n = G * M;
 	const double kappa = p->kappa, l0 = rest->l0, kl = l0 > 0.0 ? p->ks / l0 : 0.0;
 	const double qk = -0.25 * kappa;
-	double ex[MBUF], ey[MBUF], l[MBUF], il[MBUF], th[MBUF], ts[MBUF + 1], ts2[MBUF + 1];
-	double gx[MBUF + 1], gy[MBUF + 1];
-	/* Edge i from node i to node i+1. */
+	if (G < 1)
+		return;
+	double ex[MBUF], ey[MBUF], l[MBUF], il[MBUF], th[MBUF], ts[MBUF], ts2[MBUF];
+	double gx[MBUF], gy[MBUF];
+	/* Edge i from node i to node i+1; the last of a contour back to its
+	 * first node. */
 #pragma omp simd
-	for (long i = 0; i < M - 1; i++) {
+	for (long i = 0; i < n - 1; i++) {
 		ex[i] = x[i + 1] - x[i];
 		ey[i] = y[i + 1] - y[i];
 	}
-	ex[M - 1] = x[0] - x[M - 1];
-	ey[M - 1] = y[0] - y[M - 1];
+	for (long g = 0; g < G; g++) {
+		const long f = g * M, e = f + M - 1;
+		ex[e] = x[f] - x[e];
+		ey[e] = y[f] - y[e];
+	}
 #pragma omp simd
-	for (long i = 0; i < M; i++) {
+	for (long i = 0; i < n; i++) {
 		l[i] = sqrt(ex[i] * ex[i] + ey[i] * ey[i]);
 		il[i] = 1.0 / l[i];
 	}
-	/* Node i between edges i-1 and i. */
+	/* Node i between edges i-1 and i (the last edge for a first node);
+	 * cross and dot products in gx, gy. */
 	{
-		double cy[MBUF], cx[MBUF];
-		cy[0] = ex[M - 1] * ey[0] - ey[M - 1] * ex[0];
-		cx[0] = ex[M - 1] * ex[0] + ey[M - 1] * ey[0];
+		double *cy = gx, *cx = gy;
 #pragma omp simd
-		for (long i = 1; i < M; i++) {
+		for (long i = 1; i < n; i++) {
 			cy[i] = ex[i - 1] * ey[i] - ey[i - 1] * ex[i];
 			cx[i] = ex[i - 1] * ex[i] + ey[i - 1] * ey[i];
 		}
+		for (long g = 0; g < G; g++) {
+			const long f = g * M, e = f + M - 1;
+			cy[f] = ex[e] * ey[f] - ey[e] * ex[f];
+			cx[f] = ex[e] * ex[f] + ey[e] * ey[f];
+		}
 		long i = 0;
 #if HCT_TURN_V4
-		for (; i + 4 <= M; i += 4)
+		for (; i + 4 <= n; i += 4)
 			turn_atan2_4(cy + i, cx + i, th + i);
 #endif
-		for (; i < M; i++)
+		for (; i < n; i++)
 			th[i] = turn_atan2(cy[i], cx[i]);
 	}
-	ts[0] = th[0] * (1.0 / (0.5 * (l[M - 1] + l[0])));
-	ts2[0] = ts[0] * ts[0];
 #pragma omp simd
-	for (long i = 1; i < M; i++) {
+	for (long i = 1; i < n; i++)
 		ts[i] = th[i] * (1.0 / (0.5 * (l[i - 1] + l[i])));
-		ts2[i] = ts[i] * ts[i];
+	for (long g = 0; g < G; g++) {
+		const long f = g * M, e = f + M - 1;
+		ts[f] = th[f] * (1.0 / (0.5 * (l[e] + l[f])));
 	}
-	ts[M] = ts[0];
-	ts2[M] = ts2[0];
-	/* Edge i's gradient from its two nodes i and i+1, stored at i+1 so
-	 * that gx[0] can hold edge M-1's for node 0. */
 #pragma omp simd
-	for (long i = 0; i < M; i++) {
+	for (long i = 0; i < n; i++)
+		ts2[i] = ts[i] * ts[i];
+	/* Edge i's gradient from its two nodes i and i+1 (the first node for
+	 * a contour's last edge). */
+#pragma omp simd
+	for (long i = 0; i < n - 1; i++) {
 		const double a = kappa * (ts[i] - ts[i + 1]) * (il[i] * il[i]);
 		const double b = (qk * (ts2[i] + ts2[i + 1]) + kl * (l[i] - l0)) * il[i];
-		gx[i + 1] = -a * ey[i] + b * ex[i];
-		gy[i + 1] = a * ex[i] + b * ey[i];
+		gx[i] = -a * ey[i] + b * ex[i];
+		gy[i] = a * ex[i] + b * ey[i];
 	}
-	gx[0] = gx[M];
-	gy[0] = gy[M];
+	for (long g = 0; g < G; g++) {
+		const long f = g * M, e = f + M - 1;
+		const double a = kappa * (ts[e] - ts[f]) * (il[e] * il[e]);
+		const double b = (qk * (ts2[e] + ts2[f]) + kl * (l[e] - l0)) * il[e];
+		gx[e] = -a * ey[e] + b * ex[e];
+		gy[e] = a * ex[e] + b * ey[e];
+	}
 	/* Node i: +g_i from edge i, -g_{i-1} from edge i-1, and the area term. */
-	fx[0] += (gx[1] - gx[0]) + c * (y[1] - y[M - 1]);
-	fy[0] += (gy[1] - gy[0]) + c * (x[M - 1] - x[1]);
+	for (long g = 0; g < G; g++) {
+		const long f = g * M, e = f + M - 1;
+		const double c = cg[g];
+		fx[f] += (gx[f] - gx[e]) + c * (y[f + 1] - y[e]);
+		fy[f] += (gy[f] - gy[e]) + c * (x[e] - x[f + 1]);
 #pragma omp simd
-	for (long i = 1; i < M - 1; i++) {
-		fx[i] += (gx[i + 1] - gx[i]) + c * (y[i + 1] - y[i - 1]);
-		fy[i] += (gy[i + 1] - gy[i]) + c * (x[i - 1] - x[i + 1]);
+		for (long i = f + 1; i < e; i++) {
+			fx[i] += (gx[i] - gx[i - 1]) + c * (y[i + 1] - y[i - 1]);
+			fy[i] += (gy[i] - gy[i - 1]) + c * (x[i - 1] - x[i + 1]);
+		}
+		fx[e] += (gx[e] - gx[e - 1]) + c * (y[f] - y[e - 1]);
+		fy[e] += (gy[e] - gy[e - 1]) + c * (x[e - 1] - x[f]);
 	}
-	fx[M - 1] += (gx[M] - gx[M - 1]) + c * (y[0] - y[M - 2]);
-	fy[M - 1] += (gy[M] - gy[M - 1]) + c * (x[M - 2] - x[0]);
+}
+
+/* Contract: see membrane.h (nodes >= 3, count >= 0). */
+void hct_membrane_forces_many(const struct hct_membrane_params *p,
+			      const struct hct_membrane_rest *rest, long count, const double *x,
+			      const double *y, double *fx, double *fy)
+{
+	const long M = rest->nodes;
+	if (M > MBUF) {
+		for (long k = 0; k < count; k++)
+			hct_membrane_forces(p, rest, x + k * M, y + k * M, fx + k * M, fy + k * M,
+					    NULL);
+		return;
+	}
+	const long per = MBUF / M;
+	double cg[MBUF];
+	for (long k0 = 0; k0 < count; k0 += per) {
+		const long G = count - k0 < per ? count - k0 : per;
+		const size_t o = (size_t)(k0 * M);
+		for (long g = 0; g < G; g++)
+			cg[g] = area_coef(p, rest, shoelace(M, x + o + g * M, y + o + g * M));
+		forces_arrays(p, rest, G, x + o, y + o, fx + o, fy + o, cg);
+	}
 }
 
 /* Contract: see membrane.h (nodes >= 3). */
@@ -525,7 +572,7 @@ void hct_membrane_forces(const struct hct_membrane_params *p, const struct hct_m
 	const double area2 = shoelace(M, x, y), A0 = rest->A0;
 	const double c = area_coef(p, rest, area2);
 	if (fx && !e && M <= MBUF) {
-		forces_arrays(p, rest, x, y, fx, fy, c);
+		forces_arrays(p, rest, 1, x, y, fx, fy, &c);
 		return;
 	}
 	/* Node i's turning angle and dual length need edges i-1 and i; edge i's

@@ -73,6 +73,14 @@ void hct_membrane_forces(const struct hct_membrane_params *p, const struct hct_m
 			 const double *x, const double *y, double *fx, double *fy,
 			 struct hct_membrane_energy *e);
 
+/* The forces alone (-dE/dr added to fx, fy) of count contours of the same
+ * rest state stored one after the other (contour k's nodes at k M): the
+ * bits of count calls of hct_membrane_forces, faster for short contours,
+ * whose passes then run over many contours at once.  No allocation. */
+void hct_membrane_forces_many(const struct hct_membrane_params *p,
+			      const struct hct_membrane_rest *rest, long count, const double *x,
+			      const double *y, double *fx, double *fy);
+
 struct hct_membrane_geom {
 	double area, perimeter;
 	double cx, cy;       /* centroid of the enclosed area */

@@ -123,13 +123,16 @@ int main(int argc, char **argv)
 		tm[3][r] = (now(clk) - t0) / (double)steps;
 		t0 = now(clk);
 		for (long s = 0; s < steps; s++) {
-#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
-			for (long k = 0; k < N; k++) {
-				for (long i = 0; i < M; i++)
-					mfx[k * M + i] = mfy[k * M + i] = 0.0;
-				hct_membrane_forces(&cp->membrane, rest, hct_cells_x(c) + k * M,
-						    hct_cells_y(c) + k * M, mfx + k * M, mfy + k * M,
-						    NULL);
+#pragma omp parallel num_threads(T) if (T > 1)
+			{
+				/* The step's split: a band of cells per thread. */
+				const long t = omp_get_thread_num(), nt = omp_get_num_threads();
+				const long k0 = N * t / nt, k1 = N * (t + 1) / nt;
+				for (long i = k0 * M; i < k1 * M; i++)
+					mfx[i] = mfy[i] = 0.0;
+				hct_membrane_forces_many(&cp->membrane, rest, k1 - k0,
+							 hct_cells_x(c) + k0 * M, hct_cells_y(c) + k0 * M,
+							 mfx + k0 * M, mfy + k0 * M);
 			}
 		}
 		tm[4][r] = (now(clk) - t0) / (double)steps;

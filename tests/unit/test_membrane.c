@@ -207,6 +207,39 @@ static void test_forces_alone(void **state)
 	gsl_rng_free(rng);
 }
 
+/* Many contours in one call are the bits of one call each: contours of 8
+ * to 300 nodes (one or many to a pass of the arrays, or beyond them), 1 to
+ * 11 of them, each its own perturbed shape, onto forces already there. */
+static void test_forces_many(void **state)
+{
+	(void)state;
+	gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+	static const long Ms[] = {8, 37, 100, 129, 256, 300};
+	static const long Ks[] = {1, 3, 11};
+	enum { KB = 11, MB = 300 };
+	static double x[KB * MB], y[KB * MB], f1x[KB * MB], f1y[KB * MB], f2x[KB * MB],
+		f2y[KB * MB];
+	const struct hct_membrane_params p = {.kappa = 0.0137, .ks = 0.29, .ka = 0.041};
+	for (size_t m = 0; m < sizeof Ms / sizeof Ms[0]; m++)
+		for (size_t q = 0; q < sizeof Ks / sizeof Ks[0]; q++) {
+			const long M = Ms[m], K = Ks[q];
+			struct hct_membrane_rest rest;
+			for (long k = 0; k < K; k++)
+				perturbed(M, 0.21 * (double)M, 0.73, rng, &rest, x + k * M, y + k * M);
+			for (long i = 0; i < K * M; i++) {
+				f1x[i] = f2x[i] = 0.25 * (double)i;
+				f1y[i] = f2y[i] = -0.5;
+			}
+			for (long k = 0; k < K; k++)
+				hct_membrane_forces(&p, &rest, x + k * M, y + k * M, f1x + k * M,
+						    f1y + k * M, NULL);
+			hct_membrane_forces_many(&p, &rest, K, x, y, f2x, f2y);
+			assert_memory_equal(f1x, f2x, (size_t)(K * M) * sizeof(double));
+			assert_memory_equal(f1y, f2y, (size_t)(K * M) * sizeof(double));
+		}
+	gsl_rng_free(rng);
+}
+
 /* Distance in units in the last place between two finite doubles. */
 static long long ulps(double a, double b)
 {
@@ -303,6 +336,7 @@ int main(void)
 		cmocka_unit_test(test_shape),
 		cmocka_unit_test(test_circle_energy),
 		cmocka_unit_test(test_forces_alone),
+		cmocka_unit_test(test_forces_many),
 		cmocka_unit_test(test_atan2),
 		cmocka_unit_test(test_refused),
 	};
