@@ -70,6 +70,7 @@ struct hct_cells {
 	double *xref, *yref;          /* the positions the list was built at */
 	long cand[64];                /* one node's candidates, sorted */
 	unsigned char *bad;           /* N flags of the guards */
+	double *dl, *ar;              /* N: largest |l - l0| and area, from the forces */
 	int nt;                       /* threads of the last step (1 before) */
 	long step;
 };
@@ -351,6 +352,8 @@ int hct_cells_alloc(struct hct_cells **out, const struct hct_cells_params *p, lo
 	c->binx = malloc(nn * sizeof(long));
 	c->biny = malloc(nn * sizeof(long));
 	c->bad = calloc((size_t)count + 1, 1);
+	c->dl = calloc((size_t)count + 1, sizeof(double));
+	c->ar = calloc((size_t)count + 1, sizeof(double));
 	c->pcap = 8 * (long)nn + 64;
 	c->pairs = malloc(2 * (size_t)c->pcap * sizeof *c->pairs);
 	c->npairs = -1;
@@ -360,7 +363,7 @@ int hct_cells_alloc(struct hct_cells **out, const struct hct_cells_params *p, lo
 	if (c->head)
 		for (long b = 0; b < c->nbx * c->nby; b++)
 			c->head[b] = -1;
-	if (!c->binx || !c->biny || !c->bad || !c->pairs || !c->xref || !c->yref || !c->tx || !c->ty || !c->sx || !c->sy || !c->x || !c->y || !c->fx || !c->fy || !c->ux ||
+	if (!c->binx || !c->biny || !c->bad || !c->dl || !c->ar || !c->pairs || !c->xref || !c->yref || !c->tx || !c->ty || !c->sx || !c->sy || !c->x || !c->y || !c->fx || !c->fy || !c->ux ||
 	    !c->uy || !c->placed || !c->ccx || !c->ccy || !c->uv || !c->head || !c->next || !c->bin) {
 		hct_cells_free(c);
 		return hct_error(HCT_ENOMEM, "no memory for %ld cells of %ld nodes", count, c->M);
@@ -401,6 +404,8 @@ void hct_cells_free(struct hct_cells *c)
 	free(c->binx);
 	free(c->biny);
 	free(c->bad);
+	free(c->dl);
+	free(c->ar);
 	free(c->pairs);
 	free(c->xref);
 	free(c->yref);
@@ -753,17 +758,20 @@ static inline void repel(double *fx, double *fy, long i, long j, double dx, doub
 
 /* Membrane and wall forces of cells [k0, k1) into fx, fy (zeroed first):
  * the membranes of all those cells in one call (its vector passes run
- * over many cells at once), the walls node by node. */
+ * over many cells at once), the walls node by node.  The same pass gives
+ * each cell's largest |l - l0| and area, and so the guards of the
+ * positions (bit 1 of c->bad, see guards()). */
 static void cell_forces(struct hct_cells *c, long k0, long k1)
 {
 	const long M = c->M, i0 = k0 * M, i1 = k1 * M;
 	const double W = (double)c->ny, d0 = c->p.range, eps = c->p.strength;
+	const double l0 = c->rest.l0, A0 = c->rest.A0;
 	double *fx = c->fx, *fy = c->fy;
 	const double *y = c->y;
 	for (long i = i0; i < i1; i++)
 		fx[i] = fy[i] = 0.0;
 	hct_membrane_forces_many(&c->p.membrane, &c->rest, k1 - k0, c->x + i0, y + i0, fx + i0,
-				 fy + i0);
+				 fy + i0, c->dl + k0, c->ar + k0);
 	for (long i = i0; i < i1; i++) {
 		if (y[i] < d0) {
 			double s = 1.0 - y[i] / d0;
@@ -772,6 +780,11 @@ static void cell_forces(struct hct_cells *c, long k0, long k1)
 			double s = 1.0 - (W - y[i]) / d0;
 			fy[i] -= eps * s * s;
 		}
+	}
+	for (long k = k0; k < k1; k++) {
+		const double strain = l0 > 0.0 ? c->dl[k] / l0 : 0.0;
+		const double da = fabs(c->ar[k] - A0) / A0;
+		c->bad[k] = !(strain <= c->p.strain_max) || !(da <= c->p.area_max);
 	}
 }
 
@@ -981,65 +994,64 @@ void hct_cells_forces(struct hct_cells *c)
 }
 
 /* X += U for cells [k0, k1), each shifted by L as a whole when its node 0
- * leaves [0, L). */
+ * leaves [0, L); bit 2 of c->bad when a node of the cell is now outside
+ * 0 <= y <= W (or not finite). */
 static void advect(struct hct_cells *c, long k0, long k1, double L)
 {
 	const long M = c->M;
+	const double W = (double)c->ny;
 	for (long k = k0; k < k1; k++) {
 		double *x = c->x + k * M, *y = c->y + k * M;
 		const double *u = c->ux + k * M, *v = c->uy + k * M;
+		double out = 0.0;
+#pragma omp simd reduction(+ : out)
 		for (long i = 0; i < M; i++) {
 			x[i] += u[i];
 			y[i] += v[i];
+			out += x[i] - x[i] == 0.0 && y[i] >= 0.0 && y[i] <= W ? 0.0 : 1.0;
 		}
 		double sh = x[0] >= L ? -L : x[0] < 0.0 ? L : 0.0;
 		if (sh != 0.0)
 			for (long i = 0; i < M; i++)
 				x[i] += sh;
+		c->bad[k] = out != 0.0 ? 2 : 0;
 	}
 }
 
-/* The guards of cells [k0, k1) into c->bad: bit 1 when the strain or the
- * area change is beyond its guard (the largest |l - l0| over l0, the
- * largest quotient as division is monotonic; any non-finite position
- * makes the area non-finite and trips it), bit 2 when a node is outside
- * 0 <= y <= W (the step's check then names it).  The lengths in vectors
- * (the Makefile compiles this file without errno), the area in the four
- * partial sums of the membrane's shoelace, relative to node 0 so that
- * cells far from the origin keep their digits. */
+/* The guards of cells [k0, k1) into bit 1 of c->bad: the strain or the
+ * area change beyond its guard (any non-finite position makes the area
+ * non-finite and trips it).  The forces find the same from their own pass
+ * (cell_forces); this is for the positions of the last step of a call,
+ * and for a step that put a node out of the channel, whose guards come
+ * before the message about the node. */
 static void guards(struct hct_cells *c, long k0, long k1)
 {
 	const long M = c->M;
-	const double l0 = c->rest.l0, A0 = c->rest.A0, W = (double)c->ny;
 	for (long k = k0; k < k1; k++) {
-		const double *x = c->x + k * M, *y = c->y + k * M;
-		const double x0 = x[0], y0 = y[0];
-		double dmax = 0.0, out = 0.0;
-#pragma omp simd reduction(max : dmax) reduction(+ : out)
-		for (long i = 0; i < M - 1; i++) {
-			const double dx = x[i + 1] - x[i], dy = y[i + 1] - y[i];
-			const double d = fabs(sqrt(dx * dx + dy * dy) - l0);
-			dmax = d > dmax ? d : dmax;
-			out += y[i] >= 0.0 && y[i] <= W ? 0.0 : 1.0;
-		}
-		{
-			const double dx = x[0] - x[M - 1], dy = y[0] - y[M - 1];
-			const double d = fabs(sqrt(dx * dx + dy * dy) - l0);
-			dmax = d > dmax ? d : dmax;
-			out += y[M - 1] >= 0.0 && y[M - 1] <= W ? 0.0 : 1.0;
-		}
-		double s[4] = {0.0, 0.0, 0.0, 0.0};
-		for (long i = 0; i < M; i++) {
-			const long m = i + 1 == M ? 0 : i + 1;
-			const double xi = x[i] - x0, yi = y[i] - y0, xk = x[m] - x0, yk = y[m] - y0;
-			s[i & 3] += xi * yk - xk * yi;
-		}
-		const double a = (s[0] + s[1]) + (s[2] + s[3]);
-		const double strain = l0 > 0.0 ? dmax / l0 : 0.0;
-		const double da = fabs(0.5 * a - A0) / A0;
-		c->bad[k] = (unsigned char)((!(strain <= c->p.strain_max) || !(da <= c->p.area_max)) |
-					    (out != 0.0) << 1);
+		struct hct_membrane_geom g;
+		hct_membrane_geometry(&c->rest, c->x + k * M, c->y + k * M, &g);
+		const double da = fabs(g.area - c->rest.A0) / c->rest.A0;
+		c->bad[k] = (unsigned char)((c->bad[k] & ~1) | (!(g.strain_max <= c->p.strain_max) ||
+								 !(da <= c->p.area_max)));
 	}
+}
+
+/* HCT_EUNSTABLE naming the first cell whose guard (bit 1 of c->bad)
+ * tripped at step t, or HCT_OK. */
+static int guard_error(const struct hct_cells *c, long t)
+{
+	for (long k = 0; k < c->N; k++) {
+		if (!(c->bad[k] & 1))
+			continue;
+		struct hct_membrane_geom g;
+		hct_cells_geometry(c, k, &g);
+		double da = fabs(g.area - c->rest.A0) / c->rest.A0;
+		return hct_error(HCT_EUNSTABLE,
+				 "step %ld: cell %ld diverged (edge strain %.3g, guard %g; "
+				 "area change %.3g, guard %g)",
+				 t, k, g.strain_max, c->p.strain_max, da, c->p.area_max);
+	}
+	return HCT_OK;
 }
 
 /* The threads of the cells' part of the step: the lattice's (its rule for
@@ -1067,19 +1079,34 @@ int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 			return hct_error(HCT_EINVAL, "cell %ld has not been placed", k);
 	const int nt = c->nt = threads(lb);
 	double *u = c->uv, *v = c->uv + c->nx * c->ny;
-	/* The positions are checked before the first step; after that the
-	 * guards of the last step say whether a node is out. */
-	bool check = true;
+	/* The guards of the positions a step leaves come from the forces of
+	 * the next step, which compute the lengths and areas anyway: the
+	 * failed step's state is still untouched then (the forces are
+	 * scratch), and the last step's positions get guards() of their own.
+	 * The positions are checked before the first step, and after that
+	 * when the last step put a node outside (advect flags it), after
+	 * that step's guards, as the guards come first. */
+	bool check = true, moved = false;
 	for (long s = 0; s < n; s++) {
 		const long t = hct_lbm_time(lb);
-		for (long i = 0; check && i < nn; i++)
-			if (!isfinite(c->x[i]) || !(c->y[i] >= 0.0 && c->y[i] <= W))
-				return hct_error(isfinite(c->x[i]) && isfinite(c->y[i]) ? HCT_EDOMAIN
-											 : HCT_EUNSTABLE,
-						 "step %ld: cell %ld, node %ld at (%.6g, %.6g) left the "
-						 "channel 0 <= y <= %g",
-						 t, i / M, i % M, c->x[i], c->y[i], W);
+		if (check) {
+			if (moved) {
+				guards(c, 0, N);
+				if ((st = guard_error(c, t)))
+					return st;
+			}
+			for (long i = 0; i < nn; i++)
+				if (!isfinite(c->x[i]) || !(c->y[i] >= 0.0 && c->y[i] <= W))
+					return hct_error(isfinite(c->x[i]) && isfinite(c->y[i])
+								 ? HCT_EDOMAIN
+								 : HCT_EUNSTABLE,
+							 "step %ld: cell %ld, node %ld at (%.6g, %.6g) "
+							 "left the channel 0 <= y <= %g",
+							 t, i / M, i % M, c->x[i], c->y[i], W);
+		}
 		hct_cells_forces(c);
+		if (moved && !check && (st = guard_error(c, t)))
+			return st;
 		if ((st = hct_ibm_weights_threads(c->ib, (size_t)nn, c->x, c->y, nt)))
 			return st;
 		hct_ibm_spread_set(c->ib, c->fx, c->fy, Fx, Fy, nt);
@@ -1095,25 +1122,19 @@ int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 			{
 				const long th = omp_get_thread_num(), m = omp_get_num_threads();
 				advect(c, N * th / m, N * (th + 1) / m, L);
-				guards(c, N * th / m, N * (th + 1) / m);
 			}
 		} else {
 			advect(c, 0, N, L);
-			guards(c, 0, N);
 		}
+		moved = true;
 		check = false;
-		for (long k = 0; k < N; k++) {
-			check = check || (c->bad[k] & 2);
-			if (!(c->bad[k] & 1))
-				continue;
-			struct hct_membrane_geom g;
-			hct_cells_geometry(c, k, &g);
-			double da = fabs(g.area - c->rest.A0) / c->rest.A0;
-			return hct_error(HCT_EUNSTABLE,
-					 "step %ld: cell %ld diverged (edge strain %.3g, guard %g; "
-					 "area change %.3g, guard %g)",
-					 t + 1, k, g.strain_max, c->p.strain_max, da, c->p.area_max);
-		}
+		for (long k = 0; k < N && !check; k++)
+			check = c->bad[k] & 2;
+	}
+	if (moved) {
+		guards(c, 0, N);
+		if ((st = guard_error(c, hct_lbm_time(lb))))
+			return st;
 	}
 	return HCT_OK;
 }

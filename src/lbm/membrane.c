@@ -449,7 +449,8 @@ static double area_coef(const struct hct_membrane_params *p, const struct hct_me
  * square roots (the Makefile compiles this file without errno). */
 HCT_MEMBRANE_CLONES static void
 forces_arrays(const struct hct_membrane_params *p, const struct hct_membrane_rest *rest, long G,
-	      const double *x, const double *y, double *fx, double *fy, const double *cg)
+	      const double *x, const double *y, double *fx, double *fy, const double *cg,
+	      double *dlmax)
 {
 	const long M = rest->nodes, n = G * M;
 	const double kappa = p->kappa, l0 = rest->l0, kl = l0 > 0.0 ? p->ks / l0 : 0.0;
@@ -475,6 +476,16 @@ forces_arrays(const struct hct_membrane_params *p, const struct hct_membrane_res
 		l[i] = sqrt(ex[i] * ex[i] + ey[i] * ey[i]);
 		il[i] = 1.0 / l[i];
 	}
+	if (dlmax)
+		for (long g = 0; g < G; g++) {
+			double m = 0.0;
+#pragma omp simd reduction(max : m)
+			for (long i = g * M; i < (g + 1) * M; i++) {
+				const double d = fabs(l[i] - l0);
+				m = d > m ? d : m;
+			}
+			dlmax[g] = m;
+		}
 	/* Node i between edges i-1 and i (the last edge for a first node);
 	 * cross and dot products in gx, gy. */
 	{
@@ -542,13 +553,25 @@ forces_arrays(const struct hct_membrane_params *p, const struct hct_membrane_res
 /* Contract: see membrane.h (nodes >= 3, count >= 0). */
 void hct_membrane_forces_many(const struct hct_membrane_params *p,
 			      const struct hct_membrane_rest *rest, long count, const double *x,
-			      const double *y, double *fx, double *fy)
+			      const double *y, double *fx, double *fy, double *dlmax, double *area)
 {
 	const long M = rest->nodes;
 	if (M > MBUF) {
-		for (long k = 0; k < count; k++)
-			hct_membrane_forces(p, rest, x + k * M, y + k * M, fx + k * M, fy + k * M,
-					    NULL);
+		for (long k = 0; k < count; k++) {
+			const double *xk = x + k * M, *yk = y + k * M;
+			hct_membrane_forces(p, rest, xk, yk, fx + k * M, fy + k * M, NULL);
+			double m = 0.0;
+			for (long i = 0; i < M; i++) {
+				const long j = i + 1 == M ? 0 : i + 1;
+				const double dx = xk[j] - xk[i], dy = yk[j] - yk[i];
+				const double d = fabs(sqrt(dx * dx + dy * dy) - rest->l0);
+				m = d > m ? d : m;
+			}
+			if (dlmax)
+				dlmax[k] = m;
+			if (area)
+				area[k] = 0.5 * shoelace(M, xk, yk);
+		}
 		return;
 	}
 	const long per = MBUF / M;
@@ -556,9 +579,13 @@ void hct_membrane_forces_many(const struct hct_membrane_params *p,
 	for (long k0 = 0; k0 < count; k0 += per) {
 		const long G = count - k0 < per ? count - k0 : per;
 		const size_t o = (size_t)(k0 * M);
-		for (long g = 0; g < G; g++)
-			cg[g] = area_coef(p, rest, shoelace(M, x + o + g * M, y + o + g * M));
-		forces_arrays(p, rest, G, x + o, y + o, fx + o, fy + o, cg);
+		for (long g = 0; g < G; g++) {
+			const double a2 = shoelace(M, x + o + g * M, y + o + g * M);
+			cg[g] = area_coef(p, rest, a2);
+			if (area)
+				area[k0 + g] = 0.5 * a2;
+		}
+		forces_arrays(p, rest, G, x + o, y + o, fx + o, fy + o, cg, dlmax ? dlmax + k0 : NULL);
 	}
 }
 
@@ -572,7 +599,7 @@ void hct_membrane_forces(const struct hct_membrane_params *p, const struct hct_m
 	const double area2 = shoelace(M, x, y), A0 = rest->A0;
 	const double c = area_coef(p, rest, area2);
 	if (fx && !e && M <= MBUF) {
-		forces_arrays(p, rest, 1, x, y, fx, fy, &c);
+		forces_arrays(p, rest, 1, x, y, fx, fy, &c, NULL);
 		return;
 	}
 	/* Node i's turning angle and dual length need edges i-1 and i; edge i's

@@ -76,10 +76,13 @@ void hct_membrane_forces(const struct hct_membrane_params *p, const struct hct_m
 /* The forces alone (-dE/dr added to fx, fy) of count contours of the same
  * rest state stored one after the other (contour k's nodes at k M): the
  * bits of count calls of hct_membrane_forces, faster for short contours,
- * whose passes then run over many contours at once.  No allocation. */
+ * whose passes then run over many contours at once.  When not NULL,
+ * dlmax[k] gets contour k's largest |l_i - l0| (non-finite lengths left
+ * out) and area[k] its enclosed area (non-finite if a position is): what
+ * a guard on strain and area needs, from the same pass.  No allocation. */
 void hct_membrane_forces_many(const struct hct_membrane_params *p,
 			      const struct hct_membrane_rest *rest, long count, const double *x,
-			      const double *y, double *fx, double *fy);
+			      const double *y, double *fx, double *fy, double *dlmax, double *area);
 
 struct hct_membrane_geom {
 	double area, perimeter;

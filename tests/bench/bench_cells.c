@@ -85,7 +85,8 @@ int main(int argc, char **argv)
 	double *v = malloc((size_t)(L * W) * sizeof(double));
 	double *U = malloc((size_t)n * sizeof(double)), *V = malloc((size_t)n * sizeof(double));
 	double *mfx = malloc((size_t)n * sizeof(double)), *mfy = malloc((size_t)n * sizeof(double));
-	if (!u || !v || !U || !V || !mfx || !mfy ||
+	double *gdl = malloc((size_t)(N + 1) * sizeof(double)), *gar = malloc((size_t)(N + 1) * sizeof(double));
+	if (!u || !v || !U || !V || !mfx || !mfy || !gdl || !gar ||
 	    hct_ibm_alloc(&ib, L, W, (enum hct_ibm_kernel)K, (size_t)n)) {
 		fprintf(stderr, "bench_cells: no memory\n");
 		return 1;
@@ -132,7 +133,7 @@ int main(int argc, char **argv)
 					mfx[i] = mfy[i] = 0.0;
 				hct_membrane_forces_many(&cp->membrane, rest, k1 - k0,
 							 hct_cells_x(c) + k0 * M, hct_cells_y(c) + k0 * M,
-							 mfx + k0 * M, mfy + k0 * M);
+							 mfx + k0 * M, mfy + k0 * M, gdl + k0, gar + k0);
 			}
 		}
 		tm[4][r] = (now(clk) - t0) / (double)steps;
@@ -185,5 +186,7 @@ int main(int argc, char **argv)
 	free(V);
 	free(mfx);
 	free(mfy);
+	free(gdl);
+	free(gar);
 	return 0;
 }

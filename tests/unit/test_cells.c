@@ -574,12 +574,54 @@ static void test_refused(void **state)
 	hct_cells_free(NULL);
 }
 
+/* A guard that trips in the middle of a call: the error, the step it
+ * names, the positions and the fluid are those of calls of one step each
+ * (the guards of a step's positions are taken by the forces of the next
+ * one, before it changes anything). */
+static void test_guard_mid_call(void **state)
+{
+	(void)state;
+	struct hct_cells_params p = hct_cells_params_default();
+	struct hct_lbm_params lp = lattice(50, 30, 1.0);
+	struct hct_lbm *lb[2];
+	struct hct_cells *c[2];
+	char msg[2][256];
+	for (int r = 0; r < 2; r++) {
+		assert_ok(hct_cells_alloc(&c[r], &p, 2, &lp));
+		assert_ok(hct_lbm_alloc(&lb[r], &lp));
+		assert_ok(hct_cells_place_one(c[r], 0, 10, 15, 0));
+		assert_ok(hct_cells_place_one(c[r], 1, 35, 15, 0.3));
+		assert_ok(hct_cells_step(c[r], lb[r], 3));
+		hct_cells_xmut(c[r])[hct_cells_rest(c[r])->nodes + 4] += 3.0;
+		if (r == 0) {
+			assert_int_equal(hct_cells_step(c[r], lb[r], 5), HCT_EUNSTABLE);
+		} else {
+			assert_int_equal(hct_cells_step(c[r], lb[r], 1), HCT_EUNSTABLE);
+		}
+		snprintf(msg[r], sizeof msg[r], "%s", hct_errmsg());
+	}
+	assert_string_equal(msg[0], msg[1]);
+	assert_non_null(strstr(msg[0], "step 4: cell 1 diverged"));
+	assert_int_equal(hct_lbm_time(lb[0]), 4);
+	assert_int_equal(hct_lbm_time(lb[1]), 4);
+	const size_t nm = 2 * (size_t)hct_cells_rest(c[0])->nodes * sizeof(double);
+	assert_memory_equal(hct_cells_x(c[0]), hct_cells_x(c[1]), nm);
+	assert_memory_equal(hct_cells_y(c[0]), hct_cells_y(c[1]), nm);
+	assert_memory_equal(hct_lbm_state(lb[0]), hct_lbm_state(lb[1]),
+			    hct_lbm_state_size(lb[0]) * sizeof(double));
+	for (int r = 0; r < 2; r++) {
+		hct_cells_free(c[r]);
+		hct_lbm_free(lb[r]);
+	}
+}
+
 int main(void)
 {
 	gsl_set_error_handler_off();
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_capillary_and_limits),
 		cmocka_unit_test(test_refused),
+		cmocka_unit_test(test_guard_mid_call),
 		cmocka_unit_test(test_repulsion),
 		cmocka_unit_test(test_wall_repulsion),
 		cmocka_unit_test(test_threads),

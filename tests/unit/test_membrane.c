@@ -209,7 +209,9 @@ static void test_forces_alone(void **state)
 
 /* Many contours in one call are the bits of one call each: contours of 8
  * to 300 nodes (one or many to a pass of the arrays, or beyond them), 1 to
- * 11 of them, each its own perturbed shape, onto forces already there. */
+ * 11 of them, each its own perturbed shape, onto forces already there;
+ * with the guards' outputs too, which are the geometry's largest strain
+ * and area. */
 static void test_forces_many(void **state)
 {
 	(void)state;
@@ -233,9 +235,23 @@ static void test_forces_many(void **state)
 			for (long k = 0; k < K; k++)
 				hct_membrane_forces(&p, &rest, x + k * M, y + k * M, f1x + k * M,
 						    f1y + k * M, NULL);
-			hct_membrane_forces_many(&p, &rest, K, x, y, f2x, f2y);
+			hct_membrane_forces_many(&p, &rest, K, x, y, f2x, f2y, NULL, NULL);
 			assert_memory_equal(f1x, f2x, (size_t)(K * M) * sizeof(double));
 			assert_memory_equal(f1y, f2y, (size_t)(K * M) * sizeof(double));
+			double dl[KB], ar[KB];
+			for (long i = 0; i < K * M; i++) {
+				f2x[i] = 0.25 * (double)i;
+				f2y[i] = -0.5;
+			}
+			hct_membrane_forces_many(&p, &rest, K, x, y, f2x, f2y, dl, ar);
+			assert_memory_equal(f1x, f2x, (size_t)(K * M) * sizeof(double));
+			assert_memory_equal(f1y, f2y, (size_t)(K * M) * sizeof(double));
+			for (long k = 0; k < K; k++) {
+				struct hct_membrane_geom g;
+				hct_membrane_geometry(&rest, x + k * M, y + k * M, &g);
+				assert_true(fabs(ar[k] - g.area) <= 1e-12 * g.area);
+				assert_true(fabs(dl[k] - g.strain_max * rest.l0) <= 1e-12 * rest.l0);
+			}
 		}
 	gsl_rng_free(rng);
 }
