@@ -26,16 +26,19 @@
  * nodes apart along its contour) closer than the range d0 repel with the
  * force eps (1 - d/d0)^2 along their separation; a node closer than d0 to
  * a wall is pushed away from it by the same law with d its distance to
- * the wall.  Pairs are found with a cell list of bins of side >= d0,
- * visited in a fixed order: the forces do not depend on thread count.
+ * the wall.  The pairs closer than (3/2) d0 are listed from a cell list
+ * (bins of side >= (3/2) d0), and the list serves until a node has moved
+ * d0/4 since it was built; each step adds the terms of the pairs closer
+ * than d0 in the order of their nodes (i < j, by i then j), so the forces
+ * depend neither on when the list was built nor on the thread count.
  *
  * Threads.  The cells' part of the step runs on the lattice's threads
  * (its threads parameter; 0: one thread below 2^14 nodes, all above, as
- * the fluid step): membrane forces cell by cell, the repulsion pairs
- * searched in bands of nodes and then added in node order, weights and
- * interpolation node by node, spreading in bands of rows with every
- * thread taking the nodes in order.  Each sum is formed in the order of
- * one thread, so the results are the same bits on any thread count.
+ * the fluid step): membrane forces in bands of cells, the repulsion on
+ * one thread, weights and interpolation node by node, spreading in bands
+ * of rows with every thread taking the nodes in order.  Each sum is formed
+ * in the order of one thread, so the results are the same bits on any
+ * thread count.
  *
  * Capillary number Ca = eta gammadot R^3 / kappa, with the shear rate
  * gammadot = 2 U_max / W of the channel (or the wall shear rate of simple

@@ -214,17 +214,16 @@ static void edge_tables(struct hct_ibm *ib, size_t i, long i0, long j0, const in
 
 /* The weights of nodes [i0, i1) in chunks of WCHUNK: first, over the
  * chunk's nodes in vectors, the floor of each axis's stencil origin, the
- * offset t and the square root q of stencil() (square roots and floor in
- * vector instructions: the Makefile compiles this file without errno);
- * then node by node
- * the n weights of each axis from t and q (the expressions of stencil(),
- * in the same order: the same bits), the lattice index of the first point
- * and, for the few stencils that cross the seam or reach behind a wall,
- * the tables of node_weights.  With mark the rows are marked touched.
- * The first node outside the channel or not finite (its weights and those
- * after it not used), or -1. */
+ * offset t and the square root q of stencil_tq() (floor and square roots
+ * in vector instructions: the Makefile compiles this file without errno);
+ * then node by node the n weights of each axis from t and q, the lattice
+ * index of the first point and, for the few stencils that cross the seam
+ * or reach behind a wall, edge_tables().  The rows are marked touched,
+ * with atomic stores when shared (threads marking the same rows).  The
+ * first node outside the channel or not finite (the weights of it and of
+ * those after it unusable), or -1. */
 ALWAYS_INLINE long weights_range_w(struct hct_ibm *ib, long i0, long i1, const double *x,
-				   const double *y, bool mark, const int w)
+				   const double *y, bool shared, const int w)
 {
 	const long nx = ib->nx, ny = ib->ny;
 	const double L = (double)nx, W = (double)ny;
@@ -268,16 +267,23 @@ ALWAYS_INLINE long weights_range_w(struct hct_ibm *ib, long i0, long i1, const d
 			ib->row0[i] = j0;
 			if (a0 >= 0 && a0 + w <= nx && j0 >= 0 && j0 + w <= ny) {
 				ib->base[i] = j0 * nx + a0;
-				if (mark)
+				if (!shared) {
 					for (int a = 0; a < w; a++)
 						touched[j0 + a] = 1;
+				} else {
+					for (int a = 0; a < w; a++) {
+#pragma omp atomic write
+						touched[j0 + a] = 1;
+					}
+				}
 				continue;
 			}
 			edge_tables(ib, i, a0, j0, w);
-			if (mark)
-				for (int a = 0; a < w; a++)
-					if (j0 + a >= 0 && j0 + a < ny)
-						touched[j0 + a] = 1;
+			for (int a = 0; a < w; a++)
+				if (j0 + a >= 0 && j0 + a < ny) {
+#pragma omp atomic write
+					touched[j0 + a] = 1;
+				}
 		}
 	}
 	return -1;
@@ -286,15 +292,15 @@ ALWAYS_INLINE long weights_range_w(struct hct_ibm *ib, long i0, long i1, const d
 /* The clones round floor() in one instruction. */
 HCT_IBM_CLONES static long weights_range(struct hct_ibm *ib, long i0, long i1,
 							 const double *x, const double *y,
-							 bool mark)
+							 bool shared)
 {
 	switch (ib->n) {
 	case 2:
-		return weights_range_w(ib, i0, i1, x, y, mark, 2);
+		return weights_range_w(ib, i0, i1, x, y, shared, 2);
 	case 3:
-		return weights_range_w(ib, i0, i1, x, y, mark, 3);
+		return weights_range_w(ib, i0, i1, x, y, shared, 3);
 	default:
-		return weights_range_w(ib, i0, i1, x, y, mark, 4);
+		return weights_range_w(ib, i0, i1, x, y, shared, 4);
 	}
 }
 
@@ -310,14 +316,13 @@ int hct_ibm_weights_threads(struct hct_ibm *ib, size_t n, const double *x, const
 {
 	enum { TMAX = 64 };
 	const long ny = ib->ny, nn = (long)n;
-	const int w = ib->n;
 	if (n > ib->cap)
 		return hct_error(HCT_EINVAL, "%zu IBM nodes: at most %zu", n, ib->cap);
 	ib->nodes = 0;
 	memset(ib->touched, 0, (size_t)ny);
 	long bad = -1;
 	if (threads <= 1) {
-		bad = weights_range(ib, 0, nn, x, y, true);
+		bad = weights_range(ib, 0, nn, x, y, false);
 	} else {
 		long first[TMAX];
 		int got = 1;
@@ -326,19 +331,12 @@ int hct_ibm_weights_threads(struct hct_ibm *ib, size_t n, const double *x, const
 			const long t = omp_get_thread_num(), nt = omp_get_num_threads();
 			if (t == 0)
 				got = (int)nt;
-			first[t] = weights_range(ib, nn * t / nt, nn * (t + 1) / nt, x, y, false);
+			first[t] = weights_range(ib, nn * t / nt, nn * (t + 1) / nt, x, y, true);
 		}
 		/* The bands are in node order: the first band with a bad node
 		 * has the first one. */
 		for (int t = 0; t < got && bad < 0; t++)
 			bad = first[t];
-		if (bad < 0)
-			for (size_t i = 0; i < n; i++) {
-				const long j0 = ib->row0[i];
-				for (int a = 0; a < w; a++)
-					if (j0 + a >= 0 && j0 + a < ny)
-						ib->touched[j0 + a] = 1;
-			}
 	}
 	if (bad >= 0)
 		return hct_error(HCT_EDOMAIN,
