@@ -509,27 +509,6 @@ ALWAYS_INLINE void interp_node(const struct hct_ibm *ib, size_t i, const double 
 	const double *wx = ib->wx + i * KMAX, *wy = ib->wy + i * KMAX;
 	const long base = ib->base[i];
 	double U = 0.0, V = 0.0;
-#if HCT_IBM_V4
-	if (base >= 0 && w == 4 && s == 1) {
-		const double *pu = u + base, *pv = v + base;
-		v4d U0, U1, U2, U3, V0, V1, V2, V3, WX;
-		LOAD4(U0, pu);
-		LOAD4(U1, pu + nx);
-		LOAD4(U2, pu + 2 * nx);
-		LOAD4(U3, pu + 3 * nx);
-		LOAD4(V0, pv);
-		LOAD4(V1, pv + nx);
-		LOAD4(V2, pv + 2 * nx);
-		LOAD4(V3, pv + 3 * nx);
-		LOAD4(WX, wx);
-		const v4d SU = ((wy[0] * U0 + wy[1] * U1) + wy[2] * U2) + wy[3] * U3;
-		const v4d SV = ((wy[0] * V0 + wy[1] * V1) + wy[2] * V2) + wy[3] * V3;
-		const v4d PU = WX * SU, PV = WX * SV;
-		Ux[i] = ((PU[0] + PU[1]) + PU[2]) + PU[3];
-		Uy[i] = ((PV[0] + PV[1]) + PV[2]) + PV[3];
-		return;
-	}
-#endif
 	long off[KMAX], col[KMAX];
 	if (base >= 0) {
 		for (int b = 0; b < w; b++) {
@@ -555,7 +534,35 @@ ALWAYS_INLINE void interp_node(const struct hct_ibm *ib, size_t i, const double 
 	Uy[i] = V;
 }
 
-/* Nodes [i0, i1) at stride s, the width a constant of each branch. */
+#if HCT_IBM_V4
+/* interp_node for a 4 x 4 stencil inside, from the separate fields: the
+ * columns as the lanes of a vector. */
+ALWAYS_INLINE void interp4(const double *restrict wx, const double *restrict wy,
+			   const double *restrict pu, const double *restrict pv, long nx,
+			   double *restrict U, double *restrict V)
+{
+	v4d U0, U1, U2, U3, V0, V1, V2, V3, WX;
+	LOAD4(U0, pu);
+	LOAD4(U1, pu + nx);
+	LOAD4(U2, pu + 2 * nx);
+	LOAD4(U3, pu + 3 * nx);
+	LOAD4(V0, pv);
+	LOAD4(V1, pv + nx);
+	LOAD4(V2, pv + 2 * nx);
+	LOAD4(V3, pv + 3 * nx);
+	LOAD4(WX, wx);
+	const v4d SU = ((wy[0] * U0 + wy[1] * U1) + wy[2] * U2) + wy[3] * U3;
+	const v4d SV = ((wy[0] * V0 + wy[1] * V1) + wy[2] * V2) + wy[3] * V3;
+	const v4d PU = WX * SU, PV = WX * SV;
+	*U = ((PU[0] + PU[1]) + PU[2]) + PU[3];
+	*V = ((PV[0] + PV[1]) + PV[2]) + PV[3];
+}
+#endif
+
+/* Nodes [i0, i1) at stride s, the width a constant of each branch.  The
+ * 4 x 4 stencils inside go first in a loop of their own (in one loop with
+ * the others they left the compiler short of registers, 10 % slower),
+ * then the others. */
 HCT_IBM_CLONES static void interp_nodes(const struct hct_ibm *ib, long i0, long i1,
 					const double *u, const double *v, long s, double *Ux,
 					double *Uy)
@@ -570,6 +577,20 @@ HCT_IBM_CLONES static void interp_nodes(const struct hct_ibm *ib, long i0, long 
 			interp_node(ib, (size_t)i, u, v, s, Ux, Uy, 3);
 		break;
 	default:
+#if HCT_IBM_V4
+		if (s == 1) {
+			const long nx = ib->nx, *base = ib->base;
+			const double *wx = ib->wx, *wy = ib->wy;
+			for (long i = i0; i < i1; i++)
+				if (base[i] >= 0)
+					interp4(wx + i * KMAX, wy + i * KMAX, u + base[i], v + base[i], nx,
+						Ux + i, Uy + i);
+			for (long i = i0; i < i1; i++)
+				if (base[i] < 0)
+					interp_node(ib, (size_t)i, u, v, s, Ux, Uy, 4);
+			break;
+		}
+#endif
 		for (long i = i0; i < i1; i++)
 			interp_node(ib, (size_t)i, u, v, s, Ux, Uy, 4);
 		break;
