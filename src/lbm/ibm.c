@@ -38,6 +38,26 @@
 #endif
 
 
+/* GCC's vector extensions (any target: without AVX a vector is two SSE2
+ * halves) for the 4 x 4 stencils, element by element the operations of
+ * the scalar loops (the same bits); other compilers take the scalar
+ * loops. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define HCT_IBM_V4 1
+typedef double v4d __attribute__((vector_size(32)));
+
+/* memcpy rather than a cast: unaligned and without aliasing questions;
+ * a macro, as returning a vector by value warns about the ABI. */
+#define LOAD4(r, p) memcpy(&(r), (p), sizeof(v4d))
+
+ALWAYS_INLINE void store4(double *p, v4d r)
+{
+	memcpy(p, &r, sizeof r);
+}
+#else
+#define HCT_IBM_V4 0
+#endif
+
 struct hct_ibm {
 	long nx, ny;
 	int n;                    /* kernel width */
@@ -209,6 +229,28 @@ static void edge_tables(struct hct_ibm *ib, size_t i, long i0, long j0, const in
 	}
 }
 
+#if HCT_IBM_V4
+/* The 4-point weights of stencil_tq for four nodes (offsets t[0..3],
+ * roots q[0..3]) into w[0..15], node after node: computed as vectors over
+ * the nodes, one per weight, then transposed. */
+ALWAYS_INLINE void weights4(const double *t, const double *q, double *w)
+{
+	typedef long long v4i __attribute__((vector_size(32)));
+	v4d T, Q;
+	LOAD4(T, t);
+	LOAD4(Q, q);
+	const v4d A = 3.0 - 2.0 * T, B = 1.0 + 2.0 * T;
+	const v4d W0 = (A - Q) / 8.0, W1 = (A + Q) / 8.0, W2 = (B + Q) / 8.0, W3 = (B - Q) / 8.0;
+	const v4i lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7}, l2 = {0, 1, 4, 5}, h2 = {2, 3, 6, 7};
+	const v4d S0 = __builtin_shuffle(W0, W1, lo), S1 = __builtin_shuffle(W0, W1, hi);
+	const v4d S2 = __builtin_shuffle(W2, W3, lo), S3 = __builtin_shuffle(W2, W3, hi);
+	store4(w, __builtin_shuffle(S0, S2, l2));
+	store4(w + 4, __builtin_shuffle(S1, S3, l2));
+	store4(w + 8, __builtin_shuffle(S0, S2, h2));
+	store4(w + 12, __builtin_shuffle(S1, S3, h2));
+}
+#endif
+
 /* Nodes per chunk of the vectorised first pass of the weights. */
 #define WCHUNK 64
 
@@ -256,13 +298,28 @@ ALWAYS_INLINE long weights_range_w(struct hct_ibm *ib, long i0, long i1, const d
 			qi[k] = w == 2 ? 0.0 : sqrt(qa > 0.0 ? qa : 0.0);
 			qj[k] = w == 2 ? 0.0 : sqrt(qb > 0.0 ? qb : 0.0);
 		}
+#if HCT_IBM_V4
+		/* 4-point: the weights of four nodes at a time as vectors over
+		 * the nodes, transposed into the nodes' four-weight rows (the
+		 * expressions of stencil_tq, element by element). */
+		long kv = 0;
+		if (w == 4)
+			for (; kv + 4 <= m; kv += 4) {
+				weights4(ti + kv, qi + kv, ib->wx + (size_t)(k0 + kv) * KMAX);
+				weights4(tj + kv, qj + kv, ib->wy + (size_t)(k0 + kv) * KMAX);
+			}
+#else
+		const long kv = 0;
+#endif
 		for (long k = 0; k < m; k++) {
 			const size_t i = (size_t)(k0 + k);
 			if (!isfinite(xs[k]) || !(ys[k] >= 0.0 && ys[k] <= W))
 				return (long)i;
 			double *wx = ib->wx + i * KMAX, *wy = ib->wy + i * KMAX;
-			stencil_tq(w, ti[k], qi[k], wx);
-			stencil_tq(w, tj[k], qj[k], wy);
+			if (k >= kv) {
+				stencil_tq(w, ti[k], qi[k], wx);
+				stencil_tq(w, tj[k], qj[k], wy);
+			}
 			const long a0 = (long)fi[k], j0 = (long)fj[k];
 			ib->row0[i] = j0;
 			if (a0 >= 0 && a0 + w <= nx && j0 >= 0 && j0 + w <= ny) {
@@ -347,25 +404,6 @@ int hct_ibm_weights_threads(struct hct_ibm *ib, size_t n, const double *x, const
 	return HCT_OK;
 }
 
-/* GCC's vector extensions (any target: without AVX a vector is two SSE2
- * halves) for the 4 x 4 stencils, element by element the operations of
- * the scalar loops (the same bits); other compilers take the scalar
- * loops. */
-#if defined(__GNUC__) && !defined(__clang__)
-#define HCT_IBM_V4 1
-typedef double v4d __attribute__((vector_size(32)));
-
-/* memcpy rather than a cast: unaligned and without aliasing questions;
- * a macro, as returning a vector by value warns about the ABI. */
-#define LOAD4(r, p) memcpy(&(r), (p), sizeof(v4d))
-
-ALWAYS_INLINE void store4(double *p, v4d r)
-{
-	memcpy(p, &r, sizeof r);
-}
-#else
-#define HCT_IBM_V4 0
-#endif
 
 /* Node i's terms into the rows [j0, j1) of fx, fy (the stencil in the
  * same order, rows outer, columns inner, on both paths). */
