@@ -390,6 +390,40 @@ static inline void turn_atan2_4(const double *y, const double *x, double *th)
 }
 #undef sel4
 #undef splat4
+
+/* The same on eight lanes: one AVX-512 vector, two AVX2 ones. */
+typedef double v8d __attribute__((vector_size(64)));
+typedef long long v8i __attribute__((vector_size(64)));
+
+#define sel8(m, a, b) ((v8d)(((m) & (v8i)(a)) | (~(m) & (v8i)(b))))
+#define splat8(c) ((v8d){(c), (c), (c), (c), (c), (c), (c), (c)})
+
+/* th[0..7] = turn_atan2(y[0..7], x[0..7]). */
+static inline void turn_atan2_8(const double *y, const double *x, double *th)
+{
+	const v8i S = {INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN,
+		       INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN};
+	const v8i Z = {0, 0, 0, 0, 0, 0, 0, 0};
+	v8d X, Y;
+	memcpy(&X, x, sizeof X);
+	memcpy(&Y, y, sizeof Y);
+	const v8d AX = (v8d)((v8i)X & ~S), AY = (v8d)((v8i)Y & ~S);
+	const v8i sw = AY > AX;
+	const v8d A = sel8(sw, AX, AY), B = sel8(sw, AY, AX);
+	const v8i red = A > splat8(HCT_TURN_T8) * B;
+	const v8d N = sel8(red, A - B, A);
+	const v8d D = sel8(red, A + B, sel8(B > splat8(0.0), B, splat8(1.0)));
+	const v8d Zq = N / D, W = Zq * Zq;
+	v8d Q;
+	HCT_TURN_P(Q, W, splat8);
+	v8d R = sel8(red, splat8(HCT_TURN_PI_4), splat8(0.0)) + (Zq + Zq * (W * Q));
+	R = sel8(sw, splat8(HCT_TURN_PI_2) - R, R);
+	R = sel8((v8i)X < Z, splat8(HCT_TURN_PI) - R, R);
+	R = (v8d)(((v8i)R & ~S) | ((v8i)Y & S));
+	memcpy(th, &R, sizeof R);
+}
+#undef sel8
+#undef splat8
 #else
 #define HCT_TURN_V4 0
 #endif
@@ -502,6 +536,8 @@ forces_arrays(const struct hct_membrane_params *p, const struct hct_membrane_res
 		}
 		long i = 0;
 #if HCT_TURN_V4
+		for (; i + 8 <= n; i += 8)
+			turn_atan2_8(cy + i, cx + i, th + i);
 		for (; i + 4 <= n; i += 4)
 			turn_atan2_4(cy + i, cx + i, th + i);
 #endif
