@@ -772,14 +772,17 @@ static void cell_forces(struct hct_cells *c, long k0, long k1)
 		fx[i] = fy[i] = 0.0;
 	hct_membrane_forces_many(&c->p.membrane, &c->rest, k1 - k0, c->x + i0, y + i0, fx + i0,
 				 fy + i0, c->dl + k0, c->ar + k0);
+	/* Selects rather than branches, so that the loop goes in vectors;
+	 * a node beyond the range of both walls adds nothing (the channel is
+	 * wider than 2 d0: at most one wall is in range).  Times 1/d0 rather
+	 * than over d0: a vector division per node cost as much as the rest
+	 * (the same bits at d0 = 1). */
+	const double id0 = 1.0 / d0;
+#pragma omp simd
 	for (long i = i0; i < i1; i++) {
-		if (y[i] < d0) {
-			double s = 1.0 - y[i] / d0;
-			fy[i] += eps * s * s;
-		} else if (W - y[i] < d0) {
-			double s = 1.0 - (W - y[i]) / d0;
-			fy[i] -= eps * s * s;
-		}
+		const double s0 = 1.0 - y[i] * id0, s1 = 1.0 - (W - y[i]) * id0;
+		const double f = y[i] < d0 ? eps * s0 * s0 : W - y[i] < d0 ? -(eps * s1 * s1) : 0.0;
+		fy[i] = y[i] < d0 || W - y[i] < d0 ? fy[i] + f : fy[i];
 	}
 	for (long k = k0; k < k1; k++) {
 		const double strain = l0 > 0.0 ? c->dl[k] / l0 : 0.0;
@@ -928,17 +931,15 @@ static bool list_valid(const struct hct_cells *c)
 		return false;
 	const long n = c->N * c->M;
 	const double h = 0.5 * SKIN * c->p.range, h2 = h * h;
-	double worst = 0.0;
+	/* A count of the nodes not known to be within h (NaN compares
+	 * false): exact in any order, so the loop goes in vectors. */
+	double far = 0.0;
+#pragma omp simd reduction(+ : far)
 	for (long i = 0; i < n; i++) {
 		const double dx = c->x[i] - c->xref[i], dy = c->y[i] - c->yref[i];
-		const double d2 = dx * dx + dy * dy;
-		worst = d2 > worst ? d2 : worst;
+		far += dx * dx + dy * dy < h2 ? 0.0 : 1.0;
 	}
-	/* NaN compares false: a non-finite displacement is not < h2. */
-	bool ok = worst < h2;
-	for (long i = 0; i < n && ok; i++)
-		ok = isfinite(c->x[i]) && isfinite(c->y[i]);
-	return ok;
+	return far == 0.0;
 }
 
 /* The repulsion of all pairs closer than d0, added in the order of i then
