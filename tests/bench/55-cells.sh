@@ -3,8 +3,10 @@
 # 89 x 89), each kernel on one thread, the 4-point kernel on two threads
 # and in a channel four times as long (356 x 89, 128 cells).  mlups_ratio
 # is the coupled step's MLUPS over the fluid step's on the same lattice;
-# the columns after it say where the cells' time goes.  Run by
-# `make bench` with HCT_BENCH set; about a minute.
+# the columns after it say where the cells' time goes (bench_cells.c:
+# repulsion_us is the forces beyond the membranes: the pair list, the
+# walls and the guards).  Run by `make bench` with HCT_BENCH set; about a
+# minute.
 set -u
 B=${HCT_BENCH:+$HCT_BENCH/}bench_cells
 "$B" 0 4 || exit 1

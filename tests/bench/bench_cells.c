@@ -1,10 +1,15 @@
 /* bench_cells.c — what the red cells cost beside the fluid: the coupled
- * immersed-boundary step (membrane forces, repulsion through the cell
- * list, kernel weights, spreading with the clearing of the field, the
- * fluid velocity, interpolation, advection and guards) against the bare
- * fluid step with a force field on the same lattice, and where the time
- * goes.  The fluid velocity is stored by the lattice step itself:
- * velocity_us is what that step costs over the bare one.
+ * immersed-boundary step (membrane forces, repulsion from the pair list,
+ * wall repulsion and guards, kernel weights, spreading with the clearing
+ * of the field, the fluid velocity, interpolation and advection) against
+ * the bare fluid step with a force field on the same lattice, and where
+ * the time goes.  membrane_us is the membranes' forces alone (with the
+ * lengths and areas the guards use), repulsion_us the rest of the forces
+ * (pair list, walls, guard flags); the fluid velocity is stored by the
+ * lattice step itself: velocity_us is what that step costs over the bare
+ * one; other_us is the coupled step less the fluid and the parts timed
+ * (advection, the position checks, and what the parts cost more inside
+ * the step than alone).
  *
  * Default case (issue: H_t = 0.45, R = 6, W = 14.8 R): 32 cells of R = 6
  * (37 nodes) placed at random in an 89 x 89 channel, tau = 1, one thread.
