@@ -1069,6 +1069,7 @@ static int threads(const struct hct_lbm *lb)
 /* Contract: see cells.h. */
 int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 {
+	enum { TMAX = 64 };
 	const long N = c->N, M = c->M, nn = N * M;
 	const double L = (double)c->nx, W = (double)c->ny;
 	int st;
@@ -1105,26 +1106,56 @@ int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 							 "left the channel 0 <= y <= %g",
 							 t, i / M, i % M, c->x[i], c->y[i], W);
 		}
-		hct_cells_forces(c);
+		/* Forces and weights in one parallel region: each thread takes
+		 * a band of cells, their membranes, walls and their nodes'
+		 * weights (neither needs the other); then the repulsion on one
+		 * thread. */
+		if ((st = hct_ibm_weights_begin(c->ib, (size_t)nn)))
+			return st;
+		long wbad = -1;
+		if (nt > 1) {
+			long first[TMAX];
+			int got = 1;
+#pragma omp parallel num_threads(nt < TMAX ? nt : TMAX)
+			{
+				const long th = omp_get_thread_num(), m = omp_get_num_threads();
+				const long k0 = N * th / m, k1 = N * (th + 1) / m;
+				if (th == 0)
+					got = (int)m;
+				cell_forces(c, k0, k1);
+				first[th] = hct_ibm_weights_range(c->ib, k0 * M, k1 * M, c->x, c->y);
+			}
+			/* The bands are in node order: the first band with a bad
+			 * node has the first one. */
+			for (int q = 0; q < got && wbad < 0; q++)
+				wbad = first[q];
+		} else {
+			cell_forces(c, 0, N);
+			wbad = hct_ibm_weights_range(c->ib, 0, nn, c->x, c->y);
+		}
+		repulsion(c);
 		if (moved && !check && (st = guard_error(c, t)))
 			return st;
-		if ((st = hct_ibm_weights_threads(c->ib, (size_t)nn, c->x, c->y, nt)))
+		if ((st = hct_ibm_weights_end(c->ib, (size_t)nn, wbad, c->x, c->y)))
 			return st;
 		hct_ibm_spread_set(c->ib, c->fx, c->fy, Fx, Fy, nt);
 		/* The lattice step leaves the velocity of the state it started
 		 * from, with the half-force of the field just spread: the
 		 * velocity at X(t) of step 3, taken from the collision rather
 		 * than from a pass of its own; the positions are moved after
-		 * the fluid, which does not read them. */
+		 * the fluid, which does not read them.  Each thread then
+		 * interpolates and moves a band of cells. */
 		hct_lbm_step_velocity(lb, u, v);
-		hct_ibm_interpolate_split(c->ib, u, v, c->ux, c->uy, nt);
 		if (nt > 1) {
 #pragma omp parallel num_threads(nt)
 			{
 				const long th = omp_get_thread_num(), m = omp_get_num_threads();
-				advect(c, N * th / m, N * (th + 1) / m, L);
+				const long k0 = N * th / m, k1 = N * (th + 1) / m;
+				hct_ibm_interpolate_range(c->ib, k0 * M, k1 * M, u, v, c->ux, c->uy);
+				advect(c, k0, k1, L);
 			}
 		} else {
+			hct_ibm_interpolate_range(c->ib, 0, nn, u, v, c->ux, c->uy);
 			advect(c, 0, N, L);
 		}
 		moved = true;

@@ -367,16 +367,45 @@ int hct_ibm_weights(struct hct_ibm *ib, size_t n, const double *x, const double 
 	return hct_ibm_weights_threads(ib, n, x, y, 1);
 }
 
+/* Contract: see ibm.h (n <= nodes_max, else HCT_EINVAL). */
+int hct_ibm_weights_begin(struct hct_ibm *ib, size_t n)
+{
+	if (n > ib->cap)
+		return hct_error(HCT_EINVAL, "%zu IBM nodes: at most %zu", n, ib->cap);
+	ib->nodes = 0;
+	memset(ib->touched, 0, (size_t)ib->ny);
+	return HCT_OK;
+}
+
+/* Contract: see ibm.h (after hct_ibm_weights_begin, 0 <= i0 <= i1 <= n,
+ * the ranges of one call disjoint; any thread). */
+long hct_ibm_weights_range(struct hct_ibm *ib, long i0, long i1, const double *x,
+			   const double *y)
+{
+	return weights_range(ib, i0, i1, x, y, true);
+}
+
+/* Contract: see ibm.h. */
+int hct_ibm_weights_end(struct hct_ibm *ib, size_t n, long bad, const double *x, const double *y)
+{
+	if (bad >= 0)
+		return hct_error(HCT_EDOMAIN,
+				 "membrane node %ld at (%.10g, %.10g) is outside the channel "
+				 "0 <= y <= %g",
+				 bad, x[bad], y[bad], (double)ib->ny);
+	ib->nodes = n;
+	return HCT_OK;
+}
+
 /* Contract: as hct_ibm_weights, threads >= 1 (each node alone). */
 int hct_ibm_weights_threads(struct hct_ibm *ib, size_t n, const double *x, const double *y,
 			    int threads)
 {
 	enum { TMAX = 64 };
-	const long ny = ib->ny, nn = (long)n;
-	if (n > ib->cap)
-		return hct_error(HCT_EINVAL, "%zu IBM nodes: at most %zu", n, ib->cap);
-	ib->nodes = 0;
-	memset(ib->touched, 0, (size_t)ny);
+	const long nn = (long)n;
+	int st;
+	if ((st = hct_ibm_weights_begin(ib, n)))
+		return st;
 	long bad = -1;
 	if (threads <= 1) {
 		bad = weights_range(ib, 0, nn, x, y, false);
@@ -395,15 +424,8 @@ int hct_ibm_weights_threads(struct hct_ibm *ib, size_t n, const double *x, const
 		for (int t = 0; t < got && bad < 0; t++)
 			bad = first[t];
 	}
-	if (bad >= 0)
-		return hct_error(HCT_EDOMAIN,
-				 "membrane node %ld at (%.10g, %.10g) is outside the channel "
-				 "0 <= y <= %g",
-				 bad, x[bad], y[bad], (double)ny);
-	ib->nodes = n;
-	return HCT_OK;
+	return hct_ibm_weights_end(ib, n, bad, x, y);
 }
-
 
 /* Node i's terms into the rows [j0, j1) of fx, fy (the stencil in the
  * same order, rows outer, columns inner, on both paths). */
@@ -638,6 +660,13 @@ HCT_IBM_CLONES static void interp_nodes(const struct hct_ibm *ib, long i0, long 
 void hct_ibm_interpolate(const struct hct_ibm *ib, const double *uv, double *Ux, double *Uy)
 {
 	interp_nodes(ib, 0, (long)ib->nodes, uv, uv + 1, 2, Ux, Uy);
+}
+
+/* Contract: see ibm.h. */
+void hct_ibm_interpolate_range(const struct hct_ibm *ib, long i0, long i1, const double *u,
+			       const double *v, double *Ux, double *Uy)
+{
+	interp_nodes(ib, i0, i1, u, v, 1, Ux, Uy);
 }
 
 /* Contract: as hct_ibm_interpolate from the separate nx*ny fields u, v;

@@ -91,6 +91,22 @@ void hct_ibm_interpolate_split(const struct hct_ibm *ib, const double *u, const 
 void hct_ibm_fluid_velocity_split(const struct hct_ibm *ib, const struct hct_lbm *lb, double *u,
 				  double *v, int threads);
 
+/* The pieces of hct_ibm_weights_threads and hct_ibm_interpolate_split for
+ * a caller that runs its own threads (one parallel region for more work):
+ * begin (one thread; HCT_EINVAL if n > nodes_max), then the ranges of
+ * nodes [i0, i1) on any threads, disjoint, covering 0..n-1 (each returns
+ * its first node outside the channel or not finite, or -1), then end
+ * (one thread) with the first of those in node order, or -1: HCT_OK or
+ * the HCT_EDOMAIN of hct_ibm_weights.  The weights are those of
+ * hct_ibm_weights, and the interpolation of a range of nodes those of
+ * hct_ibm_interpolate_split, whatever the split. */
+int hct_ibm_weights_begin(struct hct_ibm *ib, size_t n);
+long hct_ibm_weights_range(struct hct_ibm *ib, long i0, long i1, const double *x,
+			   const double *y);
+int hct_ibm_weights_end(struct hct_ibm *ib, size_t n, long bad, const double *x, const double *y);
+void hct_ibm_interpolate_range(const struct hct_ibm *ib, long i0, long i1, const double *u,
+			       const double *v, double *Ux, double *Uy);
+
 /* Kernel width and the number of nodes of the last weights call. */
 int hct_ibm_width(const struct hct_ibm *ib);
 size_t hct_ibm_nodes(const struct hct_ibm *ib);

@@ -315,6 +315,29 @@ static void test_threads(void **state)
 			assert_memory_equal(U2, U, sizeof U);
 			assert_memory_equal(V2, V, sizeof V);
 		}
+		/* The pieces for a caller's own threads: three unequal ranges. */
+		{
+			const long cut[4] = {0, 7, NODES / 2 + 3, NODES};
+			long bad = -1;
+			assert_ok(hct_ibm_weights_begin(ib, NODES));
+			for (int q = 2; q >= 0; q--) {
+				const long b = hct_ibm_weights_range(ib, cut[q], cut[q + 1], x, y);
+				assert_true(b == -1);
+				bad = bad < 0 ? b : bad;
+			}
+			assert_ok(hct_ibm_weights_end(ib, NODES, bad, x, y));
+			for (int m = 0; m < NX * NY; m++)
+				gx[m] = gy[m] = 1e300;
+			hct_ibm_spread_set(ib, Fx, Fy, gx, gy, 2);
+			assert_memory_equal(gx, fx, sizeof fx);
+			assert_memory_equal(gy, fy, sizeof fy);
+			hct_ibm_fluid_velocity_split(ib, lb, u, v, 1);
+			for (int q = 0; q < 3; q++)
+				hct_ibm_interpolate_range(ib, cut[q], cut[q + 1], u, v, U2, V2);
+			assert_memory_equal(U2, U, sizeof U);
+			assert_memory_equal(V2, V, sizeof V);
+			assert_int_equal(hct_ibm_weights_begin(ib, NODES + 1), HCT_EINVAL);
+		}
 		double yb[NODES];
 		memcpy(yb, y, sizeof y);
 		yb[NODES - 3] = -0.5;
@@ -325,6 +348,11 @@ static void test_threads(void **state)
 			snprintf(want, sizeof want, "node %d ", NODES / 2 + 1);
 			assert_non_null(strstr(hct_errmsg(), want));
 		}
+		assert_ok(hct_ibm_weights_begin(ib, NODES));
+		assert_int_equal(hct_ibm_weights_range(ib, NODES / 2 + 2, NODES, x, yb), NODES - 3);
+		assert_int_equal(hct_ibm_weights_range(ib, 0, NODES / 2 + 2, x, yb), NODES / 2 + 1);
+		assert_int_equal(hct_ibm_weights_end(ib, NODES, NODES / 2 + 1, x, yb), HCT_EDOMAIN);
+		assert_non_null(strstr(hct_errmsg(), "outside the channel"));
 		hct_ibm_free(ib);
 	}
 	hct_lbm_free(lb);
