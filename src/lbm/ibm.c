@@ -382,7 +382,7 @@ int hct_ibm_weights_begin(struct hct_ibm *ib, size_t n)
 long hct_ibm_weights_range(struct hct_ibm *ib, long i0, long i1, const double *x,
 			   const double *y)
 {
-	return weights_range(ib, i0, i1, x, y, true);
+	return weights_range(ib, i0, i1, x, y, omp_in_parallel() != 0);
 }
 
 /* Contract: see ibm.h. */
