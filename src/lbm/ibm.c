@@ -273,6 +273,8 @@ ALWAYS_INLINE long weights_range_w(struct hct_ibm *ib, long i0, long i1, const d
 	const double o = w == 3 ? 1.5 : w == 2 ? 0.5 : 1.5;  /* t = X - (i0 + o) */
 	unsigned char *touched = ib->touched;
 	double fi[WCHUNK], fj[WCHUNK], ti[WCHUNK], tj[WCHUNK], qi[WCHUNK], qj[WCHUNK];
+	double in[WCHUNK], bs[WCHUNK];
+	const double lim_x = (double)(nx - w), lim_y = (double)(ny - w);
 	for (long k0 = i0; k0 < i1; k0 += WCHUNK) {
 		const long m = i1 - k0 < WCHUNK ? i1 - k0 : WCHUNK;
 		const double *xs = x + k0, *ys = y + k0;
@@ -293,6 +295,13 @@ ALWAYS_INLINE long weights_range_w(struct hct_ibm *ib, long i0, long i1, const d
 			}
 			fi[k] = a;
 			fj[k] = b;
+			/* The common case, decided here in vectors: a valid node
+			 * whose stencil is inside (then a, b are small integers and
+			 * b nx + a is exact). */
+			const bool ok = X - X == 0.0 && Y >= 0.0 && Y <= W && a >= 0.0 && a <= lim_x &&
+					b >= 0.0 && b <= lim_y;
+			in[k] = ok ? 1.0 : 0.0;
+			bs[k] = b * L + a;
 			ti[k] = ta;
 			tj[k] = tb;
 			qi[k] = w == 2 ? 0.0 : sqrt(qa > 0.0 ? qa : 0.0);
@@ -313,13 +322,28 @@ ALWAYS_INLINE long weights_range_w(struct hct_ibm *ib, long i0, long i1, const d
 #endif
 		for (long k = 0; k < m; k++) {
 			const size_t i = (size_t)(k0 + k);
-			if (!isfinite(xs[k]) || !(ys[k] >= 0.0 && ys[k] <= W))
-				return (long)i;
 			double *wx = ib->wx + i * KMAX, *wy = ib->wy + i * KMAX;
 			if (k >= kv) {
 				stencil_tq(w, ti[k], qi[k], wx);
 				stencil_tq(w, tj[k], qj[k], wy);
 			}
+			if (in[k] != 0.0) {
+				const long j0 = (long)fj[k];
+				ib->row0[i] = j0;
+				ib->base[i] = (long)bs[k];
+				if (!shared) {
+					for (int a = 0; a < w; a++)
+						touched[j0 + a] = 1;
+				} else {
+					for (int a = 0; a < w; a++) {
+#pragma omp atomic write
+						touched[j0 + a] = 1;
+					}
+				}
+				continue;
+			}
+			if (!isfinite(xs[k]) || !(ys[k] >= 0.0 && ys[k] <= W))
+				return (long)i;
 			const long a0 = (long)fi[k], j0 = (long)fj[k];
 			ib->row0[i] = j0;
 			if (a0 >= 0 && a0 + w <= nx && j0 >= 0 && j0 + w <= ny) {
