@@ -68,7 +68,7 @@ struct hct_ibm {
 	long *col;                /* nodes * KMAX wrapped columns */
 	long *row;                /* nodes * KMAX rows (clamped) */
 	double *wx, *wy;          /* nodes * KMAX weights */
-	unsigned char *touched;   /* ny flags: a stencil reaches the row */
+	unsigned char *touched;   /* ny flags: a stencil reaches the row (mark_rows) */
 	double *rowbuf;           /* 2 nx: one row's velocity */
 };
 
@@ -260,18 +260,16 @@ ALWAYS_INLINE void weights4(const double *t, const double *q, double *w)
  * in vector instructions: the Makefile compiles this file without errno);
  * then node by node the n weights of each axis from t and q, the lattice
  * index of the first point and, for the few stencils that cross the seam
- * or reach behind a wall, edge_tables().  The rows are marked touched,
- * with atomic stores when shared (threads marking the same rows).  The
+ * or reach behind a wall, edge_tables().  The
  * first node outside the channel or not finite (the weights of it and of
  * those after it unusable), or -1. */
 ALWAYS_INLINE long weights_range_w(struct hct_ibm *ib, long i0, long i1, const double *x,
-				   const double *y, bool shared, const int w)
+				   const double *y, const int w)
 {
 	const long nx = ib->nx, ny = ib->ny;
 	const double L = (double)nx, W = (double)ny;
 	const double c = w == 2 ? 0.5 : w == 3 ? 1.0 : 1.5;  /* i0 = floor(X - c) */
 	const double o = w == 3 ? 1.5 : w == 2 ? 0.5 : 1.5;  /* t = X - (i0 + o) */
-	unsigned char *touched = ib->touched;
 	double fi[WCHUNK], fj[WCHUNK], ti[WCHUNK], tj[WCHUNK], qi[WCHUNK], qj[WCHUNK];
 	double in[WCHUNK], bs[WCHUNK];
 	const double lim_x = (double)(nx - w), lim_y = (double)(ny - w);
@@ -331,15 +329,6 @@ ALWAYS_INLINE long weights_range_w(struct hct_ibm *ib, long i0, long i1, const d
 				const long j0 = (long)fj[k];
 				ib->row0[i] = j0;
 				ib->base[i] = (long)bs[k];
-				if (!shared) {
-					for (int a = 0; a < w; a++)
-						touched[j0 + a] = 1;
-				} else {
-					for (int a = 0; a < w; a++) {
-#pragma omp atomic write
-						touched[j0 + a] = 1;
-					}
-				}
 				continue;
 			}
 			if (!isfinite(xs[k]) || !(ys[k] >= 0.0 && ys[k] <= W))
@@ -348,23 +337,9 @@ ALWAYS_INLINE long weights_range_w(struct hct_ibm *ib, long i0, long i1, const d
 			ib->row0[i] = j0;
 			if (a0 >= 0 && a0 + w <= nx && j0 >= 0 && j0 + w <= ny) {
 				ib->base[i] = j0 * nx + a0;
-				if (!shared) {
-					for (int a = 0; a < w; a++)
-						touched[j0 + a] = 1;
-				} else {
-					for (int a = 0; a < w; a++) {
-#pragma omp atomic write
-						touched[j0 + a] = 1;
-					}
-				}
 				continue;
 			}
 			edge_tables(ib, i, a0, j0, w);
-			for (int a = 0; a < w; a++)
-				if (j0 + a >= 0 && j0 + a < ny) {
-#pragma omp atomic write
-					touched[j0 + a] = 1;
-				}
 		}
 	}
 	return -1;
@@ -372,16 +347,15 @@ ALWAYS_INLINE long weights_range_w(struct hct_ibm *ib, long i0, long i1, const d
 
 /* The clones round floor() in one instruction. */
 HCT_IBM_CLONES static long weights_range(struct hct_ibm *ib, long i0, long i1,
-							 const double *x, const double *y,
-							 bool shared)
+					 const double *x, const double *y)
 {
 	switch (ib->n) {
 	case 2:
-		return weights_range_w(ib, i0, i1, x, y, shared, 2);
+		return weights_range_w(ib, i0, i1, x, y, 2);
 	case 3:
-		return weights_range_w(ib, i0, i1, x, y, shared, 3);
+		return weights_range_w(ib, i0, i1, x, y, 3);
 	default:
-		return weights_range_w(ib, i0, i1, x, y, shared, 4);
+		return weights_range_w(ib, i0, i1, x, y, 4);
 	}
 }
 
@@ -397,7 +371,6 @@ int hct_ibm_weights_begin(struct hct_ibm *ib, size_t n)
 	if (n > ib->cap)
 		return hct_error(HCT_EINVAL, "%zu IBM nodes: at most %zu", n, ib->cap);
 	ib->nodes = 0;
-	memset(ib->touched, 0, (size_t)ib->ny);
 	return HCT_OK;
 }
 
@@ -406,7 +379,7 @@ int hct_ibm_weights_begin(struct hct_ibm *ib, size_t n)
 long hct_ibm_weights_range(struct hct_ibm *ib, long i0, long i1, const double *x,
 			   const double *y)
 {
-	return weights_range(ib, i0, i1, x, y, omp_in_parallel() != 0);
+	return weights_range(ib, i0, i1, x, y);
 }
 
 /* Contract: see ibm.h. */
@@ -432,7 +405,7 @@ int hct_ibm_weights_threads(struct hct_ibm *ib, size_t n, const double *x, const
 		return st;
 	long bad = -1;
 	if (threads <= 1) {
-		bad = weights_range(ib, 0, nn, x, y, false);
+		bad = weights_range(ib, 0, nn, x, y);
 	} else {
 		long first[TMAX];
 		int got = 1;
@@ -441,7 +414,7 @@ int hct_ibm_weights_threads(struct hct_ibm *ib, size_t n, const double *x, const
 			const long t = omp_get_thread_num(), nt = omp_get_num_threads();
 			if (t == 0)
 				got = (int)nt;
-			first[t] = weights_range(ib, nn * t / nt, nn * (t + 1) / nt, x, y, true);
+			first[t] = weights_range(ib, nn * t / nt, nn * (t + 1) / nt, x, y);
 		}
 		/* The bands are in node order: the first band with a bad node
 		 * has the first one. */
@@ -710,8 +683,25 @@ void hct_ibm_interpolate_split(const struct hct_ibm *ib, const double *u, const 
 	}
 }
 
-void hct_ibm_fluid_velocity(const struct hct_ibm *ib, const struct hct_lbm *lb, double *uv)
+/* The rows some stencil of the weights reaches, into touched: only the
+ * fluid velocity calls need them, so the weights (every step) do not
+ * mark them. */
+static void mark_rows(struct hct_ibm *ib)
 {
+	const long ny = ib->ny;
+	const int w = ib->n;
+	memset(ib->touched, 0, (size_t)ny);
+	for (size_t i = 0; i < ib->nodes; i++)
+		for (int a = 0; a < w; a++) {
+			const long j = ib->row0[i] + a;
+			if (j >= 0 && j < ny)
+				ib->touched[j] = 1;
+		}
+}
+
+void hct_ibm_fluid_velocity(struct hct_ibm *ib, const struct hct_lbm *lb, double *uv)
+{
+	mark_rows(ib);
 	const long nx = ib->nx;
 	double *bx = ib->rowbuf, *by = ib->rowbuf + nx;
 	for (long j = 0; j < ib->ny; j++) {
@@ -727,9 +717,10 @@ void hct_ibm_fluid_velocity(const struct hct_ibm *ib, const struct hct_lbm *lb, 
 }
 
 /* Contract: as hct_ibm_fluid_velocity into the separate fields u, v. */
-void hct_ibm_fluid_velocity_split(const struct hct_ibm *ib, const struct hct_lbm *lb, double *u,
+void hct_ibm_fluid_velocity_split(struct hct_ibm *ib, const struct hct_lbm *lb, double *u,
 				  double *v, int threads)
 {
+	mark_rows(ib);
 	const long nx = ib->nx, ny = ib->ny;
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
 	for (long j = 0; j < ny; j++)

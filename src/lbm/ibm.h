@@ -71,7 +71,7 @@ void hct_ibm_interpolate(const struct hct_ibm *ib, const double *uv, double *Ux,
  * now set, see hct_lbm_moments_row) of every row some stencil of the last
  * hct_ibm_weights() call touches, into the pairs uv (2 nx ny values, as
  * for hct_ibm_interpolate); the other rows are left alone. */
-void hct_ibm_fluid_velocity(const struct hct_ibm *ib, const struct hct_lbm *lb, double *uv);
+void hct_ibm_fluid_velocity(struct hct_ibm *ib, const struct hct_lbm *lb, double *uv);
 
 /* hct_ibm_weights on threads >= 1 threads (the same weights). */
 int hct_ibm_weights_threads(struct hct_ibm *ib, size_t n, const double *x, const double *y,
@@ -88,7 +88,7 @@ void hct_ibm_spread_set(const struct hct_ibm *ib, const double *Fx, const double
 			double *fy, int threads);
 void hct_ibm_interpolate_split(const struct hct_ibm *ib, const double *u, const double *v,
 			       double *Ux, double *Uy, int threads);
-void hct_ibm_fluid_velocity_split(const struct hct_ibm *ib, const struct hct_lbm *lb, double *u,
+void hct_ibm_fluid_velocity_split(struct hct_ibm *ib, const struct hct_lbm *lb, double *u,
 				  double *v, int threads);
 
 /* The pieces of hct_ibm_weights_threads and hct_ibm_interpolate_split for
