@@ -499,8 +499,14 @@ HCT_IBM_CLONES static void spread_rows(const struct hct_ibm *ib, const double *F
 			spread_node(ib, i, Fx[i], Fy[i], fx, fy, band, j0, j1, 3);
 		break;
 	default:
+		/* The one-thread call without the band's tests. */
+		if (!band) {
+			for (size_t i = 0; i < n; i++)
+				spread_node(ib, i, Fx[i], Fy[i], fx, fy, false, j0, j1, 4);
+			break;
+		}
 		for (size_t i = 0; i < n; i++)
-			spread_node(ib, i, Fx[i], Fy[i], fx, fy, band, j0, j1, 4);
+			spread_node(ib, i, Fx[i], Fy[i], fx, fy, true, j0, j1, 4);
 		break;
 	}
 }
