@@ -1106,39 +1106,57 @@ int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 							 "left the channel 0 <= y <= %g",
 							 t, i / M, i % M, c->x[i], c->y[i], W);
 		}
-		/* Forces and weights in one parallel region: each thread takes
-		 * a band of cells, their membranes, walls and their nodes'
-		 * weights (neither needs the other); then the repulsion on one
-		 * thread. */
+		/* Forces, weights and spreading in one parallel region: each
+		 * thread takes a band of cells, their membranes, walls and their
+		 * nodes' weights (neither needs the other); then one thread the
+		 * repulsion and the checks; then each a band of rows of the
+		 * field, unless a guard or a node stops the step (the messages
+		 * are made after the region, on the calling thread: they are
+		 * the thread's own). */
 		if ((st = hct_ibm_weights_begin(c->ib, (size_t)nn)))
 			return st;
 		long wbad = -1;
+		bool gbad = false;
 		if (nt > 1) {
 			long first[TMAX];
-			int got = 1;
+			const long ny = c->ny;
 #pragma omp parallel num_threads(nt < TMAX ? nt : TMAX)
 			{
 				const long th = omp_get_thread_num(), m = omp_get_num_threads();
 				const long k0 = N * th / m, k1 = N * (th + 1) / m;
-				if (th == 0)
-					got = (int)m;
 				cell_forces(c, k0, k1);
 				first[th] = hct_ibm_weights_range(c->ib, k0 * M, k1 * M, c->x, c->y);
+#pragma omp barrier
+#pragma omp single
+				{
+					repulsion(c);
+					/* The bands are in node order: the first band with
+					 * a bad node has the first one. */
+					for (long q = 0; q < m && wbad < 0; q++)
+						wbad = first[q];
+					for (long k = 0; moved && !check && k < N && !gbad; k++)
+						gbad = c->bad[k] & 1;
+					if (!gbad && wbad < 0)
+						hct_ibm_weights_end(c->ib, (size_t)nn, -1, c->x, c->y);
+				}
+				if (!gbad && wbad < 0)
+					hct_ibm_spread_band(c->ib, c->fx, c->fy, Fx, Fy, ny * th / m,
+							    ny * (th + 1) / m);
 			}
-			/* The bands are in node order: the first band with a bad
-			 * node has the first one. */
-			for (int q = 0; q < got && wbad < 0; q++)
-				wbad = first[q];
+			if (gbad && (st = guard_error(c, t)))
+				return st;
+			if (wbad >= 0)
+				return hct_ibm_weights_end(c->ib, (size_t)nn, wbad, c->x, c->y);
 		} else {
 			cell_forces(c, 0, N);
 			wbad = hct_ibm_weights_range(c->ib, 0, nn, c->x, c->y);
+			repulsion(c);
+			if (moved && !check && (st = guard_error(c, t)))
+				return st;
+			if ((st = hct_ibm_weights_end(c->ib, (size_t)nn, wbad, c->x, c->y)))
+				return st;
+			hct_ibm_spread_set(c->ib, c->fx, c->fy, Fx, Fy, 1);
 		}
-		repulsion(c);
-		if (moved && !check && (st = guard_error(c, t)))
-			return st;
-		if ((st = hct_ibm_weights_end(c->ib, (size_t)nn, wbad, c->x, c->y)))
-			return st;
-		hct_ibm_spread_set(c->ib, c->fx, c->fy, Fx, Fy, nt);
 		/* The lattice step leaves the velocity of the state it started
 		 * from, with the half-force of the field just spread: the
 		 * velocity at X(t) of step 3, taken from the collision rather

@@ -559,6 +559,13 @@ void hct_ibm_spread_set(const struct hct_ibm *ib, const double *Fx, const double
 	spread_threads(ib, Fx, Fy, fx, fy, threads, true);
 }
 
+/* Contract: see ibm.h. */
+void hct_ibm_spread_band(const struct hct_ibm *ib, const double *Fx, const double *Fy,
+			 double *fx, double *fy, long j0, long j1)
+{
+	spread_band(ib, Fx, Fy, fx, fy, j0 > 0 || j1 < ib->ny, j0, j1, true);
+}
+
 
 /* Node i's velocity from the fields u, v at stride s (1: separate arrays,
  * 2: pairs): along each column a of the stencil the sum over its rows

@@ -106,6 +106,11 @@ long hct_ibm_weights_range(struct hct_ibm *ib, long i0, long i1, const double *x
 int hct_ibm_weights_end(struct hct_ibm *ib, size_t n, long bad, const double *x, const double *y);
 void hct_ibm_interpolate_range(const struct hct_ibm *ib, long i0, long i1, const double *u,
 			       const double *v, double *Ux, double *Uy);
+/* f = 0 on the rows [j0, j1) and the terms of the nodes of the last
+ * weights into them, in node order: bands of rows covering 0..ny-1, on
+ * any threads, give the field of hct_ibm_spread_set. */
+void hct_ibm_spread_band(const struct hct_ibm *ib, const double *Fx, const double *Fy,
+			 double *fx, double *fy, long j0, long j1);
 
 /* Kernel width and the number of nodes of the last weights call. */
 int hct_ibm_width(const struct hct_ibm *ib);

@@ -575,9 +575,10 @@ static void test_refused(void **state)
 }
 
 /* A guard that trips in the middle of a call: the error, the step it
- * names, the positions and the fluid are those of calls of one step each
- * (the guards of a step's positions are taken by the forces of the next
- * one, before it changes anything). */
+ * names, the positions and the fluid (with its force field) are those of
+ * calls of one step each (the guards of a step's positions are taken by
+ * the forces of the next one, before it changes anything), on one and on
+ * two threads. */
 static void test_guard_mid_call(void **state)
 {
 	(void)state;
@@ -586,6 +587,10 @@ static void test_guard_mid_call(void **state)
 	struct hct_lbm *lb[2];
 	struct hct_cells *c[2];
 	char msg[2][256];
+	/* On one and on two threads (the checks between the threads' forces
+	 * and their spreading). */
+	for (int T = 1; T <= 2; T++) {
+	lp.threads = T;
 	for (int r = 0; r < 2; r++) {
 		assert_ok(hct_cells_alloc(&c[r], &p, 2, &lp));
 		assert_ok(hct_lbm_alloc(&lb[r], &lp));
@@ -609,9 +614,15 @@ static void test_guard_mid_call(void **state)
 	assert_memory_equal(hct_cells_y(c[0]), hct_cells_y(c[1]), nm);
 	assert_memory_equal(hct_lbm_state(lb[0]), hct_lbm_state(lb[1]),
 			    hct_lbm_state_size(lb[0]) * sizeof(double));
+	double *f0x, *f0y, *f1x, *f1y;
+	assert_ok(hct_lbm_force_field(lb[0], &f0x, &f0y));
+	assert_ok(hct_lbm_force_field(lb[1], &f1x, &f1y));
+	assert_memory_equal(f0x, f1x, (size_t)(lp.nx * lp.ny) * sizeof(double));
+	assert_memory_equal(f0y, f1y, (size_t)(lp.nx * lp.ny) * sizeof(double));
 	for (int r = 0; r < 2; r++) {
 		hct_cells_free(c[r]);
 		hct_lbm_free(lb[r]);
+	}
 	}
 }
 
