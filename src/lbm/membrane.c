@@ -390,6 +390,40 @@ static inline void turn_atan2_4(const double *y, const double *x, double *th)
 }
 #undef sel4
 #undef splat4
+
+/* The same on eight lanes: one AVX-512 vector, two AVX2 ones. */
+typedef double v8d __attribute__((vector_size(64)));
+typedef long long v8i __attribute__((vector_size(64)));
+
+#define sel8(m, a, b) ((v8d)(((m) & (v8i)(a)) | (~(m) & (v8i)(b))))
+#define splat8(c) ((v8d){(c), (c), (c), (c), (c), (c), (c), (c)})
+
+/* th[0..7] = turn_atan2(y[0..7], x[0..7]). */
+static inline void turn_atan2_8(const double *y, const double *x, double *th)
+{
+	const v8i S = {INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN,
+		       INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN};
+	const v8i Z = {0, 0, 0, 0, 0, 0, 0, 0};
+	v8d X, Y;
+	memcpy(&X, x, sizeof X);
+	memcpy(&Y, y, sizeof Y);
+	const v8d AX = (v8d)((v8i)X & ~S), AY = (v8d)((v8i)Y & ~S);
+	const v8i sw = AY > AX;
+	const v8d A = sel8(sw, AX, AY), B = sel8(sw, AY, AX);
+	const v8i red = A > splat8(HCT_TURN_T8) * B;
+	const v8d N = sel8(red, A - B, A);
+	const v8d D = sel8(red, A + B, sel8(B > splat8(0.0), B, splat8(1.0)));
+	const v8d Zq = N / D, W = Zq * Zq;
+	v8d Q;
+	HCT_TURN_P(Q, W, splat8);
+	v8d R = sel8(red, splat8(HCT_TURN_PI_4), splat8(0.0)) + (Zq + Zq * (W * Q));
+	R = sel8(sw, splat8(HCT_TURN_PI_2) - R, R);
+	R = sel8((v8i)X < Z, splat8(HCT_TURN_PI) - R, R);
+	R = (v8d)(((v8i)R & ~S) | ((v8i)Y & S));
+	memcpy(th, &R, sizeof R);
+}
+#undef sel8
+#undef splat8
 #else
 #define HCT_TURN_V4 0
 #endif
@@ -397,6 +431,33 @@ static inline void turn_atan2_4(const double *y, const double *x, double *th)
 double hct_membrane_atan2(double y, double x)
 {
 	return turn_atan2(y, x);
+}
+
+/* Twice the enclosed area, the shoelace sum in four partial sums (nodes
+ * i = 0, 1, 2, 3 mod 4, added as (s0 + s1) + (s2 + s3)): a fourth of the
+ * latency of one running sum, and the same bits on every path and CPU. */
+static double shoelace(long M, const double *x, const double *y)
+{
+	double s[4] = {0.0, 0.0, 0.0, 0.0};
+	long i = 0;
+	for (; i + 4 <= M - 1; i += 4)
+		for (int r = 0; r < 4; r++)
+			s[r] += x[i + r] * y[i + r + 1] - x[i + r + 1] * y[i + r];
+	for (; i < M; i++) {
+		const long k = i + 1 == M ? 0 : i + 1;
+		s[i & 3] += x[i] * y[k] - x[k] * y[i];
+	}
+	return (s[0] + s[1]) + (s[2] + s[3]);
+}
+
+/* The coefficient of the area force: -(ka/2) (A - A0)/A0, 0 without one. */
+static double area_coef(const struct hct_membrane_params *p, const struct hct_membrane_rest *rest,
+			double area2)
+{
+	const double A0 = rest->A0;
+	if (!(p->ka > 0.0 && A0 > 0.0))
+		return 0.0;
+	return -0.5 * p->ka * ((0.5 * area2 - A0) / A0);
 }
 
 /* Contours of up to MBUF nodes take the array passes below. */
@@ -408,171 +469,249 @@ double hct_membrane_atan2(double y, double x)
 #define HCT_MEMBRANE_CLONES
 #endif
 
-/* The forces of hct_membrane_forces (energies not asked for) as passes
- * over arrays, each quantity by the expression of the one-pass loop
- * there, so the same bits: edges and lengths, turning angles (turn_atan2, in
- * vectors), dual lengths and theta/s, the edge gradients, and last the
- * additions to the nodes in the loop's order.  The divisions vectorise
- * (correctly rounded in every lane); the square roots stay scalar, as
- * errno keeps them.  Returns the shoelace sum of the area (twice the area). */
-HCT_MEMBRANE_CLONES static double
-forces_arrays(const struct hct_membrane_params *p, const struct hct_membrane_rest *rest,
-	      const double *x, const double *y, double *fx, double *fy)
+/* The forces of hct_membrane_forces (energies not asked for) of G
+ * contours of M nodes stored one after the other (G M <= MBUF; contour
+ * g's area coefficient cg[g]), as passes over arrays of all their nodes,
+ * each quantity by the expression of the one-pass loop there, so the same
+ * bits: edges, lengths and their reciprocals, turning angles (turn_atan2,
+ * in vectors), theta/s and its square, the edge gradients g_i, and last
+ * each node's force g_i - g_{i-1} plus its area term.  The passes run over
+ * the G M nodes at once (short contours make short loops) and then put
+ * right the values at each contour's ends, which close it on itself
+ * rather than on the next one.  One division per length and per dual
+ * length (the reciprocals serve every quotient), all in vectors with the
+ * square roots (the Makefile compiles this file without errno). */
+HCT_MEMBRANE_CLONES static void
+forces_arrays(const struct hct_membrane_params *p, const struct hct_membrane_rest *rest, long G,
+	      const double *x, const double *y, double *fx, double *fy, const double *cg,
+	      double *dlmax)
 {
-	const long M = rest->nodes;
-	const double kappa = p->kappa, ks = p->ks, l0 = rest->l0;
-	double ex[MBUF], ey[MBUF], l[MBUF], th[MBUF], ts[MBUF + 1], ts2[MBUF + 1];
+	const long M = rest->nodes, n = G * M;
+	const double kappa = p->kappa, l0 = rest->l0, kl = l0 > 0.0 ? p->ks / l0 : 0.0;
+	const double qk = -0.25 * kappa;
+	if (G < 1)
+		return;
+	double ex[MBUF], ey[MBUF], l[MBUF], il[MBUF], th[MBUF], ts[MBUF], ts2[MBUF];
 	double gx[MBUF], gy[MBUF];
-	/* Edge i from node i to node i+1. */
+	/* Edge i from node i to node i+1; the last of a contour back to its
+	 * first node. */
 #pragma omp simd
-	for (long i = 0; i < M - 1; i++) {
+	for (long i = 0; i < n - 1; i++) {
 		ex[i] = x[i + 1] - x[i];
 		ey[i] = y[i + 1] - y[i];
-		l[i] = sqrt(ex[i] * ex[i] + ey[i] * ey[i]);
 	}
-	ex[M - 1] = x[0] - x[M - 1];
-	ey[M - 1] = y[0] - y[M - 1];
-	l[M - 1] = sqrt(ex[M - 1] * ex[M - 1] + ey[M - 1] * ey[M - 1]);
-	/* Node i between edges i-1 and i. */
-	{
-		double cy[MBUF], cx[MBUF];
-		cy[0] = ex[M - 1] * ey[0] - ey[M - 1] * ex[0];
-		cx[0] = ex[M - 1] * ex[0] + ey[M - 1] * ey[0];
+	for (long g = 0; g < G; g++) {
+		const long f = g * M, e = f + M - 1;
+		ex[e] = x[f] - x[e];
+		ey[e] = y[f] - y[e];
+	}
 #pragma omp simd
-		for (long i = 1; i < M; i++) {
+	for (long i = 0; i < n; i++) {
+		l[i] = sqrt(ex[i] * ex[i] + ey[i] * ey[i]);
+		il[i] = 1.0 / l[i];
+	}
+	if (dlmax)
+		for (long g = 0; g < G; g++) {
+			double m = 0.0;
+#pragma omp simd reduction(max : m)
+			for (long i = g * M; i < (g + 1) * M; i++) {
+				const double d = fabs(l[i] - l0);
+				m = d > m ? d : m;
+			}
+			dlmax[g] = m;
+		}
+	/* Node i between edges i-1 and i (the last edge for a first node);
+	 * cross and dot products in gx, gy. */
+	{
+		double *cy = gx, *cx = gy;
+#pragma omp simd
+		for (long i = 1; i < n; i++) {
 			cy[i] = ex[i - 1] * ey[i] - ey[i - 1] * ex[i];
 			cx[i] = ex[i - 1] * ex[i] + ey[i - 1] * ey[i];
 		}
+		for (long g = 0; g < G; g++) {
+			const long f = g * M, e = f + M - 1;
+			cy[f] = ex[e] * ey[f] - ey[e] * ex[f];
+			cx[f] = ex[e] * ex[f] + ey[e] * ey[f];
+		}
 		long i = 0;
 #if HCT_TURN_V4
-		for (; i + 4 <= M; i += 4)
+		for (; i + 8 <= n; i += 8)
+			turn_atan2_8(cy + i, cx + i, th + i);
+		for (; i + 4 <= n; i += 4)
 			turn_atan2_4(cy + i, cx + i, th + i);
 #endif
-		for (; i < M; i++)
+		for (; i < n; i++)
 			th[i] = turn_atan2(cy[i], cx[i]);
 	}
-	{
-		const double s = 0.5 * (l[M - 1] + l[0]);
-		ts[0] = th[0] / s;
-		ts2[0] = th[0] * th[0] / (s * s);
+#pragma omp simd
+	for (long i = 1; i < n; i++)
+		ts[i] = th[i] * (1.0 / (0.5 * (l[i - 1] + l[i])));
+	for (long g = 0; g < G; g++) {
+		const long f = g * M, e = f + M - 1;
+		ts[f] = th[f] * (1.0 / (0.5 * (l[e] + l[f])));
 	}
 #pragma omp simd
-	for (long i = 1; i < M; i++) {
-		const double s = 0.5 * (l[i - 1] + l[i]);
-		ts[i] = th[i] / s;
-		ts2[i] = th[i] * th[i] / (s * s);
+	for (long i = 0; i < n; i++)
+		ts2[i] = ts[i] * ts[i];
+	/* Edge i's gradient from its two nodes i and i+1 (the first node for
+	 * a contour's last edge). */
+#pragma omp simd
+	for (long i = 0; i < n - 1; i++) {
+		const double a = kappa * (ts[i] - ts[i + 1]) * (il[i] * il[i]);
+		const double b = (qk * (ts2[i] + ts2[i + 1]) + kl * (l[i] - l0)) * il[i];
+		gx[i] = -a * ey[i] + b * ex[i];
+		gy[i] = a * ex[i] + b * ey[i];
 	}
-	ts[M] = ts[0];
-	ts2[M] = ts2[0];
-	/* Edge i's gradient from its two nodes i and i+1 (two loops: a
-	 * condition in the loop keeps it scalar). */
-#define HCT_MEMBRANE_GRADIENT(STRETCH)                                            \
-	_Pragma("omp simd") for (long i = 0; i < M; i++)                          \
-	{                                                                         \
-		const double a = kappa * (ts[i] - ts[i + 1]) / (l[i] * l[i]);     \
-		const double b = -0.25 * kappa * (ts2[i] + ts2[i + 1]) / l[i] + (STRETCH); \
-		gx[i] = -a * ey[i] + b * ex[i];                                   \
-		gy[i] = a * ex[i] + b * ey[i];                                    \
+	for (long g = 0; g < G; g++) {
+		const long f = g * M, e = f + M - 1;
+		const double a = kappa * (ts[e] - ts[f]) * (il[e] * il[e]);
+		const double b = (qk * (ts2[e] + ts2[f]) + kl * (l[e] - l0)) * il[e];
+		gx[e] = -a * ey[e] + b * ex[e];
+		gy[e] = a * ex[e] + b * ey[e];
 	}
-	if (l0 > 0.0)
-		HCT_MEMBRANE_GRADIENT(ks * (l[i] - l0) / (l0 * l[i]))
-	else
-		HCT_MEMBRANE_GRADIENT(0.0)
-#undef HCT_MEMBRANE_GRADIENT
-	double area = 0.0;
-	for (long i = 0; i < M; i++) {
-		const long k = i + 1 == M ? 0 : i + 1;
-		area += x[i] * y[k] - x[k] * y[i];
-		fx[i] += gx[i];
-		fy[i] += gy[i];
-		fx[k] -= gx[i];
-		fy[k] -= gy[i];
+	/* Node i: +g_i from edge i, -g_{i-1} from edge i-1, and the area term. */
+	for (long g = 0; g < G; g++) {
+		const long f = g * M, e = f + M - 1;
+		const double c = cg[g];
+		fx[f] += (gx[f] - gx[e]) + c * (y[f + 1] - y[e]);
+		fy[f] += (gy[f] - gy[e]) + c * (x[e] - x[f + 1]);
+#pragma omp simd
+		for (long i = f + 1; i < e; i++) {
+			fx[i] += (gx[i] - gx[i - 1]) + c * (y[i + 1] - y[i - 1]);
+			fy[i] += (gy[i] - gy[i - 1]) + c * (x[i - 1] - x[i + 1]);
+		}
+		fx[e] += (gx[e] - gx[e - 1]) + c * (y[f] - y[e - 1]);
+		fy[e] += (gy[e] - gy[e - 1]) + c * (x[e - 1] - x[f]);
 	}
-	return area;
 }
 
+/* Contract: see membrane.h (nodes >= 3, count >= 0). */
+void hct_membrane_forces_many(const struct hct_membrane_params *p,
+			      const struct hct_membrane_rest *rest, long count, const double *x,
+			      const double *y, double *fx, double *fy, double *dlmax, double *area)
+{
+	const long M = rest->nodes;
+	if (M > MBUF) {
+		for (long k = 0; k < count; k++) {
+			const double *xk = x + k * M, *yk = y + k * M;
+			hct_membrane_forces(p, rest, xk, yk, fx + k * M, fy + k * M, NULL);
+			double m = 0.0;
+			for (long i = 0; i < M; i++) {
+				const long j = i + 1 == M ? 0 : i + 1;
+				const double dx = xk[j] - xk[i], dy = yk[j] - yk[i];
+				const double d = fabs(sqrt(dx * dx + dy * dy) - rest->l0);
+				m = d > m ? d : m;
+			}
+			if (dlmax)
+				dlmax[k] = m;
+			if (area)
+				area[k] = 0.5 * shoelace(M, xk, yk);
+		}
+		return;
+	}
+	const long per = MBUF / M;
+	double cg[MBUF];
+	for (long k0 = 0; k0 < count; k0 += per) {
+		const long G = count - k0 < per ? count - k0 : per;
+		const size_t o = (size_t)(k0 * M);
+		for (long g = 0; g < G; g++) {
+			const double a2 = shoelace(M, x + o + g * M, y + o + g * M);
+			cg[g] = area_coef(p, rest, a2);
+			if (area)
+				area[k0 + g] = 0.5 * a2;
+		}
+		forces_arrays(p, rest, G, x + o, y + o, fx + o, fy + o, cg, dlmax ? dlmax + k0 : NULL);
+	}
+}
+
+/* Contract: see membrane.h (nodes >= 3). */
 void hct_membrane_forces(const struct hct_membrane_params *p, const struct hct_membrane_rest *rest,
 			 const double *x, const double *y, double *fx, double *fy,
 			 struct hct_membrane_energy *e)
 {
 	const long M = rest->nodes;
 	const double kappa = p->kappa, ks = p->ks, l0 = rest->l0;
-	double eb = 0.0, es = 0.0, area = 0.0;
+	const double area2 = shoelace(M, x, y), A0 = rest->A0;
+	const double c = area_coef(p, rest, area2);
 	if (fx && !e && M <= MBUF) {
-		area = forces_arrays(p, rest, x, y, fx, fy);
-	} else {
-		/* Node i's turning angle and dual length need edges i-1 and i; edge i's
-		 * gradient needs nodes i and i+1.  One pass over the edges keeps the
-		 * previous node's values; node 0's are computed first and reused at
-		 * the end, so every quantity is computed once. */
-		double exm = x[0] - x[M - 1], eym = y[0] - y[M - 1];
-		double lm = sqrt(exm * exm + eym * eym);
-		double ex = x[1] - x[0], ey = y[1] - y[0];
-		double l = sqrt(ex * ex + ey * ey);
-		const double ex0 = ex, ey0 = ey, l_0 = l;
-		double th = turn_atan2(exm * ey - eym * ex, exm * ex + eym * ey);
-		double s = 0.5 * (lm + l);
-		/* theta/s and theta^2/s^2 of a node serve both its edges: carried
-		 * from one edge to the next rather than divided twice. */
-		double ts = th / s, ts2 = th * th / (s * s);
-		const double th0 = th, s0 = s, ts0 = ts, ts20 = ts2;
-		for (long i = 0; i < M; i++) {
-			const long k = i + 1 == M ? 0 : i + 1, k2 = k + 1 == M ? 0 : k + 1;
-			/* Edge k (the next one) and node k's angle and dual length. */
-			double exn, eyn, ln, thn, sn, tsn, tsn2;
-			if (k == 0) {
-				exn = ex0;
-				eyn = ey0;
-				ln = l_0;
-				thn = th0;
-				sn = s0;
-				tsn = ts0;
-				tsn2 = ts20;
-			} else {
-				exn = x[k2] - x[k];
-				eyn = y[k2] - y[k];
-				ln = sqrt(exn * exn + eyn * eyn);
-				thn = turn_atan2(ex * eyn - ey * exn, ex * exn + ey * eyn);
-				sn = 0.5 * (l + ln);
-				tsn = thn / sn;
-				tsn2 = thn * thn / (sn * sn);
-			}
-			if (e) {
-				eb += th * th / s;
-				es += (l - l0) * (l - l0);
-			}
-			area += x[i] * y[k] - x[k] * y[i];
-			if (fx) {
-				const double a = kappa * (ts - tsn) / (l * l);
-				const double b = -0.25 * kappa * (ts2 + tsn2) / l +
-						 (l0 > 0.0 ? ks * (l - l0) / (l0 * l) : 0.0);
-				const double gx = -a * ey + b * ex, gy = a * ex + b * ey;
-				fx[i] += gx;
-				fy[i] += gy;
-				fx[k] -= gx;
-				fy[k] -= gy;
-			}
-			ex = exn;
-			ey = eyn;
-			l = ln;
-			th = thn;
-			s = sn;
-			ts = tsn;
-			ts2 = tsn2;
-		}
+		forces_arrays(p, rest, 1, x, y, fx, fy, &c, NULL);
+		return;
 	}
-	area *= 0.5;
-	const double A0 = rest->A0;
-	const double da = A0 > 0.0 ? (area - A0) / A0 : 0.0;
-	if (fx && p->ka > 0.0 && A0 > 0.0) {
-		const double c = -0.5 * p->ka * da;
-		for (long i = 0; i < M; i++) {
-			const long k = i + 1 == M ? 0 : i + 1, m = i == 0 ? M - 1 : i - 1;
-			fx[i] += c * (y[k] - y[m]);
-			fy[i] += c * (x[m] - x[k]);
+	/* Node i's turning angle and dual length need edges i-1 and i; edge i's
+	 * gradient needs nodes i and i+1, and node i's force edges i-1 and i.
+	 * One pass over the edges keeps the previous values; node 0's are
+	 * computed first and its force added at the end, so every quantity is
+	 * computed once, by the expressions of forces_arrays. */
+	const double kl = l0 > 0.0 ? ks / l0 : 0.0, qk = -0.25 * kappa;
+	double eb = 0.0, es = 0.0;
+	double exm = x[0] - x[M - 1], eym = y[0] - y[M - 1];
+	const double lm = sqrt(exm * exm + eym * eym);
+	double ex = x[1] - x[0], ey = y[1] - y[0];
+	double l = sqrt(ex * ex + ey * ey), il = 1.0 / l;
+	const double ex0 = ex, ey0 = ey, l_0 = l, il0 = il;
+	double th = turn_atan2(exm * ey - eym * ex, exm * ex + eym * ey);
+	double s = 0.5 * (lm + l);
+	double ts = th * (1.0 / s), ts2 = ts * ts;
+	const double th0 = th, s0 = s, ts0 = ts, ts20 = ts2;
+	double gx0 = 0.0, gy0 = 0.0, gxp = 0.0, gyp = 0.0;
+	for (long i = 0; i < M; i++) {
+		const long k = i + 1 == M ? 0 : i + 1, k2 = k + 1 == M ? 0 : k + 1;
+		/* Edge k (the next one) and node k's angle and dual length. */
+		double exn, eyn, ln, iln, thn, sn, tsn, tsn2;
+		if (k == 0) {
+			exn = ex0;
+			eyn = ey0;
+			ln = l_0;
+			iln = il0;
+			thn = th0;
+			sn = s0;
+			tsn = ts0;
+			tsn2 = ts20;
+		} else {
+			exn = x[k2] - x[k];
+			eyn = y[k2] - y[k];
+			ln = sqrt(exn * exn + eyn * eyn);
+			iln = 1.0 / ln;
+			thn = turn_atan2(ex * eyn - ey * exn, ex * exn + ey * eyn);
+			sn = 0.5 * (l + ln);
+			tsn = thn * (1.0 / sn);
+			tsn2 = tsn * tsn;
 		}
+		if (e) {
+			eb += th * th / s;
+			es += (l - l0) * (l - l0);
+		}
+		if (fx) {
+			const double a = kappa * (ts - tsn) * (il * il);
+			const double b = (qk * (ts2 + tsn2) + kl * (l - l0)) * il;
+			const double gx = -a * ey + b * ex, gy = a * ex + b * ey;
+			if (i == 0) {
+				gx0 = gx;
+				gy0 = gy;
+			} else {
+				const long m = i - 1;
+				fx[i] += (gx - gxp) + c * (y[k] - y[m]);
+				fy[i] += (gy - gyp) + c * (x[m] - x[k]);
+			}
+			gxp = gx;
+			gyp = gy;
+		}
+		ex = exn;
+		ey = eyn;
+		l = ln;
+		il = iln;
+		th = thn;
+		s = sn;
+		ts = tsn;
+		ts2 = tsn2;
+	}
+	if (fx) {
+		fx[0] += (gx0 - gxp) + c * (y[1] - y[M - 1]);
+		fy[0] += (gy0 - gyp) + c * (x[M - 1] - x[1]);
 	}
 	if (e) {
+		const double da = A0 > 0.0 ? (0.5 * area2 - A0) / A0 : 0.0;
 		e->bend = 0.5 * kappa * eb;
 		e->stretch = l0 > 0.0 ? 0.5 * ks * es / l0 : 0.0;
 		e->area = 0.5 * p->ka * da * da * A0;

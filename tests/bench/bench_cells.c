@@ -1,10 +1,15 @@
 /* bench_cells.c — what the red cells cost beside the fluid: the coupled
- * immersed-boundary step (membrane forces, repulsion through the cell
- * list, kernel weights, spreading with the clearing of the field, the
- * fluid velocity, interpolation, advection and guards) against the bare
- * fluid step with a force field on the same lattice, and where the time
- * goes.  The fluid velocity is stored by the lattice step itself:
- * velocity_us is what that step costs over the bare one.
+ * immersed-boundary step (membrane forces, repulsion from the pair list,
+ * wall repulsion and guards, kernel weights, spreading with the clearing
+ * of the field, the fluid velocity, interpolation and advection) against
+ * the bare fluid step with a force field on the same lattice, and where
+ * the time goes.  membrane_us is the membranes' forces alone (with the
+ * lengths and areas the guards use), repulsion_us the rest of the forces
+ * (pair list, walls, guard flags); the fluid velocity is stored by the
+ * lattice step itself: velocity_us is what that step costs over the bare
+ * one; other_us is the coupled step less the fluid and the parts timed
+ * (advection, the position checks, and what the parts cost more inside
+ * the step than alone).
  *
  * Default case (issue: H_t = 0.45, R = 6, W = 14.8 R): 32 cells of R = 6
  * (37 nodes) placed at random in an 89 x 89 channel, tau = 1, one thread.
@@ -85,7 +90,8 @@ int main(int argc, char **argv)
 	double *v = malloc((size_t)(L * W) * sizeof(double));
 	double *U = malloc((size_t)n * sizeof(double)), *V = malloc((size_t)n * sizeof(double));
 	double *mfx = malloc((size_t)n * sizeof(double)), *mfy = malloc((size_t)n * sizeof(double));
-	if (!u || !v || !U || !V || !mfx || !mfy ||
+	double *gdl = malloc((size_t)(N + 1) * sizeof(double)), *gar = malloc((size_t)(N + 1) * sizeof(double));
+	if (!u || !v || !U || !V || !mfx || !mfy || !gdl || !gar ||
 	    hct_ibm_alloc(&ib, L, W, (enum hct_ibm_kernel)K, (size_t)n)) {
 		fprintf(stderr, "bench_cells: no memory\n");
 		return 1;
@@ -123,13 +129,16 @@ int main(int argc, char **argv)
 		tm[3][r] = (now(clk) - t0) / (double)steps;
 		t0 = now(clk);
 		for (long s = 0; s < steps; s++) {
-#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
-			for (long k = 0; k < N; k++) {
-				for (long i = 0; i < M; i++)
-					mfx[k * M + i] = mfy[k * M + i] = 0.0;
-				hct_membrane_forces(&cp->membrane, rest, hct_cells_x(c) + k * M,
-						    hct_cells_y(c) + k * M, mfx + k * M, mfy + k * M,
-						    NULL);
+#pragma omp parallel num_threads(T) if (T > 1)
+			{
+				/* The step's split: a band of cells per thread. */
+				const long t = omp_get_thread_num(), nt = omp_get_num_threads();
+				const long k0 = N * t / nt, k1 = N * (t + 1) / nt;
+				for (long i = k0 * M; i < k1 * M; i++)
+					mfx[i] = mfy[i] = 0.0;
+				hct_membrane_forces_many(&cp->membrane, rest, k1 - k0,
+							 hct_cells_x(c) + k0 * M, hct_cells_y(c) + k0 * M,
+							 mfx + k0 * M, mfy + k0 * M, gdl + k0, gar + k0);
 			}
 		}
 		tm[4][r] = (now(clk) - t0) / (double)steps;
@@ -182,5 +191,7 @@ int main(int argc, char **argv)
 	free(V);
 	free(mfx);
 	free(mfy);
+	free(gdl);
+	free(gar);
 	return 0;
 }
