@@ -3,6 +3,7 @@
 #include "core/status.h"
 
 #include <float.h>
+#include <stdbool.h>
 #include <math.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
@@ -16,6 +17,9 @@ struct adapter {
 	int status;
 	int neval;
 	nlopt_opt opt;   /* to stop NLopt at the first failure */
+	double scale;    /* NLopt sees f scaled by this (1/|f| at the start) */
+	bool cached;     /* f and f' at x0 already evaluated */
+	double x0, f0, df0;
 };
 
 static double adapt_value(double x, void *p)
@@ -46,7 +50,7 @@ static int check_ends(double lo, double hi, double flo, double fhi)
 int hct_root_brent(const struct hct_fn *fn, double lo, double hi, double xtol_abs,
 		   double xtol_rel, int maxiter, double *root, int *neval)
 {
-	struct adapter a = {fn, HCT_OK, 0, NULL};
+	struct adapter a = {fn, HCT_OK, 0, NULL, 1.0, false, 0.0, 0.0, 0.0};
 	gsl_function F = {adapt_value, &a};
 	double flo = adapt_value(lo, &a), fhi = adapt_value(hi, &a);
 	int st = HCT_OK, it;
@@ -168,14 +172,21 @@ static double nlopt_objective(unsigned n, const double *x, double *grad, void *p
 		nlopt_force_stop(a->opt);
 		return NAN;
 	}
+	if (a->cached && x[0] == a->x0) {
+		a->cached = false;
+		if (grad)
+			grad[0] = a->scale * a->df0;
+		return a->scale * a->f0;
+	}
+	a->cached = false;
 	a->neval++;
 	if ((a->status = a->fn->f(x[0], a->fn->params, &fx, grad ? &dfx : NULL))) {
 		nlopt_force_stop(a->opt);
 		return NAN;
 	}
 	if (grad)
-		grad[0] = dfx;
-	return fx;
+		grad[0] = a->scale * dfx;
+	return a->scale * fx;
 }
 
 static int derivative(double x, void *p, double *fx, double *dfx)
@@ -194,7 +205,7 @@ static int derivative(double x, void *p, double *fx, double *dfx)
 int hct_maximize_1d(const struct hct_fn *fn, double lo, double hi, double xtol_rel,
 		    int maxeval, struct hct_max1d *res)
 {
-	struct adapter a = {fn, HCT_OK, 0, NULL};
+	struct adapter a = {fn, HCT_OK, 0, NULL, 1.0, false, 0.0, 0.0, 0.0};
 	double x, fx, dlo, dhi, v, tol = fmax(xtol_rel, NLOPT_XTOL_FLOOR);
 	double scale = fmax(fabs(lo), fabs(hi));
 	int st;
@@ -213,6 +224,17 @@ int hct_maximize_1d(const struct hct_fn *fn, double lo, double hi, double xtol_r
 	nlopt_set_xtol_abs1(opt, tol * scale * DBL_EPSILON);
 	nlopt_set_maxeval(opt, maxeval);
 	x = 0.5 * (lo + hi);
+	/* SLSQP's quadratic model fails on objectives of size 1e10 and more
+	 * (a network at the flow bound): it sees f in units of |f(x0)|. */
+	a.neval++;
+	if ((st = fn->f(x, fn->params, &a.f0, &a.df0))) {
+		nlopt_destroy(opt);
+		return st;
+	}
+	a.x0 = x;
+	a.cached = true;
+	if (isfinite(a.f0) && fabs(a.f0) > 0 && isfinite(1.0 / fabs(a.f0)))
+		a.scale = 1.0 / fabs(a.f0);
 	nlopt_result r = nlopt_optimize(opt, &x, &fx);
 	nlopt_destroy(opt);
 	if (a.status)

@@ -52,6 +52,17 @@ t_exit 0 $T generate tree --levels 5 --solve --optimum
 t_grep '^# Ho Q_rbc Q_in Q_rbc_rel$' "$T_OUT"
 t_grep '^# optimum over .*interior' "$T_OUT"
 
+# the optimum does not depend on the size of the flows: a tree fed 60
+# nl/min and one fed at the flow bound, 6e10 nl/min (the optimiser sees
+# the delivery in units of its value at the start)
+$T generate tree --levels 3 | sed 's/^pressure 0 60 /flow 0 60 /' >"$T_TMP/q60.net"
+sed 's/^flow 0 60 /flow 0 6e10 /' "$T_TMP/q60.net" >"$T_TMP/qbig.net"
+t_exit 0 $T file "$T_TMP/q60.net" --optimum
+H60=$(printf '%s\n' "$T_OUT" | awk '!/^#/ && NF { print $1 }')
+t_exit 0 $T file "$T_TMP/qbig.net" --optimum
+t_ok "6e10 nl/min: the same H_o" [ "$(printf '%s\n' "$T_OUT" | awk '!/^#/ && NF { print $1 }')" = "$H60" ]
+t_grep '^6e\+10' "$(printf '%s\n' "$T_OUT" | awk '!/^#/ && NF { print $3 }')"
+
 # a symmetric bridge carries no flow: solved, with a warning naming it
 printf 'hct-network 1\nseg 1 1 2 10 100\nseg 2 1 3 10 100\nseg 3 2 4 10 100\nseg 4 3 4 10 100\nseg 5 2 3 8 50\npressure 1 20 0.4\npressure 4 10 0.4\n' >"$T_TMP/zero.net"
 t_exit 0 $T file "$T_TMP/zero.net"
