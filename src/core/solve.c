@@ -17,7 +17,7 @@ struct adapter {
 	int status;
 	int neval;
 	nlopt_opt opt;   /* to stop NLopt at the first failure */
-	double scale;    /* NLopt sees f scaled by this (1/|f| at the start) */
+	double scale;    /* NLopt sees f scaled by this (1/|f(x0)| if above 1) */
 	bool cached;     /* f and f' at x0 already evaluated */
 	double x0, f0, df0;
 };
@@ -225,7 +225,9 @@ int hct_maximize_1d(const struct hct_fn *fn, double lo, double hi, double xtol_r
 	nlopt_set_maxeval(opt, maxeval);
 	x = 0.5 * (lo + hi);
 	/* SLSQP's quadratic model fails on objectives of size 1e10 and more
-	 * (a network at the flow bound): it sees f in units of |f(x0)|. */
+	 * (a network at the flow bound): it sees f in units of |f(x0)| when
+	 * that is above 1.  Scaling small ones up would not do: on a tiny
+	 * interval (H_m = 1e-100) the scaled slope and curvature overflow. */
 	a.neval++;
 	if ((st = fn->f(x, fn->params, &a.f0, &a.df0))) {
 		nlopt_destroy(opt);
@@ -233,7 +235,7 @@ int hct_maximize_1d(const struct hct_fn *fn, double lo, double hi, double xtol_r
 	}
 	a.x0 = x;
 	a.cached = true;
-	if (isfinite(a.f0) && fabs(a.f0) > 0 && isfinite(1.0 / fabs(a.f0)))
+	if (isfinite(a.f0) && fabs(a.f0) > 1.0)
 		a.scale = 1.0 / fabs(a.f0);
 	nlopt_result r = nlopt_optimize(opt, &x, &fx);
 	nlopt_destroy(opt);
