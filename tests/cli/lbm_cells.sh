@@ -39,7 +39,7 @@ t_grep "s.scene:12: \[membrane\] kernel: the 2-point kernel is for runs of at mo
 t_ok "nothing on stdout" [ -z "$T_OUT" ]
 t_exit 0 $T -q "$S" -s run.steps=60 -s drive.umax=0.001
 t_usage $T "$MODELS/healthy.scene" -s membrane.kernel=3
-t_grep "^hct-lbm: error: -s membrane.kernel: the 3-point kernel is for runs of at most 12000 steps \(this one has 560000\)" "$T_ERR"
+t_grep "^hct-lbm: error: -s membrane.kernel: the 3-point kernel is for runs of at most 12000 steps \(this one has 2800000\)" "$T_ERR"
 cells '[cells]\ncount = 1\n[membrane]\nkappa = -0.01'
 t_usage $T "$S"; t_grep "s.scene:12: \[membrane\] kappa: .*-0.01 must be > 0" "$T_ERR"
 cells '[cells]\ncount = 1\n[membrane]\nstretching = -1'
