@@ -328,7 +328,7 @@ fuzz-regress: fuzz-build
 # The library and harnesses, built by the rules above in their own tree.
 fuzz-build:
 	@$(MAKE) --no-print-directory BUILD=$(FUZZ_BUILD) CC=$(FUZZ_CC) \
-	  CFLAGS='-O1 -g $(FUZZ_SAN) -fsanitize=fuzzer-no-link' \
+	  CFLAGS='-O1 -g $(FUZZ_SAN) -fsanitize=fuzzer-no-link -Wno-pass-failed' \
 	  LDFLAGS='$(FUZZ_SAN) -fsanitize=fuzzer' fuzz-bins
 
 fuzz-bins: $(FUZZ_BINS)

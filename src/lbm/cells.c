@@ -768,20 +768,6 @@ int hct_cells_place_random(struct hct_cells *c, unsigned long seed)
 	return HCT_OK;
 }
 
-/* f = eps (1 - d/d0)^2 along the separation, both nodes. */
-static inline void repel(double *fx, double *fy, long i, long j, double dx, double dy, double d0,
-			 double eps)
-{
-	double d2 = dx * dx + dy * dy;
-	if (d2 >= d0 * d0 || d2 == 0.0)
-		return;
-	double d = sqrt(d2), s = 1.0 - d / d0, f = eps * s * s / d;
-	fx[i] += f * dx;
-	fy[i] += f * dy;
-	fx[j] -= f * dx;
-	fy[j] -= f * dy;
-}
-
 /* Membrane and wall forces of cells [k0, k1) into fx, fy (zeroed first):
  * the membranes of all those cells in one call (its vector passes run
  * over many cells at once), the walls node by node.  The same pass gives
