@@ -455,7 +455,7 @@ struct nf_seg {
 static int read_netflow(const struct lines *l, struct hct_network *net,
 			struct hct_netread_info *info)
 {
-	long nseg, nnod, nbc;
+	long nseg = 0, nnod = 0, nbc = 0;  /* 0 when an earlier line failed */
 	size_t i;
 	int st;
 	char *tok[MAXTOK];
