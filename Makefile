@@ -112,7 +112,10 @@ $(BUILD)/bin/%: $(BUILD)/obj/src/tools/%.o $(FRONT) $(LIBHCT)
 
 $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(LIBHCT)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(LIBHCT) $(CMOCKA_LIBS) $(LIBS)
+	$(CC) $(CFLAGS) $(LDFLAGS) $(TEST_WRAP) -o $@ $< $(LIBHCT) $(CMOCKA_LIBS) $(LIBS)
+
+# the fit's failures that good data never reach, with a wrapped model
+$(BUILD)/tests/unit/test_calibrate_fail: TEST_WRAP := -Wl,--wrap=hct_twofluid_eval
 
 $(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(FRONT) $(LIBHCT)
 	@mkdir -p $(@D)

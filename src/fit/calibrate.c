@@ -500,6 +500,10 @@ static int solve(struct ctx *c, const struct hct_calib_opts *o, double *th,
 	fit->info = info;
 	if (c->status)
 		st = c->status;
+	else if (gs == GSL_EMAXITER && info == GSL_ENOPROG)
+		/* GSL's driver: not one step of the first iteration lowered the cost */
+		st = hct_error(HCT_ENOCONV, "no step from the start lowers chi^2 (the model is "
+			       "not smooth there, or the start is a local minimum): start elsewhere");
 	else if (gs == GSL_EMAXITER)
 		st = hct_error(HCT_ENOCONV, "the fit did not converge within %d iterations "
 			       "(xtol %.3g, gtol %.3g)", o->maxiter, o->xtol, o->gtol);
@@ -553,8 +557,11 @@ int hct_calib_fit(const struct hct_calib_point *pts, size_t n, const struct hct_
 		fit->bad_point = c.bad;
 		goto out;
 	}
-	if (c.nfree > 0 && (st = solve(&c, o, th, fit)))
+	if (c.nfree > 0 && (st = solve(&c, o, th, fit))) {
+		if (c.status)   /* a model failure inside the loop names its point */
+			fit->bad_point = c.bad;
 		goto out;
+	}
 	memcpy(fit->theta, th, sizeof th);
 	memcpy(fit->lo, c.lo, sizeof c.lo);
 	memcpy(fit->hi, c.hi, sizeof c.hi);
