@@ -7,7 +7,9 @@
 #   models/study.sh OUT [full|quick]        (make study, make study QUICK=1)
 #
 # Widths are in um for cells of R = 2.7 um: W = W_um/2.7 R lattice units,
-# L = 2 W.  Every run has the shear rate gammadot = 2 U_max/W = GDOT
+# L = 2 W, or longer where that would hold fewer than NMIN = 8 cells at the
+# series' smallest H_t (narrow channels: a periodic box of a few cells
+# has H_t in coarse steps and correlations across its length).  Every run has the shear rate gammadot = 2 U_max/W = GDOT
 # (9e-5, lowered by hct-lbm where Ca needs it) and covers the strain
 # gammadot t = STRAIN, sampled 2000 times (see models/study.scene).
 #   full:  R = 6, STRAIN 250, W = 10 20 40 80 um, Ca = 0.09 0.3 0.9 3 9 90,
@@ -59,6 +61,8 @@ CAS=${STUDY_CAS-$CAS}
 HTS=${STUDY_HTS:-$HTS}
 REL_ERR=${STUDY_REL_ERR:-0.01}
 GDOT=${STUDY_GDOT:-$GDOT}
+NMIN=8
+htmin=$(printf '%s\n' "$HTS" | tr , '\n' | sort -g | head -1)
 
 mkdir -p "$out/runs"
 out=$(cd "$out" && pwd)
@@ -70,7 +74,9 @@ series_names=()
 series() {
 	local name=$1 wum=$2 ca=$3 W L steps sample umax
 	W=$(awk -v w="$wum" -v r="$R" -v u="$R_UM" 'BEGIN { printf "%d", w / u * r + 0.5 }')
-	L=$((2 * W))
+	L=$(awk -v w="$W" -v r="$R" -v n="$NMIN" -v h="$htmin" \
+		'BEGIN { l = int(n * 3.141592653589793 * r * r / (h * w)) + 1
+			 printf "%d", (l > 2 * w ? l : 2 * w) }')
 	umax=$(awk -v g="$GDOT" -v w="$W" 'BEGIN { printf "%.6g", g * w / 2 }')
 	steps=$(awk -v s="$STRAIN" -v g="$GDOT" 'BEGIN { printf "%d", s / g + 0.999999 }')
 	sample=$(( steps / 2000 > 1 ? steps / 2000 : 1 ))

@@ -240,10 +240,13 @@ fi
 BIN=$(dirname "$(command -v hct-lbm)")
 t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 bash "$MODELS/study.sh" st quick
 t_ok "quick: 5 series of 5 runs" [ "$(printf '%s\n' "$T_OUT" | grep -c -- '--resume')" -eq 25 ]
-t_grep "^w10_ca0.9	10	0.9	15	30	0.000675	1111112$" "$(cat st/series.tsv)"
-t_grep "^w20_ca0.09	20	0.09	30	60	0.00135	1111112$" "$(cat st/series.tsv)"
+t_grep "^w10_ca0.9	10	0.9	15	269	0.000675	1111112$" "$(cat st/series.tsv)"
+t_grep "^w20_ca0.09	20	0.09	30	135	0.00135	1111112$" "$(cat st/series.tsv)"
 t_grep "^\[lattice\]" "$(cat st/runs/w40_ca0.9/ht=0.5/scene)"
 t_grep "^W = 59$" "$(cat st/runs/w40_ca0.9/ht=0.5/scene)"
+# narrow channels are longer than 2 W: 8 cells at the smallest H_t
+t_grep "^L = 269$" "$(cat st/runs/w10_ca0.9/ht=0.1/scene)"
+t_grep "^L = 118$" "$(cat st/runs/w40_ca0.9/ht=0.1/scene)"
 t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_WIDTHS=20 STUDY_CAS="0.9 90" \
 	STUDY_HTS=0.3,0.4 STUDY_R=6 bash "$MODELS/study.sh" st2
 t_ok "full, overridden: 2 series of 2 runs" [ "$(printf '%s\n' "$T_OUT" | grep -c -- '--resume')" -eq 4 ]
