@@ -498,8 +498,8 @@ static int solve(struct ctx *c, const struct hct_calib_opts *o, double *th,
 						 NULL, &info, w);
 	fit->iterations = (int)gsl_multifit_nlinear_niter(w);
 	fit->info = info;
-	if (c->status)
-		st = c->status;
+	if (c->status)   /* inside the bounds the model should not fail: a failed computation */
+		st = hct_error_prefix(HCT_ENOCONV, "during the fit, ");
 	else if (gs == GSL_EMAXITER && info == GSL_ENOPROG)
 		/* GSL's driver: not one step of the first iteration lowered the cost */
 		st = hct_error(HCT_ENOCONV, "no step from the start lowers chi^2 (the model is "

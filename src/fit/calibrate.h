@@ -43,8 +43,9 @@
  * few points, all points at one H_t, mixed widths, data that do not
  * determine a free parameter), HCT_EDOMAIN for a start or held value
  * outside the model's region at the data (H_m <= H_t, 2 e0 >= W),
- * HCT_ENOCONV when the solver does not converge.  fit->bad_point then
- * names the offending point when there is one.
+ * HCT_ENOCONV when the solver does not converge, makes no progress from
+ * the start, or the model fails at a point during the iterations.
+ * fit->bad_point then names the offending point when there is one.
  */
 #ifndef HCT_CALIBRATE_H
 #define HCT_CALIBRATE_H

@@ -78,9 +78,10 @@ static void reset(void)
 }
 
 /* The model fails at the first call after the start's residuals (NPT
- * calls) and at a later one: inside GSL's loop, in its residual and in
- * its Jacobian.  The fit returns the model's status, names the point in
- * the message and in bad_point, and leaves no estimate behind. */
+ * calls) and at later ones: inside GSL's loop, in its residual and in
+ * its Jacobian.  Inside the bounds that is a failed computation
+ * (HCT_ENOCONV, exit status 1), with the point named in the message and
+ * in bad_point. */
 static void test_model_fails_inside(void **state)
 {
 	struct hct_calib_point p[NPT];
@@ -94,8 +95,8 @@ static void test_model_fails_inside(void **state)
 		reset();
 		fail_at = at;
 		int st = hct_calib_fit(p, NPT, &o, &f, NULL);
-		if (st != HCT_EDOMAIN || !strstr(hct_errmsg(), "injected failure") ||
-		    !strstr(hct_errmsg(), "the model at H_t = ") || f.bad_point < 0 ||
+		if (st != HCT_ENOCONV || !strstr(hct_errmsg(), "injected failure") ||
+		    !strstr(hct_errmsg(), "during the fit, the model at H_t = ") || f.bad_point < 0 ||
 		    f.bad_point >= NPT) {
 			print_error("fail at call %ld: status %d, bad_point %ld, '%s'\n", at, st,
 				    f.bad_point, hct_errmsg());
