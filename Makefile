@@ -136,8 +136,7 @@ CLI_RUN  := $(call pick,$(CLI_SRC))
 
 # run-tests LIST,SUITE: every program of LIST, then fail if one failed
 define run-tests
-@fail=0; for t in $(1); do echo "== $$t"; $$t || fail=1; done; \
-test $$fail = 0 || { echo "$(2) tests FAILED"; exit 1; }
+@sh tests/run-unit.sh $(1) || { echo "$(2) tests FAILED"; exit 1; }
 endef
 # nothing-named SUITE: a T that names no test of the suite is an error
 nothing-named = @echo "$(1): no test named '$(T)'"; exit 2
