@@ -572,13 +572,13 @@ static const char *body(const char *text)
 	return text;
 }
 
-/* The scene at path is the sweep's text but for its comment lines: HCT_OK,
- * else HCT_EINVAL naming it. */
-static int same_scene(const char *path, const char *text)
+/* The file at path whole in *out (NUL-terminated; free it). */
+static int read_text(const char *path, char **out)
 {
 	char *buf = NULL;
 	size_t cap = 0, len = 0, n;
 	FILE *f = fopen(path, "r");
+	*out = NULL;
 	if (!f)
 		return hct_error(HCT_EIO, "%s: cannot open: %s", path, strerror(errno));
 	do {
@@ -597,22 +597,136 @@ static int same_scene(const char *path, const char *text)
 	bool err = ferror(f);
 	fclose(f);
 	buf[len] = '\0';
-	int st = HCT_OK;
-	if (err)
-		st = hct_error(HCT_EIO, "%s: read error", path);
-	else if (strcmp(body(buf), body(text)) != 0)
+	if (err) {
+		free(buf);
+		return hct_error(HCT_EIO, "%s: read error", path);
+	}
+	*out = buf;
+	return HCT_OK;
+}
+
+/* The scene at path is the sweep's text but for its comment lines: HCT_OK,
+ * else HCT_EINVAL naming it. */
+static int same_scene(const char *path, const char *text)
+{
+	char *buf;
+	int st = read_text(path, &buf);
+	if (!st && strcmp(body(buf), body(text)) != 0)
 		st = hct_error(HCT_EINVAL, "%s: not the scene this sweep has for the run (edited, "
 			       "or damaged): remove it, and the same sweep writes it again", path);
 	free(buf);
 	return st;
 }
 
-int hct_lbm_sweep_write(const struct hct_lbm_sweep *sw, const char *dir, size_t *kept)
+/* The length of the line at s, without its newline. */
+static size_t line_len(const char *s)
+{
+	return strcspn(s, "\n");
+}
+
+/* A [run] line an extension may change ("steps = N", "rel_err = X",
+ * "tol = X"): the length of its "key = " prefix, else 0. */
+static size_t extensible(const char *line)
+{
+	static const char *const keys[] = {"steps = ", "rel_err = ", "tol = "};
+	for (size_t k = 0; k < sizeof keys / sizeof *keys; k++)
+		if (strncmp(line, keys[k], strlen(keys[k])) == 0)
+			return strlen(keys[k]);
+	return 0;
+}
+
+/* The scene at path (a run's, written by an earlier sweep) against this
+ * sweep's text for the run: HCT_OK, *changed when they differ, when they
+ * differ at most in [run] steps (not fewer), rel_err and tol; else
+ * HCT_EINVAL naming the file, its line and what may not change. */
+static int extension_of(const char *path, const char *text, bool *changed)
+{
+	char *buf;
+	int st = read_text(path, &buf);
+	if (st)
+		return st;
+	const char *a = body(buf), *b = body(text);
+	long line = 1;
+	for (const char *c = buf; c < a; c++)
+		line += *c == '\n';
+	bool in_run = false;
+	*changed = false;
+	while (*a || *b) {
+		const size_t la = line_len(a), lb = line_len(b);
+		if (*a == '[')
+			in_run = la == 5 && strncmp(a, "[run]", 5) == 0;
+		if (la != lb || strncmp(a, b, la) != 0) {
+			const size_t k = in_run ? extensible(a) : 0;
+			if (!k || k != extensible(b) || strncmp(a, b, k) != 0) {
+				st = hct_error(HCT_EINVAL, "%s:%ld: '%.*s' against this sweep's '%.*s': "
+					       "an extension changes only [run] steps (not fewer), "
+					       "rel_err and tol", path, line, (int)la, a, (int)lb, b);
+				break;
+			}
+			if (k == strlen("steps = ") && strtoll(b + k, NULL, 10) <
+							    strtoll(a + k, NULL, 10)) {
+				st = hct_error(HCT_EINVAL, "%s:%ld: steps = %.*s, this sweep's %.*s: "
+					       "an extension runs longer, never shorter", path, line,
+					       (int)(la - k), a + k, (int)(lb - k), b + k);
+				break;
+			}
+			*changed = true;
+		}
+		a += la + (a[la] == '\n');
+		b += lb + (b[lb] == '\n');
+		line++;
+	}
+	free(buf);
+	return st;
+}
+
+/* DIR holds another sweep of the same runs: each scene replaced by this
+ * sweep's where they differ (extension_of), the run's summary removed so
+ * that --resume continues it from its checkpoint, then sweep.tsv.  Every
+ * run is checked before anything is changed. */
+static int extend(const struct hct_lbm_sweep *sw, const char *dir, const char *table,
+		  size_t *kept, size_t *extended)
+{
+	char rd[1100], sp[1100];
+	struct stat sb;
+	int st;
+	for (int pass = 0; pass < 2; pass++)
+		for (size_t i = 0; i < sw->npt; i++) {
+			bool changed;
+			if ((st = join(rd, sizeof rd, dir, sw->names[i])) ||
+			    (st = join(sp, sizeof sp, rd, "scene")))
+				return st;
+			if (stat(sp, &sb) != 0)
+				return hct_error(HCT_EINVAL, "%s: no run %s (%s missing): an extension "
+						 "has the runs of the sweep it extends", dir,
+						 sw->names[i], sp);
+			if ((st = extension_of(sp, sw->text[i], &changed)))
+				return st;
+			if (pass == 0)
+				continue;
+			if (!changed) {
+				(*kept)++;
+				continue;
+			}
+			if ((st = join(sp, sizeof sp, rd, "summary.tsv")))
+				return st;
+			if (unlink(sp) != 0 && errno != ENOENT)
+				return hct_error(HCT_EIO, "%s: cannot remove: %s", sp, strerror(errno));
+			if ((st = join(sp, sizeof sp, rd, "scene")) ||
+			    (st = write_whole(sp, sw->text[i], strlen(sw->text[i]), true)))
+				return st;
+			(*extended)++;
+		}
+	return write_runs_table(sw, table);
+}
+
+int hct_lbm_sweep_write(const struct hct_lbm_sweep *sw, const char *dir, bool extending,
+			size_t *kept, size_t *extended)
 {
 	char path[1100], id[80];
 	struct stat sb;
 	int st;
-	*kept = 0;
+	*kept = *extended = 0;
 	if (!sw->names)
 		return hct_error(HCT_EINVAL, "the sweep is not expanded");
 	if ((st = join(path, sizeof path, dir, "sweep.tsv")))
@@ -620,11 +734,16 @@ int hct_lbm_sweep_write(const struct hct_lbm_sweep *sw, const char *dir, size_t 
 	if (stat(dir, &sb) == 0 && S_ISDIR(sb.st_mode) && stat(path, &sb) == 0) {
 		if ((st = comment_value(path, "sweep sha256", id, sizeof id)))
 			return st;
+		if (strcmp(id, sw->id) != 0 && extending)
+			return extend(sw, dir, path, kept, extended);
 		if (strcmp(id, sw->id) != 0)
 			return hct_error(HCT_EINVAL, "%s: holds another sweep (%s: sweep sha256 %s, "
-					 "this one's %s): give another output directory, or remove "
-					 "it", dir, path, *id ? id : "missing", sw->id);
+					 "this one's %s): give another output directory, remove "
+					 "it, or --extend it when only [run] steps, rel_err or tol "
+					 "differ", dir, path, *id ? id : "missing", sw->id);
 	} else {
+		if (extending)
+			return hct_error(HCT_EINVAL, "%s: no sweep to extend (no %s)", dir, path);
 		if (stat(dir, &sb) == 0 && S_ISDIR(sb.st_mode) && !dir_empty(dir))
 			return hct_error(HCT_EINVAL, "%s: not empty, and no sweep's (no sweep.tsv): "
 					 "give a new or empty output directory", dir);

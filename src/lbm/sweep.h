@@ -71,8 +71,16 @@ const char *hct_lbm_sweep_id(const struct hct_lbm_sweep *sw);
  * written: a rerun never touches a run.  HCT_EINVAL when DIR holds
  * another sweep, or is not empty and holds none, or when a scene there
  * is not the one the sweep has for the run but for its comment lines
- * (edited, or damaged by a crash while it was written); HCT_EIO. */
-int hct_lbm_sweep_write(const struct hct_lbm_sweep *sw, const char *dir, size_t *kept);
+ * (edited, or damaged by a crash while it was written); HCT_EIO.
+ * With extending, DIR must hold a sweep, and when it is another one it
+ * must have the same runs, each scene the same but for [run] steps (not
+ * fewer), rel_err and tol: a run whose scene differs gets this sweep's
+ * scene and loses its summary.tsv (its checkpoint stays, for --resume to
+ * continue from; *extended counts them), the others are kept, and
+ * sweep.tsv becomes this sweep's.  Every run is checked before any file
+ * changes; HCT_EINVAL names the file and line that may not change. */
+int hct_lbm_sweep_write(const struct hct_lbm_sweep *sw, const char *dir, bool extending,
+			size_t *kept, size_t *extended);
 
 /* ---- a run's output directory ---- */
 

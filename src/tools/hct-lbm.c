@@ -55,7 +55,7 @@ static void help(void)
 {
 	fputs("Usage: hct-lbm SCENE [-s SECTION.KEY=VALUE]... [-o DIR] [--restart FILE]\n"
 	      "               [--resume] [--force] [--quiet]\n"
-	      "       hct-lbm --sweep BASE -s SECTION.KEY=VALUES... -o RUNS [--force]\n"
+	      "       hct-lbm --sweep BASE -s SECTION.KEY=VALUES... -o RUNS [--extend] [--force]\n"
 	      "       hct-lbm --collect RUN_OR_SUMMARY...\n"
 	      "       hct-lbm --canonical SCENE [-s SECTION.KEY=VALUE]...\n"
 	      "       hct-lbm --bench NXxNY [--threads N] [--steps N] [--repeat N]\n"
@@ -79,6 +79,9 @@ static void help(void)
 	      "                               -s keys' values (lists a,b,c or ranges\n"
 	      "                               START:STOP:N[:log]) as RUNS/NAME/scene, and\n"
 	      "                               print one command per run (for parallel)\n"
+	      "      --extend                 over a sweep in RUNS that differs only in\n"
+	      "                               [run] steps (more), rel_err or tol: give\n"
+	      "                               the runs their new scenes, --resume goes on\n"
 	      "      --collect                join the runs' summaries into one table\n"
 	      "      --canonical              print the scene's canonical rendering (its\n"
 	      "                               sha256 is the summary's scene hash)\n"
@@ -183,7 +186,7 @@ static void put_quoted(FILE *f, const char *s)
 
 /* --sweep: the scenes written, one command per run on stdout. */
 static int sweep(const char *prog0, const char *base, const char **sets, int nsets,
-		 const char *dir, bool force, long threads)
+		 const char *dir, bool force, bool extending, long threads)
 {
 	struct hct_lbm_sweep *sw;
 	int st;
@@ -209,7 +212,7 @@ static int sweep(const char *prog0, const char *base, const char **sets, int nse
 	}
 	/* The commands in memory first: nothing on stdout if the files fail. */
 	char *text = NULL;
-	size_t len = 0, kept = 0;
+	size_t len = 0, kept = 0, extended = 0;
 	FILE *f = open_memstream(&text, &len);
 	if (!f) {
 		hct_lbm_sweep_free(sw);
@@ -237,14 +240,18 @@ static int sweep(const char *prog0, const char *base, const char **sets, int nse
 	}
 	char runs[1100];
 	snprintf(runs, sizeof runs, "%.*s", (int)dl, d);
-	st = hct_lbm_sweep_write(sw, runs, &kept);
+	st = hct_lbm_sweep_write(sw, runs, extending, &kept, &extended);
 	const size_t n = hct_lbm_sweep_count(sw);
 	hct_lbm_sweep_free(sw);
 	if (st) {
 		free(text);
 		return fail(st == HCT_EIO || st == HCT_ENOMEM ? 1 : 2, "--sweep: %s", hct_errmsg());
 	}
-	if (kept)
+	if (extended)
+		hct_front_warn(&fe, "%s: extended: %zu of the %zu runs have their new scene and "
+			       "continue from their checkpoints, %zu are kept", runs, extended, n,
+			       kept);
+	else if (kept)
 		hct_front_warn(&fe, "%s: the same sweep: %zu of the %zu scenes were there and are "
 			       "kept", runs, kept, n);
 	fwrite(text, 1, len, stdout);
@@ -355,7 +362,7 @@ static int resume(const struct hct_lbm_scene *sc, const char *dir, const char **
 static int run(int argc, char **argv, const char **sets)
 {
 	enum { OPT_BENCH = 256, OPT_STEPS, OPT_REPEAT, OPT_SWEEP, OPT_COLLECT, OPT_RESUME,
-	       OPT_CANON };
+	       OPT_CANON, OPT_EXTEND };
 	static const struct option longopts[] = {
 		{"set", required_argument, NULL, 's'},
 		{"output", required_argument, NULL, 'o'},
@@ -370,12 +377,14 @@ static int run(int argc, char **argv, const char **sets)
 		{"collect", no_argument, NULL, OPT_COLLECT},
 		{"resume", no_argument, NULL, OPT_RESUME},
 		{"canonical", no_argument, NULL, OPT_CANON},
+		{"extend", no_argument, NULL, OPT_EXTEND},
 		{"help", no_argument, NULL, 'h'},
 		{"version", no_argument, NULL, 'V'},
 		{NULL, 0, NULL, 0},
 	};
 	const char *dir = NULL, *restart = NULL, *bench_size = NULL, *base = NULL;
 	bool force = false, do_collect = false, do_resume = false, do_canon = false;
+	bool extending = false;
 	long threads = -1, steps = 0, repeat = 5;
 	int c, nsets = 0;
 
@@ -397,6 +406,7 @@ static int run(int argc, char **argv, const char **sets)
 		case OPT_COLLECT: do_collect = true; break;
 		case OPT_RESUME: do_resume = true; break;
 		case OPT_CANON: do_canon = true; break;
+		case OPT_EXTEND: extending = true; break;
 		case OPT_STEPS:
 			if (hct_parse_long(optarg, &steps) || steps < 1 || steps > BENCH_MAX_UPDATES)
 				return usage_error("--steps '%s': expected an integer in 1..%ld",
@@ -423,10 +433,12 @@ static int run(int argc, char **argv, const char **sets)
 		return usage_error("--resume is for a run (it finds the checkpoint itself): not with "
 				   "%s", restart ? "--restart" : base ? "--sweep" : do_collect ?
 				   "--collect" : do_canon ? "--canonical" : "--bench");
+	if (extending && !base)
+		return usage_error("--extend is for --sweep");
 	if (base) {
 		if (optind < argc)
 			return usage_error("--sweep takes one base scene ('%s' too)", argv[optind]);
-		return sweep(argv[0], base, sets, nsets, dir, force, threads);
+		return sweep(argv[0], base, sets, nsets, dir, force, extending, threads);
 	}
 	if (do_collect) {
 		if (nsets || dir || restart)

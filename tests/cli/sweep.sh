@@ -137,6 +137,31 @@ rows() { awk '!/^#/ { $13 = $14 = ""; print }' "$@"; } # without MLUPS, wall_s
 t_ok "restarted = uninterrupted" [ "$(rows runs/ht=0.1/summary.tsv)" = "$(printf '%s\n' "$T_OUT" | rows)" ]
 t_grep "^# scene: sha256 = $($T --canonical runs/ht=0.1/scene | sha256sum | cut -c1-64) \(of hct-lbm --canonical\)$" "$(cat runs/ht=0.1/summary.tsv)"
 
+# --extend: the same runs longer; a finished run continues from its
+# final checkpoint, bitwise a run of the longer scene from the start
+t_exit 0 $T --sweep "$B" -s cells.ht=0.1,0.2 -s checkpoint.final=yes -o ext
+printf '%s\n' "$T_OUT" | sh >/dev/null 2>&1
+t_ok "ext: both finished" [ -s ext/ht=0.1/summary.tsv ] && [ -s ext/ht=0.2/summary.tsv ]
+t_usage $T --sweep "$B" -s cells.ht=0.1,0.2 -s checkpoint.final=yes -s run.steps=400 -o ext
+t_grep "holds another sweep .*or --extend it when only \[run\] steps, rel_err or tol differ" "$T_ERR"
+t_exit 0 $T --sweep "$B" -s cells.ht=0.1,0.2 -s checkpoint.final=yes -s run.steps=400 -o ext --extend
+t_grep "warning: ext: extended: 2 of the 2 runs have their new scene and continue from their checkpoints, 0 are kept" "$T_ERR"
+t_ok "ext: the summaries gone" [ ! -e ext/ht=0.1/summary.tsv ] && [ ! -e ext/ht=0.2/summary.tsv ]
+t_exit 0 $T --resume -q -o ext/ht=0.2 ext/ht=0.2/scene
+t_exit 0 $T --resume -o ext/ht=0.1 ext/ht=0.1/scene
+t_grep "^hct-lbm: ext/ht=0.1: restarting from ext/ht=0.1/checkpoint.lbm$" "$T_ERR"
+t_exit 0 $T -q -o ext-ref ext/ht=0.1/scene
+t_ok "extended = the longer run" [ "$(awk '!/^#/ { $13 = $14 = ""; print }' ext/ht=0.1/summary.tsv)" = "$(printf '%s\n' "$T_OUT" | awk '!/^#/ { $13 = $14 = ""; print }')" ]
+t_grep "^400 " "$(awk '!/^#/ { print $8 " " }' ext/ht=0.1/summary.tsv)"
+t_usage $T --sweep "$B" -s cells.ht=0.1,0.2 -s checkpoint.final=yes -s run.steps=300 -o ext --extend
+t_grep "error: --sweep: ext/ht=0.1/scene:[0-9]+: steps = 400, this sweep's 300: an extension runs longer, never shorter" "$T_ERR"
+t_usage $T --sweep "$B" -s cells.ht=0.1,0.2 -s checkpoint.final=yes -s run.steps=400 -s lattice.tau=1.1 -o ext --extend
+t_grep "ext/ht=0.1/scene:[0-9]+: 'tau = 1' against this sweep's 'tau = 1.1'" "$T_ERR"
+t_usage $T --sweep "$B" -s cells.ht=0.1 -o new --extend
+t_grep "new: no sweep to extend" "$T_ERR"
+t_usage $T --collect ext --extend
+t_grep "--extend is for --sweep" "$T_ERR"
+
 # The sweep with GNU parallel: the finished run is skipped, the others run
 t_exit 0 sh "$MODELS/sweep-parallel.sh" -j 2 <cmds
 t_grep "^hct-lbm: runs/ht=0.1: finished \(its summary.tsv\), skipped$" "$T_ERR"

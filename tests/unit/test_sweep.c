@@ -54,6 +54,23 @@ static void write_file(const char *path, const char *text)
 	assert_int_equal(fclose(f), 0);
 }
 
+static void read_file(const char *path, char *buf, size_t size)
+{
+	FILE *f = fopen(path, "r");
+	assert_non_null(f);
+	size_t n = fread(buf, 1, size - 1, f);
+	buf[n] = '\0';
+	assert_int_equal(fclose(f), 0);
+}
+
+/* The file at path holds text exactly: HCT_OK, else HCT_EINVAL. */
+static int same(const char *path, const char *text)
+{
+	char buf[8192];
+	read_file(path, buf, sizeof buf);
+	return strcmp(buf, text) == 0 ? HCT_OK : HCT_EINVAL;
+}
+
 static void test_round_trip(void **state)
 {
 	(void)state;
@@ -158,6 +175,91 @@ static const char *path(const char *name)
 	return buf[k];
 }
 
+/* --extend: a sweep over the runs of another that differs from it only
+ * in [run] steps (more), rel_err and tol. */
+static void test_sweep_extend(void **state)
+{
+	(void)state;
+	char base[256], id[65];
+	struct hct_lbm_sweep *sw;
+	struct stat sb;
+	size_t kept, extended;
+	snprintf(base, sizeof base, "%s", path("ext.scene"));
+	write_file(base, CELLS "sample = 1\n[cells]\nht = 0.2\n[membrane]\nCa = 0.9\n");
+	assert_ok(hct_lbm_sweep_alloc(&sw, base, "test"));
+	assert_ok(hct_lbm_sweep_add(sw, "cells.ht=0.1,0.2,0.3"));
+	assert_ok(hct_lbm_sweep_add(sw, "membrane.Ca=0.9,9"));
+	assert_ok(hct_lbm_sweep_expand(sw));
+	assert_ok(hct_lbm_sweep_write(sw, path("ext"), false, &kept, &extended));
+	hct_lbm_sweep_free(sw);
+	/* --extend: more steps and another rel_err over the same runs; a
+	 * summary goes (--resume then continues the run), the checkpoint
+	 * stays, sweep.tsv becomes the new sweep's */
+	write_file(path("ext/ht=0.2_Ca=9/summary.tsv"), "# done\n");
+	write_file(path("ext/ht=0.2_Ca=9/checkpoint.lbm"), "x");
+	static const char *const longer[] = {"run.steps=40", "run.rel_err=0.05"};
+	for (int k = 0; k < 2; k++) {
+		assert_ok(hct_lbm_sweep_alloc(&sw, base, "test"));
+		assert_ok(hct_lbm_sweep_add(sw, "cells.ht=0.1,0.2,0.3"));
+		assert_ok(hct_lbm_sweep_add(sw, "membrane.Ca=0.9,9"));
+		assert_ok(hct_lbm_sweep_add(sw, "run.steps=40"));
+		if (k)
+			assert_ok(hct_lbm_sweep_add(sw, longer[1]));
+		assert_ok(hct_lbm_sweep_expand(sw));
+		assert_ok(hct_lbm_sweep_write(sw, path("ext"), true, &kept, &extended));
+		assert_int_equal(extended, 6);
+		assert_int_equal(kept, 0);
+		assert_int_not_equal(stat(path("ext/ht=0.2_Ca=9/summary.tsv"), &sb), 0);
+		assert_int_equal(stat(path("ext/ht=0.2_Ca=9/checkpoint.lbm"), &sb), 0);
+		assert_ok(same(path("ext/ht=0.2_Ca=9/scene"), hct_lbm_sweep_scene(sw, 3)));
+		strcpy(id, hct_lbm_sweep_id(sw));
+		/* the same again: kept, extending or not */
+		assert_ok(hct_lbm_sweep_write(sw, path("ext"), true, &kept, &extended));
+		assert_int_equal(extended, 0);
+		assert_int_equal(kept, 6);
+		hct_lbm_sweep_free(sw);
+	}
+	char tsv[4096];
+	read_file(path("ext/sweep.tsv"), tsv, sizeof tsv);
+	assert_non_null(strstr(tsv, id));
+	/* refused, with nothing changed: fewer steps, another key, other runs,
+	 * no sweep there */
+	static const struct {
+		const char *steps, *set, *msg;
+	} bad[] = {
+		{"run.steps=30", "run.tol=0", "scene:17: steps = 40, this sweep's 30: an extension runs longer"},
+		{"run.steps=40", "run.sample=2", "ht=0.1_Ca=0.9/scene:19: 'sample = 1' against this sweep's 'sample = 2'"},
+		{"run.steps=40", "cells.seed=3", "an extension changes only [run] steps (not fewer), rel_err and tol"},
+		{"run.steps=40", "lattice.tau=1.2", "'tau = 1' against this sweep's 'tau = 1.2'"},
+	};
+	for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
+		assert_ok(hct_lbm_sweep_alloc(&sw, base, "test"));
+		assert_ok(hct_lbm_sweep_add(sw, "cells.ht=0.1,0.2,0.3"));
+		assert_ok(hct_lbm_sweep_add(sw, "membrane.Ca=0.9,9"));
+		assert_ok(hct_lbm_sweep_add(sw, bad[k].steps));
+		assert_ok(hct_lbm_sweep_add(sw, longer[1]));
+		assert_ok(hct_lbm_sweep_add(sw, bad[k].set));
+		assert_ok(hct_lbm_sweep_expand(sw));
+		if (hct_lbm_sweep_write(sw, path("ext"), true, &kept, &extended) != HCT_EINVAL ||
+		    !strstr(hct_errmsg(), bad[k].msg)) {
+			print_error("%s: want '%s', got '%s'\n", bad[k].set, bad[k].msg,
+				    hct_errmsg());
+			fail();
+		}
+		hct_lbm_sweep_free(sw);
+	}
+	read_file(path("ext/sweep.tsv"), tsv, sizeof tsv);
+	assert_non_null(strstr(tsv, id));
+	assert_ok(hct_lbm_sweep_alloc(&sw, base, "test"));
+	assert_ok(hct_lbm_sweep_add(sw, "cells.ht=0.1,0.25"));
+	assert_ok(hct_lbm_sweep_expand(sw));
+	assert_int_equal(hct_lbm_sweep_write(sw, path("ext"), true, &kept, &extended), HCT_EINVAL);
+	assert_non_null(strstr(hct_errmsg(), "no run ht=0.1 ("));
+	assert_int_equal(hct_lbm_sweep_write(sw, path("none"), true, &kept, &extended), HCT_EINVAL);
+	assert_non_null(strstr(hct_errmsg(), "none: no sweep to extend"));
+	hct_lbm_sweep_free(sw);
+}
+
 static void test_sweep_points(void **state)
 {
 	(void)state;
@@ -184,8 +286,8 @@ static void test_sweep_points(void **state)
 	assert_non_null(strstr(hct_lbm_sweep_scene(sw, 3), "# values: cells.ht=0.2, "
 				"membrane.Ca=9, run.steps=20\n"));
 	/* written; the same again keeps them; another is refused */
-	size_t kept;
-	assert_ok(hct_lbm_sweep_write(sw, path("runs"), &kept));
+	size_t kept, extended;
+	assert_ok(hct_lbm_sweep_write(sw, path("runs"), false, &kept, &extended));
 	assert_int_equal(kept, 0);
 	struct stat sb;
 	assert_int_equal(stat(path("runs/ht=0.3_Ca=9/scene"), &sb), 0);
@@ -200,27 +302,31 @@ static void test_sweep_points(void **state)
 	assert_ok(hct_lbm_sweep_expand(sw));
 	assert_string_equal(hct_lbm_sweep_id(sw), id);
 	remove(path("runs/ht=0.1_Ca=9/scene"));
-	assert_ok(hct_lbm_sweep_write(sw, path("runs"), &kept));
+	assert_ok(hct_lbm_sweep_write(sw, path("runs"), false, &kept, &extended));
 	assert_int_equal(kept, 5);
 	assert_int_equal(stat(path("runs/ht=0.1_Ca=9/scene"), &sb), 0);
 	/* a scene damaged or edited: named; its comments may differ */
 	write_file(path("runs/ht=0.2_Ca=9/scene"), "# other comments\n");
-	assert_int_equal(hct_lbm_sweep_write(sw, path("runs"), &kept), HCT_EINVAL);
+	assert_int_equal(hct_lbm_sweep_write(sw, path("runs"), false, &kept, &extended), HCT_EINVAL);
 	assert_non_null(strstr(hct_errmsg(), "ht=0.2_Ca=9/scene: not the scene this sweep has"));
 	char text[8192];
 	snprintf(text, sizeof text, "# moved\n%s", strstr(hct_lbm_sweep_scene(sw, 3), "[lattice]"));
 	write_file(path("runs/ht=0.2_Ca=9/scene"), text);
-	assert_ok(hct_lbm_sweep_write(sw, path("runs"), &kept));
+	assert_ok(hct_lbm_sweep_write(sw, path("runs"), false, &kept, &extended));
 	assert_int_equal(kept, 6);
 	hct_lbm_sweep_free(sw);
 	assert_ok(hct_lbm_sweep_alloc(&sw, base, "test"));
 	assert_ok(hct_lbm_sweep_add(sw, "cells.ht=0.1,0.2"));
 	assert_ok(hct_lbm_sweep_expand(sw));
-	assert_int_equal(hct_lbm_sweep_write(sw, path("runs"), &kept), HCT_EINVAL);
+	assert_int_equal(hct_lbm_sweep_write(sw, path("runs"), false, &kept, &extended), HCT_EINVAL);
 	assert_non_null(strstr(hct_errmsg(), "holds another sweep"));
+	hct_lbm_sweep_free(sw);
+	assert_ok(hct_lbm_sweep_alloc(&sw, base, "test"));
+	assert_ok(hct_lbm_sweep_add(sw, "cells.ht=0.1,0.2"));
+	assert_ok(hct_lbm_sweep_expand(sw));
 	mkdir(path("full"), 0777);
 	write_file(path("full/x"), "x");
-	assert_int_equal(hct_lbm_sweep_write(sw, path("full"), &kept), HCT_EINVAL);
+	assert_int_equal(hct_lbm_sweep_write(sw, path("full"), false, &kept, &extended), HCT_EINVAL);
 	assert_non_null(strstr(hct_errmsg(), "not empty"));
 	hct_lbm_sweep_free(sw);
 
@@ -410,6 +516,7 @@ int main(void)
 		cmocka_unit_test(test_round_trip),
 		cmocka_unit_test(test_hash),
 		cmocka_unit_test(test_sweep_points),
+		cmocka_unit_test(test_sweep_extend),
 		cmocka_unit_test(test_sweep_refused),
 		cmocka_unit_test(test_summary_state),
 		cmocka_unit_test(test_collect),
