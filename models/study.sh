@@ -9,15 +9,17 @@
 # Widths are in um for cells of R = 2.7 um: W = W_um/2.7 R lattice units,
 # L = 2 W, or longer where that would hold fewer than NMIN = 8 cells at the
 # series' smallest H_t (narrow channels: a periodic box of a few cells
-# has H_t in coarse steps and correlations across its length).  Every run has the shear rate gammadot = 2 U_max/W = GDOT
-# (9e-5, lowered by hct-lbm where Ca needs it) and covers the strain
-# gammadot t = STRAIN, sampled 2000 times (see models/study.scene).
+# has H_t in coarse steps and correlations across its length).  Every run
+# has the shear rate gammadot = 2 U_max/W = GDOT (9e-5, lowered by
+# hct-lbm where Ca needs it) and covers the strain gammadot t = STRAIN,
+# sampled every mode's strain/2000 (see models/study.scene).
 #   full:  R = 6, STRAIN 250, W = 10 20 40 80 um, Ca = 0.09 0.3 0.9 3 9 90,
 #          H_t = 0.1 0.2 0.3 0.35 0.4 0.45 0.5 0.6
 #   quick: R = 4, STRAIN 100, W = 10 20 40 um, Ca = 0.09 0.9 9,
 #          H_t = 0.1 0.2 0.3 0.4 0.5
 # STUDY_WIDTHS, STUDY_CAS (empty: no Ca series), STUDY_HTS, STUDY_R,
-# STUDY_STRAIN override them;
+# STUDY_STRAIN override them (a larger STUDY_STRAIN over a study made
+# extends it: its unfinished runs go on from their checkpoints);
 # STUDY_REL_ERR the relative error of Q_rbc that stops a run (0.01);
 # STUDY_GDOT the shear rate (faster drives make crowded cells diverge).
 #
@@ -55,6 +57,7 @@ quick)
 	exit 2 ;;
 esac
 R=${STUDY_R:-$R}
+SAMPLE_STRAIN=$STRAIN   # the sampling interval stays the mode's
 STRAIN=${STUDY_STRAIN:-$STRAIN}
 WIDTHS=${STUDY_WIDTHS:-$WIDTHS}
 CAS=${STUDY_CAS-$CAS}
@@ -79,10 +82,15 @@ series() {
 			 printf "%d", (l > 2 * w ? l : 2 * w) }')
 	umax=$(awk -v g="$GDOT" -v w="$W" 'BEGIN { printf "%.6g", g * w / 2 }')
 	steps=$(awk -v s="$STRAIN" -v g="$GDOT" 'BEGIN { printf "%d", s / g + 0.999999 }')
-	sample=$(( steps / 2000 > 1 ? steps / 2000 : 1 ))
+	sample=$(awk -v s="$SAMPLE_STRAIN" -v g="$GDOT" \
+		'BEGIN { n = int((s / g + 0.999999) / 2000); printf "%d", (n > 1 ? n : 1) }')
+	# over a series there, more strain or another rel_err extends it
+	ext=
+	[ ! -f "$out/runs/$name/sweep.tsv" ] || ext=--extend
 	"$bin/hct-lbm" --sweep "$base" -s lattice.W="$W" -s lattice.L="$L" -s drive.umax="$umax" \
 		-s cells.R="$R" -s run.steps="$steps" -s run.sample="$sample" \
-		-s run.rel_err="$REL_ERR" -s membrane.Ca="$ca" -s cells.ht="$HTS" -o "$out/runs/$name" >>"$out/commands"
+		-s run.rel_err="$REL_ERR" -s membrane.Ca="$ca" -s cells.ht="$HTS" \
+		-o "$out/runs/$name" $ext >>"$out/commands"
 	printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$wum" "$ca" "$W" "$L" "$umax" "$steps" \
 		>>"$out/series.tsv"
 	series_names+=("$name")
