@@ -272,6 +272,11 @@ t_grep "^W = 59$" "$(cat st/runs/w40_ca0.9/ht=0.5/scene)"
 # narrow channels are longer than 2 W: 8 cells at the smallest H_t
 t_grep "^L = 269$" "$(cat st/runs/w10_ca0.9/ht=0.1/scene)"
 t_grep "^L = 118$" "$(cat st/runs/w40_ca0.9/ht=0.1/scene)"
+# more strain over the study made: its series extended, the sampling kept
+t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_STRAIN=200 bash "$MODELS/study.sh" st quick
+t_grep "st/runs/w40_ca0.9: extended: 5 of the 5 runs have their new scene" "$T_ERR"
+t_grep "^steps = 2222223$" "$(cat st/runs/w40_ca0.9/ht=0.5/scene)"
+t_grep "^sample = 555$" "$(cat st/runs/w40_ca0.9/ht=0.5/scene)"
 t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_WIDTHS=20 STUDY_CAS="0.9 90" \
 	STUDY_HTS=0.3,0.4 STUDY_R=6 bash "$MODELS/study.sh" st2
 t_ok "full, overridden: 2 series of 2 runs" [ "$(printf '%s\n' "$T_OUT" | grep -c -- '--resume')" -eq 4 ]
