@@ -510,6 +510,8 @@ int hct_netkin_newton(struct hct_netsolver *s, struct hct_netsol *sol, int *flag
 	s->status = HCT_OK;
 	s->prog_nni = 0;
 	*flag = KINSol(s->kin->kmem, s->kin->u, KIN_LINESEARCH, s->kin->uscale, s->kin->fscale);
+	s->kin->last_flag = *flag;
+	s->kin->have_flag = true;
 	KINGetNumNonlinSolvIters(s->kin->kmem, &nni);
 	KINGetNumFuncEvals(s->kin->kmem, &nfe);
 	KINGetNumBacktrackOps(s->kin->kmem, &nbt);
@@ -545,6 +547,8 @@ int hct_netkin_fixed_point(struct hct_netsolver *s, struct hct_netsol *sol, int 
 		KINSetNumMaxIters(s->kin->kfp, left);
 		s->prog_nni = 0;
 		*flag = KINSol(s->kin->kfp, s->kin->h, KIN_FP, s->kin->hscale, s->kin->hscale);
+		s->kin->last_flag = *flag;
+		s->kin->have_flag = true;
 		KINGetNumNonlinSolvIters(s->kin->kfp, &nni);
 		sol->fp_iters += nni;
 		left -= nni;

@@ -26,6 +26,8 @@ struct hct_netkin {
 	bool use_gmres;              /* GMRES with the block preconditioner (else KLU) */
 	long lin_iters;              /* GMRES's iterations outside Newton */
 	char kinmsg[512];            /* KINSOL's last message */
+	int last_flag;               /* the return flag of the last KINSol of a solve */
+	bool have_flag;              /* a KINSol ran in this solve */
 };
 
 /* s->kin (set here, before the callbacks, which reach it through s) for

@@ -315,7 +315,7 @@ static int fill_solution(struct hct_netsolver *s, struct hct_netsol *sol)
 	return HCT_OK;
 }
 
-static int no_convergence(struct hct_netsolver *s, const struct hct_netsol *sol, int flag)
+static int no_convergence(struct hct_netsolver *s, const struct hct_netsol *sol)
 {
 	double norm;
 	size_t r;
@@ -332,12 +332,15 @@ static int no_convergence(struct hct_netsolver *s, const struct hct_netsol *sol,
 		id = s->net->seg[r - s->N].id;
 		what = "hematocrit rule";
 	}
-	char *fname = KINGetReturnFlagName(flag);  /* malloc'd by KINSOL */
+	/* the flag of the last KINSOL solve, which need not be the method
+	 * that failed last (pseudo-transient steps are not KINSOL's) */
+	char *fname = s->kin->have_flag ? KINGetReturnFlagName(s->kin->last_flag) : NULL;
 	st = hct_error(HCT_ENOCONV, "the network solve did not converge (%ld Newton, %ld "
 		       "fixed-point iterations, %ld pseudo-transient, %ld continuation steps; "
 		       "last KINSOL flag %s): largest scaled residual %.3g > %g at %s %ld (%s)%s%s",
 		       sol->newton_iters, sol->fp_iters, sol->ptc_iters, sol->continuation_steps,
-		       fname ? fname : "?", norm, s->o.tol, r < s->N ? "node" : "segment", id,
+		       s->kin->have_flag ? (fname ? fname : "?") : "none (no KINSOL solve)", norm,
+		       s->o.tol, r < s->N ? "node" : "segment", id,
 		       what, s->kin->kinmsg[0] ? "; KINSOL: " : "", s->kin->kinmsg);
 	free(fname);
 	return st;
@@ -363,6 +366,7 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 		}
 	s->hr = hr;
 	s->kin->kinmsg[0] = 0;
+	s->kin->have_flag = false;
 	s->status = HCT_OK;
 	const long sw0 = s->sweeps, ps0 = s->par_sweeps;
 	if (s->relax)
@@ -425,7 +429,7 @@ int hct_netsolver_solve(struct hct_netsolver *s, double hr, struct hct_netsol *s
 	sol->threads = s->nws;
 	if (!ok) {
 		s->have_solution = false;
-		return no_convergence(s, sol, flag);
+		return no_convergence(s, sol);
 	}
 	if ((st = hct_netkin_residual_norm(s, &norm, &where)))
 		return st;

@@ -280,6 +280,11 @@ t_grep 'did not converge' "$T_ERR"
 t_exit 1 $T file "$DATA" $NF --maxiter 1 --method newton
 t_ok "failed solve prints nothing" [ -z "$T_OUT" ]
 t_grep 'did not converge.*largest scaled residual .* at (node|segment) [0-9]+' "$T_ERR"
+# the flag named is that of the KINSOL solve that stopped, not of none
+t_grep 'last KINSOL flag KIN_MAXITER_REACHED\): ' "$T_ERR"
+t_exit 1 $T file "$DATA" $NF --quiet --method continuation --maxiter 1
+t_grep 'continuation steps; last KINSOL flag KIN_[A-Z_]+\): ' "$T_ERR"
+t_ok "no success named in a failure" sh -c "! printf '%s' \"\$1\" | grep -q KIN_SUCCESS" sh "$T_ERR"
 # The modes: subcommands, and the old spellings --file and --generate,
 # found by getopt wherever they are and however they are bundled
 t_exit 0 $T file "$DATA" --quiet
