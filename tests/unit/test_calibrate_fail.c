@@ -69,12 +69,18 @@ static void points(struct hct_calib_point *p)
 	}
 }
 
-static void reset(void)
+/* The fit of p with the model failing from call fail (or never: -1) and
+ * the parameters of call pit_at an isolated minimum (or none: -1). */
+static int fit_with(const struct hct_calib_point *p, long fail, long pit_at,
+		    struct hct_calib_fit *f)
 {
-	calls = 0;
-	fail_at = -1;
-	pit = -1;
-	seen = 0;
+	const struct hct_calib_opts o = hct_calib_opts_default();
+	calls = seen = 0;
+	fail_at = fail;
+	pit = pit_at;
+	int st = hct_calib_fit(p, NPT, &o, f, NULL);
+	fail_at = pit = -1;
+	return st;
 }
 
 /* The model fails at the first call after the start's residuals (NPT
@@ -85,16 +91,12 @@ static void reset(void)
 static void test_model_fails_inside(void **state)
 {
 	struct hct_calib_point p[NPT];
-	struct hct_calib_opts o = hct_calib_opts_default();
 	struct hct_calib_fit f;
 	(void)state;
 	points(p);
-	reset();
-	assert_ok(hct_calib_fit(p, NPT, &o, &f, NULL));
+	assert_ok(fit_with(p, -1, -1, &f));
 	for (long at = NPT; at <= 5 * NPT + 3; at += NPT + 3) {
-		reset();
-		fail_at = at;
-		int st = hct_calib_fit(p, NPT, &o, &f, NULL);
+		int st = fit_with(p, at, -1, &f);
 		if (st != HCT_ENOCONV || !strstr(hct_errmsg(), "injected failure") ||
 		    !strstr(hct_errmsg(), "during the fit, the model at H_t = ") || f.bad_point < 0 ||
 		    f.bad_point >= NPT) {
@@ -112,7 +114,6 @@ static void test_model_fails_inside(void **state)
 			fail();
 		}
 	}
-	reset();
 }
 
 /* A start that no step can improve on: GSL's driver gives up at its
@@ -122,14 +123,10 @@ static void test_model_fails_inside(void **state)
 static void test_no_progress(void **state)
 {
 	struct hct_calib_point p[NPT];
-	struct hct_calib_opts o = hct_calib_opts_default();
 	struct hct_calib_fit f;
 	(void)state;
 	points(p);
-	reset();
-	pit = NPT;
-	int st = hct_calib_fit(p, NPT, &o, &f, NULL);
-	reset();
+	int st = fit_with(p, -1, NPT, &f);
 	if (st != HCT_ENOCONV || !strstr(hct_errmsg(), "no step from the start")) {
 		print_error("status %d, '%s' (info %d, %d iterations)\n", st, hct_errmsg(), f.info,
 			    f.iterations);
