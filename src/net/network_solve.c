@@ -124,6 +124,35 @@ void hct_netsolver_free(struct hct_netsolver *s)
 	free(s);
 }
 
+/* Contract in network_solve.h. */
+int hct_netsolve_check_segment(const struct hct_network *net, const struct hct_netsolve_opts *o,
+			       size_t k, double *hcap)
+{
+	const struct hct_net_segment *g = &net->seg[k];
+	const double D = g->d, dlaw = D * hct_segment_mcv_factor(o->mcv);
+	const double dmin_ps = hct_phasesep_dmin(o->phasesep);
+	struct hct_interval iv;
+	int st;
+	if ((st = hct_law_domain(&o->law, dlaw, NULL, &iv)) == HCT_OK &&
+	    o->law.type->var == HCT_VAR_HT) {
+		/* the H_d interval of a H_t law */
+		struct hct_vessel v;
+		st = o->law.type->eval(o->law.params, dlaw, hct_interval_top(&iv), &v);
+		iv.hi = v.hd;
+		iv.hi_open = false;
+	}
+	if (st)
+		return hct_error_prefix(st, "segment %ld: diameter %g um (%g um in the law) "
+					"is not admissible: ", g->id, D, dlaw);
+	if (D <= dmin_ps)
+		return hct_error(HCT_EINVAL, "segment %ld: diameter %g um is below the %g um "
+				 "the %s phase-separation law needs", g->id, D, dmin_ps,
+				 hct_phasesep_name(o->phasesep));
+	if (hcap)
+		*hcap = fmin(o->hd_cap, hct_interval_top(&iv));
+	return HCT_OK;
+}
+
 /* Per segment: the plasma conductance, the law's diameter and its
  * hematocrit cap, checked against the law's and the phase separation's
  * domains; and the law's diameter-only part once per segment, a third of
@@ -134,32 +163,16 @@ static int segment_data(struct hct_netsolver *s)
 	const struct hct_network *net = s->net;
 	const struct hct_netsolve_opts *o = &s->o;
 	const double fmcv = hct_segment_mcv_factor(o->mcv), mu = o->plasma_visc * 1e-3;
-	const double dmin_ps = hct_phasesep_dmin(o->phasesep);
 	int st;
 	for (size_t k = 0; k < s->S; k++) {
 		const struct hct_net_segment *g = &net->seg[k];
-		struct hct_interval iv;
 		double D = g->d;
 		s->dlaw[k] = D * fmcv;
 		/* pi D^4/(128 mu L): µm^3 -> m^3 is 1e-18. */
 		s->c[k] = PI * D * D * D * D / (128 * mu * g->l) * 1e-18 * net->pressure_unit /
 			  net->flow_unit;
-		if ((st = hct_law_domain(&o->law, s->dlaw[k], NULL, &iv)) == HCT_OK &&
-		    o->law.type->var == HCT_VAR_HT) {
-			/* the H_d interval of a H_t law */
-			struct hct_vessel v;
-			st = o->law.type->eval(o->law.params, s->dlaw[k], hct_interval_top(&iv), &v);
-			iv.hi = v.hd;
-			iv.hi_open = false;
-		}
-		if (st)
-			return hct_error_prefix(st, "segment %ld: diameter %g um (%g um in the law) "
-						"is not admissible: ", g->id, D, s->dlaw[k]);
-		s->hcap[k] = fmin(o->hd_cap, hct_interval_top(&iv));
-		if (D <= dmin_ps)
-			return hct_error(HCT_EINVAL, "segment %ld: diameter %g um is below the %g um "
-					 "the %s phase-separation law needs", g->id, D, dmin_ps,
-					 hct_phasesep_name(o->phasesep));
+		if ((st = hct_netsolve_check_segment(net, o, k, &s->hcap[k])))
+			return st;
 	}
 	if (!(o->law.type->prepare && o->law.type->eval_aux && o->law.type->var == HCT_VAR_HD))
 		return HCT_OK;

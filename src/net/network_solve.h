@@ -152,6 +152,14 @@ struct hct_netsol {
 
 struct hct_netsolver;
 
+/* Segment k's diameter inside the viscosity law's domain (at the law's
+ * diameter, after the mcv scaling) and above the phase-separation law's
+ * smallest: HCT_OK with *hcap (if not NULL) the segment's discharge
+ * hematocrit cap, else HCT_EINVAL / the law's status naming the segment.
+ * hct_netsolver_alloc checks every segment so. */
+int hct_netsolve_check_segment(const struct hct_network *net, const struct hct_netsolve_opts *o,
+			       size_t k, double *hcap);
+
 /* A solver for net (checked with hct_network_check) and options o; both
  * must outlive it.  HCT_EINVAL naming the segment when a diameter is not
  * admissible for the law or the phase-separation law. */

@@ -394,25 +394,15 @@ static int segment_table(const struct hct_network *net, const struct hct_netsol 
 }
 
 /* Every diameter inside the viscosity law's and the phase-separation
- * law's domain, the failure named by file and line: the solver checks
- * the same (hct_netsolver_alloc) but knows no lines. */
+ * law's domain (the solver's own check), a failure prefixed with the
+ * file and line of the segment. */
 static int check_diameters(const struct opts *o, const struct hct_network *net)
 {
-	const double fmcv = hct_segment_mcv_factor(o->so.mcv), dmin_ps = hct_phasesep_dmin(o->so.phasesep);
 	for (size_t k = 0; k < net->nseg; k++) {
 		const struct hct_net_segment *g = &net->seg[k];
-		struct hct_interval iv;
 		int st;
-		if (!g->line)
-			continue;
-		if ((st = hct_law_domain(&o->so.law, g->d * fmcv, NULL, &iv)))
-			return hct_error_prefix(st, "%s:%zu: segment %ld: diameter %g um (%g um in the "
-						"law) is not admissible: ", o->file, g->line, g->id,
-						g->d, g->d * fmcv);
-		if (g->d <= dmin_ps)
-			return hct_error(HCT_EINVAL, "%s:%zu: segment %ld: diameter %g um is below the "
-					 "%g um the %s phase-separation law needs", o->file, g->line,
-					 g->id, g->d, dmin_ps, hct_phasesep_name(o->so.phasesep));
+		if (g->line && (st = hct_netsolve_check_segment(net, &o->so, k, NULL)))
+			return hct_error_prefix(st, "%s:%zu: ", o->file, g->line);
 	}
 	return HCT_OK;
 }
