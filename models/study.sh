@@ -14,10 +14,12 @@
 # hct-lbm where Ca needs it) and covers the strain gammadot t = STRAIN,
 # sampled every mode's strain/2000 (see models/study.scene).
 #   full:  R = 6, STRAIN 250, W = 10 20 40 80 um, Ca = 0.09 0.3 0.9 3 9 90,
-#          H_t = 0.1 0.2 0.3 0.35 0.4 0.45 0.5 0.6
+#          H_t = 0.1 0.2 0.3 0.35 0.4 0.45 0.5 0.6 (the widths),
+#          0.2 0.3 0.35 0.4 0.45 0.5 (the Ca series, around the optimum)
 #   quick: R = 4, STRAIN 100, W = 10 20 40 um, Ca = 0.09 0.9 9,
 #          H_t = 0.1 0.2 0.3 0.4 0.5
-# STUDY_WIDTHS, STUDY_CAS (empty: no Ca series), STUDY_HTS, STUDY_R,
+# STUDY_WIDTHS, STUDY_CAS (empty: no Ca series), STUDY_HTS, STUDY_CA_HTS,
+# STUDY_R,
 # STUDY_STRAIN override them (a larger STUDY_STRAIN over a study made
 # extends it: its unfinished runs go on from their checkpoints);
 # STUDY_REL_ERR the relative error of Q_rbc that stops a run (0.01);
@@ -48,10 +50,10 @@ GDOT=9e-5   # the shear rate of study.scene (lowered by hct-lbm per Ca)
 case $mode in
 full)
 	R=6 STRAIN=250 WIDTHS="10 20 40 80" CAS="0.09 0.3 0.9 3 9 90"
-	HTS=0.1,0.2,0.3,0.35,0.4,0.45,0.5,0.6 ;;
+	HTS=0.1,0.2,0.3,0.35,0.4,0.45,0.5,0.6 CA_HTS=0.2,0.3,0.35,0.4,0.45,0.5 ;;
 quick)
 	R=4 STRAIN=100 WIDTHS="10 20 40" CAS="0.09 9"
-	HTS=0.1,0.2,0.3,0.4,0.5 ;;
+	HTS=0.1,0.2,0.3,0.4,0.5 CA_HTS=$HTS ;;
 *)
 	echo "study.sh: mode '$mode' is neither full nor quick" >&2
 	exit 2 ;;
@@ -62,20 +64,21 @@ STRAIN=${STUDY_STRAIN:-$STRAIN}
 WIDTHS=${STUDY_WIDTHS:-$WIDTHS}
 CAS=${STUDY_CAS-$CAS}
 HTS=${STUDY_HTS:-$HTS}
+CA_HTS=${STUDY_CA_HTS:-$CA_HTS}
 REL_ERR=${STUDY_REL_ERR:-0.01}
 GDOT=${STUDY_GDOT:-$GDOT}
 NMIN=8
-htmin=$(printf '%s\n' "$HTS" | tr , '\n' | sort -g | head -1)
 
 mkdir -p "$out/runs"
 out=$(cd "$out" && pwd)
 log=$out/study.log
 say() { printf '%s %s\n' "$(date -u '+%Y-%m-%dT%H:%M:%SZ')" "$*" | tee -a "$log" >&2; }
 
-# series NAME W_UM CA: the sweep of H_t at one width and Ca
+# series NAME W_UM CA HTS: the sweep of H_t at one width and Ca
 series_names=()
 series() {
-	local name=$1 wum=$2 ca=$3 W L steps sample umax
+	local name=$1 wum=$2 ca=$3 hts=$4 W L steps sample umax htmin
+	htmin=$(printf '%s\n' "$hts" | tr , '\n' | sort -g | head -1)
 	W=$(awk -v w="$wum" -v r="$R" -v u="$R_UM" 'BEGIN { printf "%d", w / u * r + 0.5 }')
 	L=$(awk -v w="$W" -v r="$R" -v n="$NMIN" -v h="$htmin" \
 		'BEGIN { l = int(n * 3.141592653589793 * r * r / (h * w)) + 1
@@ -89,25 +92,24 @@ series() {
 	[ ! -f "$out/runs/$name/sweep.tsv" ] || ext=--extend
 	"$bin/hct-lbm" --sweep "$base" -s lattice.W="$W" -s lattice.L="$L" -s drive.umax="$umax" \
 		-s cells.R="$R" -s run.steps="$steps" -s run.sample="$sample" \
-		-s run.rel_err="$REL_ERR" -s membrane.Ca="$ca" -s cells.ht="$HTS" \
+		-s run.rel_err="$REL_ERR" -s membrane.Ca="$ca" -s cells.ht="$hts" \
 		-o "$out/runs/$name" $ext >>"$out/commands"
-	printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$wum" "$ca" "$W" "$L" "$umax" "$steps" \
-		>>"$out/series.tsv"
+	printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$wum" "$ca" "$W" "$L" "$umax" "$steps" \
+		"$hts" >>"$out/series.tsv"
 	series_names+=("$name")
 }
 
 : >"$out/commands"
-printf '# series W_um Ca W L umax steps (R = %s, strain %s, H_t = %s, rel_err %s)\n' "$R" "$STRAIN" \
-	"$HTS" "$REL_ERR" \
-	>"$out/series.tsv"
+printf '# series W_um Ca W L umax steps Ht (R = %s, strain %s, rel_err %s)\n' "$R" "$STRAIN" \
+	"$REL_ERR" >"$out/series.tsv"
 say "study $mode: R = $R, strain $STRAIN, widths $WIDTHS um at Ca 0.9, Ca ${CAS:-(none)} at 20 um," \
-    "H_t $HTS; $("$bin/hct-lbm" --version | head -1); $(git -C "$here" describe --always --dirty 2>/dev/null || echo 'no git')"
+    "H_t $HTS (Ca series: $CA_HTS); $("$bin/hct-lbm" --version | head -1); $(git -C "$here" describe --always --dirty 2>/dev/null || echo 'no git')"
 for w in $WIDTHS; do
-	series "w${w}_ca0.9" "$w" 0.9
+	series "w${w}_ca0.9" "$w" 0.9 "$HTS"
 done
 for ca in $CAS; do
 	[ "$ca" = 0.9 ] && case " $WIDTHS " in *" 20 "*) continue ;; esac
-	series "w20_ca$ca" 20 "$ca"
+	series "w20_ca$ca" 20 "$ca" "$CA_HTS"
 done
 say "$(wc -l <"$out/commands") runs in ${#series_names[@]} series"
 if [ "${STUDY_DRY_RUN:-0}" = 1 ]; then

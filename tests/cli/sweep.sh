@@ -265,8 +265,8 @@ fi
 BIN=$(dirname "$(command -v hct-lbm)")
 t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 bash "$MODELS/study.sh" st quick
 t_ok "quick: 5 series of 5 runs" [ "$(printf '%s\n' "$T_OUT" | grep -c -- '--resume')" -eq 25 ]
-t_grep "^w10_ca0.9	10	0.9	15	269	0.000675	1111112$" "$(cat st/series.tsv)"
-t_grep "^w20_ca0.09	20	0.09	30	135	0.00135	1111112$" "$(cat st/series.tsv)"
+t_grep "^w10_ca0.9	10	0.9	15	269	0.000675	1111112	0.1,0.2,0.3,0.4,0.5$" "$(cat st/series.tsv)"
+t_grep "^w20_ca0.09	20	0.09	30	135	0.00135	1111112	0.1,0.2,0.3,0.4,0.5$" "$(cat st/series.tsv)"
 t_grep "^\[lattice\]" "$(cat st/runs/w40_ca0.9/ht=0.5/scene)"
 t_grep "^W = 59$" "$(cat st/runs/w40_ca0.9/ht=0.5/scene)"
 # narrow channels are longer than 2 W: 8 cells at the smallest H_t
@@ -278,11 +278,14 @@ t_grep "st/runs/w40_ca0.9: extended: 5 of the 5 runs have their new scene" "$T_E
 t_grep "^steps = 2222223$" "$(cat st/runs/w40_ca0.9/ht=0.5/scene)"
 t_grep "^sample = 555$" "$(cat st/runs/w40_ca0.9/ht=0.5/scene)"
 t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_WIDTHS=20 STUDY_CAS="0.9 90" \
-	STUDY_HTS=0.3,0.4 STUDY_R=6 bash "$MODELS/study.sh" st2
+	STUDY_HTS=0.3,0.4 STUDY_CA_HTS=0.3,0.4 STUDY_R=6 bash "$MODELS/study.sh" st2
 t_ok "full, overridden: 2 series of 2 runs" [ "$(printf '%s\n' "$T_OUT" | grep -c -- '--resume')" -eq 4 ]
-t_grep "^w20_ca90	20	90	44	88	0.00198	2777778$" "$(cat st2/series.tsv)"
+t_grep "^w20_ca90	20	90	44	88	0.00198	2777778	0.3,0.4$" "$(cat st2/series.tsv)"
 t_grep "^umax = 0.00198$" "$(cat st2/runs/w20_ca90/ht=0.4/scene)"
 t_grep "^rel_err = 0.01$" "$(cat st2/runs/w20_ca90/ht=0.4/scene)"
+# the Ca series of the full plan: 6 H_t around the optimum, 8 cells at 0.2
+t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_WIDTHS=40 STUDY_CAS=9 bash "$MODELS/study.sh" st4
+t_grep "^w20_ca9	20	9	44	103	0.00198	2777778	0.2,0.3,0.35,0.4,0.45,0.5$" "$(cat st4/series.tsv)"
 t_exit 2 env HCT_BIN="$BIN" bash "$MODELS/study.sh" st3 fast
 t_grep "mode 'fast' is neither full nor quick" "$T_ERR"
 t_exit 2 bash "$MODELS/study.sh"
