@@ -1,8 +1,11 @@
 /* celltest.h — what the cell tests share: a lattice's parameters, a
- * state with a chosen velocity profile u_x(y), and a stiff disc in simple
- * shear with the rate at which it turns.  Include after testutil.h. */
+ * state with a chosen velocity profile u_x(y), a stiff disc in simple
+ * shear with the rate at which it turns, and the lattice's staggered
+ * modes with a circle in the channel.  Include after testutil.h. */
 #ifndef HCT_TESTS_CELLTEST_H
 #define HCT_TESTS_CELLTEST_H
+
+#include <stdlib.h>
 
 #include "lbm/cells.h"
 #include "lbm/lattice.h"
@@ -83,6 +86,75 @@ static inline double disc_omega(const struct hct_cells *c)
 		den += rx * rx + ry * ry;
 	}
 	return num / den;
+}
+
+/* The lattice's staggered modes in the velocity now: the means over the
+ * channel of (-1)^i u_x (x-momentum alternating from column to column)
+ * into m[0] and of (-1)^j u_y (from row to row) into m[1]. */
+static inline void staggered_now(const struct hct_lbm *lb, double m[2])
+{
+	const struct hct_lbm_params *p = hct_lbm_get_params(lb);
+	double *ux = malloc((size_t)p->nx * sizeof *ux), *uy = malloc((size_t)p->nx * sizeof *uy);
+	assert_non_null(ux);
+	assert_non_null(uy);
+	m[0] = m[1] = 0.0;
+	for (long j = 0; j < p->ny; j++) {
+		hct_lbm_velocity_row(lb, j, ux, uy);
+		for (long i = 0; i < p->nx; i++) {
+			m[0] += (i % 2 ? -1.0 : 1.0) * ux[i];
+			m[1] += (j % 2 ? -1.0 : 1.0) * uy[i];
+		}
+	}
+	m[0] /= (double)(p->nx * p->ny);
+	m[1] /= (double)(p->nx * p->ny);
+	free(ux);
+	free(uy);
+}
+
+/* The amplitudes of those modes alternating from step to step, from the
+ * next CHECKERBOARD_STEPS + 2 coupled steps: the second differences
+ * d(s) = (m(s) - 2 m(s+1) + m(s+2)) / 4, which take an alternation
+ * a (-1)^s whole and a mean and a drift out, demodulated and averaged,
+ * (1/n) sum_s (-1)^s d(s), s = 0..n-1, which takes out what changes
+ * slope within a step (a node crossing a kink of its kernel). */
+enum { CHECKERBOARD_STEPS = 64 };
+static inline void checkerboard(struct hct_cells *c, struct hct_lbm *lb, double a[2])
+{
+	double m[CHECKERBOARD_STEPS + 2][2];
+	for (int s = 0; s < CHECKERBOARD_STEPS + 2; s++) {
+		if (s)
+			assert_ok(hct_cells_step(c, lb, 1));
+		staggered_now(lb, m[s]);
+	}
+	for (int k = 0; k < 2; k++) {
+		a[k] = 0.0;
+		for (int s = 0; s < CHECKERBOARD_STEPS; s++) {
+			const double d = 0.25 * (m[s][k] - 2.0 * m[s + 1][k] + m[s + 2][k]);
+			a[k] += (s % 2 ? -d : d) / CHECKERBOARD_STEPS;
+		}
+	}
+}
+
+/* The scene where the unpaired 2- and 3-point kernels pumped those modes
+ * until the run diverged: a circle of R = 4 (nu2d = 1, Ca = 1) at the
+ * centre of a 40 x 24 channel in Poiseuille flow of U_max = 0.005 started
+ * from rest, kernel k. */
+static inline void circle_in_channel(enum hct_ibm_kernel k, double tau, double umax,
+				     struct hct_lbm **lb, struct hct_cells **c)
+{
+	const long L = 40, W = 24;
+	struct hct_lbm_params lp = lattice(L, W, tau);
+	const double eta = hct_lbm_viscosity(tau);
+	lp.gx = 8.0 * eta * umax / (double)(W * W);
+	struct hct_cells_params p = hct_cells_params_default();
+	p.R = 4.0;
+	p.nu2d = 1.0;
+	p.kernel = k;
+	p.membrane.kappa = hct_cells_kappa(eta, hct_cells_shear_rate(umax, W), p.R, 1.0);
+	assert_ok(hct_lbm_alloc(lb, &lp));
+	assert_ok(hct_lbm_init(*lb, 1.0, 0.0, 0.0));
+	assert_ok(hct_cells_alloc(c, &p, 1, &lp));
+	assert_ok(hct_cells_place_one(*c, 0, 0.5 * L, 0.5 * W, 0.0));
 }
 
 #endif

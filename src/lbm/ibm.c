@@ -3,7 +3,8 @@
  * wall treatment and the references).
  *
  * The weights of a node are the n x-weights and n y-weights of its
- * tensor-product stencil (n the kernel width).  A stencil that neither
+ * tensor-product stencil (n the stencil width: 3, 4, 4 for the 2-, 3- and
+ * 4-point kernels, see ibm.h).  A stencil that neither
  * crosses the periodic seam nor reaches behind a wall (nearly all of
  * them) is stored as the lattice index of its first point: its points are
  * then base + b nx + a, read and written without an index table.  The
@@ -72,18 +73,29 @@ struct hct_ibm {
 	double *rowbuf;           /* 2 nx: one row's velocity */
 };
 
+/* Roma's 3-point kernel, of which the coupling's 3-point kernel is the
+ * pair average (ibm.h). */
+static double roma3(double r)
+{
+	const double a = fabs(r);
+	if (a <= 0.5)
+		return (1.0 + sqrt(1.0 - 3.0 * a * a)) / 3.0;
+	if (a < 1.5)
+		return (5.0 - 3.0 * a - sqrt(fmax(0.0, 1.0 - 3.0 * (1.0 - a) * (1.0 - a)))) / 6.0;
+	return 0.0;
+}
+
 double hct_ibm_phi(enum hct_ibm_kernel k, double r)
 {
 	const double a = fabs(r);
 	switch (k) {
 	case HCT_IBM_K2:
-		return a < 1.0 ? 1.0 - a : 0.0;
-	case HCT_IBM_K3:
+		/* (hat(r - 1/2) + hat(r + 1/2)) / 2, the hat 1 - |r|. */
 		if (a <= 0.5)
-			return (1.0 + sqrt(1.0 - 3.0 * a * a)) / 3.0;
-		if (a < 1.5)
-			return (5.0 - 3.0 * a - sqrt(fmax(0.0, 1.0 - 3.0 * (1.0 - a) * (1.0 - a)))) / 6.0;
-		return 0.0;
+			return 0.5;
+		return a < 1.5 ? 0.5 * (1.5 - a) : 0.0;
+	case HCT_IBM_K3:
+		return 0.5 * (roma3(r - 0.5) + roma3(r + 0.5));
 	case HCT_IBM_K4:
 		if (a <= 1.0)
 			return (3.0 - 2.0 * a + sqrt(1.0 + 4.0 * a - 4.0 * a * a)) / 8.0;
@@ -116,7 +128,7 @@ int hct_ibm_alloc(struct hct_ibm **out, long nx, long ny, enum hct_ibm_kernel k,
 	ib->nx = nx;
 	ib->ny = ny;
 	ib->k = k;
-	ib->n = (int)k;
+	ib->n = k == HCT_IBM_K4 ? 4 : (int)k + 1;  /* the pair kernels are one point wider */
 	ib->cap = nodes_max;
 	size_t m = (nodes_max ? nodes_max : 1) * KMAX;
 	ib->base = malloc((nodes_max ? nodes_max : 1) * sizeof *ib->base);
@@ -162,12 +174,13 @@ size_t hct_ibm_nodes(const struct hct_ibm *ib)
 
 /* The n weights of one axis, at the points i0 + a + 1/2 (a = 0..n-1)
  * around X, i0 = floor(X + 1/2 - n/2), from the offset t of X and the
- * square root q (weights_range_w).  Each kernel's weights share that one
- * square root: with t the offset of X from the point the formulas of
- * ibm.h centre on, the arguments under the roots of all the branches are
- * the same polynomial in t:
- *   2-point  t = X - (i0 + 1/2) in [0, 1)
- *   3-point  t = X - (i0 + 3/2) in [-1/2, 1/2), q = sqrt(1 - 3 t^2)
+ * square root q (weights_range_w; for n = 2, 3 those of the hat h and of
+ * Roma's g of ibm.h, which pair_tq averages).  Each kernel's weights
+ * share that one square root: with t the offset of X from the point the
+ * formulas of ibm.h centre on, the arguments under the roots of all the
+ * branches are the same polynomial in t:
+ *   h        t = X - (i0 + 1/2) in [0, 1)
+ *   g        t = X - (i0 + 3/2) in [-1/2, 1/2), q = sqrt(1 - 3 t^2)
  *   4-point  t = X - (i0 + 3/2) in [0, 1),      q = sqrt(1 + 4 t - 4 t^2). */
 ALWAYS_INLINE void stencil_tq(const int w, double t, double q, double *wt)
 {
@@ -345,18 +358,58 @@ ALWAYS_INLINE long weights_range_w(struct hct_ibm *ib, long i0, long i1, const d
 	return -1;
 }
 
+/* The w = k + 1 weights of one axis of the paired k-point kernel (k = 2
+ * or 3) at X, whose stencil starts at the point i0 + 1/2, from
+ * t = X - (i0 + 1) (k = 2) or X - (i0 + 2) (k = 3): the k-point
+ * kernel's weights at X - 1/2 (whose stencil starts at the same point,
+ * with the offset t of stencil_tq) and at X + 1/2 (the same weights one
+ * point on), averaged point by point. */
+static void pair_tq(const int k, double t, double *wt)
+{
+	double v[3];
+	const double q = k == 3 ? sqrt(fmax(0.0, 1.0 - 3.0 * t * t)) : 0.0;
+	stencil_tq(k, t, q, v);
+	wt[0] = 0.5 * v[0];
+	for (int a = 1; a < k; a++)
+		wt[a] = 0.5 * (v[a - 1] + v[a]);
+	wt[k] = 0.5 * v[k - 1];
+}
+
+/* weights_range_w for the paired 2- and 3-point kernels (ibm.h), node by
+ * node: the same stencil origin i0 = floor(X + 1/2 - w/2), wrap, tables
+ * and refusals, with the weights of pair_tq. */
+static long weights_range_pair(struct hct_ibm *ib, long i0, long i1, const double *x,
+			       const double *y, const int k)
+{
+	const int w = k + 1;
+	const long nx = ib->nx, ny = ib->ny;
+	const double L = (double)nx, W = (double)ny;
+	const double c = 0.5 * k, o = k == 2 ? 1.0 : 2.0;
+	for (long i = i0; i < i1; i++) {
+		const double X = x[i], Y = y[i];
+		if (!isfinite(X) || !(Y >= 0.0 && Y <= W))
+			return i;
+		const double xr = X >= 0.0 && X < L ? X : X - L * floor(X / L);
+		const double a = floor(xr - c), b = floor(Y - c);
+		pair_tq(k, xr - (a + o), ib->wx + (size_t)i * KMAX);
+		pair_tq(k, Y - (b + o), ib->wy + (size_t)i * KMAX);
+		const long a0 = (long)a, j0 = (long)b;
+		ib->row0[i] = j0;
+		if (a0 >= 0 && a0 + w <= nx && j0 >= 0 && j0 + w <= ny)
+			ib->base[i] = j0 * nx + a0;
+		else
+			edge_tables(ib, i, a0, j0, w);
+	}
+	return -1;
+}
+
 /* The clones round floor() in one instruction. */
 HCT_IBM_CLONES static long weights_range(struct hct_ibm *ib, long i0, long i1,
 					 const double *x, const double *y)
 {
-	switch (ib->n) {
-	case 2:
-		return weights_range_w(ib, i0, i1, x, y, 2);
-	case 3:
-		return weights_range_w(ib, i0, i1, x, y, 3);
-	default:
-		return weights_range_w(ib, i0, i1, x, y, 4);
-	}
+	if (ib->k != HCT_IBM_K4)
+		return weights_range_pair(ib, i0, i1, x, y, (int)ib->k);
+	return weights_range_w(ib, i0, i1, x, y, 4);
 }
 
 /* Contract: see ibm.h. */
@@ -490,10 +543,6 @@ HCT_IBM_CLONES static void spread_rows(const struct hct_ibm *ib, const double *F
 {
 	const size_t n = ib->nodes;
 	switch (ib->n) {
-	case 2:
-		for (size_t i = 0; i < n; i++)
-			spread_node(ib, i, Fx[i], Fy[i], fx, fy, band, j0, j1, 2);
-		break;
 	case 3:
 		for (size_t i = 0; i < n; i++)
 			spread_node(ib, i, Fx[i], Fy[i], fx, fy, band, j0, j1, 3);
@@ -638,10 +687,6 @@ HCT_IBM_CLONES static void interp_nodes(const struct hct_ibm *ib, long i0, long 
 					double *Uy)
 {
 	switch (ib->n) {
-	case 2:
-		for (long i = i0; i < i1; i++)
-			interp_node(ib, (size_t)i, u, v, s, Ux, Uy, 2);
-		break;
 	case 3:
 		for (long i = i0; i < i1; i++)
 			interp_node(ib, (size_t)i, u, v, s, Ux, Uy, 3);

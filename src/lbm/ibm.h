@@ -12,14 +12,39 @@
  * the power received by the fluid.  Kernels (Peskin, Acta Numerica 11,
  * 479 (2002)), r in lattice spacings; each sums to 1 and has zero first
  * moment over any unit-spaced set of points (so a uniform field and the
- * centre of force are carried exactly), and the 3- and 4-point kernels
- * also have a sum of squares independent of the offset (1/2 and 3/8: no
- * preferred position of a node between the fluid nodes):
- *   2-point  phi(r) = 1 - |r|                                      |r| <= 1
- *   3-point  phi(r) = (1 + sqrt(1 - 3 r^2)) / 3                    |r| <= 1/2
- *                     (5 - 3|r| - sqrt(1 - 3 (1 - |r|)^2)) / 6     1/2 <= |r| <= 3/2
+ * centre of force are carried exactly), and each gives the even and the
+ * odd points the same weight, sum_{j even} phi(r - j) = sum_{j odd}
+ * phi(r - j) = 1/2 for every r (Peskin's even-odd condition):
  *   4-point  phi(r) = (3 - 2|r| + sqrt(1 + 4|r| - 4 r^2)) / 8      |r| <= 1
  *                     (5 - 2|r| - sqrt(-7 + 12|r| - 4 r^2)) / 8    1 <= |r| <= 2
+ *   2-point  phi(r) = (h(r - 1/2) + h(r + 1/2)) / 2, with the hat h(r) = 1 - |r|,
+ *                   = 1/2                                          |r| <= 1/2
+ *                     (3/2 - |r|) / 2                              1/2 <= |r| <= 3/2
+ *   3-point  phi(r) = (g(r - 1/2) + g(r + 1/2)) / 2, with Roma's kernel
+ *            g(r) = (1 + sqrt(1 - 3 r^2)) / 3                      |r| <= 1/2
+ *                   (5 - 3|r| - sqrt(1 - 3 (1 - |r|)^2)) / 6       1/2 <= |r| <= 3/2
+ * The 2- and 3-point kernels are named after the kernel they average:
+ * their stencils are 3 and 4 points wide.  Alone, h and g weigh the even
+ * and the odd points differently (h by 1 - 2t at an offset t from a
+ * point, g by up to 1/3), and that difference is what couples the nodes
+ * to the lattice's undamped staggered modes: x-momentum alternating from
+ * column to column and from step to step, uniform along y, and
+ * y-momentum alternating from row to row, uniform along x (streaming
+ * turns either over every step, no collision touches momentum, and the
+ * half-way walls reflect both onto themselves).  Interpolation reads such
+ * a mode as a node velocity alternating from step to step, the nodes
+ * jitter, their restoring forces alternate in phase with the mode, and
+ * spreading feeds them back into it: with h, a circle of R = 4 in a
+ * 24-wide channel at tau = 1 had both modes grow by e every 1900 to 2300
+ * steps until the run diverged at step 34978 (with g: 2600 to 2900).
+ * Averaging a kernel at r - 1/2 and r + 1/2 cancels its even-odd
+ * difference exactly (a shift by one point swaps the even and the odd
+ * points), keeps the sum and the first moment, and is the same in both
+ * directions of the coupling: the modes stay at round-off, as with the
+ * 4-point kernel.  The 2-point kernel is then the only three-point one
+ * with unit sum, zero first moment and the even-odd condition; the sum of
+ * squares, constant (3/8) for the 4-point kernel, varies with the offset
+ * for the others: 3/8 to 1/2 (2-point) and 0.361 to 3/8 (3-point).
  * Walls: the rows of a stencil that fall behind a wall (j < 0 or j >= W)
  * are dropped and the remaining y-weights divided by their sum, so that
  * psi_j sums to 1 over the rows inside for every Y in [0, W].  Hence the
@@ -42,7 +67,8 @@
 
 enum hct_ibm_kernel { HCT_IBM_K2 = 2, HCT_IBM_K3 = 3, HCT_IBM_K4 = 4 };
 
-/* The kernel of n points at distance r (lattice spacings); 0 outside. */
+/* The kernel of n points at distance r (lattice spacings, the formulas
+ * above); 0 outside. */
 double hct_ibm_phi(enum hct_ibm_kernel k, double r);
 /* HCT_OK or HCT_EINVAL for a kernel other than 2, 3, 4. */
 int hct_ibm_kernel_check(int k);
@@ -112,7 +138,8 @@ void hct_ibm_interpolate_range(const struct hct_ibm *ib, long i0, long i1, const
 void hct_ibm_spread_band(const struct hct_ibm *ib, const double *Fx, const double *Fy,
 			 double *fx, double *fy, long j0, long j1);
 
-/* Kernel width and the number of nodes of the last weights call. */
+/* The width of the stencil (3, 4, 4 points for the 2-, 3- and 4-point
+ * kernels) and the number of nodes of the last weights call. */
 int hct_ibm_width(const struct hct_ibm *ib);
 size_t hct_ibm_nodes(const struct hct_ibm *ib);
 

@@ -365,33 +365,6 @@ static const char *cells_key(const struct hct_lbm_cells_opts *c, const char **se
 	return c->ca_given ? "Ca" : "kappa";
 }
 
-/* The longest coupled run the 2- and 3-point kernels are allowed.
- *
- * The D2Q9 lattice has an exactly undamped mode: x-momentum alternating
- * in sign from column to column and from step to step (wave number
- * (pi, 0) at frequency pi; streaming turns it over every step and no
- * collision touches momentum), kept to round-off for 4000 steps at every
- * tau, TRT or BGK.  A kernel whose weights on the even and on the odd
- * columns differ (the 2- and 3-point ones) spreads into it and reads it
- * back; the membranes' restoring forces then pump it, at a rate that
- * grows with their stiffness, and a cell's velocity alternates from step
- * to step: its Q_rbc alternates from sample to sample when the sample
- * interval is odd, the alternation grows exponentially, and the run
- * diverges (a circle of R = 4 at the centre of a 24-wide channel, 2-point
- * kernel, tau = 1: 4e-5 of Q_rbc at 6000 steps, 5 % at 20000, stopped by
- * the guards at 35000).  The 4-point kernel gives the even and the odd
- * columns the same weight, 1/2, for every offset (Peskin's even-odd
- * condition): it neither excites nor sees the mode, which stays at
- * round-off.  Measured growth with the automatic moduli, one cell at
- * rest in the bulk, tau = 0.6, 1, 1.7: e-folding times 2000, 1400, 1300
- * steps (2-point) and 4100, 2600, 2600 (3-point); softer membranes slow
- * it (ks and ka at 1/16 of the automatic: 20 times slower) but do not
- * stop it.  The bounds below hold the alternation under 1e-4 of Q_rbc
- * in that test (4e-5 at 6000 steps with the 2-point kernel, 8e-5 at
- * tau = 1.7; 3e-5 at 12000 with the 3-point one). */
-#define K2_STEPS_MAX 6000L
-#define K3_STEPS_MAX 12000L
-
 /* Contract: name is the scene's file name for messages.  HCT_ESYNTAX for
  * a malformed, incomplete or unknown entry, HCT_EINVAL/HCT_EDOMAIN for a
  * value out of range (the message names file, line and key). */
@@ -444,20 +417,6 @@ int hct_lbm_scene_from_ini(struct hct_ini *ini, const char *name, struct hct_lbm
 				     sc->lattice.tau, *hct_ini_where(ini, "lattice", "tau", at,
 								    sizeof at) ? " at " : "",
 				     at, sc->lattice.ny);
-	}
-	if (sc->has_cells && sc->cells.p.kernel != HCT_IBM_K4) {
-		const int k = (int)sc->cells.p.kernel;
-		const long max = k == 2 ? K2_STEPS_MAX : K3_STEPS_MAX;
-		if (sc->run.steps > max)
-			return hct_ini_error(ini, "membrane", "kernel", HCT_EDOMAIN,
-					     "the %d-point kernel is for runs of at most %ld steps "
-					     "(this one has %ld%s): it couples the cells to the "
-					     "lattice's undamped checkerboard mode (x-momentum "
-					     "alternating from column to column and step to step), "
-					     "which the membranes pump until the run diverges; use "
-					     "kernel = 4, which gives even and odd columns the same "
-					     "weight", k, max, sc->run.steps,
-					     sc->cells.lowered ? " at the lowered drive" : "");
 	}
 	const double work = (double)sc->run.steps * (double)sc->lattice.nx * (double)sc->lattice.ny;
 	if (sc->has_cells && sc->cells.lowered && work > HCT_LBM_MAX_UPDATES)

@@ -1,6 +1,6 @@
 # lbm_cells.sh — hct-lbm with red cells: refused cell scenes (exit 2,
-# file:line:key; every bound of the new keys, the node spacing, the 2- and
-# 3-point kernels on long runs), the lowered drive's warning, too few
+# file:line:key; every bound of the new keys, the node spacing), the 2-
+# and 3-point kernels on long runs, the lowered drive's warning, too few
 # samples for a statistic,
 # the [run] rel_err stop, the shipped cell models in
 # short runs (summary columns, series, profile, membranes' VTK, no NaN),
@@ -33,13 +33,13 @@ t_usage $T "$S"; t_grep "s.scene:11: \[cells\] nodes: nodes = 200 are too many f
 t_usage $T "$MODELS/healthy.scene" -s cells.nodes=151
 t_grep "^hct-lbm: error: -s cells.nodes: nodes = 151 are too many for R = 6: .* \(at most 150 nodes, or a larger R\)" "$T_ERR"
 t_ok "nothing on stdout" [ -z "$T_OUT" ]
+# The 2- and 3-point kernels run beyond the 6000 and 12000 steps they
+# were once refused after
 cells '[cells]\ncount = 1\n[membrane]\nkernel = 2'
-t_usage $T "$S" -s run.steps=6001 -s drive.umax=0.001
-t_grep "s.scene:12: \[membrane\] kernel: the 2-point kernel is for runs of at most 6000 steps \(this one has 6001\): it couples the cells to the lattice's undamped checkerboard mode .* use kernel = 4" "$T_ERR"
-t_ok "nothing on stdout" [ -z "$T_OUT" ]
-t_exit 0 $T -q "$S" -s run.steps=60 -s drive.umax=0.001
-t_usage $T "$MODELS/healthy.scene" -s membrane.kernel=3
-t_grep "^hct-lbm: error: -s membrane.kernel: the 3-point kernel is for runs of at most 12000 steps \(this one has 2800000\)" "$T_ERR"
+t_exit 0 $T -q "$S" -s run.steps=6001 -s drive.umax=0.001
+t_ok "kernel 2 row finite" nonan "$T_OUT"
+t_exit 0 $T -q "$S" -s run.steps=12001 -s drive.umax=0.001 -s membrane.kernel=3
+t_ok "kernel 3 row finite" nonan "$T_OUT"
 cells '[cells]\ncount = 1\n[membrane]\nkappa = -0.01'
 t_usage $T "$S"; t_grep "s.scene:12: \[membrane\] kappa: .*-0.01 must be > 0" "$T_ERR"
 cells '[cells]\ncount = 1\n[membrane]\nstretching = -1'

@@ -3,7 +3,9 @@
  * and keeps the reduced area asked for; a stiff circle in simple shear
  * turns at gammadot/2 within 2 % in a wider channel, averaged longer; a
  * healthy cell in simple shear (no viscosity contrast) tank-treads at a
- * steady inclination between 0 and 45 degrees.
+ * steady inclination between 0 and 45 degrees; the lattice's staggered
+ * modes stay at round-off over 60000 steps with the 2- and 3-point
+ * kernels.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -125,6 +127,39 @@ static void test_tank_treading(void **state)
 	hct_lbm_free(lb);
 }
 
+/* The staggered modes over 60000 steps (test_no_checkerboard of
+ * test_cells.c, longer and at tau = 0.6, 1 and 1.7): with the 2- and
+ * 3-point kernels the alternation stays below 1e-10 U_max at every 10000
+ * steps (measured 4e-12 and 9e-14 at most, at tau = 1.7).  Unpaired,
+ * these kernels grew it by e every 1700 to 2900 steps (2-point) and 2600
+ * to 4000 (3-point), and the 2-point run at tau = 1 diverged at step
+ * 34978. */
+static void test_no_checkerboard_long(void **state)
+{
+	(void)state;
+	static const enum hct_ibm_kernel ks[] = {HCT_IBM_K2, HCT_IBM_K3};
+	static const double taus[] = {0.6, 1.0, 1.7};
+	const double umax = 0.005;
+	for (int k = 0; k < 2; k++)
+		for (int m = 0; m < 3; m++) {
+			struct hct_lbm *lb;
+			struct hct_cells *c;
+			circle_in_channel(ks[k], taus[m], umax, &lb, &c);
+			double worst = 0.0;
+			for (int n = 0; n < 6; n++) {
+				double a[2];
+				assert_ok(hct_cells_step(c, lb, 10000 - (CHECKERBOARD_STEPS + 1)));
+				checkerboard(c, lb, a);
+				worst = fmax(worst, fmax(fabs(a[0]), fabs(a[1])) / umax);
+			}
+			print_message("%d-point kernel, tau %g: checkerboard <= %.3g U_max over "
+				      "60000 steps\n", (int)ks[k], taus[m], worst);
+			assert_true(worst <= 1e-10);
+			hct_cells_free(c);
+			hct_lbm_free(lb);
+		}
+}
+
 int main(void)
 {
 	gsl_set_error_handler_off();
@@ -132,6 +167,7 @@ int main(void)
 		cmocka_unit_test(test_rest_1e5),
 		cmocka_unit_test(test_disc_shear_wide),
 		cmocka_unit_test(test_tank_treading),
+		cmocka_unit_test(test_no_checkerboard_long),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

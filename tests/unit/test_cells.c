@@ -1,7 +1,9 @@
 /* test_cells.c — cells in the channel: a cell at rest relaxes at fixed
  * area and perimeter to the reduced area asked for; the force spread into
  * the fluid sums to the node forces; a stiff circle in simple shear turns
- * at gammadot/2; suspensions at Ca = 0.09 and Ca = 90 stay finite;
+ * at gammadot/2; the lattice's staggered modes stay at round-off with the
+ * 2- and 3-point kernels, and the 4-point kernel gives its recorded bits;
+ * suspensions at Ca = 0.09 and Ca = 90 stay finite;
  * placement up to H_t = 0.6 without overlap, reproducible from the seed;
  * the cell list finds the same repulsion as all pairs and the wall pushes
  * back; the same bits on one, two and three threads (with repulsion
@@ -19,6 +21,7 @@
 
 #include <gsl/gsl_errno.h>
 
+#include "core/sha256.h"
 #include "core/status.h"
 #include "lbm/cells.h"
 #include "lbm/lattice.h"
@@ -141,6 +144,74 @@ static void test_disc_in_shear(void **state)
 	}
 	/* Clockwise: omega = -gammadot/2. */
 	near_rel(-om, 0.5 * gd, 0.03, "rotation rate");
+	hct_cells_free(c);
+	hct_lbm_free(lb);
+}
+
+/* The lattice's staggered modes (x-momentum alternating from column to
+ * column and from step to step, y-momentum from row to row) stay at
+ * round-off with the 2- and 3-point kernels: the circle in the 40 x 24
+ * channel (celltest.h), tau = 1, U_max = 0.005, keeps either alternation
+ * below 1e-10 U_max at steps 4000, 8000 and 12000 (measured 7e-13 and
+ * 3e-14; 2e-15 with the 4-point kernel, run too for reference).  Before
+ * the kernels were paired their even-odd imbalance pumped both modes, the
+ * row-to-row one faster: 1.4e-4, 1.1e-3 and 9.1e-3 U_max (2-point; the
+ * run diverged at step 34978) and 2.9e-5, 1.4e-4, 6.5e-4 (3-point).  The
+ * 60000-step runs at three tau are in make check-slow. */
+static void test_no_checkerboard(void **state)
+{
+	(void)state;
+	static const enum hct_ibm_kernel ks[] = {HCT_IBM_K2, HCT_IBM_K3, HCT_IBM_K4};
+	const double umax = 0.005;
+	for (int k = 0; k < 3; k++) {
+		struct hct_lbm *lb;
+		struct hct_cells *c;
+		circle_in_channel(ks[k], 1.0, umax, &lb, &c);
+		double worst = 0.0;
+		for (int n = 0; n < 3; n++) {
+			double a[2];
+			assert_ok(hct_cells_step(c, lb, 4000 - (CHECKERBOARD_STEPS + 1)));
+			checkerboard(c, lb, a);
+			worst = fmax(worst, fmax(fabs(a[0]), fabs(a[1])) / umax);
+		}
+		print_message("%d-point kernel: checkerboard <= %.3g U_max over 12000 steps\n",
+			      (int)ks[k], worst);
+		assert_true(worst <= 1e-10);
+		hct_cells_free(c);
+		hct_lbm_free(lb);
+	}
+}
+
+/* The 4-point kernel's coupling gives the bits it gave before the 2- and
+ * 3-point kernels were paired (its paths are not theirs): three cells
+ * across the seam and near the walls in Poiseuille flow, 300 steps, the
+ * SHA-256 of the node positions and of the lattice state (IEEE doubles,
+ * little-endian) as recorded from that code. */
+static void test_k4_bits(void **state)
+{
+	(void)state;
+	struct hct_lbm_params lp = lattice(37, 29, 0.9);
+	lp.gx = 3e-6;
+	struct hct_lbm *lb;
+	struct hct_cells *c;
+	struct hct_cells_params p = hct_cells_params_default();
+	p.R = 4.3;
+	assert_ok(hct_lbm_alloc(&lb, &lp));
+	assert_ok(hct_cells_alloc(&c, &p, 3, &lp));
+	assert_ok(hct_cells_place_one(c, 0, 0.4, 6.5, 0.7));
+	assert_ok(hct_cells_place_one(c, 1, 14.0, 23.6, -0.4));
+	assert_ok(hct_cells_place_one(c, 2, 25.0, 12.0, 1.9));
+	assert_ok(hct_cells_step(c, lb, 300));
+	const size_t n = (size_t)(3 * hct_cells_rest(c)->nodes);
+	struct hct_sha256 h;
+	char hex[65];
+	hct_sha256_init(&h);
+	hct_sha256_update(&h, hct_cells_x(c), n * sizeof(double));
+	hct_sha256_update(&h, hct_cells_y(c), n * sizeof(double));
+	hct_sha256_update(&h, hct_lbm_state(lb), hct_lbm_state_size(lb) * sizeof(double));
+	hct_sha256_hex(&h, hex);
+	print_message("4-point kernel, 300 steps: %s\n", hex);
+	assert_string_equal(hex, "ad54409bb2e72d4b4e3ac462d6c8635c38238d7984616a5d1f4bd681bc73f12d");
 	hct_cells_free(c);
 	hct_lbm_free(lb);
 }
@@ -656,6 +727,8 @@ int main(void)
 		cmocka_unit_test(test_spread_balance),
 		cmocka_unit_test(test_relax_at_rest),
 		cmocka_unit_test(test_disc_in_shear),
+		cmocka_unit_test(test_no_checkerboard),
+		cmocka_unit_test(test_k4_bits),
 		cmocka_unit_test(test_ca_extremes),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,10 +1,13 @@
 /* test_ibm.c — the immersed-boundary kernels and coupling: each kernel's
- * moment conditions, the force spread into the fluid summing to the node
- * forces (1e-12) anywhere in the channel including on the walls and across
- * the periodic seam, interpolation exact for uniform (everywhere) and
- * linear (away from walls) fields, spreading the adjoint of interpolation
- * (power balance), the velocity read from the lattice, the threaded and
- * split calls bit for bit the serial ones, and the refusals.
+ * moment and even-odd conditions (the 2- and 3-point kernels the hat and
+ * Roma's kernel averaged half a point either side), the force spread into
+ * the fluid summing to the node forces (1e-12) anywhere in the channel
+ * including on the walls and across the periodic seam, interpolation
+ * exact for uniform (everywhere) and linear (away from walls) fields,
+ * spreading the adjoint of interpolation (power balance), the lattice's
+ * staggered modes neither read nor written, the velocity read from the
+ * lattice, the threaded and split calls bit for bit the serial ones, and
+ * the refusals.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -26,32 +29,70 @@
 
 static const enum hct_ibm_kernel kernels[] = {HCT_IBM_K2, HCT_IBM_K3, HCT_IBM_K4};
 
-/* sum phi(r + k) = 1, sum (r + k) phi(r + k) = 0 for any offset; 3 and 4
- * points: sum phi^2 = 1/2 and 3/8; continuous at the branch points;
- * zero outside the support. */
+/* The hat and Roma's 3-point kernel, which the 2- and 3-point kernels
+ * average at r - 1/2 and r + 1/2: their textbook formulas. */
+static double hat(double r)
+{
+	return fabs(r) < 1.0 ? 1.0 - fabs(r) : 0.0;
+}
+
+static double roma(double r)
+{
+	const double a = fabs(r);
+	if (a <= 0.5)
+		return (1.0 + sqrt(1.0 - 3.0 * a * a)) / 3.0;
+	if (a <= 1.5)
+		return (5.0 - 3.0 * a - sqrt(fmax(0.0, 1.0 - 3.0 * (1.0 - a) * (1.0 - a)))) / 6.0;
+	return 0.0;
+}
+
+/* Widths of the stencils: the 2- and 3-point kernels one point wider. */
+static const int width[] = {3, 4, 4};
+
+/* sum phi(r + k) = 1, sum (r + k) phi(r + k) = 0 and the even-odd
+ * condition sum_{k even} phi(r + k) = 1/2 for any offset; the 4-point
+ * kernel's sum of squares 3/8, the 2-point one's 3/8 + t^2/2 (t the
+ * offset from the nearest point); the 2- and 3-point kernels the averages
+ * of the hat and of Roma's kernel half a point either side; continuous at
+ * the branch points; zero outside the support, half the stencil width. */
 static void test_kernels(void **state)
 {
 	(void)state;
-	static const double sq[] = {0, 0, 0, 0.5, 0.375};
 	for (int k = 0; k < 3; k++) {
 		enum hct_ibm_kernel K = kernels[k];
 		for (double d = 0.0; d < 1.0; d += 0.0371) {
-			double s0 = 0, s1 = 0, s2 = 0;
+			double s0 = 0, s1 = 0, s2 = 0, se = 0;
 			for (int m = -4; m <= 4; m++) {
 				double p = hct_ibm_phi(K, m + d);
 				assert_true(p >= 0.0);
 				s0 += p;
 				s1 += (m + d) * p;
 				s2 += p * p;
+				se += m % 2 == 0 ? p : 0.0;
 			}
 			near_abs(s0, 1.0, 1e-15, "zeroth moment");
 			near_abs(s1, 0.0, 1e-15, "first moment");
-			if (K != HCT_IBM_K2)
-				near_abs(s2, sq[K], 1e-15, "sum of squares");
+			near_abs(se, 0.5, 1e-15, "even-odd");
+			const double t = d <= 0.5 ? d : 1.0 - d;
+			if (K == HCT_IBM_K4)
+				near_abs(s2, 0.375, 1e-15, "sum of squares");
+			if (K == HCT_IBM_K2)
+				near_abs(s2, 0.375 + 0.5 * t * t, 1e-15, "sum of squares");
+			if (K == HCT_IBM_K3)
+				assert_true(s2 > 0.36 && s2 < 0.375 + 1e-15);
 		}
-		double half = 0.5 * K;
+		for (double r = -2.3; r < 2.3; r += 0.0173) {
+			if (K == HCT_IBM_K2)
+				near_abs(hct_ibm_phi(K, r), 0.5 * (hat(r - 0.5) + hat(r + 0.5)), 1e-16,
+					 "2-point: the averaged hat");
+			if (K == HCT_IBM_K3)
+				near_abs(hct_ibm_phi(K, r), 0.5 * (roma(r - 0.5) + roma(r + 0.5)), 1e-16,
+					 "3-point: the averaged Roma kernel");
+		}
+		double half = 0.5 * width[k];
 		assert_true(hct_ibm_phi(K, half) == 0.0 && hct_ibm_phi(K, -half - 1e-9) == 0.0);
 		assert_true(hct_ibm_phi(K, half - 1e-9) < 1e-4);
+		assert_true(hct_ibm_phi(K, half - 0.01) > 0.0);
 		for (double b = 0.5; b < half; b += 0.5) {
 			double lo = hct_ibm_phi(K, b - 1e-12), hi = hct_ibm_phi(K, b + 1e-12);
 			near_abs(lo, hi, 1e-6, "continuity");
@@ -75,7 +116,7 @@ static void test_spread_sums(void **state)
 	for (int k = 0; k < 3; k++) {
 		struct hct_ibm *ib;
 		assert_ok(hct_ibm_alloc(&ib, NX, NY, kernels[k], NODES));
-		assert_int_equal(hct_ibm_width(ib), (int)kernels[k]);
+		assert_int_equal(hct_ibm_width(ib), width[k]);
 		double sx = 0, sy = 0, ax = 0, ay = 0, mx = 0, my = 0;
 		for (int i = 0; i < NODES; i++) {
 			x[i] = -30.0 + 90.0 * gsl_rng_uniform(rng);
@@ -142,7 +183,7 @@ static void test_interpolate(void **state)
 	double x[NODES], y[NODES], U[NODES], V[NODES], Fx[NODES], Fy[NODES];
 	for (int k = 0; k < 3; k++) {
 		struct hct_ibm *ib;
-		const double h = 0.5 * kernels[k];
+		const double h = 0.5 * width[k];
 		assert_ok(hct_ibm_alloc(&ib, NX, NY, kernels[k], NODES));
 		for (int i = 0; i < NODES; i++) {
 			x[i] = h + (NX - 2 * h) * gsl_rng_uniform(rng);
@@ -225,6 +266,70 @@ static void test_weights_are_kernel(void **state)
 	}
 }
 
+/* The coupling neither reads nor writes the lattice's staggered modes:
+ * on a lattice of even length, nodes anywhere along x (across the seam)
+ * and with their stencils inside in y interpolate zero from u_x =
+ * a_j (-1)^i and from u_y = b_i (-1)^j (any a_j, b_i), and the forces they
+ * spread have no such component, sum_i (-1)^i f_x(i, j) = 0 in every row
+ * and sum_j (-1)^j f_y(i, j) = 0 in every column, to round-off, with all
+ * three kernels.  (The hat and Roma's kernel alone read u_x = (-1)^i as
+ * up to 1 and 1/3.) */
+static void test_staggered(void **state)
+{
+	(void)state;
+	enum { LX = 24, LY = 18 };
+	gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+	static double ux[LX * LY], uy[LX * LY], fx[LX * LY], fy[LX * LY];
+	double x[NODES], y[NODES], U[NODES], V[NODES], Fx[NODES], Fy[NODES], a[LY], b[LX];
+	for (int j = 0; j < LY; j++)
+		a[j] = 0.3 + gsl_rng_uniform(rng);
+	for (int i = 0; i < LX; i++)
+		b[i] = gsl_rng_uniform(rng) - 0.7;
+	for (int j = 0; j < LY; j++)
+		for (int i = 0; i < LX; i++) {
+			ux[j * LX + i] = (i % 2 ? -1.0 : 1.0) * a[j];
+			uy[j * LX + i] = (j % 2 ? -1.0 : 1.0) * b[i];
+		}
+	for (int k = 0; k < 3; k++) {
+		struct hct_ibm *ib;
+		const double h = 0.5 * width[k];
+		assert_ok(hct_ibm_alloc(&ib, LX, LY, kernels[k], NODES));
+		for (int i = 0; i < NODES; i++) {
+			x[i] = -3.0 * LX + 7.0 * LX * gsl_rng_uniform(rng);
+			y[i] = h + (LY - 2 * h) * gsl_rng_uniform(rng);
+			Fx[i] = gsl_rng_uniform(rng) - 0.4;
+			Fy[i] = gsl_rng_uniform(rng) - 0.55;
+		}
+		x[0] = 0.0;
+		x[1] = LX - 1e-9;
+		x[2] = 0.5;
+		assert_ok(hct_ibm_weights(ib, NODES, x, y));
+		hct_ibm_interpolate_split(ib, ux, uy, U, V, 1);
+		for (int i = 0; i < NODES; i++) {
+			near_abs(U[i], 0.0, 1e-15, "staggered u_x read");
+			near_abs(V[i], 0.0, 1e-15, "staggered u_y read");
+		}
+		hct_ibm_spread_set(ib, Fx, Fy, fx, fy, 1);
+		double ax = 0;
+		for (int i = 0; i < NODES; i++)
+			ax += fabs(Fx[i]) + fabs(Fy[i]);
+		for (int j = 0; j < LY; j++) {
+			double sx = 0;
+			for (int i = 0; i < LX; i++)
+				sx += (i % 2 ? -1.0 : 1.0) * fx[j * LX + i];
+			near_abs(sx, 0.0, 1e-15 * ax, "staggered f_x written");
+		}
+		for (int i = 0; i < LX; i++) {
+			double sy = 0;
+			for (int j = 0; j < LY; j++)
+				sy += (j % 2 ? -1.0 : 1.0) * fy[j * LX + i];
+			near_abs(sy, 0.0, 1e-15 * ax, "staggered f_y written");
+		}
+		hct_ibm_free(ib);
+	}
+	gsl_rng_free(rng);
+}
+
 /* The velocity rows the stencils touch equal hct_lbm_moments_row. */
 static void test_fluid_velocity(void **state)
 {
@@ -245,7 +350,7 @@ static void test_fluid_velocity(void **state)
 		uv[m] = -1.0;
 	hct_ibm_fluid_velocity(ib, lb, uv);
 	for (int j = 0; j < NY; j++) {
-		int used = j <= 1 || (j >= 8 && j <= 10);
+		int used = j <= 1 || (j >= 8 && j <= 11);  /* four rows from floor(Y - 3/2) */
 		hct_lbm_moments_row(lb, j, NULL, rx, ry);
 		for (int i = 0; i < NX; i++) {
 			if (used) {
@@ -390,6 +495,7 @@ int main(void)
 		cmocka_unit_test(test_spread_sums),
 		cmocka_unit_test(test_weights_are_kernel),
 		cmocka_unit_test(test_interpolate),
+		cmocka_unit_test(test_staggered),
 		cmocka_unit_test(test_fluid_velocity),
 		cmocka_unit_test(test_threads),
 		cmocka_unit_test(test_refused),

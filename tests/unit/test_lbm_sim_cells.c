@@ -7,8 +7,9 @@
  * the membranes' VTK file, the measurements, simple shear (with the
  * walls' stress by their bounce-back links), the momentum budget of two
  * cells in shear step by step, the [run] rel_err stop and no
- * step-to-step alternation of Q_rbc (the 2- and 3-point kernels refused
- * on long runs), no statistic from too few samples, and the
+ * step-to-step alternation of Q_rbc (4- and 2-point kernels; long runs of
+ * the 2- and 3-point ones accepted), no statistic from too few samples,
+ * and the
  * absent-stage rule for the cells.
  */
 #include <setjmp.h>
@@ -123,21 +124,6 @@ static void test_cells_refused(void **state)
 		{BASE "sample = 5\nrel_err = 0.02\n",
 		 "t.scene:10: [run] rel_err: the error test is on the red-cell flux: it needs [cells]"},
 		{BASE "sample = 5\nrel_err = -1\n[cells]\ncount = 1\n", "t.scene:10: [run] rel_err:"},
-		/* The 2- and 3-point kernels only for short runs (the lattice's
-		 * checkerboard mode, pumped by the membranes). */
-		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.001\n[run]\n"
-		 "steps = 6001\n[cells]\ncount = 1\n[membrane]\nkernel = 2\n",
-		 "t.scene:12: [membrane] kernel: the 2-point kernel is for runs of at most 6000 "
-		 "steps (this one has 6001): it couples the cells to the lattice's undamped "
-		 "checkerboard mode"},
-		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.001\n[run]\n"
-		 "steps = 12001\n[cells]\ncount = 1\n[membrane]\nkernel = 3\n",
-		 "t.scene:12: [membrane] kernel: the 3-point kernel is for runs of at most 12000 "
-		 "steps (this one has 12001)"},
-		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.004\n[run]\n"
-		 "steps = 2000\n[cells]\ncount = 1\n[membrane]\nCa = 0.05\nkernel = 2\n",
-		 "t.scene:13: [membrane] kernel: the 2-point kernel is for runs of at most 6000 "
-		 "steps (this one has 48506 at the lowered drive)"},
 		/* The lowered drive's steps beyond the largest count. */
 		{"[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.004\n[run]\n"
 		 "steps = 1125899906842000\n[cells]\ncount = 1\n[membrane]\nCa = 0.001\n",
@@ -153,12 +139,17 @@ static void test_cells_refused(void **state)
 		if (strstr(hct_errmsg(), "nan") || strstr(hct_errmsg(), "inf"))
 			fail_msg("scene %zu: '%s'", i, hct_errmsg());
 	}
-	/* At the bounds the kernels are accepted. */
+	/* The 2- and 3-point kernels on long runs too (once refused beyond
+	 * 6000 and 12000 steps, when they pumped the lattice's staggered
+	 * modes), also at a lowered drive. */
 	struct hct_lbm_scene sc;
 	assert_ok(scene("[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.001\n[run]\n"
-			"steps = 6000\n[cells]\ncount = 1\n[membrane]\nkernel = 2\n", &sc));
+			"steps = 3000000\n[cells]\ncount = 1\n[membrane]\nkernel = 2\n", &sc));
 	assert_ok(scene("[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.001\n[run]\n"
-			"steps = 12000\n[cells]\ncount = 1\n[membrane]\nkernel = 3\n", &sc));
+			"steps = 3000000\n[cells]\ncount = 1\n[membrane]\nkernel = 3\n", &sc));
+	assert_ok(scene("[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\numax = 0.004\n[run]\n"
+			"steps = 2000\n[cells]\ncount = 1\n[membrane]\nCa = 0.05\nkernel = 2\n", &sc));
+	assert_true(sc.cells.lowered && sc.run.steps > 6000);
 }
 
 /* Placements that cannot be made are found when the simulation is
@@ -713,10 +704,14 @@ static void summary_values(struct hct_lbm_sim *sim, const struct hct_lbm_result 
  * Q_rbc_err <= rel_err Q_rbc.  With rel_err = 1e-9 it runs all its
  * steps, converged = 0; and its series, sampled at odd and even steps in
  * turn, has no alternation: over the last 200 samples (steps 18600 to
- * 20000) |Q_rbc(i) - Q_rbc(i-1)| <= 2e-5 Q_rbc.  (With the 2-point kernel
- * that difference was 5 % by 20000 steps, the lattice's checkerboard mode
- * pumped by the membrane; such a run is refused now, see
- * test_cells_refused, and the 4-point kernel gives 5e-6.) */
+ * 20000) |Q_rbc(i) - Q_rbc(i-1)| <= 2e-5 Q_rbc, and the part alternating
+ * from sample to sample, (1/200) sum (-1)^i (Q(i) - 2 Q(i-1) + Q(i-2)) / 4,
+ * is below 1e-6 Q_rbc (measured 2.5e-10).  The same with the 2-point
+ * kernel: alternation 1.5e-7 (before it was paired, the lattice's
+ * staggered modes pumped by the membrane made it 5 % by 20000 steps),
+ * but sample-to-sample changes up to 1e-4, as it varies 9 times more
+ * than the 4-point kernel's (5e-4 of Q_rbc) while the cell crosses the
+ * lattice: 2e-4 for it. */
 static void test_rel_err_stop(void **state)
 {
 	(void)state;
@@ -725,10 +720,10 @@ static void test_rel_err_stop(void **state)
 	double v[37];
 	const char *text = "[lattice]\nW = 24\nL = 40\ntau = 1\n[drive]\numax = 0.005\n[run]\n"
 			   "steps = 20000\nwarmup = 3000\nsample = 7\nrel_err = %s\n[cells]\n"
-			   "x = 20\ny = 12\nR = 4\nnu2d = 1\n[membrane]\nCa = 1\n[output]\n"
-			   "profile = no\n";
+			   "x = 20\ny = 12\nR = 4\nnu2d = 1\n[membrane]\nCa = 1\nkernel = %d\n"
+			   "[output]\nprofile = no\n";
 	char buf[512];
-	snprintf(buf, sizeof buf, text, "0.01");
+	snprintf(buf, sizeof buf, text, "0.01", 4);
 	run_text(buf, &sim, &r, NULL);
 	assert_true(r.converged);
 	assert_int_equal(r.step, 3003 + 1023 * 7);
@@ -742,35 +737,42 @@ static void test_rel_err_stop(void **state)
 		      "flags %g\n", r.step, q, qerr, samples, v[35]);
 	hct_lbm_sim_free(sim);
 
-	snprintf(buf, sizeof buf, text, "1e-9");
-	run_text(buf, &sim, &r, NULL);
-	assert_false(r.converged);
-	assert_int_equal(r.step, 20000);
-	summary_values(sim, &r, v);
-	assert_true(v[36] == 0.0);
-	assert_true(v[21] > 1e-9 * v[20]);
-	char path[256], line[1024];
-	snprintf(path, sizeof path, "%s/series.tsv", tmpdir);
-	FILE *f = fopen(path, "r");
-	assert_non_null(f);
-	static double qs[4096];
-	long n = 0;
-	while (fgets(line, sizeof line, f))
-		if (line[0] != '#') {
-			double w[7];
-			assert_int_equal(sscanf(line, "%lf %lf %lf %lf %lf %lf %lf", &w[0], &w[1],
-						&w[2], &w[3], &w[4], &w[5], &w[6]), 7);
-			assert_true(n < 4096);
-			qs[n++] = w[6];
+	for (int kernel = 4; kernel >= 2; kernel -= 2) {
+		snprintf(buf, sizeof buf, text, "1e-9", kernel);
+		run_text(buf, &sim, &r, NULL);
+		assert_false(r.converged);
+		assert_int_equal(r.step, 20000);
+		summary_values(sim, &r, v);
+		assert_true(v[36] == 0.0);
+		assert_true(v[21] > 1e-9 * v[20]);
+		char path[256], line[1024];
+		snprintf(path, sizeof path, "%s/series.tsv", tmpdir);
+		FILE *f = fopen(path, "r");
+		assert_non_null(f);
+		static double qs[4096];
+		long n = 0;
+		while (fgets(line, sizeof line, f))
+			if (line[0] != '#') {
+				double w[7];
+				assert_int_equal(sscanf(line, "%lf %lf %lf %lf %lf %lf %lf", &w[0], &w[1],
+							&w[2], &w[3], &w[4], &w[5], &w[6]), 7);
+				assert_true(n < 4096);
+				qs[n++] = w[6];
+			}
+		fclose(f);
+		assert_int_equal(n, (20000 - 3003) / 7 + 1);
+		double worst = 0.0, alt = 0.0;
+		for (long i = n - 200; i < n; i++) {
+			worst = fmax(worst, fabs(qs[i] - qs[i - 1]) / qs[i]);
+			alt += (i % 2 ? 1.0 : -1.0) * (qs[i] - 2.0 * qs[i - 1] + qs[i - 2]) / 800.0;
 		}
-	fclose(f);
-	assert_int_equal(n, (20000 - 3003) / 7 + 1);
-	double worst = 0.0;
-	for (long i = n - 200; i < n; i++)
-		worst = fmax(worst, fabs(qs[i] - qs[i - 1]) / qs[i]);
-	print_message("sample-to-sample change of Q_rbc, last 200 samples: %.3g\n", worst);
-	assert_true(worst <= 2e-5);
-	hct_lbm_sim_free(sim);
+		alt = fabs(alt) / qs[n - 1];
+		print_message("%d-point kernel, last 200 samples: sample-to-sample change of Q_rbc "
+			      "%.3g, alternating part %.3g\n", kernel, worst, alt);
+		assert_true(worst <= (kernel == 4 ? 2e-5 : 2e-4));
+		assert_true(alt <= 1e-6);
+		hct_lbm_sim_free(sim);
+	}
 }
 
 /* No statistic from too few samples, and no ratio over a flux that is
