@@ -52,9 +52,9 @@ static inline double linear(double y, const void *ctx)
 
 /* A channel of L x W between walls moving at -U and +U in Couette flow
  * (shear rate 2U/W), with one stiff circle (R = 5, nu2d = 1, bending at
- * half its stability limit) placed at its centre. */
-static inline void disc_in_shear(long L, long W, double U, struct hct_lbm **lb,
-				 struct hct_cells **c)
+ * half its stability limit, kernel k) placed at its centre. */
+static inline void disc_in_shear(long L, long W, double U, enum hct_ibm_kernel k,
+				 struct hct_lbm **lb, struct hct_cells **c)
 {
 	struct hct_lbm_params lp = lattice(L, W, 1.0);
 	lp.wall_u[0] = -U;
@@ -63,6 +63,7 @@ static inline void disc_in_shear(long L, long W, double U, struct hct_lbm **lb,
 	struct hct_cells_limits lim;
 	p.R = 5.0;
 	p.nu2d = 1.0;
+	p.kernel = k;
 	assert_ok(hct_cells_limits(&p, hct_lbm_viscosity(lp.tau), &lim));
 	p.membrane.kappa = 0.5 * lim.kappa_max;
 	assert_ok(hct_lbm_alloc(lb, &lp));

@@ -50,7 +50,9 @@
  * 4000 steps: with the 4-point kernel it diverges within 50 steps at
  * spacings 0.225 and below (R = 6, tau = 0.6; R = 12, tau = 1) and at
  * 0.2 and below for every R in 3, 6, 12 and tau in 0.6, 1, 2; 0.25 ran
- * in all of them; the 3-point kernel diverges at 0.225.  The node forces
+ * in all of them; the 3-point kernel diverges at 0.225 and the 2-point
+ * one at 0.25 (R = 6, tau = 0.6); 0.275 ran with every kernel for R = 3,
+ * 6, 12.  The node forces
  * of the bending energy grow as kappa / ds^3 while the kernel, one
  * lattice spacing wide whatever ds, cannot resolve the modes that carry
  * them.  0.3 keeps a margin above the last failure. */
@@ -179,12 +181,12 @@ double hct_cells_c_bend(enum hct_ibm_kernel k)
 
 double hct_cells_c_repulsion(enum hct_ibm_kernel k)
 {
-	return k == HCT_IBM_K2 ? 0.004 : k == HCT_IBM_K3 ? 2.4 : 3.0;
+	return k == HCT_IBM_K4 ? 3.0 : 2.4;
 }
 
 double hct_cells_c_spring(enum hct_ibm_kernel k)
 {
-	return k == HCT_IBM_K2 ? 0.27 : k == HCT_IBM_K3 ? 1.4 : 12.0;
+	return k == HCT_IBM_K2 ? 7.0 : k == HCT_IBM_K3 ? 10.0 : 12.0;
 }
 
 /* The stable moduli (see cells.h) at node spacing ds. */

@@ -58,17 +58,26 @@
  *   area        ka    <= C_a sqrt(eta)
  *   repulsion   eps   <= C_r sqrt(min(eta, 1/6)) d0
  * with, for the 2-, 3-, 4-point kernels, C_b = 0.095, 0.12, 0.14,
- * C_s = 0.27, 1.4, 12, C_r = 0.004, 2.4, 3.0, and C_a = 8.  Bending
+ * C_s = 7, 10, 12, C_r = 2.4, 2.4, 3.0, and C_a = 8.  Bending
  * follows eta (viscous relaxation); the tangential modes and contact grow
  * more slowly with eta, and not at all beyond tau = 1: at one step they
  * are damped by the fluid's inertia as much as by its viscosity.  A node
  * near a wall, whose stencil loses rows, is less stable than in the bulk:
- * the constants hold for both.  Coarser contours (ds > 1.25) are more
- * stable than these bounds say, finer ones are not.  The 4-point kernel
- * allows springs 8 times stiffer than the 3-point one, which is why it is
- * the default (an inextensible membrane is one with the stiffest stable
- * springs); the 2-point kernel's repulsion is too weak to keep crowded
- * cells apart.  Outside tau in [0.6, 2] the bounds are extrapolations,
+ * the constants hold for both.  The springs of coarse contours stand
+ * less than the (ds / 1.25)^2 law says: at ds = 1.9, tau = 2, at a wall,
+ * C_s = 3.6, 6.0, 5.4 (2-, 3-, 4-point); the 2- and 3-point constants
+ * are set so that their automatic springs (half the limit) stay below
+ * that too, below the smallest limits at ds = 0.94 to 1.25 (10.3 and
+ * 12.9) as well, while the 4-point one's is that smallest limit.  The
+ * 2- and 3-point constants C_s and C_r are those of the paired kernels
+ * (ibm.h), measured with the other moduli at half their limits; before
+ * the pairing the kernels' even-odd coupling to the lattice's staggered
+ * modes held them to 0.27 and 0.004 (2-point) and 1.4 (3-point).  Their
+ * C_b are the unpaired kernels', which the paired ones stand (every
+ * modulus at its limit, in the bulk and at a wall, tau = 0.6 to 2).  The
+ * 4-point kernel allows the stiffest springs, which is why it is the
+ * default (an inextensible membrane is one with the stiffest stable
+ * springs).  Outside tau in [0.6, 2] the bounds are extrapolations,
  * and do not hold: at tau = 2.5, cells of R = 4 at H_t = 0.55 diverge
  * within 300 steps at any drive, so scenes with cells are refused there
  * (hct_lbm_scene_check).

@@ -1,9 +1,9 @@
 /* test_cells.c — cells in the channel: a cell at rest relaxes at fixed
  * area and perimeter to the reduced area asked for; the force spread into
  * the fluid sums to the node forces; a stiff circle in simple shear turns
- * at gammadot/2; the lattice's staggered modes stay at round-off with the
- * 2- and 3-point kernels, and the 4-point kernel gives its recorded bits;
- * suspensions at Ca = 0.09 and Ca = 90 stay finite;
+ * at gammadot/2 with each kernel; the lattice's staggered modes stay at
+ * round-off with the 2- and 3-point kernels, and the 4-point kernel gives
+ * its recorded bits; suspensions at Ca = 0.09 and Ca = 90 stay finite;
  * placement up to H_t = 0.6 without overlap, reproducible from the seed;
  * the cell list finds the same repulsion as all pairs and the wall pushes
  * back; the same bits on one, two and three threads (with repulsion
@@ -121,38 +121,45 @@ static void test_spread_balance(void **state)
 
 /* A stiff circle (nu2d = 1, inextensible, bending at its limit) in the
  * middle of a plane Couette flow u = gammadot (y - W/2) turns at
- * gammadot/2 (a torque-free disc) within 3 %, and its centre stays put.
- * The walls are 9.6 R apart: at 4.8 R the confinement alone slows the
- * disc by 3 %, and with the 3-point kernel's softer automatic springs the
- * disc stretches (strain 2e-2) and turns 10 % slower. */
+ * gammadot/2 (a torque-free disc) within 3 %, and its centre stays put,
+ * with each kernel (measured 1.3 %, 1.6 %, 2.3 % slow with the 4-, 3-
+ * and 2-point kernels).  The walls are 9.6 R apart: at 4.8 R the
+ * confinement alone slows the disc by 3 %.  The softer automatic springs
+ * of the unpaired 2- and 3-point kernels let the disc stretch (strain
+ * 9e-3 and 5e-3) and turn 3.5 % and 2.5 % slow. */
 static void test_disc_in_shear(void **state)
 {
 	(void)state;
+	static const enum hct_ibm_kernel ks[] = {HCT_IBM_K4, HCT_IBM_K3, HCT_IBM_K2};
 	const long W = 96;
 	const double U = 0.01, gd = 2.0 * U / W;
-	struct hct_lbm *lb;
-	struct hct_cells *c;
-	disc_in_shear(64, W, U, &lb, &c);
-	assert_ok(hct_cells_step(c, lb, 1500));
-	double om = 0;
-	for (int k = 0; k < 10; k++) {
-		assert_ok(hct_cells_step(c, lb, 10));
-		struct hct_membrane_geom g;
-		hct_cells_geometry(c, 0, &g);
-		om += disc_omega(c) / 10.0;
-		near_abs(g.cy, 48.0, 0.05, "centre stays");
+	for (int k = 0; k < 3; k++) {
+		struct hct_lbm *lb;
+		struct hct_cells *c;
+		disc_in_shear(64, W, U, ks[k], &lb, &c);
+		assert_ok(hct_cells_step(c, lb, 1500));
+		double om = 0;
+		for (int n = 0; n < 10; n++) {
+			assert_ok(hct_cells_step(c, lb, 10));
+			struct hct_membrane_geom g;
+			hct_cells_geometry(c, 0, &g);
+			om += disc_omega(c) / 10.0;
+			near_abs(g.cy, 48.0, 0.05, "centre stays");
+		}
+		/* Clockwise: omega = -gammadot/2. */
+		print_message("%d-point kernel: omega = %.5f gammadot/2\n", (int)ks[k],
+			      -om / (0.5 * gd));
+		near_rel(-om, 0.5 * gd, 0.03, "rotation rate");
+		hct_cells_free(c);
+		hct_lbm_free(lb);
 	}
-	/* Clockwise: omega = -gammadot/2. */
-	near_rel(-om, 0.5 * gd, 0.03, "rotation rate");
-	hct_cells_free(c);
-	hct_lbm_free(lb);
 }
 
 /* The lattice's staggered modes (x-momentum alternating from column to
  * column and from step to step, y-momentum from row to row) stay at
  * round-off with the 2- and 3-point kernels: the circle in the 40 x 24
  * channel (celltest.h), tau = 1, U_max = 0.005, keeps either alternation
- * below 1e-10 U_max at steps 4000, 8000 and 12000 (measured 7e-13 and
+ * below 1e-10 U_max at steps 4000, 8000 and 12000 (measured 5e-13 and
  * 3e-14; 2e-15 with the 4-point kernel, run too for reference).  Before
  * the kernels were paired their even-odd imbalance pumped both modes, the
  * row-to-row one faster: 1.4e-4, 1.1e-3 and 9.1e-3 U_max (2-point; the

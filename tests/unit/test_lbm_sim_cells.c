@@ -707,10 +707,10 @@ static void summary_values(struct hct_lbm_sim *sim, const struct hct_lbm_result 
  * 20000) |Q_rbc(i) - Q_rbc(i-1)| <= 2e-5 Q_rbc, and the part alternating
  * from sample to sample, (1/200) sum (-1)^i (Q(i) - 2 Q(i-1) + Q(i-2)) / 4,
  * is below 1e-6 Q_rbc (measured 2.5e-10).  The same with the 2-point
- * kernel: alternation 1.5e-7 (before it was paired, the lattice's
+ * kernel: alternation 2e-7 (before it was paired, the lattice's
  * staggered modes pumped by the membrane made it 5 % by 20000 steps),
- * but sample-to-sample changes up to 1e-4, as it varies 9 times more
- * than the 4-point kernel's (5e-4 of Q_rbc) while the cell crosses the
+ * but sample-to-sample changes up to 1.2e-4, as its Q_rbc varies 11
+ * times more than the 4-point kernel's (7e-4) while the cell crosses the
  * lattice: 2e-4 for it. */
 static void test_rel_err_stop(void **state)
 {
