@@ -52,7 +52,14 @@
  * round-off) and a uniform velocity is interpolated exactly, up to the
  * wall; a node on the wall (Y = 0 or W) takes its velocity from the rows
  * nearest to it, which is where the wall repulsion of the cells keeps it
- * from going.  A node outside [0, W] is refused (HCT_EDOMAIN).
+ * from going.  A node outside [0, W] is refused (HCT_EDOMAIN).  A stencil
+ * cut by a wall keeps the even-odd condition along x but not along y,
+ * with every kernel: a cell whose nodes come within half the stencil of
+ * a wall excites the row-to-row mode once (measured: the circle above
+ * 1.1 from the wall, 5e-7 U_max with the 3- and 4-point kernels, 4 x 4
+ * stencils cut, round-off with the 2-point one, whose 3 x 3 ones are
+ * not), which then keeps its amplitude, undamped but not pumped (the
+ * same over 10000 to 40000 steps).
  * Spreading adds the nodes' terms to each fluid node in node order, on
  * any number of threads: the field does not depend on the thread count.  Reference for the IB-LBM
  * algorithm: Krüger et al., The Lattice Boltzmann Method (Springer 2017),
