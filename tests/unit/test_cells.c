@@ -122,18 +122,19 @@ static void test_spread_balance(void **state)
 /* A stiff circle (nu2d = 1, inextensible, bending at its limit) in the
  * middle of a plane Couette flow u = gammadot (y - W/2) turns at
  * gammadot/2 (a torque-free disc) within 3 %, and its centre stays put,
- * with each kernel (measured 1.3 %, 1.6 %, 2.3 % slow with the 4-, 3-
- * and 2-point kernels).  The walls are 9.6 R apart: at 4.8 R the
+ * with the 4-point kernel and the 2-point one, the slowest (measured
+ * 1.3 % and 2.3 % slow; 1.6 % with the 3-point kernel, which
+ * make check-slow runs with the others).  The walls are 9.6 R apart: at 4.8 R the
  * confinement alone slows the disc by 3 %.  The softer automatic springs
  * of the unpaired 2- and 3-point kernels let the disc stretch (strain
  * 9e-3 and 5e-3) and turn 3.5 % and 2.5 % slow. */
 static void test_disc_in_shear(void **state)
 {
 	(void)state;
-	static const enum hct_ibm_kernel ks[] = {HCT_IBM_K4, HCT_IBM_K3, HCT_IBM_K2};
+	static const enum hct_ibm_kernel ks[] = {HCT_IBM_K4, HCT_IBM_K2};
 	const long W = 96;
 	const double U = 0.01, gd = 2.0 * U / W;
-	for (int k = 0; k < 3; k++) {
+	for (int k = 0; k < 2; k++) {
 		struct hct_lbm *lb;
 		struct hct_cells *c;
 		disc_in_shear(64, W, U, ks[k], &lb, &c);
@@ -160,7 +161,7 @@ static void test_disc_in_shear(void **state)
  * round-off with the 2- and 3-point kernels: the circle in the 40 x 24
  * channel (celltest.h), tau = 1, U_max = 0.005, keeps either alternation
  * below 1e-10 U_max at steps 4000, 8000 and 12000 (measured 5e-13 and
- * 3e-14; 2e-15 with the 4-point kernel, run too for reference).  Before
+ * 3e-14; 2e-15 with the 4-point kernel).  Before
  * the kernels were paired their even-odd imbalance pumped both modes, the
  * row-to-row one faster: 1.4e-4, 1.1e-3 and 9.1e-3 U_max (2-point; the
  * run diverged at step 34978) and 2.9e-5, 1.4e-4, 6.5e-4 (3-point).  The
@@ -168,9 +169,9 @@ static void test_disc_in_shear(void **state)
 static void test_no_checkerboard(void **state)
 {
 	(void)state;
-	static const enum hct_ibm_kernel ks[] = {HCT_IBM_K2, HCT_IBM_K3, HCT_IBM_K4};
+	static const enum hct_ibm_kernel ks[] = {HCT_IBM_K2, HCT_IBM_K3};
 	const double umax = 0.005;
-	for (int k = 0; k < 3; k++) {
+	for (int k = 0; k < 2; k++) {
 		struct hct_lbm *lb;
 		struct hct_cells *c;
 		circle_in_channel(ks[k], 1.0, umax, &lb, &c);
