@@ -189,11 +189,14 @@ double hct_cells_c_spring(enum hct_ibm_kernel k)
 	return k == HCT_IBM_K2 ? 7.0 : k == HCT_IBM_K3 ? 10.0 : 12.0;
 }
 
-/* The stable moduli (see cells.h) at node spacing ds. */
+/* The stable moduli (see cells.h) at node spacing ds: the springs' limit
+ * falls as ds^2 below the automatic spacing and is not raised above it
+ * (coarse contours stand less than that law says). */
 static void maxima(const struct hct_cells_params *p, double eta, struct hct_cells_limits *l)
 {
 	const long M = hct_cells_nodes(p);
-	const double ds = perimeter(p, M) / (double)M, f = (ds / DS_AUTO) * (ds / DS_AUTO);
+	const double ds = perimeter(p, M) / (double)M,
+		     f = fmin(1.0, (ds / DS_AUTO) * (ds / DS_AUTO));
 	l->ds = ds;
 	l->kappa_max = hct_cells_c_bend(p->kernel) * eta;
 	l->ks_max = hct_cells_c_spring(p->kernel) * sqrt(fmin(eta, 1.0 / 6.0)) * f;

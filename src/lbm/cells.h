@@ -54,7 +54,7 @@
  * modulus that 2000 to 4000 steps survive, bisected; see cells.c) the
  * limits are
  *   bending     kappa <= C_b eta dx^3                      (dx = 1)
- *   stretching  ks    <= C_s sqrt(min(eta, 1/6)) (ds / 1.25)^2
+ *   stretching  ks    <= C_s sqrt(min(eta, 1/6)) min(1, (ds / 1.25)^2)
  *   area        ka    <= C_a sqrt(eta)
  *   repulsion   eps   <= C_r sqrt(min(eta, 1/6)) d0
  * with, for the 2-, 3-, 4-point kernels, C_b = 0.095, 0.12, 0.14,
@@ -65,7 +65,10 @@
  * near a wall, whose stencil loses rows, is less stable than in the bulk:
  * the constants hold for both.  The springs of coarse contours stand
  * less than the (ds / 1.25)^2 law says: at ds = 1.9, tau = 2, at a wall,
- * C_s = 3.6, 6.0, 5.4 (2-, 3-, 4-point); the 2- and 3-point constants
+ * C_s = 3.6, 6.0, 5.4 (2-, 3-, 4-point), where that law would give the
+ * 4-point kernel's automatic springs 6: so the factor is not raised
+ * above 1 (the automatic springs at ds = 1.9 are then 2.6 in those
+ * units, 1.5 and 2.2 for the 2- and 3-point kernels); the 2- and 3-point constants
  * are set so that their automatic springs (half the limit) stay below
  * that too, below the smallest limits at ds = 0.94 to 1.25 (10.3 and
  * 12.9) as well, while the 4-point one's is that smallest limit.  The

@@ -549,6 +549,22 @@ static void test_capillary_and_limits(void **state)
 	near_rel(l.margin, 1.0 / p.safety, 1e-12, "margin");
 	assert_true(r.membrane.ks > 0 && r.membrane.ka > 0 && r.strength > 0);
 	assert_ok(hct_cells_check(&p, eta));
+	/* The springs' limit at the automatic spacing (ds = 1.25 or just
+	 * under), a quarter of it at ds / 2, and no more than it on a coarse
+	 * contour (ds = 1.9, where a cell pressed to a wall diverged at the
+	 * ds^2 law's automatic springs). */
+	const double ks0 = l.ks_max, c0 = hct_cells_c_spring(p.kernel) * sqrt(1.0 / 6.0);
+	assert_true(l.ds <= 1.25 && l.ds > 1.2);
+	near_rel(ks0, c0 * (l.ds / 1.25) * (l.ds / 1.25), 1e-14, "ks limit at the automatic ds");
+	struct hct_cells_params q = p;
+	q.nodes = 2 * hct_cells_nodes(&p);
+	assert_ok(hct_cells_limits(&q, eta, &l));
+	near_rel(l.ks_max, c0 * (l.ds / 1.25) * (l.ds / 1.25), 1e-14, "ks limit, fine contour");
+	q.nodes = (long)ceil(2 * M_PI * p.R / sqrt(p.nu2d) / 1.9);
+	assert_ok(hct_cells_limits(&q, eta, &l));
+	assert_true(l.ds > 1.8 && l.ds < 2.0);
+	near_rel(l.ks_max, c0, 1e-14, "ks limit, coarse contour: not raised");
+	assert_ok(hct_cells_limits(&p, eta, &l));
 	/* kappa from Ca at the velocity umax_for_ca: at safety times its limit. */
 	double um = hct_cells_umax_for_ca(&p, 0.09, 89, 0.05);
 	assert_true(um < 0.05);
