@@ -5,6 +5,7 @@
 #ifndef HCT_TESTS_CELLTEST_H
 #define HCT_TESTS_CELLTEST_H
 
+#include <math.h>
 #include <stdlib.h>
 
 #include "lbm/cells.h"
@@ -89,6 +90,31 @@ static inline double disc_omega(const struct hct_cells *c)
 	return num / den;
 }
 
+/* The stiff disc of disc_in_shear(L, W, U, k) turned for warm steps,
+ * then its rate of turn averaged over n samples every `every` steps, in
+ * units of gammadot/2 (1: a torque-free disc; positive clockwise, as
+ * the shear turns it); its centre checked to stay within tol of W/2 at
+ * every sample (tol <= 0: not checked). */
+static inline double disc_turn(long L, long W, double U, enum hct_ibm_kernel k, long warm,
+			       int n, long every, double tol)
+{
+	struct hct_lbm *lb;
+	struct hct_cells *c;
+	disc_in_shear(L, W, U, k, &lb, &c);
+	assert_ok(hct_cells_step(c, lb, warm));
+	double om = 0;
+	for (int m = 0; m < n; m++) {
+		assert_ok(hct_cells_step(c, lb, every));
+		struct hct_membrane_geom g;
+		hct_cells_geometry(c, 0, &g);
+		om += disc_omega(c) / n;
+		assert_true(tol <= 0 || fabs(g.cy - 0.5 * W) <= tol);
+	}
+	hct_cells_free(c);
+	hct_lbm_free(lb);
+	return -om / (U / W);
+}
+
 /* The lattice's staggered modes in the velocity now: the means over the
  * channel of (-1)^i u_x (x-momentum alternating from column to column)
  * into m[0] and of (-1)^j u_y (from row to row) into m[1]. */
@@ -156,6 +182,27 @@ static inline void circle_in_channel(enum hct_ibm_kernel k, double tau, double u
 	assert_ok(hct_lbm_init(*lb, 1.0, 0.0, 0.0));
 	assert_ok(hct_cells_alloc(c, &p, 1, &lp));
 	assert_ok(hct_cells_place_one(*c, 0, 0.5 * L, 0.5 * W, 0.0));
+}
+
+/* The circle of circle_in_channel(k, tau, umax) run n times `every`
+ * steps: the largest staggered-mode amplitude (checkerboard) seen at the
+ * end of each, over umax. */
+static inline double checkerboard_worst(enum hct_ibm_kernel k, double tau, double umax, int n,
+					long every)
+{
+	struct hct_lbm *lb;
+	struct hct_cells *c;
+	circle_in_channel(k, tau, umax, &lb, &c);
+	double worst = 0.0;
+	for (int m = 0; m < n; m++) {
+		double a[2];
+		assert_ok(hct_cells_step(c, lb, every - (CHECKERBOARD_STEPS + 1)));
+		checkerboard(c, lb, a);
+		worst = fmax(worst, fmax(fabs(a[0]), fabs(a[1])) / umax);
+	}
+	hct_cells_free(c);
+	hct_lbm_free(lb);
+	return worst;
 }
 
 #endif

@@ -79,23 +79,11 @@ static void test_disc_shear_wide(void **state)
 	(void)state;
 	static const enum hct_ibm_kernel ks[] = {HCT_IBM_K4, HCT_IBM_K3, HCT_IBM_K2};
 	const long W = 120;
-	const double U = 0.0125, gd = 2.0 * U / W;
+	const double U = 0.0125;
 	for (int k = 0; k < 3; k++) {
-		struct hct_lbm *lb;
-		struct hct_cells *c;
-		disc_in_shear(96, W, U, ks[k], &lb, &c);
-		assert_ok(hct_cells_step(c, lb, 2000));
-		double om = 0;
-		const int n = 40;
-		for (int m = 0; m < n; m++) {
-			assert_ok(hct_cells_step(c, lb, 50));
-			om += disc_omega(c) / n;
-		}
-		print_message("%d-point kernel: omega = %.5f gammadot/2\n", (int)ks[k],
-			      -om / (0.5 * gd));
-		near_rel(-om, 0.5 * gd, 0.02, "rotation rate");
-		hct_cells_free(c);
-		hct_lbm_free(lb);
+		const double turn = disc_turn(96, W, U, ks[k], 2000, 40, 50, 0);
+		print_message("%d-point kernel: omega = %.5f gammadot/2\n", (int)ks[k], turn);
+		near_rel(turn, 1.0, 0.02, "rotation rate");
 	}
 }
 
@@ -149,21 +137,10 @@ static void test_no_checkerboard_long(void **state)
 	const double umax = 0.005;
 	for (int k = 0; k < 2; k++)
 		for (int m = 0; m < 3; m++) {
-			struct hct_lbm *lb;
-			struct hct_cells *c;
-			circle_in_channel(ks[k], taus[m], umax, &lb, &c);
-			double worst = 0.0;
-			for (int n = 0; n < 6; n++) {
-				double a[2];
-				assert_ok(hct_cells_step(c, lb, 10000 - (CHECKERBOARD_STEPS + 1)));
-				checkerboard(c, lb, a);
-				worst = fmax(worst, fmax(fabs(a[0]), fabs(a[1])) / umax);
-			}
+			const double worst = checkerboard_worst(ks[k], taus[m], umax, 6, 10000);
 			print_message("%d-point kernel, tau %g: checkerboard <= %.3g U_max over "
 				      "60000 steps\n", (int)ks[k], taus[m], worst);
 			assert_true(worst <= 1e-10);
-			hct_cells_free(c);
-			hct_lbm_free(lb);
 		}
 }
 

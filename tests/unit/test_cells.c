@@ -78,6 +78,23 @@ static void test_relax_at_rest(void **state)
 	hct_lbm_free(lb);
 }
 
+/* Three cells of R = 4.3 (kernel k) in a 37 x 29 channel at tau 0.9 and
+ * body force gx: one across the periodic seam, one near each wall. */
+static void three_cells(enum hct_ibm_kernel k, double gx, struct hct_lbm **lb,
+			struct hct_cells **c)
+{
+	struct hct_lbm_params lp = lattice(37, 29, 0.9);
+	lp.gx = gx;
+	struct hct_cells_params p = hct_cells_params_default();
+	p.R = 4.3;
+	p.kernel = k;
+	assert_ok(hct_lbm_alloc(lb, &lp));
+	assert_ok(hct_cells_alloc(c, &p, 3, &lp));
+	assert_ok(hct_cells_place_one(*c, 0, 0.4, 6.5, 0.7));
+	assert_ok(hct_cells_place_one(*c, 1, 14.0, 23.6, -0.4));
+	assert_ok(hct_cells_place_one(*c, 2, 25.0, 12.0, 1.9));
+}
+
 /* After a coupled step the lattice's force field holds exactly the node
  * forces of that step: sums equal to 1e-12, three kernels, cells across
  * the seam and near the walls. */
@@ -86,17 +103,9 @@ static void test_spread_balance(void **state)
 	(void)state;
 	static const enum hct_ibm_kernel ks[] = {HCT_IBM_K2, HCT_IBM_K3, HCT_IBM_K4};
 	for (int k = 0; k < 3; k++) {
-		struct hct_lbm_params lp = lattice(37, 29, 0.9);
 		struct hct_lbm *lb;
 		struct hct_cells *c;
-		struct hct_cells_params p = hct_cells_params_default();
-		p.R = 4.3;
-		p.kernel = ks[k];
-		assert_ok(hct_lbm_alloc(&lb, &lp));
-		assert_ok(hct_cells_alloc(&c, &p, 3, &lp));
-		assert_ok(hct_cells_place_one(c, 0, 0.4, 6.5, 0.7));
-		assert_ok(hct_cells_place_one(c, 1, 14.0, 23.6, -0.4));
-		assert_ok(hct_cells_place_one(c, 2, 25.0, 12.0, 1.9));
+		three_cells(ks[k], 0.0, &lb, &c);
 		assert_ok(hct_cells_step(c, lb, 3));
 		double *fx, *fy, sx = 0, sy = 0, nx = 0, ny = 0, ax = 0, ay = 0;
 		assert_ok(hct_lbm_force_field(lb, &fx, &fy));
@@ -133,26 +142,12 @@ static void test_disc_in_shear(void **state)
 	(void)state;
 	static const enum hct_ibm_kernel ks[] = {HCT_IBM_K4, HCT_IBM_K2};
 	const long W = 96;
-	const double U = 0.01, gd = 2.0 * U / W;
+	const double U = 0.01;
 	for (int k = 0; k < 2; k++) {
-		struct hct_lbm *lb;
-		struct hct_cells *c;
-		disc_in_shear(64, W, U, ks[k], &lb, &c);
-		assert_ok(hct_cells_step(c, lb, 1500));
-		double om = 0;
-		for (int n = 0; n < 10; n++) {
-			assert_ok(hct_cells_step(c, lb, 10));
-			struct hct_membrane_geom g;
-			hct_cells_geometry(c, 0, &g);
-			om += disc_omega(c) / 10.0;
-			near_abs(g.cy, 48.0, 0.05, "centre stays");
-		}
-		/* Clockwise: omega = -gammadot/2. */
-		print_message("%d-point kernel: omega = %.5f gammadot/2\n", (int)ks[k],
-			      -om / (0.5 * gd));
-		near_rel(-om, 0.5 * gd, 0.03, "rotation rate");
-		hct_cells_free(c);
-		hct_lbm_free(lb);
+		/* the centre stays within 0.05 of W/2 */
+		const double turn = disc_turn(64, W, U, ks[k], 1500, 10, 10, 0.05);
+		print_message("%d-point kernel: omega = %.5f gammadot/2\n", (int)ks[k], turn);
+		near_rel(turn, 1.0, 0.03, "rotation rate");
 	}
 }
 
@@ -172,21 +167,10 @@ static void test_no_checkerboard(void **state)
 	static const enum hct_ibm_kernel ks[] = {HCT_IBM_K2, HCT_IBM_K3};
 	const double umax = 0.005;
 	for (int k = 0; k < 2; k++) {
-		struct hct_lbm *lb;
-		struct hct_cells *c;
-		circle_in_channel(ks[k], 1.0, umax, &lb, &c);
-		double worst = 0.0;
-		for (int n = 0; n < 3; n++) {
-			double a[2];
-			assert_ok(hct_cells_step(c, lb, 4000 - (CHECKERBOARD_STEPS + 1)));
-			checkerboard(c, lb, a);
-			worst = fmax(worst, fmax(fabs(a[0]), fabs(a[1])) / umax);
-		}
+		const double worst = checkerboard_worst(ks[k], 1.0, umax, 3, 4000);
 		print_message("%d-point kernel: checkerboard <= %.3g U_max over 12000 steps\n",
 			      (int)ks[k], worst);
 		assert_true(worst <= 1e-10);
-		hct_cells_free(c);
-		hct_lbm_free(lb);
 	}
 }
 
@@ -198,17 +182,9 @@ static void test_no_checkerboard(void **state)
 static void test_k4_bits(void **state)
 {
 	(void)state;
-	struct hct_lbm_params lp = lattice(37, 29, 0.9);
-	lp.gx = 3e-6;
 	struct hct_lbm *lb;
 	struct hct_cells *c;
-	struct hct_cells_params p = hct_cells_params_default();
-	p.R = 4.3;
-	assert_ok(hct_lbm_alloc(&lb, &lp));
-	assert_ok(hct_cells_alloc(&c, &p, 3, &lp));
-	assert_ok(hct_cells_place_one(c, 0, 0.4, 6.5, 0.7));
-	assert_ok(hct_cells_place_one(c, 1, 14.0, 23.6, -0.4));
-	assert_ok(hct_cells_place_one(c, 2, 25.0, 12.0, 1.9));
+	three_cells(HCT_IBM_K4, 3e-6, &lb, &c);
 	assert_ok(hct_cells_step(c, lb, 300));
 	const size_t n = (size_t)(3 * hct_cells_rest(c)->nodes);
 	struct hct_sha256 h;
