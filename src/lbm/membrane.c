@@ -324,17 +324,17 @@ void hct_membrane_geometry(const struct hct_membrane_rest *rest, const double *x
  * the same bits. */
 #define HCT_TURN_P(q, w, K) \
 	do { \
-		q = K(-0.01917688711906226); \
-		q = q * w + K(0.039231658295587189); \
-		q = q * w - K(0.050854497379402598); \
-		q = q * w + K(0.0585814891280221); \
-		q = q * w - K(0.066645114473819475); \
-		q = q * w + K(0.076921831908260865); \
-		q = q * w - K(0.090909045781239026); \
-		q = q * w + K(0.11111111015256361); \
-		q = q * w - K(0.14285714284666542); \
-		q = q * w + K(0.19999999999995521); \
-		q = q * w - K(0.33333333333333331); \
+		q = (K(-0.01917688711906226)); \
+		q = q * w + (K(0.039231658295587189)); \
+		q = q * w - (K(0.050854497379402598)); \
+		q = q * w + (K(0.0585814891280221)); \
+		q = q * w - (K(0.066645114473819475)); \
+		q = q * w + (K(0.076921831908260865)); \
+		q = q * w - (K(0.090909045781239026)); \
+		q = q * w + (K(0.11111111015256361)); \
+		q = q * w - (K(0.14285714284666542)); \
+		q = q * w + (K(0.19999999999995521)); \
+		q = q * w - (K(0.33333333333333331)); \
 	} while (0)
 #define HCT_TURN_K1(c) (c)
 #define HCT_TURN_PI 3.14159265358979323846
@@ -362,68 +362,44 @@ static inline double turn_atan2(double y, double x)
 #define HCT_TURN_V4 1
 typedef double v4d __attribute__((vector_size(32)));
 typedef long long v4i __attribute__((vector_size(32)));
-
-#define sel4(m, a, b) ((v4d)(((m) & (v4i)(a)) | (~(m) & (v4i)(b))))
-#define splat4(c) ((v4d){(c), (c), (c), (c)})
-
-/* th[0..3] = turn_atan2(y[0..3], x[0..3]). */
-static inline void turn_atan2_4(const double *y, const double *x, double *th)
-{
-	const v4i S = {INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN}, Z = {0, 0, 0, 0};
-	v4d X, Y;
-	memcpy(&X, x, sizeof X);
-	memcpy(&Y, y, sizeof Y);
-	const v4d AX = (v4d)((v4i)X & ~S), AY = (v4d)((v4i)Y & ~S);
-	const v4i sw = AY > AX;
-	const v4d A = sel4(sw, AX, AY), B = sel4(sw, AY, AX);
-	const v4i red = A > splat4(HCT_TURN_T8) * B;
-	const v4d N = sel4(red, A - B, A);
-	const v4d D = sel4(red, A + B, sel4(B > splat4(0.0), B, splat4(1.0)));
-	const v4d Zq = N / D, W = Zq * Zq;
-	v4d Q;
-	HCT_TURN_P(Q, W, splat4);
-	v4d R = sel4(red, splat4(HCT_TURN_PI_4), splat4(0.0)) + (Zq + Zq * (W * Q));
-	R = sel4(sw, splat4(HCT_TURN_PI_2) - R, R);
-	R = sel4((v4i)X < Z, splat4(HCT_TURN_PI) - R, R);
-	R = (v4d)(((v4i)R & ~S) | ((v4i)Y & S));
-	memcpy(th, &R, sizeof R);
-}
-#undef sel4
-#undef splat4
-
-/* The same on eight lanes: one AVX-512 vector, two AVX2 ones. */
 typedef double v8d __attribute__((vector_size(64)));
 typedef long long v8i __attribute__((vector_size(64)));
 
-#define sel8(m, a, b) ((v8d)(((m) & (v8i)(a)) | (~(m) & (v8i)(b))))
-#define splat8(c) ((v8d){(c), (c), (c), (c), (c), (c), (c), (c)})
-
-/* th[0..7] = turn_atan2(y[0..7], x[0..7]). */
-static inline void turn_atan2_8(const double *y, const double *x, double *th)
-{
-	const v8i S = {INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN,
-		       INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN};
-	const v8i Z = {0, 0, 0, 0, 0, 0, 0, 0};
-	v8d X, Y;
-	memcpy(&X, x, sizeof X);
-	memcpy(&Y, y, sizeof Y);
-	const v8d AX = (v8d)((v8i)X & ~S), AY = (v8d)((v8i)Y & ~S);
-	const v8i sw = AY > AX;
-	const v8d A = sel8(sw, AX, AY), B = sel8(sw, AY, AX);
-	const v8i red = A > splat8(HCT_TURN_T8) * B;
-	const v8d N = sel8(red, A - B, A);
-	const v8d D = sel8(red, A + B, sel8(B > splat8(0.0), B, splat8(1.0)));
-	const v8d Zq = N / D, W = Zq * Zq;
-	v8d Q;
-	HCT_TURN_P(Q, W, splat8);
-	v8d R = sel8(red, splat8(HCT_TURN_PI_4), splat8(0.0)) + (Zq + Zq * (W * Q));
-	R = sel8(sw, splat8(HCT_TURN_PI_2) - R, R);
-	R = sel8((v8i)X < Z, splat8(HCT_TURN_PI) - R, R);
-	R = (v8d)(((v8i)R & ~S) | ((v8i)Y & S));
-	memcpy(th, &R, sizeof R);
-}
-#undef sel8
-#undef splat8
+/* th[0..n-1] = turn_atan2(y[0..n-1], x[0..n-1]) on the vectors VD of n
+ * doubles (VI their integer masks): the selects of the scalar function
+ * as masks; a scalar operand of a vector operation is splat to all
+ * lanes. */
+#define HCT_TURN_VDEF(name, VD, VI) \
+	static inline void name(const double *y, const double *x, double *th) \
+	{ \
+		const VI S = (VI){0} + INT64_MIN, Z = (VI){0}; \
+		VD X, Y; \
+		memcpy(&X, x, sizeof X); \
+		memcpy(&Y, y, sizeof Y); \
+		const VD AX = (VD)((VI)X & ~S), AY = (VD)((VI)Y & ~S); \
+		const VI sw = AY > AX; \
+		const VD A = SEL(VI, sw, AX, AY), B = SEL(VI, sw, AY, AX); \
+		const VI red = A > HCT_TURN_T8 * B; \
+		const VD N = SEL(VI, red, A - B, A); \
+		const VD D = SEL(VI, red, A + B, SEL(VI, B > 0.0, B, SPLAT(VD, 1.0))); \
+		const VD Zq = N / D, W = Zq * Zq; \
+		VD Q; \
+		HCT_TURN_P(Q, W, (VD){0} +); \
+		VD R = SEL(VI, red, SPLAT(VD, HCT_TURN_PI_4), SPLAT(VD, 0.0)) + (Zq + Zq * (W * Q)); \
+		R = SEL(VI, sw, HCT_TURN_PI_2 - R, R); \
+		R = SEL(VI, (VI)X < Z, HCT_TURN_PI - R, R); \
+		R = (VD)(((VI)R & ~S) | ((VI)Y & S)); \
+		memcpy(th, &R, sizeof R); \
+	}
+#define SEL(VI, m, a, b) ((__typeof__(a))(((m) & (VI)(a)) | (~(m) & (VI)(b))))
+#define SPLAT(VD, c) ((VD){0} + (c))
+/* Four lanes (one AVX2 vector) and eight (one AVX-512 vector, two AVX2
+ * ones). */
+HCT_TURN_VDEF(turn_atan2_4, v4d, v4i)
+HCT_TURN_VDEF(turn_atan2_8, v8d, v8i)
+#undef SEL
+#undef SPLAT
+#undef HCT_TURN_VDEF
 #else
 #define HCT_TURN_V4 0
 #endif
