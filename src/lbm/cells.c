@@ -399,6 +399,7 @@ int hct_cells_alloc(struct hct_cells **out, const struct hct_cells_params *p, lo
 		hct_cells_free(c);
 		return st;
 	}
+	hct_ibm_set_contours(c->ib, c->M);
 	c->rho_max = 0.0;
 	for (size_t i = 0; i < M; i++)
 		c->rho_max = fmax(c->rho_max, hypot(c->tx[i], c->ty[i]));

@@ -36,7 +36,8 @@
  * (its threads parameter; 0: one thread below 2^14 nodes, all above, as
  * the fluid step): membrane forces in bands of cells, the repulsion on
  * one thread, weights and interpolation node by node, spreading in bands
- * of rows with every thread taking the nodes in order.  Each sum is formed
+ * of rows with every thread taking the nodes in one fixed order (the
+ * cells two at a time, their nodes in turn).  Each sum is formed
  * in the order of one thread, so the results are the same bits on any
  * thread count.
  *

@@ -12,9 +12,9 @@
  * nearest row inside), so they contribute exactly nothing.  Both paths do
  * the same operations in the same order: which one a node takes changes
  * no bit.  Spreading on several threads gives each thread a band of rows:
- * every thread goes through all the nodes in their order and adds only
- * into its own rows, so each fluid node receives its terms in node order,
- * whatever the number of threads.
+ * every thread goes through all the nodes in the spreading order and adds
+ * only into its own rows, so each fluid node receives its terms in that
+ * order, whatever the number of threads.
  */
 #include "lbm/ibm.h"
 #include "core/status.h"
@@ -63,6 +63,7 @@ struct hct_ibm {
 	int n;                    /* kernel width */
 	enum hct_ibm_kernel k;
 	size_t cap, nodes;
+	size_t contour;           /* nodes per contour, 0: none (spreading order) */
 	long *base;               /* nodes: index of the first point, -1: tables */
 	long *row0;               /* nodes: first row of the stencil */
 	long *col;                /* nodes * KMAX wrapped columns */
@@ -148,6 +149,12 @@ void hct_ibm_free(struct hct_ibm *ib)
 	free(ib->touched);
 	free(ib->rowbuf);
 	free(ib);
+}
+
+/* Contract: see ibm.h (M >= 0). */
+void hct_ibm_set_contours(struct hct_ibm *ib, long M)
+{
+	ib->contour = M > 0 ? (size_t)M : 0;
 }
 
 int hct_ibm_width(const struct hct_ibm *ib)
@@ -480,10 +487,32 @@ ALWAYS_INLINE void spread_node(const struct hct_ibm *ib, size_t i, double Fx, do
 	}
 }
 
+/* The 4-point stencils' terms into the rows [j0, j1) in the spreading
+ * order of ibm.h: contours two at a time, their nodes in turn, then the
+ * rest in node order.  Consecutive nodes of one contour have overlapping
+ * stencils, so that each read-modify-write waits for the store before it
+ * (a partial overlap is not forwarded from the store buffer); two
+ * contours in turn give each write an independent one to overlap with. */
+ALWAYS_INLINE void spread_nodes(const struct hct_ibm *ib, const double *Fx, const double *Fy,
+				double *restrict fx, double *restrict fy, bool band, long j0,
+				long j1, const int w)
+{
+	const size_t n = ib->nodes, M = ib->contour;
+	size_t i = 0;
+	if (M > 0)
+		for (; i + 2 * M <= n; i += 2 * M)
+			for (size_t a = i, b = i + M; a < i + M; a++, b++) {
+				spread_node(ib, a, Fx[a], Fy[a], fx, fy, band, j0, j1, w);
+				spread_node(ib, b, Fx[b], Fy[b], fx, fy, band, j0, j1, w);
+			}
+	for (; i < n; i++)
+		spread_node(ib, i, Fx[i], Fy[i], fx, fy, band, j0, j1, w);
+}
+
 /* The nodes' terms into the rows [j0, j1), the kernel width a constant
- * of each branch so that the stencil loops unroll.  (Taking the nodes of
- * a block every 8th in turn, so that no two stencils in a row overlap,
- * did not make it faster.) */
+ * of each branch so that the stencil loops unroll.  The 2- and 3-point
+ * stencils take the nodes in node order (their scalar loops gain nothing
+ * from the contours' order). */
 HCT_IBM_CLONES static void spread_rows(const struct hct_ibm *ib, const double *Fx,
 				       const double *Fy, double *fx, double *fy, bool band, long j0,
 				       long j1)
@@ -500,13 +529,10 @@ HCT_IBM_CLONES static void spread_rows(const struct hct_ibm *ib, const double *F
 		break;
 	default:
 		/* The one-thread call without the band's tests. */
-		if (!band) {
-			for (size_t i = 0; i < n; i++)
-				spread_node(ib, i, Fx[i], Fy[i], fx, fy, false, j0, j1, 4);
-			break;
-		}
-		for (size_t i = 0; i < n; i++)
-			spread_node(ib, i, Fx[i], Fy[i], fx, fy, true, j0, j1, 4);
+		if (!band)
+			spread_nodes(ib, Fx, Fy, fx, fy, false, j0, j1, 4);
+		else
+			spread_nodes(ib, Fx, Fy, fx, fy, true, j0, j1, 4);
 		break;
 	}
 }

@@ -28,8 +28,10 @@
  * wall; a node on the wall (Y = 0 or W) takes its velocity from the rows
  * nearest to it, which is where the wall repulsion of the cells keeps it
  * from going.  A node outside [0, W] is refused (HCT_EDOMAIN).
- * Spreading adds the nodes' terms to each fluid node in node order, on
- * any number of threads: the field does not depend on the thread count.  Reference for the IB-LBM
+ * Spreading adds the nodes' terms to each fluid node in the spreading
+ * order (node order, or for the 4-point kernel contours two at a time:
+ * hct_ibm_set_contours), on any number of threads: the field does not
+ * depend on the thread count.  Reference for the IB-LBM
  * algorithm: Krüger et al., The Lattice Boltzmann Method (Springer 2017),
  * ch. 11.
  */
@@ -58,8 +60,8 @@ void hct_ibm_free(struct hct_ibm *ib);
  * the channel (0 <= y <= W) or not finite; the weights are then unusable. */
 int hct_ibm_weights(struct hct_ibm *ib, size_t n, const double *x, const double *y);
 
-/* f += w F for the n nodes of the last hct_ibm_weights() call, in node
- * order, into the nx*ny row-major fields fx, fy. */
+/* f += w F for the n nodes of the last hct_ibm_weights() call, in the
+ * spreading order, into the nx*ny row-major fields fx, fy. */
 void hct_ibm_spread(const struct hct_ibm *ib, const double *Fx, const double *Fy, double *fx,
 		    double *fy);
 
@@ -107,10 +109,19 @@ int hct_ibm_weights_end(struct hct_ibm *ib, size_t n, long bad, const double *x,
 void hct_ibm_interpolate_range(const struct hct_ibm *ib, long i0, long i1, const double *u,
 			       const double *v, double *Ux, double *Uy);
 /* f = 0 on the rows [j0, j1) and the terms of the nodes of the last
- * weights into them, in node order: bands of rows covering 0..ny-1, on
- * any threads, give the field of hct_ibm_spread_set. */
+ * weights into them, in the spreading order: bands of rows covering
+ * 0..ny-1, on any threads, give the field of hct_ibm_spread_set. */
 void hct_ibm_spread_band(const struct hct_ibm *ib, const double *Fx, const double *Fy,
 			 double *fx, double *fy, long j0, long j1);
+
+/* The spreading order: M = 0 (the default) node order; M > 0 the nodes
+ * are contours of M nodes stored one after the other, and the 4-point
+ * kernel takes them two contours at a time, their nodes in turn (node m
+ * of contour 2p, node m of contour 2p + 1, then node m + 1 of each), then
+ * any last contour and the nodes beyond the last whole contour in node
+ * order (the 2- and 3-point kernels keep node order).  An order of the
+ * indices alone: the same for every step, restart and thread count. */
+void hct_ibm_set_contours(struct hct_ibm *ib, long M);
 
 /* Kernel width and the number of nodes of the last weights call. */
 int hct_ibm_width(const struct hct_ibm *ib);

@@ -96,6 +96,7 @@ int main(int argc, char **argv)
 		fprintf(stderr, "bench_cells: no memory\n");
 		return 1;
 	}
+	hct_ibm_set_contours(ib, M);  /* the cells' order */
 	double *Fx, *Fy;
 	hct_lbm_force_field(lb, &Fx, &Fy);
 	/* fluid, coupled, coupled on 1 thread, forces, membrane, weights,

@@ -4,7 +4,8 @@
  * the periodic seam, interpolation exact for uniform (everywhere) and
  * linear (away from walls) fields, spreading the adjoint of interpolation
  * (power balance), the velocity read from the lattice, the threaded and
- * split calls bit for bit the serial ones, and the refusals.
+ * split calls bit for bit the serial ones, the 4-point weights from one
+ * square root, the spreading order of contours, and the refusals.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -359,6 +360,107 @@ static void test_threads(void **state)
 	gsl_rng_free(rng);
 }
 
+/* The 4-point weights from one square root: for the offset d in [0, 1),
+ * q = sqrt(1 + 4d - 4d^2), phi(1 + d) = (3 - 2d - q)/8, phi(d) =
+ * (3 - 2d + q)/8, phi(1 - d) = (1 + 2d + q)/8, phi(2 - d) = (1 + 2d - q)/8,
+ * against the kernel's two branches (1e-15), and the weights the module
+ * stores (a unit force spread from a node at that offset) against the
+ * same (2e-16 each, the product of two). */
+static void test_k4_one_root(void **state)
+{
+	(void)state;
+	gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+	struct hct_ibm *ib;
+	static double fx[NX * NY], fy[NX * NY];
+	assert_ok(hct_ibm_alloc(&ib, NX, NY, HCT_IBM_K4, 1));
+	for (int m = 0; m < 400; m++) {
+		const double d = m == 0 ? 0.0 : m == 1 ? 1.0 - 0x1p-52 : m == 2 ? 0.5 : gsl_rng_uniform(rng);
+		const double q = sqrt(1.0 + 4.0 * d - 4.0 * d * d);
+		const double w[4] = {(3.0 - 2.0 * d - q) / 8.0, (3.0 - 2.0 * d + q) / 8.0,
+				     (1.0 + 2.0 * d + q) / 8.0, (1.0 + 2.0 * d - q) / 8.0};
+		near_abs(w[0], hct_ibm_phi(HCT_IBM_K4, 1.0 + d), 1e-15, "phi(1 + d)");
+		near_abs(w[1], hct_ibm_phi(HCT_IBM_K4, d), 1e-15, "phi(d)");
+		near_abs(w[2], hct_ibm_phi(HCT_IBM_K4, 1.0 - d), 1e-15, "phi(1 - d)");
+		near_abs(w[3], hct_ibm_phi(HCT_IBM_K4, 2.0 - d), 1e-15, "phi(2 - d)");
+		/* A node at d beyond the point (7 + 1/2, 9 + 1/2) along both
+		 * axes: the points 6..9 and 8..11 carry w[0..3]. */
+		const double X = 7.5 + d, Y = 9.5 + d, F = 1.0, G = 0.0;
+		memset(fx, 0, sizeof fx);
+		assert_ok(hct_ibm_weights(ib, 1, &X, &Y));
+		hct_ibm_spread(ib, &F, &G, fx, fy);
+		for (int b = 0; b < 4; b++)
+			for (int a = 0; a < 4; a++)
+				near_abs(fx[(8 + b) * NX + 6 + a], w[a] * w[b], 2e-16, "stored weight");
+	}
+	hct_ibm_free(ib);
+	gsl_rng_free(rng);
+}
+
+/* The spreading order of hct_ibm_set_contours, bit for bit: 5 contours of
+ * 7 nodes and 3 nodes more, crowded so that each fluid node takes terms
+ * from many contours, some on a wall and across the seam; the field is
+ * that of one node at a time spread in the documented order (contours 0
+ * and 1 in turn, 2 and 3 in turn, then contour 4 and the 3 nodes), on 1
+ * to 3 threads, and not that of node order (the test sees the order);
+ * 0 restores node order; the 2- and 3-point kernels keep node order. */
+static void test_contour_order(void **state)
+{
+	(void)state;
+	enum { MC = 7, NC = 5, NN = NC * MC + 3 };
+	gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+	double x[NN], y[NN], Fx[NN], Fy[NN];
+	static double fx[NX * NY], fy[NX * NY], gx[NX * NY], gy[NX * NY];
+	long ord[NN];
+	int o = 0;
+	for (int p = 0; p + 2 <= NC; p += 2)
+		for (int m = 0; m < MC; m++) {
+			ord[o++] = p * MC + m;
+			ord[o++] = (p + 1) * MC + m;
+		}
+	for (int i = (NC / 2) * 2 * MC; i < NN; i++)
+		ord[o++] = i;
+	assert_int_equal(o, NN);
+	for (int i = 0; i < NN; i++) {
+		x[i] = i % 11 == 3 ? NX - 0.7 : 5.0 + 4.0 * gsl_rng_uniform(rng);
+		y[i] = i % 13 == 5 ? 0.0 : 3.0 + 4.0 * gsl_rng_uniform(rng);
+		Fx[i] = 2.385 * (gsl_rng_uniform(rng) - 0.5);
+		Fy[i] = gsl_rng_uniform(rng) - 0.3;
+	}
+	for (int k = 0; k < 3; k++) {
+		struct hct_ibm *ib, *one;
+		assert_ok(hct_ibm_alloc(&ib, NX, NY, kernels[k], NN));
+		assert_ok(hct_ibm_alloc(&one, NX, NY, kernels[k], 1));
+		hct_ibm_set_contours(ib, MC);
+		assert_ok(hct_ibm_weights(ib, NN, x, y));
+		for (int pass = 0; pass < 2; pass++) {
+			/* pass 0: the documented order; 1: node order. */
+			memset(fx, 0, sizeof fx);
+			memset(fy, 0, sizeof fy);
+			for (int q = 0; q < NN; q++) {
+				const long i = pass == 0 && kernels[k] == HCT_IBM_K4 ? ord[q] : q;
+				assert_ok(hct_ibm_weights(one, 1, &x[i], &y[i]));
+				hct_ibm_spread(one, &Fx[i], &Fy[i], fx, fy);
+			}
+			for (int t = 1; t <= 3; t++) {
+				for (int m = 0; m < NX * NY; m++)
+					gx[m] = gy[m] = 1e300;
+				hct_ibm_spread_set(ib, Fx, Fy, gx, gy, t);
+				const int same = !memcmp(gx, fx, sizeof fx) && !memcmp(gy, fy, sizeof fy);
+				assert_true(pass == 0 || kernels[k] != HCT_IBM_K4 ? same : !same);
+			}
+		}
+		hct_ibm_set_contours(ib, 0);
+		for (int m = 0; m < NX * NY; m++)
+			gx[m] = gy[m] = 1e300;
+		hct_ibm_spread_set(ib, Fx, Fy, gx, gy, 2);
+		assert_memory_equal(gx, fx, sizeof fx);
+		assert_memory_equal(gy, fy, sizeof fy);
+		hct_ibm_free(one);
+		hct_ibm_free(ib);
+	}
+	gsl_rng_free(rng);
+}
+
 static void test_refused(void **state)
 {
 	(void)state;
@@ -392,6 +494,8 @@ int main(void)
 		cmocka_unit_test(test_interpolate),
 		cmocka_unit_test(test_fluid_velocity),
 		cmocka_unit_test(test_threads),
+		cmocka_unit_test(test_k4_one_root),
+		cmocka_unit_test(test_contour_order),
 		cmocka_unit_test(test_refused),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
