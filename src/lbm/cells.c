@@ -59,6 +59,17 @@
 /* The skin of the repulsion's pair list, in units of the range d0. */
 #define SKIN 0.5
 
+/* The walls' forces and the pair list's test compiled also for AVX2 and
+ * AVX-512, chosen at load time (as in ibm.c and membrane.c): short loops
+ * over all the nodes, whose wider vectors are several times faster.  The
+ * test's sum is of 0s and 1s, exact in any order, and the walls go
+ * element by element: every version gives the same bits. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
+#define HCT_CELLS_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define HCT_CELLS_CLONES
+#endif
+
 struct hct_cells {
 	struct hct_cells_params p;    /* moduli resolved */
 	long N, M, nx, ny;
@@ -769,6 +780,19 @@ int hct_cells_place_random(struct hct_cells *c, unsigned long seed)
 	return HCT_OK;
 }
 
+/* The walls' repulsion of nodes [i0, i1) added to fy. */
+HCT_CELLS_CLONES static void wall_forces(const double *restrict y, double *restrict fy, long i0,
+					 long i1, double W, double d0, double eps)
+{
+	const double id0 = 1.0 / d0;
+#pragma omp simd
+	for (long i = i0; i < i1; i++) {
+		const double s0 = 1.0 - y[i] * id0, s1 = 1.0 - (W - y[i]) * id0;
+		const double f = y[i] < d0 ? eps * s0 * s0 : W - y[i] < d0 ? -(eps * s1 * s1) : 0.0;
+		fy[i] = y[i] < d0 || W - y[i] < d0 ? fy[i] + f : fy[i];
+	}
+}
+
 /* Membrane and wall forces of cells [k0, k1) into fx, fy (zeroed first):
  * the membranes of all those cells in one call (its vector passes run
  * over many cells at once), the walls node by node.  The same pass gives
@@ -785,18 +809,12 @@ static void cell_forces(struct hct_cells *c, long k0, long k1)
 		fx[i] = fy[i] = 0.0;
 	hct_membrane_forces_many(&c->p.membrane, &c->rest, k1 - k0, c->x + i0, y + i0, fx + i0,
 				 fy + i0, c->dl + k0, c->ar + k0);
-	/* Selects rather than branches, so that the loop goes in vectors;
-	 * a node beyond the range of both walls adds nothing (the channel is
-	 * wider than 2 d0: at most one wall is in range).  Times 1/d0 rather
-	 * than over d0: a vector division per node cost as much as the rest
-	 * (the same bits at d0 = 1). */
-	const double id0 = 1.0 / d0;
-#pragma omp simd
-	for (long i = i0; i < i1; i++) {
-		const double s0 = 1.0 - y[i] * id0, s1 = 1.0 - (W - y[i]) * id0;
-		const double f = y[i] < d0 ? eps * s0 * s0 : W - y[i] < d0 ? -(eps * s1 * s1) : 0.0;
-		fy[i] = y[i] < d0 || W - y[i] < d0 ? fy[i] + f : fy[i];
-	}
+	/* Selects rather than branches (wall_forces), so that the loop goes
+	 * in vectors; a node beyond the range of both walls adds nothing
+	 * (the channel is wider than 2 d0: at most one wall is in range).
+	 * Times 1/d0 rather than over d0: a vector division per node cost as
+	 * much as the rest (the same bits at d0 = 1). */
+	wall_forces(y, fy, i0, i1, W, d0, eps);
 	for (long k = k0; k < k1; k++) {
 		const double strain = l0 > 0.0 ? c->dl[k] / l0 : 0.0;
 		const double da = fabs(c->ar[k] - A0) / A0;
@@ -938,18 +956,22 @@ static void build_pairs(struct hct_cells *c)
 /* Whether every node is still within SKIN d0 / 2 of where the list was
  * built (then no pair outside the list has come within d0: each of its
  * nodes moved less than half the skin).  Non-finite positions fail. */
-static bool list_valid(const struct hct_cells *c)
+HCT_CELLS_CLONES static bool list_valid(const struct hct_cells *c)
 {
 	if (c->npairs < 0)
 		return false;
 	const long n = c->N * c->M;
 	const double h = 0.5 * SKIN * c->p.range, h2 = h * h;
 	/* A count of the nodes not known to be within h (NaN compares
-	 * false): exact in any order, so the loop goes in vectors. */
+	 * false): exact in any order, so the loop goes in vectors; the
+	 * arrays by restrict pointers, without which GCC vectorised the
+	 * addresses and loaded the values one by one. */
+	const double *restrict x = c->x, *restrict y = c->y;
+	const double *restrict xr = c->xref, *restrict yr = c->yref;
 	double far = 0.0;
 #pragma omp simd reduction(+ : far)
 	for (long i = 0; i < n; i++) {
-		const double dx = c->x[i] - c->xref[i], dy = c->y[i] - c->yref[i];
+		const double dx = x[i] - xr[i], dy = y[i] - yr[i];
 		far += dx * dx + dy * dy < h2 ? 0.0 : 1.0;
 	}
 	return far == 0.0;
