@@ -562,6 +562,36 @@ forces_arrays(const struct hct_membrane_params *p, const struct hct_membrane_res
 	}
 }
 
+/* shoelace() of G contours of M nodes stored one after the other (G M <=
+ * MBUF) into a2[0..G-1]: the terms of all their nodes in one vector pass,
+ * then each contour's four partial sums (term i into sum i mod 4, in
+ * increasing i, as shoelace() adds them) as the lanes of one running sum:
+ * the same bits, without a scalar loop per contour. */
+HCT_MEMBRANE_CLONES static void shoelace_many(long G, long M, const double *x, const double *y,
+					      double *a2)
+{
+	const long n = G * M;
+	double t[MBUF];
+#pragma omp simd
+	for (long i = 0; i < n - 1; i++)
+		t[i] = x[i] * y[i + 1] - x[i + 1] * y[i];
+	for (long g = 0; g < G; g++) {
+		const long f = g * M, e = f + M - 1;
+		t[e] = x[e] * y[f] - x[f] * y[e];
+	}
+	for (long g = 0; g < G; g++) {
+		const double *tg = t + g * M;
+		double s[4] = {0.0, 0.0, 0.0, 0.0};
+		long i = 0;
+		for (; i + 4 <= M; i += 4)
+			for (int r = 0; r < 4; r++)
+				s[r] += tg[i + r];
+		for (; i < M; i++)
+			s[i & 3] += tg[i];
+		a2[g] = (s[0] + s[1]) + (s[2] + s[3]);
+	}
+}
+
 /* Contract: see membrane.h (nodes >= 3, count >= 0). */
 void hct_membrane_forces_many(const struct hct_membrane_params *p,
 			      const struct hct_membrane_rest *rest, long count, const double *x,
@@ -587,15 +617,15 @@ void hct_membrane_forces_many(const struct hct_membrane_params *p,
 		return;
 	}
 	const long per = MBUF / M;
-	double cg[MBUF];
+	double cg[MBUF], a2[MBUF];
 	for (long k0 = 0; k0 < count; k0 += per) {
 		const long G = count - k0 < per ? count - k0 : per;
 		const size_t o = (size_t)(k0 * M);
+		shoelace_many(G, M, x + o, y + o, a2);
 		for (long g = 0; g < G; g++) {
-			const double a2 = shoelace(M, x + o + g * M, y + o + g * M);
-			cg[g] = area_coef(p, rest, a2);
+			cg[g] = area_coef(p, rest, a2[g]);
 			if (area)
-				area[k0 + g] = 0.5 * a2;
+				area[k0 + g] = 0.5 * a2[g];
 		}
 		forces_arrays(p, rest, G, x + o, y + o, fx + o, fy + o, cg, dlmax ? dlmax + k0 : NULL);
 	}
