@@ -130,8 +130,8 @@ say "runs done in $(( $(date +%s) - start )) s of wall time"
 # column held says which.
 fails=0
 {
-	echo "# hct study: one row per series; e0 in um (R = $R_UM um); held = the parameters held fixed (their err 0); H_o model from the fitted slit model, H_o data from a quadratic through the points nearest the largest Q_rbc/Q_0 (0 0: the data have no interior maximum); Ht_Hr045 = the H_t whose H_r is 0.45, of the model and interpolated in the data (0: not reached)"
-	echo "# series W_um Ca runs held e0_um e0_err intrinsic intrinsic_err hmax hmax_err chi2_dof Ho_model Ho_model_err Ho_data Ho_data_err Ht_Hr045_model Ht_Hr045_data"
+	echo "# hct study: one row per series; e0 in um (R = $R_UM um); held = the parameters held fixed (their err 0); H_o model from the fitted slit model, H_o data from a quadratic through the runs at 2 hematocrits on each side of the largest Q_rbc/Q_0 (0 0: the data have no interior maximum there), Ho_data3 the same through 3 on each side; Ht_Hr045 = the H_t whose H_r is 0.45, of the model and interpolated in the data (0: not reached)"
+	echo "# series W_um Ca runs held e0_um e0_err intrinsic intrinsic_err hmax hmax_err chi2_dof Ho_model Ho_model_err Ho_data Ho_data_err Ht_Hr045_model Ht_Hr045_data Ho_data3 Ho_data3_err"
 } >"$out/optima.tsv"
 while IFS=$'\t' read -r name wum ca W _; do
 	case $name in '#'*) continue ;; esac
@@ -164,7 +164,15 @@ while IFS=$'\t' read -r name wum ca W _; do
 					x = ht[i - 1] + (0.45 - hr[i - 1]) * (ht[i] - ht[i - 1]) / (hr[i] - hr[i - 1])
 					break }
 			printf "%.6g\n", x }' "$out/$name.tsv")
-	awk -v name="$name" -v wum="$wum" -v ca="$ca" -v held="$held" -v hr="$hr" -v hrd="$hrd" '
+	# the data's optimum again, through 3 hematocrits on each side of the
+	# largest flux instead of 2: how much it depends on the window
+	# shellcheck disable=SC2086  # $fix is a list of options
+	ho3=$("$bin/hct-calibrate" -q -R "$R_UM" $fix --window 3 "$out/$name.tsv" 2>>"$log" |
+		awk '/^# optimum at/ { if (split($0, c, ", data ") > 1) { split(c[2], d, " ")
+			print d[1], d[3]; exit } } END { }') || ho3=
+	[ -n "$ho3" ] || ho3="0 0"
+	awk -v name="$name" -v wum="$wum" -v ca="$ca" -v held="$held" -v hr="$hr" -v hrd="$hrd" \
+		-v ho3="$ho3" '
 		function num(v) { return v ~ /^[-+0-9.eE]+$/ ? v : 0 }
 		/^# estimate: e0\/R/ { e0 = $10; e0e = num($12) }
 		/^# estimate: intrinsic/ { k = $5; ke = num($7) }
@@ -174,8 +182,9 @@ while IFS=$'\t' read -r name wum ca W _; do
 			hom = m[1]; home = m[3]; hod = 0; hode = 0
 			if (split($0, c, ", data ") > 1) { split(c[2], d, " "); hod = d[1]; hode = d[3] } }
 		!/^#/ && NF { n++ }
-		END { printf "%s %s %s %d %s %s %s %s %s %s %s %s %s %s %s %s %s %s\n", name, wum, ca,
-			n, held, e0, e0e, k, ke, hm, hme, chi, hom, home, hod, hode, num(hr), hrd }' \
+		END { printf "%s %s %s %d %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s\n", name, wum,
+			ca, n, held, e0, e0e, k, ke, hm, hme, chi, hom, home, hod, hode, num(hr), hrd,
+			ho3 }' \
 		"$out/$name.fit" >>"$out/optima.tsv"
 done <"$out/series.tsv"
 say "study $mode done in $(( $(date +%s) - start )) s; $fails series failed"
