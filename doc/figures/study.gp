@@ -1,0 +1,60 @@
+# study.gp — the 2D study (data/study, made by models/study.sh): the
+# red-cell flux of the hct-lbm runs against H_t at each width (Ca 0.9),
+# the optimum H_o against the width and against the capillary number
+# (read off the simulated curves, and of the fitted slit two-fluid
+# model), the H_t that gives H_r = 0.45, and the calibrated parameters
+# against the width.  The seed study's 2D values are drawn as open
+# squares: H_o about 0.4 at 10 um and about 0.3 at 160 um.
+W = 1100; H = 820
+load "doc/figures/setup.gnuplot"
+if (!exists("dir")) dir = "data/study"
+opt = dir . "/optima.tsv"
+# the width series, narrowest first
+files = system("ls " . dir . "/w*_ca0.9.tsv 2>/dev/null | sed 's,.*/w,,; s,_ca0.9.tsv,,' | sort -g")
+wfile(w) = dir . "/w" . w . "_ca0.9.tsv"
+ok(x) = x > 0 ? x : NaN
+set multiplot layout 2,2
+set xlabel "H_t"
+set ylabel "Q_{RBC}/Q_0"
+set title "red-cell flux, Ca 0.9"
+set key top right
+set xrange [0:0.65]
+plot for [w in files] wfile(w) using 15:($21/$10):($22/$10) with yerrorlines pt 7 ps 0.7 \
+     title w . " µm"
+set logscale x
+set xrange [7:200]
+set yrange [0.15:0.55]
+set xlabel "W (µm)"
+set ylabel "H_t"
+set title "optimum against width, Ca 0.9"
+set key top right
+plot opt using 2:($3 == 0.9 ? ok($15) : NaN):16 with yerrorbars pt 7 title "H_o, simulated", \
+     opt using ($2 * 1.04):($3 == 0.9 ? ok($19) : NaN):20 with yerrorbars pt 6 \
+         title "H_o, simulated (wider window)", \
+     opt using 2:($3 == 0.9 ? ok($13) : NaN):14 with yerrorbars pt 9 title "H_o, fitted model", \
+     opt using 2:($3 == 0.9 ? ok($18) : NaN) with points pt 13 title "H_t at H_r = 0.45", \
+     "-" using 1:2 with points pt 4 ps 1.5 lc rgb "#444444" title "seed study"
+10 0.4
+160 0.3
+e
+set xrange [0.05:150]
+set xlabel "Ca"
+set title "optimum against Ca, W = 20 µm"
+plot opt using 3:($2 == 20 ? ok($15) : NaN):16 with yerrorbars pt 7 title "H_o, simulated", \
+     opt using ($3 * 1.04):($2 == 20 ? ok($19) : NaN):20 with yerrorbars pt 6 \
+         title "H_o, simulated (wider window)", \
+     opt using 3:($2 == 20 ? ok($13) : NaN):14 with yerrorbars pt 9 title "H_o, fitted model"
+set xrange [7:200]
+set yrange [*:*]
+set xlabel "W (µm)"
+set ylabel "e_0 (µm), [η]"
+set y2label "H_m"
+set y2tics
+set y2range [0.4:1.05]
+set ytics nomirror
+set title "calibrated two-fluid parameters, Ca 0.9"
+set key top left
+plot opt using 2:($3 == 0.9 ? $6 : NaN):7 with yerrorbars pt 7 title "e_0", \
+     opt using 2:($3 == 0.9 ? $8 : NaN):9 with yerrorbars pt 5 title "[η]", \
+     opt using 2:($3 == 0.9 ? $10 : NaN):11 axes x1y2 with yerrorbars pt 9 title "H_m"
+unset multiplot
