@@ -16,8 +16,8 @@
 #   full:  R = 6, STRAIN 250, W = 10 20 40 80 um, Ca = 0.09 0.3 0.9 3 9 90,
 #          H_t = 0.1 0.2 0.3 0.35 0.4 0.45 0.5 0.6 (the widths),
 #          0.2 0.3 0.35 0.4 0.45 0.5 (the Ca series, around the optimum)
-#   quick: R = 4, STRAIN 100, W = 10 20 40 um, Ca = 0.09 0.9 9,
-#          H_t = 0.1 0.2 0.3 0.4 0.5
+#   quick: R = 4, STRAIN 60, W = 10 20 40 um, Ca = 0.09 0.9 9,
+#          H_t = 0.1 0.25 0.4 0.55 (20 runs: the pipeline, not the physics)
 # STUDY_WIDTHS, STUDY_CAS (empty: no Ca series), STUDY_HTS, STUDY_CA_HTS,
 # STUDY_R,
 # STUDY_STRAIN override them (a larger STUDY_STRAIN over a study made
@@ -52,8 +52,8 @@ full)
 	R=6 STRAIN=250 WIDTHS="10 20 40 80" CAS="0.09 0.3 0.9 3 9 90"
 	HTS=0.1,0.2,0.3,0.35,0.4,0.45,0.5,0.6 CA_HTS=0.2,0.3,0.35,0.4,0.45,0.5 ;;
 quick)
-	R=4 STRAIN=100 WIDTHS="10 20 40" CAS="0.09 9"
-	HTS=0.1,0.2,0.3,0.4,0.5 CA_HTS=$HTS ;;
+	R=4 STRAIN=60 WIDTHS="10 20 40" CAS="0.09 9"
+	HTS=0.1,0.25,0.4,0.55 CA_HTS=$HTS ;;
 *)
 	echo "study.sh: mode '$mode' is neither full nor quick" >&2
 	exit 2 ;;
