@@ -17,7 +17,8 @@
 #          H_t = 0.1 0.2 0.3 0.35 0.4 0.45 0.5 0.6 (the widths),
 #          0.2 0.3 0.35 0.4 0.45 0.5 (the Ca series, around the optimum)
 #   quick: R = 4, STRAIN 60, W = 10 20 40 um, Ca = 0.09 0.9 9,
-#          H_t = 0.1 0.25 0.4 0.55 (20 runs: the pipeline, not the physics)
+#          H_t = 0.1 0.2 0.35 0.45 (20 runs: the pipeline, not the physics;
+#          0.5 does not fit in 10 um at R = 4, at most 0.486)
 # STUDY_WIDTHS, STUDY_CAS (empty: no Ca series), STUDY_HTS, STUDY_CA_HTS,
 # STUDY_R,
 # STUDY_STRAIN override them (a larger STUDY_STRAIN over a study made
@@ -53,7 +54,7 @@ full)
 	HTS=0.1,0.2,0.3,0.35,0.4,0.45,0.5,0.6 CA_HTS=0.2,0.3,0.35,0.4,0.45,0.5 ;;
 quick)
 	R=4 STRAIN=60 WIDTHS="10 20 40" CAS="0.09 9"
-	HTS=0.1,0.25,0.4,0.55 CA_HTS=$HTS ;;
+	HTS=0.1,0.2,0.35,0.45 CA_HTS=$HTS ;;
 *)
 	echo "study.sh: mode '$mode' is neither full nor quick" >&2
 	exit 2 ;;

@@ -265,18 +265,18 @@ fi
 BIN=$(dirname "$(command -v hct-lbm)")
 t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 bash "$MODELS/study.sh" st quick
 t_ok "quick: 5 series of 4 runs" [ "$(printf '%s\n' "$T_OUT" | grep -c -- '--resume')" -eq 20 ]
-t_grep "^w10_ca0.9	10	0.9	15	269	0.000675	666667	0.1,0.25,0.4,0.55$" "$(cat st/series.tsv)"
-t_grep "^w20_ca0.09	20	0.09	30	135	0.00135	666667	0.1,0.25,0.4,0.55$" "$(cat st/series.tsv)"
-t_grep "^\[lattice\]" "$(cat st/runs/w40_ca0.9/ht=0.55/scene)"
-t_grep "^W = 59$" "$(cat st/runs/w40_ca0.9/ht=0.55/scene)"
+t_grep "^w10_ca0.9	10	0.9	15	269	0.000675	666667	0.1,0.2,0.35,0.45$" "$(cat st/series.tsv)"
+t_grep "^w20_ca0.09	20	0.09	30	135	0.00135	666667	0.1,0.2,0.35,0.45$" "$(cat st/series.tsv)"
+t_grep "^\[lattice\]" "$(cat st/runs/w40_ca0.9/ht=0.45/scene)"
+t_grep "^W = 59$" "$(cat st/runs/w40_ca0.9/ht=0.45/scene)"
 # narrow channels are longer than 2 W: 8 cells at the smallest H_t
 t_grep "^L = 269$" "$(cat st/runs/w10_ca0.9/ht=0.1/scene)"
 t_grep "^L = 118$" "$(cat st/runs/w40_ca0.9/ht=0.1/scene)"
 # more strain over the study made: its series extended, the sampling kept
 t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_STRAIN=200 bash "$MODELS/study.sh" st quick
 t_grep "st/runs/w40_ca0.9: extended: 4 of the 4 runs have their new scene" "$T_ERR"
-t_grep "^steps = 2222223$" "$(cat st/runs/w40_ca0.9/ht=0.55/scene)"
-t_grep "^sample = 333$" "$(cat st/runs/w40_ca0.9/ht=0.55/scene)"
+t_grep "^steps = 2222223$" "$(cat st/runs/w40_ca0.9/ht=0.45/scene)"
+t_grep "^sample = 333$" "$(cat st/runs/w40_ca0.9/ht=0.45/scene)"
 t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_WIDTHS=20 STUDY_CAS="0.9 90" \
 	STUDY_HTS=0.3,0.4 STUDY_CA_HTS=0.3,0.4 STUDY_R=6 bash "$MODELS/study.sh" st2
 t_ok "full, overridden: 2 series of 2 runs" [ "$(printf '%s\n' "$T_OUT" | grep -c -- '--resume')" -eq 4 ]
