@@ -170,7 +170,7 @@ while IFS=$'\t' read -r name wum ca W _; do
 	# shellcheck disable=SC2086  # $fix is a list of options
 	ho3=$("$bin/hct-calibrate" -q -R "$R_UM" $fix --window 3 "$out/$name.tsv" 2>>"$log" |
 		awk '/^# optimum at/ { if (split($0, c, ", data ") > 1) { split(c[2], d, " ")
-			print d[1], d[3]; exit } } END { }') || ho3=
+			print d[1], d[3]; exit } }') || ho3=
 	[ -n "$ho3" ] || ho3="0 0"
 	awk -v name="$name" -v wum="$wum" -v ca="$ca" -v held="$held" -v hr="$hr" -v hrd="$hrd" \
 		-v ho3="$ho3" '

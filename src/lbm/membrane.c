@@ -647,43 +647,25 @@ void hct_membrane_forces(const struct hct_membrane_params *p, const struct hct_m
 	/* Node i's turning angle and dual length need edges i-1 and i; edge i's
 	 * gradient needs nodes i and i+1, and node i's force edges i-1 and i.
 	 * One pass over the edges keeps the previous values; node 0's are
-	 * computed first and its force added at the end, so every quantity is
-	 * computed once, by the expressions of forces_arrays. */
+	 * computed first, again (the same bits) when the pass wraps around, and
+	 * its force added at the end, all by the expressions of forces_arrays. */
 	const double kl = l0 > 0.0 ? ks / l0 : 0.0, qk = -0.25 * kappa;
 	double eb = 0.0, es = 0.0;
 	double exm = x[0] - x[M - 1], eym = y[0] - y[M - 1];
 	const double lm = sqrt(exm * exm + eym * eym);
 	double ex = x[1] - x[0], ey = y[1] - y[0];
 	double l = sqrt(ex * ex + ey * ey), il = 1.0 / l;
-	const double ex0 = ex, ey0 = ey, l_0 = l, il0 = il;
 	double th = turn_atan2(exm * ey - eym * ex, exm * ex + eym * ey);
 	double s = 0.5 * (lm + l);
 	double ts = th * (1.0 / s), ts2 = ts * ts;
-	const double th0 = th, s0 = s, ts0 = ts, ts20 = ts2;
 	double gx0 = 0.0, gy0 = 0.0, gxp = 0.0, gyp = 0.0;
 	for (long i = 0; i < M; i++) {
 		const long k = i + 1 == M ? 0 : i + 1, k2 = k + 1 == M ? 0 : k + 1;
 		/* Edge k (the next one) and node k's angle and dual length. */
-		double exn, eyn, ln, iln, thn, sn, tsn, tsn2;
-		if (k == 0) {
-			exn = ex0;
-			eyn = ey0;
-			ln = l_0;
-			iln = il0;
-			thn = th0;
-			sn = s0;
-			tsn = ts0;
-			tsn2 = ts20;
-		} else {
-			exn = x[k2] - x[k];
-			eyn = y[k2] - y[k];
-			ln = sqrt(exn * exn + eyn * eyn);
-			iln = 1.0 / ln;
-			thn = turn_atan2(ex * eyn - ey * exn, ex * exn + ey * eyn);
-			sn = 0.5 * (l + ln);
-			tsn = thn * (1.0 / sn);
-			tsn2 = tsn * tsn;
-		}
+		const double exn = x[k2] - x[k], eyn = y[k2] - y[k];
+		const double ln = sqrt(exn * exn + eyn * eyn), iln = 1.0 / ln;
+		const double thn = turn_atan2(ex * eyn - ey * exn, ex * exn + ey * eyn);
+		const double sn = 0.5 * (l + ln), tsn = thn * (1.0 / sn), tsn2 = tsn * tsn;
 		if (e) {
 			eb += th * th / s;
 			es += (l - l0) * (l - l0);
