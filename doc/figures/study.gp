@@ -4,7 +4,8 @@
 # (read off the simulated curves, and of the fitted slit two-fluid
 # model), the H_t that gives H_r = 0.45, and the calibrated parameters
 # against the width.  The seed study's 2D values are drawn as open
-# squares: H_o about 0.4 at 10 um and about 0.3 at 160 um.
+# squares: H_o about 0.4 at 10 um and about 0.3 at 160 um (Ca 0.9), and
+# at 20 um about 0.3 at Ca 0.09, rising to about 0.4 from Ca 1 to 90.
 W = 1100; H = 820
 load "doc/figures/setup.gnuplot"
 if (!exists("dir")) dir = "data/study"
@@ -43,7 +44,12 @@ set title "optimum against Ca, W = 20 µm"
 plot opt using 3:($2 == 20 ? ok($15) : NaN):16 with yerrorbars pt 7 title "H_o, simulated", \
      opt using ($3 * 1.04):($2 == 20 ? ok($19) : NaN):20 with yerrorbars pt 6 \
          title "H_o, simulated (wider window)", \
-     opt using 3:($2 == 20 ? ok($13) : NaN):14 with yerrorbars pt 9 title "H_o, fitted model"
+     opt using 3:($2 == 20 ? ok($13) : NaN):14 with yerrorbars pt 9 title "H_o, fitted model", \
+     "-" using 1:2 with points pt 4 ps 1.5 lc rgb "#444444" title "seed study"
+0.09 0.3
+1 0.4
+90 0.4
+e
 set xrange [7:200]
 set yrange [*:*]
 set xlabel "W (µm)"
