@@ -81,6 +81,7 @@ struct hct_cells {
 	double *sx, *sy;              /* one cell's scratch contour */
 	double rho_max;               /* largest node distance from the centroid */
 	double *x, *y, *fx, *fy, *ux, *uy;
+	double *fxs, *fys;            /* where steps_team puts the next step's forces */
 	bool *placed;
 	double *ccx, *ccy;            /* centroids of the placed cells */
 	struct hct_ibm *ib;
@@ -374,6 +375,8 @@ int hct_cells_alloc(struct hct_cells **out, const struct hct_cells_params *p, lo
 	c->y = calloc(nn, sizeof(double));
 	c->fx = calloc(nn, sizeof(double));
 	c->fy = calloc(nn, sizeof(double));
+	c->fxs = calloc(nn, sizeof(double));
+	c->fys = calloc(nn, sizeof(double));
 	c->ux = calloc(nn, sizeof(double));
 	c->uy = calloc(nn, sizeof(double));
 	c->placed = calloc((size_t)count + 1, sizeof(bool));
@@ -405,7 +408,7 @@ int hct_cells_alloc(struct hct_cells **out, const struct hct_cells_params *p, lo
 	if (c->head)
 		for (long b = 0; b < c->nbx * c->nby; b++)
 			c->head[b] = -1;
-	if (!c->binx || !c->biny || !c->bad || !c->dl || !c->ar || !c->pairs || !c->xref || !c->yref || !c->tx || !c->ty || !c->sx || !c->sy || !c->x || !c->y || !c->fx || !c->fy || !c->ux ||
+	if (!c->binx || !c->biny || !c->bad || !c->dl || !c->ar || !c->pairs || !c->xref || !c->yref || !c->tx || !c->ty || !c->sx || !c->sy || !c->x || !c->y || !c->fx || !c->fy || !c->fxs || !c->fys || !c->ux ||
 	    !c->uy || !c->placed || !c->ccx || !c->ccy || !c->uv || !c->head || !c->next || !c->bin) {
 		hct_cells_free(c);
 		return hct_error(HCT_ENOMEM, "no memory for %ld cells of %ld nodes", count, c->M);
@@ -435,6 +438,8 @@ void hct_cells_free(struct hct_cells *c)
 	free(c->y);
 	free(c->fx);
 	free(c->fy);
+	free(c->fxs);
+	free(c->fys);
 	free(c->ux);
 	free(c->uy);
 	free(c->placed);
@@ -798,17 +803,17 @@ HCT_CELLS_CLONES static void wall_forces(const double *restrict y, double *restr
 	}
 }
 
-/* Membrane and wall forces of cells [k0, k1) into fx, fy (zeroed first):
+/* Membrane and wall forces of cells [k0, k1) into fx, fy (zeroed first;
+ * c->fx, c->fy or the team's c->fxs, c->fys):
  * the membranes of all those cells in one call (its vector passes run
  * over many cells at once), the walls node by node.  The same pass gives
  * each cell's largest |l - l0| and area, and so the guards of the
  * positions (bit 1 of c->bad, see guards()). */
-static void cell_forces(struct hct_cells *c, long k0, long k1)
+static void cell_forces(struct hct_cells *c, long k0, long k1, double *fx, double *fy)
 {
 	const long M = c->M, i0 = k0 * M, i1 = k1 * M;
 	const double W = (double)c->ny, d0 = c->p.range, eps = c->p.strength;
 	const double l0 = c->rest.l0, A0 = c->rest.A0;
-	double *fx = c->fx, *fy = c->fy;
 	const double *y = c->y;
 	for (long i = i0; i < i1; i++)
 		fx[i] = fy[i] = 0.0;
@@ -1022,13 +1027,13 @@ void hct_cells_forces(struct hct_cells *c)
 {
 	const long N = c->N;
 	if (c->nt <= 1) {
-		cell_forces(c, 0, N);
+		cell_forces(c, 0, N, c->fx, c->fy);
 	} else {
 		/* Each cell's own forces touch only its nodes. */
 #pragma omp parallel num_threads(c->nt)
 		{
 			const long t = omp_get_thread_num(), nt = omp_get_num_threads();
-			cell_forces(c, N * t / nt, N * (t + 1) / nt);
+			cell_forces(c, N * t / nt, N * (t + 1) / nt, c->fx, c->fy);
 		}
 	}
 	repulsion(c);
@@ -1106,125 +1111,193 @@ static int threads(const struct hct_lbm *lb)
 	return p->nx * p->ny < 16384 ? 1 : omp_get_max_threads();
 }
 
-/* Contract: see cells.h. */
-int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
+/* The positions' checks at the start of step t: the guards of the
+ * positions the last step left, if there was one (moved), then every
+ * node within the channel and finite.  Its node test is advect's: a
+ * step that flagged a node (bit 2 of c->bad) ends the call here. */
+static int check_positions(struct hct_cells *c, long t, bool moved)
 {
-	enum { TMAX = 64 };
-	const long N = c->N, M = c->M, nn = N * M;
-	const double L = (double)c->nx, W = (double)c->ny;
+	const long nn = c->N * c->M, M = c->M;
+	const double W = (double)c->ny;
 	int st;
-	double *Fx, *Fy;
-	if ((st = hct_lbm_force_field(lb, &Fx, &Fy)))
-		return st;
-	for (long k = 0; k < N; k++)
-		if (!c->placed[k])
-			return hct_error(HCT_EINVAL, "cell %ld has not been placed", k);
-	const int nt = c->nt = threads(lb);
-	double *u = c->uv, *v = c->uv + c->nx * c->ny;
-	/* The guards of the positions a step leaves come from the forces of
-	 * the next step, which compute the lengths and areas anyway: the
-	 * failed step's state is still untouched then (the forces are
-	 * scratch), and the last step's positions get guards() of their own.
-	 * The positions are checked before the first step, and after that
-	 * when the last step put a node outside (advect flags it), after
-	 * that step's guards, as the guards come first. */
-	bool check = true, moved = false;
+	if (moved) {
+		guards(c, 0, c->N);
+		if ((st = guard_error(c, t)))
+			return st;
+	}
+	for (long i = 0; i < nn; i++)
+		if (!isfinite(c->x[i]) || !(c->y[i] >= 0.0 && c->y[i] <= W))
+			return hct_error(isfinite(c->x[i]) && isfinite(c->y[i]) ? HCT_EDOMAIN
+										: HCT_EUNSTABLE,
+					 "step %ld: cell %ld, node %ld at (%.6g, %.6g) "
+					 "left the channel 0 <= y <= %g",
+					 t, i / M, i % M, c->x[i], c->y[i], W);
+	return HCT_OK;
+}
+
+/* Whether a node of cells [k0, k1) left the channel at the last step. */
+static bool flagged(const struct hct_cells *c, long k0, long k1)
+{
+	for (long k = k0; k < k1; k++)
+		if (c->bad[k] & 2)
+			return true;
+	return false;
+}
+
+/* Whether a guard of cells [k0, k1) tripped in the last forces. */
+static bool tripped(const struct hct_cells *c, long k0, long k1)
+{
+	for (long k = k0; k < k1; k++)
+		if (c->bad[k] & 1)
+			return true;
+	return false;
+}
+
+/* The n steps on one thread.  The guards of the positions a step leaves
+ * come from the forces of the next step, which compute the lengths and
+ * areas anyway: the failed step's state is still untouched then (the
+ * forces are scratch), and the last step's positions get guards() of
+ * their own.  A step that put a node outside (advect flags it) has the
+ * positions' checks at the start of the next, the guards first. */
+static int steps_one(struct hct_cells *c, struct hct_lbm *lb, long n, double *Fx, double *Fy,
+		     double *u, double *v)
+{
+	const long N = c->N, M = c->M, nn = N * M;
+	int st;
 	for (long s = 0; s < n; s++) {
 		const long t = hct_lbm_time(lb);
-		if (check) {
-			if (moved) {
-				guards(c, 0, N);
-				if ((st = guard_error(c, t)))
-					return st;
-			}
-			for (long i = 0; i < nn; i++)
-				if (!isfinite(c->x[i]) || !(c->y[i] >= 0.0 && c->y[i] <= W))
-					return hct_error(isfinite(c->x[i]) && isfinite(c->y[i])
-								 ? HCT_EDOMAIN
-								 : HCT_EUNSTABLE,
-							 "step %ld: cell %ld, node %ld at (%.6g, %.6g) "
-							 "left the channel 0 <= y <= %g",
-							 t, i / M, i % M, c->x[i], c->y[i], W);
-		}
-		/* Forces, weights and spreading in one parallel region: each
-		 * thread takes a band of cells, their membranes, walls and their
-		 * nodes' weights (neither needs the other); then one thread the
-		 * repulsion and the checks; then each a band of rows of the
-		 * field, unless a guard or a node stops the step (the messages
-		 * are made after the region, on the calling thread: they are
-		 * the thread's own). */
+		if (s > 0 && flagged(c, 0, N))
+			return check_positions(c, t, true);
 		if ((st = hct_ibm_weights_begin(c->ib, (size_t)nn)))
 			return st;
-		long wbad = -1;
-		bool gbad = false;
-		if (nt > 1) {
-			long first[TMAX];
-			const long ny = c->ny;
-#pragma omp parallel num_threads(nt < TMAX ? nt : TMAX)
-			{
-				const long th = omp_get_thread_num(), m = omp_get_num_threads();
-				const long k0 = N * th / m, k1 = N * (th + 1) / m;
-				cell_forces(c, k0, k1);
-				first[th] = hct_ibm_weights_range(c->ib, k0 * M, k1 * M, c->x, c->y);
-#pragma omp barrier
-#pragma omp single
-				{
-					repulsion(c);
-					/* The bands are in node order: the first band with
-					 * a bad node has the first one. */
-					for (long q = 0; q < m && wbad < 0; q++)
-						wbad = first[q];
-					for (long k = 0; moved && !check && k < N && !gbad; k++)
-						gbad = c->bad[k] & 1;
-					if (!gbad && wbad < 0)
-						hct_ibm_weights_end(c->ib, (size_t)nn, -1, c->x, c->y);
-				}
-				if (!gbad && wbad < 0)
-					hct_ibm_spread_band(c->ib, c->fx, c->fy, Fx, Fy, ny * th / m,
-							    ny * (th + 1) / m);
-			}
-			if (gbad && (st = guard_error(c, t)))
-				return st;
-			if (wbad >= 0)
-				return hct_ibm_weights_end(c->ib, (size_t)nn, wbad, c->x, c->y);
-		} else {
-			cell_forces(c, 0, N);
-			wbad = hct_ibm_weights_range(c->ib, 0, nn, c->x, c->y);
-			repulsion(c);
-			if (moved && !check && (st = guard_error(c, t)))
-				return st;
-			if ((st = hct_ibm_weights_end(c->ib, (size_t)nn, wbad, c->x, c->y)))
-				return st;
-			hct_ibm_spread_set(c->ib, c->fx, c->fy, Fx, Fy, 1);
-		}
+		cell_forces(c, 0, N, c->fx, c->fy);
+		const long wbad = hct_ibm_weights_range(c->ib, 0, nn, c->x, c->y);
+		repulsion(c);
+		if (s > 0 && (st = guard_error(c, t)))
+			return st;
+		if ((st = hct_ibm_weights_end(c->ib, (size_t)nn, wbad, c->x, c->y)))
+			return st;
+		hct_ibm_spread_set(c->ib, c->fx, c->fy, Fx, Fy, 1);
 		/* The lattice step leaves the velocity of the state it started
 		 * from, with the half-force of the field just spread: the
 		 * velocity at X(t) of step 3, taken from the collision rather
 		 * than from a pass of its own; the positions are moved after
-		 * the fluid, which does not read them.  Each thread then
-		 * interpolates and moves a band of cells. */
+		 * the fluid, which does not read them. */
 		hct_lbm_step_velocity(lb, u, v);
-		if (nt > 1) {
-#pragma omp parallel num_threads(nt)
-			{
-				const long th = omp_get_thread_num(), m = omp_get_num_threads();
-				const long k0 = N * th / m, k1 = N * (th + 1) / m;
-				hct_ibm_interpolate_range(c->ib, k0 * M, k1 * M, u, v, c->ux, c->uy);
-				advect(c, k0, k1, L);
-			}
-		} else {
-			hct_ibm_interpolate_range(c->ib, 0, nn, u, v, c->ux, c->uy);
-			advect(c, 0, N, L);
-		}
-		moved = true;
-		check = false;
-		for (long k = 0; k < N && !check; k++)
-			check = c->bad[k] & 2;
+		hct_ibm_interpolate_range(c->ib, 0, nn, u, v, c->ux, c->uy);
+		advect(c, 0, N, (double)c->nx);
 	}
-	if (moved) {
+	if (n > 0) {
 		guards(c, 0, N);
-		if ((st = guard_error(c, hct_lbm_time(lb))))
-			return st;
+		return guard_error(c, hct_lbm_time(lb));
 	}
 	return HCT_OK;
+}
+
+/* The n steps of steps_one in one parallel region of nt threads.  Thread
+ * r of m owns the cells [N r / m, N (r + 1) / m), their nodes, forces,
+ * weights and motion, and the rows [ny r / m, ny (r + 1) / m) of the
+ * force field and of the fluid (the lattice's bands in
+ * hct_lbm_step_velocity_in_region), so that a step has three barriers:
+ *   own cells' forces and weights | barrier |
+ *   one thread: the flags of the last step, repulsion (all nodes), the
+ *   guards, the weights' end | barrier |
+ *   own rows: field cleared and spread, fluid step | barrier |
+ *   own cells: interpolation, advection,
+ * and the next step's forces follow the advection of the same cells.
+ * What stops a step (a flagged node, a tripped guard, a node outside for
+ * the weights) is found by the one thread before any spreading and
+ * leaves the region on every thread at once; the messages are made after
+ * it, on the calling thread, as steps_one makes them.  A thread whose
+ * cells were flagged skips their forces (which would clear the flags).
+ * The forces go to the spare arrays c->fxs, c->fys, swapped in by the
+ * one thread when the step goes on: a step stopped by a flag leaves
+ * c->fx, c->fy those of the last step, as steps_one does. */
+static int steps_team(struct hct_cells *c, struct hct_lbm *lb, long n, double *Fx, double *Fy,
+		      double *u, double *v, int nt)
+{
+	enum { TMAX = 64 };
+	const long N = c->N, M = c->M, nn = N * M, ny = c->ny;
+	const double L = (double)c->nx;
+	long first[TMAX];
+	long wbad = -1;
+	bool flag = false, gbad = false, done = false;
+	int st;
+	if ((st = hct_ibm_weights_begin(c->ib, (size_t)nn)))
+		return st;
+#pragma omp parallel num_threads(nt < TMAX ? nt : TMAX)
+	{
+		const long r = omp_get_thread_num(), m = omp_get_num_threads();
+		const long k0 = N * r / m, k1 = N * (r + 1) / m;
+		const long j0 = ny * r / m, j1 = ny * (r + 1) / m;
+		long s = 0;
+		for (; s < n; s++) {
+			first[r] = -1;
+			if (s == 0 || !flagged(c, k0, k1)) {
+				cell_forces(c, k0, k1, c->fxs, c->fys);
+				first[r] = hct_ibm_weights_range(c->ib, k0 * M, k1 * M, c->x, c->y);
+			}
+#pragma omp barrier
+#pragma omp single
+			{
+				flag = s > 0 && flagged(c, 0, N);
+				if (!flag) {
+					double *fx = c->fx, *fy = c->fy;
+					c->fx = c->fxs;
+					c->fy = c->fys;
+					c->fxs = fx;
+					c->fys = fy;
+					repulsion(c);
+					/* The bands are in node order: the first band
+					 * with a bad node has the first one. */
+					for (long q = 0; q < m && wbad < 0; q++)
+						wbad = first[q];
+					gbad = s > 0 && tripped(c, 0, N);
+					if (!gbad && wbad < 0)
+						hct_ibm_weights_end(c->ib, (size_t)nn, -1, c->x, c->y);
+				}
+			}
+			if (flag || gbad || wbad >= 0)
+				break;
+			hct_ibm_spread_band(c->ib, c->fx, c->fy, Fx, Fy, j0, j1);
+			hct_lbm_step_velocity_in_region(lb, u, v);
+			hct_ibm_interpolate_range(c->ib, k0 * M, k1 * M, u, v, c->ux, c->uy);
+			advect(c, k0, k1, L);
+		}
+		/* The last positions' guards, of the own cells. */
+		if (s == n && n > 0) {
+			guards(c, k0, k1);
+			if (r == 0)
+				done = true;
+		}
+	}
+	const long t = hct_lbm_time(lb);
+	if (flag)
+		return check_positions(c, t, true);
+	if (gbad)
+		return guard_error(c, t);
+	if (wbad >= 0) {
+		hct_ibm_weights_begin(c->ib, (size_t)nn);
+		return hct_ibm_weights_end(c->ib, (size_t)nn, wbad, c->x, c->y);
+	}
+	return done ? guard_error(c, t) : HCT_OK;
+}
+
+/* Contract: see cells.h. */
+int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
+{
+	int st;
+	double *Fx, *Fy;
+	if ((st = hct_lbm_force_field(lb, &Fx, &Fy)))
+		return st;
+	for (long k = 0; k < c->N; k++)
+		if (!c->placed[k])
+			return hct_error(HCT_EINVAL, "cell %ld has not been placed", k);
+	const int nt = c->nt = threads(lb);
+	double *u = c->uv, *v = c->uv + c->nx * c->ny;
+	if (n <= 0)
+		return HCT_OK;
+	if ((st = check_positions(c, hct_lbm_time(lb), false)))
+		return st;
+	return nt > 1 ? steps_team(c, lb, n, Fx, Fy, u, v, nt) : steps_one(c, lb, n, Fx, Fy, u, v);
 }

@@ -63,7 +63,6 @@ struct hct_lbm {
 	double wallc[HCT_LBM_Q];  /* 6 w_q c_q.u_w of the wall population q comes from */
 	long t;
 	double *rowsum;           /* 6 * ny partial sums for hct_lbm_observe */
-	double *uo, *vo;          /* where hct_lbm_step_velocity's step puts u, else NULL */
 };
 
 struct hct_lbm_params hct_lbm_params_default(void)
@@ -259,9 +258,9 @@ ALWAYS_INLINE void collide(double *restrict h0, double *restrict h1, double *res
 
 /* Even step, row j: local collision, each f*_q stored in slot qbar.
  * With collide false (the copy reference) it only swaps the slots; with
- * store the collision's velocity goes to lb->uo, lb->vo. */
+ * store the collision's velocity goes to uo, vo. */
 ALWAYS_INLINE void even_row(const struct hct_lbm *lb, double *A, long j, bool field,
-			    bool do_collide, bool store)
+			    bool do_collide, bool store, double *uo, double *vo)
 {
 	const size_t N = lb->n, r = (size_t)j * lb->nx;
 	double *restrict a0 = A + r, *restrict a1 = A + N + r, *restrict a2 = A + 2 * N + r;
@@ -270,7 +269,7 @@ ALWAYS_INLINE void even_row(const struct hct_lbm *lb, double *A, long j, bool fi
 	double *restrict a7 = A + 7 * N + r, *restrict a8 = A + 8 * N + r;
 	const double *restrict fxr = field ? lb->fx + r : NULL;
 	const double *restrict fyr = field ? lb->fy + r : NULL;
-	double *restrict uor = store ? lb->uo + r : NULL, *restrict vor = store ? lb->vo + r : NULL;
+	double *restrict uor = store ? uo + r : NULL, *restrict vor = store ? vo + r : NULL;
 	const double gx = lb->p.gx, gy = lb->p.gy;
 	const double wp = lb->wp, wm = lb->wm, ap = lb->ap, am = lb->am;
 #pragma omp simd
@@ -330,7 +329,7 @@ static inline long wrap(long x, long nx)
 
 ALWAYS_INLINE void odd_node(const struct hct_lbm *lb, double *A, const double **rd,
 			    const size_t *wr, const bool *rwall, const bool *wwall, long j, long x,
-			    bool field, bool do_collide, bool store)
+			    bool field, bool do_collide, bool store, double *uo, double *vo)
 {
 	const long nx = lb->nx;
 	const size_t i = (size_t)j * nx + x;
@@ -341,8 +340,8 @@ ALWAYS_INLINE void odd_node(const struct hct_lbm *lb, double *A, const double **
 		double ux, uy;
 		COLLIDE_ARRAY(f, FORCE_X(lb, field, i), FORCE_Y(lb, field, i), lb, &ux, &uy);
 		if (store) {
-			lb->uo[i] = ux;
-			lb->vo[i] = uy;
+			uo[i] = ux;
+			vo[i] = uy;
 		}
 	}
 	for (int q = 0; q < HCT_LBM_Q; q++)
@@ -350,16 +349,16 @@ ALWAYS_INLINE void odd_node(const struct hct_lbm *lb, double *A, const double **
 }
 
 ALWAYS_INLINE void odd_row(const struct hct_lbm *lb, double *A, long j, bool field,
-			   bool do_collide, bool store)
+			   bool do_collide, bool store, double *uo, double *vo)
 {
 	const double *rd[HCT_LBM_Q];
 	size_t wr[HCT_LBM_Q];
 	bool rwall[HCT_LBM_Q], wwall[HCT_LBM_Q];
 	const long nx = lb->nx;
 	odd_slots(lb, A, j, rd, wr, rwall, wwall);
-	odd_node(lb, A, rd, wr, rwall, wwall, j, 0, field, do_collide, store);
+	odd_node(lb, A, rd, wr, rwall, wwall, j, 0, field, do_collide, store, uo, vo);
 	if (nx > 1)
-		odd_node(lb, A, rd, wr, rwall, wwall, j, nx - 1, field, do_collide, store);
+		odd_node(lb, A, rd, wr, rwall, wwall, j, nx - 1, field, do_collide, store, uo, vo);
 	/* Interior columns: the row pointers shifted by -c_q (reads) and +c_q
 	 * (writes) unless the link crosses a wall.  Reads and writes of
 	 * different nodes never meet (see the top of the file), so the
@@ -376,8 +375,8 @@ ALWAYS_INLINE void odd_row(const struct hct_lbm *lb, double *A, long j, bool fie
 	double *d5 = d[5], *d6 = d[6], *d7 = d[7], *d8 = d[8];
 	const double *fxr = field ? lb->fx + (size_t)j * nx : NULL;
 	const double *fyr = field ? lb->fy + (size_t)j * nx : NULL;
-	double *uor = store ? lb->uo + (size_t)j * nx : NULL;
-	double *vor = store ? lb->vo + (size_t)j * nx : NULL;
+	double *uor = store ? uo + (size_t)j * nx : NULL;
+	double *vor = store ? vo + (size_t)j * nx : NULL;
 	const double gx = lb->p.gx, gy = lb->p.gy;
 	const double wp = lb->wp, wm = lb->wm, ap = lb->ap, am = lb->am;
 #pragma omp simd
@@ -409,7 +408,9 @@ ALWAYS_INLINE void odd_row(const struct hct_lbm *lb, double *A, long j, bool fie
 	}
 }
 
-typedef void row_fn(const struct hct_lbm *lb, double *A, long j);
+/* One row's update; uo, vo receive the velocity (the _u variants) or are
+ * ignored. */
+typedef void row_fn(const struct hct_lbm *lb, double *A, long j, double *uo, double *vo);
 
 /* The wall term of row j's populations that come from behind a wall: the
  * slot A[q][x] (q pointing into the fluid) is both what node x reads
@@ -430,75 +431,100 @@ static void wall_term(const struct hct_lbm *lb, double *A, long j)
 	}
 }
 
-HCT_LBM_CLONES static void even_uniform(const struct hct_lbm *lb, double *A, long j)
+HCT_LBM_CLONES static void even_uniform(const struct hct_lbm *lb, double *A, long j, double *uo,
+					double *vo)
 {
-	even_row(lb, A, j, false, true, false);
+	even_row(lb, A, j, false, true, false, uo, vo);
 }
 
-HCT_LBM_CLONES static void even_field(const struct hct_lbm *lb, double *A, long j)
+HCT_LBM_CLONES static void even_field(const struct hct_lbm *lb, double *A, long j, double *uo,
+				      double *vo)
 {
-	even_row(lb, A, j, true, true, false);
+	even_row(lb, A, j, true, true, false, uo, vo);
 }
 
-HCT_LBM_CLONES static void odd_uniform(const struct hct_lbm *lb, double *A, long j)
+HCT_LBM_CLONES static void odd_uniform(const struct hct_lbm *lb, double *A, long j, double *uo,
+				       double *vo)
 {
-	odd_row(lb, A, j, false, true, false);
+	odd_row(lb, A, j, false, true, false, uo, vo);
 }
 
-HCT_LBM_CLONES static void odd_field(const struct hct_lbm *lb, double *A, long j)
+HCT_LBM_CLONES static void odd_field(const struct hct_lbm *lb, double *A, long j, double *uo,
+				     double *vo)
 {
-	odd_row(lb, A, j, true, true, false);
+	odd_row(lb, A, j, true, true, false, uo, vo);
 }
 
-HCT_LBM_CLONES static void even_nocollide(const struct hct_lbm *lb, double *A, long j)
+HCT_LBM_CLONES static void even_nocollide(const struct hct_lbm *lb, double *A, long j, double *uo,
+					  double *vo)
 {
-	even_row(lb, A, j, false, false, false);
+	even_row(lb, A, j, false, false, false, uo, vo);
 }
 
-HCT_LBM_CLONES static void odd_nocollide(const struct hct_lbm *lb, double *A, long j)
+HCT_LBM_CLONES static void odd_nocollide(const struct hct_lbm *lb, double *A, long j, double *uo,
+					 double *vo)
 {
-	odd_row(lb, A, j, false, false, false);
+	odd_row(lb, A, j, false, false, false, uo, vo);
 }
 
-HCT_LBM_CLONES static void even_uniform_u(const struct hct_lbm *lb, double *A, long j)
+HCT_LBM_CLONES static void even_uniform_u(const struct hct_lbm *lb, double *A, long j, double *uo,
+					  double *vo)
 {
-	even_row(lb, A, j, false, true, true);
+	even_row(lb, A, j, false, true, true, uo, vo);
 }
 
-HCT_LBM_CLONES static void even_field_u(const struct hct_lbm *lb, double *A, long j)
+HCT_LBM_CLONES static void even_field_u(const struct hct_lbm *lb, double *A, long j, double *uo,
+					double *vo)
 {
-	even_row(lb, A, j, true, true, true);
+	even_row(lb, A, j, true, true, true, uo, vo);
 }
 
-HCT_LBM_CLONES static void odd_uniform_u(const struct hct_lbm *lb, double *A, long j)
+HCT_LBM_CLONES static void odd_uniform_u(const struct hct_lbm *lb, double *A, long j, double *uo,
+					 double *vo)
 {
-	odd_row(lb, A, j, false, true, true);
+	odd_row(lb, A, j, false, true, true, uo, vo);
 }
 
-HCT_LBM_CLONES static void odd_field_u(const struct hct_lbm *lb, double *A, long j)
+HCT_LBM_CLONES static void odd_field_u(const struct hct_lbm *lb, double *A, long j, double *uo,
+				       double *vo)
 {
-	odd_row(lb, A, j, true, true, true);
+	odd_row(lb, A, j, true, true, true, uo, vo);
 }
 
-static void run_steps(struct hct_lbm *lb, long n, row_fn *even, row_fn *odd, bool walls)
+/* Row j of a step at time t (its parity), with the moving walls' terms
+ * around the odd steps' wall rows. */
+static inline void one_row(struct hct_lbm *lb, long t, long j, row_fn *even, row_fn *odd,
+			   bool moving, double *uo, double *vo)
+{
+	const bool is_odd = t & 1;
+	if (moving && is_odd && (j == 0 || j == lb->ny - 1)) {
+		wall_term(lb, lb->A, j);
+		odd(lb, lb->A, j, uo, vo);
+		wall_term(lb, lb->A, j);
+	} else {
+		(is_odd ? odd : even)(lb, lb->A, j, uo, vo);
+	}
+}
+
+/* n steps from lb->t (which the caller advances), on the lattice's
+ * threads: one thread without a parallel region. */
+static void run_steps(struct hct_lbm *lb, long n, row_fn *even, row_fn *odd, bool walls,
+		      double *uo, double *vo)
 {
 	const long ny = lb->ny, t0 = lb->t;
-	double *A = lb->A;
 	const bool moving = walls && lb->moving;
-#pragma omp parallel num_threads(nthreads(lb))
+	const int nt = nthreads(lb);
+	if (nt <= 1) {
+		for (long s = 0; s < n; s++)
+			for (long j = 0; j < ny; j++)
+				one_row(lb, t0 + s, j, even, odd, moving, uo, vo);
+		return;
+	}
+#pragma omp parallel num_threads(nt)
 	for (long s = 0; s < n; s++) {
-		const bool is_odd = (t0 + s) & 1;
-		row_fn *row = is_odd ? odd : even;
 #pragma omp for schedule(static)
-		for (long j = 0; j < ny; j++) {
-			if (moving && is_odd && (j == 0 || j == ny - 1)) {
-				wall_term(lb, A, j);
-				row(lb, A, j);
-				wall_term(lb, A, j);
-			} else {
-				row(lb, A, j);
-			}
-		}
+		for (long j = 0; j < ny; j++)
+			one_row(lb, t0 + s, j, even, odd, moving, uo, vo);
 	}
 }
 
@@ -508,9 +534,9 @@ void hct_lbm_step(struct hct_lbm *lb, long n)
 	if (n <= 0)
 		return;
 	if (lb->fx)
-		run_steps(lb, n, even_field, odd_field, true);
+		run_steps(lb, n, even_field, odd_field, true, NULL, NULL);
 	else
-		run_steps(lb, n, even_uniform, odd_uniform, true);
+		run_steps(lb, n, even_uniform, odd_uniform, true, NULL, NULL);
 	lb->t += n;
 }
 
@@ -522,14 +548,28 @@ void hct_lbm_step(struct hct_lbm *lb, long n)
  * separate pass over the populations is saved. */
 void hct_lbm_step_velocity(struct hct_lbm *lb, double *ux, double *uy)
 {
-	lb->uo = ux;
-	lb->vo = uy;
 	if (lb->fx)
-		run_steps(lb, 1, even_field_u, odd_field_u, true);
+		run_steps(lb, 1, even_field_u, odd_field_u, true, ux, uy);
 	else
-		run_steps(lb, 1, even_uniform_u, odd_uniform_u, true);
-	lb->uo = lb->vo = NULL;
+		run_steps(lb, 1, even_uniform_u, odd_uniform_u, true, ux, uy);
 	lb->t += 1;
+}
+
+/* Contract: see lattice.h.  Every thread reads the time on entry; the
+ * closing barrier orders those reads before the master's update, and the
+ * caller's next barrier orders the update before the next reads. */
+void hct_lbm_step_velocity_in_region(struct hct_lbm *lb, double *ux, double *uy)
+{
+	const long t = lb->t, ny = lb->ny;
+	const long r = omp_get_thread_num(), m = omp_get_num_threads();
+	const long j0 = ny * r / m, j1 = ny * (r + 1) / m;
+	row_fn *even = lb->fx ? even_field_u : even_uniform_u;
+	row_fn *odd = lb->fx ? odd_field_u : odd_uniform_u;
+	for (long j = j0; j < j1; j++)
+		one_row(lb, t, j, even, odd, lb->moving, ux, uy);
+#pragma omp barrier
+	if (r == 0)
+		lb->t = t + 1;
 }
 
 /* The in-place copy reference: the kernel's access pattern without the
@@ -539,7 +579,7 @@ void hct_lbm_copy_inplace_step(struct hct_lbm *lb, long n)
 {
 	if (n <= 0)
 		return;
-	run_steps(lb, n, even_nocollide, odd_nocollide, false);
+	run_steps(lb, n, even_nocollide, odd_nocollide, false, NULL, NULL);
 	lb->t += n;
 }
 

@@ -83,6 +83,24 @@ long hct_lbm_time(const struct hct_lbm *lb);
  * not (m + F/2)/rho).  No allocation. */
 void hct_lbm_step_velocity(struct hct_lbm *lb, double *ux, double *uy);
 
+/* hct_lbm_step_velocity inside the caller's OpenMP parallel region, for a
+ * step whose other stages share that region (no region, fork or join of
+ * its own; the lattice's thread count does not enter: the team is the
+ * caller's).  Every thread of the team calls it with the same arguments.
+ * Thread r of a team of m updates the rows [ny r / m, ny (r + 1) / m) of
+ * the state and of ux, uy, reading the force field of those rows only:
+ * a thread that wrote the field of its own rows just before needs no
+ * barrier in between.  Everything else the step reads (the state, the
+ * rest of the field, lb) must have been written before a barrier, and
+ * no thread may still read ux, uy of an earlier step.  It ends with a
+ * barrier, after which the state and ux, uy are complete on every
+ * thread.  Then the team's master thread advances the time by one: the
+ * other threads see the new time after the caller's next barrier, which
+ * must come before any other call on lb (this one included).  Outside a
+ * parallel region it is hct_lbm_step_velocity on one thread.  The bits
+ * are those of hct_lbm_step_velocity for any team.  No allocation. */
+void hct_lbm_step_velocity_in_region(struct hct_lbm *lb, double *ux, double *uy);
+
 /* The raw state (AA layout at the current step), HCT_LBM_Q * nx * ny
  * doubles, for checkpoints: with the step number it is all there is. */
 double *hct_lbm_state(struct hct_lbm *lb);

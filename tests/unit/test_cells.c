@@ -7,7 +7,8 @@
  * placement up to H_t = 0.6 without overlap, reproducible from the seed;
  * the cell list finds the same repulsion as all pairs and the wall pushes
  * back; the same bits on one, two and three threads (with repulsion
- * pairs too); the capillary number both ways, the stability limits and
+ * pairs too, across the periodic seam, over calls of several steps, and
+ * for a node that leaves the channel in the middle of a call); the capillary number both ways, the stability limits and
  * every refusal.
  */
 #include <setjmp.h>
@@ -660,6 +661,173 @@ static void test_refused(void **state)
 	hct_cells_free(NULL);
 }
 
+/* The smallest distance between nodes of cells a and b (M nodes each) on
+ * the periodic axis of length L. */
+static double gap(const struct hct_cells *c, long M, long a, long b, double L)
+{
+	const double *x = hct_cells_x(c), *y = hct_cells_y(c);
+	double d = INFINITY;
+	for (long i = a * M; i < (a + 1) * M; i++)
+		for (long j = b * M; j < (b + 1) * M; j++) {
+			double dx = fmod(fabs(x[i] - x[j]), L);
+			d = fmin(d, hypot(fmin(dx, L - dx), y[i] - y[j]));
+		}
+	return d;
+}
+
+/* Five cells on 1, 2 and 3 threads, in calls of 1, 6 and 13 steps: two
+ * pushed into each other's repulsion range across the periodic seam, one
+ * within the range of the lower wall, the fluid started at 0.03 along x
+ * so that the pair list is rebuilt.  Every call leaves the same bits: positions, node
+ * forces and velocities, the fluid, its force field and the time. */
+static void test_threads_seam(void **state)
+{
+	(void)state;
+	enum { L = 80, W = 40, K = 5 };
+	static const long calls[] = {1, 6, 13};
+	struct hct_cells *c[3];
+	struct hct_lbm *lb[3];
+	double *Fx[3], *Fy[3];
+	for (int k = 0; k < 3; k++) {
+		struct hct_lbm_params lp = lattice(L, W, 1.0);
+		struct hct_cells_params p = hct_cells_params_default();
+		p.R = 4.5;
+		lp.gx = 3e-5;
+		lp.threads = k + 1;
+		assert_ok(hct_lbm_alloc(&lb[k], &lp));
+		assert_ok(hct_lbm_init(lb[k], 1.0, 0.03, 0.0));
+		assert_ok(hct_lbm_force_field(lb[k], &Fx[k], &Fy[k]));
+		assert_ok(hct_cells_alloc(&c[k], &p, K, &lp));
+		assert_ok(hct_cells_place_one(c[k], 0, 0.4, 20.0, 0.0));
+		const long M = hct_cells_rest(c[k])->nodes;
+		double *x = hct_cells_xmut(c[k]), *y = hct_cells_ymut(c[k]);
+		double hw = 0.0, hh = 0.0;
+		for (long i = 0; i < M; i++) {
+			hw = fmax(hw, x[i] - 0.4);
+			hh = fmax(hh, y[i] - 20.0);
+		}
+		assert_ok(hct_cells_place_one(c[k], 1, L + 0.4 - 2.0 * hw - 1.1, 20.3, 0.0));
+		assert_ok(hct_cells_place_one(c[k], 2, 30.0, hh + 1.1, 0.0));
+		assert_ok(hct_cells_place_one(c[k], 3, 15.0, 31.0, 1.1));
+		assert_ok(hct_cells_place_one(c[k], 4, 32.0, 19.0, -0.6));
+		for (long i = 0; i < M; i++) {
+			x[M + i] += 0.6;
+			y[2 * M + i] -= 0.5;
+		}
+		assert_true(gap(c[k], M, 0, 1, L) < 1.0);
+		double ymin = INFINITY;
+		for (long i = 2 * M; i < 3 * M; i++)
+			ymin = fmin(ymin, y[i]);
+		assert_true(ymin < 1.0);
+	}
+	const long M = hct_cells_rest(c[0])->nodes;
+	const size_t bytes = (size_t)(K * M) * sizeof(double);
+	const size_t field = (size_t)(L * W) * sizeof(double);
+	for (int q = 0; q < 3; q++) {
+		for (int k = 0; k < 3; k++)
+			assert_ok(hct_cells_step(c[k], lb[k], calls[q]));
+		for (int k = 1; k < 3; k++) {
+			assert_memory_equal(hct_cells_x(c[0]), hct_cells_x(c[k]), bytes);
+			assert_memory_equal(hct_cells_y(c[0]), hct_cells_y(c[k]), bytes);
+			assert_memory_equal(hct_cells_fx(c[0]), hct_cells_fx(c[k]), bytes);
+			assert_memory_equal(hct_cells_fy(c[0]), hct_cells_fy(c[k]), bytes);
+			assert_memory_equal(hct_cells_ux(c[0]), hct_cells_ux(c[k]), bytes);
+			assert_memory_equal(hct_cells_uy(c[0]), hct_cells_uy(c[k]), bytes);
+			assert_memory_equal(hct_lbm_state(lb[0]), hct_lbm_state(lb[k]),
+					    hct_lbm_state_size(lb[0]) * sizeof(double));
+			assert_memory_equal(Fx[0], Fx[k], field);
+			assert_memory_equal(Fy[0], Fy[k], field);
+			assert_int_equal(hct_lbm_time(lb[k]), hct_lbm_time(lb[0]));
+		}
+	}
+	/* The contact and the wall were still there; cell 1 moved far
+	 * enough for the list to be rebuilt (half its skin is 0.25). */
+	assert_true(gap(c[0], M, 0, 1, L) < 1.0);
+	double ymin = INFINITY, move = 0.0;
+	for (long i = 2 * M; i < 3 * M; i++)
+		ymin = fmin(ymin, hct_cells_y(c[0])[i]);
+	assert_true(ymin < 1.0);
+	for (long i = 0; i < K * M; i++)
+		move = fmax(move, fabs(hct_cells_ux(c[0])[i]));
+	print_message("seam: gap %.3g, lowest node %.3g, fastest node %.3g per step\n",
+		      gap(c[0], M, 0, 1, L), ymin, move);
+	assert_true(20.0 * move > 0.25);
+	for (int k = 0; k < 3; k++) {
+		hct_cells_free(c[k]);
+		hct_lbm_free(lb[k]);
+	}
+}
+
+/* A node that leaves the channel in the middle of a call (a cell
+ * touching the lower wall in a fluid moving down, the wall's repulsion
+ * weak): on 1, 2 and 3 threads, the error names the step after the one
+ * that moved it out, as calls of one step each do, and leaves the same
+ * positions, node forces (those of the last step done), fluid, force
+ * field and time. */
+static void test_leave_mid_call(void **state)
+{
+	(void)state;
+	enum { L = 60, W = 30, K = 3 };
+	struct hct_cells *c[4];
+	struct hct_lbm *lb[4];
+	char msg[4][256];
+	for (int k = 0; k < 4; k++) {
+		struct hct_lbm_params lp = lattice(L, W, 1.0);
+		struct hct_cells_params p = hct_cells_params_default();
+		p.strength = 1e-9;
+		lp.threads = k == 3 ? 1 : k + 1;
+		assert_ok(hct_lbm_alloc(&lb[k], &lp));
+		assert_ok(hct_lbm_init(lb[k], 1.0, 0.0, -0.02));
+		assert_ok(hct_cells_alloc(&c[k], &p, K, &lp));
+		assert_ok(hct_cells_place_one(c[k], 0, 10.0, 15.0, 0.0));
+		assert_ok(hct_cells_place_one(c[k], 1, 30.0, 10.0, 0.0));
+		assert_ok(hct_cells_place_one(c[k], 2, 50.0, 15.0, 0.5));
+		const long M = hct_cells_rest(c[k])->nodes;
+		double *y = hct_cells_ymut(c[k]), ymin = INFINITY;
+		for (long i = M; i < 2 * M; i++)
+			ymin = fmin(ymin, y[i]);
+		for (long i = M; i < 2 * M; i++)
+			y[i] -= ymin - 0.015;
+		if (k < 3) {
+			assert_int_equal(hct_cells_step(c[k], lb[k], 6), HCT_EDOMAIN);
+		} else {
+			/* One step a call: the call that moves the node out
+			 * succeeds, the next one refuses. */
+			int st = HCT_OK;
+			for (int s = 0; s < 6 && st == HCT_OK; s++)
+				st = hct_cells_step(c[k], lb[k], 1);
+			assert_int_equal(st, HCT_EDOMAIN);
+		}
+		snprintf(msg[k], sizeof msg[k], "%s", hct_errmsg());
+	}
+	print_message("%s\n", msg[0]);
+	assert_non_null(strstr(msg[0], "cell 1, node"));
+	assert_non_null(strstr(msg[0], "left the channel"));
+	assert_true(hct_lbm_time(lb[0]) >= 1);
+	const long M = hct_cells_rest(c[0])->nodes;
+	const size_t bytes = (size_t)(K * M) * sizeof(double);
+	double *F0x, *F0y;
+	assert_ok(hct_lbm_force_field(lb[0], &F0x, &F0y));
+	for (int k = 1; k < 4; k++) {
+		double *Fx, *Fy;
+		assert_ok(hct_lbm_force_field(lb[k], &Fx, &Fy));
+		assert_string_equal(msg[0], msg[k]);
+		assert_int_equal(hct_lbm_time(lb[k]), hct_lbm_time(lb[0]));
+		assert_memory_equal(hct_cells_x(c[0]), hct_cells_x(c[k]), bytes);
+		assert_memory_equal(hct_cells_y(c[0]), hct_cells_y(c[k]), bytes);
+		assert_memory_equal(hct_cells_fx(c[0]), hct_cells_fx(c[k]), bytes);
+		assert_memory_equal(hct_cells_fy(c[0]), hct_cells_fy(c[k]), bytes);
+		assert_memory_equal(hct_lbm_state(lb[0]), hct_lbm_state(lb[k]),
+				    hct_lbm_state_size(lb[0]) * sizeof(double));
+		assert_memory_equal(F0x, Fx, (size_t)(L * W) * sizeof(double));
+		assert_memory_equal(F0y, Fy, (size_t)(L * W) * sizeof(double));
+	}
+	for (int k = 0; k < 4; k++) {
+		hct_cells_free(c[k]);
+		hct_lbm_free(lb[k]);
+	}
+}
+
 /* A guard that trips in the middle of a call: the error, the step it
  * names, the positions and the fluid (with its force field) are those of
  * calls of one step each (the guards of a step's positions are taken by
@@ -723,6 +891,8 @@ int main(void)
 		cmocka_unit_test(test_wall_repulsion),
 		cmocka_unit_test(test_threads),
 		cmocka_unit_test(test_threads_contact),
+		cmocka_unit_test(test_threads_seam),
+		cmocka_unit_test(test_leave_mid_call),
 		cmocka_unit_test(test_place_random),
 		cmocka_unit_test(test_spread_balance),
 		cmocka_unit_test(test_relax_at_rest),

@@ -2,7 +2,8 @@
  * closed forms: steady Poiseuille (TRT exact to round-off, BGK second
  * order in W), the impulsively started channel (Fourier series), the flux
  * g W^3/(12 nu), mass conservation, the force-field entry, the velocity
- * the step leaves for the immersed boundary, and the independence of the result from the number of threads.
+ * the step leaves for the immersed boundary, and the independence of the result from the number of threads,
+ * also for the step run inside the caller's parallel region.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -13,6 +14,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include <omp.h>
 
 #include "core/status.h"
 #include "lbm/analytic.h"
@@ -317,6 +320,93 @@ static void test_step_velocity(void **state)
 	}
 }
 
+enum { RX = 23, RY = 17, RN = RX * RY, RSTEPS = 40 };
+
+/* The force of node i at step s of test_step_velocity_in_region. */
+static double field_at(int s, long i, int axis)
+{
+	return (axis ? 2e-5 : 3e-5) * sin(0.31 * (double)i + 0.7 * (double)s + (double)axis);
+}
+
+/* The steps of test_step_velocity_in_region on one thread of a team (or
+ * alone): its rows' field, no barrier, the step; then one thread
+ * compares the state and the velocity with the reference's (A1, u1, v1):
+ * the first step that differs into *bad. */
+static void team_steps(struct hct_lbm *lb, double *fx, double *fy, double *u, double *v,
+		       const double (*A1)[9 * RN], const double (*u1)[RN],
+		       const double (*v1)[RN], int *bad)
+{
+	const long r = omp_get_thread_num(), m = omp_get_num_threads();
+	const long j0 = RY * r / m, j1 = RY * (r + 1) / m;
+	for (int s = 0; s < RSTEPS; s++) {
+		for (long i = j0 * RX; i < j1 * RX; i++) {
+			fx[i] = field_at(s, i, 0);
+			fy[i] = field_at(s, i, 1);
+		}
+		hct_lbm_step_velocity_in_region(lb, u, v);
+#pragma omp single
+		if (*bad < 0 && (memcmp(hct_lbm_state(lb), A1[s], sizeof A1[s]) ||
+				 memcmp(u, u1[s], sizeof u1[s]) || memcmp(v, v1[s], sizeof v1[s])))
+			*bad = s;
+	}
+}
+
+/* hct_lbm_step_velocity_in_region: 40 steps in one parallel region of
+ * 2 and of 3 threads, and called outside a region, each thread writing
+ * the force field of its own rows just before each step with no barrier
+ * in between, give the state, the velocity and the time of
+ * hct_lbm_step_velocity on one thread with the same fields, bit for bit,
+ * step after step, with moving walls and odd sizes (17 rows do not split
+ * evenly). */
+static void test_step_velocity_in_region(void **state)
+{
+	(void)state;
+	static double u[RN], v[RN], A1[RSTEPS][9 * RN], u1[RSTEPS][RN], v1[RSTEPS][RN];
+	struct hct_lbm *lb[4];
+	double *fx[4], *fy[4];
+	for (int k = 0; k < 4; k++) {
+		struct hct_lbm_params p = hct_lbm_params_default();
+		p.nx = RX;
+		p.ny = RY;
+		p.tau = 0.73;
+		p.gx = 2.3e-6;
+		p.gy = -0.7e-6;
+		p.wall_u[0] = 0.0131;
+		p.wall_u[1] = -0.0057;
+		p.threads = 1;
+		assert_ok(hct_lbm_alloc(&lb[k], &p));
+		assert_ok(hct_lbm_force_field(lb[k], &fx[k], &fy[k]));
+		assert_ok(hct_lbm_init(lb[k], 1.0, 0.002, -0.001));
+	}
+	for (int s = 0; s < RSTEPS; s++) {
+		for (long i = 0; i < RN; i++) {
+			fx[0][i] = field_at(s, i, 0);
+			fy[0][i] = field_at(s, i, 1);
+		}
+		hct_lbm_step_velocity(lb[0], u1[s], v1[s]);
+		memcpy(A1[s], hct_lbm_state(lb[0]), sizeof A1[s]);
+	}
+	/* k = 1: outside a region; k = 2, 3: teams of 2 and 3. */
+	for (int k = 1; k < 4; k++) {
+		int bad = -1, team = 1;
+		if (k == 1) {
+			team_steps(lb[k], fx[k], fy[k], u, v, A1, u1, v1, &bad);
+		} else {
+#pragma omp parallel num_threads(k)
+			{
+				if (omp_get_thread_num() == 0)
+					team = omp_get_num_threads();
+				team_steps(lb[k], fx[k], fy[k], u, v, A1, u1, v1, &bad);
+			}
+		}
+		assert_int_equal(team, k);
+		assert_int_equal(bad, -1);
+		assert_int_equal(hct_lbm_time(lb[k]), RSTEPS);
+	}
+	for (int k = 0; k < 4; k++)
+		hct_lbm_free(lb[k]);
+}
+
 /* The in-place copy (the kernel's access pattern without collision) is a
  * permutation of the populations: two steps stream every population one
  * link on, bouncing those that meet a wall, and the mass is unchanged.  A
@@ -448,6 +538,7 @@ int main(void)
 		cmocka_unit_test(test_mass_conservation),
 		cmocka_unit_test(test_force_field_entry),
 		cmocka_unit_test(test_threads),
+		cmocka_unit_test(test_step_velocity_in_region),
 		cmocka_unit_test(test_step_velocity),
 		cmocka_unit_test(test_copy_references),
 		cmocka_unit_test(test_init_and_copy),
