@@ -1221,7 +1221,7 @@ static int steps_team(struct hct_cells *c, struct hct_lbm *lb, long n, double *F
 	const double L = (double)c->nx;
 	long first[TMAX];
 	long wbad = -1;
-	bool flag = false, gbad = false, done = false;
+	bool flag = false, gbad = false;
 	int st;
 	if ((st = hct_ibm_weights_begin(c->ib, (size_t)nn)))
 		return st;
@@ -1265,11 +1265,8 @@ static int steps_team(struct hct_cells *c, struct hct_lbm *lb, long n, double *F
 			advect(c, k0, k1, L);
 		}
 		/* The last positions' guards, of the own cells. */
-		if (s == n && n > 0) {
+		if (s == n)
 			guards(c, k0, k1);
-			if (r == 0)
-				done = true;
-		}
 	}
 	const long t = hct_lbm_time(lb);
 	if (flag)
@@ -1280,7 +1277,7 @@ static int steps_team(struct hct_cells *c, struct hct_lbm *lb, long n, double *F
 		hct_ibm_weights_begin(c->ib, (size_t)nn);
 		return hct_ibm_weights_end(c->ib, (size_t)nn, wbad, c->x, c->y);
 	}
-	return done ? guard_error(c, t) : HCT_OK;
+	return guard_error(c, t);
 }
 
 /* Contract: see cells.h. */
@@ -1297,6 +1294,8 @@ int hct_cells_step(struct hct_cells *c, struct hct_lbm *lb, long n)
 	double *u = c->uv, *v = c->uv + c->nx * c->ny;
 	if (n <= 0)
 		return HCT_OK;
+	/* The positions before the first step (what an earlier call's last
+	 * step flagged, or the caller moved since, is found here). */
 	if ((st = check_positions(c, hct_lbm_time(lb), false)))
 		return st;
 	return nt > 1 ? steps_team(c, lb, n, Fx, Fy, u, v, nt) : steps_one(c, lb, n, Fx, Fy, u, v);

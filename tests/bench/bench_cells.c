@@ -9,7 +9,9 @@
  * lattice step itself: velocity_us is what that step costs over the bare
  * one; other_us is the coupled step less the fluid and the parts timed
  * (advection, the position checks, and what the parts cost more inside
- * the step than alone).
+ * the step than alone; on more threads each part alone opens a parallel
+ * region of its own, which the step, one region for all its steps, does
+ * not: there it can be negative).
  *
  * Default case (issue: H_t = 0.45, R = 6, W = 14.8 R): 32 cells of R = 6
  * (37 nodes) placed at random in an 89 x 89 channel, tau = 1, one thread.
