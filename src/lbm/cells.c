@@ -963,14 +963,12 @@ static void build_pairs(struct hct_cells *c)
 	memcpy(c->yref, c->y, (size_t)n * sizeof(double));
 }
 
-/* Whether every node is still within SKIN d0 / 2 of where the list was
- * built (then no pair outside the list has come within d0: each of its
- * nodes moved less than half the skin).  Non-finite positions fail. */
-HCT_CELLS_CLONES static bool list_valid(const struct hct_cells *c)
+/* Whether every node of [i0, i1) is still within SKIN d0 / 2 of where
+ * the list was built (then no pair outside the list has come within d0:
+ * each of its nodes moved less than half the skin).  Non-finite
+ * positions fail. */
+HCT_CELLS_CLONES static bool list_near(const struct hct_cells *c, long i0, long i1)
 {
-	if (c->npairs < 0)
-		return false;
-	const long n = c->N * c->M;
 	const double h = 0.5 * SKIN * c->p.range, h2 = h * h;
 	/* A count of the nodes not known to be within h (NaN compares
 	 * false): exact in any order, so the loop goes in vectors; the
@@ -980,7 +978,7 @@ HCT_CELLS_CLONES static bool list_valid(const struct hct_cells *c)
 	const double *restrict xr = c->xref, *restrict yr = c->yref;
 	double far = 0.0;
 #pragma omp simd reduction(+ : far)
-	for (long i = 0; i < n; i++) {
+	for (long i = i0; i < i1; i++) {
 		const double dx = x[i] - xr[i], dy = y[i] - yr[i];
 		far += dx * dx + dy * dy < h2 ? 0.0 : 1.0;
 	}
@@ -993,11 +991,12 @@ HCT_CELLS_CLONES static bool list_valid(const struct hct_cells *c)
  * the same search done now.  Both give the terms in the same order, and
  * the list only adds pairs that add nothing: the forces do not depend on
  * when the list was built, so a restart gives the bits of an unbroken run,
- * and the thread count does not enter. */
-static void repulsion(struct hct_cells *c)
+ * and the thread count does not enter.  near: whether the list exists
+ * and every node is within half the skin of where it was built. */
+static void repulsion_near(struct hct_cells *c, bool near)
 {
 	const double L = (double)c->nx, d0 = c->p.range, eps = c->p.strength;
-	if (!list_valid(c))
+	if (!near)
 		build_pairs(c);
 	if (c->npairs >= 0) {
 		const long *q = c->pairs;
@@ -1021,6 +1020,12 @@ static void repulsion(struct hct_cells *c)
 				repel_pair(c, i, j, L, d0, eps);
 	}
 	unbin(c);
+}
+
+/* The repulsion, the list's validity tested here. */
+static void repulsion(struct hct_cells *c)
+{
+	repulsion_near(c, c->npairs >= 0 && list_near(c, 0, c->N * c->M));
 }
 
 void hct_cells_forces(struct hct_cells *c)
@@ -1199,7 +1204,7 @@ static int steps_one(struct hct_cells *c, struct hct_lbm *lb, long n, double *Fx
  * weights and motion, and the rows [ny r / m, ny (r + 1) / m) of the
  * force field and of the fluid (the lattice's bands in
  * hct_lbm_step_velocity_in_region), so that a step has three barriers:
- *   own cells' forces and weights | barrier |
+ *   own cells' forces, weights and pair list test | barrier |
  *   one thread: the flags of the last step, repulsion (all nodes), the
  *   guards, the weights' end | barrier |
  *   own rows: field cleared and spread, fluid step | barrier |
@@ -1220,6 +1225,7 @@ static int steps_team(struct hct_cells *c, struct hct_lbm *lb, long n, double *F
 	const long N = c->N, M = c->M, nn = N * M, ny = c->ny;
 	const double L = (double)c->nx;
 	long first[TMAX];
+	bool near[TMAX];
 	long wbad = -1;
 	bool flag = false, gbad = false;
 	int st;
@@ -1233,9 +1239,11 @@ static int steps_team(struct hct_cells *c, struct hct_lbm *lb, long n, double *F
 		long s = 0;
 		for (; s < n; s++) {
 			first[r] = -1;
+			near[r] = false;
 			if (s == 0 || !flagged(c, k0, k1)) {
 				cell_forces(c, k0, k1, c->fxs, c->fys);
 				first[r] = hct_ibm_weights_range(c->ib, k0 * M, k1 * M, c->x, c->y);
+				near[r] = c->npairs >= 0 && list_near(c, k0 * M, k1 * M);
 			}
 #pragma omp barrier
 #pragma omp single
@@ -1247,7 +1255,10 @@ static int steps_team(struct hct_cells *c, struct hct_lbm *lb, long n, double *F
 					c->fy = c->fys;
 					c->fxs = fx;
 					c->fys = fy;
-					repulsion(c);
+					bool all = true;
+					for (long q = 0; q < m; q++)
+						all = all && near[q];
+					repulsion_near(c, all);
 					/* The bands are in node order: the first band
 					 * with a bad node has the first one. */
 					for (long q = 0; q < m && wbad < 0; q++)
