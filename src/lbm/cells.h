@@ -37,9 +37,12 @@
  * the fluid step): membrane forces in bands of cells, the repulsion on
  * one thread, weights and interpolation node by node, spreading in bands
  * of rows with every thread taking the nodes in one fixed order (the
- * cells two at a time, their nodes in turn).  Each sum is formed
- * in the order of one thread, so the results are the same bits on any
- * thread count.
+ * cells two at a time, their nodes in turn).  On more than one thread
+ * the steps of one hct_cells_step call run in one parallel region with
+ * three barriers a step (after the forces and weights, after the
+ * repulsion, after the fluid step); the fluid rows a thread steps are
+ * those it has just spread into.  Each sum is formed in the order of one
+ * thread, so the results are the same bits on any thread count.
  *
  * Capillary number Ca = eta gammadot R^3 / kappa, with the shear rate
  * gammadot = 2 U_max / W of the channel (or the wall shear rate of simple
