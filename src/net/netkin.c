@@ -328,6 +328,12 @@ int hct_netkin_alloc(struct hct_netsolver *s, bool use_gmres, struct hct_netkin 
 	memcpy(SUNSparseMatrix_IndexPointers(k->J), s->rowptr, (n + 1) * sizeof *s->rowptr);
 	memcpy(SUNSparseMatrix_IndexValues(k->J), s->colidx, s->nnz * sizeof *s->colidx);
 	if (use_gmres) {
+		/* Right-preconditioned GMRES iterates on S1 J P^-1 S2^-1: its
+		 * Krylov vectors are residuals, so both scales are the residuals'
+		 * (as KINSOL sets them for LSG).  With the unknowns' scale as S2
+		 * the operator is near diag(fscale/uscale), which spans four
+		 * decades on networks with flow boundaries (node throughputs
+		 * far apart), however good P is. */
 		k->LSG = SUNLinSol_SPGMR(k->u, SUN_PREC_RIGHT, GM_MAXL, k->ctx);
 		k->LSP = SUNLinSol_SPGMR(k->u, SUN_PREC_RIGHT, GM_MAXL, k->ctx);
 		if (k->LSG && k->LSP &&
@@ -335,7 +341,7 @@ int hct_netkin_alloc(struct hct_netsolver *s, bool use_gmres, struct hct_netkin 
 		     SUNLinSol_SPGMRSetMaxRestarts(k->LSP, GM_RESTARTS) ||
 		     SUNLinSolSetATimes(k->LSP, s, gm_atimes) ||
 		     SUNLinSolSetPreconditioner(k->LSP, s, NULL, gm_psolve) ||
-		     SUNLinSolSetScalingVectors(k->LSP, k->fscale, k->uscale) ||
+		     SUNLinSolSetScalingVectors(k->LSP, k->fscale, k->fscale) ||
 		     SUNLinSolInitialize(k->LSP))) {
 			st = hct_error(HCT_ENOMEM, "SUNDIALS: cannot set up GMRES");
 			goto fail;

@@ -4,7 +4,9 @@
  * Pries & Secomb 2005 phase separation) the flows stored in the file are
  * reproduced within 1% and the hematocrits within 0.01 (NetFlowV2 ran in
  * single precision to tolerances of 1e-3), and blood and red cells are
- * conserved at every node to 1e-12 relative. */
+ * conserved at every node to 1e-12 relative.  The sensitivity of the
+ * delivery with GMRES: every inflow of the mesentery is a flow boundary,
+ * so dQ_rbc/dH_o is the fixed inflow Q_in exactly, as KLU finds. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -68,11 +70,49 @@ static void test_rat_mesentery(void **state)
 	hct_network_free(&net);
 }
 
+/* GMRES's own sensitivity solve sees node rows scaled by 1/throughput,
+ * over four decades on the mesentery (35 flow boundaries, one pressure
+ * node).  With the unknowns' scales on the right of right-preconditioned
+ * GMRES that spread entered its operator, and the solve stopped at
+ * 300 iterations; with the residuals' scales on both sides the operator
+ * is the preconditioned Jacobian, clustered near 1. */
+static void test_rat_gmres_sensitivity(void **state)
+{
+	struct hct_network net;
+	struct hct_netread_info info;
+	struct hct_netsolver *sg, *sk;
+	struct hct_netsol s;
+	struct hct_pries_params pp = hct_pries_default();
+	struct hct_netsolve_opts o = hct_netsolve_default();
+	assert_ok(hct_netread_file("data/rat-mesentery-netflow.dat", HCT_NETFORMAT_AUTO, &net,
+				   &info));
+	assert_ok(hct_network_check(&net, true));
+	pp.w = 1.1;
+	o.law = (struct hct_law){&hct_law_vivo1994, &pp};
+	o.linsol = HCT_NETSOLVE_GMRES;
+	assert_ok(hct_netsolver_alloc(&net, &o, &sg));
+	o.linsol = HCT_NETSOLVE_KLU;
+	assert_ok(hct_netsolver_alloc(&net, &o, &sk));
+	const double hr = 0.4817;
+	double d, dd, dk, ddk;
+	assert_ok(hct_netsolver_delivery(sg, hr, &d, &dd, &s));
+	const double q_in = s.q_in;
+	assert_ok(hct_netsolver_delivery(sk, hr, &dk, &ddk, &s));
+	assert_rel(d, dk, 1e-10);
+	assert_rel(d, hr * q_in, 1e-12);
+	assert_rel(dd, q_in, 1e-10);
+	assert_rel(dd, ddk, 1e-10);
+	hct_netsolver_free(sk);
+	hct_netsolver_free(sg);
+	hct_network_free(&net);
+}
+
 int main(void)
 {
 	gsl_set_error_handler_off();
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_rat_mesentery),
+		cmocka_unit_test(test_rat_gmres_sensitivity),
 	};
 	return cmocka_run_group_tests_name("network_rat", tests, NULL, NULL);
 }
