@@ -259,6 +259,17 @@ for m in newton ptc fixedpoint; do
 			END { exit bad || n != 1130 }' "$T_TMP/got"
 	done
 done
+# the optimum with GMRES, its sensitivity system solved by GMRES too: 35
+# flow boundaries, so on the upper bound, the same row as KLU's
+t_exit 0 $T file "$DATA" --quiet --optimum
+t_grep '^# optimum over \[0.01, 0.95\]: on the upper bound, ' "$T_OUT"
+printf '%s\n' "$T_OUT" | tail -n 1 >"$T_TMP/optk"
+t_exit 0 $T file "$DATA" --quiet --optimum --linear-solver gmres
+t_grep '^# optimum over \[0.01, 0.95\]: on the upper bound, ' "$T_OUT"
+printf '%s\n' "$T_OUT" | tail -n 1 >"$T_TMP/optg"
+t_ok "optimum: gmres and klu, the same H_o and Q_rbc to 1e-9" awk -v f="$T_TMP/optk" '
+	{ getline r < f; split(r, a); d = $2 - a[2]; if (d < 0) d = -d
+	  exit !($1 == a[1] && $1 == 0.95 && d <= 1e-9 * a[2]) }' "$T_TMP/optg"
 # a list of methods: "auto" is newton,fixedpoint,ptc,continuation, and
 # Newton followed by another method is a first attempt (20 iterations)
 t_exit 0 $T generate mesh --segments 3000 --seed 1 --solve --method auto
