@@ -45,6 +45,20 @@ static inline void init_profile(struct hct_lbm *lb, double (*u)(double y, const 
 }
 
 /* u = a[0] (y - a[1]) */
+/* The half-width hw and half-height hh of cell k placed at (X, Y): the
+ * largest offsets of its nodes from there. */
+static inline void half_extent(struct hct_cells *c, long k, double X, double Y, double *hw,
+			       double *hh)
+{
+	const long M = hct_cells_rest(c)->nodes;
+	const double *x = hct_cells_x(c) + k * M, *y = hct_cells_y(c) + k * M;
+	*hw = *hh = 0.0;
+	for (long i = 0; i < M; i++) {
+		*hw = fmax(*hw, x[i] - X);
+		*hh = fmax(*hh, y[i] - Y);
+	}
+}
+
 static inline double linear(double y, const void *ctx)
 {
 	const double *a = ctx;

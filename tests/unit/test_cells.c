@@ -434,11 +434,8 @@ static void test_threads_contact(void **state)
 		assert_ok(hct_cells_place_one(c[k], 0, 20.0, 20.0, 0.0));
 		const long M = hct_cells_rest(c[k])->nodes;
 		double *x = hct_cells_xmut(c[k]), *y = hct_cells_ymut(c[k]);
-		double hw = 0.0, hh = 0.0;
-		for (long i = 0; i < M; i++) {
-			hw = fmax(hw, x[i] - 20.0);
-			hh = fmax(hh, y[i] - 20.0);
-		}
+		double hw, hh;
+		half_extent(c[k], 0, 20.0, 20.0, &hw, &hh);
 		assert_ok(hct_cells_place_one(c[k], 1, 20.0 + 2.0 * hw + 1.1, 20.0, 0.0));
 		assert_ok(hct_cells_place_one(c[k], 2, 20.0, 20.0 + 2.0 * hh + 1.1, 0.0));
 		assert_ok(hct_cells_place_one(c[k], 3, 20.0 + 2.0 * hw + 1.1, 20.0 + 2.0 * hh + 1.1,
@@ -701,11 +698,8 @@ static void test_threads_seam(void **state)
 		assert_ok(hct_cells_place_one(c[k], 0, 0.4, 20.0, 0.0));
 		const long M = hct_cells_rest(c[k])->nodes;
 		double *x = hct_cells_xmut(c[k]), *y = hct_cells_ymut(c[k]);
-		double hw = 0.0, hh = 0.0;
-		for (long i = 0; i < M; i++) {
-			hw = fmax(hw, x[i] - 0.4);
-			hh = fmax(hh, y[i] - 20.0);
-		}
+		double hw, hh;
+		half_extent(c[k], 0, 0.4, 20.0, &hw, &hh);
 		assert_ok(hct_cells_place_one(c[k], 1, L + 0.4 - 2.0 * hw - 1.1, 20.3, 0.0));
 		assert_ok(hct_cells_place_one(c[k], 2, 30.0, hh + 1.1, 0.0));
 		assert_ok(hct_cells_place_one(c[k], 3, 15.0, 31.0, 1.1));
