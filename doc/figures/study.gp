@@ -2,19 +2,23 @@
 # red-cell flux of the hct-lbm runs against H_t at each width (Ca 0.9),
 # the optimum H_o against the width and against the capillary number
 # (read off the simulated curves, and of the fitted slit two-fluid
-# model), the H_t that gives H_r = 0.45, and the calibrated parameters
-# against the width.  The seed study's 2D values are drawn as open
+# model), the H_t that gives H_r = 0.45, the calibrated parameters
+# against the width, and the flux and apparent viscosity against H_t at
+# each capillary number (W = 20 um).  The seed study's 2D values are drawn as open
 # squares: H_o about 0.4 at 10 um and about 0.3 at 160 um (Ca 0.9), and
 # at 20 um about 0.3 at Ca 0.09, rising to about 0.4 from Ca 1 to 90.
-W = 1100; H = 820
+W = 1100; H = 1200
 load "doc/figures/setup.gnuplot"
 if (!exists("dir")) dir = "data/study"
 opt = dir . "/optima.tsv"
 # the width series, narrowest first
 files = system("ls " . dir . "/w*_ca0.9.tsv 2>/dev/null | sed 's,.*/w,,; s,_ca0.9.tsv,,' | sort -g")
 wfile(w) = dir . "/w" . w . "_ca0.9.tsv"
+# the Ca series at 20 um, least deformable first
+cas = system("ls " . dir . "/w20_ca*.tsv 2>/dev/null | sed 's,.*/w20_ca,,; s,.tsv,,' | sort -g")
+cfile(ca) = dir . "/w20_ca" . ca . ".tsv"
 ok(x) = x > 0 ? x : NaN
-set multiplot layout 2,2
+set multiplot layout 3,2
 set xlabel "H_t"
 set ylabel "Q_{RBC}/Q_0"
 set title "red-cell flux, Ca 0.9"
@@ -22,6 +26,9 @@ set key top right
 set xrange [0:0.65]
 plot for [w in files] wfile(w) using 15:($21/$10):($22/$10) with yerrorlines pt 7 ps 0.7 \
      title w . " µm"
+set title "red-cell flux, W = 20 µm"
+plot for [ca in cas] cfile(ca) using 15:($21/$10):($22/$10) with yerrorlines pt 7 ps 0.7 \
+     title "Ca " . ca
 set logscale x
 set xrange [7:200]
 set yrange [0.15:0.55]
@@ -63,4 +70,14 @@ set key top left
 plot opt using 2:($3 == 0.9 ? $6 : NaN):7 with yerrorbars pt 7 title "e_0", \
      opt using 2:($3 == 0.9 ? $8 : NaN):9 with yerrorbars pt 5 title "[η]", \
      opt using 2:($3 == 0.9 ? $10 : NaN):11 axes x1y2 with yerrorbars pt 9 title "H_m"
+unset logscale x
+unset y2tics
+unset y2label
+set ytics mirror
+set xrange [0:0.65]
+set yrange [*:*]
+set xlabel "H_t"
+set ylabel "η_{app}"
+set title "apparent viscosity, W = 20 µm"
+plot for [ca in cas] cfile(ca) using 15:31:32 with yerrorlines pt 7 ps 0.7 title "Ca " . ca
 unset multiplot
