@@ -103,8 +103,13 @@ series() {
 : >"$out/commands"
 printf '# series W_um Ca W L umax steps Ht (R = %s, strain %s, rel_err %s)\n' "$R" "$STRAIN" \
 	"$REL_ERR" >"$out/series.tsv"
-say "study $mode: R = $R, strain $STRAIN, widths $WIDTHS um at Ca 0.9, Ca ${CAS:-(none)} at 20 um," \
-    "H_t $HTS (Ca series: $CA_HTS); $("$bin/hct-lbm" --version | head -1); $(git -C "$here" describe --always --dirty 2>/dev/null || echo 'no git')"
+# the plan, the tools (their directory: HCT_BIN may hold another build
+# than the scripts') and the scripts' commit
+wlist=$(printf '%s' "$WIDTHS" | xargs)
+clist=$(printf '%s' "$CAS" | xargs)
+say "study $mode: R = $R, strain $STRAIN, widths ${wlist:-(none)} um at Ca 0.9, Ca ${clist:-(none)} at 20 um," \
+    "H_t $HTS (Ca series: $CA_HTS); $("$bin/hct-lbm" --version | head -1) in $bin;" \
+    "scripts $(git -C "$here" describe --always --dirty 2>/dev/null || echo 'not in git')"
 for w in $WIDTHS; do
 	series "w${w}_ca0.9" "$w" 0.9 "$HTS"
 done

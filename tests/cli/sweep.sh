@@ -286,6 +286,12 @@ t_grep "^rel_err = 0.01$" "$(cat st2/runs/w20_ca90/ht=0.4/scene)"
 # the Ca series of the full plan: 6 H_t around the optimum, 8 cells at 0.2
 t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_WIDTHS=40 STUDY_CAS=9 bash "$MODELS/study.sh" st4
 t_grep "^w20_ca9	20	9	44	103	0.00198	2777778	0.2,0.3,0.35,0.4,0.45,0.5$" "$(cat st4/series.tsv)"
+# no width series: Ca 0.9 at 20 um in the Ca series' box; the log names
+# the tools' directory beside the scripts' commit
+t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_WIDTHS=" " STUDY_CAS=0.9 bash "$MODELS/study.sh" st5
+t_grep "^w20_ca0.9	20	0.9	44	103	0.00198	2777778	0.2,0.3,0.35,0.4,0.45,0.5$" "$(cat st5/series.tsv)"
+t_grep "widths \(none\) um at Ca 0.9, Ca 0.9 at 20 um" "$(cat st5/study.log)"
+t_grep "hct-lbm [0-9.]+ in $BIN; scripts " "$(cat st5/study.log)"
 t_exit 2 env HCT_BIN="$BIN" bash "$MODELS/study.sh" st3 fast
 t_grep "mode 'fast' is neither full nor quick" "$T_ERR"
 t_exit 2 bash "$MODELS/study.sh"
