@@ -5,6 +5,8 @@
 # to each series by hct-calibrate, and one table of the optima.
 #
 #   models/study.sh OUT [full|quick]        (make study, make study QUICK=1)
+#   models/study.sh OUT fit     the tables SERIES.tsv of OUT fitted again
+#                               (e.g. after adding runs to one), nothing run
 #
 # Widths are in um for cells of R = 2.7 um: W = W_um/2.7 R lattice units,
 # L = 2 W, or longer where that would hold fewer than NMIN = 8 cells at the
@@ -37,7 +39,7 @@
 set -euo pipefail
 
 if [ $# -lt 1 ] || [ $# -gt 2 ]; then
-	echo "usage: study.sh OUT [full|quick]" >&2
+	echo "usage: study.sh OUT [full|quick|fit]" >&2
 	exit 2
 fi
 out=$1
@@ -55,8 +57,17 @@ full)
 quick)
 	R=4 STRAIN=60 WIDTHS="10 20 40" CAS="0.09 9"
 	HTS=0.1,0.2,0.35,0.45 CA_HTS=$HTS ;;
+fit)
+	# the tables already in OUT fitted again, nothing run: R from the
+	# header of its series.tsv
+	R=$(sed -n '1s/.*(R = \([0-9.]*\),.*/\1/p' "$out/series.tsv" 2>/dev/null) || R=
+	if [ -z "$R" ]; then
+		echo "study.sh: $out/series.tsv: no study's series table there to fit" >&2
+		exit 2
+	fi
+	STRAIN=0 WIDTHS='' CAS='' HTS='' CA_HTS='' ;;
 *)
-	echo "study.sh: mode '$mode' is neither full nor quick" >&2
+	echo "study.sh: mode '$mode' is neither full, quick nor fit" >&2
 	exit 2 ;;
 esac
 R=${STUDY_R:-$R}
@@ -100,6 +111,7 @@ series() {
 	series_names+=("$name")
 }
 
+if [ "$mode" != fit ]; then  # plan and run (to the else below)
 : >"$out/commands"
 printf '# series W_um Ca W L umax steps Ht (R = %s, strain %s, rel_err %s)\n' "$R" "$STRAIN" \
 	"$REL_ERR" >"$out/series.tsv"
@@ -128,6 +140,11 @@ start=$(date +%s)
 PATH=$bin:$PATH "$here/sweep-parallel.sh" ${SWEEP_ARGS:-} --joblog "$out/joblog" \
 	<"$out/commands" >/dev/null || say "some runs failed: see $out/joblog"
 say "runs done in $(( $(date +%s) - start )) s of wall time"
+else
+	start=$(date +%s)
+	say "study fit: the series of $out/series.tsv (R = $R) fitted again;" \
+	    "$("$bin/hct-calibrate" --version | head -1) in $bin"
+fi
 
 # One row per series: the fitted parameters and both optima, and the
 # H_t at which H_r = 0.45, the model's and the data's, against H_o.  A
@@ -141,8 +158,13 @@ fails=0
 } >"$out/optima.tsv"
 while IFS=$'\t' read -r name wum ca W _; do
 	case $name in '#'*) continue ;; esac
-	"$bin/hct-lbm" --collect "$out/runs/$name" >"$out/$name.tsv" 2>>"$log" || {
-		say "$name: collect failed"; fails=$((fails + 1)); continue; }
+	if [ "$mode" = fit ]; then
+		[ -s "$out/$name.tsv" ] || {
+			say "$name: no table $name.tsv"; fails=$((fails + 1)); continue; }
+	else
+		"$bin/hct-lbm" --collect "$out/runs/$name" >"$out/$name.tsv" 2>>"$log" || {
+			say "$name: collect failed"; fails=$((fails + 1)); continue; }
+	fi
 	held=
 	for fix in "" "--fix intrinsic" "--fix intrinsic --fix hmax"; do
 		# shellcheck disable=SC2086  # $fix is a list of options

@@ -55,6 +55,21 @@ cat "$D"/w20/*.tsv >"$D/all.tsv"
 t_exit 0 $T "$D/all.tsv"
 t_grep '^# input: .*/all.tsv sha256 [0-9a-f]{64} \(12 rows\)$' "$T_OUT"
 t_ok "same estimates" [ "$(printf '%s\n' "$T_OUT" | grep '^# estimate')" = "$(printf '%s\n' "$FIT" | grep '^# estimate')" ]
+# models/study.sh OUT fit: a study's tables fitted again, nothing run
+# (here the table above as the one series of a study of R = 5.4)
+mkdir -p "$D/st"
+cp "$D/all.tsv" "$D/st/w20_ca0.5.tsv"
+printf '# series W_um Ca W L umax steps Ht (R = 5.4, strain 0, rel_err 0)\nw20_ca0.5\t20\t0.5\t40\t80\t0\t0\t0.05:0.6\n' \
+	>"$D/st/series.tsv"
+BIN=$(dirname "$(command -v hct-calibrate)")
+MODELS=$(cd "$(dirname "$0")/../../models" && pwd)
+t_exit 0 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/st" fit
+t_grep "study fit: the series of .*/st/series.tsv \(R = 5.4\) fitted again" "$T_ERR"
+t_grep "^w20_ca0.5 20 0.5 12 none 1\.669[0-9]* [0-9.e-]+ 2\.14[67][0-9]* [0-9.e-]+ 0\.87[0-9]* " \
+	"$(cat "$D/st/optima.tsv")"
+t_ok "fit: nothing run" [ ! -e "$D/st/commands" ]
+t_exit 2 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/none" fit
+t_grep "none/series.tsv: no study's series table there to fit" "$T_ERR"
 
 # the parameter file: hct-twofluid reads it back and gives the fitted
 # model's Q_rbc at D = W/R x 2.7 um = 20 um
