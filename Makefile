@@ -26,6 +26,13 @@
 #   make memcheck          the fast cmocka tests under valgrind
 
 VERSION    = 0.1.0
+# The commit the tools are built from (git describe, with -dirty for
+# uncommitted changes; nothing outside a git tree) goes into the version
+# they print and write into their files' provenance lines: "0.1.0
+# (ccc1d5a)".  The objects that use it depend on a stamp rewritten only
+# when the commit changes, so that no object keeps an old one.
+BUILD_ID  := $(shell git describe --always --dirty 2>/dev/null)
+HCT_VERSION_STR = $(VERSION)$(if $(BUILD_ID), ($(BUILD_ID)))
 PREFIX    ?= /usr/local
 BINDIR    ?= $(PREFIX)/bin
 MANDIR    ?= $(PREFIX)/share/man
@@ -38,7 +45,7 @@ PKG_CONFIG ?= pkg-config
 
 # Required flags live apart from the user's CFLAGS.  No -ffast-math: the
 # code relies on isnan/isfinite and on IEEE rounding.
-HCT_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -DHCT_VERSION='"$(VERSION)"' \
+HCT_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -DHCT_VERSION='"$(HCT_VERSION_STR)"' \
              -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
              -Wno-unused-parameter -fopenmp -Isrc -MMD -MP \
              $(GSL_CFLAGS) $(NLOPT_CFLAGS)
@@ -86,6 +93,15 @@ FRONT     := $(BUILD)/libhct-front.a
             $(SLOW_SRC:%.c=$(BUILD)/obj/%.o) $(BENCH_SRC:%.c=$(BUILD)/obj/%.o)
 
 all: $(TOOLS)
+
+VERSION_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(shell grep -l HCT_VERSION src/*/*.c 2>/dev/null))
+$(VERSION_OBJ): $(BUILD)/version.stamp
+$(BUILD)/version.stamp: FORCE
+	@mkdir -p $(@D)
+	@echo '$(HCT_VERSION_STR)' >$@.tmp
+	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+.PHONY: FORCE
+FORCE:
 
 $(BUILD)/obj/%.o: %.c
 	@mkdir -p $(@D)

@@ -10,6 +10,10 @@ D=$T_TMP
 # --help and --version
 t_exit 0 $T --help; t_grep '^Usage: hct-calibrate' "$T_OUT"
 t_exit 0 $T --version; t_grep '^hct-calibrate [0-9]' "$T_OUT"
+# built in a git tree, the version names the commit
+if id=$(git -C "$(dirname "$0")" describe --always 2>/dev/null); then
+	t_grep "^hct-calibrate [0-9.]+ \($id(-dirty)?\)$" "$T_OUT"
+fi
 
 # summary files of a known model: e0/R = 0.6183 (e0 = 3.33882 lattice
 # units at R = 5.4), [eta] = 2.147, H_m = 0.8716, W/R = 40/5.4 = 7.407;
@@ -78,7 +82,7 @@ t_ok "same table with -o" [ "$T_OUT" = "$FIT" ]
 t_grep '^\[twofluid\]$' "$(cat "$D/w20.params")"
 t_grep '^geometry = slit$' "$(cat "$D/w20.params")"
 t_grep '^# input: .*/w20/12.tsv sha256 [0-9a-f]{64}' "$(cat "$D/w20.params")"
-t_grep '^# hct-calibrate [0-9.]+: ' "$(cat "$D/w20.params")"
+t_grep '^# hct-calibrate [0-9.]+( \([0-9a-z-]+\))?: ' "$(cat "$D/w20.params")"
 t_exit 0 hct-twofluid --params "$D/w20.params" -d 20 -t 0.05:0.6:12
 TF=$T_OUT
 t_grep 'geometry = slit, e0 = 1\.669[0-9]* um' "$TF"

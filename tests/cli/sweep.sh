@@ -194,7 +194,7 @@ t_ok "the column line last" [ "$(printf '%s\n' "$COL" | grep '^#' | tail -n 1 | 
 t_ok "3 rows" [ "$(printf '%s\n' "$COL" | grep -vc '^#')" -eq 3 ]
 t_grep '^# W L tau g .* flags converged cells_ht membrane_Ca$' "$COL"
 t_grep '^# run 2: runs/ht=0.3/summary.tsv scene sha256 = [0-9a-f]{64}$' "$COL"
-t_grep '^# hct-lbm [0-9.]+: summary of a channel run with cells$' "$COL"
+t_grep '^# hct-lbm [0-9.]+( \([0-9a-z-]+\))?: summary of a channel run with cells$' "$COL"
 t_grep '^# sweep: -s cells.ht=0.1:0.3:3 -s membrane.Ca=0.9$' "$COL"
 t_ok "one header" [ "$(printf '%s\n' "$COL" | grep -c 'lattice units')" -eq 1 ]
 t_ok "the swept values" [ "$(printf '%s\n' "$COL" | awk '!/^#/ { printf "%s,", $(NF - 1) }')" = "0.1,0.2,0.3," ]
@@ -291,7 +291,7 @@ t_grep "^w20_ca9	20	9	44	103	0.00198	2777778	0.2,0.3,0.35,0.4,0.45,0.5$" "$(cat 
 t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_WIDTHS=" " STUDY_CAS=0.9 bash "$MODELS/study.sh" st5
 t_grep "^w20_ca0.9	20	0.9	44	103	0.00198	2777778	0.2,0.3,0.35,0.4,0.45,0.5$" "$(cat st5/series.tsv)"
 t_grep "widths \(none\) um at Ca 0.9, Ca 0.9 at 20 um" "$(cat st5/study.log)"
-t_grep "hct-lbm [0-9.]+ in $BIN; scripts " "$(cat st5/study.log)"
+t_grep "hct-lbm [0-9.]+( \([0-9a-z-]+\))? in $BIN; scripts " "$(cat st5/study.log)"
 t_exit 2 env HCT_BIN="$BIN" bash "$MODELS/study.sh" st3 fast
 t_grep "mode 'fast' is neither full, quick nor fit" "$T_ERR"
 t_exit 2 bash "$MODELS/study.sh"
