@@ -47,6 +47,14 @@ struct hct_calib_opts hct_calib_opts_default(void)
 	};
 }
 
+double hct_calib_err_scale(double chi2, size_t dof)
+{
+	if (dof == 0)
+		return 1;
+	const double r = chi2 / (double)dof;
+	return r > 1 ? sqrt(r) : 1;
+}
+
 struct hct_twofluid_params hct_calib_params(const struct hct_calib_fit *fit, double r)
 {
 	return (struct hct_twofluid_params){HCT_GEOM_SLIT, fit->theta[HCT_CALIB_E0] * r,
@@ -576,6 +584,7 @@ int hct_calib_fit(const struct hct_calib_point *pts, size_t n, const struct hct_
 		fit->chi2 += c.r0[k] * c.r0[k];
 	fit->chi2_dof = fit->chi2 / (double)fit->dof;
 	fit->p_value = gsl_cdf_chisq_Q(fit->chi2, (double)fit->dof);
+	fit->err_scale = hct_calib_err_scale(fit->chi2, fit->dof);
 	for (int j = 0; j < HCT_CALIB_NPAR; j++)
 		fit->corr[j][j] = 1;
 	if (c.nfree == 0)
@@ -597,8 +606,12 @@ int hct_calib_fit(const struct hct_calib_point *pts, size_t n, const struct hct_
 	}
 	if ((st = covariance(J, &c, fit, o->rank_tol, fit->cov)))
 		goto out;
+	const double s2 = fit->err_scale * fit->err_scale;
 	for (int a = 0; a < HCT_CALIB_NPAR; a++) {
 		fit->err[a] = o->fixed[a] ? 0 : sqrt(fit->cov[a][a]);
+		fit->err_scaled[a] = fit->err_scale * fit->err[a];
+		for (int b = 0; b < HCT_CALIB_NPAR; b++)
+			fit->cov_scaled[a][b] = s2 * fit->cov[a][b];
 		for (int b = 0; b < HCT_CALIB_NPAR; b++)
 			if (a != b && !o->fixed[a] && !o->fixed[b])
 				fit->corr[a][b] = fit->cov[a][b] / sqrt(fit->cov[a][a] * fit->cov[b][b]);
@@ -637,7 +650,7 @@ int hct_calib_model_optimum(const struct hct_calib_fit *fit, const struct hct_ca
 	const struct hct_law law = {&hct_law_twofluid, &p};
 	struct ho_ctx h = {o, w_over_r};
 	struct hct_optimum m;
-	double lo[HCT_CALIB_NPAR], hi[HCT_CALIB_NPAR], var = 0;
+	double lo[HCT_CALIB_NPAR], hi[HCT_CALIB_NPAR], var = 0, var_s = 0;
 	int st;
 
 	memset(opt, 0, sizeof *opt);
@@ -666,9 +679,12 @@ int hct_calib_model_optimum(const struct hct_calib_fit *fit, const struct hct_ca
 			return hct_error_prefix(st, "the gradient of H_o in %s: ", NAME[j]);
 	}
 	for (int a = 0; a < HCT_CALIB_NPAR; a++)
-		for (int b = 0; b < HCT_CALIB_NPAR; b++)
+		for (int b = 0; b < HCT_CALIB_NPAR; b++) {
 			var += opt->grad[a] * fit->cov[a][b] * opt->grad[b];
+			var_s += opt->grad[a] * fit->cov_scaled[a][b] * opt->grad[b];
+		}
 	opt->ho_err = sqrt(fmax(var, 0));
+	opt->ho_err_scaled = sqrt(fmax(var_s, 0));
 	return HCT_OK;
 }
 

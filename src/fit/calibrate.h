@@ -33,11 +33,30 @@
  * it as the test of those errors and of the model (about 1 when both
  * hold; p_value the chance of a chi^2 at least as large).
  *
+ * Beside it, the scaled covariance takes the scatter of the data about
+ * the fitted model as the measure of their errors when it exceeds them
+ * (the Birge ratio):
+ *
+ *     s          = sqrt(max(1, chi^2/dof))    (s = 1 when dof = 0)
+ *     cov_scaled = s^2 cov,   err_scaled = s err
+ *
+ * With chi^2/dof <= 1 the scaled errors are the unscaled ones (the data's
+ * errors are not shrunk by a lucky scatter); with dof = 0, which the fit
+ * refuses, there is no scatter to measure them by and they are too.  The
+ * unscaled errors are right when the model holds and the data's errors
+ * are right; the scaled ones when the model is right but the errors are
+ * all too small by one factor, and they are the more honest ones when
+ * chi^2/dof >> 1 for a model defect: how well the data fix the
+ * parameters of the best, still wrong, model, as if its misfit were
+ * noise.
+ *
  * The optimum H_o of the fitted model (the maximum of Q_RBC/Q_0 over H_t)
  * gets its error by the delta method: the gradient of H_o in theta, by
- * central differences, against the covariance.  The optimum of the data
- * alone comes from a weighted quadratic fit of Q_RBC/Q_0(H_t) around the
- * largest measured value, with its error from the points' error bars.
+ * central differences, against the covariance, and its scaled error
+ * against the scaled covariance (so ho_err_scaled = s ho_err).  The
+ * optimum of the data alone comes from a weighted quadratic fit of
+ * Q_RBC/Q_0(H_t) around the largest measured value, with its error from
+ * the points' error bars (not scaled).
  *
  * Errors: HCT_EINVAL for input that cannot be fitted (a bad value, too
  * few points, all points at one H_t, mixed widths, data that do not
@@ -106,6 +125,9 @@ struct hct_calib_fit {
 	double theta[HCT_CALIB_NPAR];   /* estimates (held ones: their value) */
 	double err[HCT_CALIB_NPAR];     /* standard errors, 0 when held */
 	double cov[HCT_CALIB_NPAR][HCT_CALIB_NPAR];
+	double err_scale;   /* s = sqrt(max(1, chi2/dof)), 1 when dof = 0 */
+	double err_scaled[HCT_CALIB_NPAR];   /* s err, 0 when held */
+	double cov_scaled[HCT_CALIB_NPAR][HCT_CALIB_NPAR];   /* s^2 cov */
 	double corr[HCT_CALIB_NPAR][HCT_CALIB_NPAR]; /* 1 on the diagonal, 0 for held ones */
 	bool fixed[HCT_CALIB_NPAR];
 	bool at_bound[HCT_CALIB_NPAR];  /* the estimate sits on its bound */
@@ -121,6 +143,10 @@ struct hct_calib_fit {
 	long bad_point;     /* the point an error is about, or -1 */
 };
 
+/* The factor s of the scaled errors: sqrt(max(1, chi2/dof)), and 1 for
+ * dof = 0 or a chi2 that is not a number. */
+double hct_calib_err_scale(double chi2, size_t dof);
+
 /* Fit the n points pts; res (n entries, may be NULL) gets each point's
  * model values and residuals.  See the top of the file for the errors. */
 int hct_calib_fit(const struct hct_calib_point *pts, size_t n, const struct hct_calib_opts *o,
@@ -132,6 +158,7 @@ struct hct_twofluid_params hct_calib_params(const struct hct_calib_fit *fit, dou
 
 struct hct_calib_optimum {
 	double ho, ho_err;      /* H_t of the maximum of Q_RBC/Q_0, its standard error */
+	double ho_err_scaled;   /* its error from the scaled covariance */
 	double q_opt;           /* Q_RBC/Q_0 there */
 	int edge;               /* -1 / +1: on the lower / upper end of the H_t interval */
 	double grad[HCT_CALIB_NPAR]; /* dH_o/dtheta (0 for held parameters) */

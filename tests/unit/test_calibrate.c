@@ -142,6 +142,104 @@ static void test_coverage(void **state)
 	near_abs(chi / NSETS, 1.0, 0.06, "mean chi2/dof");
 }
 
+/* The scaled errors s err with s = sqrt(max(1, chi2/dof)): exact
+ * identities to 1e-12 relative, covariance and H_o included. */
+static void check_scaled(const struct hct_calib_fit *f, const struct hct_calib_opts *o)
+{
+	struct hct_calib_optimum m;
+	const double s = f->chi2_dof > 1 ? sqrt(f->chi2 / (double)f->dof) : 1;
+	near_rel(f->err_scale, s, 1e-15, "the scale sqrt(max(1, chi2/dof))");
+	for (int a = 0; a < 3; a++) {
+		if (f->fixed[a])
+			assert_true(f->err_scaled[a] == 0);
+		else
+			near_rel(f->err_scaled[a], s * f->err[a], 1e-12, "scaled error");
+		for (int b = 0; b < 3; b++)
+			if (f->cov[a][b] != 0)
+				near_rel(f->cov_scaled[a][b], s * s * f->cov[a][b], 1e-12,
+					 "scaled covariance");
+			else
+				assert_true(f->cov_scaled[a][b] == 0);
+	}
+	assert_ok(hct_calib_model_optimum(f, o, WR, &m));
+	near_rel(m.ho_err_scaled, s * m.ho_err, 1e-12, "scaled error of H_o");
+}
+
+/* Errors too small by k = 6.37: the same estimates, chi2 times k^2, the
+ * unscaled errors over k, and scaled errors that do not depend on k:
+ * those of the correct errors times sqrt(their chi2/dof).  Errors too
+ * large by 3.1 (chi2/dof about 0.1): scaled = unscaled.  A model defect
+ * (noise-free data, every other flux 10 % high and the rest 10 % low: a
+ * wiggle that no smooth model follows): chi2/dof >> 1 and the same
+ * identities. */
+static void test_scaled(void **state)
+{
+	const double k = 6.37;
+	struct hct_calib_point p[NPT], q[NPT];
+	struct hct_calib_opts o = hct_calib_opts_default();
+	struct hct_calib_fit f, g;
+	(void)state;
+	synth(p, TRUTH, WR, 7);
+	assert_ok(hct_calib_fit(p, NPT, &o, &f, NULL));
+	memcpy(q, p, sizeof q);
+	for (int i = 0; i < NPT; i++) {
+		q[i].q_rbc_err /= k;
+		q[i].h_r_err /= k;
+		q[i].e_err /= k;
+	}
+	assert_ok(hct_calib_fit(q, NPT, &o, &g, NULL));
+	assert_true(g.chi2_dof > 10);
+	check_scaled(&g, &o);
+	near_rel(g.chi2, k * k * f.chi2, 1e-6, "chi2 with errors over k");
+	for (int j = 0; j < 3; j++) {
+		near_rel(g.theta[j], f.theta[j], 1e-6, "the same estimate");
+		near_rel(g.err[j], f.err[j] / k, 1e-5, "unscaled error over k");
+		near_rel(g.err_scaled[j], f.err[j] * sqrt(f.chi2_dof), 1e-5,
+			 "scaled error independent of k");
+	}
+
+	/* errors too large: chi2/dof < 1 leaves them as they are */
+	for (int i = 0; i < NPT; i++) {
+		q[i].q_rbc_err = 3.1 * p[i].q_rbc_err;
+		q[i].h_r_err = 3.1 * p[i].h_r_err;
+		q[i].e_err = 3.1 * p[i].e_err;
+	}
+	assert_ok(hct_calib_fit(q, NPT, &o, &g, NULL));
+	assert_true(g.chi2_dof < 0.5);
+	assert_true(g.err_scale == 1);
+	for (int j = 0; j < 3; j++)
+		assert_true(g.err_scaled[j] == g.err[j] && g.err[j] > 0);
+	check_scaled(&g, &o);
+
+	/* the model's defect, H_m held (a held parameter has no scaled error) */
+	synth(q, TRUTH, WR, 0);
+	for (int i = 0; i < NPT; i++)
+		q[i].q_rbc *= i % 2 ? 1.1 : 0.9;
+	o.fixed[HCT_CALIB_HMAX] = true;
+	o.start[HCT_CALIB_HMAX] = TRUTH[2];
+	assert_ok(hct_calib_fit(q, NPT, &o, &g, NULL));
+	print_message("chi2/dof of the defect: %.4g\n", g.chi2_dof);
+	assert_true(g.chi2_dof > 5);
+	check_scaled(&g, &o);
+
+	/* all held: no error to scale */
+	for (int j = 0; j < 3; j++)
+		o.fixed[j] = true, o.start[j] = TRUTH[j];
+	assert_ok(hct_calib_fit(q, NPT, &o, &g, NULL));
+	assert_true(g.err_scale > 1);
+	for (int j = 0; j < 3; j++)
+		assert_true(g.err_scaled[j] == 0);
+
+	/* the factor itself: no degree of freedom (which the fit refuses,
+	 * see test_errors) or no chi2 leave the errors as they are */
+	assert_true(hct_calib_err_scale(0, 0) == 1);
+	assert_true(hct_calib_err_scale(3.7, 0) == 1);
+	assert_true(hct_calib_err_scale(NAN, 4) == 1);
+	assert_true(hct_calib_err_scale(3.7, 4) == 1);
+	assert_true(hct_calib_err_scale(4, 4) == 1);
+	near_rel(hct_calib_err_scale(100.0, 4), 5, 1e-15, "sqrt(100/4)");
+}
+
 static void test_fixed(void **state)
 {
 	struct hct_calib_point p[NPT];
@@ -456,6 +554,7 @@ int main(void)
 		cmocka_unit_test(test_noise_free),
 		cmocka_unit_test(test_recover),
 		cmocka_unit_test(test_coverage),
+		cmocka_unit_test(test_scaled),
 		cmocka_unit_test(test_fixed),
 		cmocka_unit_test(test_missing),
 		cmocka_unit_test(test_mixed),
