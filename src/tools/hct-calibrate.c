@@ -62,7 +62,8 @@ static void help(void)
 	      "  -q, --quiet                no warnings on stderr\n"
 	      "  -h, --help                 this help\n"
 	      "  -V, --version              the version\n\n"
-	      "Output: the estimates, errors, correlations, chi2/dof and the optimum H_o\n"
+	      "Output: the estimates, their errors (unscaled, and scaled by\n"
+	      "sqrt(chi2/dof) when above 1), correlations, chi2/dof and the optimum H_o\n"
 	      "(fitted model and data) as comments, then one row per run:\n"
 	      "Ht W_R Q_rbc Q_rbc_err Q_model r_Q H_r H_r_err H_r_model r_Hr e e_err\n"
 	      "e_model r_e used\n"
@@ -204,6 +205,16 @@ struct report {
 	size_t nin;
 };
 
+/* " (+- S scaled by sqrt(chi2/dof))" after an error E (in units of u):
+ * every free estimate carries both. */
+static void scaled(FILE *f, const struct hct_calib_fit *fit, double err, double u)
+{
+	if (fit->err_scale > 1)
+		fprintf(f, " (+- %.6g scaled by sqrt(chi2/dof))", err * u);
+	else
+		fprintf(f, " (+- %.6g scaled by 1: chi2/dof <= 1)", err * u);
+}
+
 static void estimates(FILE *f, const char *pre, const struct report *r)
 {
 	const struct hct_calib_fit *fit = r->fit;
@@ -213,12 +224,16 @@ static void estimates(FILE *f, const char *pre, const struct report *r)
 		fprintf(f, "%sestimate: %s%s = %.10g", pre, PNAME[j], j ? "" : "/R", fit->theta[j]);
 		if (fit->fixed[j])
 			fputs(" (held)", f);
-		else
+		else {
 			fprintf(f, " +- %.6g", fit->err[j]);
+			scaled(f, fit, fit->err_scaled[j], 1);
+		}
 		if (j == HCT_CALIB_E0) {
 			fprintf(f, ", e0 = %.10g", fit->theta[j] * r->radius);
-			if (!fit->fixed[j])
+			if (!fit->fixed[j]) {
 				fprintf(f, " +- %.6g", fit->err[j] * r->radius);
+				scaled(f, fit, fit->err_scaled[j], r->radius);
+			}
 			fputs(" um", f);
 		}
 		if (fit->at_bound[j])
@@ -235,9 +250,9 @@ static void estimates(FILE *f, const char *pre, const struct report *r)
 			}
 		fputc('\n', f);
 	}
-	fprintf(f, "%schi2 = %.6g, dof = %zu, chi2/dof = %.4g, p = %.3g (the errors above are "
-		"from the unscaled covariance)\n", pre, fit->chi2, fit->dof, fit->chi2_dof,
-		fit->p_value);
+	fprintf(f, "%schi2 = %.6g, dof = %zu, chi2/dof = %.4g, p = %.3g (the errors above: +- "
+		"from the unscaled covariance, then times sqrt(max(1, chi2/dof)) = %.6g)\n", pre,
+		fit->chi2, fit->dof, fit->chi2_dof, fit->p_value, fit->err_scale);
 }
 
 /* A file name inside a comment line: control characters (a newline
@@ -338,18 +353,22 @@ static int optima(struct hct_table *t, const struct hct_calib_point *pts, size_t
 			break;
 		if (hct_calib_data_optimum(grp, m, r->opts->data_halfwidth, &d) == HCT_OK) {
 			const double s = hypot(mo.ho_err, d.ho_err);
+			const double ss = hypot(mo.ho_err_scaled, d.ho_err);
 			int k = snprintf(data, sizeof data, "data %.6g +- %.3g (Q_rbc/Q_0 = %.6g, a "
 					 "quadratic through %zu points on H_t in [%.6g, %.6g])", d.ho,
 					 d.ho_err, d.q_max, d.npts, d.ht_lo, d.ht_hi);
 			if (s > 0 && k > 0 && (size_t)k < sizeof data)
 				snprintf(data + k, sizeof data - (size_t)k, ", model - data = %.3g "
-					 "sigma", (mo.ho - d.ho) / s);
+					 "sigma (%.3g with the model's scaled error)", (mo.ho - d.ho) / s,
+					 (mo.ho - d.ho) / ss);
 		}
 		else
 			snprintf(data, sizeof data, "data: none (%s)", hct_errmsg());
 		snprintf(line, sizeof line, "optimum at W/R = %.6g (W = %.6g um): H_o model %.6g +- "
-			 "%.3g (Q_rbc/Q_0 = %.6g%s), %s", w, w * r->radius, mo.ho, mo.ho_err,
-			 mo.q_opt, mo.edge ? ", on the end of the admissible H_t" : "", data);
+			 "%.3g (+- %.3g scaled%s; Q_rbc/Q_0 = %.6g%s), %s", w, w * r->radius, mo.ho,
+			 mo.ho_err, mo.ho_err_scaled, r->fit->err_scale > 1 ? " by sqrt(chi2/dof)" :
+			 " by 1: chi2/dof <= 1", mo.q_opt, mo.edge ? ", on the end of the admissible "
+			 "H_t" : "", data);
 		if (!first[0])
 			snprintf(first, size, "%s", line);
 		st = hct_table_comment(t, "%s", line);
@@ -533,8 +552,9 @@ int main(int argc, char **argv)
 				       j ? "" : " um");
 	if (fit.p_value < 1e-3) {
 		hct_table_comment(&t, "note: chi2/dof = %.4g (p = %.3g): the error bars or the model "
-				  "do not describe the data; the errors assume they do",
-				  fit.chi2_dof, fit.p_value);
+				  "do not describe the data; the unscaled errors assume they do, "
+				  "the scaled ones measure the errors by the scatter", fit.chi2_dof,
+				  fit.p_value);
 		hct_front_warn(&fe, "chi2/dof = %.4g (p = %.3g): the error bars or the model do "
 			       "not describe the data", fit.chi2_dof, fit.p_value);
 	}

@@ -43,10 +43,18 @@ near() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d
 t_ok "e0/R recovered" near "$(est "$FIT" 'e0\/R')" 0.6183 1e-6
 t_ok "intrinsic recovered" near "$(est "$FIT" intrinsic)" 2.147 1e-6
 t_ok "hmax recovered" near "$(est "$FIT" hmax)" 0.8716 1e-6
-t_grep '^# estimate: e0/R = 0\.618[0-9]* \+- 0\.006[0-9]*, e0 = 1\.669[0-9]* \+- [0-9.]* um$' "$FIT"
+t_grep '^# estimate: e0/R = 0\.618[0-9]* \+- 0\.006[0-9]* \(\+- 0\.006[0-9]* scaled by 1: chi2/dof <= 1\), e0 = 1\.669[0-9]* \+- [0-9.]* \(\+- [0-9.]* scaled by 1: chi2/dof <= 1\) um$' "$FIT"
+t_grep '^# estimate: hmax = 0\.871[0-9]* \+- 0\.00[0-9]+ \(\+- 0\.00[0-9]+ scaled by 1: chi2/dof <= 1\)$' "$FIT"
+# chi2/dof <= 1 (here 0): the scaled errors are the unscaled ones
+printf '%s\n' "$FIT" >"$D/w20.fit"
+t_ok "scaled = unscaled at chi2/dof <= 1" awk '/^# estimate: / { n = split($0, f, " ")
+	for (i = 2; i < n; i++) if (f[i] == "(+-") { k++; if (f[i + 1] != f[i - 1]) exit 1 } }
+	END { exit k != 4 }' "$D/w20.fit"
 t_grep '^# correlation: e0-intrinsic = -?0\.[0-9]+, e0-hmax = -?0\.[0-9]+, intrinsic-hmax = -?0\.[0-9]+$' "$FIT"
-t_grep '^# chi2 = [0-9.e-]+, dof = 33, chi2/dof = ' "$FIT"
-t_grep '^# optimum at W/R = 7\.40741 \(W = 20 um\): H_o model 0\.36[0-9]* \+- 0\.00[0-9]+ .*, data 0\.36[0-9]* \+- 0\.0[0-9]+ .*a quadratic through 5 points on H_t in \[0\.25, 0\.45\]\), model - data = -?[0-9.]+ sigma$' "$FIT"
+t_grep '^# chi2 = [0-9.e-]+, dof = 33, chi2/dof = [0-9.e-]+, p = 1 \(the errors above: \+- from the unscaled covariance, then times sqrt\(max\(1, chi2/dof\)\) = 1\)$' "$FIT"
+t_grep '^# optimum at W/R = 7\.40741 \(W = 20 um\): H_o model 0\.36[0-9]* \+- (0\.00[0-9]+) \(\+- 0\.00[0-9]+ scaled by 1: chi2/dof <= 1; Q_rbc/Q_0 = [0-9.]+\), data 0\.36[0-9]* \+- 0\.0[0-9]+ .*a quadratic through 5 points on H_t in \[0\.25, 0\.45\]\), model - data = -?[0-9.e-]+ sigma \(-?[0-9.e-]+ with the model.s scaled error\)$' "$FIT"
+t_ok "H_o: scaled = unscaled at chi2/dof <= 1" awk '/^# optimum at/ { split($0, a, "H_o model ")
+	split(a[2], m, " "); k = m[4] == "(+-" && m[5] == m[3] } END { exit !k }' "$D/w20.fit"
 # the residuals of noise-free data vanish; every observable used
 t_ok "residuals ~ 0" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ { for (i = 6; i <= 14; i += 4) if (\$i > 1e-6 || \$i < -1e-6) exit 1; if (\$15 != 7) exit 1 }'" _ "$FIT"
 # provenance: each file's digest as sha256sum has it
@@ -59,11 +67,37 @@ cat "$D"/w20/*.tsv >"$D/all.tsv"
 t_exit 0 $T "$D/all.tsv"
 t_grep '^# input: .*/all.tsv sha256 [0-9a-f]{64} \(12 rows\)$' "$T_OUT"
 t_ok "same estimates" [ "$(printf '%s\n' "$T_OUT" | grep '^# estimate')" = "$(printf '%s\n' "$FIT" | grep '^# estimate')" ]
+# data the model cannot follow: every other Q_rbc 10 % high, chi2/dof
+# about 4: the scaled errors are the unscaled ones times sqrt(chi2/dof)
+awk '!/^#/ { n++; if (n % 2) $7 *= 1.1 } { print }' "$D/all.tsv" >"$D/wig.tsv"
+t_exit 0 $T -q "$D/wig.tsv"
+WIG=$T_OUT
+t_grep '^# estimate: e0/R = [0-9.]+ \+- [0-9.e-]+ \(\+- [0-9.e-]+ scaled by sqrt\(chi2/dof\)\), e0 = [0-9.]+ \+- [0-9.e-]+ \(\+- [0-9.e-]+ scaled by sqrt\(chi2/dof\)\) um$' "$WIG"
+t_grep '^# estimate: intrinsic = [0-9.]+ \+- [0-9.e-]+ \(\+- [0-9.e-]+ scaled by sqrt\(chi2/dof\)\)$' "$WIG"
+t_grep '^# chi2 = [0-9.]+, dof = 33, chi2/dof = 4\.[0-9]+, p = [0-9.e-]+ \(the errors above: \+- from the unscaled covariance, then times sqrt\(max\(1, chi2/dof\)\) = 2\.0[0-9]+\)$' "$WIG"
+t_grep '^# optimum at W/R = 7\.40741 \(W = 20 um\): H_o model 0\.3[0-9]* \+- 0\.00[0-9]+ \(\+- 0\.00[0-9]+ scaled by sqrt\(chi2/dof\); Q_rbc/Q_0 = ' "$WIG"
+t_grep '^# note: chi2/dof = 4\.[0-9]+ \(p = [0-9.e-]+\): the error bars or the model do not describe the data; the unscaled errors assume they do, the scaled ones measure the errors by the scatter$' "$WIG"
+# each scaled error (4 estimates and H_o) = unscaled x sqrt(chi2/dof),
+# to the printed digits (6 for the estimates, 3 for H_o)
+printf '%s\n' "$WIG" >"$D/wig.fit"
+t_ok "scaled = unscaled x sqrt(chi2/dof)" awk '
+	/^# chi2 = / { s = sqrt($4 / $7) }
+	/^# estimate: |^# optimum at/ { n = split($0, f, " ")
+		for (i = 3; i < n; i++) if (f[i] == "(+-" && f[i - 2] == "+-") {
+			k++; e[k] = f[i - 1]; es[k] = f[i + 1]; tol[k] = /optimum/ ? 1e-2 : 2e-4 } }
+	END { if (k != 5 || !(s > 1)) exit 1
+		for (j = 1; j <= k; j++) { d = es[j] / (e[j] * s) - 1
+			if (d > tol[j] || -d > tol[j]) exit 1 } }' "$D/wig.fit"
+# the parameter file's comments hold both
+t_exit 0 $T -q "$D/wig.tsv" -o "$D/wig.params"
+t_grep '^# estimate: hmax = [0-9.]+ \+- [0-9.e-]+ \(\+- [0-9.e-]+ scaled by sqrt\(chi2/dof\)\)$' "$(cat "$D/wig.params")"
+t_grep '^# optimum at .*scaled by sqrt\(chi2/dof\); ' "$(cat "$D/wig.params")"
 # models/study.sh OUT fit: a study's tables fitted again, nothing run
-# (here the table above as the one series of a study of R = 5.4)
+# (here the tables above as the two series of a study of R = 5.4)
 mkdir -p "$D/st"
 cp "$D/all.tsv" "$D/st/w20_ca0.5.tsv"
-printf '# series W_um Ca W L umax steps Ht (R = 5.4, strain 0, rel_err 0)\nw20_ca0.5\t20\t0.5\t40\t80\t0\t0\t0.05:0.6\n' \
+cp "$D/wig.tsv" "$D/st/w20_ca5.tsv"
+printf '# series W_um Ca W L umax steps Ht (R = 5.4, strain 0, rel_err 0)\nw20_ca0.5\t20\t0.5\t40\t80\t0\t0\t0.05:0.6\nw20_ca5\t20\t5\t40\t80\t0\t0\t0.05:0.6\n' \
 	>"$D/st/series.tsv"
 BIN=$(dirname "$(command -v hct-calibrate)")
 MODELS=$(cd "$(dirname "$0")/../../models" && pwd)
@@ -71,6 +105,24 @@ t_exit 0 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/st" fit
 t_grep "study fit: the series of .*/st/series.tsv \(R = 5.4\) fitted again" "$T_ERR"
 t_grep "^w20_ca0.5 20 0.5 12 none 1\.669[0-9]* [0-9.e-]+ 2\.14[67][0-9]* [0-9.e-]+ 0\.87[0-9]* " \
 	"$(cat "$D/st/optima.tsv")"
+# the scaled errors, columns 21-24 after the 20 that were there before
+t_grep '^# series W_um Ca runs held e0_um e0_err intrinsic intrinsic_err hmax hmax_err chi2_dof Ho_model Ho_model_err Ho_data Ho_data_err Ht_Hr045_model Ht_Hr045_data Ho_data3 Ho_data3_err e0_err_scaled intrinsic_err_scaled hmax_err_scaled Ho_model_err_scaled$' \
+	"$(cat "$D/st/optima.tsv")"
+t_grep '^# hct study: .*the \*_err_scaled ones the same times sqrt\(max\(1, chi2_dof\)\)' "$(cat "$D/st/optima.tsv")"
+t_ok "optima.tsv: 2 rows of 24 columns" awk '!/^#/ { n++; if (NF != 24) exit 1 } END { exit n != 2 }' \
+	"$D/st/optima.tsv"
+t_ok "optima.tsv: scaled = unscaled at chi2/dof <= 1" awk '$1 == "w20_ca0.5" { k = 1
+	if ($21 != $7 || $22 != $9 || $23 != $11 || $24 != $14 || $7 <= 0) exit 1 } END { exit !k }' \
+	"$D/st/optima.tsv"
+t_ok "optima.tsv: scaled = unscaled x sqrt(chi2_dof) at chi2/dof 4" awk '
+	function off(a, b) { d = a / (b * sqrt($12)) - 1; return d < 0 ? -d : d }
+	$1 == "w20_ca5" { k = 1; if ($12 < 3 || off($21, $7) > 2e-3 || off($22, $9) > 2e-3 ||
+		off($23, $11) > 2e-3 || off($24, $14) > 1e-2) exit 1 } END { exit !k }' "$D/st/optima.tsv"
+# the numbers are the fit's: e0's scaled error in um as its .fit prints it
+e0s=$(sed -n 's/^# estimate: e0\/R = .*, e0 = [^ ]* +- [^ ]* (+- \([^ ]*\) scaled.*/\1/p' "$D/st/w20_ca5.fit")
+t_ok "optima.tsv: e0_err_scaled '$e0s' from w20_ca5.fit" awk -v want="$e0s" \
+	'$1 == "w20_ca5" { k = 1; if ($21 != want || want == "") exit 1 } END { exit !k }' \
+	"$D/st/optima.tsv"
 t_ok "fit: nothing run" [ ! -e "$D/st/commands" ]
 t_exit 2 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/none" fit
 t_grep "none/series.tsv: no study's series table there to fit" "$T_ERR"
@@ -120,7 +172,7 @@ summ "$D/e0" 0.05:0.6:12 40 0.5 0
 sed 's/ 0$/ 4/' "$D/e0/03.tsv" >"$D/e0/03f.tsv"
 rm "$D/e0/03.tsv"
 t_exit 0 $T "$D"/e0/*.tsv
-t_grep '^# estimate: e0/R = [0-9.e-]+ \+- [0-9.e-]+, e0 = [0-9.e-]+ \+- [0-9.e-]+ um \(on its bound: the error is not a normal one\)$' "$T_OUT"
+t_grep '^# estimate: e0/R = [0-9.e-]+ \+- [0-9.e-]+ \(\+- [0-9.e-]+ scaled by [^)]*\), e0 = [0-9.e-]+ \+- [0-9.e-]+ \(\+- [0-9.e-]+ scaled by [^)]*\) um \(on its bound: the error is not a normal one\)$' "$T_OUT"
 t_grep 'warning: e0 = [0-9.e-]+ um is on its bound' "$T_ERR"
 t_grep '^# note: 1 run has nonzero flags' "$T_OUT"
 t_grep 'warning: 1 run has nonzero flags' "$T_ERR"
@@ -139,6 +191,8 @@ rm "$D/e0/03g.tsv"
 # a model that does not describe the runs: chi2/dof far above 1, noted
 t_exit 0 $T --fix e0=0.2 "$D"/w20/*.tsv
 t_grep '^# note: chi2/dof = [0-9.e+]+ \(p = [0-9.e-]+\): the error bars or the model do not describe the data' "$T_OUT"
+t_grep '^# estimate: e0/R = 0\.2 \(held\), e0 = 0\.54 um$' "$T_OUT"
+t_grep '^# estimate: intrinsic = [0-9.]+ \+- [0-9.e-]+ \(\+- [0-9.e-]+ scaled by sqrt\(chi2/dof\)\)$' "$T_OUT"
 t_grep 'warning: chi2/dof = ' "$T_ERR"
 
 # mixed widths and capillary numbers: refused unless allowed
