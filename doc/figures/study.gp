@@ -4,13 +4,23 @@
 # (read off the simulated curves, and of the fitted slit two-fluid
 # model), the H_t that gives H_r = 0.45, the calibrated parameters
 # against the width, and the flux and apparent viscosity against H_t at
-# each capillary number (W = 20 um).  The seed study's 2D values are drawn as open
-# squares: H_o about 0.4 at 10 um and about 0.3 at 160 um (Ca 0.9), and
-# at 20 um about 0.3 at Ca 0.09, rising to about 0.4 from Ca 1 to 90.
+# each capillary number (W = 20 um).  The errors of the fitted model
+# (its parameters and its H_o) are the scaled ones of optima.tsv, times
+# sqrt(chi2/dof): the model misses the runs by far more than their error
+# bars, and the unscaled errors would be invisibly small.  The seed
+# study's 2D values are drawn as open squares: H_o about 0.4 at 10 um
+# and about 0.3 at 160 um (Ca 0.9), and at 20 um about 0.3 at Ca 0.09,
+# rising to about 0.4 from Ca 1 to 90.
 W = 1100; H = 1200
 load "doc/figures/setup.gnuplot"
 if (!exists("dir")) dir = "data/study"
 opt = dir . "/optima.tsv"
+# the scaled errors are its columns 21-24 (a table of an older study.sh
+# has none: fit it again)
+stats opt using 24 nooutput
+if (!exists("STATS_records")) {
+	exit error opt . ": no scaled errors (columns 21-24): run models/study.sh " . dir . " fit"
+}
 # the width series, narrowest first
 files = system("ls " . dir . "/w*_ca0.9.tsv 2>/dev/null | sed 's,.*/w,,; s,_ca0.9.tsv,,' | sort -g")
 wfile(w) = dir . "/w" . w . "_ca0.9.tsv"
@@ -39,7 +49,7 @@ set key top right
 plot opt using 2:($3 == 0.9 ? ok($15) : NaN):16 with yerrorbars pt 7 title "H_o, simulated", \
      opt using ($2 * 1.04):($3 == 0.9 ? ok($19) : NaN):20 with yerrorbars pt 6 \
          title "H_o, simulated (wider window)", \
-     opt using 2:($3 == 0.9 ? ok($13) : NaN):14 with yerrorbars pt 9 title "H_o, fitted model", \
+     opt using 2:($3 == 0.9 ? ok($13) : NaN):24 with yerrorbars pt 9 title "H_o, fitted model", \
      opt using 2:($3 == 0.9 ? ok($18) : NaN) with points pt 13 title "H_t at H_r = 0.45", \
      "-" using 1:2 with points pt 4 ps 1.5 lc rgb "#444444" title "seed study"
 10 0.4
@@ -51,7 +61,7 @@ set title "optimum against Ca, W = 20 µm"
 plot opt using 3:($2 == 20 ? ok($15) : NaN):16 with yerrorbars pt 7 title "H_o, simulated", \
      opt using ($3 * 1.04):($2 == 20 ? ok($19) : NaN):20 with yerrorbars pt 6 \
          title "H_o, simulated (wider window)", \
-     opt using 3:($2 == 20 ? ok($13) : NaN):14 with yerrorbars pt 9 title "H_o, fitted model", \
+     opt using 3:($2 == 20 ? ok($13) : NaN):24 with yerrorbars pt 9 title "H_o, fitted model", \
      "-" using 1:2 with points pt 4 ps 1.5 lc rgb "#444444" title "seed study"
 0.09 0.3
 1 0.4
@@ -65,11 +75,11 @@ set y2label "H_m"
 set y2tics
 set y2range [0.4:1.05]
 set ytics nomirror
-set title "calibrated two-fluid parameters, Ca 0.9"
+set title "calibrated two-fluid parameters, Ca 0.9 (errors × sqrt(χ^2/dof))"
 set key top left
-plot opt using 2:($3 == 0.9 ? $6 : NaN):7 with yerrorbars pt 7 title "e_0", \
-     opt using 2:($3 == 0.9 ? $8 : NaN):9 with yerrorbars pt 5 title "[η]", \
-     opt using 2:($3 == 0.9 ? $10 : NaN):11 axes x1y2 with yerrorbars pt 9 title "H_m"
+plot opt using 2:($3 == 0.9 ? $6 : NaN):21 with yerrorbars pt 7 title "e_0", \
+     opt using 2:($3 == 0.9 ? $8 : NaN):22 with yerrorbars pt 5 title "[η]", \
+     opt using 2:($3 == 0.9 ? $10 : NaN):23 axes x1y2 with yerrorbars pt 9 title "H_m"
 unset logscale x
 unset y2tics
 unset y2label
