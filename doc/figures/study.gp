@@ -75,6 +75,7 @@ set y2label "H_m"
 set y2tics
 set y2range [0.4:1.05]
 set ytics nomirror
+set yrange [0:*]
 set title "calibrated two-fluid parameters, Ca 0.9 (errors × sqrt(χ^2/dof))"
 set key top left
 plot opt using 2:($3 == 0.9 ? $6 : NaN):21 with yerrorbars pt 7 title "e_0", \
