@@ -617,7 +617,11 @@ int hct_netkin_newton_ok(struct hct_netsolver *s, struct hct_netsol *sol, double
 		return HCT_OK;
 	if (st)
 		return st;
-	if (flag >= 0 && !(st = hct_netkin_residual_norm(s, &norm, &where)) && norm <= tol)
+	/* The tolerance is ours, on the max-norm: a line search that finds
+	 * no step from an iterate that meets it (KINSOL accepts a start only
+	 * at a hundredth of its tolerance: a solve from the solution at an
+	 * H_r a few ulps away, in the optimum's refinement) has converged. */
+	if (!(st = hct_netkin_residual_norm(s, &norm, &where)) && norm <= tol)
 		*ok = true;
 	return st;
 }

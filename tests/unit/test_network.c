@@ -3,7 +3,8 @@
  * of blood and red cells at every node of a heterogeneous mesh (1e3
  * segments), flow reversal in a loop, successive bifurcations at a node
  * of five segments, the delivery's derivative against central
- * differences and the stationarity of the optimum, failures inside the
+ * differences and the stationarity of the optimum, a solve from the
+ * solution a few ulps of H_r away, failures inside the
  * threaded parts, validation messages, and the readers.  The larger
  * meshes (conservation on 3e3 segments, the pseudo-transient continuation,
  * the local relaxation against none, the threaded sweep to the bit) are
@@ -344,6 +345,62 @@ static void test_delivery_derivative(void **state)
 	hct_network_free(&net);
 }
 
+/* A tube between two pressures (its delivery has an interior maximum,
+ * near H_r = 0.33) and, beside it, a bifurcation whose flows the
+ * boundaries fix: 1 nl/min into a 5.5 um parent, 0.55 of it out of a
+ * 5.5 um daughter, the rest into a 30 um one.  The 2005 phase-separation
+ * law sends that narrow daughter H_F FQE/FQB >= 1 from H_F ~ 0.87 on:
+ * above it the network has no admissible solution.  flow_only: the
+ * bifurcation alone (its delivery H_r x 1 nl/min rises everywhere). */
+#define SEP_FQB 0.55
+static void sep_net(struct hct_network *net, bool flow_only)
+{
+	/* nodes 3..6 at indices 0..3, the tube's 1 and 2 at 4 and 5 */
+	const long id[6] = {3, 4, 5, 6, 1, 2};
+	const enum hct_bc bc[6] = {HCT_BC_FLOW, HCT_BC_NONE, HCT_BC_FLOW, HCT_BC_PRESSURE,
+				   HCT_BC_PRESSURE, HCT_BC_PRESSURE};
+	const double v[6] = {1, 0, -SEP_FQB, 20, 60, 20};
+	const size_t nn = flow_only ? 4 : 6;
+	hct_network_init(net);
+	for (size_t i = 0; i < nn; i++) {
+		assert_ok(hct_network_add_node(net, id[i], NULL));
+		net->node[i].bc = bc[i];
+		net->node[i].value = v[i];
+		net->node[i].hd = 0.45;
+	}
+	assert_ok(hct_network_add_segment(net, 2, 0, 1, 5.5, 100, NULL));
+	assert_ok(hct_network_add_segment(net, 3, 1, 2, 5.5, 100, NULL));
+	assert_ok(hct_network_add_segment(net, 4, 1, 3, 30, 100, NULL));
+	if (!flow_only)
+		assert_ok(hct_network_add_segment(net, 1, 4, 5, 10, 500, NULL));
+}
+
+/* A solve from the solution at an H_r 5 ulps away starts within the
+ * tolerance but not within the hundredth of it where KINSOL accepts a
+ * start: its line search finds no step.  That is convergence, not a
+ * failure for the next method (the fixed point, from an exact fixed
+ * point, diverged to 1e136 here, and the linear flow problem broke
+ * down); seen in the optimum's refinement. */
+static void test_resolve_nearby(void **state)
+{
+	struct hct_netsolve_opts o = mesh_opts(HCT_PHASESEP_PRIES2005);
+	struct hct_network net;
+	struct hct_netsolver *sv;
+	struct hct_netsol s;
+	double d0, d, dd;
+	o.tol = 1e-10;
+	sep_net(&net, false);
+	assert_ok(hct_network_check(&net, false));
+	assert_ok(hct_netsolver_alloc(&net, &o, &sv));
+	assert_ok(hct_netsolver_delivery(sv, 0x1.4f872785ebff8p-2, &d0, &dd, &s));
+	assert_ok(hct_netsolver_delivery(sv, 0x1.4f872785ebff3p-2, &d, &dd, &s));
+	assert_false(s.used_fp || s.used_ptc || s.used_continuation);
+	assert_true(s.fnorm <= o.tol);
+	assert_rel(d, d0, 1e-12);
+	hct_netsolver_free(sv);
+	hct_network_free(&net);
+}
+
 /* Validation: each failure names its element. */
 static void expect_fail(struct hct_network *net, const char *needle)
 {
@@ -676,6 +733,7 @@ int main(void)
 		cmocka_unit_test(test_flow_reversal),
 		cmocka_unit_test(test_successive_bifurcations),
 		cmocka_unit_test(test_delivery_derivative),
+		cmocka_unit_test(test_resolve_nearby),
 		cmocka_unit_test(test_validation),
 		cmocka_unit_test(test_method_list),
 		cmocka_unit_test(test_progress),
