@@ -621,7 +621,10 @@ int hct_netkin_newton_ok(struct hct_netsolver *s, struct hct_netsol *sol, double
 	 * no step from an iterate that meets it (KINSOL accepts a start only
 	 * at a hundredth of its tolerance: a solve from the solution at an
 	 * H_r a few ulps away, in the optimum's refinement) has converged. */
-	if (!(st = hct_netkin_residual_norm(s, &norm, &where)) && norm <= tol)
+	st = hct_netkin_residual_norm(s, &norm, &where);
+	if (st && flag < 0)
+		return HCT_OK;  /* a failed Newton's iterate the rules reject */
+	if (!st && norm <= tol)
 		*ok = true;
 	return st;
 }
