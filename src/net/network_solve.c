@@ -593,19 +593,52 @@ struct optctx {
 	struct hct_netsolver *s;
 	struct hct_netsol *sol;
 	int n;
+	double ok_h;       /* the largest H_r solved (below fail_h), -1: none */
+	double *ok_hd;     /* its discharge hematocrits, S */
+	double fail_h;     /* the smallest H_r whose solve failed, NAN: none */
+	char fail_msg[512];
 };
+
+/* A failure of the network solve itself, which the optimum answers by
+ * shrinking its range; any other failure ends it. */
+static bool solve_failure(int st)
+{
+	return st == HCT_ENOCONV || st == HCT_EDOMAIN || st == HCT_EUNSTABLE;
+}
+
+/* The delivery at x, with the bookkeeping of the range: the solution at
+ * the largest H_r solved below the smallest failure is kept as the next
+ * bisection's start, the failure's message kept before a prefix. */
+static int opt_delivery(struct optctx *c, double x, double *fx, double *dfx)
+{
+	int st;
+	c->n++;
+	if ((st = hct_netsolver_delivery(c->s, x, fx, dfx, c->sol))) {
+		if (solve_failure(st) && !(x >= c->fail_h)) {
+			c->fail_h = x;
+			snprintf(c->fail_msg, sizeof c->fail_msg, "%s", hct_errmsg());
+			if (c->ok_h >= x)
+				c->ok_h = -1;  /* not below the failure: no start */
+		}
+		return st;
+	}
+	if (x > c->ok_h && !(x >= c->fail_h)) {
+		c->ok_h = x;
+		memcpy(c->ok_hd, c->sol->hd, c->s->S * sizeof *c->ok_hd);
+	}
+	return HCT_OK;
+}
 
 static int opt_fn(double x, void *params, double *fx, double *dfx)
 {
 	struct optctx *c = params;
 	int st;
-	c->n++;
 	/* NLopt proposes a non-number after a non-finite value or slope. */
 	if (!isfinite(x))
 		return hct_error(HCT_ENOCONV, "the optimiser proposed no inflow hematocrit (not "
 				 "a number) after %d network solves: the delivery or its slope was "
-				 "not finite", c->n - 1);
-	if ((st = hct_netsolver_delivery(c->s, x, fx, dfx, c->sol)))
+				 "not finite", c->n);
+	if ((st = opt_delivery(c, x, fx, dfx)))
 		return hct_error_prefix(st, "at H_o = %.10g: ", x);
 	if (!isfinite(*fx) || (dfx && !isfinite(*dfx)))
 		return hct_error(HCT_ENOCONV, "at H_o = %.10g the %s of the red-cell delivery is "
@@ -613,25 +646,80 @@ static int opt_fn(double x, void *params, double *fx, double *dfx)
 	return HCT_OK;
 }
 
-int hct_netsolver_optimum(struct hct_netsolver *s, double lo, double hi, double xtol,
-			  int maxeval, struct hct_netopt *res, struct hct_netsol *sol)
+/* The largest solvable H_r in [lo, c->fail_h): bisected until a failing
+ * one lies within htol above it, each solve from the solution at the
+ * largest H_r solved so far (continuation in H_r); into *h. */
+static int shrink_range(struct optctx *c, double lo, double htol, double *h)
 {
-	struct optctx c = {s, sol, 0};
+	double d;
+	int st;
+	if (c->ok_h < lo) {
+		/* nothing solved below the failure yet: the lower end must be */
+		if ((st = opt_delivery(c, lo, &d, NULL)))
+			return hct_error_prefix(st, "at the lower end H_r = %.10g: ", lo);
+	}
+	while (c->fail_h - c->ok_h > htol) {
+		double m = 0.5 * (c->ok_h + c->fail_h);
+		if ((st = hct_netsolver_guess(c->s, c->ok_hd, m)))
+			return hct_error_prefix(st, "the start at H_o = %.10g: ", m);
+		st = opt_delivery(c, m, &d, NULL);
+		if (st && !solve_failure(st))
+			return hct_error_prefix(st, "at H_o = %.10g: ", m);
+	}
+	*h = c->ok_h;
+	return HCT_OK;
+}
+
+/* Contract in network_solve.h. */
+int hct_netsolver_optimum(struct hct_netsolver *s, double lo, double hi, double xtol,
+			  double htol, int maxeval, struct hct_netopt *res, struct hct_netsol *sol)
+{
+	struct optctx c = {s, sol, 0, -1, NULL, NAN, ""};
 	struct hct_fn fn = {opt_fn, &c};
 	struct hct_max1d m;
 	int st;
 	if (!(lo >= 0 && hi < 1 && lo < hi))
 		return hct_error(HCT_EINVAL, "optimum: inflow hematocrit interval [%g, %g] is not "
 				 "inside [0, 1)", lo, hi);
-	if ((st = hct_maximize_1d(&fn, lo, hi, xtol, maxeval, &m)))
-		return hct_error_prefix(st, "network optimum: ");
+	if (!(htol > 0 && htol < 1))
+		return hct_error(HCT_EINVAL, "optimum: range resolution %g is not in (0, 1)", htol);
+	if (!(c.ok_hd = malloc((s->S ? s->S : 1) * sizeof *c.ok_hd)))
+		return hct_error(HCT_ENOMEM, "out of memory for the optimum");
+	res->hi = hi;
+	res->hi_fail = NAN;
+	res->fail_msg[0] = 0;
+	st = hct_maximize_1d(&fn, lo, hi, xtol, maxeval, &m);
+	if (st && solve_failure(st) && !isnan(c.fail_h)) {
+		double h = lo;
+		if ((st = shrink_range(&c, lo, htol, &h)))
+			goto fail;
+		res->hi = h;
+		res->hi_fail = c.fail_h;
+		snprintf(res->fail_msg, sizeof res->fail_msg, "%s", c.fail_msg);
+		if (!(h > lo)) {
+			st = hct_error(HCT_ENOCONV, "the network solve fails at H_r = %.10g, within "
+				       "%g of the lower end %.10g: no range left to search (%s)",
+				       c.fail_h, htol, lo, c.fail_msg);
+			goto fail;
+		}
+		if (!(st = hct_maximize_1d(&fn, lo, h, xtol, maxeval, &m)) && m.edge > 0)
+			st = hct_error(HCT_ENOCONV, "the red-cell delivery still rises at H_r = "
+				       "%.10g, the largest inflow hematocrit in [%.10g, %.10g] the "
+				       "network solve reaches (it fails at H_r = %.10g: %s): the "
+				       "optimum lies where the solve fails", h, lo, hi, c.fail_h,
+				       c.fail_msg);
+	}
+	if (st)
+		goto fail;
 	res->ho = m.x;
 	res->delivery = m.fx;
 	res->edge = m.edge;
 	res->nsolve = c.n;
+	free(c.ok_hd);
 	/* Leave sol at the optimum. */
 	double d;
-	if ((st = hct_netsolver_delivery(s, m.x, &d, NULL, sol)))
-		return st;
-	return HCT_OK;
+	return hct_netsolver_delivery(s, m.x, &d, NULL, sol);
+fail:
+	free(c.ok_hd);
+	return hct_error_prefix(st, "network optimum: ");
 }

@@ -199,13 +199,33 @@ int hct_netsolver_delivery(struct hct_netsolver *s, double hr, double *delivery,
 
 /* The common inflow hematocrit in [lo, hi] that maximises the delivery,
  * to relative tolerance xtol (NLopt SLSQP and derivative-zero refinement,
- * hct_maximize_1d). */
+ * hct_maximize_1d).
+ *
+ * Near packing a network may have no solution the solver reaches: the
+ * phase-separation law can give a daughter of a narrow parent
+ * H_F FQE/FQB >= 1 (no admissible solution), and a near-stagnant segment's
+ * hematocrit jumps between 0 and the parent's as its flow fraction
+ * crosses the law's cut-off X0, which shrinks with 1 - H_F.  When a
+ * network solve fails (HCT_ENOCONV, HCT_EDOMAIN, HCT_EUNSTABLE) at some
+ * H_r, the search range is shrunk: the upper end is bisected, each solve
+ * starting from the solution at the largest H_r solved so far, down to
+ * the largest solvable H_r h with a failing one within htol above it
+ * (htol > 0, absolute), and the optimum is sought on [lo, h].  res->hi is
+ * then h, res->hi_fail the failing H_r and res->fail_msg its message.  If
+ * the delivery still rises at h, the optimum lies in the region the
+ * solver cannot reach: HCT_ENOCONV saying so, as when the failing H_r
+ * lies within htol above lo.  A failure at lo itself is returned as it
+ * is.  Other failures (HCT_ENOMEM, HCT_EINVAL) are returned at once.
+ * A range the solve covers is searched exactly as it always was. */
 struct hct_netopt {
 	double ho, delivery;
-	int edge;        /* -1 / +1: on lo / hi */
-	int nsolve;
+	int edge;        /* -1 / +1: on lo / hi (the shrunk hi if it was) */
+	int nsolve;      /* network solves, the bisection's included */
+	double hi;       /* the upper end searched: hi, or the shrunk one */
+	double hi_fail;  /* the failing H_r within htol above it; NAN if none */
+	char fail_msg[512];  /* the solve's message there; "" if none */
 };
 int hct_netsolver_optimum(struct hct_netsolver *s, double lo, double hi, double xtol,
-			  int maxeval, struct hct_netopt *res, struct hct_netsol *sol);
+			  double htol, int maxeval, struct hct_netopt *res, struct hct_netsol *sol);
 
 #endif

@@ -30,6 +30,9 @@
 #include <time.h>
 
 #define PROG "hct-network"
+/* --optimum: where a network solve fails, the upper end of the range is
+ * bisected down to the largest solvable H_r to this absolute width. */
+#define OPT_HR_RES 0.01
 
 /* The general-network modes' front end. */
 static struct hct_front fe;
@@ -424,11 +427,21 @@ static int delivery_tables(const struct opts *o, struct hct_netsolver *sv,
 				 "delivery relative to it");
 	if (o->optimum) {
 		struct hct_netopt r;
-		if ((st = hct_netsolver_optimum(sv, o->hr_min, o->hr_max, 1e-10, 200, &r, &s)))
+		if ((st = hct_netsolver_optimum(sv, o->hr_min, o->hr_max, 1e-10, OPT_HR_RES, 200,
+						&r, &s)))
 			return st;
+		if (r.hi < o->hr_max) {
+			char msg[1024];
+			snprintf(msg, sizeof msg, "the network solve fails at H_r = %.10g (%s): the "
+				 "optimum was sought on [%.10g, %.10g], up to the largest H_r solved "
+				 "within %g below it", r.hi_fail, r.fail_msg, o->hr_min, r.hi,
+				 OPT_HR_RES);
+			hct_table_comment(t, "warning: %s", msg);
+			hct_front_warn(&fe, "%s", msg);
+		}
 		hct_table_comment(t, "optimum over [%.10g, %.10g]: %s, %d network solves, %.3g s "
 				  "(NLopt SLSQP + derivative zero by the sensitivity system, xtol 1e-10)",
-				  o->hr_min, o->hr_max,
+				  o->hr_min, r.hi,
 				  r.edge ? (r.edge > 0 ? "on the upper bound" : "on the lower bound")
 					 : "interior", r.nsolve, now() - t0);
 		hct_table_comment(t, "Q_rbc, Q_in in %s; Q_rbc_rel = Q_rbc/Q_0, Q_0 = %.10g the "

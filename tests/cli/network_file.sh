@@ -63,6 +63,31 @@ t_exit 0 $T file "$T_TMP/qbig.net" --optimum
 t_ok "6e10 nl/min: the same H_o" [ "$(printf '%s\n' "$T_OUT" | awk '!/^#/ && NF { print $1 }')" = "$H60" ]
 t_grep '^6e\+10' "$(printf '%s\n' "$T_OUT" | awk '!/^#/ && NF { print $3 }')"
 
+# the top of the optimum's range unsolvable: a tube (its optimum near 0.33)
+# beside a bifurcation whose flows the boundaries fix, where the phase
+# separation sends the narrow daughter H_d >= 1 from H_r ~ 0.87 on.  The
+# range is shrunk to the largest solvable H_r, said on stderr and in a
+# comment, and the optimum is the one on a range the solve covers; the
+# bifurcation alone, whose delivery rises up to the failure: exit 1
+printf 'hct-network 1\nseg 1 1 2 10 500\nseg 2 3 4 5.5 100\nseg 3 4 5 5.5 100\nseg 4 4 6 30 100\npressure 1 60 0.45\npressure 2 20 0.45\nflow 3 1 0.45\nflow 5 -0.55\npressure 6 20 0.45\n' >"$T_TMP/sep.net"
+t_exit 1 $T file "$T_TMP/sep.net" --hr 0.95
+t_grep 'segment 3: the solution has discharge hematocrit 1\.0[0-9]*, outside \[0, 1\)' "$T_ERR"
+t_exit 0 $T file "$T_TMP/sep.net" --optimum --hr-max 0.8
+H08=$(printf '%s\n' "$T_OUT" | tail -n 1)
+t_exit 0 $T file "$T_TMP/sep.net" --optimum
+t_grep '^hct-network: warning: the network solve fails at H_r = 0\.8[0-9]* \(segment 3: the solution has discharge hematocrit 1\.0[0-9]*, .*\): the optimum was sought on \[0\.01, 0\.8[0-9]*\], up to the largest H_r solved within 0\.01 below it$' "$T_ERR"
+t_grep '^# warning: the network solve fails at H_r = 0\.8' "$T_OUT"
+t_grep '^# optimum over \[0\.01, 0\.8[0-9]*\]: interior, ' "$T_OUT"
+t_ok "unsolvable top: the optimum of a range the solve covers" [ "$(printf '%s\n' "$T_OUT" | tail -n 1)" = "$H08" ]
+t_layout 1 "$T_OUT"
+t_exit 0 $T file "$T_TMP/sep.net" --optimum --quiet
+t_ok "--quiet: no warning, the comment stays" [ -z "$T_ERR" ]
+t_grep '^# warning: the network solve fails at H_r = 0\.8' "$T_OUT"
+grep -v '^seg 1 \|^pressure [12] ' "$T_TMP/sep.net" >"$T_TMP/sep1.net"
+t_exit 1 $T file "$T_TMP/sep1.net" --optimum
+t_ok "optimum beyond the solvable range: nothing on stdout" [ -z "$T_OUT" ]
+t_grep '^hct-network: error: network optimum: the red-cell delivery still rises at H_r = 0\.8[0-9]*, the largest inflow hematocrit in \[0\.01, 0\.95\] the network solve reaches \(it fails at H_r = 0\.8[0-9]*: segment 3: .*\): the optimum lies where the solve fails$' "$T_ERR"
+
 # a symmetric bridge carries no flow: solved, with a warning naming it
 printf 'hct-network 1\nseg 1 1 2 10 100\nseg 2 1 3 10 100\nseg 3 2 4 10 100\nseg 4 3 4 10 100\nseg 5 2 3 8 50\npressure 1 20 0.4\npressure 4 10 0.4\n' >"$T_TMP/zero.net"
 t_exit 0 $T file "$T_TMP/zero.net"

@@ -4,7 +4,8 @@
  * segments), flow reversal in a loop, successive bifurcations at a node
  * of five segments, the delivery's derivative against central
  * differences and the stationarity of the optimum, a solve from the
- * solution a few ulps of H_r away, failures inside the
+ * solution a few ulps of H_r away, the optimum where the top of its
+ * range has no solution, failures inside the
  * threaded parts, validation messages, and the readers.  The larger
  * meshes (conservation on 3e3 segments, the pseudo-transient continuation,
  * the local relaxation against none, the threaded sweep to the bit) are
@@ -332,7 +333,7 @@ static void test_delivery_derivative(void **state)
 		assert_close(dd, (dp - dm) / (2 * h), 1e-6 * fabs(dd) + 1e-8 * d);
 	}
 	struct hct_netopt r;
-	assert_ok(hct_netsolver_optimum(sv, 0.05, 0.95, 1e-10, 200, &r, &s));
+	assert_ok(hct_netsolver_optimum(sv, 0.05, 0.95, 1e-10, 0.01, 200, &r, &s));
 	assert_int_equal(r.edge, 0);
 	double d, dd;
 	assert_ok(hct_netsolver_delivery(sv, r.ho, &d, &dd, &s));
@@ -375,6 +376,22 @@ static void sep_net(struct hct_network *net, bool flow_only)
 		assert_ok(hct_network_add_segment(net, 1, 4, 5, 10, 500, NULL));
 }
 
+/* The daughter's discharge hematocrit by the law itself at H_F = h. */
+static double sep_daughter(double h)
+{
+	struct hct_phasesep_split ps;
+	assert_ok(hct_phasesep_eval(HCT_PHASESEP_PRIES2005, 5.5, 30, 5.5, h, SEP_FQB, &ps));
+	return h * ps.fqe / SEP_FQB;
+}
+
+static void expect_msg(const char *needle)
+{
+	if (!strstr(hct_errmsg(), needle)) {
+		print_error("message '%s' lacks '%s'\n", hct_errmsg(), needle);
+		fail();
+	}
+}
+
 /* A solve from the solution at an H_r 5 ulps away starts within the
  * tolerance but not within the hundredth of it where KINSOL accepts a
  * start: its line search finds no step.  That is convergence, not a
@@ -399,6 +416,63 @@ static void test_resolve_nearby(void **state)
 	assert_rel(d, d0, 1e-12);
 	hct_netsolver_free(sv);
 	hct_network_free(&net);
+}
+
+/* The optimum when the top of its range has no solution: the range is
+ * shrunk to the largest solvable H_r, the optimum the same as on a range
+ * the solve covers; an optimum beyond the solvable range, a lower end
+ * that fails, and no range left are errors that say so. */
+static void test_optimum_unsolvable_top(void **state)
+{
+	struct hct_netsolve_opts o = mesh_opts(HCT_PHASESEP_PRIES2005);
+	struct hct_network net, net1;
+	struct hct_netsolver *sv;
+	struct hct_netsol s;
+	struct hct_netopt r, r8;
+	double d;
+	o.tol = 1e-10;
+	sep_net(&net, false);
+	assert_ok(hct_network_check(&net, false));
+	assert_ok(hct_netsolver_alloc(&net, &o, &sv));
+	assert_int_equal(hct_netsolver_delivery(sv, 0.95, &d, NULL, &s), HCT_EDOMAIN);
+	assert_ok(hct_netsolver_optimum(sv, 0.01, 0.8, 1e-10, 0.01, 200, &r8, &s));
+	assert_int_equal(r8.edge, 0);
+	assert_true(r8.hi == 0.8 && isnan(r8.hi_fail) && r8.fail_msg[0] == 0);
+	assert_ok(hct_netsolver_optimum(sv, 0.01, 0.95, 1e-10, 0.01, 200, &r, &s));
+	assert_int_equal(r.edge, 0);
+	assert_rel(r.ho, r8.ho, 1e-9);
+	assert_rel(r.delivery, r8.delivery, 1e-12);
+	assert_close(s.hd[3], r.ho, 1e-15);  /* sol left at the optimum: the tube's H_d */
+	/* the range ends within 0.01 below a failing H_r, where the law's own
+	 * daughter hematocrit reaches 1 (and not at the end) */
+	assert_true(r.hi < r.hi_fail && r.hi_fail - r.hi <= 0.01 && r.hi_fail < 0.95);
+	assert_true(sep_daughter(r.hi) < 1 && sep_daughter(r.hi_fail) >= 1);
+	assert_non_null(strstr(r.fail_msg, "segment 3"));
+	assert_ok(hct_netsolver_delivery(sv, r.hi, &d, NULL, &s));
+	assert_int_equal(hct_netsolver_delivery(sv, r.hi_fail, &d, NULL, &s), HCT_EDOMAIN);
+	/* a lower end that fails: its own failure */
+	assert_int_equal(hct_netsolver_optimum(sv, 0.9, 0.95, 1e-10, 0.01, 200, &r, &s),
+			 HCT_EDOMAIN);
+	expect_msg("at the lower end H_r = 0.9: ");
+	/* a failure within htol of the lower end: nothing left to search */
+	assert_int_equal(hct_netsolver_optimum(sv, 0.86, 0.949, 1e-10, 0.05, 200, &r, &s),
+			 HCT_ENOCONV);
+	expect_msg("within 0.05 of the lower end 0.86: no range left");
+	assert_int_equal(hct_netsolver_optimum(sv, 0.01, 0.95, 1e-10, 0, 200, &r, &s),
+			 HCT_EINVAL);
+	hct_netsolver_free(sv);
+	hct_network_free(&net);
+
+	/* the delivery rises up to the failure: the optimum is beyond it */
+	sep_net(&net1, true);
+	assert_ok(hct_network_check(&net1, false));
+	assert_ok(hct_netsolver_alloc(&net1, &o, &sv));
+	assert_int_equal(hct_netsolver_optimum(sv, 0.01, 0.95, 1e-10, 0.01, 200, &r, &s),
+			 HCT_ENOCONV);
+	expect_msg("the red-cell delivery still rises at H_r = 0.8");
+	expect_msg("the optimum lies where the solve fails");
+	hct_netsolver_free(sv);
+	hct_network_free(&net1);
 }
 
 /* Validation: each failure names its element. */
@@ -734,6 +808,7 @@ int main(void)
 		cmocka_unit_test(test_successive_bifurcations),
 		cmocka_unit_test(test_delivery_derivative),
 		cmocka_unit_test(test_resolve_nearby),
+		cmocka_unit_test(test_optimum_unsolvable_top),
 		cmocka_unit_test(test_validation),
 		cmocka_unit_test(test_method_list),
 		cmocka_unit_test(test_progress),
