@@ -606,12 +606,8 @@ int hct_calib_fit(const struct hct_calib_point *pts, size_t n, const struct hct_
 	}
 	if ((st = covariance(J, &c, fit, o->rank_tol, fit->cov)))
 		goto out;
-	const double s2 = fit->err_scale * fit->err_scale;
 	for (int a = 0; a < HCT_CALIB_NPAR; a++) {
 		fit->err[a] = o->fixed[a] ? 0 : sqrt(fit->cov[a][a]);
-		fit->err_scaled[a] = fit->err_scale * fit->err[a];
-		for (int b = 0; b < HCT_CALIB_NPAR; b++)
-			fit->cov_scaled[a][b] = s2 * fit->cov[a][b];
 		for (int b = 0; b < HCT_CALIB_NPAR; b++)
 			if (a != b && !o->fixed[a] && !o->fixed[b])
 				fit->corr[a][b] = fit->cov[a][b] / sqrt(fit->cov[a][a] * fit->cov[b][b]);
@@ -650,7 +646,7 @@ int hct_calib_model_optimum(const struct hct_calib_fit *fit, const struct hct_ca
 	const struct hct_law law = {&hct_law_twofluid, &p};
 	struct ho_ctx h = {o, w_over_r};
 	struct hct_optimum m;
-	double lo[HCT_CALIB_NPAR], hi[HCT_CALIB_NPAR], var = 0, var_s = 0;
+	double lo[HCT_CALIB_NPAR], hi[HCT_CALIB_NPAR], var = 0;
 	int st;
 
 	memset(opt, 0, sizeof *opt);
@@ -681,10 +677,8 @@ int hct_calib_model_optimum(const struct hct_calib_fit *fit, const struct hct_ca
 	for (int a = 0; a < HCT_CALIB_NPAR; a++)
 		for (int b = 0; b < HCT_CALIB_NPAR; b++) {
 			var += opt->grad[a] * fit->cov[a][b] * opt->grad[b];
-			var_s += opt->grad[a] * fit->cov_scaled[a][b] * opt->grad[b];
 		}
 	opt->ho_err = sqrt(fmax(var, 0));
-	opt->ho_err_scaled = sqrt(fmax(var_s, 0));
 	return HCT_OK;
 }
 

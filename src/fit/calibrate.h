@@ -37,8 +37,8 @@
  * the fitted model as the measure of their errors when it exceeds them
  * (the Birge ratio):
  *
- *     s          = sqrt(max(1, chi^2/dof))    (s = 1 when dof = 0)
- *     cov_scaled = s^2 cov,   err_scaled = s err
+ *     s = sqrt(max(1, chi^2/dof))    (s = 1 when dof = 0),
+ *     scaled covariance s^2 cov,   scaled errors s err
  *
  * With chi^2/dof <= 1 the scaled errors are the unscaled ones (the data's
  * errors are not shrunk by a lucky scatter); with dof = 0, which the fit
@@ -53,7 +53,8 @@
  * The optimum H_o of the fitted model (the maximum of Q_RBC/Q_0 over H_t)
  * gets its error by the delta method: the gradient of H_o in theta, by
  * central differences, against the covariance, and its scaled error
- * against the scaled covariance (so ho_err_scaled = s ho_err).  The
+ * against the scaled covariance is s ho_err.  Only s is stored: the
+ * scaled errors are its products with the unscaled ones.  The
  * optimum of the data alone comes from a weighted quadratic fit of
  * Q_RBC/Q_0(H_t) around the largest measured value, with its error from
  * the points' error bars (not scaled).
@@ -125,9 +126,8 @@ struct hct_calib_fit {
 	double theta[HCT_CALIB_NPAR];   /* estimates (held ones: their value) */
 	double err[HCT_CALIB_NPAR];     /* standard errors, 0 when held */
 	double cov[HCT_CALIB_NPAR][HCT_CALIB_NPAR];
-	double err_scale;   /* s = sqrt(max(1, chi2/dof)), 1 when dof = 0 */
-	double err_scaled[HCT_CALIB_NPAR];   /* s err, 0 when held */
-	double cov_scaled[HCT_CALIB_NPAR][HCT_CALIB_NPAR];   /* s^2 cov */
+	double err_scale;   /* s = sqrt(max(1, chi2/dof)), 1 when dof = 0: the
+			       scaled errors are s err, the scaled covariance s^2 cov */
 	double corr[HCT_CALIB_NPAR][HCT_CALIB_NPAR]; /* 1 on the diagonal, 0 for held ones */
 	bool fixed[HCT_CALIB_NPAR];
 	bool at_bound[HCT_CALIB_NPAR];  /* the estimate sits on its bound */
@@ -158,7 +158,6 @@ struct hct_twofluid_params hct_calib_params(const struct hct_calib_fit *fit, dou
 
 struct hct_calib_optimum {
 	double ho, ho_err;      /* H_t of the maximum of Q_RBC/Q_0, its standard error */
-	double ho_err_scaled;   /* its error from the scaled covariance */
 	double q_opt;           /* Q_RBC/Q_0 there */
 	int edge;               /* -1 / +1: on the lower / upper end of the H_t interval */
 	double grad[HCT_CALIB_NPAR]; /* dH_o/dtheta (0 for held parameters) */

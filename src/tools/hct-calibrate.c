@@ -226,13 +226,13 @@ static void estimates(FILE *f, const char *pre, const struct report *r)
 			fputs(" (held)", f);
 		else {
 			fprintf(f, " +- %.6g", fit->err[j]);
-			scaled(f, fit, fit->err_scaled[j], 1);
+			scaled(f, fit, fit->err_scale * fit->err[j], 1);
 		}
 		if (j == HCT_CALIB_E0) {
 			fprintf(f, ", e0 = %.10g", fit->theta[j] * r->radius);
 			if (!fit->fixed[j]) {
 				fprintf(f, " +- %.6g", fit->err[j] * r->radius);
-				scaled(f, fit, fit->err_scaled[j], r->radius);
+				scaled(f, fit, fit->err_scale * fit->err[j], r->radius);
 			}
 			fputs(" um", f);
 		}
@@ -351,9 +351,10 @@ static int optima(struct hct_table *t, const struct hct_calib_point *pts, size_t
 			}
 		if ((st = hct_calib_model_optimum(r->fit, r->opts, w, &mo)))
 			break;
+		const double ho_err_scaled = r->fit->err_scale * mo.ho_err;
 		if (hct_calib_data_optimum(grp, m, r->opts->data_halfwidth, &d) == HCT_OK) {
 			const double s = hypot(mo.ho_err, d.ho_err);
-			const double ss = hypot(mo.ho_err_scaled, d.ho_err);
+			const double ss = hypot(ho_err_scaled, d.ho_err);
 			int k = snprintf(data, sizeof data, "data %.6g +- %.3g (Q_rbc/Q_0 = %.6g, a "
 					 "quadratic through %zu points on H_t in [%.6g, %.6g])", d.ho,
 					 d.ho_err, d.q_max, d.npts, d.ht_lo, d.ht_hi);
@@ -366,7 +367,7 @@ static int optima(struct hct_table *t, const struct hct_calib_point *pts, size_t
 			snprintf(data, sizeof data, "data: none (%s)", hct_errmsg());
 		snprintf(line, sizeof line, "optimum at W/R = %.6g (W = %.6g um): H_o model %.6g +- "
 			 "%.3g (+- %.3g scaled%s; Q_rbc/Q_0 = %.6g%s), %s", w, w * r->radius, mo.ho,
-			 mo.ho_err, mo.ho_err_scaled, r->fit->err_scale > 1 ? " by sqrt(chi2/dof)" :
+			 mo.ho_err, ho_err_scaled, r->fit->err_scale > 1 ? " by sqrt(chi2/dof)" :
 			 " by 1: chi2/dof <= 1", mo.q_opt, mo.edge ? ", on the end of the admissible "
 			 "H_t" : "", data);
 		if (!first[0])

@@ -142,27 +142,12 @@ static void test_coverage(void **state)
 	near_abs(chi / NSETS, 1.0, 0.06, "mean chi2/dof");
 }
 
-/* The scaled errors s err with s = sqrt(max(1, chi2/dof)): exact
- * identities to 1e-12 relative, covariance and H_o included. */
-static void check_scaled(const struct hct_calib_fit *f, const struct hct_calib_opts *o)
+/* The factor s of the scaled errors, sqrt(max(1, chi2/dof)), to 1e-15
+ * relative. */
+static void check_scale(const struct hct_calib_fit *f)
 {
-	struct hct_calib_optimum m;
 	const double s = f->chi2_dof > 1 ? sqrt(f->chi2 / (double)f->dof) : 1;
 	near_rel(f->err_scale, s, 1e-15, "the scale sqrt(max(1, chi2/dof))");
-	for (int a = 0; a < 3; a++) {
-		if (f->fixed[a])
-			assert_true(f->err_scaled[a] == 0);
-		else
-			near_rel(f->err_scaled[a], s * f->err[a], 1e-12, "scaled error");
-		for (int b = 0; b < 3; b++)
-			if (f->cov[a][b] != 0)
-				near_rel(f->cov_scaled[a][b], s * s * f->cov[a][b], 1e-12,
-					 "scaled covariance");
-			else
-				assert_true(f->cov_scaled[a][b] == 0);
-	}
-	assert_ok(hct_calib_model_optimum(f, o, WR, &m));
-	near_rel(m.ho_err_scaled, s * m.ho_err, 1e-12, "scaled error of H_o");
 }
 
 /* Errors too small by k = 6.37: the same estimates, chi2 times k^2, the
@@ -189,12 +174,12 @@ static void test_scaled(void **state)
 	}
 	assert_ok(hct_calib_fit(q, NPT, &o, &g, NULL));
 	assert_true(g.chi2_dof > 10);
-	check_scaled(&g, &o);
+	check_scale(&g);
 	near_rel(g.chi2, k * k * f.chi2, 1e-6, "chi2 with errors over k");
 	for (int j = 0; j < 3; j++) {
 		near_rel(g.theta[j], f.theta[j], 1e-6, "the same estimate");
 		near_rel(g.err[j], f.err[j] / k, 1e-5, "unscaled error over k");
-		near_rel(g.err_scaled[j], f.err[j] * sqrt(f.chi2_dof), 1e-5,
+		near_rel(g.err_scale * g.err[j], f.err[j] * sqrt(f.chi2_dof), 1e-5,
 			 "scaled error independent of k");
 	}
 
@@ -208,8 +193,8 @@ static void test_scaled(void **state)
 	assert_true(g.chi2_dof < 0.5);
 	assert_true(g.err_scale == 1);
 	for (int j = 0; j < 3; j++)
-		assert_true(g.err_scaled[j] == g.err[j] && g.err[j] > 0);
-	check_scaled(&g, &o);
+		assert_true(g.err[j] > 0);
+	check_scale(&g);
 
 	/* the model's defect, H_m held (a held parameter has no scaled error) */
 	synth(q, TRUTH, WR, 0);
@@ -220,7 +205,7 @@ static void test_scaled(void **state)
 	assert_ok(hct_calib_fit(q, NPT, &o, &g, NULL));
 	print_message("chi2/dof of the defect: %.4g\n", g.chi2_dof);
 	assert_true(g.chi2_dof > 5);
-	check_scaled(&g, &o);
+	check_scale(&g);
 
 	/* all held: no error to scale */
 	for (int j = 0; j < 3; j++)
@@ -228,7 +213,7 @@ static void test_scaled(void **state)
 	assert_ok(hct_calib_fit(q, NPT, &o, &g, NULL));
 	assert_true(g.err_scale > 1);
 	for (int j = 0; j < 3; j++)
-		assert_true(g.err_scaled[j] == 0);
+		assert_true(g.err[j] == 0);
 
 	/* the factor itself: no degree of freedom (which the fit refuses,
 	 * see test_errors) or no chi2 leave the errors as they are */
