@@ -132,6 +132,8 @@ $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(LIBHCT)
 
 # the fit's failures that good data never reach, with a wrapped model
 $(BUILD)/tests/unit/test_calibrate_fail: TEST_WRAP := -Wl,--wrap=hct_twofluid_eval
+# the fixed point's lagged pressure solves failing, with a wrapped iteration
+$(BUILD)/tests/unit/test_netsolve_fail: TEST_WRAP := -Wl,--wrap=hct_laplace_solve_cg
 
 $(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(FRONT) $(LIBHCT)
 	@mkdir -p $(@D)

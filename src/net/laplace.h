@@ -38,7 +38,9 @@ int hct_laplace_solve(struct hct_laplace *L, const double *b, const double *pbc,
  * factorisation, from its solution as the first iterate: to a relative
  * residual rtol (2-norm over the free nodes) in at most maxit
  * iterations, the count into *iters.  HCT_ENOCONV when it does not get
- * there: the caller factors G instead.  When G is close to the factored
+ * there, HCT_EUNSTABLE when the iteration breaks down (a step length
+ * that is not finite): either way the caller factors G instead.  When G
+ * is close to the factored
  * conductances (a fixed point near convergence) a few iterations, of one
  * solve each, replace a factorisation. */
 int hct_laplace_solve_cg(struct hct_laplace *L, const double *G, const double *b,

@@ -556,6 +556,11 @@ int hct_netrules_solve_pressure(struct hct_netsolver *s, const double *H, double
 		int it;
 		st = hct_laplace_solve_cg(s->lap, s->G, s->nb, s->npbc, p, CG_RTOL, CG_MAXIT, &it);
 		s->cg_iters += it;
+		/* a breakdown of the iteration (HCT_EUNSTABLE) is the lagged
+		 * preconditioner's failure, not the problem's: the
+		 * factorisation decides, as when it did not converge */
+		if (st == HCT_EUNSTABLE)
+			st = HCT_ENOCONV;
 		if (st != HCT_ENOCONV && st != HCT_OK)
 			return hct_error_prefix(st, "the linear flow problem: ");
 		s->cg_refactor = st == HCT_ENOCONV;
