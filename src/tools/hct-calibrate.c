@@ -4,6 +4,9 @@
  * weighted by the runs' error bars; a parameter file for hct-twofluid
  * and hct-network out.  Rows in, points made (lengths over the cell
  * radius R), fit (fit/calibrate.h), tables and the file out.
+ * --extrapolate: the same rows at several R extrapolated to R -> infinity
+ * (fit/extrapolate.h), out as a table of the same columns at R = 1 that
+ * the fit reads back.
  */
 #include "core/parse.h"
 #include "core/sha256.h"
@@ -11,6 +14,8 @@
 #include "core/table.h"
 #include "core/tabread.h"
 #include "fit/calibrate.h"
+#include "fit/extrapolate.h"
+#include "lbm/cells.h"
 #include "tools/front.h"
 
 #include <errno.h>
@@ -36,6 +41,7 @@ struct input {
 	char sha[65];
 	size_t rows;
 	unsigned flagged;   /* rows whose flags column is not 0 */
+	bool ht_rounded;    /* --extrapolate: no cells_ht, the asked H_t from Ht */
 };
 
 static void help(void)
@@ -59,6 +65,10 @@ static void help(void)
 	      "                             largest Q_rbc/Q_0 in its quadratic (2)\n"
 	      "      --tol X                step and gradient tolerance of the fit (1e-10)\n"
 	      "      --maxiter N            iterations of the fit (500)\n"
+	      "      --extrapolate          extrapolate the runs of each asked H_t\n"
+	      "                             (cells_ht) at several R to R -> infinity by\n"
+	      "                             y = y_inf + a/R; out a table the fit reads\n"
+	      "                             (takes none of the fit's options)\n"
 	      "  -q, --quiet                no warnings on stderr\n"
 	      "  -h, --help                 this help\n"
 	      "  -V, --version              the version\n\n"
@@ -106,9 +116,57 @@ static int name_value(const char *opt, const char *s, size_t len, bool need, int
 	return 0;
 }
 
-/* The rows of one file as points. */
+/* --extrapolate: the columns it needs beyond the fit's, and where the
+ * asked H_t comes from. */
+struct xcols {
+	long ca, nu, eta, etae, asked, l, ncell;
+};
+
+static int extrap_columns(struct input *in, const struct hct_tabread *t, struct xcols *x)
+{
+	static const char *const need[] = {"Ca", "nu2d", "eta_app", "eta_app_err"};
+	long *at[] = {&x->ca, &x->nu, &x->eta, &x->etae};
+	for (size_t k = 0; k < sizeof need / sizeof *need; k++)
+		if ((*at[k] = hct_tabread_col(t, need[k])) < 0)
+			return hct_front_failf(&fe, 2, "%s: no column %s: --extrapolate needs the "
+					       "summaries of hct-lbm runs with cells", in->path,
+					       need[k]);
+	x->asked = hct_tabread_col(t, "cells_ht");
+	in->ht_rounded = x->asked < 0;
+	if (in->ht_rounded && ((x->l = hct_tabread_col(t, "L")) < 0 ||
+			       (x->ncell = hct_tabread_col(t, "N_cells")) < 0))
+		return hct_front_failf(&fe, 2, "%s: no column cells_ht (the asked H_t), nor L and "
+				       "N_cells to tell it from Ht", in->path);
+	return 0;
+}
+
+/* The asked H_t of a row without cells_ht: Ht rounded to a hundredth,
+ * when that gives the run's number of cells as hct-lbm counts them from
+ * an asked H_t (lbm/cells.h). */
+static int asked_ht(const struct input *in, long line, double ht, double l, double w, double r,
+		    double ncell, double *asked)
+{
+	*asked = round(100 * ht) / 100;
+	const char *bad = !(l >= 1 && l <= 1e9 && l == floor(l)) ? "L"
+			  : !(w <= 1e9 && w == floor(w))	   ? "W"
+								   : NULL;
+	if (bad)
+		return hct_front_failf(&fe, 2, "%s:%ld: %s = %.10g is not a whole number of lattice "
+				       "units", in->path, line, bad, bad[0] == 'L' ? l : w);
+	const long nn = hct_cells_count_for_ht(*asked, r, (long)l, (long)w);
+	if ((double)nn != ncell)
+		return hct_front_failf(&fe, 2, "%s:%ld: no column cells_ht, and Ht = %.10g rounded "
+				       "to %.2f gives N = round(H_t L W/(pi R^2)) = %ld cells, not "
+				       "N_cells = %.10g: give the asked H_t in a column cells_ht (as "
+				       "hct-lbm --collect writes for a sweep over cells.ht)", in->path,
+				       line, ht, *asked, nn, ncell);
+	return 0;
+}
+
+/* The rows of one file as points (and, with xr, as runs to extrapolate:
+ * the columns extrap_columns() names are then required). */
 static int read_input(struct input *in, struct hct_calib_point **pts, struct origin **org,
-		      double **ca, double **nu, size_t *n)
+		      double **ca, double **nu, size_t *n, struct hct_extrap_row **xr)
 {
 	static const char *const need[] = {"Ht", "R", "W", "Q_0", "Q_rbc", "Q_rbc_err",
 					   "H_r", "H_r_err", "e", "e_err"};
@@ -128,6 +186,11 @@ static int read_input(struct input *in, struct hct_calib_point **pts, struct ori
 	cca = hct_tabread_col(&t, "Ca");
 	cnu = hct_tabread_col(&t, "nu2d");
 	cfl = hct_tabread_col(&t, "flags");
+	struct xcols xc;
+	if (xr && (st = extrap_columns(in, &t, &xc))) {
+		hct_tabread_free(&t);
+		return st;
+	}
 	size_t m = *n + t.nrow;
 	struct hct_calib_point *p = realloc(*pts, m * sizeof *p);
 	if (p)
@@ -141,7 +204,10 @@ static int read_input(struct input *in, struct hct_calib_point **pts, struct ori
 	double *b = a ? realloc(*nu, m * sizeof *b) : NULL;
 	if (b)
 		*nu = b;
-	if (!b) {
+	struct hct_extrap_row *x = b && xr ? realloc(*xr, m * sizeof *x) : NULL;
+	if (x)
+		*xr = x;
+	if (!b || (xr && !x)) {
 		hct_tabread_free(&t);
 		return hct_front_failf(&fe, 1, "no memory for the rows of %s", in->path);
 	}
@@ -176,6 +242,21 @@ static int read_input(struct input *in, struct hct_calib_point **pts, struct ori
 		}
 		if (fl != 0)
 			in->flagged++;
+		if (!xr)
+			continue;
+#define AT(k) hct_tabread_at(&t, i, (size_t)(k))
+		double asked = xc.asked >= 0 ? AT(xc.asked) : NAN;
+		if (xc.asked < 0 && (st = asked_ht(in, t.line[i], AT(col[HT]), AT(xc.l), w, r,
+						   AT(xc.ncell), &asked))) {
+			hct_tabread_free(&t);
+			return st;
+		}
+		const struct hct_calib_point *q = &p[*n + i];
+		x[*n + i] = (struct hct_extrap_row){
+			r, asked, q->ht, q->w_over_r, AT(xc.ca), AT(xc.nu), ufl,
+			{q->q_rbc, q->h_r, q->e, AT(xc.eta)},
+			{q->q_rbc_err, q->h_r_err, q->e_err, AT(xc.etae)}};
+#undef AT
 	}
 	in->rows = t.nrow;
 	*n = m;
@@ -268,8 +349,9 @@ static void provenance(FILE *f, const char *pre, const struct report *r)
 	for (size_t k = 0; k < r->nin; k++) {
 		fprintf(f, "%sinput: ", pre);
 		put_name(f, r->in[k].path);
-		fprintf(f, " sha256 %s (%zu %s)\n", r->in[k].sha, r->in[k].rows,
-			r->in[k].rows == 1 ? "row" : "rows");
+		fprintf(f, " sha256 %s (%zu %s%s)\n", r->in[k].sha, r->in[k].rows,
+			r->in[k].rows == 1 ? "row" : "rows", r->in[k].ht_rounded ? "; no column "
+			"cells_ht: the asked H_t is Ht rounded to 0.01, checked against N_cells" : "");
 	}
 }
 
@@ -379,9 +461,162 @@ static int optima(struct hct_table *t, const struct hct_calib_point *pts, size_t
 	return st;
 }
 
+/* ---- --extrapolate ---- */
+
+/* "FILE:LINE" of row i, or "" for none. */
+static const char *where(const struct origin *org, long i, char *buf, size_t size)
+{
+	if (i < 0)
+		buf[0] = '\0';
+	else
+		snprintf(buf, size, "%s:%ld", org[i].file, org[i].line);
+	return buf;
+}
+
+/* The runs of the files at several R extrapolated per asked H_t to
+ * R -> infinity, written as a table of rows at R = 1 that the fit mode
+ * reads. */
+static int extrapolate(char **files, size_t nin)
+{
+	static const char *const cols[] = {
+		"Ht", "R", "W", "Q_0", "Q_rbc", "Q_rbc_err", "H_r", "H_r_err", "e", "e_err",
+		"eta_app", "eta_app_err", "Ca", "nu2d", "flags", "cells_ht", "n_R", "R_min",
+		"R_max", "Ht_spread", "Q_rbc_slope", "Q_rbc_chi2", "H_r_slope", "H_r_chi2",
+		"e_slope", "e_chi2", "eta_app_slope", "eta_app_chi2"};
+	enum { NCOL = sizeof cols / sizeof *cols };
+	const struct hct_extrap_opts o = hct_extrap_opts_default();
+	struct hct_calib_point *pts = NULL;
+	struct hct_extrap_row *xr = NULL;
+	struct hct_extrap_result res = {0};
+	struct origin *org = NULL;
+	double *ca = NULL, *nu = NULL;
+	struct input *in = calloc(nin, sizeof *in);
+	size_t n = 0;
+	int r = 0, st;
+
+	if (!in)
+		return hct_front_failf(&fe, 1, "no memory");
+	for (size_t k = 0; k < nin; k++) {
+		in[k].path = files[k];
+		if ((r = read_input(&in[k], &pts, &org, &ca, &nu, &n, &xr)))
+			goto out;
+	}
+	res.group = malloc((n ? n : 1) * sizeof *res.group);
+	res.dropped = malloc((n ? n : 1) * sizeof *res.dropped);
+	if (!res.group || !res.dropped) {
+		r = hct_front_failf(&fe, 1, "no memory");
+		goto out;
+	}
+	if ((st = hct_extrap_groups(xr, n, &o, &res))) {
+		char a[600], b[600];
+		const int code = st == HCT_EINVAL ? 2 : 1;
+		if (res.bad_row >= 0 && res.bad_row2 >= 0)
+			r = hct_front_failf(&fe, code, "%s and %s: %s",
+					    where(org, res.bad_row, a, sizeof a),
+					    where(org, res.bad_row2, b, sizeof b), hct_errmsg());
+		else if (res.bad_row >= 0)
+			r = hct_front_failf(&fe, code, "%s: %s", where(org, res.bad_row, a, sizeof a),
+					    hct_errmsg());
+		else
+			r = hct_front_fail(&fe, code);
+		goto out;
+	}
+
+	const struct report rep = {NULL, NULL, 0, in, nin};
+	struct hct_table t;
+	struct hct_front_kind spread = {.what = "runs of one asked H_t whose actual H_t spread "
+						"by more than 0.01", .over = "asked H_t"};
+	struct hct_front_kind law = {.what = "the 1/R law fails (chi2 with p < 0.01)",
+				     .over = "asked H_t"};
+	if (hct_front_table(&fe, &t, true)) {
+		r = hct_front_fail(&fe, 1);
+		goto out;
+	}
+	hct_table_comment(&t, "%s %s: hct-lbm runs extrapolated to infinite resolution "
+			  "(--extrapolate), %zu runs, one row per asked H_t", fe.prog, HCT_VERSION, n);
+	comment_block(&t, &rep, provenance);
+	hct_table_comment(&t, "law: y = y_inf + a/R for y = Q_rbc/Q_0, H_r, e/R and eta_app, "
+			  "fitted to the runs of each asked H_t at n_R resolutions R (lattice "
+			  "units) by least squares weighted by their errors; y_inf's error from the "
+			  "unscaled covariance; chi2 with n_R - 2 dof (n_R = 2: 0 dof, the law not "
+			  "tested)");
+	hct_table_comment(&t, "channel: W/R = %.10g of the finest R = %.10g (every run's W/R "
+			  "within the rounding of W to whole lattice units, 0.5/R), Ca = %.10g, "
+			  "nu2d = %.10g", res.w_over_r, res.r_finest, res.ca, res.nu2d);
+	hct_table_comment(&t, "rows in units of R: R = 1, W = W/R, Q_0 = 1, Q_rbc = (Q_rbc/Q_0)_inf, "
+			  "e = (e/R)_inf, H_r and eta_app their limits; Ht = cells_ht = the asked "
+			  "H_t; flags = or of the runs' flags; n_R resolutions from R_min to R_max; "
+			  "Ht_spread = max - min of the runs' actual H_t; *_slope = a and *_chi2 = "
+			  "chi2 of each observable's law");
+	if (res.ndropped) {
+		char list[2000];
+		size_t len = 0;
+		list[0] = '\0';
+		for (size_t k = 0; k < res.ndropped && len + 40 < sizeof list; k++)
+			len += (size_t)snprintf(list + len, sizeof list - len, "%s%.10g",
+						k ? ", " : "", res.dropped[k]);
+		hct_table_comment(&t, "dropped: %zu asked H_t with runs at one R only: %s",
+				  res.ndropped, list);
+		hct_front_warn(&fe, "%zu asked H_t dropped, with runs at one R only: %s",
+			       res.ndropped, list);
+	}
+	for (size_t g = 0; g < res.ngroup; g++) {
+		const struct hct_extrap_group *gr = &res.group[g];
+		char msg[400];
+		if (gr->ht_spread > 0.01) {
+			snprintf(msg, sizeof msg, "asked H_t = %.10g: the runs' H_t spread by %.4g "
+				 "(the rounding of the number of cells differs with R)", gr->ht,
+				 gr->ht_spread);
+			hct_table_comment(&t, "note: %s", msg);
+			hct_front_kind_add(&spread, gr->ht, msg);
+		}
+		for (int j = 0; j < HCT_EXTRAP_NOBS; j++) {
+			const struct hct_extrap_fit *f = &gr->fit[j];
+			if (f->dof == 0 || !(f->p_value < 0.01))
+				continue;
+			snprintf(msg, sizeof msg, "%s at asked H_t = %.10g: chi2 = %.4g with %zu dof "
+				 "(p = %.3g)", hct_extrap_obs_name[j], gr->ht, f->chi2, f->dof,
+				 f->p_value);
+			hct_table_comment(&t, "note: the 1/R law fails for %s", msg);
+			hct_front_kind_add(&law, gr->ht, msg);
+		}
+	}
+	hct_front_kind_report(&fe, &spread);
+	hct_front_kind_report(&fe, &law);
+	hct_table_columns(&t, NCOL, cols);
+	st = HCT_OK;
+	for (size_t g = 0; g < res.ngroup && !st; g++) {
+		const struct hct_extrap_group *gr = &res.group[g];
+		const struct hct_extrap_fit *f = gr->fit;
+		const double row[NCOL] = {
+			gr->ht, 1, res.w_over_r, 1,
+			f[HCT_EXTRAP_Q].y_inf, f[HCT_EXTRAP_Q].y_inf_err,
+			f[HCT_EXTRAP_HR].y_inf, f[HCT_EXTRAP_HR].y_inf_err,
+			f[HCT_EXTRAP_E].y_inf, f[HCT_EXTRAP_E].y_inf_err,
+			f[HCT_EXTRAP_ETA].y_inf, f[HCT_EXTRAP_ETA].y_inf_err,
+			res.ca, res.nu2d, (double)gr->flags, gr->ht, (double)gr->nrows,
+			gr->r_min, gr->r_max, gr->ht_spread,
+			f[HCT_EXTRAP_Q].a, f[HCT_EXTRAP_Q].chi2, f[HCT_EXTRAP_HR].a,
+			f[HCT_EXTRAP_HR].chi2, f[HCT_EXTRAP_E].a, f[HCT_EXTRAP_E].chi2,
+			f[HCT_EXTRAP_ETA].a, f[HCT_EXTRAP_ETA].chi2};
+		st = hct_table_row(&t, row);
+	}
+	r = hct_front_commit(&fe, &t, st, 1);
+out:
+	free(pts);
+	free(xr);
+	free(org);
+	free(ca);
+	free(nu);
+	free(in);
+	free(res.group);
+	free(res.dropped);
+	return r;
+}
+
 int main(int argc, char **argv)
 {
-	enum { OPT_WINDOW = 1000, OPT_TOL, OPT_MAXITER, OPT_FIX, OPT_START, OPT_MIXED };
+	enum { OPT_WINDOW = 1000, OPT_TOL, OPT_MAXITER, OPT_FIX, OPT_START, OPT_MIXED, OPT_EXTRAP };
 	static const struct option longopts[] = {
 		{"fix", required_argument, NULL, OPT_FIX},
 		{"start", required_argument, NULL, OPT_START},
@@ -391,6 +626,7 @@ int main(int argc, char **argv)
 		{"window", required_argument, NULL, OPT_WINDOW},
 		{"tol", required_argument, NULL, OPT_TOL},
 		{"maxiter", required_argument, NULL, OPT_MAXITER},
+		{"extrapolate", no_argument, NULL, OPT_EXTRAP},
 		{"quiet", no_argument, NULL, 'q'},
 		{"help", no_argument, NULL, 'h'},
 		{"version", no_argument, NULL, 'V'},
@@ -401,7 +637,8 @@ int main(int argc, char **argv)
 	static const struct hct_bounds tol_b = {"--tol", 0, 1e-2, true, false};
 	struct hct_calib_opts o = hct_calib_opts_default();
 	double radius = 2.7, fixval[HCT_CALIB_NPAR] = {NAN, NAN, NAN};
-	const char *radius_arg = NULL, *output = NULL;
+	const char *radius_arg = NULL, *output = NULL, *fit_opt = NULL;
+	bool extrap = false;
 	struct hct_calib_point *pts = NULL;
 	struct hct_calib_resid *res = NULL;
 	struct origin *org = NULL;
@@ -416,6 +653,10 @@ int main(int argc, char **argv)
 	while ((c = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1) {
 		int j;
 		double v;
+		/* the fit's own options, which --extrapolate refuses */
+		for (const struct option *lo = longopts; lo->name && !fit_opt; lo++)
+			if (lo->val == c && c != 'h' && c != 'V' && c != 'q' && c != OPT_EXTRAP)
+				fit_opt = lo->name;
 		switch (c) {
 		case 'h':
 			help();
@@ -444,6 +685,7 @@ int main(int argc, char **argv)
 		case OPT_MIXED: o.allow_mixed = true; break;
 		case 'o': output = optarg; break;
 		case 'q': fe.quiet = true; break;
+		case OPT_EXTRAP: extrap = true; break;
 		case OPT_WINDOW:
 			if (hct_parse_long(optarg, &l) || l < 1 || l > 1000)
 				return hct_front_usage(&fe, "--window: '%s' is not an integer in 1..1000",
@@ -466,8 +708,13 @@ int main(int argc, char **argv)
 			return hct_front_bad_option(&fe, argv[optind - 1], shortopts);
 		}
 	}
+	if (extrap && fit_opt)
+		return hct_front_usage(&fe, "--extrapolate takes none of the fit's options "
+				       "(--%s): fit its table in a second run", fit_opt);
 	if (optind >= argc)
 		return hct_front_usage(&fe, "no input file (a summary.tsv of an hct-lbm run)");
+	if (extrap)
+		return extrapolate(argv + optind, (size_t)(argc - optind));
 	if (radius_arg && hct_parse_bounded(radius_arg, &radius_b, &radius))
 		return hct_front_usage(&fe, "%s", hct_errmsg());
 	/* held values: given, else the start, else the two-fluid defaults */
@@ -483,7 +730,7 @@ int main(int argc, char **argv)
 		return hct_front_failf(&fe, 1, "no memory");
 	for (size_t k = 0; k < nin; k++) {
 		in[k].path = argv[optind + (int)k];
-		if ((r = read_input(&in[k], &pts, &org, &ca, &nu, &n)))
+		if ((r = read_input(&in[k], &pts, &org, &ca, &nu, &n, NULL)))
 			goto out;
 	}
 	if (!(res = malloc(n * sizeof *res)) || !(wr = malloc(n * sizeof *wr))) {
