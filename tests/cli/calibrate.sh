@@ -307,4 +307,155 @@ if [ -w /dev/full ]; then
 	t_grep 'write error' "$T_ERR"
 fi
 
+# --extrapolate: runs at several R extrapolated per asked H_t to
+# R -> infinity by y = y_inf + a/R, into rows at R = 1 that the fit reads.
+# The real tables of data/study/resolution: Q_rbc/Q_0 at R = 6, 8, 12;
+# the expected values from the closed form of the weighted line
+# (uncentred normal equations, computed apart from the tool in double
+# precision), to the digits the table prints
+RES=$(cd "$(dirname "$0")/../../data/study/resolution" && pwd)
+t_exit 0 $T --extrapolate "$RES/R6/w20_ca0.9.tsv" "$RES/R8/w20_ca0.9.tsv" \
+	"$RES/R12/w20_ca0.9.tsv" "$RES/ht0.6.tsv"
+EX=$T_OUT
+printf '%s\n' "$EX" >"$D/ex.tsv"
+# (t_layout takes no digits in column names: Q_0, *_chi2) every comment
+# before the rows, the last one the column line
+t_ok "layout: comments, the column line, rows" awk '/^#/ { if (rows) exit 1; last = $0; next }
+	{ if (!rows++ && last !~ /^# Ht R W /) exit 1 } END { exit !rows }' "$D/ex.tsv"
+t_grep '^# Ht R W Q_0 Q_rbc Q_rbc_err H_r H_r_err e e_err eta_app eta_app_err Ca nu2d flags cells_ht n_R R_min R_max Ht_spread Q_rbc_slope Q_rbc_chi2 H_r_slope H_r_chi2 e_slope e_chi2 eta_app_slope eta_app_chi2$' "$EX"
+t_grep '^# hct-calibrate [0-9.]+( \([0-9a-z-]+\))?: hct-lbm runs extrapolated to infinite resolution \(--extrapolate\), 21 runs, one row per asked H_t$' "$EX"
+t_grep "^# input: $RES/R8/w20_ca0.9.tsv sha256 [0-9a-f]{64} \\(6 rows\\)$" "$EX"
+t_grep "^# input: $RES/ht0.6.tsv sha256 [0-9a-f]{64} \\(3 rows; no column cells_ht: the asked H_t is Ht rounded to 0.01, checked against N_cells\\)$" "$EX"
+t_grep '^# law: y = y_inf \+ a/R for y = Q_rbc/Q_0, H_r, e/R and eta_app, .*chi2 with n_R - 2 dof' "$EX"
+t_grep '^# channel: W/R = 7\.416666667 of the finest R = 12 .*Ca = 0\.9, nu2d = 0\.7$' "$EX"
+t_ok "7 rows at H_t 0.2 .. 0.6" [ "$(printf '%s\n' "$EX" | awk '!/^#/ { printf "%s ", $1 }')" = "0.2 0.3 0.35 0.4 0.45 0.5 0.6 " ]
+# ROW HT COL WANT: column COL of the row at HT is WANT to 1e-9 relative
+xcol() { printf '%s\n' "$EX" | awk -v h="$1" -v c="$2" -v w="$3" '!/^#/ && $1 == h { k = 1
+	d = $c - w; if (d < 0) d = -d; if (!(d <= 1e-9 * (w < 0 ? -w : w))) exit 1 } END { exit !k }'; }
+t_ok "Q_inf at 0.2 = 0.2620298126" xcol 0.2 5 0.2620298126
+t_ok "its error 0.00950909044" xcol 0.2 6 0.00950909044
+t_ok "its slope -0.2289289393" xcol 0.2 21 -0.2289289393
+t_ok "its chi2 1.945980036" xcol 0.2 22 1.945980036
+t_ok "Q_inf at 0.6 = 0.2885192427 (ht0.6.tsv)" xcol 0.6 5 0.2885192427
+t_ok "its error 0.003586249211" xcol 0.6 6 0.003586249211
+t_ok "Q_inf at 0.5 = 0.3724280357" xcol 0.5 5 0.3724280357
+t_ok "0.6: n_R 3, R 6..12, spread 0.5989267548 - 0.5969919975" sh -c "printf '%s\n' \"\$1\" | awk '\$1 == 0.6 { k = 1; if (\$2 != 1 || \$3 != 7.416666667 || \$4 != 1 || \$16 != 0.6 || \$17 != 3 || \$18 != 6 || \$19 != 12 || \$20 != 0.0019347573 || \$15 != 6) exit 1 } END { exit !k }'" _ "$EX"
+# e/R: e at R = 6, 8, 12 over R, H_r and eta_app as they are: the 0.2 row
+t_ok "e/R, H_r, eta_app at 0.2" xcol 0.2 9 2.79874749
+t_ok "H_r at 0.2" xcol 0.2 7 0.2711599402
+t_ok "eta_app at 0.2" xcol 0.2 11 1.031749231
+# where the law fails (eta_app at 0.5, e/R at 0.6: p < 0.01), noted and warned
+t_grep '^# note: the 1/R law fails for eta_app at asked H_t = 0\.5: chi2 = 33\.81 with 1 dof \(p = 6\.08e-09\)$' "$EX"
+t_grep '^# note: the 1/R law fails for e/R at asked H_t = 0\.6: chi2 = 26\.24 with 1 dof' "$EX"
+t_grep 'warning: the 1/R law fails \(chi2 with p < 0\.01\) at 2 asked H_t in \[0\.5, 0\.6\], each named in a comment of the table; the first: eta_app at asked H_t = 0\.5' "$T_ERR"
+t_exit 0 $T -q --extrapolate "$RES/R6/w20_ca0.9.tsv" "$RES/R8/w20_ca0.9.tsv" \
+	"$RES/R12/w20_ca0.9.tsv" "$RES/ht0.6.tsv"
+t_ok "no warnings with -q" [ -z "$T_ERR" ]
+t_ok "the same table with -q" [ "$T_OUT" = "$EX" ]
+# the fit reads it back: the rows' H_t and Q_rbc/Q_0 are the table's, and
+# an optimum at the extrapolated W/R (20.025 um at 2.7 um)
+t_exit 0 $T -q --fix intrinsic "$D/ex.tsv"
+t_grep '^# estimate: e0/R = [0-9.]+ \+- ' "$T_OUT"
+t_grep '^# optimum at W/R = 7\.41667 \(W = 20\.025 um\): H_o model 0\.[0-9]+ ' "$T_OUT"
+t_grep "^# input: $D/ex.tsv sha256 [0-9a-f]{64} \\(7 rows\\)$" "$T_OUT"
+t_ok "the fit's rows are the extrapolated ones" [ "$(printf '%s\n' "$T_OUT" | awk '!/^#/ { print $1, $2, $3, $4 }')" = "$(printf '%s\n' "$EX" | awk '!/^#/ { print $1, $3, $5, $6 }')" ]
+
+# runs of a known slit model (e0/R = 0.6183, [eta] = 2.147, H_m = 0.8716,
+# W/R = 40/5.4) at R = 5.4, 8.1, 10.8 (W = 40, 60, 80), each observable
+# off by an exact c/R: the extrapolation takes the offsets off and the
+# fit recovers the model to 1e-6
+# xsumm R DIR: one table of 12 runs at R in DIR/R.tsv
+xsumm() {
+	mkdir -p "$2"
+	hct-twofluid -g slit -d 40 -e 3.33882 -i 2.147 -m 0.8716 -t 0.05:0.6:12 |
+	awk -v r="$1" '!/^#/ && NF { if (!k++) {
+		print "# hct-lbm 0.1.0 (test): 12 runs collected, one row each (--collect)"
+		print "# W L R Ht Ca nu2d Q_0 Q_rbc Q_rbc_err H_r H_r_err e e_err eta_app eta_app_err N_cells flags cells_ht" }
+		q0 = 12.5; w = 40 * r / 5.4; l = 2 * w; er = $4 / 5.4
+		q = $6 + 0.21 / r; h = $7 - 0.13 / r; e = er - 0.7 / r; eta = 1 + 2 * $2 + 0.9 / r
+		printf "%.17g %.17g %s %s 0.5 0.7 %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.0f 0 %s\n",
+			w, l, r, $2, q0, q * q0, (0.01 * q + 0.001) * q0, h, 0.01 * h + 0.001,
+			e * r, (0.02 * e + 0.005) * r, eta, 0.01 * eta, $2 * l * w / (3.141592653589793 * r * r), $2 }' \
+		>"$2/$1.tsv"
+}
+for r in 5.4 8.1 10.8; do xsumm $r "$D/x"; done
+t_exit 0 $T --extrapolate "$D/x/5.4.tsv" "$D/x/8.1.tsv" "$D/x/10.8.tsv"
+t_ok "no warnings" [ -z "$T_ERR" ]
+printf '%s\n' "$T_OUT" >"$D/x.ext"
+t_ok "12 rows at R = 1, Q_0 = 1, W = 40/5.4, 3 R each" awk '!/^#/ { n++; if ($2 != 1 || $4 != 1 || $3 != 7.407407407 || $17 != 3 || $18 != 5.4 || $19 != 10.8 || $20 != 0) exit 1 } END { exit n != 12 }' "$D/x.ext"
+t_ok "the offsets' slopes: 0.21, -0.13, -0.7, 0.9" awk '!/^#/ { if ($21 - 0.21 > 1e-8 || 0.21 - $21 > 1e-8 || $23 + 0.13 > 1e-8 || -0.13 - $23 > 1e-8 || $25 + 0.7 > 1e-8 || -0.7 - $25 > 1e-8 || $27 - 0.9 > 1e-8 || 0.9 - $27 > 1e-8) exit 1 }' "$D/x.ext"
+t_ok "eta_app limit 1 + 2 H_t" awk '!/^#/ { d = $11 - 1 - 2 * $1; if (d > 1e-8 || -d > 1e-8) exit 1 }' "$D/x.ext"
+t_exit 0 $T "$D/x.ext"
+t_ok "e0/R from the extrapolation" near "$(est "$T_OUT" 'e0\/R')" 0.6183 1e-6
+t_ok "intrinsic from the extrapolation" near "$(est "$T_OUT" intrinsic)" 2.147 1e-6
+t_ok "hmax from the extrapolation" near "$(est "$T_OUT" hmax)" 0.8716 1e-6
+t_grep '^# optimum at W/R = 7\.40741 \(W = 20 um\): H_o model 0\.36' "$T_OUT"
+# e0 in um: e0/R times --radius-um
+t_exit 0 $T -R 2.5 "$D/x.ext"
+t_grep '^# estimate: e0/R = 0\.6183[0-9]* \+- [0-9.e-]+ \(\+- [0-9.e-]+ scaled by 1: chi2/dof <= 1\), e0 = 1\.5457[45][0-9]* \+- ' "$T_OUT"
+# rows of any R in any file: the same table from the runs shuffled
+cat "$D/x/10.8.tsv" >"$D/x/mix1.tsv"
+awk 'NR <= 2 || NR % 2' "$D/x/8.1.tsv" >>"$D/x/mix1.tsv"
+awk 'NR <= 2 || !(NR % 2)' "$D/x/8.1.tsv" >"$D/x/mix2.tsv"
+cat "$D/x/5.4.tsv" >>"$D/x/mix2.tsv"
+t_exit 0 $T --extrapolate "$D/x/mix2.tsv" "$D/x/mix1.tsv"
+# (the chi2 of exact data, ~1e-29, are rounding and depend on the order)
+nochi() { awk '!/^#/ { for (i = 1; i <= 28; i++) if (i < 22 || i % 2) printf "%s ", $i; print "" }'; }
+t_ok "same rows from shuffled files" [ "$(printf '%s\n' "$T_OUT" | nochi)" = "$(nochi <"$D/x.ext")" ]
+# two resolutions: no test of the law (chi2 0), the finest R's W/R
+t_exit 0 $T --extrapolate "$D/x/5.4.tsv" "$D/x/8.1.tsv"
+t_ok "n_R 2, chi2 0" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ { n++; if (\$17 != 2 || \$19 != 8.1 || \$22 != 0 || \$28 != 0) exit 1 } END { exit n != 12 }'" _ "$T_OUT"
+# an H_t at one R is dropped, warned; actual H_t apart by more than 0.01 warned
+grep -v ' 0\.6$' "$D/x/8.1.tsv" >"$D/x/8.1-06.tsv"
+grep -v ' 0\.6$' "$D/x/10.8.tsv" | awk '!/^#/ { $4 += 0.015 } { print }' >"$D/x/10.8-06.tsv"
+t_exit 0 $T --extrapolate "$D/x/5.4.tsv" "$D/x/8.1-06.tsv" "$D/x/10.8-06.tsv"
+t_grep '^# dropped: 1 asked H_t with runs at one R only: 0\.6$' "$T_OUT"
+t_ok "11 rows" [ "$(printf '%s\n' "$T_OUT" | grep -vc '^#')" -eq 11 ]
+t_grep 'warning: 1 asked H_t dropped, with runs at one R only: 0\.6$' "$T_ERR"
+t_grep '^# note: asked H_t = 0\.05: the runs. H_t spread by 0\.015 ' "$T_OUT"
+t_grep 'warning: runs of one asked H_t whose actual H_t spread by more than 0\.01 at 11 asked H_t in \[0\.05, 0\.55\]' "$T_ERR"
+t_exit 0 $T -q --extrapolate "$D/x/5.4.tsv" "$D/x/8.1-06.tsv" "$D/x/10.8-06.tsv"
+t_ok "no warnings with -q" [ -z "$T_ERR" ]
+
+# bad input: exit 2, the file and line, nothing on stdout
+t_usage $T --extrapolate "$D/x/5.4.tsv"
+t_grep 'error: no asked H_t has runs at two distinct R \(12 H_t, each at one R\): nothing to extrapolate' "$T_ERR"
+cp "$D/x/8.1.tsv" "$D/x/dup.tsv"
+t_usage $T --extrapolate "$D/x/5.4.tsv" "$D/x/8.1.tsv" "$D/x/dup.tsv"
+t_grep "error: $D/x/8.1.tsv:3 and $D/x/dup.tsv:3: two runs at R = 8.1 and asked H_t = 0.05: one run per resolution" "$T_ERR"
+awk 'NR == 7 { $5 = 5 } { print }' "$D/x/8.1.tsv" >"$D/x/ca.tsv"
+t_usage $T --extrapolate "$D/x/5.4.tsv" "$D/x/ca.tsv"
+t_grep "error: $D/x/ca.tsv:7 and $D/x/5.4.tsv:3: Ca = 5 differs from Ca = 0.5: runs of one channel are extrapolated together" "$T_ERR"
+awk '!/^#/ { $1 = 82 } { print }' "$D/x/10.8.tsv" >"$D/x/w.tsv"
+t_usage $T --extrapolate "$D/x/5.4.tsv" "$D/x/w.tsv"
+t_grep "error: $D/x/w.tsv:3 and $D/x/5.4.tsv:3: W/R = 7.592592593 at R = 10.8 and W/R = 7.407407407 at R = 5.4 differ by more than the rounding of W to whole lattice units \\(0.5/R each\\)" "$T_ERR"
+awk 'NR == 5 { $13 = 0 } { print }' "$D/x/10.8.tsv" >"$D/x/e0.tsv"
+t_usage $T --extrapolate "$D/x/5.4.tsv" "$D/x/e0.tsv"
+t_grep "error: $D/x/e0.tsv:5: e/R at R = 10.8: the error is 0: it must be finite and positive" "$T_ERR"
+t_usage $T --extrapolate "$D"/w20/0[12].tsv
+t_grep "error: $D/w20/01.tsv: no column eta_app: --extrapolate needs the summaries of hct-lbm runs with cells" "$T_ERR"
+# no cells_ht: Ht rounded to 0.01 must give the run's N_cells
+awk '!/^#/ && $20 == 24 && !k++ { $20 = 25 } { print }' "$RES/ht0.6.tsv" >"$D/n.tsv"
+t_usage $T --extrapolate "$D/n.tsv"
+t_grep "error: $D/n.tsv:16: no column cells_ht, and Ht = 0.5989267548 rounded to 0.60 gives N = round\\(H_t L W/\\(pi R\\^2\\)\\) = 24 cells, not N_cells = 25: give the asked H_t in a column cells_ht" "$T_ERR"
+sed 's/ N_cells / N_c /' "$RES/ht0.6.tsv" >"$D/n.tsv"
+t_usage $T --extrapolate "$D/n.tsv"
+t_grep "error: $D/n.tsv: no column cells_ht \\(the asked H_t\\), nor L and N_cells to tell it from Ht" "$T_ERR"
+t_usage $T --extrapolate "$D/x/none.tsv"
+t_grep "error: $D/x/none.tsv: cannot open" "$T_ERR"
+# the fit's options are not the extrapolation's
+t_usage $T --extrapolate --fix hmax "$D/x/5.4.tsv" "$D/x/8.1.tsv"
+t_grep "error: --extrapolate takes none of the fit's options \\(--fix\\): fit its table in a second run|--extrapolate takes none of the fit's options \\(--fix\\)" "$T_ERR"
+t_usage $T -o "$D/x.params" --extrapolate "$D/x/5.4.tsv" "$D/x/8.1.tsv"
+t_grep "\\(--output\\)" "$T_ERR"
+t_ok "no parameter file" [ ! -e "$D/x.params" ]
+t_usage $T --extrapolate -R 2.5 "$D/x/5.4.tsv" "$D/x/8.1.tsv"
+t_grep "\\(--radius-um\\)" "$T_ERR"
+t_usage $T --extrapolate
+t_grep 'no input file' "$T_ERR"
+if [ -w /dev/full ]; then
+	t_exit 1 sh -c "$T --extrapolate '$D/x/5.4.tsv' '$D/x/8.1.tsv' >/dev/full"
+	t_grep 'write error' "$T_ERR"
+fi
+
 t_done
