@@ -47,6 +47,7 @@ struct input {
 static void help(void)
 {
 	fputs("Usage: hct-calibrate [OPTION]... FILE...\n"
+	      "  or:  hct-calibrate --extrapolate [-q] FILE...\n"
 	      "Fit the slit two-fluid model's cell-free layer e0, intrinsic viscosity\n"
 	      "[eta] and maximal packing H_m to hct-lbm runs with cells: each FILE a\n"
 	      "summary.tsv, or a table of such rows (one per run), with the columns\n"
