@@ -553,9 +553,14 @@ static int extrapolate(char **files, size_t nin)
 		char list[2000];
 		size_t len = 0;
 		list[0] = '\0';
-		for (size_t k = 0; k < res.ndropped && len + 40 < sizeof list; k++)
+		for (size_t k = 0; k < res.ndropped; k++) {
+			if (len + 40 >= sizeof list) {   /* room for ", ..." left */
+				snprintf(list + len, sizeof list - len, ", ...");
+				break;
+			}
 			len += (size_t)snprintf(list + len, sizeof list - len, "%s%.10g",
 						k ? ", " : "", res.dropped[k]);
+		}
 		hct_table_comment(&t, "dropped: %zu asked H_t with runs at one R only: %s",
 				  res.ndropped, list);
 		hct_front_warn(&fe, "%zu asked H_t dropped, with runs at one R only: %s",
