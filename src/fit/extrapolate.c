@@ -13,7 +13,7 @@
 #include <stdlib.h>
 #include <gsl/gsl_cdf.h>
 
-const char *const hct_extrap_obs_name[HCT_EXTRAP_NOBS] = {"Q_rbc/Q_0", "H_r", "e/R", "eta_app"};
+const char *const hct_extrap_obs_name[HCT_EXTRAP_NOBS] = {"Q_rbc/Q_0", "H_r", "e/R", "Q_T/Q_0"};
 
 struct hct_extrap_opts hct_extrap_opts_default(void)
 {

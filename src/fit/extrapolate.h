@@ -2,7 +2,8 @@
  * resolution.
  *
  * A run resolves a red cell of radius R lattice units; its observables
- * (Q_RBC/Q_0, H_r, e/R, eta_app) approach their continuum values with an
+ * (Q_RBC/Q_0, H_r, e/R, and Q_T/Q_0 = 1/eta_app: the fluxes, not the
+ * viscosity, whose inverse they are) approach their continuum values with an
  * error of first order in the lattice spacing over the cell, 1/R.  Runs
  * of one channel (one W/R, Ca, nu2d, asked H_t) at several R are fitted
  * by weighted least squares to the law
@@ -63,15 +64,16 @@ int hct_extrap_fit(const struct hct_extrap_point *p, size_t n, struct hct_extrap
 
 /* ---- runs grouped by their asked H_t ---- */
 
-enum { HCT_EXTRAP_Q, HCT_EXTRAP_HR, HCT_EXTRAP_E, HCT_EXTRAP_ETA, HCT_EXTRAP_NOBS };
+enum { HCT_EXTRAP_Q, HCT_EXTRAP_HR, HCT_EXTRAP_E, HCT_EXTRAP_QT, HCT_EXTRAP_NOBS };
 
 /* The names of the observables in messages: "Q_rbc/Q_0", "H_r", "e/R",
- * "eta_app". */
+ * "Q_T/Q_0". */
 extern const char *const hct_extrap_obs_name[HCT_EXTRAP_NOBS];
 
 /* One run.  Lengths over the cell radius R (R itself in lattice units);
  * y[HCT_EXTRAP_Q] = Q_RBC/Q_0, y[HCT_EXTRAP_HR] = H_r, y[HCT_EXTRAP_E] =
- * e/R, y[HCT_EXTRAP_ETA] = eta_app, each with its standard error. */
+ * e/R, y[HCT_EXTRAP_QT] = Q_T/Q_0 = 1/eta_app, each with its standard
+ * error (that of Q_T/Q_0 from eta_app's: eta_app_err/eta_app^2). */
 struct hct_extrap_row {
 	double r;           /* cell radius, lattice units, > 0 */
 	double ht_asked;    /* the scene's cells.ht, [0, 1) */

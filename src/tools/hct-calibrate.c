@@ -252,11 +252,21 @@ static int read_input(struct input *in, struct hct_calib_point **pts, struct ori
 			hct_tabread_free(&t);
 			return st;
 		}
+		/* the total flux Q_T/Q_0 = 1/eta_app is what converges as 1/R
+		 * like the cells' (a viscosity that does would go negative:
+		 * eta_app 6.98, 4.71, 3.36 at R = 6, 8, 12) */
+		const double eta = AT(xc.eta), etae = AT(xc.etae);
+		if (!(eta > 0) || !isfinite(eta)) {
+			hct_front_failf(&fe, 2, "%s:%ld: eta_app = %.10g: a viscosity is finite "
+					"and positive", in->path, t.line[i], isfinite(eta) ? eta : -1);
+			hct_tabread_free(&t);
+			return 2;
+		}
 		const struct hct_calib_point *q = &p[*n + i];
 		x[*n + i] = (struct hct_extrap_row){
 			r, asked, q->ht, q->w_over_r, AT(xc.ca), AT(xc.nu), ufl,
-			{q->q_rbc, q->h_r, q->e, AT(xc.eta)},
-			{q->q_rbc_err, q->h_r_err, q->e_err, AT(xc.etae)}};
+			{q->q_rbc, q->h_r, q->e, 1 / eta},
+			{q->q_rbc_err, q->h_r_err, q->e_err, etae / (eta * eta)}};
 #undef AT
 	}
 	in->rows = t.nrow;
@@ -483,7 +493,7 @@ static int extrapolate(char **files, size_t nin)
 		"Ht", "R", "W", "Q_0", "Q_rbc", "Q_rbc_err", "H_r", "H_r_err", "e", "e_err",
 		"eta_app", "eta_app_err", "Ca", "nu2d", "flags", "cells_ht", "n_R", "R_min",
 		"R_max", "Ht_spread", "Q_rbc_slope", "Q_rbc_chi2", "H_r_slope", "H_r_chi2",
-		"e_slope", "e_chi2", "eta_app_slope", "eta_app_chi2"};
+		"e_slope", "e_chi2", "Q_T", "Q_T_err", "Q_T_slope", "Q_T_chi2"};
 	enum { NCOL = sizeof cols / sizeof *cols };
 	const struct hct_extrap_opts o = hct_extrap_opts_default();
 	struct hct_calib_point *pts = NULL;
@@ -523,6 +533,16 @@ static int extrapolate(char **files, size_t nin)
 		goto out;
 	}
 
+	for (size_t g = 0; g < res.ngroup; g++)
+		if (!(res.group[g].fit[HCT_EXTRAP_QT].y_inf > 0)) {
+			const struct hct_extrap_fit *f = &res.group[g].fit[HCT_EXTRAP_QT];
+			r = hct_front_failf(&fe, 1, "asked H_t = %.10g: the total flux Q_T/Q_0 "
+					    "extrapolates to %.4g +- %.3g, not above 0: no eta_app "
+					    "there (the 1/R law fails; chi2 = %.4g with %zu dof)",
+					    res.group[g].ht, f->y_inf, f->y_inf_err, f->chi2, f->dof);
+			goto out;
+		}
+
 	const struct report rep = {NULL, NULL, 0, in, nin};
 	struct hct_table t;
 	struct hct_front_kind spread = {.what = "runs of one asked H_t whose actual H_t spread "
@@ -536,7 +556,7 @@ static int extrapolate(char **files, size_t nin)
 	hct_table_comment(&t, "%s %s: hct-lbm runs extrapolated to infinite resolution "
 			  "(--extrapolate), %zu runs, one row per asked H_t", fe.prog, HCT_VERSION, n);
 	comment_block(&t, &rep, provenance);
-	hct_table_comment(&t, "law: y = y_inf + a/R for y = Q_rbc/Q_0, H_r, e/R and eta_app, "
+	hct_table_comment(&t, "law: y = y_inf + a/R for y = Q_rbc/Q_0, H_r, e/R and Q_T/Q_0, "
 			  "fitted to the runs of each asked H_t at n_R resolutions R (lattice "
 			  "units) by least squares weighted by their errors; y_inf's error from the "
 			  "unscaled covariance; chi2 with n_R - 2 dof (n_R = 2: 0 dof, the law not "
@@ -545,7 +565,8 @@ static int extrapolate(char **files, size_t nin)
 			  "within the rounding of W to whole lattice units, 0.5/R), Ca = %.10g, "
 			  "nu2d = %.10g", res.w_over_r, res.r_finest, res.ca, res.nu2d);
 	hct_table_comment(&t, "rows in units of R: R = 1, W = W/R, Q_0 = 1, Q_rbc = (Q_rbc/Q_0)_inf, "
-			  "e = (e/R)_inf, H_r and eta_app their limits; Ht = cells_ht = the asked "
+			  "e = (e/R)_inf, H_r its limit, Q_T = (Q_T/Q_0)_inf, eta_app = 1/Q_T with "
+			  "the error Q_T_err/Q_T^2; Ht = cells_ht = the asked "
 			  "H_t; flags = or of the runs' flags; n_R resolutions from R_min to R_max; "
 			  "Ht_spread = max - min of the runs' actual H_t; *_slope = a and *_chi2 = "
 			  "chi2 of each observable's law");
@@ -594,17 +615,18 @@ static int extrapolate(char **files, size_t nin)
 	for (size_t g = 0; g < res.ngroup && !st; g++) {
 		const struct hct_extrap_group *gr = &res.group[g];
 		const struct hct_extrap_fit *f = gr->fit;
+		const double qt = f[HCT_EXTRAP_QT].y_inf;
 		const double row[NCOL] = {
 			gr->ht, 1, res.w_over_r, 1,
 			f[HCT_EXTRAP_Q].y_inf, f[HCT_EXTRAP_Q].y_inf_err,
 			f[HCT_EXTRAP_HR].y_inf, f[HCT_EXTRAP_HR].y_inf_err,
 			f[HCT_EXTRAP_E].y_inf, f[HCT_EXTRAP_E].y_inf_err,
-			f[HCT_EXTRAP_ETA].y_inf, f[HCT_EXTRAP_ETA].y_inf_err,
+			1 / qt, f[HCT_EXTRAP_QT].y_inf_err / (qt * qt),
 			res.ca, res.nu2d, (double)gr->flags, gr->ht, (double)gr->nrows,
 			gr->r_min, gr->r_max, gr->ht_spread,
 			f[HCT_EXTRAP_Q].a, f[HCT_EXTRAP_Q].chi2, f[HCT_EXTRAP_HR].a,
 			f[HCT_EXTRAP_HR].chi2, f[HCT_EXTRAP_E].a, f[HCT_EXTRAP_E].chi2,
-			f[HCT_EXTRAP_ETA].a, f[HCT_EXTRAP_ETA].chi2};
+			qt, f[HCT_EXTRAP_QT].y_inf_err, f[HCT_EXTRAP_QT].a, f[HCT_EXTRAP_QT].chi2};
 		st = hct_table_row(&t, row);
 	}
 	r = hct_front_commit(&fe, &t, st, 1);

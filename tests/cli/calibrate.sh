@@ -322,11 +322,11 @@ printf '%s\n' "$EX" >"$D/ex.tsv"
 # before the rows, the last one the column line
 t_ok "layout: comments, the column line, rows" awk '/^#/ { if (rows) exit 1; last = $0; next }
 	{ if (!rows++ && last !~ /^# Ht R W /) exit 1 } END { exit !rows }' "$D/ex.tsv"
-t_grep '^# Ht R W Q_0 Q_rbc Q_rbc_err H_r H_r_err e e_err eta_app eta_app_err Ca nu2d flags cells_ht n_R R_min R_max Ht_spread Q_rbc_slope Q_rbc_chi2 H_r_slope H_r_chi2 e_slope e_chi2 eta_app_slope eta_app_chi2$' "$EX"
+t_grep '^# Ht R W Q_0 Q_rbc Q_rbc_err H_r H_r_err e e_err eta_app eta_app_err Ca nu2d flags cells_ht n_R R_min R_max Ht_spread Q_rbc_slope Q_rbc_chi2 H_r_slope H_r_chi2 e_slope e_chi2 Q_T Q_T_err Q_T_slope Q_T_chi2$' "$EX"
 t_grep '^# hct-calibrate [0-9.]+( \([0-9a-z-]+\))?: hct-lbm runs extrapolated to infinite resolution \(--extrapolate\), 21 runs, one row per asked H_t$' "$EX"
 t_grep "^# input: $RES/R8/w20_ca0.9.tsv sha256 [0-9a-f]{64} \\(6 rows\\)$" "$EX"
 t_grep "^# input: $RES/ht0.6.tsv sha256 [0-9a-f]{64} \\(3 rows; no column cells_ht: the asked H_t is Ht rounded to 0.01, checked against N_cells\\)$" "$EX"
-t_grep '^# law: y = y_inf \+ a/R for y = Q_rbc/Q_0, H_r, e/R and eta_app, .*chi2 with n_R - 2 dof' "$EX"
+t_grep '^# law: y = y_inf \+ a/R for y = Q_rbc/Q_0, H_r, e/R and Q_T/Q_0, .*chi2 with n_R - 2 dof' "$EX"
 t_grep '^# channel: W/R = 7\.416666667 of the finest R = 12 .*Ca = 0\.9, nu2d = 0\.7$' "$EX"
 t_ok "7 rows at H_t 0.2 .. 0.6" [ "$(printf '%s\n' "$EX" | awk '!/^#/ { printf "%s ", $1 }')" = "0.2 0.3 0.35 0.4 0.45 0.5 0.6 " ]
 # ROW HT COL WANT: column COL of the row at HT is WANT to 1e-9 relative
@@ -340,14 +340,23 @@ t_ok "Q_inf at 0.6 = 0.2885192427 (ht0.6.tsv)" xcol 0.6 5 0.2885192427
 t_ok "its error 0.003586249211" xcol 0.6 6 0.003586249211
 t_ok "Q_inf at 0.5 = 0.3724280357" xcol 0.5 5 0.3724280357
 t_ok "0.6: n_R 3, R 6..12, spread 0.5989267548 - 0.5969919975" sh -c "printf '%s\n' \"\$1\" | awk '\$1 == 0.6 { k = 1; if (\$2 != 1 || \$3 != 7.416666667 || \$4 != 1 || \$16 != 0.6 || \$17 != 3 || \$18 != 6 || \$19 != 12 || \$20 != 0.0019347573 || \$15 != 6) exit 1 } END { exit !k }'" _ "$EX"
-# e/R: e at R = 6, 8, 12 over R, H_r and eta_app as they are: the 0.2 row
-t_ok "e/R, H_r, eta_app at 0.2" xcol 0.2 9 2.79874749
+# e/R: e at R = 6, 8, 12 over R, H_r as it is: the 0.2 row
+t_ok "e/R at 0.2" xcol 0.2 9 2.79874749
 t_ok "H_r at 0.2" xcol 0.2 7 0.2711599402
-t_ok "eta_app at 0.2" xcol 0.2 11 1.031749231
-# where the law fails (eta_app at 0.5, e/R at 0.6: p < 0.01), noted and warned
-t_grep '^# note: the 1/R law fails for eta_app at asked H_t = 0\.5: chi2 = 33\.81 with 1 dof \(p = 6\.08e-09\)$' "$EX"
-t_grep '^# note: the 1/R law fails for e/R at asked H_t = 0\.6: chi2 = 26\.24 with 1 dof' "$EX"
-t_grep 'warning: the 1/R law fails \(chi2 with p < 0\.01\) at 2 asked H_t in \[0\.5, 0\.6\], each named in a comment of the table; the first: eta_app at asked H_t = 0\.5' "$T_ERR"
+# the total flux Q_T/Q_0 = 1/eta_app, from eta_app +- err as
+# 1/eta_app +- err/eta_app^2 (a viscosity extrapolated as it is would go
+# negative at 0.6: 6.98, 4.71, 3.36 at R = 6, 8, 12), and eta_app = 1/Q_T
+t_ok "Q_T at 0.6" xcol 0.6 27 0.4515775203
+t_ok "its error" xcol 0.6 28 0.005350958706
+t_ok "its slope" xcol 0.6 29 -1.852543197
+t_ok "its chi2" xcol 0.6 30 0.6516848124
+t_ok "eta_app at 0.6 = 1/Q_T" xcol 0.6 11 2.214459212
+t_ok "its error Q_T_err/Q_T^2" xcol 0.6 12 0.02624018971
+t_ok "eta_app at 0.2" xcol 0.2 11 1.03692864
+# where the law fails (e/R at 0.6: p < 0.01), noted and warned
+t_grep '^# note: the 1/R law fails for e/R at asked H_t = 0\.6: chi2 = 26\.24 with 1 dof \(p = 3\.01e-07\)$' "$EX"
+t_ok "one note" [ "$(printf '%s\n' "$EX" | grep -c '^# note:')" = 1 ]
+t_grep 'warning: the 1/R law fails \(chi2 with p < 0\.01\): e/R at asked H_t = 0\.6' "$T_ERR"
 t_exit 0 $T -q --extrapolate "$RES/R6/w20_ca0.9.tsv" "$RES/R8/w20_ca0.9.tsv" \
 	"$RES/R12/w20_ca0.9.tsv" "$RES/ht0.6.tsv"
 t_ok "no warnings with -q" [ -z "$T_ERR" ]
@@ -372,7 +381,7 @@ xsumm() {
 		print "# hct-lbm 0.1.0 (test): 12 runs collected, one row each (--collect)"
 		print "# W L R Ht Ca nu2d Q_0 Q_rbc Q_rbc_err H_r H_r_err e e_err eta_app eta_app_err N_cells flags cells_ht" }
 		q0 = 12.5; w = 40 * r / 5.4; l = 2 * w; er = $4 / 5.4
-		q = $6 + 0.21 / r; h = $7 - 0.13 / r; e = er - 0.7 / r; eta = 1 + 2 * $2 + 0.9 / r
+		q = $6 + 0.21 / r; h = $7 - 0.13 / r; e = er - 0.7 / r; eta = 1 / (1 / (1 + 2 * $2) + 0.09 / r)
 		printf "%.17g %.17g %s %s 0.5 0.7 %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.0f 0 %s\n",
 			w, l, r, $2, q0, q * q0, (0.01 * q + 0.001) * q0, h, 0.01 * h + 0.001,
 			e * r, (0.02 * e + 0.005) * r, eta, 0.01 * eta, $2 * l * w / (3.141592653589793 * r * r), $2 }' \
@@ -383,8 +392,8 @@ t_exit 0 $T --extrapolate "$D/x/5.4.tsv" "$D/x/8.1.tsv" "$D/x/10.8.tsv"
 t_ok "no warnings" [ -z "$T_ERR" ]
 printf '%s\n' "$T_OUT" >"$D/x.ext"
 t_ok "12 rows at R = 1, Q_0 = 1, W = 40/5.4, 3 R each" awk '!/^#/ { n++; if ($2 != 1 || $4 != 1 || $3 != 7.407407407 || $17 != 3 || $18 != 5.4 || $19 != 10.8 || $20 != 0) exit 1 } END { exit n != 12 }' "$D/x.ext"
-t_ok "the offsets' slopes: 0.21, -0.13, -0.7, 0.9" awk '!/^#/ { if ($21 - 0.21 > 1e-8 || 0.21 - $21 > 1e-8 || $23 + 0.13 > 1e-8 || -0.13 - $23 > 1e-8 || $25 + 0.7 > 1e-8 || -0.7 - $25 > 1e-8 || $27 - 0.9 > 1e-8 || 0.9 - $27 > 1e-8) exit 1 }' "$D/x.ext"
-t_ok "eta_app limit 1 + 2 H_t" awk '!/^#/ { d = $11 - 1 - 2 * $1; if (d > 1e-8 || -d > 1e-8) exit 1 }' "$D/x.ext"
+t_ok "the offsets' slopes: 0.21, -0.13, -0.7, 0.09 (of Q_T/Q_0)" awk '!/^#/ { if ($21 - 0.21 > 1e-8 || 0.21 - $21 > 1e-8 || $23 + 0.13 > 1e-8 || -0.13 - $23 > 1e-8 || $25 + 0.7 > 1e-8 || -0.7 - $25 > 1e-8 || $29 - 0.09 > 1e-8 || 0.09 - $29 > 1e-8) exit 1 }' "$D/x.ext"
+t_ok "eta_app limit 1 + 2 H_t, Q_T its inverse" awk '!/^#/ { d = $11 - 1 - 2 * $1; if (d > 1e-8 || -d > 1e-8 || $27 * $11 - 1 > 1e-9 || 1 - $27 * $11 > 1e-9) exit 1 }' "$D/x.ext"
 t_exit 0 $T "$D/x.ext"
 t_ok "e0/R from the extrapolation" near "$(est "$T_OUT" 'e0\/R')" 0.6183 1e-6
 t_ok "intrinsic from the extrapolation" near "$(est "$T_OUT" intrinsic)" 2.147 1e-6
@@ -400,11 +409,11 @@ awk 'NR <= 2 || !(NR % 2)' "$D/x/8.1.tsv" >"$D/x/mix2.tsv"
 cat "$D/x/5.4.tsv" >>"$D/x/mix2.tsv"
 t_exit 0 $T --extrapolate "$D/x/mix2.tsv" "$D/x/mix1.tsv"
 # (the chi2 of exact data, ~1e-29, are rounding and depend on the order)
-nochi() { awk '!/^#/ { for (i = 1; i <= 28; i++) if (i < 22 || i % 2) printf "%s ", $i; print "" }'; }
+nochi() { awk '!/^#/ { for (i = 1; i <= 30; i++) if (i != 22 && i != 24 && i != 26 && i != 30) printf "%s ", $i; print "" }'; }
 t_ok "same rows from shuffled files" [ "$(printf '%s\n' "$T_OUT" | nochi)" = "$(nochi <"$D/x.ext")" ]
 # two resolutions: no test of the law (chi2 0), the finest R's W/R
 t_exit 0 $T --extrapolate "$D/x/5.4.tsv" "$D/x/8.1.tsv"
-t_ok "n_R 2, chi2 0" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ { n++; if (\$17 != 2 || \$19 != 8.1 || \$22 != 0 || \$28 != 0) exit 1 } END { exit n != 12 }'" _ "$T_OUT"
+t_ok "n_R 2, chi2 0" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ { n++; if (\$17 != 2 || \$19 != 8.1 || \$22 != 0 || \$30 != 0) exit 1 } END { exit n != 12 }'" _ "$T_OUT"
 # an H_t at one R is dropped, warned; actual H_t apart by more than 0.01 warned
 grep -v ' 0\.6$' "$D/x/8.1.tsv" >"$D/x/8.1-06.tsv"
 grep -v ' 0\.6$' "$D/x/10.8.tsv" | awk '!/^#/ { $4 += 0.015 } { print }' >"$D/x/10.8-06.tsv"
@@ -432,6 +441,16 @@ t_grep "error: $D/x/w.tsv:3 and $D/x/5.4.tsv:3: W/R = 7.592592593 at R = 10.8 an
 awk 'NR == 5 { $13 = 0 } { print }' "$D/x/10.8.tsv" >"$D/x/e0.tsv"
 t_usage $T --extrapolate "$D/x/5.4.tsv" "$D/x/e0.tsv"
 t_grep "error: $D/x/e0.tsv:5: e/R at R = 10.8: the error is 0: it must be finite and positive" "$T_ERR"
+awk 'NR == 6 { $14 = 0 } { print }' "$D/x/10.8.tsv" >"$D/x/eta0.tsv"
+t_usage $T --extrapolate "$D/x/5.4.tsv" "$D/x/eta0.tsv"
+t_grep "error: $D/x/eta0.tsv:6: eta_app = 0: a viscosity is finite and positive" "$T_ERR"
+# a total flux that extrapolates below 0 (Q_T/Q_0 0.5 at R = 5.4, 0.3 at
+# 8.1: -0.1 at R -> infinity) has no viscosity: a failed computation
+awk '!/^#/ { $14 = 2; $15 = 0.02 } { print }' "$D/x/5.4.tsv" >"$D/x/q1.tsv"
+awk '!/^#/ { $14 = 10 / 3; $15 = 0.02 } { print }' "$D/x/8.1.tsv" >"$D/x/q2.tsv"
+t_exit 1 $T --extrapolate "$D/x/q1.tsv" "$D/x/q2.tsv"
+t_grep "error: asked H_t = 0.05: the total flux Q_T/Q_0 extrapolates to -0.1 \\+- [0-9.e-]+, not above 0: no eta_app there \\(the 1/R law fails; chi2 = 0 with 0 dof\\)" "$T_ERR"
+t_ok "nothing on stdout" [ -z "$T_OUT" ]
 t_usage $T --extrapolate "$D"/w20/0[12].tsv
 t_grep "error: $D/w20/01.tsv: no column eta_app: --extrapolate needs the summaries of hct-lbm runs with cells" "$T_ERR"
 # no cells_ht: Ht rounded to 0.01 must give the run's N_cells

@@ -240,8 +240,8 @@ static void test_groups(void **state)
 		near_abs(g->fit[HCT_EXTRAP_Q].a, -0.5, 1e-12, "a of Q");
 		near_abs(g->fit[HCT_EXTRAP_HR].y_inf, 0.4, 1e-12, "H_r inf");
 		near_abs(g->fit[HCT_EXTRAP_E].y_inf, 2, 1e-12, "e inf");
-		near_abs(g->fit[HCT_EXTRAP_ETA].y_inf, 1, 1e-12, "eta inf");
-		near_abs(g->fit[HCT_EXTRAP_ETA].a, 0.6, 1e-12, "a of eta");
+		near_abs(g->fit[HCT_EXTRAP_QT].y_inf, 1, 1e-12, "Q_T inf");
+		near_abs(g->fit[HCT_EXTRAP_QT].a, 0.6, 1e-12, "a of Q_T");
 		for (int j = 0; j < HCT_EXTRAP_NOBS; j++)
 			assert_int_equal(g->fit[j].dof, 1);
 	}
@@ -358,8 +358,8 @@ static void test_group_errors(void **state)
 		{offsetof(struct hct_extrap_row, nu2d), 0, "nu2d = 0 must be positive"},
 		{offsetof(struct hct_extrap_row, err) + HCT_EXTRAP_HR * sizeof(double), 0,
 		 "H_r at R = 12: the error is 0: it must be finite and positive"},
-		{offsetof(struct hct_extrap_row, y) + HCT_EXTRAP_ETA * sizeof(double), NAN,
-		 "eta_app at R = 12: the value is not a number"},
+		{offsetof(struct hct_extrap_row, y) + HCT_EXTRAP_QT * sizeof(double), NAN,
+		 "Q_T/Q_0 at R = 12: the value is not a number"},
 	};
 	for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
 		memcpy(x, w, sizeof x);
