@@ -7,6 +7,15 @@
 #   models/study.sh OUT [full|quick]        (make study, make study QUICK=1)
 #   models/study.sh OUT fit     the tables SERIES.tsv of OUT fitted again
 #                               (e.g. after adding runs to one), nothing run
+#   models/study.sh OUT extrapolate DIR1 DIR2...
+#                               every series of DIR1/series.tsv whose table
+#                               SERIES.tsv is in DIR1 and at least one other
+#                               DIR (studies at other R, or tables of runs
+#                               added by hand) extrapolated to R -> infinity
+#                               (hct-calibrate --extrapolate: y = y_inf + a/R
+#                               per asked H_t) into OUT/SERIES.tsv, in units
+#                               of R, and fitted as by fit; OUT/series.tsv
+#                               lists them at R = 1, W = W/R
 #
 # Widths are in um for cells of R = 2.7 um: W = W_um/2.7 R lattice units,
 # L = 2 W, or longer where that would hold fewer than NMIN = 8 cells at the
@@ -38,12 +47,20 @@
 # HCT_BIN is where the tools are (default build/bin).
 set -euo pipefail
 
-if [ $# -lt 1 ] || [ $# -gt 2 ]; then
-	echo "usage: study.sh OUT [full|quick|fit]" >&2
+usage() {
+	echo "usage: study.sh OUT [full|quick|fit] | study.sh OUT extrapolate DIR1 DIR2..." >&2
 	exit 2
-fi
+}
+[ $# -ge 1 ] || usage
 out=$1
 mode=${2:-full}
+if [ "$mode" = extrapolate ]; then
+	[ $# -ge 4 ] || usage
+	shift 2
+	xdirs=("$@")
+elif [ $# -gt 2 ]; then
+	usage
+fi
 here=$(cd "$(dirname "$0")" && pwd)
 bin=$(cd "${HCT_BIN:-$here/../build/bin}" && pwd)
 base=$here/study.scene
@@ -57,6 +74,48 @@ full)
 quick)
 	R=4 STRAIN=60 WIDTHS="10 20 40" CAS="0.09 9"
 	HTS=0.1,0.2,0.35,0.45 CA_HTS=$HTS ;;
+extrapolate)
+	# the series of DIR1 at every resolution the DIRs hold, extrapolated
+	# into OUT/SERIES.tsv (rows at R = 1), then fitted as below
+	mkdir -p "$out"
+	first=${xdirs[0]}
+	if [ ! -s "$first/series.tsv" ]; then
+		echo "study.sh: $first/series.tsv: no study's series table there to extrapolate" >&2
+		exit 2
+	fi
+	printf '# series W_um Ca W L umax steps Ht (R = 1, extrapolated in 1/R from %s)\n' \
+		"${xdirs[*]}" >"$out/series.tsv.new"
+	nx=0 xnotes=()
+	while IFS=$'\t' read -r name wum ca _ _ _ _ hts; do
+		case $name in '#'*) continue ;; esac
+		tabs=()
+		for d in "${xdirs[@]}"; do
+			[ ! -s "$d/$name.tsv" ] || tabs+=("$d/$name.tsv")
+		done
+		if [ ${#tabs[@]} -lt 2 ]; then
+			xnotes+=("$name: a table in ${#tabs[@]} of the directories, not extrapolated")
+			continue
+		fi
+		if ! "$bin/hct-calibrate" -q --extrapolate "${tabs[@]}" >"$out/$name.tsv" \
+			2>"$out/$name.tsv.err"; then
+			xnotes+=("$name: not extrapolated: $(cat "$out/$name.tsv.err")")
+			rm -f "$out/$name.tsv"
+			continue
+		fi
+		wr=$(awk '/^# / { for (i = 2; i <= NF; i++) col[$i] = i - 1; next }
+			!/^#/ && NF { print $col["W"]; exit }' "$out/$name.tsv")
+		printf '%s\t%s\t%s\t%s\t-\t-\t-\t%s\n' "$name" "$wum" "$ca" "$wr" "$hts" \
+			>>"$out/series.tsv.new"
+		rm -f "$out/$name.tsv.err"
+		nx=$((nx + 1))
+	done <"$first/series.tsv"
+	mv "$out/series.tsv.new" "$out/series.tsv"
+	if [ "$nx" = 0 ]; then
+		printf 'study.sh: %s\n' "${xnotes[@]}" >&2
+		echo "study.sh: no series of $first/series.tsv extrapolated from ${xdirs[*]}" >&2
+		exit 2
+	fi
+	R=1 STRAIN=0 WIDTHS='' CAS='' HTS='' CA_HTS='' ;;
 fit)
 	# the tables already in OUT fitted again, nothing run: R from the
 	# header of its series.tsv
@@ -67,7 +126,7 @@ fit)
 	fi
 	STRAIN=0 WIDTHS='' CAS='' HTS='' CA_HTS='' ;;
 *)
-	echo "study.sh: mode '$mode' is neither full, quick nor fit" >&2
+	echo "study.sh: mode '$mode' is neither full, quick, fit nor extrapolate" >&2
 	exit 2 ;;
 esac
 R=${STUDY_R:-$R}
@@ -81,7 +140,8 @@ REL_ERR=${STUDY_REL_ERR:-0.01}
 GDOT=${STUDY_GDOT:-$GDOT}
 NMIN=8
 
-mkdir -p "$out/runs"
+mkdir -p "$out"
+[ "$mode" = extrapolate ] || mkdir -p "$out/runs"
 out=$(cd "$out" && pwd)
 log=$out/study.log
 say() { printf '%s %s\n' "$(date -u '+%Y-%m-%dT%H:%M:%SZ')" "$*" | tee -a "$log" >&2; }
@@ -111,7 +171,7 @@ series() {
 	series_names+=("$name")
 }
 
-if [ "$mode" != fit ]; then  # plan and run (to the else below)
+if [ "$mode" != fit ] && [ "$mode" != extrapolate ]; then  # plan and run (to the else below)
 : >"$out/commands"
 printf '# series W_um Ca W L umax steps Ht (R = %s, strain %s, rel_err %s)\n' "$R" "$STRAIN" \
 	"$REL_ERR" >"$out/series.tsv"
@@ -142,6 +202,11 @@ PATH=$bin:$PATH "$here/sweep-parallel.sh" ${SWEEP_ARGS:-} --joblog "$out/joblog"
 say "runs done in $(( $(date +%s) - start )) s of wall time"
 else
 	start=$(date +%s)
+	if [ "$mode" = extrapolate ]; then
+		say "study extrapolate: $nx series of ${xdirs[0]}/series.tsv extrapolated in 1/R" \
+		    "from the tables in ${xdirs[*]}; $("$bin/hct-calibrate" --version | head -1) in $bin"
+		for n in "${xnotes[@]}"; do say "$n"; done
+	fi
 	say "study fit: the series of $out/series.tsv (R = $R) fitted again;" \
 	    "$("$bin/hct-calibrate" --version | head -1) in $bin"
 fi
@@ -158,7 +223,7 @@ fails=0
 } >"$out/optima.tsv"
 while IFS=$'\t' read -r name wum ca W _; do
 	case $name in '#'*) continue ;; esac
-	if [ "$mode" = fit ]; then
+	if [ "$mode" = fit ] || [ "$mode" = extrapolate ]; then
 		[ -s "$out/$name.tsv" ] || {
 			say "$name: no table $name.tsv"; fails=$((fails + 1)); continue; }
 	else

@@ -315,7 +315,7 @@ fi
 # precision), to the digits the table prints
 RES=$(cd "$(dirname "$0")/../../data/study/resolution" && pwd)
 t_exit 0 $T --extrapolate "$RES/R6/w20_ca0.9.tsv" "$RES/R8/w20_ca0.9.tsv" \
-	"$RES/R12/w20_ca0.9.tsv" "$RES/ht0.6.tsv"
+	"$RES/R12/w20_ca0.9.tsv" "$RES/ht0.6/w20_ca0.9.tsv"
 EX=$T_OUT
 printf '%s\n' "$EX" >"$D/ex.tsv"
 # (t_layout takes no digits in column names: Q_0, *_chi2) every comment
@@ -325,7 +325,7 @@ t_ok "layout: comments, the column line, rows" awk '/^#/ { if (rows) exit 1; las
 t_grep '^# Ht R W Q_0 Q_rbc Q_rbc_err H_r H_r_err e e_err eta_app eta_app_err Ca nu2d flags cells_ht n_R R_min R_max Ht_spread Q_rbc_slope Q_rbc_chi2 H_r_slope H_r_chi2 e_slope e_chi2 Q_T Q_T_err Q_T_slope Q_T_chi2$' "$EX"
 t_grep '^# hct-calibrate [0-9.]+( \([0-9a-z-]+\))?: hct-lbm runs extrapolated to infinite resolution \(--extrapolate\), 21 runs, one row per asked H_t$' "$EX"
 t_grep "^# input: $RES/R8/w20_ca0.9.tsv sha256 [0-9a-f]{64} \\(6 rows\\)$" "$EX"
-t_grep "^# input: $RES/ht0.6.tsv sha256 [0-9a-f]{64} \\(3 rows; no column cells_ht: the asked H_t is Ht rounded to 0.01, checked against N_cells\\)$" "$EX"
+t_grep "^# input: $RES/ht0.6/w20_ca0.9.tsv sha256 [0-9a-f]{64} \\(3 rows; no column cells_ht: the asked H_t is Ht rounded to 0.01, checked against N_cells\\)$" "$EX"
 t_grep '^# law: y = y_inf \+ a/R for y = Q_rbc/Q_0, H_r, e/R and Q_T/Q_0, .*chi2 with n_R - 2 dof' "$EX"
 t_grep '^# channel: W/R = 7\.416666667 of the finest R = 12 .*Ca = 0\.9, nu2d = 0\.7$' "$EX"
 t_ok "7 rows at H_t 0.2 .. 0.6" [ "$(printf '%s\n' "$EX" | awk '!/^#/ { printf "%s ", $1 }')" = "0.2 0.3 0.35 0.4 0.45 0.5 0.6 " ]
@@ -336,7 +336,7 @@ t_ok "Q_inf at 0.2 = 0.2620298126" xcol 0.2 5 0.2620298126
 t_ok "its error 0.00950909044" xcol 0.2 6 0.00950909044
 t_ok "its slope -0.2289289393" xcol 0.2 21 -0.2289289393
 t_ok "its chi2 1.945980036" xcol 0.2 22 1.945980036
-t_ok "Q_inf at 0.6 = 0.2885192427 (ht0.6.tsv)" xcol 0.6 5 0.2885192427
+t_ok "Q_inf at 0.6 = 0.2885192427 (ht0.6/w20_ca0.9.tsv)" xcol 0.6 5 0.2885192427
 t_ok "its error 0.003586249211" xcol 0.6 6 0.003586249211
 t_ok "Q_inf at 0.5 = 0.3724280357" xcol 0.5 5 0.3724280357
 t_ok "0.6: n_R 3, R 6..12, spread 0.5989267548 - 0.5969919975" sh -c "printf '%s\n' \"\$1\" | awk '\$1 == 0.6 { k = 1; if (\$2 != 1 || \$3 != 7.416666667 || \$4 != 1 || \$16 != 0.6 || \$17 != 3 || \$18 != 6 || \$19 != 12 || \$20 != 0.0019347573 || \$15 != 6) exit 1 } END { exit !k }'" _ "$EX"
@@ -358,7 +358,7 @@ t_grep '^# note: the 1/R law fails for e/R at asked H_t = 0\.6: chi2 = 26\.24 wi
 t_ok "one note" [ "$(printf '%s\n' "$EX" | grep -c '^# note:')" = 1 ]
 t_grep 'warning: the 1/R law fails \(chi2 with p < 0\.01\): e/R at asked H_t = 0\.6' "$T_ERR"
 t_exit 0 $T -q --extrapolate "$RES/R6/w20_ca0.9.tsv" "$RES/R8/w20_ca0.9.tsv" \
-	"$RES/R12/w20_ca0.9.tsv" "$RES/ht0.6.tsv"
+	"$RES/R12/w20_ca0.9.tsv" "$RES/ht0.6/w20_ca0.9.tsv"
 t_ok "no warnings with -q" [ -z "$T_ERR" ]
 t_ok "the same table with -q" [ "$T_OUT" = "$EX" ]
 # the fit reads it back: the rows' H_t and Q_rbc/Q_0 are the table's, and
@@ -411,6 +411,30 @@ t_exit 0 $T --extrapolate "$D/x/mix2.tsv" "$D/x/mix1.tsv"
 # (the chi2 of exact data, ~1e-29, are rounding and depend on the order)
 nochi() { awk '!/^#/ { for (i = 1; i <= 30; i++) if (i != 22 && i != 24 && i != 26 && i != 30) printf "%s ", $i; print "" }'; }
 t_ok "same rows from shuffled files" [ "$(printf '%s\n' "$T_OUT" | nochi)" = "$(nochi <"$D/x.ext")" ]
+# models/study.sh OUT extrapolate DIR1 DIR2...: the series of DIR1 with
+# tables in other DIRs extrapolated, then fitted; one in DIR1 alone is
+# logged and left out
+for r in 5.4 8.1 10.8; do mkdir -p "$D/xs$r"; cp "$D/x/$r.tsv" "$D/xs$r/w20_ca0.5.tsv"; done
+cp "$D/x/5.4.tsv" "$D/xs5.4/w20_ca7.tsv"
+printf '# series W_um Ca W L umax steps Ht (R = 5.4, strain 0, rel_err 0)\nw20_ca0.5\t20\t0.5\t40\t80\t0\t0\t0.05:0.6\nw20_ca7\t20\t7\t40\t80\t0\t0\t0.05:0.6\n' \
+	>"$D/xs5.4/series.tsv"
+t_exit 0 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/xst" extrapolate "$D/xs5.4" "$D/xs8.1" "$D/xs10.8"
+t_grep "study extrapolate: 1 series of $D/xs5.4/series.tsv extrapolated in 1/R from the tables in $D/xs5.4 $D/xs8.1 $D/xs10.8" "$T_ERR"
+t_grep "w20_ca7: a table in 1 of the directories, not extrapolated" "$(cat "$D/xst/study.log")"
+t_grep '^# series W_um Ca W L umax steps Ht \(R = 1, extrapolated in 1/R from ' "$(cat "$D/xst/series.tsv")"
+t_ok "series.tsv: the one series at W = W/R" [ "$(grep -v '^#' "$D/xst/series.tsv" | cut -f1-4)" = "$(printf 'w20_ca0.5\t20\t0.5\t7.407407407')" ]
+t_ok "its table is the extrapolation" [ "$(nochi <"$D/xst/w20_ca0.5.tsv")" = "$(nochi <"$D/x.ext")" ]
+# the known model again: e0 = 0.6183 R = 1.66941 um, 12 runs, none held
+t_grep "^w20_ca0.5 20 0.5 12 none 1\.6694[0-9]* [0-9.e-]+ 2\.147[0-9]* [0-9.e-]+ 0\.8716[0-9]* " \
+	"$(cat "$D/xst/optima.tsv")"
+t_ok "nothing run, no runs/" [ ! -e "$D/xst/commands" ] && [ ! -e "$D/xst/runs" ]
+t_exit 2 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/xst2" extrapolate "$D/xs5.4"
+t_grep 'usage: study.sh OUT' "$T_ERR"
+t_exit 2 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/xst2" extrapolate "$D/xs8.1" "$D/xs5.4"
+t_grep "xs8.1/series.tsv: no study's series table there to extrapolate" "$T_ERR"
+rm "$D/xs8.1/w20_ca0.5.tsv" "$D/xs10.8/w20_ca0.5.tsv"
+t_exit 2 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/xst2" extrapolate "$D/xs5.4" "$D/xs8.1"
+t_grep "no series of $D/xs5.4/series.tsv extrapolated from $D/xs5.4 $D/xs8.1" "$T_ERR"
 # two resolutions: no test of the law (chi2 0), the finest R's W/R
 t_exit 0 $T --extrapolate "$D/x/5.4.tsv" "$D/x/8.1.tsv"
 t_ok "n_R 2, chi2 0" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ { n++; if (\$17 != 2 || \$19 != 8.1 || \$22 != 0 || \$30 != 0) exit 1 } END { exit n != 12 }'" _ "$T_OUT"
@@ -454,10 +478,10 @@ t_ok "nothing on stdout" [ -z "$T_OUT" ]
 t_usage $T --extrapolate "$D"/w20/0[12].tsv
 t_grep "error: $D/w20/01.tsv: no column eta_app: --extrapolate needs the summaries of hct-lbm runs with cells" "$T_ERR"
 # no cells_ht: Ht rounded to 0.01 must give the run's N_cells
-awk '!/^#/ && $20 == 24 && !k++ { $20 = 25 } { print }' "$RES/ht0.6.tsv" >"$D/n.tsv"
+awk '!/^#/ && $20 == 24 && !k++ { $20 = 25 } { print }' "$RES/ht0.6/w20_ca0.9.tsv" >"$D/n.tsv"
 t_usage $T --extrapolate "$D/n.tsv"
 t_grep "error: $D/n.tsv:16: no column cells_ht, and Ht = 0.5989267548 rounded to 0.60 gives N = round\\(H_t L W/\\(pi R\\^2\\)\\) = 24 cells, not N_cells = 25: give the asked H_t in a column cells_ht" "$T_ERR"
-sed 's/ N_cells / N_c /' "$RES/ht0.6.tsv" >"$D/n.tsv"
+sed 's/ N_cells / N_c /' "$RES/ht0.6/w20_ca0.9.tsv" >"$D/n.tsv"
 t_usage $T --extrapolate "$D/n.tsv"
 t_grep "error: $D/n.tsv: no column cells_ht \\(the asked H_t\\), nor L and N_cells to tell it from Ht" "$T_ERR"
 t_usage $T --extrapolate "$D/x/none.tsv"

@@ -293,6 +293,6 @@ t_grep "^w20_ca0.9	20	0.9	44	103	0.00198	2777778	0.2,0.3,0.35,0.4,0.45,0.5$" "$(
 t_grep "widths \(none\) um at Ca 0.9, Ca 0.9 at 20 um" "$(cat st5/study.log)"
 t_grep "hct-lbm [0-9.]+( \([0-9a-z-]+\))? in $BIN; scripts " "$(cat st5/study.log)"
 t_exit 2 env HCT_BIN="$BIN" bash "$MODELS/study.sh" st3 fast
-t_grep "mode 'fast' is neither full, quick nor fit" "$T_ERR"
+t_grep "mode 'fast' is neither full, quick, fit nor extrapolate" "$T_ERR"
 t_exit 2 bash "$MODELS/study.sh"
 t_done
