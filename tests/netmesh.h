@@ -22,7 +22,7 @@ static inline struct hct_netsolve_opts mesh_opts(enum hct_phasesep ps)
 
 /* Two honeycombs of `segments` segments, seed[0] without phase separation
  * and seed[1] with it; opts gives the solver's options for a kind. */
-static void mesh_conservation(size_t segments, const unsigned long long seed[2],
+static inline void mesh_conservation(size_t segments, const unsigned long long seed[2],
 			      struct hct_netsolve_opts (*opts)(enum hct_phasesep))
 {
 	struct hct_netgen_mesh g = hct_netgen_mesh_default();

@@ -6,7 +6,7 @@
 #define HCT_NETTEST_H
 
 /* Conservation at every node, recomputed here from the solution. */
-static void check_conservation(const struct hct_network *net, const struct hct_netsol *s,
+static inline void check_conservation(const struct hct_network *net, const struct hct_netsol *s,
 			       double qmin, double tol)
 {
 	for (size_t i = 0; i < net->nnode; i++) {
@@ -29,7 +29,7 @@ static void check_conservation(const struct hct_network *net, const struct hct_n
 
 /* The solution ref (of another method) is a solution of o's equations
  * too: Newton started from its hematocrits stops at once, on it. */
-static void same_equations(const struct hct_network *net, struct hct_netsolve_opts o,
+static inline void same_equations(const struct hct_network *net, struct hct_netsolve_opts o,
 			   const struct hct_netsol *ref, double tol)
 {
 	struct hct_netsolver *sv;

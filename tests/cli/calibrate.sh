@@ -456,18 +456,21 @@ t_grep 'error: no asked H_t has runs at two distinct R \(12 H_t, each at one R\)
 cp "$D/x/8.1.tsv" "$D/x/dup.tsv"
 t_usage $T --extrapolate "$D/x/5.4.tsv" "$D/x/8.1.tsv" "$D/x/dup.tsv"
 t_grep "error: $D/x/8.1.tsv:3 and $D/x/dup.tsv:3: two runs at R = 8.1 and asked H_t = 0.05: one run per resolution" "$T_ERR"
-awk 'NR == 7 { $5 = 5 } { print }' "$D/x/8.1.tsv" >"$D/x/ca.tsv"
-t_usage $T --extrapolate "$D/x/5.4.tsv" "$D/x/ca.tsv"
-t_grep "error: $D/x/ca.tsv:7 and $D/x/5.4.tsv:3: Ca = 5 differs from Ca = 0.5: runs of one channel are extrapolated together" "$T_ERR"
-awk '!/^#/ { $1 = 82 } { print }' "$D/x/10.8.tsv" >"$D/x/w.tsv"
-t_usage $T --extrapolate "$D/x/5.4.tsv" "$D/x/w.tsv"
-t_grep "error: $D/x/w.tsv:3 and $D/x/5.4.tsv:3: W/R = 7.592592593 at R = 10.8 and W/R = 7.407407407 at R = 5.4 differ by more than the rounding of W to whole lattice units \\(0.5/R each\\)" "$T_ERR"
-awk 'NR == 5 { $13 = 0 } { print }' "$D/x/10.8.tsv" >"$D/x/e0.tsv"
-t_usage $T --extrapolate "$D/x/5.4.tsv" "$D/x/e0.tsv"
-t_grep "error: $D/x/e0.tsv:5: e/R at R = 10.8: the error is 0: it must be finite and positive" "$T_ERR"
-awk 'NR == 6 { $14 = 0 } { print }' "$D/x/10.8.tsv" >"$D/x/eta0.tsv"
-t_usage $T --extrapolate "$D/x/5.4.tsv" "$D/x/eta0.tsv"
-t_grep "error: $D/x/eta0.tsv:6: eta_app = 0: a viscosity is finite and positive" "$T_ERR"
+# xbad NAME AWK FROM MESSAGE: the runs at R = FROM edited by AWK into
+# NAME.tsv, extrapolated with those at 5.4: exit 2 with MESSAGE
+xbad() {
+	awk "$2" "$D/x/$3.tsv" >"$D/x/$1.tsv"
+	t_usage $T --extrapolate "$D/x/5.4.tsv" "$D/x/$1.tsv"
+	t_grep "$4" "$T_ERR"
+}
+xbad ca 'NR == 7 { $5 = 5 } { print }' 8.1 \
+	"error: $D/x/ca.tsv:7 and $D/x/5.4.tsv:3: Ca = 5 differs from Ca = 0.5: runs of one channel are extrapolated together"
+xbad w '!/^#/ { $1 = 82 } { print }' 10.8 \
+	"error: $D/x/w.tsv:3 and $D/x/5.4.tsv:3: W/R = 7.592592593 at R = 10.8 and W/R = 7.407407407 at R = 5.4 differ by more than the rounding of W to whole lattice units \\(0.5/R each\\)"
+xbad e0 'NR == 5 { $13 = 0 } { print }' 10.8 \
+	"error: $D/x/e0.tsv:5: e/R at R = 10.8: the error is 0: it must be finite and positive"
+xbad eta0 'NR == 6 { $14 = 0 } { print }' 10.8 \
+	"error: $D/x/eta0.tsv:6: eta_app = 0: a viscosity is finite and positive"
 # a total flux that extrapolates below 0 (Q_T/Q_0 0.5 at R = 5.4, 0.3 at
 # 8.1: -0.1 at R -> infinity) has no viscosity: a failed computation
 awk '!/^#/ { $14 = 2; $15 = 0.02 } { print }' "$D/x/5.4.tsv" >"$D/x/q1.tsv"

@@ -20,25 +20,13 @@
 #include "net/network_solve.h"
 #include "rheo/pries.h"
 #include "../testutil.h"
+#include "../nettest.h"
+#include "../netmesh.h"
 
 int __real_hct_laplace_solve_cg(struct hct_laplace *L, const double *G, const double *b,
 				const double *pbc, double *p, double rtol, int maxit, int *iters);
 int __wrap_hct_laplace_solve_cg(struct hct_laplace *L, const double *G, const double *b,
 				const double *pbc, double *p, double rtol, int maxit, int *iters);
-
-static struct hct_pries_params pp;
-
-/* The solver's options of the generated meshes: the in vivo law. */
-static struct hct_netsolve_opts opts(void)
-{
-	struct hct_netsolve_opts o = hct_netsolve_default();
-	pp = hct_pries_default();
-	o.law = (struct hct_law){&hct_law_vivo1994, &pp};
-	o.phasesep = HCT_PHASESEP_PRIES2005;
-	o.plasma_visc = 1.137;
-	o.tol = 1e-12;
-	return o;
-}
 
 static int inject = HCT_OK;   /* the status every call fails with; HCT_OK: none */
 static long calls;
@@ -62,7 +50,7 @@ int __wrap_hct_laplace_solve_cg(struct hct_laplace *L, const double *G, const do
 static void solve_with(int st, struct hct_netsol *ref, const struct hct_network *net,
 		       bool expect_ok)
 {
-	struct hct_netsolve_opts o = opts();
+	struct hct_netsolve_opts o = mesh_opts(HCT_PHASESEP_PRIES2005);
 	struct hct_netsolver *sv;
 	struct hct_netsol b;
 	assert_ok(hct_netsolve_methods_parse(&o, "fixedpoint"));
@@ -93,7 +81,7 @@ static void test_cg_failures(void **state)
 {
 	struct hct_netgen_mesh g = hct_netgen_mesh_default();
 	struct hct_network net;
-	struct hct_netsolve_opts o = opts();
+	struct hct_netsolve_opts o = mesh_opts(HCT_PHASESEP_PRIES2005);
 	struct hct_netsolver *sv;
 	struct hct_netsol a;
 	(void)state;
