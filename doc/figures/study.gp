@@ -10,7 +10,10 @@
 # bars, and the unscaled errors would be invisibly small.  The seed
 # study's 2D values are drawn as open squares: H_o about 0.4 at 10 um
 # and about 0.3 at 160 um (Ca 0.9), and at 20 um about 0.3 at Ca 0.09,
-# rising to about 0.4 from Ca 1 to 90.
+# rising to about 0.4 from Ca 1 to 90.  The optima of the series
+# extrapolated to R -> infinity (models/study.sh OUT extrapolate: the
+# series at R = 6 and 8, the 20 um one also at 12) are drawn where
+# extrapolated/ and resolution/extrapolated/ hold them.
 W = 1100; H = 1200
 load "doc/figures/setup.gnuplot"
 if (!exists("dir")) dir = "data/study"
@@ -28,6 +31,9 @@ wfile(w) = dir . "/w" . w . "_ca0.9.tsv"
 cas = system("ls " . dir . "/w20_ca*.tsv 2>/dev/null | sed 's,.*/w20_ca,,; s,.tsv,,' | sort -g")
 cfile(ca) = dir . "/w20_ca" . ca . ".tsv"
 ok(x) = x > 0 ? x : NaN
+# the extrapolated series' optima, one table (none: no points)
+xopt = "< cat " . dir . "/resolution/extrapolated/optima.tsv " . dir . \
+       "/extrapolated/optima.tsv 2>/dev/null"
 set multiplot layout 3,2
 set xlabel "H_t"
 set ylabel "Q_{RBC}/Q_0"
@@ -41,16 +47,20 @@ plot for [ca in cas] cfile(ca) using 15:($21/$10):($22/$10) with yerrorlines pt 
      title "Ca " . ca
 set logscale x
 set xrange [7:200]
-set yrange [0.15:0.55]
+set yrange [0.15:0.8]
 set xlabel "W (µm)"
 set ylabel "H_t"
 set title "optimum against width, Ca 0.9"
-set key top right
+set key top left vertical samplen 1 font ",8" spacing 0.85
 plot opt using 2:($3 == 0.9 ? ok($15) : NaN):16 with yerrorbars pt 7 title "H_o, simulated", \
      opt using ($2 * 1.04):($3 == 0.9 ? ok($19) : NaN):20 with yerrorbars pt 6 \
          title "H_o, simulated (wider window)", \
      opt using 2:($3 == 0.9 ? ok($13) : NaN):24 with yerrorbars pt 9 title "H_o, fitted model", \
      opt using 2:($3 == 0.9 ? ok($18) : NaN) with points pt 13 title "H_t at H_r = 0.45", \
+     xopt using ($2 * 0.96):($3 == 0.9 ? ok($15) : NaN):16 with yerrorbars pt 11 lc rgb "#aa0000" \
+         title "H_o, simulated, R → ∞", \
+     xopt using ($2 * 0.92):($3 == 0.9 ? ok($13) : NaN):24 with yerrorbars pt 5 lc rgb "#aa0000" \
+         title "H_o, fitted model, R → ∞", \
      "-" using 1:2 with points pt 4 ps 1.5 lc rgb "#444444" title "seed study"
 10 0.4
 160 0.3
@@ -62,6 +72,10 @@ plot opt using 3:($2 == 20 ? ok($15) : NaN):16 with yerrorbars pt 7 title "H_o, 
      opt using ($3 * 1.04):($2 == 20 ? ok($19) : NaN):20 with yerrorbars pt 6 \
          title "H_o, simulated (wider window)", \
      opt using 3:($2 == 20 ? ok($13) : NaN):24 with yerrorbars pt 9 title "H_o, fitted model", \
+     xopt using ($3 * 0.96):($2 == 20 ? ok($15) : NaN):16 with yerrorbars pt 11 lc rgb "#aa0000" \
+         title "H_o, simulated, R → ∞", \
+     xopt using ($3 * 0.92):($2 == 20 ? ok($13) : NaN):24 with yerrorbars pt 5 lc rgb "#aa0000" \
+         title "H_o, fitted model, R → ∞", \
      "-" using 1:2 with points pt 4 ps 1.5 lc rgb "#444444" title "seed study"
 0.09 0.3
 1 0.4
@@ -77,6 +91,7 @@ set y2range [0.4:1.05]
 set ytics nomirror
 set yrange [0:*]
 set title "calibrated two-fluid parameters, Ca 0.9 (errors × sqrt(χ^2/dof))"
+set key default
 set key top left
 plot opt using 2:($3 == 0.9 ? $6 : NaN):21 with yerrorbars pt 7 title "e_0", \
      opt using 2:($3 == 0.9 ? $8 : NaN):22 with yerrorbars pt 5 title "[η]", \
