@@ -129,7 +129,7 @@ fit)
 	echo "study.sh: mode '$mode' is neither full, quick, fit nor extrapolate" >&2
 	exit 2 ;;
 esac
-R=${STUDY_R:-$R}
+[ "$mode" = extrapolate ] || R=${STUDY_R:-$R}   # extrapolated rows are at R = 1
 SAMPLE_STRAIN=$STRAIN   # the sampling interval stays the mode's
 STRAIN=${STUDY_STRAIN:-$STRAIN}
 WIDTHS=${STUDY_WIDTHS:-$WIDTHS}

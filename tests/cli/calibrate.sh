@@ -428,6 +428,9 @@ t_ok "its table is the extrapolation" [ "$(nochi <"$D/xst/w20_ca0.5.tsv")" = "$(
 t_grep "^w20_ca0.5 20 0.5 12 none 1\.6694[0-9]* [0-9.e-]+ 2\.147[0-9]* [0-9.e-]+ 0\.8716[0-9]* " \
 	"$(cat "$D/xst/optima.tsv")"
 t_ok "nothing run, no runs/" [ ! -e "$D/xst/commands" ] && [ ! -e "$D/xst/runs" ]
+# STUDY_R is the plan's: the extrapolated rows stay at R = 1
+t_exit 0 env HCT_BIN="$BIN" STUDY_R=8 bash "$MODELS/study.sh" "$D/xst3" extrapolate "$D/xs5.4" "$D/xs8.1" "$D/xs10.8"
+t_ok "the same optima with STUDY_R=8" [ "$(grep -v '^#' "$D/xst3/optima.tsv")" = "$(grep -v '^#' "$D/xst/optima.tsv")" ]
 t_exit 2 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/xst2" extrapolate "$D/xs5.4"
 t_grep 'usage: study.sh OUT' "$T_ERR"
 t_exit 2 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/xst2" extrapolate "$D/xs8.1" "$D/xs5.4"
