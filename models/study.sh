@@ -218,8 +218,8 @@ fi
 # column held says which.
 fails=0
 {
-	echo "# hct study: one row per series; e0 in um (R = $R_UM um); held = the parameters held fixed (their err 0); H_o model from the fitted slit model, H_o data from a quadratic through the runs at 2 hematocrits on each side of the largest Q_rbc/Q_0 (0 0: the data have no interior maximum there), Ho_data3 the same through 3 on each side; Ht_Hr045 = the H_t whose H_r is 0.45, of the model and interpolated in the data (0: not reached); the *_err columns from the fit's unscaled covariance (right if the model and the runs' error bars are), the *_err_scaled ones the same times sqrt(max(1, chi2_dof)) (hct-calibrate(1): the errors to quote when chi2_dof >> 1)"
-	echo "# series W_um Ca runs held e0_um e0_err intrinsic intrinsic_err hmax hmax_err chi2_dof Ho_model Ho_model_err Ho_data Ho_data_err Ht_Hr045_model Ht_Hr045_data Ho_data3 Ho_data3_err e0_err_scaled intrinsic_err_scaled hmax_err_scaled Ho_model_err_scaled"
+	echo "# hct study: one row per series; e0 in um (R = $R_UM um); held = the parameters held fixed (their err 0); H_o model from the fitted slit model, H_o data from a quadratic through the runs at 2 hematocrits on each side of the largest Q_rbc/Q_0 (0 0: the data have no interior maximum there), Ho_data3 the same through 3 on each side; Ht_Hr045 = the H_t whose H_r is 0.45, of the model and interpolated in the data (0: not reached); the *_err columns from the fit's unscaled covariance (right if the model and the runs' error bars are), the *_err_scaled ones the same times sqrt(max(1, chi2_dof)) (hct-calibrate(1): the errors to quote when chi2_dof >> 1); n_R = the fewest resolutions any H_t of the series was extrapolated through (its table's column n_R; 1: a table of runs at one R)"
+	echo "# series W_um Ca runs held e0_um e0_err intrinsic intrinsic_err hmax hmax_err chi2_dof Ho_model Ho_model_err Ho_data Ho_data_err Ht_Hr045_model Ht_Hr045_data Ho_data3 Ho_data3_err e0_err_scaled intrinsic_err_scaled hmax_err_scaled Ho_model_err_scaled n_R"
 } >"$out/optima.tsv"
 while IFS=$'\t' read -r name wum ca W _; do
 	case $name in '#'*) continue ;; esac
@@ -264,8 +264,16 @@ while IFS=$'\t' read -r name wum ca W _; do
 		awk '/^# optimum at/ { if (split($0, c, ", data ") > 1) { split(c[2], d, " ")
 			print d[1], d[3]; exit } }') || ho3=
 	[ -n "$ho3" ] || ho3="0 0"
+	# the fewest resolutions behind a row (the header is the comment
+	# line before the first row; a table without n_R: runs at one R)
+	nr=$(awk '/^#/ { hdr = $0; next }
+		NF { if (!c) { m = split(hdr, h, " "); for (i = 2; i <= m; i++) if (h[i] == "n_R") c = i - 1
+				if (!c) { print 1; exit } }
+			if (lo == "" || $c + 0 < lo) lo = $c + 0 }
+		END { if (c) print lo }' "$out/$name.tsv")
+	[ -n "$nr" ] || nr=0
 	awk -v name="$name" -v wum="$wum" -v ca="$ca" -v held="$held" -v hr="$hr" -v hrd="$hrd" \
-		-v ho3="$ho3" '
+		-v ho3="$ho3" -v nr="$nr" '
 		function num(v) { return v ~ /^[-+0-9.eE]+$/ ? v : 0 }
 		# VALUE [+- ERR (+- SCALED ...)] from field i of f: v, e and es
 		function est(f, i) { v = f[i]; e = f[i + 1] == "+-" ? num(f[i + 2]) : 0
@@ -279,9 +287,9 @@ while IFS=$'\t' read -r name wum ca W _; do
 			est(m, 1); hom = v; home = e; homes = es; hod = 0; hode = 0
 			if (split($0, c, ", data ") > 1) { split(c[2], d, " "); hod = d[1]; hode = d[3] } }
 		!/^#/ && NF { n++ }
-		END { printf "%s %s %s %d %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s\n",
+		END { printf "%s %s %s %d %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s\n",
 			name, wum, ca, n, held, e0, e0e, k, ke, hm, hme, chi, hom, home, hod, hode,
-			num(hr), hrd, ho3, e0es, kes, hmes, homes }' \
+			num(hr), hrd, ho3, e0es, kes, hmes, homes, nr }' \
 		"$out/$name.fit" >>"$out/optima.tsv"
 done <"$out/series.tsv"
 say "study $mode done in $(( $(date +%s) - start )) s; $fails series failed"

@@ -106,10 +106,10 @@ t_grep "study fit: the series of .*/st/series.tsv \(R = 5.4\) fitted again" "$T_
 t_grep "^w20_ca0.5 20 0.5 12 none 1\.669[0-9]* [0-9.e-]+ 2\.14[67][0-9]* [0-9.e-]+ 0\.87[0-9]* " \
 	"$(cat "$D/st/optima.tsv")"
 # the scaled errors, columns 21-24 after the 20 that were there before
-t_grep '^# series W_um Ca runs held e0_um e0_err intrinsic intrinsic_err hmax hmax_err chi2_dof Ho_model Ho_model_err Ho_data Ho_data_err Ht_Hr045_model Ht_Hr045_data Ho_data3 Ho_data3_err e0_err_scaled intrinsic_err_scaled hmax_err_scaled Ho_model_err_scaled$' \
+t_grep '^# series W_um Ca runs held e0_um e0_err intrinsic intrinsic_err hmax hmax_err chi2_dof Ho_model Ho_model_err Ho_data Ho_data_err Ht_Hr045_model Ht_Hr045_data Ho_data3 Ho_data3_err e0_err_scaled intrinsic_err_scaled hmax_err_scaled Ho_model_err_scaled n_R$' \
 	"$(cat "$D/st/optima.tsv")"
 t_grep '^# hct study: .*the \*_err_scaled ones the same times sqrt\(max\(1, chi2_dof\)\)' "$(cat "$D/st/optima.tsv")"
-t_ok "optima.tsv: 2 rows of 24 columns" awk '!/^#/ { n++; if (NF != 24) exit 1 } END { exit n != 2 }' \
+t_ok "optima.tsv: 2 rows of 25 columns, n_R 1" awk '!/^#/ { n++; if (NF != 25 || $25 != 1) exit 1 } END { exit n != 2 }' \
 	"$D/st/optima.tsv"
 t_ok "optima.tsv: scaled = unscaled at chi2/dof <= 1" awk '$1 == "w20_ca0.5" { k = 1
 	if ($21 != $7 || $22 != $9 || $23 != $11 || $24 != $14 || $7 <= 0) exit 1 } END { exit !k }' \
@@ -427,6 +427,8 @@ t_ok "its table is the extrapolation" [ "$(nochi <"$D/xst/w20_ca0.5.tsv")" = "$(
 # the known model again: e0 = 0.6183 R = 1.66941 um, 12 runs, none held
 t_grep "^w20_ca0.5 20 0.5 12 none 1\.6694[0-9]* [0-9.e-]+ 2\.147[0-9]* [0-9.e-]+ 0\.8716[0-9]* " \
 	"$(cat "$D/xst/optima.tsv")"
+t_ok "n_R 3: every H_t through the three resolutions" awk '!/^#/ { n++; if ($25 != 3) exit 1 } END { exit n != 1 }' \
+	"$D/xst/optima.tsv"
 t_ok "nothing run, no runs/" [ ! -e "$D/xst/commands" ] && [ ! -e "$D/xst/runs" ]
 # STUDY_R is the plan's: the extrapolated rows stay at R = 1
 t_exit 0 env HCT_BIN="$BIN" STUDY_R=8 bash "$MODELS/study.sh" "$D/xst3" extrapolate "$D/xs5.4" "$D/xs8.1" "$D/xs10.8"
@@ -435,6 +437,11 @@ t_exit 2 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/xst2" extrapolate "$D/xs
 t_grep 'usage: study.sh OUT' "$T_ERR"
 t_exit 2 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/xst2" extrapolate "$D/xs8.1" "$D/xs5.4"
 t_grep "xs8.1/series.tsv: no study's series table there to extrapolate" "$T_ERR"
+# an H_t at two of the three resolutions: the series' n_R is 2
+grep -v ' 0\.6$' "$D/x/10.8.tsv" >"$D/xs10.8/w20_ca0.5.tsv"
+t_exit 0 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/xst4" extrapolate "$D/xs5.4" "$D/xs8.1" "$D/xs10.8"
+t_ok "n_R 2: the fewest of the series' H_t" awk '!/^#/ { n++; if ($25 != 2) exit 1 } END { exit n != 1 }' \
+	"$D/xst4/optima.tsv"
 rm "$D/xs8.1/w20_ca0.5.tsv" "$D/xs10.8/w20_ca0.5.tsv"
 t_exit 2 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/xst2" extrapolate "$D/xs5.4" "$D/xs8.1"
 t_grep "no series of $D/xs5.4/series.tsv extrapolated from $D/xs5.4 $D/xs8.1" "$T_ERR"
