@@ -10,11 +10,12 @@
 # bars, and the unscaled errors would be invisibly small.  The seed
 # study's 2D values are drawn as open squares: H_o about 0.4 at 10 um
 # and about 0.3 at 160 um (Ca 0.9), and at 20 um about 0.3 at Ca 0.09,
-# rising to about 0.4 from Ca 1 to 90.  In red the optima of the one
-# series extrapolated to R -> infinity through three resolutions
-# (resolution/extrapolated: 20 um, Ca 0.9, R = 6, 8, 12); those through
-# two (extrapolated/: R = 6 and 8) have errors of 0.01-0.09 per point
-# and a model on its bound, and are not drawn.
+# rising to about 0.4 from Ca 1 to 90.  In red the optima of the
+# series extrapolated to R -> infinity through three resolutions or more
+# (resolution/extrapolated: 20 um, Ca 0.9, R = 6, 8, 12; extrapolated/:
+# the others, those with n_R >= 3 in optima.tsv); those through two
+# (R = 6 and 8) have errors of 0.01-0.09 per point and a model on its
+# bound, and are not drawn.
 W = 1100; H = 1200
 load "doc/figures/setup.gnuplot"
 if (!exists("dir")) dir = "data/study"
@@ -32,8 +33,10 @@ wfile(w) = dir . "/w" . w . "_ca0.9.tsv"
 cas = system("ls " . dir . "/w20_ca*.tsv 2>/dev/null | sed 's,.*/w20_ca,,; s,.tsv,,' | sort -g")
 cfile(ca) = dir . "/w20_ca" . ca . ".tsv"
 ok(x) = x > 0 ? x : NaN
-# the extrapolated series' optima, one table (none: no points)
-xopt = "< cat " . dir . "/resolution/extrapolated/optima.tsv 2>/dev/null"
+# the extrapolated series' optima (none: no points); column 25 n_R, the
+# fewest resolutions behind any point of a series
+xopt = "< cat " . dir . "/resolution/extrapolated/optima.tsv " . dir . "/extrapolated/optima.tsv 2>/dev/null"
+x3(v) = column(25) >= 3 ? v : NaN
 # and the optima of the series made again at R = 8 (R8/, resolution/R8/)
 r8 = "< cat " . dir . "/R8/optima.tsv " . dir . "/resolution/R8/optima.tsv 2>/dev/null"
 set multiplot layout 3,2
@@ -61,9 +64,9 @@ plot opt using 2:($3 == 0.9 ? ok($15) : NaN):16 with yerrorbars pt 7 title "H_o,
      opt using 2:($3 == 0.9 ? ok($18) : NaN) with points pt 13 title "H_t at H_r = 0.45", \
      r8 using ($2 * 1.08):($3 == 0.9 ? ok($15) : NaN):16 with yerrorbars pt 7 lc rgb "#e07000" \
          title "H_o, simulated, R = 8", \
-     xopt using ($2 * 0.96):($3 == 0.9 ? ok($15) : NaN):16 with yerrorbars pt 11 lc rgb "#aa0000" \
+     xopt using ($2 * 0.96):($3 == 0.9 ? x3(ok($15)) : NaN):16 with yerrorbars pt 11 lc rgb "#aa0000" \
          title "H_o, simulated, R → ∞", \
-     xopt using ($2 * 0.92):($3 == 0.9 ? ok($13) : NaN):24 with yerrorbars pt 5 lc rgb "#aa0000" \
+     xopt using ($2 * 0.92):($3 == 0.9 ? x3(ok($13)) : NaN):24 with yerrorbars pt 5 lc rgb "#aa0000" \
          title "H_o, fitted model, R → ∞", \
      "-" using 1:2 with points pt 4 ps 1.5 lc rgb "#444444" title "seed study"
 10 0.4
@@ -78,9 +81,9 @@ plot opt using 3:($2 == 20 ? ok($15) : NaN):16 with yerrorbars pt 7 title "H_o, 
      opt using 3:($2 == 20 ? ok($13) : NaN):24 with yerrorbars pt 9 title "H_o, fitted model", \
      r8 using ($3 * 1.08):($2 == 20 ? ok($15) : NaN):16 with yerrorbars pt 7 lc rgb "#e07000" \
          title "H_o, simulated, R = 8", \
-     xopt using ($3 * 0.96):($2 == 20 ? ok($15) : NaN):16 with yerrorbars pt 11 lc rgb "#aa0000" \
+     xopt using ($3 * 0.96):($2 == 20 ? x3(ok($15)) : NaN):16 with yerrorbars pt 11 lc rgb "#aa0000" \
          title "H_o, simulated, R → ∞", \
-     xopt using ($3 * 0.92):($2 == 20 ? ok($13) : NaN):24 with yerrorbars pt 5 lc rgb "#aa0000" \
+     xopt using ($3 * 0.92):($2 == 20 ? x3(ok($13)) : NaN):24 with yerrorbars pt 5 lc rgb "#aa0000" \
          title "H_o, fitted model, R → ∞", \
      "-" using 1:2 with points pt 4 ps 1.5 lc rgb "#444444" title "seed study"
 0.09 0.3
