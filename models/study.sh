@@ -236,6 +236,8 @@ while IFS=$'\t' read -r name wum ca W _; do
 		if "$bin/hct-calibrate" -q -R "$R_UM" $fix -o "$out/$name.params" "$out/$name.tsv" \
 			>"$out/$name.fit" 2>"$out/$name.fit.err"; then
 			held=${fix:-none}
+			# (the failed tries' messages are in the log)
+			[ -s "$out/$name.fit.err" ] || rm -f "$out/$name.fit.err"
 			break
 		fi
 		say "$name: fit${fix:+ with $fix} failed: $(cat "$out/$name.fit.err")"
