@@ -15,7 +15,8 @@
 # (resolution/extrapolated: 20 um, Ca 0.9, R = 6, 8, 12; extrapolated/:
 # the others, those with n_R >= 3 in optima.tsv); those through two
 # (R = 6 and 8) have errors of 0.01-0.09 per point and a model on its
-# bound, and are not drawn.
+# bound, and are not drawn; nor is a fitted model's H_o where its e0 is
+# on the bound W/2.
 W = 1100; H = 1200
 load "doc/figures/setup.gnuplot"
 if (!exists("dir")) dir = "data/study"
@@ -37,6 +38,8 @@ ok(x) = x > 0 ? x : NaN
 # fewest resolutions behind any point of a series
 xopt = "< cat " . dir . "/resolution/extrapolated/optima.tsv " . dir . "/extrapolated/optima.tsv 2>/dev/null"
 x3(v) = column(25) >= 3 ? v : NaN
+# a fitted model with e0 on its bound W/2 (no core left) has no H_o to show
+core(v) = column(6) < 0.99 * column(2) / 2 ? v : NaN
 # and the optima of the series made again at R = 8 (R8/, resolution/R8/)
 r8 = "< cat " . dir . "/R8/optima.tsv " . dir . "/resolution/R8/optima.tsv 2>/dev/null"
 set multiplot layout 3,2
@@ -60,13 +63,13 @@ set key top left vertical samplen 1 font ",8" spacing 0.85
 plot opt using 2:($3 == 0.9 ? ok($15) : NaN):16 with yerrorbars pt 7 title "H_o, simulated", \
      opt using ($2 * 1.04):($3 == 0.9 ? ok($19) : NaN):20 with yerrorbars pt 6 \
          title "H_o, simulated (wider window)", \
-     opt using 2:($3 == 0.9 ? ok($13) : NaN):24 with yerrorbars pt 9 title "H_o, fitted model", \
+     opt using 2:($3 == 0.9 ? core(ok($13)) : NaN):24 with yerrorbars pt 9 title "H_o, fitted model", \
      opt using 2:($3 == 0.9 ? ok($18) : NaN) with points pt 13 title "H_t at H_r = 0.45", \
      r8 using ($2 * 1.08):($3 == 0.9 ? ok($15) : NaN):16 with yerrorbars pt 7 lc rgb "#e07000" \
          title "H_o, simulated, R = 8", \
      xopt using ($2 * 0.96):($3 == 0.9 ? x3(ok($15)) : NaN):16 with yerrorbars pt 11 lc rgb "#aa0000" \
          title "H_o, simulated, R → ∞", \
-     xopt using ($2 * 0.92):($3 == 0.9 ? x3(ok($13)) : NaN):24 with yerrorbars pt 5 lc rgb "#aa0000" \
+     xopt using ($2 * 0.92):($3 == 0.9 ? x3(core(ok($13))) : NaN):24 with yerrorbars pt 5 lc rgb "#aa0000" \
          title "H_o, fitted model, R → ∞", \
      "-" using 1:2 with points pt 4 ps 1.5 lc rgb "#444444" title "seed study"
 10 0.4
@@ -78,12 +81,12 @@ set title "optimum against Ca, W = 20 µm"
 plot opt using 3:($2 == 20 ? ok($15) : NaN):16 with yerrorbars pt 7 title "H_o, simulated", \
      opt using ($3 * 1.04):($2 == 20 ? ok($19) : NaN):20 with yerrorbars pt 6 \
          title "H_o, simulated (wider window)", \
-     opt using 3:($2 == 20 ? ok($13) : NaN):24 with yerrorbars pt 9 title "H_o, fitted model", \
+     opt using 3:($2 == 20 ? core(ok($13)) : NaN):24 with yerrorbars pt 9 title "H_o, fitted model", \
      r8 using ($3 * 1.08):($2 == 20 ? ok($15) : NaN):16 with yerrorbars pt 7 lc rgb "#e07000" \
          title "H_o, simulated, R = 8", \
      xopt using ($3 * 0.96):($2 == 20 ? x3(ok($15)) : NaN):16 with yerrorbars pt 11 lc rgb "#aa0000" \
          title "H_o, simulated, R → ∞", \
-     xopt using ($3 * 0.92):($2 == 20 ? x3(ok($13)) : NaN):24 with yerrorbars pt 5 lc rgb "#aa0000" \
+     xopt using ($3 * 0.92):($2 == 20 ? x3(core(ok($13))) : NaN):24 with yerrorbars pt 5 lc rgb "#aa0000" \
          title "H_o, fitted model, R → ∞", \
      "-" using 1:2 with points pt 4 ps 1.5 lc rgb "#444444" title "seed study"
 0.09 0.3
