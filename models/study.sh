@@ -141,7 +141,7 @@ GDOT=${STUDY_GDOT:-$GDOT}
 NMIN=8
 
 mkdir -p "$out"
-[ "$mode" = extrapolate ] || mkdir -p "$out/runs"
+case $mode in fit | extrapolate) ;; *) mkdir -p "$out/runs" ;; esac
 out=$(cd "$out" && pwd)
 log=$out/study.log
 say() { printf '%s %s\n' "$(date -u '+%Y-%m-%dT%H:%M:%SZ')" "$*" | tee -a "$log" >&2; }

@@ -123,7 +123,7 @@ e0s=$(sed -n 's/^# estimate: e0\/R = .*, e0 = [^ ]* +- [^ ]* (+- \([^ ]*\) scale
 t_ok "optima.tsv: e0_err_scaled '$e0s' from w20_ca5.fit" awk -v want="$e0s" \
 	'$1 == "w20_ca5" { k = 1; if ($21 != want || want == "") exit 1 } END { exit !k }' \
 	"$D/st/optima.tsv"
-t_ok "fit: nothing run" [ ! -e "$D/st/commands" ]
+t_ok "fit: nothing run, no runs/" [ ! -e "$D/st/commands" ] && [ ! -e "$D/st/runs" ]
 t_ok "fit: no empty .fit.err left" [ ! -e "$D/st/w20_ca0.5.fit.err" ]
 t_exit 2 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/none" fit
 t_grep "none/series.tsv: no study's series table there to fit" "$T_ERR"
