@@ -2,9 +2,10 @@
 # red-cell flux of the hct-lbm runs against H_t at each width (Ca 0.9),
 # the optimum H_o against the width and against the capillary number
 # (read off the simulated curves, and of the fitted slit two-fluid
-# model), the H_t that gives H_r = 0.45, the calibrated parameters
-# against the width, and the flux and apparent viscosity against H_t at
-# each capillary number (W = 20 um).  The errors of the fitted model
+# model; at R = 6, 8, 12 and in the limit), the H_t that gives
+# H_r = 0.45, the calibrated parameters against the width, and the flux
+# and apparent viscosity against H_t at each capillary number
+# (W = 20 um).  The errors of the fitted model
 # (its parameters and its H_o) are the scaled ones of optima.tsv, times
 # sqrt(chi2/dof): the model misses the runs by far more than their error
 # bars, and the unscaled errors would be invisibly small.  The seed
@@ -42,6 +43,7 @@ x3(v) = column(25) >= 3 ? v : NaN
 core(v) = column(6) < 0.99 * column(2) / 2 ? v : NaN
 # and the optima of the series made again at R = 8 (R8/, resolution/R8/)
 r8 = "< cat " . dir . "/R8/optima.tsv " . dir . "/resolution/R8/optima.tsv 2>/dev/null"
+r12 = "< cat " . dir . "/R12/optima.tsv " . dir . "/resolution/R12/optima.tsv 2>/dev/null"
 set multiplot layout 3,2
 set xlabel "H_t"
 set ylabel "Q_{RBC}/Q_0"
@@ -67,6 +69,8 @@ plot opt using 2:($3 == 0.9 ? ok($15) : NaN):16 with yerrorbars pt 7 title "H_o,
      opt using 2:($3 == 0.9 ? ok($18) : NaN) with points pt 13 title "H_t at H_r = 0.45", \
      r8 using ($2 * 1.08):($3 == 0.9 ? ok($15) : NaN):16 with yerrorbars pt 7 lc rgb "#e07000" \
          title "H_o, simulated, R = 8", \
+     r12 using ($2 * 1.12):($3 == 0.9 ? ok($15) : NaN):16 with yerrorbars pt 7 lc rgb "#7a4a00" \
+         title "H_o, simulated, R = 12", \
      xopt using ($2 * 0.96):($3 == 0.9 ? x3(ok($15)) : NaN):16 with yerrorbars pt 11 lc rgb "#aa0000" \
          title "H_o, simulated, R → ∞", \
      xopt using ($2 * 0.92):($3 == 0.9 ? x3(core(ok($13))) : NaN):24 with yerrorbars pt 5 lc rgb "#aa0000" \
@@ -84,6 +88,8 @@ plot opt using 3:($2 == 20 ? ok($15) : NaN):16 with yerrorbars pt 7 title "H_o, 
      opt using 3:($2 == 20 ? core(ok($13)) : NaN):24 with yerrorbars pt 9 title "H_o, fitted model", \
      r8 using ($3 * 1.08):($2 == 20 ? ok($15) : NaN):16 with yerrorbars pt 7 lc rgb "#e07000" \
          title "H_o, simulated, R = 8", \
+     r12 using ($3 * 1.12):($2 == 20 ? ok($15) : NaN):16 with yerrorbars pt 7 lc rgb "#7a4a00" \
+         title "H_o, simulated, R = 12", \
      xopt using ($3 * 0.96):($2 == 20 ? x3(ok($15)) : NaN):16 with yerrorbars pt 11 lc rgb "#aa0000" \
          title "H_o, simulated, R → ∞", \
      xopt using ($3 * 0.92):($2 == 20 ? x3(core(ok($13))) : NaN):24 with yerrorbars pt 5 lc rgb "#aa0000" \
