@@ -47,7 +47,7 @@ struct input {
 static void help(void)
 {
 	fputs("Usage: hct-calibrate [OPTION]... FILE...\n"
-	      "  or:  hct-calibrate --extrapolate [-q] FILE...\n"
+	      "  or:  hct-calibrate --extrapolate [--scale-errors] [-q] FILE...\n"
 	      "Fit the slit two-fluid model's cell-free layer e0, intrinsic viscosity\n"
 	      "[eta] and maximal packing H_m to hct-lbm runs with cells: each FILE a\n"
 	      "summary.tsv, or a table of such rows (one per run), with the columns\n"
@@ -70,6 +70,8 @@ static void help(void)
 	      "                             (cells_ht) at several R to R -> infinity by\n"
 	      "                             y = y_inf + a/R; out a table the fit reads\n"
 	      "                             (takes none of the fit's options)\n"
+	      "      --scale-errors         with --extrapolate: each limit's error times\n"
+	      "                             sqrt(max(1, chi2/dof)) of its own line\n"
 	      "  -q, --quiet                no warnings on stderr\n"
 	      "  -h, --help                 this help\n"
 	      "  -V, --version              the version\n\n"
@@ -487,7 +489,7 @@ static const char *where(const struct origin *org, long i, char *buf, size_t siz
 /* The runs of the files at several R extrapolated per asked H_t to
  * R -> infinity, written as a table of rows at R = 1 that the fit mode
  * reads. */
-static int extrapolate(char **files, size_t nin)
+static int extrapolate(char **files, size_t nin, bool scale)
 {
 	static const char *const cols[] = {
 		"Ht", "R", "W", "Q_0", "Q_rbc", "Q_rbc_err", "H_r", "H_r_err", "e", "e_err",
@@ -559,8 +561,10 @@ static int extrapolate(char **files, size_t nin)
 	hct_table_comment(&t, "law: y = y_inf + a/R for y = Q_rbc/Q_0, H_r, e/R and Q_T/Q_0, "
 			  "fitted to the runs of each asked H_t at n_R resolutions R (lattice "
 			  "units) by least squares weighted by their errors; y_inf's error from the "
-			  "unscaled covariance; chi2 with n_R - 2 dof (n_R = 2: 0 dof, the law not "
-			  "tested)");
+			  "%s; chi2 with n_R - 2 dof (n_R = 2: 0 dof, the law not tested)",
+			  scale ? "covariance scaled by sqrt(max(1, chi2/dof)) of its observable "
+				  "and H_t (--scale-errors)"
+				: "unscaled covariance");
 	hct_table_comment(&t, "channel: W/R = %.10g of the finest R = %.10g (every run's W/R "
 			  "within the rounding of W to whole lattice units, 0.5/R), Ca = %.10g, "
 			  "nu2d = %.10g", res.w_over_r, res.r_finest, res.ca, res.nu2d);
@@ -616,17 +620,20 @@ static int extrapolate(char **files, size_t nin)
 		const struct hct_extrap_group *gr = &res.group[g];
 		const struct hct_extrap_fit *f = gr->fit;
 		const double qt = f[HCT_EXTRAP_QT].y_inf;
+		double err[HCT_EXTRAP_NOBS];
+		for (int j = 0; j < HCT_EXTRAP_NOBS; j++)
+			err[j] = f[j].y_inf_err * (scale ? hct_extrap_scale(&f[j]) : 1);
 		const double row[NCOL] = {
 			gr->ht, 1, res.w_over_r, 1,
-			f[HCT_EXTRAP_Q].y_inf, f[HCT_EXTRAP_Q].y_inf_err,
-			f[HCT_EXTRAP_HR].y_inf, f[HCT_EXTRAP_HR].y_inf_err,
-			f[HCT_EXTRAP_E].y_inf, f[HCT_EXTRAP_E].y_inf_err,
-			1 / qt, f[HCT_EXTRAP_QT].y_inf_err / (qt * qt),
+			f[HCT_EXTRAP_Q].y_inf, err[HCT_EXTRAP_Q],
+			f[HCT_EXTRAP_HR].y_inf, err[HCT_EXTRAP_HR],
+			f[HCT_EXTRAP_E].y_inf, err[HCT_EXTRAP_E],
+			1 / qt, err[HCT_EXTRAP_QT] / (qt * qt),
 			res.ca, res.nu2d, (double)gr->flags, gr->ht, (double)gr->nrows,
 			gr->r_min, gr->r_max, gr->ht_spread,
 			f[HCT_EXTRAP_Q].a, f[HCT_EXTRAP_Q].chi2, f[HCT_EXTRAP_HR].a,
 			f[HCT_EXTRAP_HR].chi2, f[HCT_EXTRAP_E].a, f[HCT_EXTRAP_E].chi2,
-			qt, f[HCT_EXTRAP_QT].y_inf_err, f[HCT_EXTRAP_QT].a, f[HCT_EXTRAP_QT].chi2};
+			qt, err[HCT_EXTRAP_QT], f[HCT_EXTRAP_QT].a, f[HCT_EXTRAP_QT].chi2};
 		st = hct_table_row(&t, row);
 	}
 	r = hct_front_commit(&fe, &t, st, 1);
@@ -644,7 +651,8 @@ out:
 
 int main(int argc, char **argv)
 {
-	enum { OPT_WINDOW = 1000, OPT_TOL, OPT_MAXITER, OPT_FIX, OPT_START, OPT_MIXED, OPT_EXTRAP };
+	enum { OPT_WINDOW = 1000, OPT_TOL, OPT_MAXITER, OPT_FIX, OPT_START, OPT_MIXED, OPT_EXTRAP,
+	       OPT_SCALE };
 	static const struct option longopts[] = {
 		{"fix", required_argument, NULL, OPT_FIX},
 		{"start", required_argument, NULL, OPT_START},
@@ -655,6 +663,7 @@ int main(int argc, char **argv)
 		{"tol", required_argument, NULL, OPT_TOL},
 		{"maxiter", required_argument, NULL, OPT_MAXITER},
 		{"extrapolate", no_argument, NULL, OPT_EXTRAP},
+		{"scale-errors", no_argument, NULL, OPT_SCALE},
 		{"quiet", no_argument, NULL, 'q'},
 		{"help", no_argument, NULL, 'h'},
 		{"version", no_argument, NULL, 'V'},
@@ -666,7 +675,7 @@ int main(int argc, char **argv)
 	struct hct_calib_opts o = hct_calib_opts_default();
 	double radius = 2.7, fixval[HCT_CALIB_NPAR] = {NAN, NAN, NAN};
 	const char *radius_arg = NULL, *output = NULL, *fit_opt = NULL;
-	bool extrap = false;
+	bool extrap = false, scale = false;
 	struct hct_calib_point *pts = NULL;
 	struct hct_calib_resid *res = NULL;
 	struct origin *org = NULL;
@@ -683,7 +692,8 @@ int main(int argc, char **argv)
 		double v;
 		/* the fit's own options, which --extrapolate refuses */
 		for (const struct option *lo = longopts; lo->name && !fit_opt; lo++)
-			if (lo->val == c && c != 'h' && c != 'V' && c != 'q' && c != OPT_EXTRAP)
+			if (lo->val == c && c != 'h' && c != 'V' && c != 'q' && c != OPT_EXTRAP &&
+			    c != OPT_SCALE)
 				fit_opt = lo->name;
 		switch (c) {
 		case 'h':
@@ -714,6 +724,7 @@ int main(int argc, char **argv)
 		case 'o': output = optarg; break;
 		case 'q': fe.quiet = true; break;
 		case OPT_EXTRAP: extrap = true; break;
+		case OPT_SCALE: scale = true; break;
 		case OPT_WINDOW:
 			if (hct_parse_long(optarg, &l) || l < 1 || l > 1000)
 				return hct_front_usage(&fe, "--window: '%s' is not an integer in 1..1000",
@@ -739,10 +750,13 @@ int main(int argc, char **argv)
 	if (extrap && fit_opt)
 		return hct_front_usage(&fe, "--extrapolate takes none of the fit's options "
 				       "(--%s): fit its table in a second run", fit_opt);
+	if (scale && !extrap)
+		return hct_front_usage(&fe, "--scale-errors is an option of --extrapolate (the "
+				       "fit prints its scaled errors beside the others)");
 	if (optind >= argc)
 		return hct_front_usage(&fe, "no input file (a summary.tsv of an hct-lbm run)");
 	if (extrap)
-		return extrapolate(argv + optind, (size_t)(argc - optind));
+		return extrapolate(argv + optind, (size_t)(argc - optind), scale);
 	if (radius_arg && hct_parse_bounded(radius_arg, &radius_b, &radius))
 		return hct_front_usage(&fe, "%s", hct_errmsg());
 	/* held values: given, else the start, else the two-fluid defaults */

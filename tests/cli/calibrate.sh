@@ -358,6 +358,25 @@ t_ok "eta_app at 0.2" xcol 0.2 11 1.03692864
 t_grep '^# note: the 1/R law fails for e/R at asked H_t = 0\.6: chi2 = 26\.24 with 1 dof \(p = 3\.01e-07\)$' "$EX"
 t_ok "one note" [ "$(printf '%s\n' "$EX" | grep -c '^# note:')" = 1 ]
 t_grep 'warning: the 1/R law fails \(chi2 with p < 0\.01\): e/R at asked H_t = 0\.6' "$T_ERR"
+# --scale-errors: each limit's error times sqrt(max(1, chi2)) of its own
+# line (1 dof here), eta_app's from the scaled Q_T's; nothing else moves
+t_exit 0 $T --extrapolate --scale-errors "$RES/R6/w20_ca0.9.tsv" "$RES/R8/w20_ca0.9.tsv" \
+	"$RES/R12/w20_ca0.9.tsv" "$RES/ht0.6/w20_ca0.9.tsv"
+printf '%s\n' "$T_OUT" >"$D/exs.tsv"
+t_grep '^# law: .*covariance scaled by sqrt\(max\(1, chi2/dof\)\) of its observable and H_t \(--scale-errors\)' "$T_OUT"
+t_ok "scaled errors: err x sqrt(max(1, chi2)), the rest the same" awk '
+	function off(a, b) { d = a - b; if (d < 0) d = -d; return d > 2e-9 * (b < 0 ? -b : b) }
+	function s(c) { return c > 1 ? sqrt(c) : 1 }
+	/^#/ { next } NR == FNR { for (i = 1; i <= NF; i++) u[FNR, i] = $i; next }
+	{ n++; scaled += $22 > 1
+	  for (i = 1; i <= NF; i++)
+		if (i != 6 && i != 8 && i != 10 && i != 12 && i != 28 && $i != u[FNR, i]) exit 1
+	  if (off($6, u[FNR, 6] * s($22)) || off($8, u[FNR, 8] * s($24)) ||
+	      off($10, u[FNR, 10] * s($26)) || off($28, u[FNR, 28] * s($30)) ||
+	      off($12, $28 / ($27 * $27))) exit 1 }
+	END { exit !(n == 7 && scaled >= 2) }' "$D/ex.tsv" "$D/exs.tsv"
+t_usage $T --scale-errors "$RES/R6/w20_ca0.9.tsv"
+t_grep -- '--scale-errors is an option of --extrapolate' "$T_ERR"
 t_exit 0 $T -q --extrapolate "$RES/R6/w20_ca0.9.tsv" "$RES/R8/w20_ca0.9.tsv" \
 	"$RES/R12/w20_ca0.9.tsv" "$RES/ht0.6/w20_ca0.9.tsv"
 t_ok "no warnings with -q" [ -z "$T_ERR" ]
