@@ -12,8 +12,10 @@
 #                               SERIES.tsv is in DIR1 and at least one other
 #                               DIR (studies at other R, or tables of runs
 #                               added by hand) extrapolated to R -> infinity
-#                               (hct-calibrate --extrapolate: y = y_inf + a/R
-#                               per asked H_t) into OUT/SERIES.tsv, in units
+#                               (hct-calibrate --extrapolate --scale-errors:
+#                               y = y_inf + a/R per asked H_t, each limit's
+#                               error scaled by sqrt(max(1, chi2/dof)) of its
+#                               line) into OUT/SERIES.tsv, in units
 #                               of R, and fitted as by fit; OUT/series.tsv
 #                               lists them at R = 1, W = W/R
 #
@@ -96,7 +98,7 @@ extrapolate)
 			xnotes+=("$name: a table in ${#tabs[@]} of the directories, not extrapolated")
 			continue
 		fi
-		if ! "$bin/hct-calibrate" -q --extrapolate "${tabs[@]}" >"$out/$name.tsv" \
+		if ! "$bin/hct-calibrate" -q --extrapolate --scale-errors "${tabs[@]}" >"$out/$name.tsv" \
 			2>"$out/$name.tsv.err"; then
 			xnotes+=("$name: not extrapolated: $(cat "$out/$name.tsv.err")")
 			rm -f "$out/$name.tsv"
