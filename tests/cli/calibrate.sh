@@ -444,6 +444,7 @@ t_grep "w20_ca7: a table in 1 of the directories, not extrapolated" "$(cat "$D/x
 t_grep '^# series W_um Ca W L umax steps Ht \(R = 1, extrapolated in 1/R from ' "$(cat "$D/xst/series.tsv")"
 t_ok "series.tsv: the one series at W = W/R" [ "$(grep -v '^#' "$D/xst/series.tsv" | cut -f1-4)" = "$(printf 'w20_ca0.5\t20\t0.5\t7.407407407')" ]
 t_ok "its table is the extrapolation" [ "$(nochi <"$D/xst/w20_ca0.5.tsv")" = "$(nochi <"$D/x.ext")" ]
+t_grep '^# law: .*\(--scale-errors\)' "$(cat "$D/xst/w20_ca0.5.tsv")"
 # the known model again: e0 = 0.6183 R = 1.66941 um, 12 runs, none held
 t_grep "^w20_ca0.5 20 0.5 12 none 1\.6694[0-9]* [0-9.e-]+ 2\.147[0-9]* [0-9.e-]+ 0\.8716[0-9]* " \
 	"$(cat "$D/xst/optima.tsv")"
