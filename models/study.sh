@@ -220,8 +220,8 @@ fi
 # column held says which.
 fails=0
 {
-	echo "# hct study: one row per series; e0 in um (R = $R_UM um); held = the parameters held fixed (their err 0); H_o model from the fitted slit model, H_o data from a quadratic through the runs at 2 hematocrits on each side of the largest Q_rbc/Q_0 (0 0: the data have no interior maximum there), Ho_data3 the same through 3 on each side; Ht_Hr045 = the H_t whose H_r is 0.45, of the model and interpolated in the data (0: not reached); the *_err columns from the fit's unscaled covariance (right if the model and the runs' error bars are), the *_err_scaled ones the same times sqrt(max(1, chi2_dof)) (hct-calibrate(1): the errors to quote when chi2_dof >> 1); n_R = the fewest resolutions any H_t of the series was extrapolated through (its table's column n_R; 1: a table of runs at one R)"
-	echo "# series W_um Ca runs held e0_um e0_err intrinsic intrinsic_err hmax hmax_err chi2_dof Ho_model Ho_model_err Ho_data Ho_data_err Ht_Hr045_model Ht_Hr045_data Ho_data3 Ho_data3_err e0_err_scaled intrinsic_err_scaled hmax_err_scaled Ho_model_err_scaled n_R"
+	echo "# hct study: one row per series; e0 in um (R = $R_UM um); held = the parameters held fixed (their err 0); H_o model from the fitted slit model, H_o data from a quadratic through the runs at 2 hematocrits on each side of the largest Q_rbc/Q_0 (0 0: the data have no interior maximum there), Ho_data3 the same through 3 on each side; Ht_Hr045 = the H_t whose H_r is 0.45, of the model and interpolated in the data (0: not reached); the *_err columns from the fit's unscaled covariance (right if the model and the runs' error bars are), the *_err_scaled ones the same times sqrt(max(1, chi2_dof)) (hct-calibrate(1): the errors to quote when chi2_dof >> 1); n_R = the fewest resolutions any H_t of the series was extrapolated through (its table's column n_R; 1: a table of runs at one R); e0_bound = 1 where the fitted e0 sits on its bound W/2 (no core: the model's H_o and errors are no normal estimates), else 0"
+	echo "# series W_um Ca runs held e0_um e0_err intrinsic intrinsic_err hmax hmax_err chi2_dof Ho_model Ho_model_err Ho_data Ho_data_err Ht_Hr045_model Ht_Hr045_data Ho_data3 Ho_data3_err e0_err_scaled intrinsic_err_scaled hmax_err_scaled Ho_model_err_scaled n_R e0_bound"
 } >"$out/optima.tsv"
 while IFS=$'\t' read -r name wum ca W _; do
 	case $name in '#'*) continue ;; esac
@@ -283,7 +283,7 @@ while IFS=$'\t' read -r name wum ca W _; do
 		function est(f, i) { v = f[i]; e = f[i + 1] == "+-" ? num(f[i + 2]) : 0
 			es = f[i + 3] == "(+-" ? num(f[i + 4]) : 0 }
 		/^# estimate: e0\/R/ { split($0, a, ", e0 = "); split(a[2], f, " "); est(f, 1)
-			e0 = v; e0e = e; e0es = es }
+			e0 = v; e0e = e; e0es = es; eb = /\(on its bound/ ? 1 : 0 }
 		/^# estimate: intrinsic/ { split($0, f, " "); est(f, 5); k = v; ke = e; kes = es }
 		/^# estimate: hmax/ { split($0, f, " "); est(f, 5); hm = v; hme = e; hmes = es }
 		/^# chi2 =/ { split($0, a, "chi2/dof = "); split(a[2], b, ","); chi = b[1] }
@@ -291,9 +291,9 @@ while IFS=$'\t' read -r name wum ca W _; do
 			est(m, 1); hom = v; home = e; homes = es; hod = 0; hode = 0
 			if (split($0, c, ", data ") > 1) { split(c[2], d, " "); hod = d[1]; hode = d[3] } }
 		!/^#/ && NF { n++ }
-		END { printf "%s %s %s %d %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s\n",
+		END { printf "%s %s %s %d %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %s %d\n",
 			name, wum, ca, n, held, e0, e0e, k, ke, hm, hme, chi, hom, home, hod, hode,
-			num(hr), hrd, ho3, e0es, kes, hmes, homes, nr }' \
+			num(hr), hrd, ho3, e0es, kes, hmes, homes, nr, eb }' \
 		"$out/$name.fit" >>"$out/optima.tsv"
 done <"$out/series.tsv"
 say "study $mode done in $(( $(date +%s) - start )) s; $fails series failed"

@@ -106,10 +106,10 @@ t_grep "study fit: the series of .*/st/series.tsv \(R = 5.4\) fitted again" "$T_
 t_grep "^w20_ca0.5 20 0.5 12 none 1\.669[0-9]* [0-9.e-]+ 2\.14[67][0-9]* [0-9.e-]+ 0\.87[0-9]* " \
 	"$(cat "$D/st/optima.tsv")"
 # the scaled errors, columns 21-24 after the 20 that were there before
-t_grep '^# series W_um Ca runs held e0_um e0_err intrinsic intrinsic_err hmax hmax_err chi2_dof Ho_model Ho_model_err Ho_data Ho_data_err Ht_Hr045_model Ht_Hr045_data Ho_data3 Ho_data3_err e0_err_scaled intrinsic_err_scaled hmax_err_scaled Ho_model_err_scaled n_R$' \
+t_grep '^# series W_um Ca runs held e0_um e0_err intrinsic intrinsic_err hmax hmax_err chi2_dof Ho_model Ho_model_err Ho_data Ho_data_err Ht_Hr045_model Ht_Hr045_data Ho_data3 Ho_data3_err e0_err_scaled intrinsic_err_scaled hmax_err_scaled Ho_model_err_scaled n_R e0_bound$' \
 	"$(cat "$D/st/optima.tsv")"
 t_grep '^# hct study: .*the \*_err_scaled ones the same times sqrt\(max\(1, chi2_dof\)\)' "$(cat "$D/st/optima.tsv")"
-t_ok "optima.tsv: 2 rows of 25 columns, n_R 1" awk '!/^#/ { n++; if (NF != 25 || $25 != 1) exit 1 } END { exit n != 2 }' \
+t_ok "optima.tsv: 2 rows of 26 columns, n_R 1, e0 inside" awk '!/^#/ { n++; if (NF != 26 || $25 != 1 || $26 != 0) exit 1 } END { exit n != 2 }' \
 	"$D/st/optima.tsv"
 t_ok "optima.tsv: scaled = unscaled at chi2/dof <= 1" awk '$1 == "w20_ca0.5" { k = 1
 	if ($21 != $7 || $22 != $9 || $23 != $11 || $24 != $14 || $7 <= 0) exit 1 } END { exit !k }' \
@@ -127,6 +127,16 @@ t_ok "fit: nothing run, no runs/" [ ! -e "$D/st/commands" ] && [ ! -e "$D/st/run
 t_ok "fit: no empty .fit.err left" [ ! -e "$D/st/w20_ca0.5.fit.err" ]
 t_exit 2 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/none" fit
 t_grep "none/series.tsv: no study's series table there to fit" "$T_ERR"
+# a fit whose e0 ends on its bound W/2 (the R = 12, Ca 90 series of
+# data/study, [eta] held): e0_bound 1
+mkdir -p "$D/stb"
+cp "$(dirname "$0")/../../data/study/R12/w20_ca90.tsv" "$D/stb/"
+printf '# series W_um Ca W L umax steps Ht (R = 12, strain 250, rel_err 0.02)\nw20_ca90\t20\t90\t89\t204\t0.004005\t2777778\t0.2:0.6\n' \
+	>"$D/stb/series.tsv"
+t_exit 0 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/stb" fit
+t_grep 'e0 = 10\.0125 .* \(on its bound' "$(cat "$D/stb/w20_ca90.fit")"
+t_ok "optima.tsv: e0_bound 1, intrinsic held" awk '!/^#/ { n++; if ($26 != 1 || $5 != "intrinsic") exit 1 } END { exit n != 1 }' \
+	"$D/stb/optima.tsv"
 
 # the parameter file: hct-twofluid reads it back and gives the fitted
 # model's Q_rbc at D = W/R x 2.7 um = 20 um
