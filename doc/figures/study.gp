@@ -41,7 +41,7 @@ xopt = "< cat " . dir . "/resolution/extrapolated/optima.tsv " . dir . "/extrapo
 x3(v) = column(25) >= 3 ? v : NaN
 # a fitted model with e0 on its bound W/2 (no core left: column 26
 # e0_bound 1) has no H_o to show; a table without that column has none
-core(v) = column(26) == 1 ? NaN : v
+core(v) = valid(26) ? (column(26) == 1 ? NaN : v) : v
 # and the optima of the series made again at R = 8 (R8/, resolution/R8/)
 r8 = "< cat " . dir . "/R8/optima.tsv " . dir . "/resolution/R8/optima.tsv 2>/dev/null"
 r12 = "< cat " . dir . "/R12/optima.tsv " . dir . "/resolution/R12/optima.tsv 2>/dev/null"
