@@ -94,12 +94,6 @@ int hct_extrap_fit(const struct hct_extrap_point *p, size_t n, struct hct_extrap
 	return HCT_OK;
 }
 
-double hct_extrap_scale(const struct hct_extrap_fit *f)
-{
-	const double q = f->dof ? f->chi2 / (double)f->dof : 0;
-	return q > 1 ? sqrt(q) : 1;
-}
-
 /* ---- runs grouped by their asked H_t ---- */
 
 static int check_row(const struct hct_extrap_row *w)

@@ -18,7 +18,7 @@
  *     var a = 1/Sxx,  var y_inf = 1/S + xbar^2/Sxx,  cov = -xbar/Sxx.
  *
  * The errors of the runs are taken as given (the covariance is not
- * rescaled by chi^2/dof; hct_extrap_scale() gives the factor that would);
+ * rescaled by chi^2/dof; hct_calib_err_scale(chi2, dof) of fit/calibrate.h gives the factor that would);
  * chi^2 with dof = n - 2 tests them and the law (p the chance of a chi^2
  * at least as large).  With two resolutions the
  * line passes through both points: chi^2 = 0 with dof = 0, p = 1, and the
@@ -62,11 +62,6 @@ struct hct_extrap_fit {
  * finite and positive (f->bad_point names the point), or fewer than two
  * distinct R (within HCT_EXTRAP_R_RTOL). */
 int hct_extrap_fit(const struct hct_extrap_point *p, size_t n, struct hct_extrap_fit *f);
-
-/* The factor sqrt(max(1, chi2/dof)) by which the errors of a fit whose
- * points scatter more than their errors say are scaled (the Particle Data
- * Group's scale factor); 1 for dof = 0, where chi2 tests nothing. */
-double hct_extrap_scale(const struct hct_extrap_fit *f);
 
 /* ---- runs grouped by their asked H_t ---- */
 

@@ -622,7 +622,7 @@ static int extrapolate(char **files, size_t nin, bool scale)
 		const double qt = f[HCT_EXTRAP_QT].y_inf;
 		double err[HCT_EXTRAP_NOBS];
 		for (int j = 0; j < HCT_EXTRAP_NOBS; j++)
-			err[j] = f[j].y_inf_err * (scale ? hct_extrap_scale(&f[j]) : 1);
+			err[j] = f[j].y_inf_err * (scale ? hct_calib_err_scale(f[j].chi2, f[j].dof) : 1);
 		const double row[NCOL] = {
 			gr->ht, 1, res.w_over_r, 1,
 			f[HCT_EXTRAP_Q].y_inf, err[HCT_EXTRAP_Q],

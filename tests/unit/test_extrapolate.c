@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "core/status.h"
+#include "fit/calibrate.h"
 #include "fit/extrapolate.h"
 #include "../testutil.h"
 
@@ -131,25 +132,26 @@ static void test_coverage(void **state)
 	near_abs(chi / NSETS, 2.0, 0.35, "mean chi2 with 2 dof");
 }
 
-/* The scale factor sqrt(max(1, chi2/dof)): 1 without a test (dof 0) and
+/* The scale factor sqrt(max(1, chi2/dof)) that --scale-errors applies
+ * (hct_calib_err_scale, shared with the fit): 1 without a test (dof 0) and
  * for points that scatter no more than their errors; from a real fit,
  * the factor that brings chi2/dof to 1. */
 static void test_scale(void **state)
 {
 	(void)state;
 	struct hct_extrap_fit f = {.chi2 = 7.5, .dof = 0};
-	assert_true(hct_extrap_scale(&f) == 1);
+	assert_true(hct_calib_err_scale(f.chi2, f.dof) == 1);
 	f.chi2 = 4, f.dof = 1;
-	assert_true(hct_extrap_scale(&f) == 2);
+	assert_true(hct_calib_err_scale(f.chi2, f.dof) == 2);
 	f.chi2 = 0.5;
-	assert_true(hct_extrap_scale(&f) == 1);
+	assert_true(hct_calib_err_scale(f.chi2, f.dof) == 1);
 	f.chi2 = 9, f.dof = 3;
-	assert_true(fabs(hct_extrap_scale(&f) - sqrt(3.0)) <= 1e-15);
+	assert_true(fabs(hct_calib_err_scale(f.chi2, f.dof) - sqrt(3.0)) <= 1e-15);
 	/* three points off a line: s^2 is their chi2 (1 dof) */
 	const struct hct_extrap_point p[] = {{4, 1.0, 0.01}, {6, 1.05, 0.01}, {12, 1.05, 0.01}};
 	assert_int_equal(hct_extrap_fit(p, 3, &f), HCT_OK);
 	assert_true(f.dof == 1 && f.chi2 > 1);
-	const double s = hct_extrap_scale(&f);
+	const double s = hct_calib_err_scale(f.chi2, f.dof);
 	assert_true(fabs(s * s - f.chi2) <= 1e-12 * f.chi2);
 }
 
