@@ -249,12 +249,18 @@ static int fd_column(vec_fn f, void *ctx, const double *theta, int j, double lo,
 			 "(%.10g, %.10g)", NAME[j], x, lo, hi);
 }
 
-/* A difference step for theta_j: relative to its value, or to its
- * region's width when the value is small. */
-static double step_of(const double *th, const double *lo, const double *hi, int j, double rel)
+/* The size of theta_j: its value, or a thousandth of its region's width
+ * when the value is smaller (a parameter near 0). */
+static double size_of(const double *th, const double *lo, const double *hi, int j)
 {
 	double scale = isfinite(hi[j]) ? 1e-3 * (hi[j] - lo[j]) : 1e-3;
-	return rel * fmax(fabs(th[j]), scale);
+	return fmax(fabs(th[j]), scale);
+}
+
+/* A difference step for theta_j, relative to its size. */
+static double step_of(const double *th, const double *lo, const double *hi, int j, double rel)
+{
+	return rel * size_of(th, lo, hi, j);
 }
 
 /* The covariance (J^T J)^{-1} of the free parameters from the Jacobian J
@@ -333,6 +339,20 @@ static int covariance(gsl_matrix *J, const struct ctx *c, const struct hct_calib
 			}
 			cov[c->free_idx[a]][c->free_idx[b]] = s / (d[a] * d[b]);
 		}
+	/* a residual that barely depends on a parameter (a plug core, whose
+	 * viscosity no longer matters) gives a finite but meaningless error */
+	for (size_t a = 0; a < p; a++) {
+		const int j = c->free_idx[a];
+		const double err = sqrt(cov[j][j]), size = size_of(fit->theta, c->lo, c->hi, j);
+		if (!(err <= HCT_CALIB_UNDETERMINED * size)) {
+			st = hct_error(HCT_EINVAL, "the data do not determine %s: its standard error "
+				       "%.3g is more than %g times its size %.3g (the residuals "
+				       "hardly depend on it at %s = %.10g)%s; hold it fixed", NAME[j], err,
+				       HCT_CALIB_UNDETERMINED, size, NAME[j], fit->theta[j],
+				       bound_note(fit, note, sizeof note));
+			goto out;
+		}
+	}
 out:
 	gsl_matrix_free(V);
 	gsl_vector_free(S);

@@ -61,7 +61,10 @@
  *
  * Errors: HCT_EINVAL for input that cannot be fitted (a bad value, too
  * few points, all points at one H_t, mixed widths, data that do not
- * determine a free parameter), HCT_EDOMAIN for a start or held value
+ * determine a free parameter: a zero column of the Jacobian, columns
+ * that are nearly dependent, or a standard error more than
+ * HCT_CALIB_UNDETERMINED times its size: its value, or near 0 a
+ * thousandth of its region's width), HCT_EDOMAIN for a start or held value
  * outside the model's region at the data (H_m <= H_t, 2 e0 >= W),
  * HCT_ENOCONV when the solver does not converge, makes no progress from
  * the start, or the model fails at a point during the iterations.
@@ -81,6 +84,15 @@ enum { HCT_CALIB_E0, HCT_CALIB_INTRINSIC, HCT_CALIB_HMAX, HCT_CALIB_NPAR };
  * enough to the bound for any fit and far enough that H_m - max H_t and
  * W/2 - e0 stay resolved in double precision. */
 #define HCT_CALIB_ZMAX 30.0
+
+/* A free parameter whose standard error exceeds this many times its size
+ * is not determined by the data: its interval says nothing, not even its
+ * order of magnitude.  The study's fits that determine their parameters
+ * have relative errors of 0.06 and below; a plug-flow core, whose
+ * viscosity barely enters the residuals, gives [eta] errors of 100 (the
+ * model's own data at e0/R = 3.17, [eta] = 22.9, H_m = 0.938) to 1e9 (the
+ * extrapolated Ca 90 runs) times its value. */
+#define HCT_CALIB_UNDETERMINED 10.0
 
 /* One measured channel flow.  Q_RBC/Q_0 is the red-cell flux over the
  * cell-free flux at the same pressure gradient; e (per wall) and W in

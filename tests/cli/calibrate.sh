@@ -137,6 +137,14 @@ t_exit 0 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/stb" fit
 t_grep 'e0 = 10\.0125 .* \(on its bound' "$(cat "$D/stb/w20_ca90.fit")"
 t_ok "optima.tsv: e0_bound 1, intrinsic held" awk '!/^#/ { n++; if ($26 != 1 || $5 != "intrinsic") exit 1 } END { exit n != 1 }' \
 	"$D/stb/optima.tsv"
+# a plug core (the 40 um limit through R = 6, 8 of data/study): free,
+# [eta] has an error of 1e9 times its value, refused; held, the fit is made
+XT=$(dirname "$0")/../../data/study/extrapolated/w40_ca0.9.tsv
+t_exit 2 $T "$XT"
+t_grep 'error: the data do not determine intrinsic: its standard error [0-9.e+]+ is more than 10 times its size [0-9.]+ \(the residuals hardly depend on it at intrinsic = [0-9.]+\); hold it fixed$' "$T_ERR"
+t_ok "no stdout" [ -z "$T_OUT" ]
+t_exit 0 $T -q --fix intrinsic "$XT"
+t_grep '^# estimate: intrinsic = 2\.5 \(held\)$' "$T_OUT"
 
 # the parameter file: hct-twofluid reads it back and gives the fitted
 # model's Q_rbc at D = W/R x 2.7 um = 20 um

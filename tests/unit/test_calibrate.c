@@ -530,6 +530,22 @@ static void test_errors(void **state)
 	x.fixed[HCT_CALIB_INTRINSIC] = true;
 	x.start[HCT_CALIB_INTRINSIC] = 2.5;
 	expect(q, NPT, &x, HCT_EINVAL, "the data do not determine", -1);
+
+	/* a plug core: a thick layer and a large [eta] make the core's
+	 * viscosity 1e9 and more, so that [eta] barely enters (the R = 8-16
+	 * limit of the Ca 90 study, e0/R 3.17, [eta] 22.9, H_m 0.938) */
+	const double plug[3] = {3.17, 22.9, 0.938};
+	synth(q, plug, 7.44, 0);
+	x = o;
+	memcpy(x.start, plug, sizeof plug);
+	expect(q, NPT, &x, HCT_EINVAL, "the data do not determine intrinsic: its standard error",
+	       -1);
+	/* with [eta] held, e0 and H_m are recovered */
+	x.fixed[HCT_CALIB_INTRINSIC] = true;
+	assert_ok(hct_calib_fit(q, NPT, &x, &f, NULL));
+	near_rel(f.theta[HCT_CALIB_E0], plug[0], 1e-6, "plug core: e0");
+	near_rel(f.theta[HCT_CALIB_HMAX], plug[2], 1e-6, "plug core: H_m");
+	assert_true(f.err[HCT_CALIB_E0] < HCT_CALIB_UNDETERMINED * plug[0]);
 }
 
 int main(void)
