@@ -13,8 +13,9 @@
 # and about 0.3 at 160 um (Ca 0.9), and at 20 um about 0.3 at Ca 0.09,
 # rising to about 0.4 from Ca 1 to 90.  In red the optima of the
 # series extrapolated to R -> infinity through three resolutions or more
-# (resolution/extrapolated: 20 um, Ca 0.9, R = 6, 8, 12; extrapolated/:
-# the others, those with n_R >= 3 in optima.tsv); those through two
+# (those with n_R >= 3 in optima.tsv: extrapolated-R8-16/, through R = 8,
+# 12, 16, where it has them, else resolution/extrapolated/, 20 um, Ca 0.9,
+# and extrapolated/, through R = 6, 8, 12); those through two
 # (R = 6 and 8) have errors of 0.01-0.09 per point and a model on its
 # bound, and are not drawn; nor is a fitted model's H_o where its e0 is
 # on the bound W/2.
@@ -36,8 +37,10 @@ cas = system("ls " . dir . "/w20_ca*.tsv 2>/dev/null | sed 's,.*/w20_ca,,; s,.ts
 cfile(ca) = dir . "/w20_ca" . ca . ".tsv"
 ok(x) = x > 0 ? x : NaN
 # the extrapolated series' optima (none: no points); column 25 n_R, the
-# fewest resolutions behind any point of a series
-xopt = "< cat " . dir . "/resolution/extrapolated/optima.tsv " . dir . "/extrapolated/optima.tsv 2>/dev/null"
+# fewest resolutions behind any point of a series; of a series in more
+# than one table the first with n_R >= 3, the finest resolutions first
+xopt = "< cat " . dir . "/extrapolated-R8-16/optima.tsv " . dir . "/resolution/extrapolated/optima.tsv " \
+       . dir . "/extrapolated/optima.tsv 2>/dev/null | awk '!/^#/ && $25 >= 3 && !seen[$1]++'"
 x3(v) = column(25) >= 3 ? v : NaN
 # a fitted model with e0 on its bound W/2 (no core left: column 26
 # e0_bound 1) has no H_o to show; a table without that column has none
