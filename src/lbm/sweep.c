@@ -380,9 +380,9 @@ static int render_point(struct hct_lbm_sweep *sw, size_t i, struct hct_lbm_scene
 		sc->has_checkpoint = true;
 		sc->checkpoint = hct_lbm_ckpt_opts_default();
 		sc->checkpoint.seconds = 600.0;
-		sc->checkpoint.final = false;
+		sc->checkpoint.final = true;
 		fprintf(f, "# [checkpoint]: added by the sweep (the base has none), so that an "
-			"interrupted run resumes\n");
+			"interrupted run resumes and a finished one can be extended\n");
 	}
 	fprintf(f, "\n");
 	int st = hct_lbm_scene_write(sc, 0, f);
@@ -607,21 +607,54 @@ static int read_text(const char *path, char **out)
 
 /* The scene at path is the sweep's text but for its comment lines: HCT_OK,
  * else HCT_EINVAL naming it. */
-static int same_scene(const char *path, const char *text)
-{
-	char *buf;
-	int st = read_text(path, &buf);
-	if (!st && strcmp(body(buf), body(text)) != 0)
-		st = hct_error(HCT_EINVAL, "%s: not the scene this sweep has for the run (edited, "
-			       "or damaged): remove it, and the same sweep writes it again", path);
-	free(buf);
-	return st;
-}
-
 /* The length of the line at s, without its newline. */
 static size_t line_len(const char *s)
 {
 	return strcspn(s, "\n");
+}
+
+/* Whether line a (length la) of an earlier sweep's scene and line b of
+ * this sweep's differ only as sweeps made before and after the added
+ * [checkpoint] wrote its final one do: "final = no", then "final = yes"
+ * (a base's own [checkpoint] is rendered alike by both). */
+static bool final_upgrade(bool in_ckpt, const char *a, size_t la, const char *b, size_t lb)
+{
+	static const char no[] = "final = no", yes[] = "final = yes";
+	return in_ckpt && la == strlen(no) && strncmp(a, no, la) == 0 && lb == strlen(yes) &&
+	       strncmp(b, yes, lb) == 0;
+}
+
+/* Whether the line at a opens a section, and which: *in_run, *in_ckpt. */
+static void section_of(const char *a, size_t la, bool *in_run, bool *in_ckpt)
+{
+	if (*a != '[')
+		return;
+	*in_run = la == 5 && strncmp(a, "[run]", 5) == 0;
+	*in_ckpt = la == 12 && strncmp(a, "[checkpoint]", 12) == 0;
+}
+
+static int same_scene(const char *path, const char *text)
+{
+	char *buf;
+	int st = read_text(path, &buf);
+	if (st)
+		return st;
+	const char *a = body(buf), *b = body(text);
+	bool in_run = false, in_ckpt = false;
+	while (*a || *b) {
+		const size_t la = line_len(a), lb = line_len(b);
+		section_of(a, la, &in_run, &in_ckpt);
+		if ((la != lb || strncmp(a, b, la) != 0) && !final_upgrade(in_ckpt, a, la, b, lb)) {
+			st = hct_error(HCT_EINVAL, "%s: not the scene this sweep has for the run "
+				       "(edited, or damaged): remove it, and the same sweep writes it "
+				       "again", path);
+			break;
+		}
+		a += la + (a[la] == '\n');
+		b += lb + (b[lb] == '\n');
+	}
+	free(buf);
+	return st;
 }
 
 /* A [run] line an extension may change ("steps = N", "rel_err = X",
@@ -637,7 +670,8 @@ static size_t extensible(const char *line)
 
 /* The scene at path (a run's, written by an earlier sweep) against this
  * sweep's text for the run: HCT_OK, *changed when they differ, when they
- * differ at most in [run] steps (not fewer), rel_err and tol; else
+ * differ at most in [run] steps (not fewer), rel_err and tol (and in the
+ * added [checkpoint]'s final, which alone changes nothing); else
  * HCT_EINVAL naming the file, its line and what may not change. */
 static int extension_of(const char *path, const char *text, bool *changed)
 {
@@ -649,13 +683,12 @@ static int extension_of(const char *path, const char *text, bool *changed)
 	long line = 1;
 	for (const char *c = buf; c < a; c++)
 		line += *c == '\n';
-	bool in_run = false;
+	bool in_run = false, in_ckpt = false;
 	*changed = false;
 	while (*a || *b) {
 		const size_t la = line_len(a), lb = line_len(b);
-		if (*a == '[')
-			in_run = la == 5 && strncmp(a, "[run]", 5) == 0;
-		if (la != lb || strncmp(a, b, la) != 0) {
+		section_of(a, la, &in_run, &in_ckpt);
+		if ((la != lb || strncmp(a, b, la) != 0) && !final_upgrade(in_ckpt, a, la, b, lb)) {
 			const size_t k = in_run ? extensible(a) : 0;
 			if (!k || k != extensible(b) || strncmp(a, b, k) != 0) {
 				st = hct_error(HCT_EINVAL, "%s:%ld: '%.*s' against this sweep's '%.*s': "

@@ -86,6 +86,8 @@ t_grep "$(printf '^ht=0.2\t0.2\t0.9$')" "$(cat runs/sweep.tsv)"
 t_grep "^# values: cells.ht=0.2, membrane.Ca=0.9$" "$(cat runs/ht=0.2/scene)"
 t_grep "^# base: .*base.scene \(sha256 $(sha256sum "$B" | cut -c1-64)\)$" "$(cat runs/ht=0.2/scene)"
 t_grep "^# \[checkpoint\]: added by the sweep" "$(cat runs/ht=0.2/scene)"
+t_grep "^\[checkpoint\]$" "$(cat runs/ht=0.2/scene)"
+t_grep "^final = yes$" "$(cat runs/ht=0.2/scene)"
 # the scene whole: the same physics as the base with the values, the
 # same hash; -j (threads) changes nothing, a step count does
 h=$($T --canonical "$B" | sha256sum | cut -c1-64)
@@ -138,13 +140,14 @@ t_ok "restarted = uninterrupted" [ "$(rows runs/ht=0.1/summary.tsv)" = "$(printf
 t_grep "^# scene: sha256 = $($T --canonical runs/ht=0.1/scene | sha256sum | cut -c1-64) \(of hct-lbm --canonical\)$" "$(cat runs/ht=0.1/summary.tsv)"
 
 # --extend: the same runs longer; a finished run continues from its
-# final checkpoint, bitwise a run of the longer scene from the start
-t_exit 0 $T --sweep "$B" -s cells.ht=0.1,0.2 -s checkpoint.final=yes -o ext
+# final checkpoint (the sweep's added [checkpoint] writes one), bitwise a
+# run of the longer scene from the start
+t_exit 0 $T --sweep "$B" -s cells.ht=0.1,0.2 -o ext
 printf '%s\n' "$T_OUT" | sh >/dev/null 2>&1
 t_ok "ext: both finished" [ -s ext/ht=0.1/summary.tsv ] && [ -s ext/ht=0.2/summary.tsv ]
-t_usage $T --sweep "$B" -s cells.ht=0.1,0.2 -s checkpoint.final=yes -s run.steps=400 -o ext
+t_usage $T --sweep "$B" -s cells.ht=0.1,0.2 -s run.steps=400 -o ext
 t_grep "holds another sweep .*or --extend it when only \[run\] steps, rel_err or tol differ" "$T_ERR"
-t_exit 0 $T --sweep "$B" -s cells.ht=0.1,0.2 -s checkpoint.final=yes -s run.steps=400 -o ext --extend
+t_exit 0 $T --sweep "$B" -s cells.ht=0.1,0.2 -s run.steps=400 -o ext --extend
 t_grep "warning: ext: extended: 2 of the 2 runs have their new scene and continue from their checkpoints, 0 are kept" "$T_ERR"
 t_ok "ext: the summaries gone" [ ! -e ext/ht=0.1/summary.tsv ] && [ ! -e ext/ht=0.2/summary.tsv ]
 t_exit 0 $T --resume -q -o ext/ht=0.2 ext/ht=0.2/scene
@@ -153,14 +156,31 @@ t_grep "^hct-lbm: ext/ht=0.1: restarting from ext/ht=0.1/checkpoint.lbm$" "$T_ER
 t_exit 0 $T -q -o ext-ref ext/ht=0.1/scene
 t_ok "extended = the longer run" [ "$(awk '!/^#/ { $13 = $14 = ""; print }' ext/ht=0.1/summary.tsv)" = "$(printf '%s\n' "$T_OUT" | awk '!/^#/ { $13 = $14 = ""; print }')" ]
 t_grep "^400 " "$(awk '!/^#/ { print $8 " " }' ext/ht=0.1/summary.tsv)"
-t_usage $T --sweep "$B" -s cells.ht=0.1,0.2 -s checkpoint.final=yes -s run.steps=300 -o ext --extend
+t_usage $T --sweep "$B" -s cells.ht=0.1,0.2 -s run.steps=300 -o ext --extend
 t_grep "error: --sweep: ext/ht=0.1/scene:[0-9]+: steps = 400, this sweep's 300: an extension runs longer, never shorter" "$T_ERR"
-t_usage $T --sweep "$B" -s cells.ht=0.1,0.2 -s checkpoint.final=yes -s run.steps=400 -s lattice.tau=1.1 -o ext --extend
+t_usage $T --sweep "$B" -s cells.ht=0.1,0.2 -s run.steps=400 -s lattice.tau=1.1 -o ext --extend
 t_grep "ext/ht=0.1/scene:[0-9]+: 'tau = 1' against this sweep's 'tau = 1.1'" "$T_ERR"
 t_usage $T --sweep "$B" -s cells.ht=0.1 -o new --extend
 t_grep "new: no sweep to extend" "$T_ERR"
 t_usage $T --collect ext --extend
 t_grep "--extend is for --sweep" "$T_ERR"
+
+# a sweep made before the added [checkpoint] wrote a final one (final =
+# no): the same sweep again keeps its scenes, --extend gives the longer
+# runs the new ones; another change in [checkpoint] is still refused
+t_exit 0 $T --sweep "$B" -s cells.ht=0.1,0.2 -o old
+sed -i 's/^final = yes$/final = no/' old/ht=0.1/scene old/ht=0.2/scene
+t_exit 0 $T --sweep "$B" -s cells.ht=0.1,0.2 -o old
+t_grep "warning: old: the same sweep: 2 of the 2 scenes were there and are kept" "$T_ERR"
+t_grep "^final = no$" "$(cat old/ht=0.1/scene)"
+t_exit 0 $T --sweep "$B" -s cells.ht=0.1,0.2 -s run.steps=400 -o old --extend
+t_grep "warning: old: extended: 2 of the 2 runs have their new scene" "$T_ERR"
+t_grep "^final = yes$" "$(cat old/ht=0.2/scene)"
+sed -i 's/^final = yes$/final = no/; s/^seconds = 600$/seconds = 601/' old/ht=0.1/scene
+t_usage $T --sweep "$B" -s cells.ht=0.1,0.2 -s run.steps=400 -o old
+t_grep "error: --sweep: old/ht=0.1/scene: not the scene this sweep has for the run" "$T_ERR"
+t_usage $T --sweep "$B" -s cells.ht=0.1,0.2 -s run.steps=800 -o old --extend
+t_grep "old/ht=0.1/scene:[0-9]+: 'seconds = 601' against this sweep's 'seconds = 600'" "$T_ERR"
 
 # The sweep with GNU parallel: the finished run is skipped, the others run
 t_exit 0 sh "$MODELS/sweep-parallel.sh" -j 2 <cmds

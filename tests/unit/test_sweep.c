@@ -282,7 +282,7 @@ static void test_sweep_points(void **state)
 	assert_ok(scene(hct_lbm_sweep_scene(sw, 3), &sc));
 	assert_true(sc.cells.ht_asked == 0.2);
 	assert_true(sc.cells.ca == 9.0);
-	assert_true(sc.has_checkpoint && !sc.checkpoint.final && sc.checkpoint.seconds == 600.0);
+	assert_true(sc.has_checkpoint && sc.checkpoint.final && sc.checkpoint.seconds == 600.0);
 	assert_non_null(strstr(hct_lbm_sweep_scene(sw, 3), "# values: cells.ht=0.2, "
 				"membrane.Ca=9, run.steps=20\n"));
 	/* written; the same again keeps them; another is refused */
