@@ -17,7 +17,7 @@ const char *const hct_extrap_obs_name[HCT_EXTRAP_NOBS] = {"Q_rbc/Q_0", "H_r", "e
 
 struct hct_extrap_opts hct_extrap_opts_default(void)
 {
-	return (struct hct_extrap_opts){.ht_tol = 1e-9, .rtol = 1e-9};
+	return (struct hct_extrap_opts){.ht_tol = 1e-9, .rtol = 1e-9, .p_min = 0.01};
 }
 
 static bool same_r(double a, double b)
@@ -193,9 +193,40 @@ static int by_ht(const void *a, const void *b)
 	return x->ht < y->ht ? -1 : x->ht > y->ht ? 1 : x->i < y->i ? -1 : x->i > y->i;
 }
 
+static int by_r(const void *a, const void *b)
+{
+	const struct hct_extrap_point *x = a, *y = b;
+	return x->r < y->r ? -1 : x->r > y->r;
+}
+
+/* Where the fit f of the m points pt (distinct R) fails: the points
+ * sorted by R (pt reordered), then fitted from the k-th smallest R on
+ * for k = 1, 2, ... while three R or more remain, until one holds
+ * (g->from_r and g->tail of observable j; see extrapolate.h). */
+static void holds_from(struct hct_extrap_group *g, int j, struct hct_extrap_point *pt, size_t m,
+		       double p_min)
+{
+	g->from_r[j] = 0;
+	g->tail[j] = (struct hct_extrap_fit){.bad_point = -1};
+	if (m < 4 || !(g->fit[j].p_value < p_min))
+		return;
+	qsort(pt, m, sizeof *pt, by_r);
+	g->from_r[j] = NAN;
+	for (size_t k = 1; m - k >= 3; k++) {
+		struct hct_extrap_fit f;
+		if (hct_extrap_fit(pt + k, m - k, &f))
+			return;   /* the points were checked: not reached */
+		if (f.p_value >= p_min) {
+			g->from_r[j] = pt[k].r;
+			g->tail[j] = f;
+			return;
+		}
+	}
+}
+
 /* The group of the rows idx[0..m): its fits, or dropped with one R. */
 static int one_group(const struct hct_extrap_row *rows, const struct key *idx, size_t m,
-		     struct hct_extrap_point *pt, struct hct_extrap_result *res)
+		     struct hct_extrap_point *pt, double p_min, struct hct_extrap_result *res)
 {
 	struct hct_extrap_group g = {.ht = rows[idx[0].i].ht_asked};
 	double ht_lo = INFINITY, ht_hi = -INFINITY;
@@ -233,6 +264,7 @@ static int one_group(const struct hct_extrap_row *rows, const struct key *idx, s
 			return hct_error_prefix(st, "%s at asked H_t = %.10g: ",
 						hct_extrap_obs_name[j], g.ht);
 		}
+		holds_from(&g, j, pt, m, p_min);
 	}
 	res->group[res->ngroup++] = g;
 	return HCT_OK;
@@ -248,10 +280,12 @@ int hct_extrap_groups(const struct hct_extrap_row *rows, size_t n,
 	res->w_over_r = res->r_finest = res->ca = res->nu2d = 0;
 	if (n == 0)
 		return hct_error(HCT_EINVAL, "no runs to extrapolate");
-	if (!(o->ht_tol >= 0 && o->ht_tol < 1) || !(o->rtol >= 0 && o->rtol < 1))
-		return hct_error(HCT_EINVAL, "extrapolation options: ht_tol = %.10g and rtol = "
-				 "%.10g must be in [0, 1)", isfinite(o->ht_tol) ? o->ht_tol : -1,
-				 isfinite(o->rtol) ? o->rtol : -1);
+	if (!(o->ht_tol >= 0 && o->ht_tol < 1) || !(o->rtol >= 0 && o->rtol < 1) ||
+	    !(o->p_min >= 0 && o->p_min < 1))
+		return hct_error(HCT_EINVAL, "extrapolation options: ht_tol = %.10g, rtol = "
+				 "%.10g and p_min = %.10g must be in [0, 1)",
+				 isfinite(o->ht_tol) ? o->ht_tol : -1,
+				 isfinite(o->rtol) ? o->rtol : -1, isfinite(o->p_min) ? o->p_min : -1);
 	for (size_t i = 0; i < n; i++)
 		if ((st = check_row(&rows[i]))) {
 			res->bad_row = (long)i;
@@ -276,7 +310,7 @@ int hct_extrap_groups(const struct hct_extrap_row *rows, size_t n,
 	for (size_t b = 0, e; b < n && !st; b = e) {
 		for (e = b + 1; e < n && idx[e].ht - idx[b].ht <= o->ht_tol;)
 			e++;
-		st = one_group(rows, idx + b, e - b, pt, res);
+		st = one_group(rows, idx + b, e - b, pt, o->p_min, res);
 	}
 	free(idx);
 	free(pt);

@@ -88,6 +88,7 @@ struct hct_extrap_row {
 struct hct_extrap_opts {
 	double ht_tol;      /* asked H_t are one within this absolute difference */
 	double rtol;        /* R, Ca, nu2d, W/R are equal within this relative difference */
+	double p_min;       /* the law fails where its chi2's p is below this (0.01) */
 };
 
 struct hct_extrap_opts hct_extrap_opts_default(void);
@@ -100,6 +101,14 @@ struct hct_extrap_group {
 	size_t nrows;       /* rows = distinct R (two at one R are refused) */
 	double r_min, r_max;
 	struct hct_extrap_fit fit[HCT_EXTRAP_NOBS];
+	/* Where an observable's law fails (p < p_min) over four or more R:
+	 * the coarsest runs left out one R after another while three R or
+	 * more remain, the first R_min from which on it holds (p >= p_min)
+	 * and that fit, tail[j]; NAN where it fails from every such R_min.
+	 * 0 (tail[j] zero) where the law holds, is not tested, or has
+	 * fewer than four R. */
+	double from_r[HCT_EXTRAP_NOBS];
+	struct hct_extrap_fit tail[HCT_EXTRAP_NOBS];
 };
 
 struct hct_extrap_result {
@@ -117,6 +126,8 @@ struct hct_extrap_result {
 /* Group the n rows by asked H_t (within o->ht_tol of the smallest of the
  * group) and extrapolate each observable of each group with at least two
  * distinct R; a group with one R is dropped (listed in res->dropped).
+ * Where the law fails over four R or more, the group's from_r says from
+ * which R on it holds.
  * res->group and res->dropped must hold n entries each.
  *
  * The rows must be of one channel: Ca and nu2d equal to the first row's
@@ -127,7 +138,7 @@ struct hct_extrap_result {
  * extrapolated channel.
  *
  * HCT_EINVAL (res->bad_row, and bad_row2 for a pair, name the rows): no
- * rows; a bad value in a row; Ca, nu2d or W/R of two rows apart; two
+ * rows; options outside [0, 1); a bad value in a row; Ca, nu2d or W/R of two rows apart; two
  * rows at one R (within HCT_EXTRAP_R_RTOL) and one asked H_t; no group
  * with two distinct R (all dropped: res->dropped lists them).
  * HCT_ENOMEM. */

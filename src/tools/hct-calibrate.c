@@ -549,8 +549,9 @@ static int extrapolate(char **files, size_t nin, bool scale)
 	struct hct_table t;
 	struct hct_front_kind spread = {.what = "runs of one asked H_t whose actual H_t spread "
 						"by more than 0.01", .over = "asked H_t"};
-	struct hct_front_kind law = {.what = "the 1/R law fails (chi2 with p < 0.01)",
-				     .over = "asked H_t"};
+	char law_what[80];
+	snprintf(law_what, sizeof law_what, "the 1/R law fails (chi2 with p < %g)", o.p_min);
+	struct hct_front_kind law = {.what = law_what, .over = "asked H_t"};
 	if (hct_front_table(&fe, &t, true)) {
 		r = hct_front_fail(&fe, 1);
 		goto out;
@@ -603,11 +604,19 @@ static int extrapolate(char **files, size_t nin, bool scale)
 		}
 		for (int j = 0; j < HCT_EXTRAP_NOBS; j++) {
 			const struct hct_extrap_fit *f = &gr->fit[j];
-			if (f->dof == 0 || !(f->p_value < 0.01))
+			if (f->dof == 0 || !(f->p_value < o.p_min))
 				continue;
-			snprintf(msg, sizeof msg, "%s at asked H_t = %.10g: chi2 = %.4g with %zu dof "
-				 "(p = %.3g)", hct_extrap_obs_name[j], gr->ht, f->chi2, f->dof,
-				 f->p_value);
+			int len = snprintf(msg, sizeof msg, "%s at asked H_t = %.10g: chi2 = %.4g "
+					   "with %zu dof (p = %.3g)", hct_extrap_obs_name[j], gr->ht,
+					   f->chi2, f->dof, f->p_value);
+			const struct hct_extrap_fit *tl = &gr->tail[j];
+			if (gr->from_r[j] > 0)
+				snprintf(msg + len, sizeof msg - (size_t)len, "; from R = %.10g on it "
+					 "holds (chi2 = %.4g with %zu dof, %zu resolutions)",
+					 gr->from_r[j], tl->chi2, tl->dof, tl->n_r);
+			else if (isnan(gr->from_r[j]))
+				snprintf(msg + len, sizeof msg - (size_t)len, "; it fails from every "
+					 "R that leaves three resolutions too");
 			hct_table_comment(&t, "note: the 1/R law fails for %s", msg);
 			hct_front_kind_add(&law, gr->ht, msg);
 		}

@@ -376,6 +376,14 @@ t_ok "eta_app at 0.2" xcol 0.2 11 1.03692864
 t_grep '^# note: the 1/R law fails for e/R at asked H_t = 0\.6: chi2 = 26\.24 with 1 dof \(p = 3\.01e-07\)$' "$EX"
 t_ok "one note" [ "$(printf '%s\n' "$EX" | grep -c '^# note:')" = 1 ]
 t_grep 'warning: the 1/R law fails \(chi2 with p < 0\.01\): e/R at asked H_t = 0\.6' "$T_ERR"
+# four or more resolutions (the study's Ca 90 at R = 6, 8, 12, 16): where
+# the law fails, from which R on it holds
+SD=$(cd "$(dirname "$0")/../../data/study" && pwd)
+t_exit 0 $T -q --extrapolate "$SD/w20_ca90.tsv" "$SD/ht0.6/w20_ca90.tsv" "$SD/R8/w20_ca90.tsv" \
+	"$SD/R12/w20_ca90.tsv" "$SD/R16/w20_ca90.tsv"
+t_grep '^# note: the 1/R law fails for Q_rbc/Q_0 at asked H_t = 0\.3: chi2 = 38\.09 with 2 dof \(p = 5\.35e-09\); from R = 8 on it holds \(chi2 = 1\.319 with 1 dof, 3 resolutions\)$' "$T_OUT"
+t_grep '^# note: the 1/R law fails for e/R at asked H_t = 0\.6: chi2 = 20\.28 with 2 dof \(p = 3\.94e-05\); it fails from every R that leaves three resolutions too$' "$T_OUT"
+t_ok "without R = 6: Q_rbc at 0.3 as from R = 8 on" [ "$($T -q --extrapolate "$SD/R8/w20_ca90.tsv" "$SD/R12/w20_ca90.tsv" "$SD/R16/w20_ca90.tsv" | awk '!/^#/ && $1 == 0.3 { print $22 }')" = 1.31914561 ]
 # --scale-errors: each limit's error times sqrt(max(1, chi2)) of its own
 # line (1 dof here), eta_app's from the scaled Q_T's; nothing else moves
 t_exit 0 $T --extrapolate --scale-errors "$RES/R6/w20_ca0.9.tsv" "$RES/R8/w20_ca0.9.tsv" \

@@ -2,7 +2,8 @@
  * data, the closed form of the line through two points, the coverage of
  * y_inf's error over many noisy data sets (the independent check of the
  * covariance), every refusal; and the runs grouped by asked H_t: groups,
- * dropped ones, the W/R rule, duplicates and channel mismatches. */
+ * dropped ones, where a failing law starts to hold, the W/R rule,
+ * duplicates and channel mismatches. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -303,6 +304,52 @@ static void test_groups(void **state)
 	near_rel(s.r.w_over_r, 59.0 / 8, 1e-15, "W/R of the finest R of the rows");
 }
 
+/* Where a failing law starts to hold: exact 1/R data at R = 4 ... 16
+ * with Q's R = 4 run 10 sigma off (it holds from R = 6 on), H_r's R = 4
+ * and 6 runs off (from 8 on, three resolutions left), e's finest run off
+ * (it fails from every R), Q_T exact (it holds: no check). */
+static void test_holds_from(void **state)
+{
+	static const double R5[5] = {4, 6, 8, 12, 16};
+	struct hct_extrap_row w[5];
+	struct res s;
+	(void)state;
+	for (int i = 0; i < 5; i++)
+		w[i] = row(R5[i], 0.3, 0);
+	w[0].y[HCT_EXTRAP_Q] += 10 * w[0].err[HCT_EXTRAP_Q];
+	w[0].y[HCT_EXTRAP_HR] += 10 * w[0].err[HCT_EXTRAP_HR];
+	w[1].y[HCT_EXTRAP_HR] -= 10 * w[1].err[HCT_EXTRAP_HR];
+	w[4].y[HCT_EXTRAP_E] += 10 * w[4].err[HCT_EXTRAP_E];
+	assert_ok(group(w, 5, &s));
+	const struct hct_extrap_group *g = &s.r.group[0];
+	for (int j = 0; j < HCT_EXTRAP_QT; j++)
+		assert_true(g->fit[j].p_value < 0.01);
+	assert_true(g->from_r[HCT_EXTRAP_Q] == 6);
+	assert_int_equal(g->tail[HCT_EXTRAP_Q].n_r, 4);
+	assert_true(g->tail[HCT_EXTRAP_Q].chi2 < 1e-20);
+	near_abs(g->tail[HCT_EXTRAP_Q].y_inf, 0.6, 1e-12, "Q from R = 6 on: the exact limit");
+	assert_true(g->from_r[HCT_EXTRAP_HR] == 8);
+	assert_int_equal(g->tail[HCT_EXTRAP_HR].dof, 1);
+	near_abs(g->tail[HCT_EXTRAP_HR].y_inf, 0.4, 1e-12, "H_r from R = 8 on");
+	assert_true(isnan(g->from_r[HCT_EXTRAP_E]));
+	assert_true(g->fit[HCT_EXTRAP_QT].p_value > 0.99);
+	assert_true(g->from_r[HCT_EXTRAP_QT] == 0 && g->tail[HCT_EXTRAP_QT].n == 0);
+	/* the given fits are those through all five, whatever the check */
+	assert_int_equal(g->fit[HCT_EXTRAP_Q].n_r, 5);
+	/* three resolutions: a failing law is not checked further */
+	assert_ok(group(w, 3, &s));
+	assert_true(s.r.group[0].fit[HCT_EXTRAP_HR].p_value < 0.01);
+	assert_true(s.r.group[0].from_r[HCT_EXTRAP_HR] == 0);
+	/* p_min: 0 accepts every law; it is an option in [0, 1) */
+	struct hct_extrap_opts o = hct_extrap_opts_default();
+	o.p_min = 0;
+	assert_ok(hct_extrap_groups(w, 5, &o, &s.r));
+	assert_true(s.r.group[0].from_r[HCT_EXTRAP_Q] == 0);
+	o.p_min = 1;
+	assert_int_equal(hct_extrap_groups(w, 5, &o, &s.r), HCT_EINVAL);
+	assert_non_null(strstr(hct_errmsg(), "p_min = 1 must be in [0, 1)"));
+}
+
 /* Each refusal of the grouping: status, message, the rows named. */
 static void expect(const struct hct_extrap_row *w, size_t n, const char *msg, long bad,
 		   long bad2)
@@ -409,6 +456,7 @@ int main(void)
 		cmocka_unit_test(test_fit_errors),
 		cmocka_unit_test(test_scale),
 		cmocka_unit_test(test_groups),
+		cmocka_unit_test(test_holds_from),
 		cmocka_unit_test(test_group_errors),
 	};
 	return cmocka_run_group_tests_name("extrapolate", tests, NULL, NULL);
