@@ -2,7 +2,7 @@
 # red-cell flux of the hct-lbm runs against H_t at each width (Ca 0.9),
 # the optimum H_o against the width and against the capillary number
 # (read off the simulated curves, and of the fitted slit two-fluid
-# model; at R = 6, 8, 12 and in the limit), the H_t that gives
+# model; at R = 6, 8, 12, 16 and in the limit), the H_t that gives
 # H_r = 0.45, the calibrated parameters against the width, and the flux
 # and apparent viscosity against H_t at each capillary number
 # (W = 20 um).  The errors of the fitted model
@@ -48,6 +48,10 @@ core(v) = valid(26) ? (column(26) == 1 ? NaN : v) : v
 # and the optima of the series made again at R = 8 (R8/, resolution/R8/)
 r8 = "< cat " . dir . "/R8/optima.tsv " . dir . "/resolution/R8/optima.tsv 2>/dev/null"
 r12 = "< cat " . dir . "/R12/optima.tsv " . dir . "/resolution/R12/optima.tsv 2>/dev/null"
+r16 = "< cat " . dir . "/R16/optima.tsv 2>/dev/null"
+# at R = 12 and 16 the 5 points around the largest flux may have no
+# maximum (Ca 90): there the 7-point optimum, drawn open
+wide(v5, v7) = v5 > 0 ? NaN : ok(v7)
 set multiplot layout 3,2
 set xlabel "H_t"
 set ylabel "Q_{RBC}/Q_0"
@@ -94,6 +98,12 @@ plot opt using 3:($2 == 20 ? ok($15) : NaN):16 with yerrorbars pt 7 title "H_o, 
          title "H_o, simulated, R = 8", \
      r12 using ($3 * 1.12):($2 == 20 ? ok($15) : NaN):16 with yerrorbars pt 7 lc rgb "#7a4a00" \
          title "H_o, simulated, R = 12", \
+     r12 using ($3 * 1.12):($2 == 20 ? wide($15, $19) : NaN):20 with yerrorbars pt 6 lc rgb "#7a4a00" \
+         notitle, \
+     r16 using ($3 * 1.16):($2 == 20 ? ok($15) : NaN):16 with yerrorbars pt 7 lc rgb "#3a2a00" \
+         title "H_o, simulated, R = 16 (open: 7 points)", \
+     r16 using ($3 * 1.16):($2 == 20 ? wide($15, $19) : NaN):20 with yerrorbars pt 6 lc rgb "#3a2a00" \
+         notitle, \
      xopt using ($3 * 0.96):($2 == 20 ? x3(ok($15)) : NaN):16 with yerrorbars pt 11 lc rgb "#aa0000" \
          title "H_o, simulated, R → ∞", \
      xopt using ($3 * 0.92):($2 == 20 ? x3(core(ok($13))) : NaN):24 with yerrorbars pt 5 lc rgb "#aa0000" \
