@@ -18,7 +18,8 @@
  *     var a = 1/Sxx,  var y_inf = 1/S + xbar^2/Sxx,  cov = -xbar/Sxx.
  *
  * The errors of the runs are taken as given (the covariance is not
- * rescaled by chi^2/dof; hct_calib_err_scale(chi2, dof) of fit/calibrate.h gives the factor that would);
+ * rescaled by chi^2/dof; hct_calib_err_scale(chi2, dof) of
+ * fit/calibrate.h gives the factor that would);
  * chi^2 with dof = n - 2 tests them and the law (p the chance of a chi^2
  * at least as large).  With two resolutions the
  * line passes through both points: chi^2 = 0 with dof = 0, p = 1, and the
@@ -138,8 +139,8 @@ struct hct_extrap_result {
  * extrapolated channel.
  *
  * HCT_EINVAL (res->bad_row, and bad_row2 for a pair, name the rows): no
- * rows; options outside [0, 1); a bad value in a row; Ca, nu2d or W/R of two rows apart; two
- * rows at one R (within HCT_EXTRAP_R_RTOL) and one asked H_t; no group
+ * rows; options outside [0, 1); a bad value in a row; Ca, nu2d or W/R
+ * of two rows apart; two rows at one R (within HCT_EXTRAP_R_RTOL) and one asked H_t; no group
  * with two distinct R (all dropped: res->dropped lists them).
  * HCT_ENOMEM. */
 int hct_extrap_groups(const struct hct_extrap_row *rows, size_t n,

@@ -605,8 +605,6 @@ static int read_text(const char *path, char **out)
 	return HCT_OK;
 }
 
-/* The scene at path is the sweep's text but for its comment lines: HCT_OK,
- * else HCT_EINVAL naming it. */
 /* The length of the line at s, without its newline. */
 static size_t line_len(const char *s)
 {
@@ -631,30 +629,6 @@ static void section_of(const char *a, size_t la, bool *in_run, bool *in_ckpt)
 		return;
 	*in_run = la == 5 && strncmp(a, "[run]", 5) == 0;
 	*in_ckpt = la == 12 && strncmp(a, "[checkpoint]", 12) == 0;
-}
-
-static int same_scene(const char *path, const char *text)
-{
-	char *buf;
-	int st = read_text(path, &buf);
-	if (st)
-		return st;
-	const char *a = body(buf), *b = body(text);
-	bool in_run = false, in_ckpt = false;
-	while (*a || *b) {
-		const size_t la = line_len(a), lb = line_len(b);
-		section_of(a, la, &in_run, &in_ckpt);
-		if ((la != lb || strncmp(a, b, la) != 0) && !final_upgrade(in_ckpt, a, la, b, lb)) {
-			st = hct_error(HCT_EINVAL, "%s: not the scene this sweep has for the run "
-				       "(edited, or damaged): remove it, and the same sweep writes it "
-				       "again", path);
-			break;
-		}
-		a += la + (a[la] == '\n');
-		b += lb + (b[lb] == '\n');
-	}
-	free(buf);
-	return st;
 }
 
 /* A [run] line an extension may change ("steps = N", "rel_err = X",
@@ -710,6 +684,19 @@ static int extension_of(const char *path, const char *text, bool *changed)
 		line++;
 	}
 	free(buf);
+	return st;
+}
+
+/* The scene at path is the sweep's text but for its comment lines (and
+ * an earlier sweep's final = no, see final_upgrade): HCT_OK, else
+ * HCT_EINVAL naming it. */
+static int same_scene(const char *path, const char *text)
+{
+	bool changed;
+	int st = extension_of(path, text, &changed);
+	if (st == HCT_EINVAL || (!st && changed))
+		st = hct_error(HCT_EINVAL, "%s: not the scene this sweep has for the run (edited, "
+			       "or damaged): remove it, and the same sweep writes it again", path);
 	return st;
 }
 
