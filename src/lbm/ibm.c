@@ -48,13 +48,14 @@
 typedef double v4d __attribute__((vector_size(32)));
 
 /* memcpy rather than a cast: unaligned and without aliasing questions;
- * a macro, as returning a vector by value warns about the ABI. */
+ * macros, as a vector passed or returned by value makes GCC note that
+ * its ABI changed in GCC 4.6 (-Wpsabi) on every build. */
 #define LOAD4(r, p) memcpy(&(r), (p), sizeof(v4d))
-
-ALWAYS_INLINE void store4(double *p, v4d r)
-{
-	memcpy(p, &r, sizeof r);
-}
+#define STORE4(p, r)                                   \
+	do {                                           \
+		const v4d store4_ = (r);               \
+		memcpy((p), &store4_, sizeof store4_); \
+	} while (0)
 #else
 #define HCT_IBM_V4 0
 #endif
@@ -264,10 +265,10 @@ ALWAYS_INLINE void weights4(const double *t, const double *q, double *w)
 	const v4i lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7}, l2 = {0, 1, 4, 5}, h2 = {2, 3, 6, 7};
 	const v4d S0 = __builtin_shuffle(W0, W1, lo), S1 = __builtin_shuffle(W0, W1, hi);
 	const v4d S2 = __builtin_shuffle(W2, W3, lo), S3 = __builtin_shuffle(W2, W3, hi);
-	store4(w, __builtin_shuffle(S0, S2, l2));
-	store4(w + 4, __builtin_shuffle(S1, S3, l2));
-	store4(w + 8, __builtin_shuffle(S0, S2, h2));
-	store4(w + 12, __builtin_shuffle(S1, S3, h2));
+	STORE4(w, __builtin_shuffle(S0, S2, l2));
+	STORE4(w + 4, __builtin_shuffle(S1, S3, l2));
+	STORE4(w + 8, __builtin_shuffle(S0, S2, h2));
+	STORE4(w + 12, __builtin_shuffle(S1, S3, h2));
 }
 #endif
 
@@ -507,8 +508,8 @@ ALWAYS_INLINE void spread_node(const struct hct_ibm *ib, size_t i, double Fx, do
 				double *px = fx + base + b * nx, *py = fy + base + b * nx;
 				LOAD4(PX, px);
 				LOAD4(PY, py);
-				store4(px, PX + WX * (wy[b] * Fx));
-				store4(py, PY + WX * (wy[b] * Fy));
+				STORE4(px, PX + WX * (wy[b] * Fx));
+				STORE4(py, PY + WX * (wy[b] * Fy));
 			}
 			return;
 		}
