@@ -607,7 +607,7 @@ static int cells_sample(struct hct_lbm_sim *s, const struct hct_lbm_obs *o, doub
 #define CELLS_NOFLOW 8u
 
 struct cells_summary {
-	struct hct_series_result qrbc, hr, e, elo, ehi, eta;
+	struct hct_series_result qrbc, qt, hr, e, elo, ehi, eta;
 	unsigned flags;
 };
 
@@ -637,7 +637,7 @@ static int cells_stats(const struct hct_lbm_sim *s, struct cells_summary *c)
 	const struct hct_series_opts o = hct_series_opts_default();
 	const size_t n = cs->ns;
 	struct hct_series *a = NULL, *b = NULL;
-	struct hct_series_result qt;
+	struct hct_series_result *const qt = &c->qt;
 	int st;
 	memset(c, 0, sizeof *c);
 	if (n == 0) {
@@ -649,7 +649,7 @@ static int cells_stats(const struct hct_lbm_sim *s, struct cells_summary *c)
 	if ((st = analyse(a, cs->smp, n, get_elo, &c->elo, &c->flags)) ||
 	    (st = analyse(a, cs->smp, n, get_ehi, &c->ehi, &c->flags)) ||
 	    (st = analyse(a, cs->smp, n, get_e, &c->e, &c->flags)) ||
-	    (st = analyse(b, cs->smp, n, get_qt, &qt, &c->flags)) ||
+	    (st = analyse(b, cs->smp, n, get_qt, qt, &c->flags)) ||
 	    (st = analyse(a, cs->smp, n, get_qrbc, &c->qrbc, &c->flags)))
 		goto out;
 	if (c->flags & HCT_SERIES_SHORT) {
@@ -660,7 +660,7 @@ static int cells_stats(const struct hct_lbm_sim *s, struct cells_summary *c)
 	}
 	const double q0 = hct_lbm_poiseuille_flux(s->sc.lattice.gx, s->sc.nu,
 						  (double)s->sc.lattice.ny);
-	if (!is_shear(s) && (q0 == 0.0 || !(fabs(qt.mean) > qt.err)))
+	if (!is_shear(s) && (q0 == 0.0 || !(fabs(qt->mean) > qt->err)))
 		c->flags |= CELLS_NOFLOW;
 	else if (!is_shear(s)) {
 		st = hct_series_ratio(a, b, &o, &c->hr);
@@ -669,10 +669,10 @@ static int cells_stats(const struct hct_lbm_sim *s, struct cells_summary *c)
 			st = HCT_OK;
 		if (st)
 			goto out;
-		c->eta = qt;
-		c->eta.mean = q0 / qt.mean;
-		c->eta.err = fabs(c->eta.mean) * qt.err / fabs(qt.mean);
-		c->eta.err_err = fabs(c->eta.mean) * qt.err_err / fabs(qt.mean);
+		c->eta = *qt;
+		c->eta.mean = q0 / qt->mean;
+		c->eta.err = fabs(c->eta.mean) * qt->err / fabs(qt->mean);
+		c->eta.err_err = fabs(c->eta.mean) * qt->err_err / fabs(qt->mean);
 	}
 out:
 	hct_series_free(a);
@@ -699,7 +699,8 @@ static int cells_summary(const struct hct_lbm_sim *s, const struct hct_lbm_resul
 		return st;
 	double v[] = {
 		(double)sc->lattice.ny, (double)sc->lattice.nx, sc->lattice.tau, sc->lattice.gx,
-		sc->nu, sc->reynolds, sc->mach, (double)r->step, r->obs.flux, r->flux0,
+		sc->nu, sc->reynolds, sc->mach, (double)r->step,
+		c.flags & HCT_SERIES_SHORT ? r->obs.flux : c.qt.mean, r->flux0,
 		r->obs.umax, r->mass_drift, r->mlups, r->wall, cs->ht, p->R, p->nu2d,
 		sc->cells.ca, p->membrane.kappa, (double)cs->N, c.qrbc.mean, c.qrbc.err,
 		c.hr.mean, c.hr.err, c.e.mean, c.e.err, c.elo.mean, c.elo.err, c.ehi.mean,
@@ -707,8 +708,10 @@ static int cells_summary(const struct hct_lbm_sim *s, const struct hct_lbm_resul
 		(double)c.qrbc.warmup, (double)c.flags, r->converged ? 1.0 : 0.0};
 	hct_table_init(&t, out);
 	comments(&t, s, tool, "summary of a channel run with cells");
-	hct_table_comment(&t, "Q_T = (1/L) sum u_x, Q_0 = g W^3/(12 nu) (the cell-free flux at this "
-			  "force), U_max = max |u|, mass_drift = (M - M_0)/M_0");
+	hct_table_comment(&t, "Q_T = (1/L) sum u_x, its mean as for Q_rbc (relative error that of "
+			  "eta_app; with flag 1 the last step's), Q_0 = g W^3/(12 nu) (the "
+			  "cell-free flux at this force), U_max = max |u| at the last step, "
+			  "mass_drift = (M - M_0)/M_0");
 	hct_table_comment(&t, "Ht = N pi R^2/(L W); Q_rbc = (1/L) sum_cells A_c v_c; H_r = Q_rbc/Q_T; "
 			  "eta_app = Q_0/Q_T; e = cell-free layer (mean of both walls), e_lo at "
 			  "y = 0, e_hi at y = W%s", is_shear(s) ? "; shear: H_r = eta_app = 0 (no "

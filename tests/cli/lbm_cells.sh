@@ -144,6 +144,11 @@ for m in healthy spherocytosis stiff capsule single-file; do
 	t_ok "$m: 5 samples" [ "$(grep -vc '^#' "$D/series.tsv")" -eq 5 ]
 done
 t_grep '^# membrane: .* ks = 0.05 ' "$(cat "$T_TMP/capsule/summary.tsv")"
+# Q_T is the mean that H_r and eta_app divide by, not the last sample: 40
+# samples of a start from rest (the last one's Q_0/Q_T was 5.49, eta_app 7.04)
+t_exit 0 $T -q -o "$T_TMP/qt" "$MODELS/healthy.scene" -s run.steps=400 -s run.sample=10 -s output.vtk=0
+t_ok "Q_0/Q_T = eta_app (to the 10 digits written)" awk '!/^#/ { d = $10 / $9 - $31; exit !($36 < 8 && (d < 0 ? -d : d) < 1e-9 * $31) }' "$T_TMP/qt/summary.tsv"
+t_grep '^# Q_T = \(1/L\) sum u_x, its mean as for Q_rbc \(relative error that of eta_app; with flag 1 the last step.s\)' "$T_OUT"
 t_grep '^# cells: N = 7 R = 6 ' "$(cat "$T_TMP/single-file/summary.tsv")"
 # The membranes' file: POLYDATA, one closed line of M + 1 points per cell
 V=$T_TMP/healthy/cells_00000100.vtk
