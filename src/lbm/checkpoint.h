@@ -15,8 +15,13 @@
  * Version 2 is version 1 with an extension: the payload holds the
  * populations followed by E = P/8 - 9 nx ny doubles that the run loop
  * owns (the cells' state and the measurements of a run with cells; see
- * sim.c).  A run without cells writes version 1, byte for byte as
- * before; both are read.
+ * sim.c).  Version 3 adds the scene the state was computed for: the
+ * header goes on at byte 128 with a uint64 text length T and T bytes of
+ * text (no NUL), zero-padded to H = 136 + T rounded up to 8; its payload
+ * is that of version 1 or 2 (E = 0 or more).  The run loop writes
+ * version 3 (the text is what a restart must continue: the scene's
+ * physics, sim.c); versions 1 and 2, written without a text, are read
+ * too, and give none.
  * The checksum is a 64-bit FNV-1a over 8-byte words followed by a final
  * avalanche; it catches truncation, bit flips and torn writes.
  * A file is written to PATH.tmp.PID, fsync'ed, renamed over PATH and the
@@ -32,6 +37,7 @@
 
 #define HCT_LBM_CKPT_VERSION 1
 #define HCT_LBM_CKPT_VERSION_EXT 2
+#define HCT_LBM_CKPT_VERSION_SCENE 3
 
 /* The checksum a checkpoint stores at bytes 32..39, of its bytes from
  * 40 to the end (for tools and tests that repair or forge a file). */
@@ -54,13 +60,17 @@ int hct_lbm_ckpt_write(const char *path, struct hct_lbm *lb,
  * returned. */
 int hct_lbm_ckpt_read(const char *path, struct hct_lbm *lb, struct hct_lbm_ckpt_meta *m);
 
-/* The same with the extension ext[0..n-1] (version 2; n = 0 writes
- * version 1).  The reader returns a malloc'ed copy of the extension in
- * *ext (NULL and *n = 0 for a version-1 file), to be freed by the caller;
- * the other checks are those of hct_lbm_ckpt_read(). */
+/* The same with the extension ext[0..n-1] and the scene text (version 3
+ * when scene is not NULL; else version 2, or 1 for n = 0).  The reader
+ * returns malloc'ed copies of the extension in *ext (NULL and *n = 0 for
+ * none) and of the text in *scene (NULL for a file of version 1 or 2),
+ * to be freed by the caller; besides the checks of hct_lbm_ckpt_read()
+ * it refuses (HCT_EIO) a text that is not one, or whose padding is not
+ * zero. */
 int hct_lbm_ckpt_write_ext(const char *path, struct hct_lbm *lb,
-			   const struct hct_lbm_ckpt_meta *m, const double *ext, size_t n);
+			   const struct hct_lbm_ckpt_meta *m, const double *ext, size_t n,
+			   const char *scene);
 int hct_lbm_ckpt_read_ext(const char *path, struct hct_lbm *lb, struct hct_lbm_ckpt_meta *m,
-			  double **ext, size_t *n);
+			  double **ext, size_t *n, char **scene);
 
 #endif

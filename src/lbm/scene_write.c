@@ -26,7 +26,12 @@
 struct sink {
 	FILE *f;
 	struct hct_sha256 *h;
+	char **text;
+	size_t len, cap;
+	bool failed;
 };
+
+static void put_text(struct sink *k, const char *buf, size_t len);
 
 static void put(struct sink *k, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static void put(struct sink *k, const char *fmt, ...)
@@ -43,6 +48,27 @@ static void put(struct sink *k, const char *fmt, ...)
 		fwrite(buf, 1, len, k->f);
 	if (k->h)
 		hct_sha256_update(k->h, buf, len);
+	put_text(k, buf, len);
+}
+
+/* Where the text goes: also a growing string (text, len, cap). */
+static void put_text(struct sink *k, const char *buf, size_t len)
+{
+	if (!k->text || k->failed)
+		return;
+	if (k->len + len + 1 > k->cap) {
+		size_t cap = 2 * (k->len + len + 1);
+		char *t = realloc(*k->text, cap);
+		if (!t) {
+			k->failed = true;
+			return;
+		}
+		*k->text = t;
+		k->cap = cap;
+	}
+	memcpy(*k->text + k->len, buf, len);
+	k->len += len;
+	(*k->text)[k->len] = '\0';
 }
 
 /* x in the fewest %.Ng digits that strtod reads back exactly. */
@@ -78,7 +104,8 @@ static void put_list(struct sink *k, const char *key, const double *v, long n)
 static void render(const struct hct_lbm_scene *sc, unsigned flags, struct sink *k)
 {
 	static const char *const drive[] = {"g", "umax", "reynolds", "shear"};
-	const bool phys = flags & HCT_LBM_SCENE_PHYSICS;
+	const bool phys = flags & (HCT_LBM_SCENE_PHYSICS | HCT_LBM_SCENE_CONTINUED);
+	const bool cont = flags & HCT_LBM_SCENE_CONTINUED;
 	const struct hct_lbm_cells_opts *c = &sc->cells;
 	const struct hct_lbm_run_opts *r = &sc->run;
 	const bool low = sc->has_cells && c->lowered;
@@ -89,11 +116,15 @@ static void render(const struct hct_lbm_scene *sc, unsigned flags, struct sink *
 	put_num(k, "magic", sc->lattice.magic);
 	put(k, "\n[drive]\n");
 	put_num(k, drive[sc->drive.kind], sc->drive.value);
-	put(k, "\n[run]\nsteps = %ld\nwarmup = %ld\nsample = %ld\n",
-	    low ? c->steps_asked : r->steps, low ? c->warmup_asked : r->warmup,
+	put(k, "\n[run]\n");
+	if (!cont)
+		put(k, "steps = %ld\n", low ? c->steps_asked : r->steps);
+	put(k, "warmup = %ld\nsample = %ld\n", low ? c->warmup_asked : r->warmup,
 	    low ? c->sample_asked : r->sample);
-	put_num(k, "tol", r->tol);
-	put_num(k, "rel_err", r->rel_err);
+	if (!cont) {
+		put_num(k, "tol", r->tol);
+		put_num(k, "rel_err", r->rel_err);
+	}
 	if (!phys) {
 		put(k, "check = %ld\n", r->check);
 		put_num(k, "umax_stop", r->umax_stop);
@@ -147,7 +178,7 @@ static void render(const struct hct_lbm_scene *sc, unsigned flags, struct sink *
  * stream reports an error (the caller closes it). */
 int hct_lbm_scene_write(const struct hct_lbm_scene *sc, unsigned flags, FILE *f)
 {
-	struct sink k = {f, NULL};
+	struct sink k = {f, NULL, NULL, 0, 0, false};
 	render(sc, flags, &k);
 	if (fflush(f) != 0 || ferror(f))
 		return hct_error(HCT_EIO, "write error in a scene file");
@@ -157,8 +188,44 @@ int hct_lbm_scene_write(const struct hct_lbm_scene *sc, unsigned flags, FILE *f)
 void hct_lbm_scene_sha256(const struct hct_lbm_scene *sc, char hex[65])
 {
 	struct hct_sha256 h;
-	struct sink k = {NULL, &h};
+	struct sink k = {NULL, &h, NULL, 0, 0, false};
 	hct_sha256_init(&h);
 	render(sc, HCT_LBM_SCENE_PHYSICS, &k);
 	hct_sha256_hex(&h, hex);
+}
+
+/* Contract: see scene.h. */
+int hct_lbm_scene_text(const struct hct_lbm_scene *sc, unsigned flags, char **text)
+{
+	struct sink k = {NULL, NULL, text, 0, 0, false};
+	*text = NULL;
+	render(sc, flags, &k);
+	if (k.failed || !*text) {
+		free(*text);
+		*text = NULL;
+		return hct_error(HCT_ENOMEM, "no memory for the scene's text");
+	}
+	return HCT_OK;
+}
+
+/* Contract: see scene.h. */
+bool hct_lbm_scene_text_diff(const char *a, const char *b, char *what, size_t size)
+{
+	const char *sec = "";
+	size_t ls = 0;
+	while (*a || *b) {
+		const size_t la = strcspn(a, "\n"), lb = strcspn(b, "\n");
+		if (la != lb || strncmp(a, b, la) != 0) {
+			snprintf(what, size, "%.*s%s'%.*s' against '%.*s'", (int)ls, sec,
+				 ls ? " " : "", (int)la, a, (int)lb, b);
+			return true;
+		}
+		if (*a == '[') {
+			sec = a;
+			ls = la;
+		}
+		a += la + (a[la] == '\n');
+		b += lb + (b[lb] == '\n');
+	}
+	return false;
 }

@@ -76,6 +76,7 @@ struct hct_lbm_sim {
 	struct hct_lbm_ckpt_meta meta;
 	struct hct_lbm_sim_stats stats;
 	double nodes;
+	char *text;                 /* the scene as a checkpoint continues it */
 };
 
 static int guard(struct hct_lbm_sim *s, const struct hct_lbm_obs *o);
@@ -173,7 +174,8 @@ int hct_lbm_sim_alloc(struct hct_lbm_sim **out, const struct hct_lbm_scene *sc, 
 	s->sc = *sc;
 	strcpy(s->dir, dir);
 	s->nodes = (double)sc->lattice.nx * (double)sc->lattice.ny;
-	if ((st = hct_lbm_alloc(&s->lat, &sc->lattice)))
+	if ((st = hct_lbm_alloc(&s->lat, &sc->lattice)) ||
+	    (st = hct_lbm_scene_text(sc, HCT_LBM_SCENE_CONTINUED, &s->text)))
 		goto fail;
 	if (sc->has_output || sc->has_checkpoint) {
 		if ((st = make_dir(dir)))
@@ -226,6 +228,7 @@ void hct_lbm_sim_free(struct hct_lbm_sim *s)
 	cells_free(s->cells);
 	free(s->ckpt);
 	hct_lbm_free(s->lat);
+	free(s->text);
 	free(s);
 }
 
@@ -342,7 +345,8 @@ int hct_lbm_sim_restart(struct hct_lbm_sim *s, const char *path)
 {
 	double *ext;
 	size_t n;
-	int st = hct_lbm_ckpt_read_ext(path, s->lat, &s->meta, &ext, &n);
+	char *text, what[600];
+	int st = hct_lbm_ckpt_read_ext(path, s->lat, &s->meta, &ext, &n, &text);
 	if (st)
 		return st;
 	if (s->cells)
@@ -351,6 +355,13 @@ int hct_lbm_sim_restart(struct hct_lbm_sim *s, const char *path)
 		st = hct_error(HCT_EINVAL, "%s: written by a run with cells; the scene has no "
 			       "[cells] section", path);
 	free(ext);
+	/* Then every other key of the physics, where the file has them. */
+	s->stats.restart_unchecked = !text;
+	if (!st && text && hct_lbm_scene_text_diff(text, s->text, what, sizeof what))
+		st = hct_error(HCT_EINVAL, "%s: written for another scene: %s (the checkpoint's, "
+			       "then this scene's): a restart continues the same run, in which only "
+			       "[run] steps, rel_err and tol may change", path, what);
+	free(text);
 	if (st)
 		return st;
 	if (hct_lbm_time(s->lat) > s->sc.run.steps)
@@ -860,10 +871,10 @@ static int write_ckpt(struct hct_lbm_sim *s)
 		size_t n = 0;
 		if ((st = ext_pack(s, &ext, &n)))
 			return st;
-		st = hct_lbm_ckpt_write_ext(s->ckpt->path, s->lat, &s->meta, ext, n);
+		st = hct_lbm_ckpt_write_ext(s->ckpt->path, s->lat, &s->meta, ext, n, s->text);
 		free(ext);
 	} else {
-		st = hct_lbm_ckpt_write(s->ckpt->path, s->lat, &s->meta);
+		st = hct_lbm_ckpt_write_ext(s->ckpt->path, s->lat, &s->meta, NULL, 0, s->text);
 	}
 	if (st)
 		return st;

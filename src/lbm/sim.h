@@ -30,6 +30,9 @@ struct hct_lbm_sim_stats {
 	long series_rows, vtk_files, checkpoints;
 	long analytic_terms;    /* series terms of the analytic reference */
 	long cells_steps;       /* coupled steps of the cells' stage */
+	bool restart_unchecked; /* restarted from a checkpoint without its scene
+				 * (version 1 or 2): only the lattice, tau, the
+				 * force and the cells' count were checked */
 };
 
 struct hct_lbm_progress {

@@ -526,6 +526,10 @@ static int run(int argc, char **argv, const char **sets)
 		hct_lbm_sim_free(sim);
 		return fail(st == HCT_ENOMEM ? 1 : 2, "--restart: %s", hct_errmsg());
 	}
+	if (restart && hct_lbm_sim_stats(sim)->restart_unchecked && !fe.quiet)
+		fprintf(stderr, "%s: warning: %s was written by an earlier hct-lbm, without its "
+			"scene: only its lattice, tau, force and number of cells were checked "
+			"against this scene\n", prog, restart);
 
 	struct sigaction sa;
 	memset(&sa, 0, sizeof sa);

@@ -198,6 +198,15 @@ t_exit 0 $T -q -o "$C" "$S" -s run.steps=300 -s run.sample=10 --restart "$C/c.ck
 t_ok "restart continues bitwise" cmp -s "$C/c.ckpt" "$C/full.ckpt"
 t_ok "the same summary" [ "$(grep -v '^#' "$C/summary.tsv" | cut -d' ' -f1-12,15-)" = "$(grep -v '^#' "$C/full.tsv" | cut -d' ' -f1-12,15-)" ]
 t_grep '^HCTLBMCK' "$(head -c 8 "$C/c.ckpt")"
+# The checkpoint holds its scene: other physics is refused by --restart and
+# by --resume (which restarts from the checkpoint it finds), naming the key
+t_usage $T -q -o "$C" "$S" -s run.steps=300 -s run.sample=10 -s membrane.Ca=9 --restart "$C/full.ckpt"
+t_grep "full.ckpt: written for another scene: \[membrane\] 'Ca = 0.9' against 'Ca = 9' \(the checkpoint's, then this scene's\): a restart continues the same run, in which only \[run\] steps, rel_err and tol may change" "$T_ERR"
+R=$T_TMP/ck-resume; mkdir "$R"; cp "$C/full.ckpt" "$R/c.ckpt"
+t_usage $T -q -o "$R" "$S" -s run.steps=400 -s run.sample=10 -s cells.seed=6 --resume
+t_grep "ck-resume/c.ckpt: written for another scene: \[cells\] 'seed = 5' against 'seed = 6'" "$T_ERR"
+t_exit 0 $T -q -o "$R" "$S" -s run.steps=400 -s run.sample=10 -s run.rel_err=0.5 --resume
+t_ok "a longer run with another rel_err restarts, without a warning" [ -z "$T_ERR" ]
 t_usage $T -q -o "$C" "$S" -s cells.seed=6 -s run.steps=300 -s cells.R=5 --restart "$C/full.ckpt"
 t_grep "written for other cells" "$T_ERR"
 cells '[checkpoint]\nfile = c.ckpt'

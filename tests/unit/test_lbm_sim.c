@@ -385,6 +385,91 @@ static void test_checkpoint_refused(void **state)
 	assert_int_not_equal(system(bad), 0);
 }
 
+/* Version 3 carries a scene text: written and read back with the state;
+ * its length, padding and bytes are checked (the checksum covers them);
+ * a version-2 file (an extension, no text) still reads, with none. */
+static void test_checkpoint_scene(void **state)
+{
+	(void)state;
+	struct hct_lbm_params p = hct_lbm_params_default();
+	struct hct_lbm *lb, *other;
+	struct hct_lbm_ckpt_meta m = {0.5, 0.25, 10}, m2;
+	const double ext[3] = {1.0, 2.0, 3.0};
+	const char *text = "[lattice]\nW = 5\n[cells]\nR = 4\n";  /* 29 bytes */
+	char path[128], bad[128], *got;
+	double *e;
+	size_t ne;
+	p.nx = 7;
+	p.ny = 5;
+	snprintf(path, sizeof path, "%s/s.ckpt", tmpdir);
+	snprintf(bad, sizeof bad, "%s/sbad.ckpt", tmpdir);
+	assert_ok(hct_lbm_alloc(&lb, &p));
+	assert_ok(hct_lbm_alloc(&other, &p));
+	hct_lbm_step(lb, 11);
+	assert_ok(hct_lbm_ckpt_write_ext(path, lb, &m, ext, 3, text));
+	FILE *f = fopen(path, "rb");
+	assert_non_null(f);
+	unsigned char buf[8192];
+	size_t n = fread(buf, 1, sizeof buf, f);
+	fclose(f);
+	/* 128 + 8 + 29 padded to 32: a header of 168 bytes, then 9 x 35
+	 * populations and the 3 doubles. */
+	assert_int_equal(n, 168 + 9 * 35 * 8 + 24);
+	uint32_t version;
+	memcpy(&version, buf + 8, 4);
+	assert_int_equal(version, 3);
+	assert_ok(hct_lbm_ckpt_read_ext(path, other, &m2, &e, &ne, &got));
+	assert_string_equal(got, text);
+	assert_int_equal(ne, 3);
+	assert_true(e[0] == 1.0 && e[2] == 3.0 && hct_lbm_time(other) == 11);
+	free(got);
+	free(e);
+	/* Without an extension: version 3 all the same. */
+	assert_ok(hct_lbm_ckpt_write_ext(path, lb, &m, NULL, 0, text));
+	assert_ok(hct_lbm_ckpt_read_ext(path, other, &m2, &e, &ne, &got));
+	assert_true(e == NULL && ne == 0);
+	assert_string_equal(got, text);
+	free(got);
+	/* Damage: a text byte, the padding (the checksum mended, so that the
+	 * check that names it answers), a NUL in the text, a length that
+	 * does not fit the header. */
+	static const struct {
+		size_t at;
+		unsigned char set;
+		bool mend;
+		const char *want;
+	} cases[] = {
+		{140, 'X', false, "checksum mismatch"},
+		{166, 1, true, "padding is not zero"},
+		{140, 0, true, "holds a NUL byte"},
+		{128, 200, true, "a scene text of 200 bytes in a header of 168"},
+	};
+	for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
+		unsigned char c[8192];
+		memcpy(c, buf, n);
+		c[cases[i].at] = cases[i].set;
+		if (cases[i].mend) {
+			uint64_t h = hct_lbm_ckpt_checksum(c + 40, n - 40);
+			memcpy(c + 32, &h, 8);
+		}
+		write_bytes(bad, c, n);
+		int st = hct_lbm_ckpt_read_ext(bad, other, &m2, &e, &ne, &got);
+		if (st == HCT_OK)
+			fail_msg("case %zu accepted", i);
+		if (!strstr(hct_errmsg(), cases[i].want))
+			fail_msg("case %zu: '%s' lacks '%s'", i, hct_errmsg(), cases[i].want);
+		assert_null(got);
+	}
+	/* A version-2 file: no text. */
+	assert_ok(hct_lbm_ckpt_write_ext(path, lb, &m, ext, 3, NULL));
+	assert_ok(hct_lbm_ckpt_read_ext(path, other, &m2, &e, &ne, &got));
+	assert_null(got);
+	assert_int_equal(ne, 3);
+	free(e);
+	hct_lbm_free(other);
+	hct_lbm_free(lb);
+}
+
 /* A stop request (what the tool's SIGTERM handler sets) ends the run at
  * the next block with a checkpoint that restarts. */
 static void test_stop_request(void **state)
@@ -595,6 +680,7 @@ int main(void)
 		cmocka_unit_test(test_bare_kernel),
 		cmocka_unit_test(test_restart_identity),
 		cmocka_unit_test(test_checkpoint_refused),
+		cmocka_unit_test(test_checkpoint_scene),
 		cmocka_unit_test(test_stop_request),
 		cmocka_unit_test(test_unstable),
 		cmocka_unit_test(test_steady_stop),

@@ -28,6 +28,7 @@
 #include "core/ini.h"
 #include "core/status.h"
 #include "lbm/cells.h"
+#include "lbm/checkpoint.h"
 #include "lbm/lattice.h"
 #include "lbm/scene.h"
 #include "lbm/sim.h"
@@ -345,6 +346,71 @@ static void test_restart_identity(void **state)
 	assert_int_equal(hct_lbm_sim_restart(c, path), HCT_EINVAL);
 	assert_non_null(strstr(hct_errmsg(), "written for other cells"));
 	hct_lbm_sim_free(c);
+}
+
+/* The checkpoint holds its scene: a restart refuses any other physics
+ * (here the capillary number, the kernel, the placement seed, the sample
+ * interval, the repulsion's range), naming the key, and takes a longer
+ * run or another stopping rule; a checkpoint of an earlier hct-lbm (no
+ * scene) restarts, marked unchecked. */
+static void test_restart_scene(void **state)
+{
+	(void)state;
+	struct hct_lbm_sim *a;
+	struct hct_lbm_result r;
+	struct hct_lbm_scene sc;
+	char path[128], text[1024];
+	snprintf(path, sizeof path, "%s/c.ckpt", tmpdir);
+	run_text(RC "37\n", &a, &r, NULL);
+	hct_lbm_sim_free(a);
+	static const struct {
+		const char *from, *to, *want;
+	} refused[] = {
+		{"Ca = 5", "Ca = 9", "[membrane] 'Ca = 5' against 'Ca = 9'"},
+		{"[membrane]\n", "[membrane]\nkernel = 2\n", "[membrane] 'kernel = 4' against 'kernel = 2'"},
+		{"seed = 11", "seed = 12", "[cells] 'seed = 11' against 'seed = 12'"},
+		{"sample = 10", "sample = 20", "[run] 'sample = 10' against 'sample = 20'"},
+		{"[membrane]\n", "[interaction]\nrange = 1.5\n[membrane]\n", "[interaction] 'range = 1'"},
+	};
+	for (size_t i = 0; i < sizeof refused / sizeof *refused; i++) {
+		char *at;
+		snprintf(text, sizeof text, "%s", RC "120\n");
+		assert_non_null(at = strstr(text, refused[i].from));
+		char rest[1024];
+		snprintf(rest, sizeof rest, "%s", at + strlen(refused[i].from));
+		snprintf(at, sizeof text - (size_t)(at - text), "%s%s", refused[i].to, rest);
+		assert_ok(scene(text, &sc));
+		assert_ok(hct_lbm_sim_alloc(&a, &sc, tmpdir));
+		assert_int_equal(hct_lbm_sim_restart(a, path), HCT_EINVAL);
+		if (!strstr(hct_errmsg(), "written for another scene: ") ||
+		    !strstr(hct_errmsg(), refused[i].want))
+			fail_msg("case %zu: '%s' lacks '%s'", i, hct_errmsg(), refused[i].want);
+		hct_lbm_sim_free(a);
+	}
+	/* Longer, with another stopping rule: the same run. */
+	assert_ok(scene(RC "200\nrel_err = 0.1\ntol = 1e-9\n", &sc));
+	assert_ok(hct_lbm_sim_alloc(&a, &sc, tmpdir));
+	assert_ok(hct_lbm_sim_restart(a, path));
+	assert_false(hct_lbm_sim_stats(a)->restart_unchecked);
+	hct_lbm_sim_free(a);
+	/* A file without its scene (version 2, as hct-lbm wrote before):
+	 * the state and the cells restart, marked unchecked. */
+	double *ext;
+	size_t n;
+	char *st;
+	struct hct_lbm_ckpt_meta m;
+	assert_ok(scene(RC "120\n", &sc));
+	assert_ok(hct_lbm_sim_alloc(&a, &sc, tmpdir));
+	assert_ok(hct_lbm_ckpt_read_ext(path, hct_lbm_sim_lattice(a), &m, &ext, &n, &st));
+	assert_non_null(st);
+	assert_ok(hct_lbm_ckpt_write_ext(path, hct_lbm_sim_lattice(a), &m, ext, n, NULL));
+	free(ext);
+	free(st);
+	hct_lbm_sim_free(a);
+	assert_ok(hct_lbm_sim_alloc(&a, &sc, tmpdir));
+	assert_ok(hct_lbm_sim_restart(a, path));
+	assert_true(hct_lbm_sim_stats(a)->restart_unchecked);
+	hct_lbm_sim_free(a);
 }
 
 /* One thread and two give the same bits. */
@@ -850,6 +916,7 @@ int main(void)
 		cmocka_unit_test(test_capillary),
 		cmocka_unit_test(test_absent_cells),
 		cmocka_unit_test(test_restart_identity),
+		cmocka_unit_test(test_restart_scene),
 		cmocka_unit_test(test_threads),
 		cmocka_unit_test(test_rest),
 		cmocka_unit_test(test_centreline),
