@@ -318,6 +318,8 @@ static int read_native(const struct lines *l, struct hct_network *net,
 				net->node[k].x = x;
 				net->node[k].y = y;
 				net->node[k].z = z;
+				if (net->node[k].bc == HCT_BC_NONE)
+					net->node[k].line = i + 1;
 			}
 		} else if (!strcmp(kw, "seg")) {
 			long id, a, b;
@@ -374,6 +376,7 @@ static int read_native(const struct lines *l, struct hct_network *net,
 					net->node[k].bc = kw[0] == 'p' ? HCT_BC_PRESSURE : HCT_BC_FLOW;
 					net->node[k].value = v;
 					net->node[k].hd = hd;
+					net->node[k].line = i + 1;
 				}
 			}
 		} else
@@ -545,6 +548,7 @@ static int read_netflow(const struct lines *l, struct hct_network *net,
 				net->node[idx].x = x;
 				net->node[idx].y = y;
 				net->node[idx].z = z;
+				net->node[idx].line = i + 1;
 			}
 		}
 		free(copy);
@@ -590,6 +594,7 @@ static int read_netflow(const struct lines *l, struct hct_network *net,
 				net->node[idx].bc = type == 0 ? HCT_BC_PRESSURE : HCT_BC_FLOW;
 				net->node[idx].value = v;
 				net->node[idx].hd = hd;
+				net->node[idx].line = i + 1;
 			}
 		}
 		free(copy);

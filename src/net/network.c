@@ -53,7 +53,7 @@ int hct_network_add_node(struct hct_network *net, long id, size_t *index)
 	int st = grow((void **)&net->node, &net->cap_node, net->nnode + 1, sizeof *net->node);
 	if (st)
 		return st;
-	net->node[net->nnode] = (struct hct_net_node){id, NAN, NAN, NAN, HCT_BC_NONE, NAN, NAN};
+	net->node[net->nnode] = (struct hct_net_node){id, NAN, NAN, NAN, HCT_BC_NONE, NAN, NAN, 0};
 	if (index)
 		*index = net->nnode;
 	net->nnode++;
@@ -270,13 +270,22 @@ static size_t other_end(const struct hct_network *net, size_t s, size_t i)
 /* Contract in network.h. */
 int hct_network_check(struct hct_network *net, bool require_hd)
 {
+	size_t line;
+	return hct_network_check_line(net, require_hd, &line);
+}
+
+/* Contract in network.h. */
+int hct_network_check_line(struct hct_network *net, bool require_hd, size_t *line)
+{
 	size_t n = net->nnode, npress = 0;
 	char msg[256];
 	int st;
+	*line = 0;
 	if (n == 0 || net->nseg == 0)
 		return hct_error(HCT_EINVAL, "the network has no %s", n ? "segments" : "nodes");
 	for (size_t s = 0; s < net->nseg; s++) {
 		const struct hct_net_segment *g = &net->seg[s];
+		*line = g->line;
 		if (g->from >= n || g->to >= n)
 			return hct_error(HCT_EINVAL, "segment %ld: node index out of range", g->id);
 		if (g->from == g->to)
@@ -292,6 +301,7 @@ int hct_network_check(struct hct_network *net, bool require_hd)
 		if (hct_network_segment_out_of_bounds(g->d, g->l, msg, sizeof msg))
 			return hct_error(HCT_EINVAL, "segment %ld: %s", g->id, msg);
 	}
+	*line = 0;
 	struct hct_node_index ix;
 	if ((st = hct_network_index(net, &ix)))
 		return st;
@@ -301,6 +311,7 @@ int hct_network_check(struct hct_network *net, bool require_hd)
 	for (size_t i = 0; i < n; i++) {
 		const struct hct_net_node *v = &net->node[i];
 		size_t deg = net->adj_ptr[i + 1] - net->adj_ptr[i];
+		*line = v->line;
 		if (v->bc != HCT_BC_NONE && !isfinite(v->value))
 			return hct_error(HCT_EINVAL, "node %ld: boundary value %g is not finite",
 					 v->id, v->value);
@@ -321,6 +332,7 @@ int hct_network_check(struct hct_network *net, bool require_hd)
 		if (v->bc == HCT_BC_PRESSURE)
 			npress++;
 	}
+	*line = 0;
 	if (npress == 0)
 		return hct_error(HCT_EINVAL, "no pressure boundary: the pressure is defined only up "
 				 "to a constant (give at least one node a pressure)");
@@ -355,6 +367,7 @@ int hct_network_check(struct hct_network *net, bool require_hd)
 		for (size_t i = 0; i < n && first == SIZE_MAX; i++)
 			if (!seen[i])
 				first = i;
+		*line = net->seg[net->adj[net->adj_ptr[first]]].line;
 		st = hct_error(HCT_EINVAL, "%zu node%s not connected to any pressure boundary, "
 			       "node %ld among them (a disconnected part of the network)", n - tail,
 			       n - tail == 1 ? " is" : "s are", net->node[first].id);
@@ -382,6 +395,7 @@ int hct_network_check(struct hct_network *net, bool require_hd)
 			}
 		}
 		size_t s = net->adj[net->adj_ptr[tip]];
+		*line = net->seg[s].line;
 		st = hct_error(HCT_EINVAL, "node %ld is a dead end (one segment, no boundary "
 			       "condition): segment %ld%s carries no flow and has no hematocrit",
 			       net->node[tip].id, net->seg[s].id,

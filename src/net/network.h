@@ -12,7 +12,8 @@
  * it has in the input): a self-loop or unknown node, a non-positive D or
  * L, no pressure boundary, parts not connected to a pressure boundary, a
  * dead end (an inner node of one segment: its segment carries no flow),
- * an inflow hematocrit outside [0, 1), a value outside the bounds below.
+ * an inflow hematocrit outside [0, 1), a value outside the bounds below;
+ * hct_network_check_line() also gives the input line of that element.
  * Nodes of more than three segments are allowed: the solver treats them
  * as successive bifurcations.
  *
@@ -47,6 +48,8 @@ struct hct_net_node {
 	enum hct_bc bc;
 	double value;     /* pressure or inflow, network units */
 	double hd;        /* inflow discharge hematocrit; NAN if not given */
+	size_t line;      /* its line in the input file (from 1): the boundary
+			   * line, else the coordinates line; 0 if none */
 };
 
 struct hct_net_segment {
@@ -93,9 +96,16 @@ int hct_network_index(const struct hct_network *net, struct hct_node_index *ix);
 size_t hct_network_find_node(const struct hct_node_index *ix, long id);
 void hct_node_index_free(struct hct_node_index *ix);
 
-/* Validate (see above) and build the adjacency.  require_hd: every flow
- * boundary with inflow (value > 0) must have an inflow hematocrit. */
+/* Validate (see above) and build the adjacency.  require_hd: every
+ * pressure boundary and every flow boundary with inflow (value > 0) must
+ * have an inflow hematocrit. */
 int hct_network_check(struct hct_network *net, bool require_hd);
+/* The same; on failure *line is the input line (from 1) of the element at
+ * fault, for the reader's file:line: the node's line (its boundary), or
+ * the segment's (a dead end, a part not connected to a pressure
+ * boundary: one of its segments); 0 when the failure has no line (no
+ * pressure boundary) or the element none (a network built in memory). */
+int hct_network_check_line(struct hct_network *net, bool require_hd, size_t *line);
 
 /* True when a segment's D, L (µm; L NAN: not known yet) or a node's
  * coordinates (µm; NAN: none) or boundary value (network units) break a

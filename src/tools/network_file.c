@@ -608,10 +608,13 @@ int hct_network_file_main(int argc, char **argv, enum hct_netmode mode)
 		return hct_front_commit(&fe, &t, st, 1);
 	}
 	bool need_hd = !o.optimum && !o.hr_arg;
-	if ((st = hct_network_check(&net, need_hd))) {
+	size_t line;
+	if ((st = hct_network_check_line(&net, need_hd, &line))) {
 		hct_network_free(&net);
 		hct_list_free(&o.hr);
-		if (o.file)
+		if (o.file && line)
+			hct_error_prefix(st, "%s:%zu: ", o.file, line);
+		else if (o.file)
 			hct_error_prefix(st, "%s: ", o.file);
 		return fail(2);
 	}

@@ -123,9 +123,17 @@ bad() {  # bad NAME CONTENT PATTERN
 bad b1.net 'hct-network 1\nseg 1 1 2 10 x\n' "b1.net:2: length: 'x' is not a number"
 bad b2.net 'hct-network 1\nseg 1 1 2 10 5\nvalve 2\n' "b2.net:3: unknown keyword 'valve'"
 bad b3.net 'hct-network 1\nseg 1 1 2 10 5\nflow 1 2 0.4\nflow 2 -2\n' 'no pressure boundary'
-bad b4.net 'hct-network 1\nseg 1 1 2 10 5\nseg 2 2 3 10 5\npressure 1 20 0.4\npressure 2 10 0.4\n' 'node 3 is a dead end .*segment 2'
-bad b5.net 'hct-network 1\nseg 1 1 2 10 5\nseg 2 3 4 10 5\npressure 1 20 0.4\npressure 2 10 0.4\nflow 3 1 0.4\nflow 4 -1\n' 'not connected to any pressure boundary'
+bad b4.net 'hct-network 1\nseg 1 1 2 10 5\nseg 2 2 3 10 5\npressure 1 20 0.4\npressure 2 10 0.4\n' 'b4.net:3: node 3 is a dead end .*segment 2'
+bad b5.net 'hct-network 1\nseg 1 1 2 10 5\nseg 2 3 4 10 5\npressure 1 20 0.4\npressure 2 10 0.4\nflow 3 1 0.4\nflow 4 -1\n' 'b5.net:3: 2 nodes are not connected to any pressure boundary, node 3 among them'
 bad b6.net 'hct-network 1\nseg 1 1 2 10 5\npressure 1 20 1.2\npressure 2 10\n' 'b6.net:3: node 1: inflow hematocrit 1.2'
+# the checks after the whole file is read name the line too: a boundary
+# without the inflow hematocrit it needs (unless --hr gives one), a node
+# whose coordinates no segment uses
+bad b6p.net 'hct-network 1\nseg 1 1 2 10 5\n\npressure 1 40\npressure 2 10 0.4\n' '^hct-network: error: [^ ]*/b6p\.net:4: node 1: a pressure boundary needs an inflow hematocrit$'
+bad b6q.net 'hct-network 1\nseg 1 1 2 10 5\nseg 2 2 3 10 5\npressure 1 40 0.45\npressure 3 10 0.45\nflow 2 5\n' '^hct-network: error: [^ ]*/b6q\.net:6: node 2: a flow boundary with inflow needs an inflow hematocrit$'
+t_exit 0 $T file "$T_TMP/b6p.net" --hr 0.45
+bad b6n.net 'hct-network 1\nseg 1 1 2 10 5\nnode 9 0 0 0\npressure 1 20 0.4\npressure 2 10 0.4\n' 'b6n\.net:3: node 9 belongs to no segment'
+bad b6m.net 'hct-network 1\nseg 1 1 2 10 5\nnode 9 0 0 0\npressure 1 20 0.4\npressure 9 10 0.4\npressure 2 10 0.4\n' 'b6m\.net:5: node 9 belongs to no segment'
 bad b7.net 'hct-network 1\nseg 1 1 2 10 5\nseg 1 2 3 10 5\npressure 1 20 0.4\npressure 3 10 0.4\n' 'b7.net:3: segment 1 is defined twice \(first on line 2\)'
 bad b8.net 'just a title\n' 'cannot tell the format'
 bad b9.net 'hct-network 1\nseg 1 1 2 1.5 5\npressure 1 20 0.4\npressure 2 10 0.4\n' 'b9.net:2: segment 1: diameter 1.5 um is below the 1.928 um the pries2005 phase-separation law needs'

@@ -1,8 +1,9 @@
 /* test_netread.c — hostile network files: counts that would wrap an
  * allocation's size or exceed the file, values outside the bounds of
  * network.h, segment names given twice, each refused with the file and
- * line; the checked sizes of core/mem; and a network with nothing to
- * drive a flow, solved exactly (zero flow) instead of not converging. */
+ * line, as are the check's failures after reading; the checked sizes of
+ * core/mem; and a network with nothing to drive a flow, solved exactly
+ * (zero flow) instead of not converging. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -231,6 +232,70 @@ static void test_check_bounds(void **state)
 	hct_network_free(&net);
 }
 
+/* The check after reading names the line of the element at fault: a
+ * node's boundary line (else its coordinates line), the segment of a dead
+ * end or of a disconnected part; none for a missing pressure boundary. */
+static void expect_checked(const char *text, bool require_hd, size_t want, const char *needle)
+{
+	struct hct_network net;
+	struct hct_netread_info info;
+	size_t line = 99;
+	assert_ok(read_text(text, &net, &info));
+	assert_int_equal(hct_network_check_line(&net, require_hd, &line), HCT_EINVAL);
+	if (!strstr(hct_errmsg(), needle)) {
+		print_error("message '%s' lacks '%s'\n", hct_errmsg(), needle);
+		fail();
+	}
+	assert_int_equal(line, want);
+	hct_network_free(&net);
+}
+
+static size_t node_line(const struct hct_network *net, long id)
+{
+	for (size_t i = 0; i < net->nnode; i++)
+		if (net->node[i].id == id)
+			return net->node[i].line;
+	fail();
+	return 0;
+}
+
+static void test_check_lines(void **state)
+{
+	(void)state;
+	struct hct_network net;
+	struct hct_netread_info info;
+	size_t line = 99;
+	/* the boundary line wins over the coordinates line, in either order */
+	assert_ok(read_text("hct-network 1\nnode 1 0 0 0\nnode 3 0 0 7\nseg 1 1 2 10 5\n"
+			    "seg 2 2 3 10 -\npressure 1 30 0.4\npressure 3 20 0.4\nnode 2 0 0 2.5\n",
+			    &net, &info));
+	assert_int_equal(node_line(&net, 1), 6);
+	assert_int_equal(node_line(&net, 2), 8);
+	assert_int_equal(node_line(&net, 3), 7);
+	assert_ok(hct_network_check_line(&net, true, &line));
+	hct_network_free(&net);
+	/* NetFlowV2: node 1 on its boundary line 20, node 2 on its line 15 */
+	assert_ok(read_text(netflow(nf_ok), &net, &info));
+	assert_int_equal(node_line(&net, 1), 20);
+	assert_int_equal(node_line(&net, 2), 15);
+	assert_int_equal(node_line(&net, 3), 21);
+	hct_network_free(&net);
+
+	expect_checked("hct-network 1\nseg 1 1 2 10 5\n\npressure 1 40\npressure 2 10 0.4\n", true,
+		     4, "node 1: a pressure boundary needs an inflow hematocrit");
+	expect_checked("hct-network 1\nseg 1 1 2 10 5\nseg 2 2 3 10 5\npressure 1 40 0.45\n"
+		     "pressure 3 10 0.45\nflow 2 5\n", true, 6,
+		     "node 2: a flow boundary with inflow needs an inflow hematocrit");
+	expect_checked("hct-network 1\nseg 1 1 2 10 5\nnode 9 0 0 0\npressure 1 20 0.4\n"
+		     "pressure 2 10 0.4\n", true, 3, "node 9 belongs to no segment");
+	expect_checked("hct-network 1\nseg 1 1 2 10 5\nseg 2 2 3 10 5\npressure 1 20 0.4\n"
+		     "pressure 2 10 0.4\n", true, 3, "node 3 is a dead end");
+	expect_checked("hct-network 1\nseg 1 1 2 10 5\nseg 2 3 4 10 5\npressure 1 20 0.4\n"
+		     "pressure 2 10 0.4\nflow 3 1 0.4\nflow 4 -1\n", true, 3, "node 3 among them");
+	expect_checked("hct-network 1\nseg 1 1 2 10 5\nflow 1 2 0.4\nflow 2 -2\n", true, 0,
+		     "no pressure boundary");
+}
+
 /* Every boundary at 30 mmHg, or a zero flow: zero flow is the exact
  * solution (the mesentery at 30 mmHg everywhere did not converge). */
 static void test_no_drive(void **state)
@@ -284,6 +349,7 @@ int main(void)
 		cmocka_unit_test(test_netflow_values),
 		cmocka_unit_test(test_native_values),
 		cmocka_unit_test(test_check_bounds),
+		cmocka_unit_test(test_check_lines),
 		cmocka_unit_test(test_no_drive),
 	};
 	return cmocka_run_group_tests_name("netread", tests, NULL, NULL);
