@@ -22,9 +22,9 @@
  *   tube:  1 - H/H_m = (1 - u) ((1 - k)^2 - k^2 u) / gamma^2
  *   slit:  1 - H/H_m = (1 - k) (1 - u) / gamma
  *
- * Hence the admissible region: k < 1 (W > 2 e0) for both geometries, and
- * for a tube with k > 1/2 also H_t < H_m ((1 - k)/k)^2 (W = 6, e0 = 2:
- * H_t < 0.25).  With e0 = 0 the model is a homogeneous Krieger–Dougherty
+ * Hence the admissible region: k < 1 (D > 2 e0 in a tube, W > 2 e0 in a
+ * slit), and for a tube with k > 1/2 also H_t < H_m ((1 - k)/k)^2 (D = 6,
+ * e0 = 2: H_t < 0.25).  With e0 = 0 the model is a homogeneous Krieger–Dougherty
  * fluid and the optimum is H_o = H_m / (1 + [eta] H_m).
  */
 #include "rheo/twofluid.h"
@@ -74,10 +74,14 @@ int hct_twofluid_domain(const struct hct_twofluid_params *p, double D,
 	if (!(D > 0))
 		return hct_error(HCT_EINVAL, "diameter %.10g must be positive", D);
 	k = 2 * p->e0 / D;
-	if (!(k < 1))
-		return hct_error(HCT_EDOMAIN, "W = %.10g <= 2 e0 = %.10g: the core c = W/2 - e "
+	if (!(k < 1)) {
+		/* each geometry's own width: a tube's diameter, a slit's W */
+		const bool tube = p->geometry == HCT_GEOM_TUBE;
+		return hct_error(HCT_EDOMAIN, "%s = %.10g <= 2 e0 = %.10g: the core %s c = %s/2 - e "
 				 "would need H > H_m at every H_t (no admissible H_t)",
-				 D, 2 * p->e0);
+				 tube ? "D" : "W", D, 2 * p->e0, tube ? "radius" : "half-width",
+				 tube ? "D" : "W");
+	}
 	iv->lo = 0;
 	iv->lo_open = false;
 	iv->hi_open = true;
@@ -106,8 +110,8 @@ int hct_twofluid_eval(const struct hct_twofluid_params *p, double D, double ht,
 	if (isnan(ht))
 		return hct_error(HCT_EDOMAIN, "H_t is not a number at D = %.10g", D);
 	if (!(ht >= 0) || !(ht < hm) || !(k < 1))
-		return hct_error(HCT_EDOMAIN, "H_t = %.10g outside [0, H_m = %.10g) or W = %.10g "
-				 "<= 2 e0", ht, hm, D);
+		return hct_error(HCT_EDOMAIN, "H_t = %.10g outside [0, H_m = %.10g) or %s = %.10g "
+				 "<= 2 e0", ht, hm, tube ? "D" : "W", D);
 	if (tube) {
 		H = ht / (g * g);
 		dH = 1 / (g * g) - 2 * ht * dg / (g * g * g);

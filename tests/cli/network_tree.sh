@@ -109,7 +109,7 @@ t_grep 'H_r = 0.5 is outside' "$T_ERR"
 # deeper than the law admits: bad input (exit 2, as for a file's segment
 # below the law), the level named, in every table
 t_usage $T --law twofluid --dmin 3 -o
-t_grep 'error: level 25 of 26 \(D = 3.90625 um\): the twofluid law is not admissible: W = 3.90625 <= 2 e0' "$T_ERR"
+t_grep 'error: level 25 of 26 \(D = 3.90625 um\): the twofluid law is not admissible: D = 3.90625 <= 2 e0 = 4: the core radius c = D/2 - e' "$T_ERR"
 t_usage $T --law vivo1994 --dmin 0.9 -a 1
 t_grep 'error: level 11 of 11 \(D = 0.9765625 um\).*needs D > W' "$T_ERR"
 t_usage $T --law twofluid --d1 1.5 --levels 1 --hr 0.4

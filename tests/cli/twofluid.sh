@@ -42,9 +42,13 @@ t_grep 'skipped: D = 6' "$T_ERR"
 t_exit 1 $T -d 6 -t 0.3
 t_grep 'error: no admissible row: .*\[0, 0.25\)' "$T_ERR"
 t_ok "no stdout on failure" [ -z "$T_OUT" ]
+# each geometry's own quantity: a tube's diameter and radius, a slit's
+# width and half-width
 t_exit 1 $T -d 4 -o
-t_grep 'W = 4 <= 2 e0 = 4' "$T_ERR"
+t_grep 'D = 4 <= 2 e0 = 4: the core radius c = D/2 - e would need' "$T_ERR"
+t_ok "a tube: no slit width W" sh -c "! printf '%s\n' \"\$1\" | grep -q 'W = \|W/2'" _ "$T_ERR"
 t_exit 1 $T -d 3,3.5 --geometry slit
+t_grep 'W = 3\.5 <= 2 e0 = 4: the core half-width c = W/2 - e would need' "$T_ERR"
 
 # a diameter range partly below W = 2 e0
 t_exit 0 $T -d 2:10:5 -o

@@ -35,10 +35,16 @@ static void test_no_region(void **state)
 			struct hct_optimum o;
 			struct hct_twofluid_state s;
 			p.geometry = g;
+			/* each geometry's own width: a tube's D, a slit's W */
+			const char *w = g == HCT_GEOM_TUBE ? "D = " : "W = ";
 			assert_int_equal(hct_twofluid_domain(&p, W[i], &iv), HCT_EDOMAIN);
 			assert_non_null(strstr(hct_errmsg(), "<= 2 e0"));
+			assert_true(strncmp(hct_errmsg(), w, 4) == 0);
+			assert_non_null(strstr(hct_errmsg(), g == HCT_GEOM_TUBE ? "core radius c = D/2"
+								       : "core half-width c = W/2"));
 			assert_int_equal(hct_law_optimum(&law, W[i], 1e-10, 500, &o), HCT_EDOMAIN);
 			assert_int_equal(hct_twofluid_eval(&p, W[i], 0.3, &s), HCT_EDOMAIN);
+			assert_non_null(strstr(hct_errmsg(), w));
 		}
 	/* Just above W = 2 e0 the slit is admissible up to H_m, the tube only
 	 * up to H_m ((1 - k)/k)^2, which vanishes quadratically. */
