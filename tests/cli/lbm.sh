@@ -121,6 +121,17 @@ t_grep '^# step Q Q_exact mass mass_drift umax$' "$(cat "$D/series.tsv")"
 t_grep '^# y u_x u_exact error$' "$(cat "$D/profile.tsv")"
 t_ok "profile error below 1e-12 of U_max" awk '!/^#/ { e = $4 < 0 ? -$4 : $4; if (e > 0.004e-12) exit 1 }' "$D/profile.tsv"
 t_ok "converged flag" awk '!/^#/ { exit !($19 == 1) }' "$D/summary.tsv"
+# the model's header comment quotes the run's own U_max, Mach, Re and tau
+# (to its two figures): it had kept those of an earlier drive
+t_ok "poiseuille.scene: the comment's U_max, Mach, Re, tau are the run's" awk '
+	function near(a, b) { d = a - b; if (d < 0) d = -d; return a != "" && d <= 0.01 * b }
+	FNR == NR { t = t " " $0; next }
+	!/^#/ { u = t; sub(/.*U_max = /, "", u); sub(/ .*/, "", u)
+		m = t; sub(/.*\(Mach /, "", m); sub(/,.*/, "", m)
+		r = t; sub(/.*Re = U_max W\/nu = /, "", r); sub(/ .*/, "", r)
+		a = t; sub(/.* at tau = /, "", a); sub(/,.*/, "", a)
+		ok = near(u, $15) && near(m, $9) && near(r, $8) && a == $3 }
+	END { exit !ok }' "$MODELS/poiseuille.scene" "$D/summary.tsv"
 t_ok "summary.tsv is the stdout row" [ "$(grep -v '^#' "$D/summary.tsv" | cut -d' ' -f1-16)" = "$(printf '%s\n' "$T_OUT" | grep -v '^#' | cut -d' ' -f1-16)" ]
 t_grep 'BINARY' "$(head -c 300 "$D/field_00000000.vtk")"
 t_grep 'DIMENSIONS 64 32 1' "$(head -c 300 "$D/field_00000000.vtk")"
