@@ -129,6 +129,15 @@ static int extrap_columns(struct input *in, const struct hct_tabread *t, struct 
 {
 	static const char *const need[] = {"Ca", "nu2d", "eta_app", "eta_app_err"};
 	long *at[] = {&x->ca, &x->nu, &x->eta, &x->etae};
+	/* its own output has every column of runs, at R = 1: read as runs,
+	 * its limits would be one more resolution */
+	const char *own = hct_tabread_col(t, "n_R") >= 0 ? "n_R"
+			  : hct_tabread_col(t, "R_min") >= 0 ? "R_min" : NULL;
+	if (own)
+		return hct_front_failf(&fe, 2, "%s: already an extrapolated table (R -> infinity: "
+				       "it has a column %s), not runs: --extrapolate takes the "
+				       "tables of runs at each R (the fit reads this one)",
+				       in->path, own);
 	for (size_t k = 0; k < sizeof need / sizeof *need; k++)
 		if ((*at[k] = hct_tabread_col(t, need[k])) < 0)
 			return hct_front_failf(&fe, 2, "%s: no column %s: --extrapolate needs the "

@@ -544,6 +544,13 @@ t_grep "error: $D/n.tsv:16: no column cells_ht, and Ht = 0.5989267548 rounded to
 sed 's/ N_cells / N_c /' "$RES/ht0.6/w20_ca0.9.tsv" >"$D/n.tsv"
 t_usage $T --extrapolate "$D/n.tsv"
 t_grep "error: $D/n.tsv: no column cells_ht \\(the asked H_t\\), nor L and N_cells to tell it from Ht" "$T_ERR"
+# its own output is no runs at R = 1 (the fit above reads it): refused,
+# named, whichever of its columns n_R and R_min it still has
+t_usage $T --extrapolate "$D/x.ext" "$D/x/5.4.tsv"
+t_grep "error: $D/x.ext: already an extrapolated table \\(R -> infinity: it has a column n_R\\), not runs: --extrapolate takes the tables of runs at each R \\(the fit reads this one\\)$" "$T_ERR"
+awk '/^# Ht R W / { sub(/ n_R /, " nR ") } { print }' "$D/x.ext" >"$D/x/rmin.ext"
+t_usage $T --extrapolate "$D/x/5.4.tsv" "$D/x/rmin.ext"
+t_grep "error: $D/x/rmin.ext: already an extrapolated table \\(R -> infinity: it has a column R_min\\)" "$T_ERR"
 t_usage $T --extrapolate "$D/x/none.tsv"
 t_grep "error: $D/x/none.tsv: cannot open" "$T_ERR"
 # the fit's options are not the extrapolation's
