@@ -175,6 +175,37 @@ static int asked_ht(const struct input *in, long line, double ht, double l, doub
 	return 0;
 }
 
+/* The values a run can have: lo .. hi, each end closed or open. */
+struct range {
+	double lo, hi;
+	bool lo_open, hi_open;
+	const char *what;   /* why, in the message */
+};
+
+static const struct range POSITIVE = {0, INFINITY, true, true, NULL};
+static const struct range ERROR_BAR = {0, INFINITY, true, true, "an error bar"};
+static const struct range FLUX = {0, INFINITY, false, true, "a flux down the channel"};
+static const struct range FRACTION = {0, 1, false, false, "a hematocrit"};
+static const struct range REDUCED_AREA = {0, 1, true, false, "a reduced area"};
+
+/* 0 when the value v of column key in the row at line lies in r, else
+ * 2 with "FILE:LINE: KEY = V must be positive" or "... is outside [LO, HI]". */
+static int check_range(const struct input *in, long line, const char *key, double v,
+		       const struct range *r)
+{
+	if ((r->lo_open ? v > r->lo : v >= r->lo) && (r->hi_open ? v < r->hi : v <= r->hi))
+		return 0;
+	char why[80] = "";
+	if (r->what)
+		snprintf(why, sizeof why, " (%s)", r->what);
+	if (isinf(r->hi))
+		return hct_front_failf(&fe, 2, "%s:%ld: %s = %.10g must %s%s", in->path, line,
+				       key, v, r->lo_open ? "be positive" : "not be negative", why);
+	return hct_front_failf(&fe, 2, "%s:%ld: %s = %.10g is outside %c%.10g, %.10g%c%s",
+			       in->path, line, key, v, r->lo_open ? '(' : '[', r->lo, r->hi,
+			       r->hi_open ? ')' : ']', why);
+}
+
 /* The rows of one file as points (and, with xr, as runs to extrapolate:
  * the columns extrap_columns() names are then required). */
 static int read_input(struct input *in, struct hct_calib_point **pts, struct origin **org,
@@ -227,13 +258,24 @@ static int read_input(struct input *in, struct hct_calib_point **pts, struct ori
 		const double r = hct_tabread_at(&t, i, (size_t)col[R]);
 		const double w = hct_tabread_at(&t, i, (size_t)col[W]);
 		const double q0 = hct_tabread_at(&t, i, (size_t)col[Q0]);
-		const char *bad = !(r > 0) ? "R" : !(w > 0) ? "W" : !(q0 > 0) ? "Q_0" : NULL;
-		if (bad) {
-			hct_front_failf(&fe, 2, "%s:%ld: %s = %.10g must be positive", in->path,
-					t.line[i], bad, bad[0] == 'R' ? r : bad[0] == 'W' ? w : q0);
-			hct_tabread_free(&t);
-			return 2;
-		}
+		/* every column read, what a run can have measured (Ht: the fit's
+		 * own check, in [0, 1)); the layer is at each wall */
+		const struct range layer = {0, w / 2, false, false, "a layer at each wall, 0 to W/2"};
+		const struct {
+			long c;
+			const struct range *ok;
+		} chk[] = {{col[R], &POSITIVE}, {col[W], &POSITIVE},   {col[Q0], &POSITIVE},
+			   {col[Q], &FLUX},     {col[QE], &ERROR_BAR}, {col[HR], &FRACTION},
+			   {col[HRE], &ERROR_BAR}, {col[E], &layer},   {col[EE], &ERROR_BAR},
+			   {cca, &POSITIVE},    {cnu, &REDUCED_AREA},
+			   {xr ? xc.etae : -1, &ERROR_BAR}};
+		for (size_t k = 0; k < sizeof chk / sizeof *chk; k++)
+			if (chk[k].c >= 0 &&
+			    check_range(in, t.line[i], t.cols[chk[k].c],
+					hct_tabread_at(&t, i, (size_t)chk[k].c), chk[k].ok)) {
+				hct_tabread_free(&t);
+				return 2;
+			}
 #define AT(k) hct_tabread_at(&t, i, (size_t)col[k])
 		p[*n + i] = (struct hct_calib_point){AT(HT), AT(Q) / q0, AT(QE) / q0, AT(HR), AT(HRE),
 						     AT(E) / r, AT(EE) / r, w / r};
@@ -242,8 +284,15 @@ static int read_input(struct input *in, struct hct_calib_point **pts, struct ori
 		a[*n + i] = cca >= 0 ? hct_tabread_at(&t, i, (size_t)cca) : NAN;
 		b[*n + i] = cnu >= 0 ? hct_tabread_at(&t, i, (size_t)cnu) : NAN;
 		const double fl = cfl >= 0 ? hct_tabread_at(&t, i, (size_t)cfl) : 0.0;
+		if (!(fl >= 0 && fl <= 15 && fl == floor(fl))) {
+			hct_front_failf(&fe, 2, "%s:%ld: flags = %.10g is not a sum of hct-lbm's "
+					"flags 1, 2, 4 and 8 (an integer in 0..15)", in->path,
+					t.line[i], fl);
+			hct_tabread_free(&t);
+			return 2;
+		}
 		/* flags 1 and 8: the summary holds no statistic to fit (all 0) */
-		const unsigned ufl = fl >= 0 && fl < 256 ? (unsigned)fl : 0;
+		const unsigned ufl = (unsigned)fl;
 		if (ufl & 9u) {
 			hct_front_failf(&fe, 2, "%s:%ld: flags = %u: %s; run longer, or leave "
 					"this run out", in->path, t.line[i], ufl,

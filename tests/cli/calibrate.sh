@@ -293,7 +293,39 @@ t_exit 2 $T "$D"/w20/0[12].tsv "$D/r0.tsv"
 t_grep "error: $D/r0.tsv:3: R = 0 must be positive" "$T_ERR"
 awk '!/^#/ { $10 = 0 } { print }' "$D/w20/03.tsv" >"$D/err0.tsv"
 t_exit 2 $T "$D"/w20/0[1245].tsv "$D/err0.tsv"
-t_grep "error: $D/err0.tsv:3: H_t = 0.15: the error of H_r is 0: it must be finite and positive" "$T_ERR"
+t_grep "error: $D/err0.tsv:3: H_r_err = 0 must be positive \\(an error bar\\)$" "$T_ERR"
+# what no run can have measured, named by file, line and column: the
+# runs' columns are W R Ht Ca nu2d Q_0 Q_rbc Q_rbc_err H_r H_r_err e e_err
+# flags; fbad COL VALUE MESSAGE: column COL of 03.tsv set to VALUE
+fbad() {
+	awk -v c="$1" -v v="$2" '!/^#/ { $c = v } { print }' "$D/w20/03.tsv" >"$D/bad.tsv"
+	t_usage $T "$D"/w20/0[1245].tsv "$D/bad.tsv"
+	t_grep "error: $D/bad.tsv:3: $3\$" "$T_ERR"
+}
+fbad 9 1.5 'H_r = 1.5 is outside \[0, 1\] \(a hematocrit\)'
+fbad 9 -0.01 'H_r = -0.01 is outside \[0, 1\] \(a hematocrit\)'
+fbad 11 -0.3 'e = -0.3 is outside \[0, 20\] \(a layer at each wall, 0 to W/2\)'
+fbad 11 20.5 'e = 20.5 is outside \[0, 20\] \(a layer at each wall, 0 to W/2\)'
+fbad 7 -0.02 'Q_rbc = -0.02 must not be negative \(a flux down the channel\)'
+fbad 8 -0.1 'Q_rbc_err = -0.1 must be positive \(an error bar\)'
+fbad 10 -0.001 'H_r_err = -0.001 must be positive \(an error bar\)'
+fbad 12 -0.02 'e_err = -0.02 must be positive \(an error bar\)'
+fbad 4 -0.5 'Ca = -0.5 must be positive'
+fbad 4 0 'Ca = 0 must be positive'
+fbad 5 0 'nu2d = 0 is outside \(0, 1\] \(a reduced area\)'
+fbad 5 1.2 'nu2d = 1.2 is outside \(0, 1\] \(a reduced area\)'
+fbad 6 -12.5 'Q_0 = -12.5 must be positive'
+fbad 1 0 'W = 0 must be positive'
+# flags: a sum of hct-lbm's 1, 2, 4, 8; 2 + 4 is fitted (with a warning)
+for fl in -1 2.5 16 32; do
+	fbad 13 $fl "flags = $fl is not a sum of hct-lbm's flags 1, 2, 4 and 8 \\(an integer in 0\\.\\.15\\)"
+done
+awk '!/^#/ { $13 = 6 } { print }' "$D/w20/03.tsv" >"$D/bad.tsv"
+t_exit 0 $T "$D"/w20/0[1245].tsv "$D"/w20/0[6-9].tsv "$D/bad.tsv"
+t_grep 'warning: 1 run has nonzero flags' "$T_ERR"
+awk '!/^#/ { $9 = 1; $11 = 0 } { print }' "$D/w20/03.tsv" >"$D/bad.tsv"
+t_exit 0 $T --fix hmax "$D"/w20/0[1245].tsv "$D"/w20/0[6-9].tsv "$D/bad.tsv"
+t_ok "H_r = 1, e = 0 are admissible" [ -n "$T_OUT" ]
 printf '# a b\n1 2\n# a c\n3 4\n' >"$D/cols.tsv"
 t_exit 2 $T "$D/cols.tsv"
 t_grep "error: $D/cols.tsv:3: the column line differs from the first one \(line 1\)" "$T_ERR"
@@ -525,7 +557,13 @@ xbad ca 'NR == 7 { $5 = 5 } { print }' 8.1 \
 xbad w '!/^#/ { $1 = 82 } { print }' 10.8 \
 	"error: $D/x/w.tsv:3 and $D/x/5.4.tsv:3: W/R = 7.592592593 at R = 10.8 and W/R = 7.407407407 at R = 5.4 differ by more than the rounding of W to whole lattice units \\(0.5/R each\\)"
 xbad e0 'NR == 5 { $13 = 0 } { print }' 10.8 \
-	"error: $D/x/e0.tsv:5: e/R at R = 10.8: the error is 0: it must be finite and positive"
+	"error: $D/x/e0.tsv:5: e_err = 0 must be positive \\(an error bar\\)$"
+xbad etae 'NR == 4 { $15 = -0.01 } { print }' 10.8 \
+	"error: $D/x/etae.tsv:4: eta_app_err = -0.01 must be positive \\(an error bar\\)$"
+xbad fl16 'NR == 6 { $17 = 16 } { print }' 8.1 \
+	"error: $D/x/fl16.tsv:6: flags = 16 is not a sum of hct-lbm's flags 1, 2, 4 and 8"
+xbad hr 'NR == 6 { $10 = 1.01 } { print }' 8.1 \
+	"error: $D/x/hr.tsv:6: H_r = 1.01 is outside \\[0, 1\\] \\(a hematocrit\\)$"
 xbad eta0 'NR == 6 { $14 = 0 } { print }' 10.8 \
 	"error: $D/x/eta0.tsv:6: eta_app = 0: a viscosity is finite and positive"
 # a total flux that extrapolates below 0 (Q_T/Q_0 0.5 at R = 5.4, 0.3 at
