@@ -165,16 +165,25 @@ static int check_channel(const struct hct_extrap_row *rows, size_t n,
 				 "together", rows[ilo].w_over_r, rows[ilo].r, rows[ihi].w_over_r,
 				 rows[ihi].r);
 	}
-	for (size_t i = 0; i < n; i++)
-		if (same_r(rows[i].r, rows[ifin].r) &&
-		    !same_rel(rows[i].w_over_r, rows[ifin].w_over_r, o->rtol)) {
-			res->bad_row = (long)i;
-			res->bad_row2 = (long)ifin;
+	/* one W at each R (the rounding of W depends on R alone), so that two
+	 * runs at one R and asked H_t are twins (hct_extrap_twins) */
+	for (size_t i = 0; i < n; i++) {
+		size_t k = 0;
+		while (!same_r(rows[k].r, rows[i].r))
+			k++;
+		if (same_rel(rows[i].w_over_r, rows[k].w_over_r, o->rtol))
+			continue;
+		res->bad_row = (long)i;
+		res->bad_row2 = (long)k;
+		if (same_r(rows[k].r, rows[ifin].r))
 			return hct_error(HCT_EINVAL, "W/R = %.10g and W/R = %.10g at the largest R = "
 					 "%.10g: the extrapolated width is that of one channel at "
-					 "the finest resolution", rows[i].w_over_r,
-					 rows[ifin].w_over_r, rows[ifin].r);
-		}
+					 "the finest resolution", rows[i].w_over_r, rows[k].w_over_r,
+					 rows[k].r);
+		return hct_error(HCT_EINVAL, "W/R = %.10g and W/R = %.10g at R = %.10g: the runs "
+				 "at one resolution are of one channel, one W", rows[i].w_over_r,
+				 rows[k].w_over_r, rows[k].r);
+	}
 	res->w_over_r = rows[ifin].w_over_r;
 	res->r_finest = rows[ifin].r;
 	return HCT_OK;
@@ -197,6 +206,47 @@ static int by_r(const void *a, const void *b)
 {
 	const struct hct_extrap_point *x = a, *y = b;
 	return x->r < y->r ? -1 : x->r > y->r;
+}
+
+/* Ca or nu2d of two rows alike: within rtol, or neither given (NAN). */
+static bool same_param(double a, double b, double rtol)
+{
+	return (isnan(a) && isnan(b)) || same_rel(a, b, rtol);
+}
+
+/* rows (n), o, first and second as in extrapolate.h. */
+int hct_extrap_twins(const struct hct_extrap_row *rows, size_t n,
+		     const struct hct_extrap_opts *o, long *first, long *second)
+{
+	*first = *second = -1;
+	if (n < 2)
+		return HCT_OK;
+	struct key *idx = malloc(n * sizeof *idx);
+	if (!idx)
+		return hct_error(HCT_ENOMEM, "no memory for %zu runs", n);
+	for (size_t i = 0; i < n; i++)
+		idx[i] = (struct key){rows[i].ht_asked, i};
+	qsort(idx, n, sizeof *idx, by_ht);
+	int st = HCT_OK;
+	for (size_t b = 0, e; b < n && !st; b = e) {
+		for (e = b + 1; e < n && idx[e].ht - idx[b].ht <= o->ht_tol;)
+			e++;
+		for (size_t k = b + 1; k < e && !st; k++)
+			for (size_t l = b; l < k && !st; l++) {
+				const struct hct_extrap_row *x = &rows[idx[l].i], *y = &rows[idx[k].i];
+				if (!same_r(x->r, y->r) || !same_rel(x->w_over_r, y->w_over_r, o->rtol) ||
+				    !same_param(x->ca, y->ca, o->rtol) ||
+				    !same_param(x->nu2d, y->nu2d, o->rtol))
+					continue;
+				*first = (long)idx[l].i;
+				*second = (long)idx[k].i;
+				st = hct_error(HCT_EINVAL, "two runs at R = %.10g and asked H_t = %.10g: "
+					       "one run per resolution (to average runs, join them "
+					       "into one first)", y->r, rows[idx[b].i].ht_asked);
+			}
+	}
+	free(idx);
+	return st;
 }
 
 /* Where the fit f of the m points pt (distinct R) fails: the points
@@ -234,14 +284,6 @@ static int one_group(const struct hct_extrap_row *rows, const struct key *idx, s
 	g.r_max = -INFINITY;
 	for (size_t k = 0; k < m; k++) {
 		const struct hct_extrap_row *w = &rows[idx[k].i];
-		for (size_t l = 0; l < k; l++)
-			if (same_r(rows[idx[l].i].r, w->r)) {
-				res->bad_row = (long)idx[l].i;
-				res->bad_row2 = (long)idx[k].i;
-				return hct_error(HCT_EINVAL, "two runs at R = %.10g and asked H_t = "
-						 "%.10g: one run per resolution (to average runs, "
-						 "join them into one first)", w->r, g.ht);
-			}
 		ht_lo = fmin(ht_lo, w->ht);
 		ht_hi = fmax(ht_hi, w->ht);
 		g.r_min = fmin(g.r_min, w->r);
@@ -291,7 +333,8 @@ int hct_extrap_groups(const struct hct_extrap_row *rows, size_t n,
 			res->bad_row = (long)i;
 			return st;
 		}
-	if ((st = check_channel(rows, n, o, res)))
+	if ((st = check_channel(rows, n, o, res)) ||
+	    (st = hct_extrap_twins(rows, n, o, &res->bad_row, &res->bad_row2)))
 		return st;
 	res->ca = rows[0].ca;
 	res->nu2d = rows[0].nu2d;

@@ -99,7 +99,7 @@ struct hct_extrap_group {
 	double ht;          /* the asked H_t (that of the group's first row) */
 	double ht_spread;   /* max - min of the rows' actual H_t */
 	unsigned flags;     /* or of the rows' flags */
-	size_t nrows;       /* rows = distinct R (two at one R are refused) */
+	size_t nrows;       /* rows = distinct R (two at one R are twins, refused) */
 	double r_min, r_max;
 	struct hct_extrap_fit fit[HCT_EXTRAP_NOBS];
 	/* Where an observable's law fails (p < p_min) over four or more R:
@@ -134,16 +134,28 @@ struct hct_extrap_result {
  * The rows must be of one channel: Ca and nu2d equal to the first row's
  * within o->rtol (relative), and W/R equal up to the rounding of W to
  * whole lattice units, that is the intervals [W/R - 0.5/R, W/R + 0.5/R]
- * of all rows have a common point; the rows at the largest R must have
- * one W/R (within o->rtol), which is res->w_over_r, the width of the
- * extrapolated channel.
+ * of all rows have a common point; the rows at one R must have one W/R
+ * (within o->rtol), and that of the largest R is res->w_over_r, the
+ * width of the extrapolated channel.
  *
  * HCT_EINVAL (res->bad_row, and bad_row2 for a pair, name the rows): no
  * rows; options outside [0, 1); a bad value in a row; Ca, nu2d or W/R
- * of two rows apart; two rows at one R (within HCT_EXTRAP_R_RTOL) and one asked H_t; no group
- * with two distinct R (all dropped: res->dropped lists them).
- * HCT_ENOMEM. */
+ * of two rows apart; twins (hct_extrap_twins: two rows at one R and one
+ * asked H_t); no group with two distinct R (all dropped: res->dropped
+ * lists them).  HCT_ENOMEM. */
 int hct_extrap_groups(const struct hct_extrap_row *rows, size_t n,
 		      const struct hct_extrap_opts *o, struct hct_extrap_result *res);
+
+/* Twins among the n rows: two runs of one channel at one R (within
+ * HCT_EXTRAP_R_RTOL) and one asked H_t (within o->ht_tol of the smallest
+ * of its group, as hct_extrap_groups() groups them), with W/R, Ca and
+ * nu2d equal within o->rtol (Ca, nu2d: or both NAN, not given).  Such
+ * rows are one run given twice, or repeated runs to be joined into one
+ * first: the extrapolation has one run per R, and a fit would count the
+ * run twice.  HCT_EINVAL for the first pair found by rising asked H_t,
+ * *first and *second its rows (by rising asked H_t, then index); else
+ * HCT_OK with both -1.  HCT_ENOMEM.  The values are not checked. */
+int hct_extrap_twins(const struct hct_extrap_row *rows, size_t n,
+		     const struct hct_extrap_opts *o, long *first, long *second);
 
 #endif

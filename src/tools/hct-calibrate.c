@@ -30,10 +30,11 @@ static struct hct_front fe;
 
 static const char *const PNAME[HCT_CALIB_NPAR] = {"e0", "intrinsic", "hmax"};
 
-/* Where each point came from. */
+/* Where each point came from, and its R (lattice units): which run it is. */
 struct origin {
 	const char *file;
 	long line;
+	double r;
 };
 
 struct input {
@@ -280,7 +281,7 @@ static int read_input(struct input *in, struct hct_calib_point **pts, struct ori
 		p[*n + i] = (struct hct_calib_point){AT(HT), AT(Q) / q0, AT(QE) / q0, AT(HR), AT(HRE),
 						     AT(E) / r, AT(EE) / r, w / r};
 #undef AT
-		o[*n + i] = (struct origin){in->path, t.line[i]};
+		o[*n + i] = (struct origin){in->path, t.line[i], r};
 		a[*n + i] = cca >= 0 ? hct_tabread_at(&t, i, (size_t)cca) : NAN;
 		b[*n + i] = cnu >= 0 ? hct_tabread_at(&t, i, (size_t)cnu) : NAN;
 		const double fl = cfl >= 0 ? hct_tabread_at(&t, i, (size_t)cfl) : 0.0;
@@ -347,6 +348,45 @@ static int check_same(const char *what, const double *v, const struct origin *or
 					       org[i].line, what, v[i], what, v[0], org[0].file,
 					       org[0].line);
 	return 0;
+}
+
+/* "FILE:LINE" of row i, or "" for none. */
+static const char *where(const struct origin *org, long i, char *buf, size_t size)
+{
+	if (i < 0)
+		buf[0] = '\0';
+	else
+		snprintf(buf, size, "%s:%ld", org[i].file, org[i].line);
+	return buf;
+}
+
+/* The same run twice (a file given twice, or a run in two tables) would
+ * count twice: runs at one R and H_t of one channel are found as
+ * --extrapolate finds two runs at one R and asked H_t. */
+static int check_twins(const struct hct_calib_point *pts, const struct origin *org,
+		       const double *ca, const double *nu, size_t n)
+{
+	struct hct_extrap_row *w = malloc((n ? n : 1) * sizeof *w);
+	const struct hct_extrap_opts o = hct_extrap_opts_default();
+	long a, b;
+	char x[600], y[600];
+	if (!w)
+		return hct_front_failf(&fe, 1, "no memory");
+	for (size_t i = 0; i < n; i++)
+		w[i] = (struct hct_extrap_row){.r = org[i].r, .ht_asked = pts[i].ht,
+					       .ht = pts[i].ht, .w_over_r = pts[i].w_over_r,
+					       .ca = ca[i], .nu2d = nu[i]};
+	int st = hct_extrap_twins(w, n, &o, &a, &b), r = 0;
+	if (st && a >= 0)
+		r = hct_front_failf(&fe, 2, "%s and %s: two runs at R = %.10g and H_t = %.10g of "
+				    "one channel, counted twice (the same run given twice? to "
+				    "average repeated runs, join them into one first)",
+				    where(org, a, x, sizeof x), where(org, b, y, sizeof y), w[b].r,
+				    w[b].ht);
+	else if (st)
+		r = hct_front_fail(&fe, 1);
+	free(w);
+	return r;
 }
 
 struct report {
@@ -533,16 +573,6 @@ static int optima(struct hct_table *t, const struct hct_calib_point *pts, size_t
 }
 
 /* ---- --extrapolate ---- */
-
-/* "FILE:LINE" of row i, or "" for none. */
-static const char *where(const struct origin *org, long i, char *buf, size_t size)
-{
-	if (i < 0)
-		buf[0] = '\0';
-	else
-		snprintf(buf, size, "%s:%ld", org[i].file, org[i].line);
-	return buf;
-}
 
 /* The runs of the files at several R extrapolated per asked H_t to
  * R -> infinity, written as a table of rows at R = 1 that the fit mode
@@ -851,6 +881,8 @@ int main(int argc, char **argv)
 	if (!o.allow_mixed && ((r = check_same("W/R", wr, org, n)) ||
 			       (r = check_same("Ca", ca, org, n)) ||
 			       (r = check_same("nu2d", nu, org, n))))
+		goto out;
+	if ((r = check_twins(pts, org, ca, nu, n)))
 		goto out;
 
 	struct hct_calib_fit fit;

@@ -229,8 +229,18 @@ t_exit 0 $T --allow-mixed "$D"/w20/*.tsv "$D"/ca/*.tsv
 # ill-posed fits
 t_exit 2 $T "$D/w20/01.tsv" "$D/w20/02.tsv"
 t_grep 'error: 2 points for 3 free parameters' "$T_ERR"
-t_exit 2 $T "$D/w20/01.tsv" "$D/w20/01.tsv" "$D/w20/01.tsv"
+# (one run at R = 5.4, 10.8 and 16.2, one W/R)
+for k in 2 3; do awk -v k=$k '!/^#/ { $1 *= k; $2 *= k } { print }' "$D/w20/01.tsv" >"$D/01x$k.tsv"; done
+t_exit 2 $T "$D/w20/01.tsv" "$D/01x2.tsv" "$D/01x3.tsv"
 t_grep 'error: all 3 points are at H_t = 0.05' "$T_ERR"
+# the same run twice would count twice: a file given twice, a run in two
+# tables, an extrapolated table twice (as --extrapolate refuses two runs
+# at one R and asked H_t); runs at one R and H_t of other channels are
+# fitted (--allow-mixed above)
+t_usage $T "$D"/w20/*.tsv "$D/w20/07.tsv"
+t_grep "error: $D/w20/07.tsv:3 and $D/w20/07.tsv:3: two runs at R = 5.4 and H_t = 0.35 of one channel, counted twice \\(the same run given twice\\? to average repeated runs, join them into one first\\)$" "$T_ERR"
+t_usage $T "$D/all.tsv" "$D/w20/12.tsv"
+t_grep "error: $D/all.tsv:36 and $D/w20/12.tsv:3: two runs at R = 5.4 and H_t = 0.6 of one channel, counted twice" "$T_ERR"
 t_exit 2 $T --fix hmax=0.5 "$D"/w20/*.tsv
 t_grep "error: $D/w20/12.tsv:3: held hmax = 0.5 <= H_t = 0.6 of a point" "$T_ERR"
 t_exit 2 $T --start hmax=1 "$D"/w20/*.tsv
@@ -446,6 +456,8 @@ t_grep '^# estimate: e0/R = [0-9.]+ \+- ' "$T_OUT"
 t_grep '^# optimum at W/R = 7\.41667 \(W = 20\.025 um\): H_o model 0\.[0-9]+ ' "$T_OUT"
 t_grep "^# input: $D/ex.tsv sha256 [0-9a-f]{64} \\(7 rows\\)$" "$T_OUT"
 t_ok "the fit's rows are the extrapolated ones" [ "$(printf '%s\n' "$T_OUT" | awk '!/^#/ { print $1, $2, $3, $4 }')" = "$(printf '%s\n' "$EX" | awk '!/^#/ { print $1, $3, $5, $6 }')" ]
+t_usage $T -q --fix intrinsic "$D/ex.tsv" "$D/ex.tsv"
+t_grep "error: $D/ex.tsv:[0-9]+ and $D/ex.tsv:[0-9]+: two runs at R = 1 and H_t = 0.2 of one channel, counted twice" "$T_ERR"
 
 # runs of a known slit model (e0/R = 0.6183, [eta] = 2.147, H_m = 0.8716,
 # W/R = 40/5.4) at R = 5.4, 8.1, 10.8 (W = 40, 60, 80), each observable

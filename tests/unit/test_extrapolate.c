@@ -3,7 +3,7 @@
  * y_inf's error over many noisy data sets (the independent check of the
  * covariance), every refusal; and the runs grouped by asked H_t: groups,
  * dropped ones, where a failing law starts to hold, the W/R rule,
- * duplicates and channel mismatches. */
+ * duplicates (twins) and channel mismatches. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -446,6 +446,75 @@ static void test_group_errors(void **state)
 	assert_non_null(strstr(hct_errmsg(), "extrapolation options"));
 }
 
+/* Twins: two rows of one channel at one R and asked H_t, whatever their
+ * observables; the fit's rows (Ca, nu2d not given: NAN) as well. */
+static void test_twins(void **state)
+{
+	const struct hct_extrap_opts o = hct_extrap_opts_default();
+	struct hct_extrap_row w[NROW];
+	size_t n = 0;
+	long a, b;
+	(void)state;
+	for (int k = 0; k < 2; k++)
+		for (int i = 1; i < 4; i++)
+			w[n++] = row(RS[i], 0.25 + 0.1 * k, 0);
+	assert_ok(hct_extrap_twins(w, n, &o, &a, &b));
+	assert_true(a == -1 && b == -1);
+	assert_ok(hct_extrap_twins(w, 0, &o, &a, &b));
+	assert_ok(hct_extrap_twins(w, 1, &o, &a, &b));
+	/* the run at R = 8, H_t 0.25 again (asked H_t within ht_tol), other
+	 * observables: named after the first one, by rising H_t */
+	w[n] = row(8, 0.25 + 1e-12, 0.0123);
+	w[n].y[HCT_EXTRAP_Q] += 0.1;
+	assert_int_equal(hct_extrap_twins(w, n + 1, &o, &a, &b), HCT_EINVAL);
+	assert_non_null(strstr(hct_errmsg(), "two runs at R = 8 and asked H_t = 0.25: one run "
+				"per resolution"));
+	assert_true(a == 1 && b == (long)n);
+	/* first in the rows: the pair still by rising asked H_t */
+	struct hct_extrap_row x[NROW];
+	x[0] = w[n];
+	memcpy(x + 1, w, n * sizeof *w);
+	assert_int_equal(hct_extrap_twins(x, n + 1, &o, &a, &b), HCT_EINVAL);
+	assert_true(a == 2 && b == 0);
+	/* of another channel: no twins */
+	w[n].ca = 0.9 * (1 + 1e-6);
+	assert_ok(hct_extrap_twins(w, n + 1, &o, &a, &b));
+	w[n].ca = 0.9;
+	w[n].nu2d = 0.6;
+	assert_ok(hct_extrap_twins(w, n + 1, &o, &a, &b));
+	w[n].nu2d = 0.7;
+	w[n].w_over_r = 60.0 / 8;
+	assert_ok(hct_extrap_twins(w, n + 1, &o, &a, &b));
+	w[n].w_over_r = w[1].w_over_r;
+	w[n].r = 8 * (1 + 1e-6);
+	assert_ok(hct_extrap_twins(w, n + 1, &o, &a, &b));
+	w[n].r = 8 * (1 + 1e-11);
+	assert_int_equal(hct_extrap_twins(w, n + 1, &o, &a, &b), HCT_EINVAL);
+	/* Ca and nu2d not given (NAN) are alike; NAN and a value are not */
+	w[n].r = 8;
+	w[1].ca = w[n].ca = NAN;
+	w[1].nu2d = w[n].nu2d = NAN;
+	assert_int_equal(hct_extrap_twins(w, n + 1, &o, &a, &b), HCT_EINVAL);
+	assert_true(a == 1 && b == (long)n);
+	w[n].ca = 0.9;
+	assert_ok(hct_extrap_twins(w, n + 1, &o, &a, &b));
+
+	/* the grouping needs one W at each R, so that two runs at one R and
+	 * asked H_t are twins: 45/6 touches 44/6 (and 59/8, 89/12) within the
+	 * rounding of W, but is another channel at R = 6 */
+	struct res s;
+	for (size_t i = 0; i < n; i++)
+		w[i] = row(RS[i % 3 + 1], 0.25 + 0.1 * (double)(i / 3), 0);
+	w[n] = row(6, 0.45, 0);
+	w[n].w_over_r = 45.0 / 6;
+	assert_ok(hct_extrap_twins(w, n + 1, &o, &a, &b));
+	expect(w, n + 1, "W/R = 7.5 and W/R = 7.333333333 at R = 6: the runs at one resolution "
+	       "are of one channel, one W", (long)n, 0);
+	w[n].r = 16;
+	w[n].w_over_r = round(7.41 * 16) / 16;
+	assert_ok(group(w, n + 1, &s));
+}
+
 int main(void)
 {
 	gsl_set_error_handler_off();
@@ -458,6 +527,7 @@ int main(void)
 		cmocka_unit_test(test_groups),
 		cmocka_unit_test(test_holds_from),
 		cmocka_unit_test(test_group_errors),
+		cmocka_unit_test(test_twins),
 	};
 	return cmocka_run_group_tests_name("extrapolate", tests, NULL, NULL);
 }
