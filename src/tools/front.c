@@ -78,18 +78,25 @@ void hct_front_warn(const struct hct_front *fe, const char *fmt, ...)
 
 void hct_front_kind_add(struct hct_front_kind *k, double x, const char *msg)
 {
+	if (k->n == 0 || x != k->last)
+		k->nx++;
 	if (k->n++ == 0) {
 		snprintf(k->first, sizeof k->first, "%s", msg);
 		k->lo = k->hi = x;
 	}
 	k->lo = fmin(k->lo, x);
 	k->hi = fmax(k->hi, x);
+	k->last = x;
 }
 
 void hct_front_kind_report(const struct hct_front *fe, const struct hct_front_kind *k)
 {
 	if (k->n == 1)
 		hct_front_warn(fe, "%s: %s", k->what, k->first);
+	else if (k->n > 1 && k->nx < k->n)
+		hct_front_warn(fe, "%s at %zu %s in [%.10g, %.10g] (%zu notes), each named in a "
+			       "comment of the table; the first: %s", k->what, k->nx, k->over,
+			       k->lo, k->hi, k->n, k->first);
 	else if (k->n > 1)
 		hct_front_warn(fe, "%s at %zu %s in [%.10g, %.10g], each named in a comment of "
 			       "the table; the first: %s", k->what, k->n, k->over, k->lo, k->hi,

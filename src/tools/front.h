@@ -43,9 +43,11 @@ struct hct_front {
 struct hct_front_kind {
 	const char *what;     /* "skipped" */
 	const char *over;     /* what the values are: "diameters" */
-	size_t n;
+	size_t n;             /* messages */
 	double lo, hi;        /* the least and largest value it came at */
 	char first[1200];     /* the first message */
+	size_t nx;            /* values they came at (one added again counts once) */
+	double last;          /* the value of the latest message */
 };
 
 /* Also turns GSL's abort-on-error off: once, here, for every tool. */
@@ -74,8 +76,11 @@ void hct_front_warn(const struct hct_front *fe, const char *fmt, ...)
 	__attribute__((format(printf, 2, 3)));
 
 /* Count message msg of kind k at value x; hct_front_kind_report() then
- * warns once: the message itself when it came once, else how many times,
- * over which range of values, and the first. */
+ * warns once: the message itself when it came once, else at how many
+ * values (and, when some value had several, how many messages), over
+ * which range of values, and the first.  The messages of one value are
+ * added one after another: a value equal to the previous one's is not
+ * counted again. */
 void hct_front_kind_add(struct hct_front_kind *k, double x, const char *msg);
 void hct_front_kind_report(const struct hct_front *fe, const struct hct_front_kind *k);
 

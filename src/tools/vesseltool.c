@@ -232,7 +232,7 @@ static int run_grid(struct hct_vt *vt, struct hct_table *t, size_t *nrows)
 {
 	double *row = malloc(vt->ncol * sizeof *row);
 	struct hct_fitrange fr = {0, 0, 0};
-	struct notes skip = {"skipped", "diameters", 0, 0, 0, ""};
+	struct notes skip = {.what = "skipped", .over = "diameters"};
 	int st = HCT_OK;
 	if (!row)
 		return hct_error(HCT_ENOMEM, "no memory");
@@ -286,8 +286,8 @@ static int run_optimum(struct hct_vt *vt, struct hct_table *t, size_t *nrows)
 	static const char *const rcols[] = {"D", "Ht_HR", "Q_HR", "Q_HR_rel"};
 	const bool res = !isnan(vt->reservoir);
 	struct hct_fitrange fr = {0, 0, 0};
-	struct notes skip = {"skipped", "diameters", 0, 0, 0, ""};
-	struct notes edge = {"boundary optimum", "diameters", 0, 0, 0, ""};
+	struct notes skip = {.what = "skipped", .over = "diameters"};
+	struct notes edge = {.what = "boundary optimum", .over = "diameters"};
 	int st = HCT_OK;
 	if (vt->optimum)
 		hct_table_columns(t, res ? 9 : 6, cols);
@@ -362,7 +362,7 @@ static int run_crossing(struct hct_vt *vt, struct hct_table *t, size_t *nrows)
 	if (count > MAXROOTS)
 		return hct_error(HCT_EINVAL, "%zu crossings: more than %d, refine the question", count,
 				 MAXROOTS);
-	struct notes sk = {"skipped", "diameters", 0, 0, 0, ""};
+	struct notes sk = {.what = "skipped", .over = "diameters"};
 	if (skip)
 		note(&sk, t, vt->diam.v[0], "%zu of the %zu scan diameters are not admissible (no optimum or no "
 			"tube hematocrit for H_d = %.10g there)", skip, vt->diam.n, vt->crossing);

@@ -425,6 +425,12 @@ t_exit 0 $T -q --extrapolate "$SD/w20_ca90.tsv" "$SD/ht0.6/w20_ca90.tsv" "$SD/R8
 	"$SD/R12/w20_ca90.tsv" "$SD/R16/w20_ca90.tsv"
 t_grep '^# note: the 1/R law fails for Q_rbc/Q_0 at asked H_t = 0\.3: chi2 = 38\.09 with 2 dof \(p = 5\.35e-09\); from R = 8 on it holds \(chi2 = 1\.319 with 1 dof, 3 resolutions\)$' "$T_OUT"
 t_grep '^# note: the 1/R law fails for e/R at asked H_t = 0\.6: chi2 = 20\.28 with 2 dof \(p = 3\.94e-05\); it fails from every R that leaves three resolutions too$' "$T_OUT"
+# the warning counts the asked H_t, then the notes: at Ca 3 through R = 6,
+# 8, 12, 16 the law fails at 4 of the 7 asked H_t, for 13 (observable, H_t)
+t_exit 0 $T --extrapolate "$SD/w20_ca3.tsv" "$SD/R8/w20_ca3.tsv" "$SD/R12/w20_ca3.tsv" \
+	"$SD/R16/w20_ca3.tsv"
+t_grep 'warning: the 1/R law fails \(chi2 with p < 0\.01\) at 4 asked H_t in \[0\.3, 0\.5\] \(13 notes\), each named in a comment of the table; the first: Q_rbc/Q_0 at asked H_t = 0\.3: chi2 = ' "$T_ERR"
+t_ok "13 notes at 4 of 7 asked H_t" [ "$(printf '%s\n' "$T_OUT" | grep -c '^# note: the 1/R law fails')/$(printf '%s\n' "$T_OUT" | sed -n 's/^# note: the 1\/R law fails for .* at asked H_t = \([0-9.]*\):.*/\1/p' | sort -u | wc -l)/$(printf '%s\n' "$T_OUT" | grep -vc '^#')" = 13/4/7 ]
 t_ok "without R = 6: Q_rbc at 0.3 as from R = 8 on" [ "$($T -q --extrapolate "$SD/R8/w20_ca90.tsv" "$SD/R12/w20_ca90.tsv" "$SD/R16/w20_ca90.tsv" | awk '!/^#/ && $1 == 0.3 { print $22 }')" = 1.31914561 ]
 # --scale-errors: each limit's error times sqrt(max(1, chi2)) of its own
 # line (1 dof here), eta_app's from the scaled Q_T's; nothing else moves
