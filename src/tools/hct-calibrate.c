@@ -30,10 +30,11 @@ static struct hct_front fe;
 
 static const char *const PNAME[HCT_CALIB_NPAR] = {"e0", "intrinsic", "hmax"};
 
-/* Where each point came from. */
+/* Where each point came from, and its R (lattice units): which run it is. */
 struct origin {
 	const char *file;
 	long line;
+	double r;
 };
 
 struct input {
@@ -129,6 +130,15 @@ static int extrap_columns(struct input *in, const struct hct_tabread *t, struct 
 {
 	static const char *const need[] = {"Ca", "nu2d", "eta_app", "eta_app_err"};
 	long *at[] = {&x->ca, &x->nu, &x->eta, &x->etae};
+	/* its own output has every column of runs, at R = 1: read as runs,
+	 * its limits would be one more resolution */
+	const char *own = hct_tabread_col(t, "n_R") >= 0 ? "n_R"
+			  : hct_tabread_col(t, "R_min") >= 0 ? "R_min" : NULL;
+	if (own)
+		return hct_front_failf(&fe, 2, "%s: already an extrapolated table (R -> infinity: "
+				       "it has a column %s), not runs: --extrapolate takes the "
+				       "tables of runs at each R (the fit reads this one)",
+				       in->path, own);
 	for (size_t k = 0; k < sizeof need / sizeof *need; k++)
 		if ((*at[k] = hct_tabread_col(t, need[k])) < 0)
 			return hct_front_failf(&fe, 2, "%s: no column %s: --extrapolate needs the "
@@ -164,6 +174,37 @@ static int asked_ht(const struct input *in, long line, double ht, double l, doub
 				       "hct-lbm --collect writes for a sweep over cells.ht)", in->path,
 				       line, ht, *asked, nn, ncell);
 	return 0;
+}
+
+/* The values a run can have: lo .. hi, each end closed or open. */
+struct range {
+	double lo, hi;
+	bool lo_open, hi_open;
+	const char *what;   /* why, in the message */
+};
+
+static const struct range POSITIVE = {0, INFINITY, true, true, NULL};
+static const struct range ERROR_BAR = {0, INFINITY, true, true, "an error bar"};
+static const struct range FLUX = {0, INFINITY, false, true, "a flux down the channel"};
+static const struct range FRACTION = {0, 1, false, false, "a hematocrit"};
+static const struct range REDUCED_AREA = {0, 1, true, false, "a reduced area"};
+
+/* 0 when the value v of column key in the row at line lies in r, else
+ * 2 with "FILE:LINE: KEY = V must be positive" or "... is outside [LO, HI]". */
+static int check_range(const struct input *in, long line, const char *key, double v,
+		       const struct range *r)
+{
+	if ((r->lo_open ? v > r->lo : v >= r->lo) && (r->hi_open ? v < r->hi : v <= r->hi))
+		return 0;
+	char why[80] = "";
+	if (r->what)
+		snprintf(why, sizeof why, " (%s)", r->what);
+	if (isinf(r->hi))
+		return hct_front_failf(&fe, 2, "%s:%ld: %s = %.10g must %s%s", in->path, line,
+				       key, v, r->lo_open ? "be positive" : "not be negative", why);
+	return hct_front_failf(&fe, 2, "%s:%ld: %s = %.10g is outside %c%.10g, %.10g%c%s",
+			       in->path, line, key, v, r->lo_open ? '(' : '[', r->lo, r->hi,
+			       r->hi_open ? ')' : ']', why);
 }
 
 /* The rows of one file as points (and, with xr, as runs to extrapolate:
@@ -218,23 +259,41 @@ static int read_input(struct input *in, struct hct_calib_point **pts, struct ori
 		const double r = hct_tabread_at(&t, i, (size_t)col[R]);
 		const double w = hct_tabread_at(&t, i, (size_t)col[W]);
 		const double q0 = hct_tabread_at(&t, i, (size_t)col[Q0]);
-		const char *bad = !(r > 0) ? "R" : !(w > 0) ? "W" : !(q0 > 0) ? "Q_0" : NULL;
-		if (bad) {
-			hct_front_failf(&fe, 2, "%s:%ld: %s = %.10g must be positive", in->path,
-					t.line[i], bad, bad[0] == 'R' ? r : bad[0] == 'W' ? w : q0);
-			hct_tabread_free(&t);
-			return 2;
-		}
+		/* every column read, what a run can have measured (Ht: the fit's
+		 * own check, in [0, 1)); the layer is at each wall */
+		const struct range layer = {0, w / 2, false, false, "a layer at each wall, 0 to W/2"};
+		const struct {
+			long c;
+			const struct range *ok;
+		} chk[] = {{col[R], &POSITIVE}, {col[W], &POSITIVE},   {col[Q0], &POSITIVE},
+			   {col[Q], &FLUX},     {col[QE], &ERROR_BAR}, {col[HR], &FRACTION},
+			   {col[HRE], &ERROR_BAR}, {col[E], &layer},   {col[EE], &ERROR_BAR},
+			   {cca, &POSITIVE},    {cnu, &REDUCED_AREA},
+			   {xr ? xc.etae : -1, &ERROR_BAR}};
+		for (size_t k = 0; k < sizeof chk / sizeof *chk; k++)
+			if (chk[k].c >= 0 &&
+			    check_range(in, t.line[i], t.cols[chk[k].c],
+					hct_tabread_at(&t, i, (size_t)chk[k].c), chk[k].ok)) {
+				hct_tabread_free(&t);
+				return 2;
+			}
 #define AT(k) hct_tabread_at(&t, i, (size_t)col[k])
 		p[*n + i] = (struct hct_calib_point){AT(HT), AT(Q) / q0, AT(QE) / q0, AT(HR), AT(HRE),
 						     AT(E) / r, AT(EE) / r, w / r};
 #undef AT
-		o[*n + i] = (struct origin){in->path, t.line[i]};
+		o[*n + i] = (struct origin){in->path, t.line[i], r};
 		a[*n + i] = cca >= 0 ? hct_tabread_at(&t, i, (size_t)cca) : NAN;
 		b[*n + i] = cnu >= 0 ? hct_tabread_at(&t, i, (size_t)cnu) : NAN;
 		const double fl = cfl >= 0 ? hct_tabread_at(&t, i, (size_t)cfl) : 0.0;
+		if (!(fl >= 0 && fl <= 15 && fl == floor(fl))) {
+			hct_front_failf(&fe, 2, "%s:%ld: flags = %.10g is not a sum of hct-lbm's "
+					"flags 1, 2, 4 and 8 (an integer in 0..15)", in->path,
+					t.line[i], fl);
+			hct_tabread_free(&t);
+			return 2;
+		}
 		/* flags 1 and 8: the summary holds no statistic to fit (all 0) */
-		const unsigned ufl = fl >= 0 && fl < 256 ? (unsigned)fl : 0;
+		const unsigned ufl = (unsigned)fl;
 		if (ufl & 9u) {
 			hct_front_failf(&fe, 2, "%s:%ld: flags = %u: %s; run longer, or leave "
 					"this run out", in->path, t.line[i], ufl,
@@ -289,6 +348,45 @@ static int check_same(const char *what, const double *v, const struct origin *or
 					       org[i].line, what, v[i], what, v[0], org[0].file,
 					       org[0].line);
 	return 0;
+}
+
+/* "FILE:LINE" of row i, or "" for none. */
+static const char *where(const struct origin *org, long i, char *buf, size_t size)
+{
+	if (i < 0)
+		buf[0] = '\0';
+	else
+		snprintf(buf, size, "%s:%ld", org[i].file, org[i].line);
+	return buf;
+}
+
+/* The same run twice (a file given twice, or a run in two tables) would
+ * count twice: runs at one R and H_t of one channel are found as
+ * --extrapolate finds two runs at one R and asked H_t. */
+static int check_twins(const struct hct_calib_point *pts, const struct origin *org,
+		       const double *ca, const double *nu, size_t n)
+{
+	struct hct_extrap_row *w = malloc((n ? n : 1) * sizeof *w);
+	const struct hct_extrap_opts o = hct_extrap_opts_default();
+	long a, b;
+	char x[600], y[600];
+	if (!w)
+		return hct_front_failf(&fe, 1, "no memory");
+	for (size_t i = 0; i < n; i++)
+		w[i] = (struct hct_extrap_row){.r = org[i].r, .ht_asked = pts[i].ht,
+					       .ht = pts[i].ht, .w_over_r = pts[i].w_over_r,
+					       .ca = ca[i], .nu2d = nu[i]};
+	int st = hct_extrap_twins(w, n, &o, &a, &b), r = 0;
+	if (st && a >= 0)
+		r = hct_front_failf(&fe, 2, "%s and %s: two runs at R = %.10g and H_t = %.10g of "
+				    "one channel, counted twice (the same run given twice? to "
+				    "average repeated runs, join them into one first)",
+				    where(org, a, x, sizeof x), where(org, b, y, sizeof y), w[b].r,
+				    w[b].ht);
+	else if (st)
+		r = hct_front_fail(&fe, 1);
+	free(w);
+	return r;
 }
 
 struct report {
@@ -475,16 +573,6 @@ static int optima(struct hct_table *t, const struct hct_calib_point *pts, size_t
 }
 
 /* ---- --extrapolate ---- */
-
-/* "FILE:LINE" of row i, or "" for none. */
-static const char *where(const struct origin *org, long i, char *buf, size_t size)
-{
-	if (i < 0)
-		buf[0] = '\0';
-	else
-		snprintf(buf, size, "%s:%ld", org[i].file, org[i].line);
-	return buf;
-}
 
 /* The runs of the files at several R extrapolated per asked H_t to
  * R -> infinity, written as a table of rows at R = 1 that the fit mode
@@ -793,6 +881,8 @@ int main(int argc, char **argv)
 	if (!o.allow_mixed && ((r = check_same("W/R", wr, org, n)) ||
 			       (r = check_same("Ca", ca, org, n)) ||
 			       (r = check_same("nu2d", nu, org, n))))
+		goto out;
+	if ((r = check_twins(pts, org, ca, nu, n)))
 		goto out;
 
 	struct hct_calib_fit fit;

@@ -229,8 +229,18 @@ t_exit 0 $T --allow-mixed "$D"/w20/*.tsv "$D"/ca/*.tsv
 # ill-posed fits
 t_exit 2 $T "$D/w20/01.tsv" "$D/w20/02.tsv"
 t_grep 'error: 2 points for 3 free parameters' "$T_ERR"
-t_exit 2 $T "$D/w20/01.tsv" "$D/w20/01.tsv" "$D/w20/01.tsv"
+# (one run at R = 5.4, 10.8 and 16.2, one W/R)
+for k in 2 3; do awk -v k=$k '!/^#/ { $1 *= k; $2 *= k } { print }' "$D/w20/01.tsv" >"$D/01x$k.tsv"; done
+t_exit 2 $T "$D/w20/01.tsv" "$D/01x2.tsv" "$D/01x3.tsv"
 t_grep 'error: all 3 points are at H_t = 0.05' "$T_ERR"
+# the same run twice would count twice: a file given twice, a run in two
+# tables, an extrapolated table twice (as --extrapolate refuses two runs
+# at one R and asked H_t); runs at one R and H_t of other channels are
+# fitted (--allow-mixed above)
+t_usage $T "$D"/w20/*.tsv "$D/w20/07.tsv"
+t_grep "error: $D/w20/07.tsv:3 and $D/w20/07.tsv:3: two runs at R = 5.4 and H_t = 0.35 of one channel, counted twice \\(the same run given twice\\? to average repeated runs, join them into one first\\)$" "$T_ERR"
+t_usage $T "$D/all.tsv" "$D/w20/12.tsv"
+t_grep "error: $D/all.tsv:36 and $D/w20/12.tsv:3: two runs at R = 5.4 and H_t = 0.6 of one channel, counted twice" "$T_ERR"
 t_exit 2 $T --fix hmax=0.5 "$D"/w20/*.tsv
 t_grep "error: $D/w20/12.tsv:3: held hmax = 0.5 <= H_t = 0.6 of a point" "$T_ERR"
 t_exit 2 $T --start hmax=1 "$D"/w20/*.tsv
@@ -293,7 +303,39 @@ t_exit 2 $T "$D"/w20/0[12].tsv "$D/r0.tsv"
 t_grep "error: $D/r0.tsv:3: R = 0 must be positive" "$T_ERR"
 awk '!/^#/ { $10 = 0 } { print }' "$D/w20/03.tsv" >"$D/err0.tsv"
 t_exit 2 $T "$D"/w20/0[1245].tsv "$D/err0.tsv"
-t_grep "error: $D/err0.tsv:3: H_t = 0.15: the error of H_r is 0: it must be finite and positive" "$T_ERR"
+t_grep "error: $D/err0.tsv:3: H_r_err = 0 must be positive \\(an error bar\\)$" "$T_ERR"
+# what no run can have measured, named by file, line and column: the
+# runs' columns are W R Ht Ca nu2d Q_0 Q_rbc Q_rbc_err H_r H_r_err e e_err
+# flags; fbad COL VALUE MESSAGE: column COL of 03.tsv set to VALUE
+fbad() {
+	awk -v c="$1" -v v="$2" '!/^#/ { $c = v } { print }' "$D/w20/03.tsv" >"$D/bad.tsv"
+	t_usage $T "$D"/w20/0[1245].tsv "$D/bad.tsv"
+	t_grep "error: $D/bad.tsv:3: $3\$" "$T_ERR"
+}
+fbad 9 1.5 'H_r = 1.5 is outside \[0, 1\] \(a hematocrit\)'
+fbad 9 -0.01 'H_r = -0.01 is outside \[0, 1\] \(a hematocrit\)'
+fbad 11 -0.3 'e = -0.3 is outside \[0, 20\] \(a layer at each wall, 0 to W/2\)'
+fbad 11 20.5 'e = 20.5 is outside \[0, 20\] \(a layer at each wall, 0 to W/2\)'
+fbad 7 -0.02 'Q_rbc = -0.02 must not be negative \(a flux down the channel\)'
+fbad 8 -0.1 'Q_rbc_err = -0.1 must be positive \(an error bar\)'
+fbad 10 -0.001 'H_r_err = -0.001 must be positive \(an error bar\)'
+fbad 12 -0.02 'e_err = -0.02 must be positive \(an error bar\)'
+fbad 4 -0.5 'Ca = -0.5 must be positive'
+fbad 4 0 'Ca = 0 must be positive'
+fbad 5 0 'nu2d = 0 is outside \(0, 1\] \(a reduced area\)'
+fbad 5 1.2 'nu2d = 1.2 is outside \(0, 1\] \(a reduced area\)'
+fbad 6 -12.5 'Q_0 = -12.5 must be positive'
+fbad 1 0 'W = 0 must be positive'
+# flags: a sum of hct-lbm's 1, 2, 4, 8; 2 + 4 is fitted (with a warning)
+for fl in -1 2.5 16 32; do
+	fbad 13 $fl "flags = $fl is not a sum of hct-lbm's flags 1, 2, 4 and 8 \\(an integer in 0\\.\\.15\\)"
+done
+awk '!/^#/ { $13 = 6 } { print }' "$D/w20/03.tsv" >"$D/bad.tsv"
+t_exit 0 $T "$D"/w20/0[1245].tsv "$D"/w20/0[6-9].tsv "$D/bad.tsv"
+t_grep 'warning: 1 run has nonzero flags' "$T_ERR"
+awk '!/^#/ { $9 = 1; $11 = 0 } { print }' "$D/w20/03.tsv" >"$D/bad.tsv"
+t_exit 0 $T --fix hmax "$D"/w20/0[1245].tsv "$D"/w20/0[6-9].tsv "$D/bad.tsv"
+t_ok "H_r = 1, e = 0 are admissible" [ -n "$T_OUT" ]
 printf '# a b\n1 2\n# a c\n3 4\n' >"$D/cols.tsv"
 t_exit 2 $T "$D/cols.tsv"
 t_grep "error: $D/cols.tsv:3: the column line differs from the first one \(line 1\)" "$T_ERR"
@@ -383,6 +425,12 @@ t_exit 0 $T -q --extrapolate "$SD/w20_ca90.tsv" "$SD/ht0.6/w20_ca90.tsv" "$SD/R8
 	"$SD/R12/w20_ca90.tsv" "$SD/R16/w20_ca90.tsv"
 t_grep '^# note: the 1/R law fails for Q_rbc/Q_0 at asked H_t = 0\.3: chi2 = 38\.09 with 2 dof \(p = 5\.35e-09\); from R = 8 on it holds \(chi2 = 1\.319 with 1 dof, 3 resolutions\)$' "$T_OUT"
 t_grep '^# note: the 1/R law fails for e/R at asked H_t = 0\.6: chi2 = 20\.28 with 2 dof \(p = 3\.94e-05\); it fails from every R that leaves three resolutions too$' "$T_OUT"
+# the warning counts the asked H_t, then the notes: at Ca 3 through R = 6,
+# 8, 12, 16 the law fails at 4 of the 7 asked H_t, for 13 (observable, H_t)
+t_exit 0 $T --extrapolate "$SD/w20_ca3.tsv" "$SD/R8/w20_ca3.tsv" "$SD/R12/w20_ca3.tsv" \
+	"$SD/R16/w20_ca3.tsv"
+t_grep 'warning: the 1/R law fails \(chi2 with p < 0\.01\) at 4 asked H_t in \[0\.3, 0\.5\] \(13 notes\), each named in a comment of the table; the first: Q_rbc/Q_0 at asked H_t = 0\.3: chi2 = ' "$T_ERR"
+t_ok "13 notes at 4 of 7 asked H_t" [ "$(printf '%s\n' "$T_OUT" | grep -c '^# note: the 1/R law fails')/$(printf '%s\n' "$T_OUT" | sed -n 's/^# note: the 1\/R law fails for .* at asked H_t = \([0-9.]*\):.*/\1/p' | sort -u | wc -l)/$(printf '%s\n' "$T_OUT" | grep -vc '^#')" = 13/4/7 ]
 t_ok "without R = 6: Q_rbc at 0.3 as from R = 8 on" [ "$($T -q --extrapolate "$SD/R8/w20_ca90.tsv" "$SD/R12/w20_ca90.tsv" "$SD/R16/w20_ca90.tsv" | awk '!/^#/ && $1 == 0.3 { print $22 }')" = 1.31914561 ]
 # --scale-errors: each limit's error times sqrt(max(1, chi2)) of its own
 # line (1 dof here), eta_app's from the scaled Q_T's; nothing else moves
@@ -414,6 +462,8 @@ t_grep '^# estimate: e0/R = [0-9.]+ \+- ' "$T_OUT"
 t_grep '^# optimum at W/R = 7\.41667 \(W = 20\.025 um\): H_o model 0\.[0-9]+ ' "$T_OUT"
 t_grep "^# input: $D/ex.tsv sha256 [0-9a-f]{64} \\(7 rows\\)$" "$T_OUT"
 t_ok "the fit's rows are the extrapolated ones" [ "$(printf '%s\n' "$T_OUT" | awk '!/^#/ { print $1, $2, $3, $4 }')" = "$(printf '%s\n' "$EX" | awk '!/^#/ { print $1, $3, $5, $6 }')" ]
+t_usage $T -q --fix intrinsic "$D/ex.tsv" "$D/ex.tsv"
+t_grep "error: $D/ex.tsv:[0-9]+ and $D/ex.tsv:[0-9]+: two runs at R = 1 and H_t = 0.2 of one channel, counted twice" "$T_ERR"
 
 # runs of a known slit model (e0/R = 0.6183, [eta] = 2.147, H_m = 0.8716,
 # W/R = 40/5.4) at R = 5.4, 8.1, 10.8 (W = 40, 60, 80), each observable
@@ -525,7 +575,13 @@ xbad ca 'NR == 7 { $5 = 5 } { print }' 8.1 \
 xbad w '!/^#/ { $1 = 82 } { print }' 10.8 \
 	"error: $D/x/w.tsv:3 and $D/x/5.4.tsv:3: W/R = 7.592592593 at R = 10.8 and W/R = 7.407407407 at R = 5.4 differ by more than the rounding of W to whole lattice units \\(0.5/R each\\)"
 xbad e0 'NR == 5 { $13 = 0 } { print }' 10.8 \
-	"error: $D/x/e0.tsv:5: e/R at R = 10.8: the error is 0: it must be finite and positive"
+	"error: $D/x/e0.tsv:5: e_err = 0 must be positive \\(an error bar\\)$"
+xbad etae 'NR == 4 { $15 = -0.01 } { print }' 10.8 \
+	"error: $D/x/etae.tsv:4: eta_app_err = -0.01 must be positive \\(an error bar\\)$"
+xbad fl16 'NR == 6 { $17 = 16 } { print }' 8.1 \
+	"error: $D/x/fl16.tsv:6: flags = 16 is not a sum of hct-lbm's flags 1, 2, 4 and 8"
+xbad hr 'NR == 6 { $10 = 1.01 } { print }' 8.1 \
+	"error: $D/x/hr.tsv:6: H_r = 1.01 is outside \\[0, 1\\] \\(a hematocrit\\)$"
 xbad eta0 'NR == 6 { $14 = 0 } { print }' 10.8 \
 	"error: $D/x/eta0.tsv:6: eta_app = 0: a viscosity is finite and positive"
 # a total flux that extrapolates below 0 (Q_T/Q_0 0.5 at R = 5.4, 0.3 at
@@ -544,6 +600,13 @@ t_grep "error: $D/n.tsv:16: no column cells_ht, and Ht = 0.5989267548 rounded to
 sed 's/ N_cells / N_c /' "$RES/ht0.6/w20_ca0.9.tsv" >"$D/n.tsv"
 t_usage $T --extrapolate "$D/n.tsv"
 t_grep "error: $D/n.tsv: no column cells_ht \\(the asked H_t\\), nor L and N_cells to tell it from Ht" "$T_ERR"
+# its own output is no runs at R = 1 (the fit above reads it): refused,
+# named, whichever of its columns n_R and R_min it still has
+t_usage $T --extrapolate "$D/x.ext" "$D/x/5.4.tsv"
+t_grep "error: $D/x.ext: already an extrapolated table \\(R -> infinity: it has a column n_R\\), not runs: --extrapolate takes the tables of runs at each R \\(the fit reads this one\\)$" "$T_ERR"
+awk '/^# Ht R W / { sub(/ n_R /, " nR ") } { print }' "$D/x.ext" >"$D/x/rmin.ext"
+t_usage $T --extrapolate "$D/x/5.4.tsv" "$D/x/rmin.ext"
+t_grep "error: $D/x/rmin.ext: already an extrapolated table \\(R -> infinity: it has a column R_min\\)" "$T_ERR"
 t_usage $T --extrapolate "$D/x/none.tsv"
 t_grep "error: $D/x/none.tsv: cannot open" "$T_ERR"
 # the fit's options are not the extrapolation's
