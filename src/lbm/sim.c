@@ -106,9 +106,24 @@ static int make_dir(const char *dir)
 	return HCT_OK;
 }
 
-/* The cells' stage: the suspension placed as the scene says.  A
- * placement that fails is the scene's fault: HCT_EINVAL, named at the key
- * that asked for it. */
+/* The cells placed as the scene says: at its positions, or at random
+ * from its seed.  A placement that fails is the scene's fault:
+ * HCT_EINVAL, named at the key that asked for it. */
+static int place(struct hct_cells *c, const struct hct_lbm_cells_opts *o)
+{
+	int st = HCT_OK;
+	if (o->nplaced > 0) {
+		for (long k = 0; k < o->nplaced && !st; k++)
+			st = hct_cells_place_one(c, k, o->x[k], o->y[k], o->angle[k]);
+	} else {
+		st = hct_cells_place_random(c, o->seed);
+	}
+	if (st)
+		return st == HCT_ENOMEM ? st : hct_error_prefix(HCT_EINVAL, "%s", o->at_place);
+	return HCT_OK;
+}
+
+/* The cells' stage: the suspension placed (place()). */
 static int cells_alloc(struct hct_lbm_sim *s)
 {
 	const struct hct_lbm_cells_opts *o = &s->sc.cells;
@@ -133,16 +148,25 @@ static int cells_alloc(struct hct_lbm_sim *s)
 	cs->col_hi = calloc((size_t)nx, sizeof(double));
 	if (!cs->prof_u || !cs->prof_h || !cs->row_u || !cs->row_h || !cs->col_lo || !cs->col_hi)
 		return hct_error(HCT_ENOMEM, "no memory for the cells' measurements");
-	if (o->nplaced > 0) {
-		for (long k = 0; k < o->nplaced && !st; k++)
-			st = hct_cells_place_one(cs->c, k, o->x[k], o->y[k], o->angle[k]);
-	} else {
-		st = hct_cells_place_random(cs->c, o->seed);
-	}
-	if (st)
-		return st == HCT_ENOMEM ? st : hct_error_prefix(HCT_EINVAL, "%s", o->at_place);
+	if ((st = place(cs->c, o)))
+		return st;
 	double *fx, *fy;
 	return hct_lbm_force_field(s->lat, &fx, &fy);
+}
+
+/* Contract: see sim.h. */
+int hct_lbm_sim_check_placement(const struct hct_lbm_scene *sc)
+{
+	const struct hct_lbm_cells_opts *o = &sc->cells;
+	struct hct_cells *c;
+	int st;
+	if (!sc->has_cells)
+		return HCT_OK;
+	if ((st = hct_cells_alloc(&c, &o->p, o->count, &sc->lattice)))
+		return st == HCT_ENOMEM ? st : hct_error_prefix(HCT_EINVAL, "%s", o->at_place);
+	st = place(c, o);
+	hct_cells_free(c);
+	return st;
 }
 
 static void cells_free(struct cells_stage *cs)

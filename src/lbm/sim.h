@@ -95,6 +95,12 @@ bool hct_lbm_sim_has_cells(const struct hct_lbm_sim *s);
 /* The cells of a scene with [cells] (NULL otherwise). */
 struct hct_cells *hct_lbm_sim_cells(struct hct_lbm_sim *s);
 
+/* Whether the cells of sc can be placed as it asks: HCT_OK (also without
+ * [cells]), or the HCT_EINVAL hct_lbm_sim_alloc would give, named at the
+ * key; the cells alone, without a lattice or files (a sweep checks its
+ * points with it before it writes any). */
+int hct_lbm_sim_check_placement(const struct hct_lbm_scene *sc);
+
 /* The summary row (one line of parameters and results) as a table on out;
  * tool names the producer in the first comment line. */
 int hct_lbm_sim_summary(const struct hct_lbm_sim *s, const struct hct_lbm_result *r,

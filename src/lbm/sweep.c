@@ -9,6 +9,7 @@
 #include "core/table.h"
 #include "core/tabread.h"
 #include "lbm/scene.h"
+#include "lbm/sim.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -289,6 +290,8 @@ static int point_scene(const struct hct_lbm_sweep *sw, size_t i, struct hct_lbm_
 		hct_ini_error(ini, "drive", drive[sc->drive.kind], st, "refused before the run: %s",
 			      msg);
 	}
+	if (!st)
+		st = hct_lbm_sim_check_placement(sc);
 	if (!st && sc->has_checkpoint && sc->checkpoint.file[0] == '/')
 		st = hct_ini_error(ini, "checkpoint", "file", HCT_EINVAL,
 				   "'%s': the runs of a sweep need checkpoints of their own (a "
