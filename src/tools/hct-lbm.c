@@ -386,6 +386,7 @@ static int run(int argc, char **argv, const char **sets)
 	bool force = false, do_collect = false, do_resume = false, do_canon = false;
 	bool extending = false;
 	long threads = -1, steps = 0, repeat = 5;
+	bool bench_opts = false;   /* --steps or --repeat given */
 	int c, nsets = 0;
 
 	opterr = 0;
@@ -408,11 +409,13 @@ static int run(int argc, char **argv, const char **sets)
 		case OPT_CANON: do_canon = true; break;
 		case OPT_EXTEND: extending = true; break;
 		case OPT_STEPS:
+			bench_opts = true;
 			if (hct_parse_long(optarg, &steps) || steps < 1 || steps > BENCH_MAX_UPDATES)
 				return usage_error("--steps '%s': expected an integer in 1..%ld",
 						   optarg, BENCH_MAX_UPDATES);
 			break;
 		case OPT_REPEAT:
+			bench_opts = true;
 			if (hct_parse_long(optarg, &repeat) || repeat < 1 || repeat > 1000)
 				return usage_error("--repeat '%s': expected an integer in 1..1000",
 						   optarg);
@@ -435,22 +438,30 @@ static int run(int argc, char **argv, const char **sets)
 				   "--collect" : do_canon ? "--canonical" : "--bench");
 	if (extending && !base)
 		return usage_error("--extend is for --sweep");
+	if (bench_opts && !bench_size)
+		return usage_error("--steps and --repeat are for --bench (a run's length is its "
+				   "[run] steps: -s run.steps=N)");
 	if (base) {
 		if (optind < argc)
 			return usage_error("--sweep takes one base scene ('%s' too)", argv[optind]);
 		return sweep(argv[0], base, sets, nsets, dir, force, extending, threads);
 	}
 	if (do_collect) {
-		if (nsets || dir || restart)
+		if (nsets || dir || restart || force || threads >= 0)
 			return usage_error("--collect takes no %s", nsets ? "-s" : dir ? "-o" :
-					   "--restart");
+					   restart ? "--restart" : force ? "--force" : "--threads");
 		return collect(argv + optind, argc - optind);
 	}
+	const bool dir_given = dir != NULL;
 	if (!dir)
 		dir = ".";
 	if (bench_size) {
 		if (optind < argc)
 			return usage_error("--bench takes no scene ('%s')", argv[optind]);
+		if (nsets || restart || force || dir_given)
+			return usage_error("--bench takes no %s (it times the kernel alone)",
+					   nsets ? "-s" : restart ? "--restart" : force ? "--force" :
+					   "-o");
 		return bench(bench_size, threads < 0 ? 0 : threads, steps, repeat);
 	}
 	if (optind >= argc)

@@ -188,6 +188,18 @@ t_usage $T --bench 64x32 --steps 9223372036854775807
 t_grep "\-\-steps '9223372036854775807': expected an integer in 1..68719476736" "$T_ERR"
 t_usage $T --bench 64x32 --steps 9223372036854775805
 t_usage $T --bench 64x32 --steps 0
+# the bench's options are the bench's, and the bench takes no run's
+t_usage $T "$MODELS/poiseuille.scene" --steps 100
+t_grep "error: --steps and --repeat are for --bench \(a run's length is its \[run\] steps: -s run.steps=N\)|--steps and --repeat are for --bench" "$T_ERR"
+t_usage $T "$MODELS/poiseuille.scene" --repeat 3
+t_usage $T --bench 64x32 -s run.steps=3
+t_grep "bench takes no -s" "$T_ERR"
+t_usage $T --bench 64x32 -o x
+t_grep "bench takes no -o" "$T_ERR"
+t_usage $T --collect -j 2 x
+t_grep "collect takes no --threads" "$T_ERR"
+t_usage $T --collect -f x
+t_grep "collect takes no --force" "$T_ERR"
 t_usage $T --bench 64x32 --steps 68719476736
 t_grep "\-\-bench 64x32: 68719476736 steps x 5 blocks are 7.037e\+14 node updates of each kind, more than the benchmark's bound 2\^36" "$T_ERR"
 t_usage $T --bench 64x32 --steps 100000 --repeat 1000
