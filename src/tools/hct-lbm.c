@@ -521,6 +521,11 @@ static int run(int argc, char **argv, const char **sets)
 			       "and sample raised as many times (steps %ld -> %ld) for the same "
 			       "strain", sc.cells.ca, sc.cells.umax_asked, sc.cells.factor, sc.umax,
 			       sc.cells.p.membrane.kappa, sc.cells.steps_asked, sc.run.steps);
+	if (sc.run.sample > 0 && sc.run.warmup >= sc.run.steps)
+		hct_front_warn(&fe, "[run] warmup = %ld is not below steps = %ld: no sample will be "
+			       "taken (series.tsv stays empty%s)", sc.run.warmup, sc.run.steps,
+			       sc.has_cells ? ", the cells' summary has flag 1" :
+			       sc.run.tol > 0.0 ? ", the steady-state test never runs" : "");
 
 	/* Without an explicit thread count, let the OpenMP runtime use fewer
 	 * threads when the machine is busy: a step synchronises every thread
@@ -537,10 +542,10 @@ static int run(int argc, char **argv, const char **sets)
 		hct_lbm_sim_free(sim);
 		return fail(st == HCT_ENOMEM ? 1 : 2, "--restart: %s", hct_errmsg());
 	}
-	if (restart && hct_lbm_sim_stats(sim)->restart_unchecked && !fe.quiet)
-		fprintf(stderr, "%s: warning: %s was written by an earlier hct-lbm, without its "
-			"scene: only its lattice, tau, force and number of cells were checked "
-			"against this scene\n", prog, restart);
+	if (restart && hct_lbm_sim_stats(sim)->restart_unchecked)
+		hct_front_warn(&fe, "%s was written by an earlier hct-lbm, without its scene: only "
+			       "its lattice, tau, force and number of cells were checked against "
+			       "this scene", restart);
 
 	struct sigaction sa;
 	memset(&sa, 0, sizeof sa);

@@ -188,6 +188,11 @@ t_usage $T --bench 64x32 --steps 9223372036854775807
 t_grep "\-\-steps '9223372036854775807': expected an integer in 1..68719476736" "$T_ERR"
 t_usage $T --bench 64x32 --steps 9223372036854775805
 t_usage $T --bench 64x32 --steps 0
+# a warm-up as long as the run: a warning (no sample), and -q silences it
+t_exit 0 $T "$MODELS/poiseuille.scene" -s run.steps=1000 -s run.warmup=100000 -o "$T_TMP/warm"
+t_grep "warning: \[run\] warmup = 100000 is not below steps = 1000: no sample will be taken \(series.tsv stays empty, the steady-state test never runs\)" "$T_ERR"
+t_exit 0 $T -q "$MODELS/poiseuille.scene" -s run.steps=1000 -s run.warmup=100000 -o "$T_TMP/warm"
+t_ok "-q: no warning" [ -z "$T_ERR" ]
 # the bench's options are the bench's, and the bench takes no run's
 t_usage $T "$MODELS/poiseuille.scene" --steps 100
 t_grep "error: --steps and --repeat are for --bench \(a run's length is its \[run\] steps: -s run.steps=N\)|--steps and --repeat are for --bench" "$T_ERR"
