@@ -426,3 +426,16 @@ int hct_lbm_scene_from_ini(struct hct_ini *ini, const char *name, struct hct_lbm
 				     "2^53", sc->run.steps, sc->cells.factor, work);
 	return HCT_OK;
 }
+
+/* Contract: see scene.h. */
+int hct_lbm_scene_check_ini(struct hct_ini *ini, const struct hct_lbm_scene *sc)
+{
+	bool tau;
+	int st = hct_lbm_scene_check_tau(sc, &tau);
+	if (!st)
+		return HCT_OK;
+	char msg[HCT_ERRMSG_SIZE];
+	snprintf(msg, sizeof msg, "%s", hct_errmsg());
+	return hct_ini_error(ini, tau ? "lattice" : "drive", tau ? "tau" : drive_keys[sc->drive.kind],
+			     st, "refused before the run: %s", msg);
+}

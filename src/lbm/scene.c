@@ -155,6 +155,13 @@ int hct_lbm_scene_derive(struct hct_lbm_scene *sc)
 
 int hct_lbm_scene_check(const struct hct_lbm_scene *sc)
 {
+	bool tau;
+	return hct_lbm_scene_check_tau(sc, &tau);
+}
+
+int hct_lbm_scene_check_tau(const struct hct_lbm_scene *sc, bool *tau_at_fault)
+{
+	*tau_at_fault = false;
 	if (sc->run.unsafe)
 		return HCT_OK;
 	if (sc->mach > 0.1)
@@ -168,7 +175,8 @@ int hct_lbm_scene_check(const struct hct_lbm_scene *sc)
 		 * tau in [0.6, 2]; beyond, crowded cells diverge within a few
 		 * hundred steps even at a slow drive. */
 		const double tau = sc->lattice.tau;
-		if (tau < HCT_CELLS_TAU_MIN || tau > HCT_CELLS_TAU_MAX)
+		*tau_at_fault = tau < HCT_CELLS_TAU_MIN || tau > HCT_CELLS_TAU_MAX;
+		if (*tau_at_fault)
 			return hct_error(HCT_EDOMAIN,
 					 "tau = %.4g with cells: the stability limits of the "
 					 "membrane and the repulsion hold for tau in [%.4g, %.4g], "

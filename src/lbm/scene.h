@@ -130,11 +130,18 @@ int hct_lbm_scene_derive(struct hct_lbm_scene *sc);
 /* The stability guards before a run: Mach <= 0.1 and Re <= 1 unless
  * run.unsafe (HCT_EDOMAIN with the numbers otherwise). */
 int hct_lbm_scene_check(const struct hct_lbm_scene *sc);
+/* The same, and *tau_at_fault whether tau (outside the cells' range) is
+ * what it refuses rather than the drive. */
+int hct_lbm_scene_check_tau(const struct hct_lbm_scene *sc, bool *tau_at_fault);
 
 /* The conf layer (lbm_conf.c): a scene from an INI file, every key
  * checked, unknown sections and keys refused with file, line and key. */
 struct hct_ini;
 int hct_lbm_scene_from_ini(struct hct_ini *ini, const char *name, struct hct_lbm_scene *sc);
+/* hct_lbm_scene_check() of the scene read from ini, its refusal named at
+ * the key to change ("refused before the run: ..."): [lattice] tau for a
+ * tau the cells do not stand, else the drive's key. */
+int hct_lbm_scene_check_ini(struct hct_ini *ini, const struct hct_lbm_scene *sc);
 
 /* The writer (scene_write.c): a scene as a scene file that reads back
  * into the same scene (every key written, the values as the file gave

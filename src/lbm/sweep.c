@@ -283,13 +283,8 @@ static int point_scene(const struct hct_lbm_sweep *sw, size_t i, struct hct_lbm_
 	}
 	if (!st)
 		st = hct_lbm_scene_from_ini(ini, sw->base, sc);
-	if (!st && (st = hct_lbm_scene_check(sc))) {
-		static const char *const drive[] = {"g", "umax", "reynolds", "shear"};
-		char msg[HCT_ERRMSG_SIZE];
-		snprintf(msg, sizeof msg, "%s", hct_errmsg());
-		hct_ini_error(ini, "drive", drive[sc->drive.kind], st, "refused before the run: %s",
-			      msg);
-	}
+	if (!st)
+		st = hct_lbm_scene_check_ini(ini, sc);
 	if (!st)
 		st = hct_lbm_sim_check_placement(sc);
 	if (!st && sc->has_checkpoint && sc->checkpoint.file[0] == '/')

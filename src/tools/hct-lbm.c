@@ -491,13 +491,7 @@ static int run(int argc, char **argv, const char **sets)
 		hct_ini_free(ini);
 		return fail(st == HCT_ENOMEM ? 1 : 2, "%s", hct_errmsg());
 	}
-	if ((st = hct_lbm_scene_check(&sc))) {
-		/* Named at the drive, the key to lower. */
-		static const char *const drive[] = {"g", "umax", "reynolds", "shear"};
-		char msg[1024];
-		snprintf(msg, sizeof msg, "%s", hct_errmsg());
-		hct_ini_error(ini, "drive", drive[sc.drive.kind], st, "refused before the run: %s",
-			      msg);
+	if ((st = hct_lbm_scene_check_ini(ini, &sc))) {
 		hct_ini_free(ini);
 		return fail(2, "%s", hct_errmsg());
 	}
@@ -521,7 +515,7 @@ static int run(int argc, char **argv, const char **sets)
 			       "and sample raised as many times (steps %ld -> %ld) for the same "
 			       "strain", sc.cells.ca, sc.cells.umax_asked, sc.cells.factor, sc.umax,
 			       sc.cells.p.membrane.kappa, sc.cells.steps_asked, sc.run.steps);
-	if (sc.run.sample > 0 && sc.run.warmup >= sc.run.steps)
+	if (sc.run.sample > 0 && sc.run.warmup > 0 && sc.run.warmup >= sc.run.steps)
 		hct_front_warn(&fe, "[run] warmup = %ld is not below steps = %ld: no sample will be "
 			       "taken (series.tsv stays empty%s)", sc.run.warmup, sc.run.steps,
 			       sc.has_cells ? ", the cells' summary has flag 1" :

@@ -50,6 +50,12 @@ cells '[cells]\ncount = 1\n[interaction]\nstrength = -1'
 t_usage $T "$S"; t_grep "s.scene:12: \[interaction\] strength: " "$T_ERR"
 cells '[cells]\ncount = 1\n[membrane]\nkappa = 0.5'
 t_usage $T "$S"; t_grep "s.scene:12: \[membrane\] kappa: refused before the run: bending modulus kappa = 0.5 is too stiff for the explicit coupling" "$T_ERR"
+# a tau the cells do not stand: named at tau (in the file, and as -s), not at the drive
+cells '[cells]\ncount = 1'
+t_usage $T "$S" -s lattice.tau=3
+t_grep "error: -s lattice.tau: refused before the run: tau = 3 with cells: the stability limits of the membrane and the repulsion hold for tau in \[0.6, 2\]" "$T_ERR"
+sed 's/^tau = 1$/tau = 0.55/' "$S" >"$S.t" && mv "$S.t" "$S"
+t_usage $T "$S"; t_grep "s.scene:4: \[lattice\] tau: refused before the run: tau = 0.55 with cells" "$T_ERR"
 printf '[lattice]\nW = 30\nL = 40\ntau = 1\n[drive]\ng = 1e-6\nshear = 1e-4\n[run]\nsteps = 1\n' >"$S"
 t_usage $T "$S"; t_grep "s.scene:7: \[drive\] shear: conflicts with \[drive\] g at .*s.scene:6" "$T_ERR"
 t_usage $T "$MODELS/healthy.scene" -s drive.shear=1e-4
