@@ -274,8 +274,10 @@ int hct_ini_override(struct hct_ini *ini, const char *assignment)
 	memcpy(key, dot + 1, lk);
 	key[lk] = '\0';
 	const char *value = eq + 1;
-	if (!valid_name(sec) || !valid_name(key) || *value == '\0')
+	if (!valid_name(sec) || !valid_name(key))
 		return hct_error(HCT_EINVAL, "-s '%s': expected section.key=value", assignment);
+	if (*value == '\0')
+		return hct_error(HCT_EINVAL, "-s '%s': no value for %s.%s", assignment, sec, key);
 	const char *file = intern_file(ini, "-s");
 	if (!file)
 		return hct_error(HCT_ENOMEM, "no memory");

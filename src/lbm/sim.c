@@ -97,7 +97,7 @@ static int make_dir(const char *dir)
 	struct stat sb;
 	if (stat(dir, &sb) == 0) {
 		if (!S_ISDIR(sb.st_mode))
-			return hct_error(HCT_EIO, "%s: exists and is not a directory", dir);
+			return hct_error(HCT_EINVAL, "%s: exists and is not a directory", dir);
 		return HCT_OK;
 	}
 	if (mkdir(dir, 0777) != 0 && errno != EEXIST)

@@ -121,9 +121,10 @@ static int split_values(struct axis *a, const char *spec, const char *text, size
 		if (hct_list_parse(text, NULL, &l))
 			return hct_error_prefix(HCT_EINVAL, "%s: ", spec);
 		if ((double)npt * (double)l.n > HCT_LBM_SWEEP_MAX) {
+			const size_t n = l.n;  /* hct_list_free clears it */
 			hct_list_free(&l);
 			return hct_error(HCT_EINVAL, "%s: %zu x %zu points, more than a sweep's %d",
-					 spec, npt, l.n, HCT_LBM_SWEEP_MAX);
+					 spec, npt, n, HCT_LBM_SWEEP_MAX);
 		}
 		if (!(a->val = calloc(l.n, sizeof *a->val))) {
 			hct_list_free(&l);
@@ -481,7 +482,7 @@ static int make_dir(const char *dir)
 	struct stat sb;
 	if (stat(dir, &sb) == 0)
 		return S_ISDIR(sb.st_mode) ? HCT_OK
-					   : hct_error(HCT_EIO, "%s: exists and is not a directory",
+					   : hct_error(HCT_EINVAL, "%s: exists and is not a directory",
 						       dir);
 	if (mkdir(dir, 0777) != 0 && errno != EEXIST)
 		return hct_error(HCT_EIO, "%s: cannot create the directory: %s", dir,

@@ -193,6 +193,14 @@ t_exit 0 $T "$MODELS/poiseuille.scene" -s run.steps=1000 -s run.warmup=100000 -o
 t_grep "warning: \[run\] warmup = 100000 is not below steps = 1000: no sample will be taken \(series.tsv stays empty, the steady-state test never runs\)" "$T_ERR"
 t_exit 0 $T -q "$MODELS/poiseuille.scene" -s run.steps=1000 -s run.warmup=100000 -o "$T_TMP/warm"
 t_ok "-q: no warning" [ -z "$T_ERR" ]
+# -o naming a file: bad usage (exit 2), as --sweep -o
+: >"$T_TMP/afile"
+t_usage $T "$MODELS/poiseuille.scene" -s run.steps=10 -o "$T_TMP/afile"
+t_grep "afile: exists and is not a directory" "$T_ERR"
+t_usage $T --sweep "$MODELS/healthy.scene" -s cells.ht=0.1,0.2 -o "$T_TMP/afile"
+t_grep "\-\-sweep: .*afile: exists and is not a directory" "$T_ERR"
+t_usage $T "$MODELS/poiseuille.scene" -s run.steps=
+t_grep "error: -s 'run.steps=': no value for run.steps" "$T_ERR"
 # the bench's options are the bench's, and the bench takes no run's
 t_usage $T "$MODELS/poiseuille.scene" --steps 100
 t_grep "error: --steps and --repeat are for --bench \(a run's length is its \[run\] steps: -s run.steps=N\)|--steps and --repeat are for --bench" "$T_ERR"

@@ -58,6 +58,8 @@ t_grep "drive.umax=0.15: -s drive.umax: refused before the run: Mach number" "$T
 t_usage $T --sweep "$B" -s cells.ht=0.2,0.7 -o bad
 t_grep "cells.ht=0.7: -s cells.ht: [0-9]+ cells \(H_t = 0.[0-9]+\) do not fit in the .* channel at the repulsion range 1: at most [0-9]+" "$T_ERR"
 t_ok "a point whose cells cannot be placed: nothing written" [ ! -e bad ]
+t_usage $T --sweep "$B" -s cells.ht=0.1:0.3:1000 -s membrane.Ca=1:10:1000 -o bad
+t_grep "membrane.Ca=1:10:1000: 1000 x 1000 points, more than a sweep's 100000" "$T_ERR"
 t_usage $T --sweep "$B" -s checkpoint.file=/tmp/x.ckpt -o bad
 t_grep "checkpoint.file=/tmp/x.ckpt: .*need checkpoints of their own" "$T_ERR"
 t_usage $T --sweep "$B" -s cells.ht=0.1:0.3 -o bad

@@ -64,6 +64,7 @@ static void test_good(void **state)
 	assert_non_null(strstr(hct_errmsg(), "cells.count"));
 	assert_int_equal(hct_ini_override(ini, "nodot=1"), HCT_EINVAL);
 	assert_int_equal(hct_ini_override(ini, "a.b="), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), "-s 'a.b=': no value for a.b");
 	assert_int_equal(hct_ini_override(ini, ".b=1"), HCT_EINVAL);
 	hct_ini_free(ini);
 }
