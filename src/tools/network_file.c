@@ -23,6 +23,7 @@
 
 #include <getopt.h>
 #include <math.h>
+#include <omp.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -119,8 +120,8 @@ static void help(const struct hct_lawopt *lo)
 	      "                             0: never)\n"
 	      "      --threads N            threads of the fixed point (its sweep of the node\n"
 	      "                             rules, its relaxed parts) (default 0: OpenMP's,\n"
-	      "                             all cores, at most 8); the results are the same\n"
-	      "                             for every N\n"
+	      "                             all cores, at most 8, fewer when the machine is\n"
+	      "                             busy); the results are the same for every N\n"
 	      "  -q, --quiet                no warnings on stderr\n"
 	      "  -h, --help                 this help\n"
 	      "  -V, --version              version\n\n"
@@ -581,6 +582,14 @@ int hct_network_file_main(int argc, char **argv, enum hct_netmode mode)
 		return usage("unexpected argument '%s'", argv[optind]);
 	if ((r = finish(&o)))
 		return r;
+	/* Without an explicit thread count, let the OpenMP runtime use fewer
+	 * threads when the machine is busy (as hct-lbm does): the sweep ends
+	 * every level at a barrier, and a thread that has lost its core
+	 * stalls the others (a 1e4-segment mesh beside two busy cores: 20 s
+	 * on two threads, 0.9 s on one).  The results do not depend on the
+	 * number of threads. */
+	if (o.so.threads == 0)
+		omp_set_dynamic(1);
 	memset(&info, 0, sizeof info);
 	int st;
 	if (o.file)
