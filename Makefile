@@ -197,23 +197,29 @@ sanitize:
 
 # Benchmarks: tests/bench/*.sh (or those named in BENCH_SH), with the
 # tools in HCT_BIN and the bench programs built from tests/bench/*.c in
-# HCT_BENCH.  Their output, under a header with the version, the commit,
-# the date and the machine, replaces $(BENCH_RESULTS), which is committed:
+# HCT_BENCH.  Each job's output, headed by the date, the version and
+# commit and the machine, replaces its section of $(BENCH_RESULTS) and
+# the other sections stay (tests/bench/merge.awk); the file is committed:
 # the README quotes it.
 BENCH_SH      ?= $(sort $(wildcard tests/bench/*.sh))
 BENCH_RESULTS  = tests/bench/results.md
 bench: $(TOOLS) $(BENCHES)
-	@out=$(BUILD)/bench-results.md; sec=$(BUILD)/bench-section.txt; \
-	{ echo "# hct benchmark results"; echo; \
-	  echo "hct $(VERSION) ($$(git describe --always --dirty 2>/dev/null || echo 'not a git tree')),"; \
-	  echo "written by \`make bench\` on $$(date -u '+%Y-%m-%d %H:%M') UTC,"; \
-	  echo "$$(uname -sm), $$(nproc) cores, $$(sed -n 's/^model name[^:]*: //p' /proc/cpuinfo | head -n 1)."; \
-	  echo "Each section says what its times are (medians of N runs, or one run a row); compare times of one run only."; } >$$out; \
+	@out=$(BUILD)/bench-results.md; new=$(BUILD)/bench-new.md; sec=$(BUILD)/bench-section.txt; \
+	when="hct $(VERSION) ($$(git describe --always --dirty 2>/dev/null || echo 'not a git tree')), $$(uname -sm), $$(nproc) cores, $$(sed -n 's/^model name[^:]*: //p' /proc/cpuinfo | head -n 1)"; \
+	: >$$new; \
 	for b in $(BENCH_SH); do echo "== $$b"; \
 	  HCT_BIN=$(abspath $(BUILD)/bin) HCT_BENCH=$(abspath $(BUILD)/bench) sh $$b >$$sec || \
 	    { cat $$sec; echo "bench FAILED: $$b"; exit 1; }; \
-	  cat $$sec; { echo; echo "## $$b ($$(date -u '+%H:%M') UTC)"; echo; echo '```'; \
-	    cat $$sec; echo '```'; } >>$$out; done; \
+	  cat $$sec; { echo "## $$b ($$(date -u '+%Y-%m-%d %H:%M') UTC, $$when)"; echo; echo '```'; \
+	    cat $$sec; echo '```'; echo; } >>$$new; done; \
+	{ echo "# hct benchmark results"; echo; \
+	  echo "Written by \`make bench\`, each section by the last run of its job (\`make bench"; \
+	  echo "BENCH_SH=...\` replaces the sections of the jobs it runs and keeps the others):"; \
+	  echo "its heading says when, on which commit and on which machine.  Each section says"; \
+	  echo "what its times are (medians of N runs, or one run a row); compare times of one"; \
+	  echo "run only."; \
+	  awk -v order="$(sort $(wildcard tests/bench/*.sh))" -f tests/bench/merge.awk $$new \
+	    $$(test -f $(BENCH_RESULTS) && echo $(BENCH_RESULTS) || echo /dev/null); } >$$out; \
 	cp $$out $(BENCH_RESULTS) && echo "bench: results in $(BENCH_RESULTS)"
 
 # Figures: each doc/figures/NAME.gp draws doc/figures/NAME.png with
