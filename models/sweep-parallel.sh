@@ -5,8 +5,8 @@
 # The commands are read on stdin, one per line, as `hct-lbm --sweep`
 # prints them; the options given are GNU parallel's.
 #
-#   hct-lbm --sweep base.scene -s cells.ht=0.05:0.6:12 -o runs >runs/commands
-#   models/sweep-parallel.sh <runs/commands >runs/summaries.tsv
+#   hct-lbm --sweep base.scene -s cells.ht=0.05:0.6:12 -o runs >commands
+#   models/sweep-parallel.sh <commands >summaries.tsv
 #   hct-lbm --collect runs >ht.tsv
 #
 # This machine: one run per core (parallel's default, --jobs 100%), each

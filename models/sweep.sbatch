@@ -8,8 +8,8 @@
 # sweep.sbatch — the runs of an hct-lbm sweep as a Slurm job array: array
 # task I runs line I of the commands file (lines counted from 1).
 #
-#   hct-lbm --sweep base.scene -s cells.ht=0.05:0.6:12 -o runs >runs/commands
-#   sbatch --array=1-$(wc -l <runs/commands) models/sweep.sbatch runs/commands
+#   hct-lbm --sweep base.scene -s cells.ht=0.05:0.6:12 -o runs >commands
+#   sbatch --array=1-$(wc -l <commands) models/sweep.sbatch commands
 #   hct-lbm --collect runs >ht.tsv
 #
 # Submit from the directory the commands were made in (their paths are
@@ -23,7 +23,7 @@
 # SWEEP_OFFSET=K runs line I + K (for sweeps longer than the cluster's
 # largest array: --array=1-1000 with SWEEP_OFFSET=0, 1000, ...).
 # SWEEP_DRY_RUN=1 prints the line the task would run and runs nothing:
-#   SLURM_ARRAY_TASK_ID=3 SWEEP_DRY_RUN=1 bash models/sweep.sbatch runs/commands
+#   SLURM_ARRAY_TASK_ID=3 SWEEP_DRY_RUN=1 bash models/sweep.sbatch commands
 # Exit status: the run's; 2 for a task without its line.
 set -eu
 me=sweep.sbatch
