@@ -24,6 +24,20 @@
 #                          take T too)
 #   make sanitize          unit, cli and check-slow under ASan and UBSan
 #   make memcheck          the fast cmocka tests under valgrind
+#   make fuzz, fuzz-short, fuzz-regress   the libFuzzer harnesses (below)
+#
+# Other targets:
+#   make all               the tools (the default)
+#   make deps              the Debian packages the build and the tests need
+#   make bench             tests/bench/*.sh into tests/bench/results.md
+#                          (BENCH_SH=... runs some of them)
+#   make figures           doc/figures/*.png from the built tools
+#   make study [QUICK=1]   the 2D study into data/study (QUICK: a coarse one
+#                          into $(BUILD)/study-quick)
+#   make demo              tests/demo/*.sh
+#   make install, uninstall   the tools, man pages and models/ under PREFIX
+#                          (/usr/local; BINDIR, MANDIR, DATADIR), DESTDIR
+#   make clean             removes $(BUILD), build and build-san
 
 VERSION    = 0.1.0
 # The commit the tools are built from (git describe, with -dirty for
@@ -36,6 +50,7 @@ HCT_VERSION_STR = $(VERSION)$(if $(BUILD_ID), ($(BUILD_ID)))
 PREFIX    ?= /usr/local
 BINDIR    ?= $(PREFIX)/bin
 MANDIR    ?= $(PREFIX)/share/man
+DATADIR   ?= $(PREFIX)/share/hct
 BUILD     ?= build
 
 CC        ?= cc
@@ -244,17 +259,23 @@ demo: $(TOOLS)
 	  HCT_BIN=$(abspath $(BUILD)/bin) sh $$d || exit 1; done
 
 # ---- install -------------------------------------------------------------
+# The tools, their pages, and models/ (the scenes, parameter sets and
+# scripts the pages' examples use) into $(DATADIR)/models.
+MODEL_FILES := $(sort $(wildcard models/*))
 install: $(TOOLS)
-	mkdir -p $(DESTDIR)$(BINDIR)
+	mkdir -p $(DESTDIR)$(BINDIR) $(DESTDIR)$(DATADIR)/models
 	cp -f $(TOOLS) $(DESTDIR)$(BINDIR)/
 	for m in $(MANPAGES); do s=$${m##*.}; \
 	  mkdir -p $(DESTDIR)$(MANDIR)/man$$s; \
 	  cp -f $$m $(DESTDIR)$(MANDIR)/man$$s/; done
+	cp -f $(MODEL_FILES) $(DESTDIR)$(DATADIR)/models/
 
 uninstall:
 	for t in $(notdir $(TOOLS)); do rm -f $(DESTDIR)$(BINDIR)/$$t; done
 	for m in $(MANPAGES); do s=$${m##*.}; \
 	  rm -f $(DESTDIR)$(MANDIR)/man$$s/$$(basename $$m); done
+	for f in $(notdir $(MODEL_FILES)); do rm -f $(DESTDIR)$(DATADIR)/models/$$f; done
+	-rmdir $(DESTDIR)$(DATADIR)/models $(DESTDIR)$(DATADIR) 2>/dev/null
 
 # Reads of uninitialised memory, which the sanitizers do not see, under
 # valgrind's memcheck: every unit and hard test but those named in
@@ -270,7 +291,7 @@ memcheck: $(UNIT_RUN)
 	  n=$$((n + 1)); done; echo "memcheck: $$n tests clean"
 
 clean:
-	rm -rf build build-san
+	rm -rf $(BUILD) build build-san
 
 # ---- dependencies (Debian 12) ---------------------------------------------
 DEBIAN_PKGS = build-essential pkg-config libgsl-dev libnlopt-dev \
