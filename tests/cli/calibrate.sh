@@ -123,7 +123,7 @@ e0s=$(sed -n 's/^# estimate: e0\/R = .*, e0 = [^ ]* +- [^ ]* (+- \([^ ]*\) scale
 t_ok "optima.tsv: e0_err_scaled '$e0s' from w20_ca5.fit" awk -v want="$e0s" \
 	'$1 == "w20_ca5" { k = 1; if ($21 != want || want == "") exit 1 } END { exit !k }' \
 	"$D/st/optima.tsv"
-t_ok "fit: nothing run, no runs/" [ ! -e "$D/st/commands" ] && [ ! -e "$D/st/runs" ]
+t_ok "fit: nothing run, no runs/" sh -c '[ ! -e "$1" ] && [ ! -e "$2" ]' _ "$D/st/commands" "$D/st/runs"
 t_ok "fit: no empty .fit.err left" [ ! -e "$D/st/w20_ca0.5.fit.err" ]
 t_exit 2 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/none" fit
 t_grep "none/series.tsv: no study's series table there to fit" "$T_ERR"
@@ -335,7 +335,7 @@ t_exit 0 $T "$D"/w20/0[1245].tsv "$D"/w20/0[6-9].tsv "$D/bad.tsv"
 t_grep 'warning: 1 run has nonzero flags' "$T_ERR"
 awk '!/^#/ { $9 = 1; $11 = 0 } { print }' "$D/w20/03.tsv" >"$D/bad.tsv"
 t_exit 0 $T --fix hmax "$D"/w20/0[1245].tsv "$D"/w20/0[6-9].tsv "$D/bad.tsv"
-t_ok "H_r = 1, e = 0 are admissible" [ -n "$T_OUT" ]
+t_ok "H_r = 1, e = 0 are admissible: the run is fitted, all three observables used" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ && NF && \$7 == 1 && \$11 == 0 { k++; if (\$15 != 7) bad = 1 } END { exit bad || k != 1 }'" _ "$T_OUT"
 printf '# a b\n1 2\n# a c\n3 4\n' >"$D/cols.tsv"
 t_exit 2 $T "$D/cols.tsv"
 t_grep "error: $D/cols.tsv:3: the column line differs from the first one \(line 1\)" "$T_ERR"
@@ -526,7 +526,7 @@ t_grep "^w20_ca0.5 20 0.5 12 none 1\.6694[0-9]* [0-9.e-]+ 2\.147[0-9]* [0-9.e-]+
 	"$(cat "$D/xst/optima.tsv")"
 t_ok "n_R 3: every H_t through the three resolutions" awk '!/^#/ { n++; if ($25 != 3) exit 1 } END { exit n != 1 }' \
 	"$D/xst/optima.tsv"
-t_ok "nothing run, no runs/" [ ! -e "$D/xst/commands" ] && [ ! -e "$D/xst/runs" ]
+t_ok "nothing run, no runs/" sh -c '[ ! -e "$1" ] && [ ! -e "$2" ]' _ "$D/xst/commands" "$D/xst/runs"
 # STUDY_R is the plan's: the extrapolated rows stay at R = 1
 t_exit 0 env HCT_BIN="$BIN" STUDY_R=8 bash "$MODELS/study.sh" "$D/xst3" extrapolate "$D/xs5.4" "$D/xs8.1" "$D/xs10.8"
 t_ok "the same optima with STUDY_R=8" [ "$(grep -v '^#' "$D/xst3/optima.tsv")" = "$(grep -v '^#' "$D/xst/optima.tsv")" ]

@@ -119,8 +119,8 @@ for f in summary.tsv series.tsv profile.tsv field_00000000.vtk poiseuille.ckpt; 
 done
 t_grep '^# step Q Q_exact mass mass_drift umax$' "$(cat "$D/series.tsv")"
 t_grep '^# y u_x u_exact error$' "$(cat "$D/profile.tsv")"
-t_ok "profile error below 1e-12 of U_max" awk '!/^#/ { e = $4 < 0 ? -$4 : $4; if (e > 0.004e-12) exit 1 }' "$D/profile.tsv"
-t_ok "converged flag" awk '!/^#/ { exit !($19 == 1) }' "$D/summary.tsv"
+t_ok "profile error below 1e-12 of U_max" awk '!/^#/ && NF { k++; e = $4 < 0 ? -$4 : $4; if (e > 0.004e-12) bad = 1 } END { exit bad || k != 32 }' "$D/profile.tsv"
+t_ok "converged flag" awk '!/^#/ && NF { k = 1; if (!($19 == 1)) bad = 1 } END { exit bad || !k }' "$D/summary.tsv"
 # the model's header comment quotes the run's own U_max, Mach, Re and tau
 # (to its two figures): it had kept those of an earlier drive
 t_ok "poiseuille.scene: the comment's U_max, Mach, Re, tau are the run's" awk '

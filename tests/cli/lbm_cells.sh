@@ -115,11 +115,11 @@ t_grep "steps 100 -> 309" "$T_ERR"
 t_grep '^# drive lowered 3.08[0-9]* times for the bending stability at this Ca: U_max asked = 0.004, steps asked = 100' "$T_OUT"
 t_grep '^# membrane: Ca = 0.09 kappa = 0.028 \(Ca given' "$T_OUT"
 t_ok "no nan at Ca = 0.09" nonan "$T_OUT"
-t_ok "309 steps" awk '!/^#/ { exit !($8 == 309) }' "$D/summary.tsv"
+t_ok "309 steps" awk '!/^#/ && NF { k = 1; if (!($8 == 309)) bad = 1 } END { exit bad || !k }' "$D/summary.tsv"
 # Too few samples (one, at the start from rest, where Q_T is round-off):
 # no statistic, 0 in its columns and flags 1, never eta_app = Q_0/1e-20
-t_ok "309 steps: one sample, no statistic, flags 1" awk '!/^#/ { for (k = 21; k <= 33; k++) if ($k != 0) exit 1; exit !($34 == 1 && $36 == 1) }' "$D/summary.tsv"
-t_ok "309 steps: no ratio at t = 0 in series.tsv" awk '!/^#/ { exit !($1 == 0 && $8 == 0 && $9 == 0) }' "$D/series.tsv"
+t_ok "309 steps: one sample, no statistic, flags 1" awk '!/^#/ && NF { n = 1; for (k = 21; k <= 33; k++) if ($k != 0) bad = 1; if (!($34 == 1 && $36 == 1)) bad = 1 } END { exit bad || !n }' "$D/summary.tsv"
+t_ok "309 steps: no ratio at t = 0 in series.tsv" awk '!/^#/ && NF { k = 1; if (!($1 == 0 && $8 == 0 && $9 == 0)) bad = 1 } END { exit bad || !k }' "$D/series.tsv"
 t_grep '^# flags: .* 1 = too few samples \(fewer than 32: no mean and no error, written as 0\)' "$(cat "$D/summary.tsv")"
 # the same run with -q: no warning, the same summary (the comment lines
 # keep the factor, U_max and steps asked, and those run)
@@ -153,7 +153,7 @@ t_grep '^# membrane: .* ks = 0.05 ' "$(cat "$T_TMP/capsule/summary.tsv")"
 # Q_T is the mean that H_r and eta_app divide by, not the last sample: 40
 # samples of a start from rest (the last one's Q_0/Q_T was 5.49, eta_app 7.04)
 t_exit 0 $T -q -o "$T_TMP/qt" "$MODELS/healthy.scene" -s run.steps=400 -s run.sample=10 -s output.vtk=0
-t_ok "Q_0/Q_T = eta_app (to the 10 digits written)" awk '!/^#/ { d = $10 / $9 - $31; exit !($36 < 8 && (d < 0 ? -d : d) < 1e-9 * $31) }' "$T_TMP/qt/summary.tsv"
+t_ok "Q_0/Q_T = eta_app (to the 10 digits written)" awk '!/^#/ && NF { k = 1; d = $10 / $9 - $31; if (!($36 < 8 && (d < 0 ? -d : d) < 1e-9 * $31)) bad = 1 } END { exit bad || !k }' "$T_TMP/qt/summary.tsv"
 t_grep '^# Q_T = \(1/L\) sum u_x, its mean as for Q_rbc \(relative error that of eta_app; with flag 1 the last step.s\)' "$T_OUT"
 t_grep '^# cells: N = 7 R = 6 ' "$(cat "$T_TMP/single-file/summary.tsv")"
 # The membranes' file: POLYDATA, one closed line of M + 1 points per cell
@@ -169,10 +169,10 @@ t_ok "row hematocrit sums to about H_t W" awk '!/^#/ { s += $6 } END { exit !(s 
 # Q_rbc_err <= rel_err Q_rbc); at 1e-9 it runs to the end
 printf '[lattice]\nW = 24\nL = 40\ntau = 1\n[drive]\numax = 0.005\n[run]\nsteps = 20000\nwarmup = 3000\nsample = 7\nrel_err = 0.01\n[cells]\nx = 20\ny = 12\nR = 4\nnu2d = 1\n[membrane]\nCa = 1\n[output]\nprofile = no\n' >"$S"
 t_exit 0 $T -q -o "$T_TMP/relerr" "$S"
-t_ok "rel_err: stopped early, converged" awk '!/^#/ { exit !($8 == 10164 && $37 == 1 && $22 <= 0.01 * $21 && $34 == 1024) }' "$T_TMP/relerr/summary.tsv"
+t_ok "rel_err: stopped early, converged" awk '!/^#/ && NF { k = 1; if (!($8 == 10164 && $37 == 1 && $22 <= 0.01 * $21 && $34 == 1024)) bad = 1 } END { exit bad || !k }' "$T_TMP/relerr/summary.tsv"
 t_grep '^# stop: when the relative error of Q_rbc <= rel_err = 0.01$' "$T_OUT"
 t_exit 0 $T -q -o "$T_TMP/relerr" "$S" -s run.rel_err=1e-9
-t_ok "rel_err 1e-9: all steps, not converged" awk '!/^#/ { exit !($8 == 20000 && $37 == 0) }' "$T_TMP/relerr/summary.tsv"
+t_ok "rel_err 1e-9: all steps, not converged" awk '!/^#/ && NF { k = 1; if (!($8 == 20000 && $37 == 0)) bad = 1 } END { exit bad || !k }' "$T_TMP/relerr/summary.tsv"
 
 # Hard cases: crowded, near contact, touching a wall: a result, no NaN
 D=$T_TMP/crowd
@@ -185,7 +185,7 @@ t_ok "no nan near contact" nonan "$T_OUT"
 cells '[cells]\nx = 10\ny = 5\n[output]'
 t_exit 0 $T -q -o "$T_TMP/wall" "$S" -s run.steps=500 -s run.sample=10
 t_ok "no nan at a wall" nonan "$T_OUT"
-t_ok "e_lo about 1 at the wall" awk '!/^#/ { exit !($27 > 0.9 && $27 < 3) }' "$T_TMP/wall/summary.tsv"
+t_ok "e_lo about 1 at the wall" awk '!/^#/ && NF { k = 1; if (!($27 > 0.9 && $27 < 3)) bad = 1 } END { exit bad || !k }' "$T_TMP/wall/summary.tsv"
 
 # A diverging run is stopped by the guards, naming the step and the cell
 printf '[lattice]\nW = 30\nL = 40\ntau = 0.6\n[drive]\numax = 0.29\n[run]\nsteps = 3000\nunsafe = yes\n[cells]\ncount = 4\n[membrane]\nkappa = 0.0001\nstretching = 0.001\narea = 0.001\n' >"$S"

@@ -99,8 +99,8 @@ t_exit 0 $T -d 4:1000:60:log -x 0.45
 t_grep '^# D_star Ho Q_opt$' "$T_OUT"
 t_grep '^90\.34456993 0\.3898320837 ' "$T_OUT"
 t_ok "one crossing" [ "$(rows "$T_OUT")" -eq 1 ]
-t_run $T -q -d 90.34456993 -o -r 0.45
-t_ok "H_t(0.45) = H_o at D*" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ { d = \$2 - \$7; if (d < 0) d = -d; exit !(d < 1e-8) }'" _ "$T_OUT"
+t_exit 0 $T -q -d 90.34456993 -o -r 0.45
+t_ok "H_t(0.45) = H_o at D*" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ && NF { k = 1; d = \$2 - \$7; if (d < 0) d = -d; if (!(d < 1e-8)) bad = 1 } END { exit bad || !k }'" _ "$T_OUT"
 t_exit 0 $T -d 4:1000:60:log -x 0.45 --law vivo1994
 t_ok "three crossings in vivo 1994" [ "$(rows "$T_OUT")" -eq 3 ]
 t_exit 0 $T -d 200:1000:10 -x 0.45

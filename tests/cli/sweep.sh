@@ -136,7 +136,7 @@ t_ok "the runs table kept" grep -q '^ht=0.3' runs/sweep.tsv
 # An interrupted run: its checkpoint at step 100 (written as SIGTERM
 # would), then --resume restarts from it, bitwise the uninterrupted run
 t_exit 0 $T -q -o runs/ht=0.1 runs/ht=0.1/scene -s run.steps=100 -s checkpoint.final=yes
-t_ok "a checkpoint, no summary" [ -f runs/ht=0.1/checkpoint.lbm ] && [ ! -e runs/ht=0.1/summary.tsv ]
+t_ok "a checkpoint, no summary" sh -c '[ -f "$1" ] && [ ! -e "$2" ]' _ runs/ht=0.1/checkpoint.lbm runs/ht=0.1/summary.tsv
 t_exit 0 $T --resume -o runs/ht=0.1 runs/ht=0.1/scene
 t_grep "^hct-lbm: runs/ht=0.1: restarting from runs/ht=0.1/checkpoint.lbm$" "$T_ERR"
 t_exit 0 $T -q -o ref runs/ht=0.1/scene
@@ -149,12 +149,12 @@ t_grep "^# scene: sha256 = $($T --canonical runs/ht=0.1/scene | sha256sum | cut 
 # run of the longer scene from the start
 t_exit 0 $T --sweep "$B" -s cells.ht=0.1,0.2 -o ext
 printf '%s\n' "$T_OUT" | sh >/dev/null 2>&1
-t_ok "ext: both finished" [ -s ext/ht=0.1/summary.tsv ] && [ -s ext/ht=0.2/summary.tsv ]
+t_ok "ext: both finished" sh -c '[ -s "$1" ] && [ -s "$2" ]' _ ext/ht=0.1/summary.tsv ext/ht=0.2/summary.tsv
 t_usage $T --sweep "$B" -s cells.ht=0.1,0.2 -s run.steps=400 -o ext
 t_grep "holds another sweep .*or --extend it when only \[run\] steps, rel_err or tol differ" "$T_ERR"
 t_exit 0 $T --sweep "$B" -s cells.ht=0.1,0.2 -s run.steps=400 -o ext --extend
 t_grep "warning: ext: extended: 2 of the 2 runs have their new scene and continue from their checkpoints, 0 are kept" "$T_ERR"
-t_ok "ext: the summaries gone" [ ! -e ext/ht=0.1/summary.tsv ] && [ ! -e ext/ht=0.2/summary.tsv ]
+t_ok "ext: the summaries gone" sh -c '[ ! -e "$1" ] && [ ! -e "$2" ]' _ ext/ht=0.1/summary.tsv ext/ht=0.2/summary.tsv
 t_exit 0 $T --resume -q -o ext/ht=0.2 ext/ht=0.2/scene
 t_exit 0 $T --resume -o ext/ht=0.1 ext/ht=0.1/scene
 t_grep "^hct-lbm: ext/ht=0.1: restarting from ext/ht=0.1/checkpoint.lbm$" "$T_ERR"

@@ -82,10 +82,10 @@ t_ok "sort -g keeps every row" [ "$(printf '%s\n' "$T_OUT" | grep -v '^#' | sort
 # Crossing: one root, and it satisfies its equation
 t_exit 0 $T -d 8:1000:100:log -x 0.45
 t_grep '^# D_star Ho Q_opt$' "$T_OUT"
-dstar=$(printf '%s\n' "$T_OUT" | awk '!/^#/ { print $1 }')
-t_ok "one crossing" [ "$(printf '%s\n' "$dstar" | wc -l)" -eq 1 ]
-t_run $T -d "$dstar" -o -r 0.45
-t_ok "H_t(0.45) = H_o at D*" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ { d = \$2 - \$7; if (d < 0) d = -d; exit !(d < 1e-8) }'" _ "$T_OUT"
+dstar=$(printf '%s\n' "$T_OUT" | awk '!/^#/ && NF { print $1 }')
+t_ok "one crossing" [ "$(printf '%s\n' "$T_OUT" | grep -vc '^#\|^$')" -eq 1 ]
+t_exit 0 $T -d "$dstar" -o -r 0.45
+t_ok "H_t(0.45) = H_o at D*" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ && NF { k = 1; d = \$2 - \$7; if (d < 0) d = -d; if (!(d < 1e-8)) bad = 1 } END { exit bad || !k }'" _ "$T_OUT"
 t_exit 0 $T -d 500:1000:10 -x 0.45
 t_grep '0 found' "$T_OUT"
 t_grep 'no crossing' "$T_ERR"

@@ -379,6 +379,8 @@ static void test_data_optimum(void **state)
 	struct hct_calib_point r[4] = {p[2], p[3], p[3], p[4]};
 	assert_ok(hct_calib_data_optimum(r, 4, 1, &q));
 	assert_int_equal(q.npts, 4);
+	near_abs(q.ho, h0, 1e-12, "vertex with a point given twice (the same parabola)");
+	near_rel(q.q_max, 0.2, 1e-12, "value at the vertex, a point given twice");
 	/* the model's own curve: near its optimum, with a dense grid */
 	struct hct_calib_point m[NPT];
 	synth(m, TRUTH, WR, 0);
