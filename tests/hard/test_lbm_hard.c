@@ -122,7 +122,9 @@ static void test_symmetries(void **state)
 /* The start-up reference at the edges of what a scene admits: W from 1
  * to 2^24, nu from 1e-6 (tau just above 1/2) to 3e5, t from 1 to 2^50
  * steps.  The node sum is finite, never negative, never above its steady
- * value, does not decrease in time, and costs a bounded number of terms. */
+ * value, does not decrease in time, costs a bounded number of terms, and
+ * meets its limits: the steady flux at long times, the plug g t W at the
+ * start (1e-13). */
 static void test_reference_extremes(void **state)
 {
 	(void)state;
@@ -146,6 +148,24 @@ static void test_reference_extremes(void **state)
 				if (!isfinite(u) || u < 0.0)
 					fail_msg("W = %ld, nu = %g, t = %g: u(1/2) = %g", Ws[i], nu, t, u);
 				prev = q;
+			}
+			/* The two limits, which a wrong series would miss: at the
+			 * largest t, W^2/nu <= 1e9 << t at nu = 3e5, so the flux is
+			 * the steady one; at t = 1 and nu = 1e-6 the diffusion
+			 * length 1e-3 is far below the half spacing from the wall to
+			 * the first node, so every node moves as the plug g t. */
+			long terms = 0;
+			if (nu == 3e5) {
+				const double q = hct_lbm_startup_flux_nodes(g, nu, Ws[i], 1125899906842624.0,
+									    &terms);
+				if (!(fabs(q - steady) <= 1e-13 * steady))
+					fail_msg("W = %ld: Q(2^50) = %.17g, steady %.17g", Ws[i], q, steady);
+			}
+			if (nu == 1e-6) {
+				const double q = hct_lbm_startup_flux_nodes(g, nu, Ws[i], 1.0, &terms);
+				if (!(fabs(q - g * w) <= 1e-13 * g * w))
+					fail_msg("W = %ld: Q(1) = %.17g, the plug's g t W = %.17g", Ws[i], q,
+						 g * w);
 			}
 		}
 }
