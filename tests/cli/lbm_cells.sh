@@ -174,17 +174,24 @@ t_grep '^# stop: when the relative error of Q_rbc <= rel_err = 0.01$' "$T_OUT"
 t_exit 0 $T -q -o "$T_TMP/relerr" "$S" -s run.rel_err=1e-9
 t_ok "rel_err 1e-9: all steps, not converged" awk '!/^#/ && NF { k = 1; if (!($8 == 20000 && $37 == 0)) bad = 1 } END { exit bad || !k }' "$T_TMP/relerr/summary.tsv"
 
-# Hard cases: crowded, near contact, touching a wall: a result, no NaN
+# Hard cases: crowded, near contact, touching a wall: a result, no NaN,
+# and the membranes apart and off the walls at the end (gap.awk: the
+# smallest distance between nodes of different cells, the nodes' y range;
+# the repulsion acts within 1 of a membrane or a wall)
+GAP=$(dirname "$0")/gap.awk
 D=$T_TMP/crowd
-t_exit 0 $T -q -o "$D" "$MODELS/healthy.scene" -s cells.ht=0.6 -s run.steps=300 -s output.vtk=0
+t_exit 0 $T -q -o "$D" "$MODELS/healthy.scene" -s cells.ht=0.6 -s run.steps=300 -s output.vtk=300
 t_grep '^# cells: N = 84 ' "$T_OUT"
 t_ok "no nan at H_t = 0.6" nonan "$T_OUT"
+t_ok "H_t = 0.6 after 300 steps: 84 cells, apart by > 0.5, nodes within [0.9, W - 0.9]" sh -c "awk -v L=178 -f \"\$1\" \"\$2\" | awk '{ k = 1; ok = (\$1 > 0.5 && \$2 > 0.9 && \$3 < 88.1 && \$4 == 84) } END { exit !(k && ok) }'" _ "$GAP" "$D/cells_00000300.vtk"
 cells '[cells]\nx = 10,10\ny = 8,16.4\n[output]'
-t_exit 0 $T -q -o "$T_TMP/near" "$S" -s run.steps=500
+t_exit 0 $T -q -o "$T_TMP/near" "$S" -s run.steps=500 -s output.vtk=500
 t_ok "no nan near contact" nonan "$T_OUT"
+t_ok "near contact (1.17 apart at the start): still apart by > 0.5 at step 500" sh -c "awk -v L=40 -f \"\$1\" \"\$2\" | awk '{ k = 1; ok = (\$1 > 0.5 && \$1 < 1e3 && \$4 == 2) } END { exit !(k && ok) }'" _ "$GAP" "$T_TMP/near/cells_00000500.vtk"
 cells '[cells]\nx = 10\ny = 5\n[output]'
-t_exit 0 $T -q -o "$T_TMP/wall" "$S" -s run.steps=500 -s run.sample=10
+t_exit 0 $T -q -o "$T_TMP/wall" "$S" -s run.steps=500 -s run.sample=10 -s output.vtk=500
 t_ok "no nan at a wall" nonan "$T_OUT"
+t_ok "at a wall: every node above y = 0.9 at step 500" sh -c "awk -v L=40 -f \"\$1\" \"\$2\" | awk '{ k = 1; ok = (\$2 > 0.9 && \$4 == 1) } END { exit !(k && ok) }'" _ "$GAP" "$T_TMP/wall/cells_00000500.vtk"
 t_ok "e_lo about 1 at the wall" awk '!/^#/ && NF { k = 1; if (!($27 > 0.9 && $27 < 3)) bad = 1 } END { exit bad || !k }' "$T_TMP/wall/summary.tsv"
 
 # A diverging run is stopped by the guards, naming the step and the cell
