@@ -154,14 +154,18 @@ int hct_lbm_scene_check_ini(struct hct_ini *ini, const struct hct_lbm_scene *sc)
  * (keys in any order, defaults given or not, -s overrides), give the
  * same text, and its SHA-256 is the scene's hash.  HCT_EIO when f fails. */
 #define HCT_LBM_SCENE_PHYSICS 1u
-/* HCT_LBM_SCENE_CONTINUED is PHYSICS without [run] steps, tol and
- * rel_err: what a restart from a checkpoint must continue (a run made
- * longer, or stopped by another test, is the same run; sweep --extend
- * changes those three). */
+/* HCT_LBM_SCENE_CONTINUED (hct_lbm_scene_text only) is PHYSICS without
+ * the [run] lines hct_lbm_scene_extensible() names: what a restart from
+ * a checkpoint must continue (a run made longer, or stopped by another
+ * test, is the same run; sweep --extend changes only those). */
 #define HCT_LBM_SCENE_CONTINUED 2u
 int hct_lbm_scene_write(const struct hct_lbm_scene *sc, unsigned flags, FILE *f);
 /* The hex SHA-256 of the canonical (PHYSICS) rendering. */
 void hct_lbm_scene_sha256(const struct hct_lbm_scene *sc, char hex[65]);
+/* The [run] keys a continuation may change, steps, rel_err and tol: the
+ * length of the "KEY = " a rendered line of one of them starts with,
+ * else 0. */
+size_t hct_lbm_scene_extensible(const char *line);
 /* The rendering as a malloc'ed string in *text (HCT_ENOMEM). */
 int hct_lbm_scene_text(const struct hct_lbm_scene *sc, unsigned flags, char **text);
 /* Whether two renderings differ; if so what names the first line that

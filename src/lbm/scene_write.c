@@ -104,8 +104,7 @@ static void put_list(struct sink *k, const char *key, const double *v, long n)
 static void render(const struct hct_lbm_scene *sc, unsigned flags, struct sink *k)
 {
 	static const char *const drive[] = {"g", "umax", "reynolds", "shear"};
-	const bool phys = flags & (HCT_LBM_SCENE_PHYSICS | HCT_LBM_SCENE_CONTINUED);
-	const bool cont = flags & HCT_LBM_SCENE_CONTINUED;
+	const bool phys = flags & HCT_LBM_SCENE_PHYSICS;
 	const struct hct_lbm_cells_opts *c = &sc->cells;
 	const struct hct_lbm_run_opts *r = &sc->run;
 	const bool low = sc->has_cells && c->lowered;
@@ -116,15 +115,11 @@ static void render(const struct hct_lbm_scene *sc, unsigned flags, struct sink *
 	put_num(k, "magic", sc->lattice.magic);
 	put(k, "\n[drive]\n");
 	put_num(k, drive[sc->drive.kind], sc->drive.value);
-	put(k, "\n[run]\n");
-	if (!cont)
-		put(k, "steps = %ld\n", low ? c->steps_asked : r->steps);
-	put(k, "warmup = %ld\nsample = %ld\n", low ? c->warmup_asked : r->warmup,
+	put(k, "\n[run]\nsteps = %ld\nwarmup = %ld\nsample = %ld\n",
+	    low ? c->steps_asked : r->steps, low ? c->warmup_asked : r->warmup,
 	    low ? c->sample_asked : r->sample);
-	if (!cont) {
-		put_num(k, "tol", r->tol);
-		put_num(k, "rel_err", r->rel_err);
-	}
+	put_num(k, "tol", r->tol);
+	put_num(k, "rel_err", r->rel_err);
 	if (!phys) {
 		put(k, "check = %ld\n", r->check);
 		put_num(k, "umax_stop", r->umax_stop);
@@ -195,16 +190,47 @@ void hct_lbm_scene_sha256(const struct hct_lbm_scene *sc, char hex[65])
 }
 
 /* Contract: see scene.h. */
+size_t hct_lbm_scene_extensible(const char *line)
+{
+	static const char *const keys[] = {"steps = ", "rel_err = ", "tol = "};
+	for (size_t k = 0; k < sizeof keys / sizeof *keys; k++)
+		if (strncmp(line, keys[k], strlen(keys[k])) == 0)
+			return strlen(keys[k]);
+	return 0;
+}
+
+/* The [run] lines hct_lbm_scene_extensible() names taken out of the
+ * rendering t, in place. */
+static void drop_extensible(char *t)
+{
+	char *w = t;
+	bool in_run = false;
+	for (const char *a = t; *a;) {
+		const size_t la = strcspn(a, "\n") + (a[strcspn(a, "\n")] == '\n');
+		if (*a == '[')
+			in_run = strncmp(a, "[run]\n", 6) == 0;
+		if (!(in_run && hct_lbm_scene_extensible(a))) {
+			memmove(w, a, la);
+			w += la;
+		}
+		a += la;
+	}
+	*w = '\0';
+}
+
+/* Contract: see scene.h. */
 int hct_lbm_scene_text(const struct hct_lbm_scene *sc, unsigned flags, char **text)
 {
 	struct sink k = {NULL, NULL, text, 0, 0, false};
 	*text = NULL;
-	render(sc, flags, &k);
+	render(sc, flags & HCT_LBM_SCENE_CONTINUED ? HCT_LBM_SCENE_PHYSICS : flags, &k);
 	if (k.failed || !*text) {
 		free(*text);
 		*text = NULL;
 		return hct_error(HCT_ENOMEM, "no memory for the scene's text");
 	}
+	if (flags & HCT_LBM_SCENE_CONTINUED)
+		drop_extensible(*text);
 	return HCT_OK;
 }
 

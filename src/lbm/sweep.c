@@ -630,17 +630,6 @@ static void section_of(const char *a, size_t la, bool *in_run, bool *in_ckpt)
 	*in_ckpt = la == 12 && strncmp(a, "[checkpoint]", 12) == 0;
 }
 
-/* A [run] line an extension may change ("steps = N", "rel_err = X",
- * "tol = X"): the length of its "key = " prefix, else 0. */
-static size_t extensible(const char *line)
-{
-	static const char *const keys[] = {"steps = ", "rel_err = ", "tol = "};
-	for (size_t k = 0; k < sizeof keys / sizeof *keys; k++)
-		if (strncmp(line, keys[k], strlen(keys[k])) == 0)
-			return strlen(keys[k]);
-	return 0;
-}
-
 /* The scene at path (a run's, written by an earlier sweep) against this
  * sweep's text for the run: HCT_OK, *changed when they differ, when they
  * differ at most in [run] steps (not fewer), rel_err and tol (and in the
@@ -662,8 +651,8 @@ static int extension_of(const char *path, const char *text, bool *changed)
 		const size_t la = line_len(a), lb = line_len(b);
 		section_of(a, la, &in_run, &in_ckpt);
 		if ((la != lb || strncmp(a, b, la) != 0) && !final_upgrade(in_ckpt, a, la, b, lb)) {
-			const size_t k = in_run ? extensible(a) : 0;
-			if (!k || k != extensible(b) || strncmp(a, b, k) != 0) {
+			const size_t k = in_run ? hct_lbm_scene_extensible(a) : 0;
+			if (!k || k != hct_lbm_scene_extensible(b) || strncmp(a, b, k) != 0) {
 				st = hct_error(HCT_EINVAL, "%s:%ld: '%.*s' against this sweep's '%.*s': "
 					       "an extension changes only [run] steps (not fewer), "
 					       "rel_err and tol", path, line, (int)la, a, (int)lb, b);
