@@ -132,9 +132,14 @@ rows() { printf '%s\n' "$1" | awk '!/^#/ { $13 = $14 = ""; print }'; } # no MLUP
 t_ok "-q: the same rows" [ "$(rows "$OUT009")" = "$(rows "$T_OUT")" ]
 t_ok "-q: the same comments" [ "$(printf '%s\n' "$OUT009" | grep '^#')" = "$(printf '%s\n' "$T_OUT" | grep '^#')" ]
 D=$T_TMP/ca90
-t_exit 0 $T -o "$D" "$MODELS/healthy.scene" -s membrane.Ca=90 -s run.steps=200 -s output.vtk=0
+t_exit 0 $T -o "$D" "$MODELS/healthy.scene" -s membrane.Ca=90 -s run.steps=200 -s output.vtk=200
 t_ok "no warning at Ca = 90" [ -z "$T_ERR" ]
 t_ok "no nan at Ca = 90" nonan "$T_OUT"
+# kappa = eta gammadot R^3/Ca with eta = nu = 0.4 (rho 1), gammadot =
+# 2 U_max/W, U_max = 0.004 (not lowered), R = 6, W = 89: 8.629213483e-05
+t_grep '^# membrane: Ca = 90 kappa = 8.629213483e-05 \(Ca given; Ca = eta gammadot R\^3/kappa, gammadot = 8.988764045e-05\)' "$T_OUT"
+t_ok "Ca = 90: the summary's Ca and kappa" awk '!/^#/ && NF { k = 1; if (!($18 == 90 && $19 == 8.629213483e-05)) bad = 1 } END { exit bad || !k }' "$D/summary.tsv"
+t_ok "Ca = 90 after 200 steps: 42 cells, apart by > 0.5, nodes within [0.9, W - 0.9]" sh -c "awk -v L=178 -f \"\$1\" \"\$2\" | awk '{ k = 1; ok = (\$1 > 0.5 && \$2 > 0.9 && \$3 < 88.1 && \$4 == 42) } END { exit !(k && ok) }'" _ "$(dirname "$0")/gap.awk" "$D/cells_00000200.vtk"
 
 # The shipped models run (short), with every output
 for m in healthy spherocytosis stiff capsule single-file; do

@@ -207,15 +207,19 @@ static double parabola(double y, const void *ctx)
 	return 4.0 * a[0] * y * (a[1] - y) / (a[1] * a[1]);
 }
 
+static void gaps(const struct hct_cells *c, long L, long W, double *cell_gap, double *wall_gap);
+
 /* A suspension at H_t = 0.3, R = 6, W = 89 (14.8 R) in Poiseuille flow,
  * at Ca = 0.09 and Ca = 90, kappa from Ca and the velocity from the
  * stability limit (no tuning): 1500 steps stay finite and within the
- * guards. */
+ * guards, the membranes keep their area and perimeter, no cell comes near
+ * another or a wall, and the soft cells are the more strained. */
 static void test_ca_extremes(void **state)
 {
 	(void)state;
 	static const double cas[] = {0.09, 90.0};
 	const long W = 89, L = 89;
+	double strain[2];
 	for (int k = 0; k < 2; k++) {
 		struct hct_lbm_params lp = lattice(L, W, 1.0);
 		struct hct_cells_params p = hct_cells_params_default();
@@ -243,9 +247,30 @@ static void test_ca_extremes(void **state)
 		assert_true(o.finite);
 		for (long i = 0; i < n * hct_cells_rest(c)->nodes; i++)
 			assert_true(isfinite(hct_cells_x(c)[i]) && isfinite(hct_cells_ux(c)[i]));
+		const struct hct_membrane_rest *rest = hct_cells_rest(c);
+		double da = 0, dp = 0, sm = 0, cell_gap, wall_gap;
+		for (long j = 0; j < n; j++) {
+			struct hct_membrane_geom g;
+			hct_cells_geometry(c, j, &g);
+			da = fmax(da, fabs(g.area / rest->A0 - 1));
+			dp = fmax(dp, fabs(g.perimeter / (rest->l0 * (double)rest->nodes) - 1));
+			sm = fmax(sm, g.strain_max);
+		}
+		gaps(c, L, W, &cell_gap, &wall_gap);
+		/* the membranes as well as the numbers: measured 1.0e-4 and
+		 * 5.8e-4 (area), 2.1e-4 and 4.3e-3 (perimeter), 3.7e-4 and
+		 * 0.018 (largest edge strain), gaps 5.4 and 4.2 between cells,
+		 * 1.05 and 1.04 to a wall at Ca = 0.09 and 90 */
+		assert_true(da < 2e-3);
+		assert_true(dp < 1e-2);
+		assert_true(sm < 0.05);
+		assert_true(cell_gap > 1.0 && wall_gap > 0.9);
+		strain[k] = sm;
 		hct_cells_free(c);
 		hct_lbm_free(lb);
 	}
+	/* the soft cells deform more than the stiff ones, by far */
+	assert_true(strain[1] > 10 * strain[0]);
 }
 
 /* Smallest node distance between different cells (all pairs, periodic
