@@ -223,6 +223,19 @@ static void note(struct notes *nt, struct hct_table *t, double D, const char *fm
 	memcpy(last_skip, msg, sizeof last_skip);
 }
 
+/* The law's message for a diameter it refuses, led by "D = X: " unless
+ * it begins with that D already ("D = 3 <= 2 e0 = 4: ..."). */
+static void note_law(struct notes *nt, struct hct_table *t, double D)
+{
+	char lead[48];
+	const int k = snprintf(lead, sizeof lead, "D = %.10g ", D);
+	const char *msg = hct_errmsg();
+	if (k > 0 && strncmp(msg, lead, (size_t)k) == 0)
+		note(nt, t, D, "%s", msg);
+	else
+		note(nt, t, D, "D = %.10g: %s", D, msg);
+}
+
 static void notes_report(const struct hct_vt *vt, const struct notes *nt)
 {
 	hct_front_kind_report(&vt->fe, nt);
@@ -243,7 +256,7 @@ static int run_grid(struct hct_vt *vt, struct hct_table *t, size_t *nrows)
 		size_t nskip = 0;
 		hct_table_block(t);
 		if ((st = hct_law_interval(&vt->law, D, vt->grid_var, &iv)) == HCT_EDOMAIN) {
-			note(&skip, t, D, "D = %.10g: %s", D, hct_errmsg());
+			note_law(&skip, t, D);
 			st = HCT_OK;
 			continue;
 		}
@@ -299,7 +312,7 @@ static int run_optimum(struct hct_vt *vt, struct hct_table *t, size_t *nrows)
 		struct hct_vessel v;
 		st = hct_law_optimum(&vt->law, D, vt->tol, (int)vt->maxeval, &o);
 		if (st == HCT_EDOMAIN) {
-			note(&skip, t, D, "D = %.10g: %s", D, hct_errmsg());
+			note_law(&skip, t, D);
 			st = HCT_OK;
 			continue;
 		}

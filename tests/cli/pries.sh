@@ -83,7 +83,7 @@ t_grep '^1e\+30 0\.3918786093 ' "$T_OUT"
 # Where the formula breaks: in vivo 1994 needs D > W
 t_exit 0 $T --law vivo1994 -d 1,20 -o
 t_ok "1 row" [ "$(rows "$T_OUT")" -eq 1 ]
-t_grep '^# skipped: D = 1: .*D = 1 <= W = 1\.1 um' "$T_OUT"
+t_grep '^# skipped: D = 1 <= W = 1\.1 um: ' "$T_OUT"   # D named once
 t_exit 1 $T --law vivo1994 -d 1.1 -o
 t_grep 'error: no admissible row: .*D = 1\.1 <= W = 1\.1 um' "$T_ERR"
 t_ok "no stdout on failure" [ -z "$T_OUT" ]
@@ -184,7 +184,7 @@ t_layout 1 "$T_OUT"
 # A diameter left out leaves no empty block: vivo1994 needs D > W
 t_exit 0 $T --law vivo1994 -d 1,20,0.5,151.2 --hd 0.2385
 t_layout 2 "$T_OUT"
-t_grep '^# skipped: D = 0\.5: ' "$T_OUT"
+t_grep '^# skipped: D = 0\.5 <= W = 1\.1 um: ' "$T_OUT"
 t_exit 0 $T --law vivo1994 -d 20,1 --hd 0.2385
 t_layout 1 "$T_OUT"
 

@@ -53,7 +53,7 @@ t_grep 'W = 3\.5 <= 2 e0 = 4: the core half-width c = W/2 - e would need' "$T_ER
 # a diameter range partly below W = 2 e0
 t_exit 0 $T -d 2:10:5 -o
 t_ok "3 rows" [ "$(printf '%s\n' "$T_OUT" | grep -vc '^#\|^$')" -eq 3 ]
-t_grep 'skipped: D = 2:' "$T_OUT"
+t_grep '^# skipped: D = 2 <= 2 e0 = 4: the core radius' "$T_OUT"   # D named once
 
 # gnuplot's data convention: one block per diameter, two blank lines
 # between blocks, every note above the column line (a boundary optimum
