@@ -21,11 +21,9 @@ t_ok "95 rows" [ "$(rows "$T_OUT")" -eq 95 ]
 t_ok "3 numeric columns, Q_rbc = Hr Q_T" sh -c "printf '%s\n' \"\$1\" | awk '!/^#/ { if (NF != 3) exit 1; d = \$2 - \$1 * \$3; if (d < 0) d = -d; if (d > 1e-9 * \$2) exit 1 }'" _ "$T_OUT"
 
 # Independent route: the tree formula and the in vitro law (Pries et al.
-# 1992) written out in awk, at H_r = 0.45 and 0.2385
-for h in 0.45 0.2385; do
-	t_exit 0 $T --hr $h
-	got=$(printf '%s\n' "$T_OUT" | awk '!/^#/ { print $2 }')
-	ref=$(awk -v H=$h 'BEGIN {
+# 1992) written out in awk, at H_r = 0.45 and 0.2385: q(H) the tree's
+# red-cell flux, 23 levels of 1000 um and on, a = 1/3, b = 1/2
+TREE_Q='function q(H,   c, S, P, i, D, e45, s, C, eta, w) {
 		c = 4 / 3 - 0.5 - 1; S = 0; P = 0
 		for (i = 1; i <= 23; i++) {
 			D = 1000 * 2 ^ (-(i - 1) / 3)
@@ -35,29 +33,23 @@ for h in 0.45 0.2385; do
 			eta = 1 + (e45 - 1) * ((1 - H) ^ C - 1) / (0.55 ^ C - 1)
 			w = 2 ^ (c * (i - 1)); S += w * eta; P += w
 		}
-		printf "%.17g", H * P / S }')
-	t_ok "vitro tree at H_r = $h: $got vs awk $ref" awk -v a="$got" -v b="$ref" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 1e-9 * b) }'
+		return H * P / S }'
+for h in 0.45 0.2385; do
+	t_exit 0 $T --hr $h
+	got=$(printf '%s\n' "$T_OUT" | awk '!/^#/ { print $2 }')
+	ref=$(awk -v H=$h "$TREE_Q"' BEGIN { printf "%.17g", q(H) }')
+	t_ok "vitro tree at H_r = $h: $got vs awk $ref" awk -v a="$got" -v b="$ref" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(b != "" && d <= 1e-9 * b) }'
 done
 
 # Golden values (regression): the default optimum
 t_exit 0 $T -o
 t_grep '^# a b law N Ho Q_opt Q_T Hr_min Hr_max$' "$T_OUT"
 t_grep '^0.3333333333 0.5 1 23 0.4214231457 0.1652904028 0.3922195648 0 1$' "$T_OUT"
-# and by another route: the same awk flux maximised by golden section
-# to 1e-12 in H_r (the tool's optimiser is NLopt's): H_o within 1e-8 (measured
+# and by another route: q(H) maximised by golden section to 1e-12 in
+# H_r (the tool's optimiser is NLopt's): H_o within 1e-8 (measured
 # 1.2e-9; the flux is flat at its top), Q_opt to the 10 digits printed
 got=$(printf '%s\n' "$T_OUT" | awk '!/^#/ { print $5, $6; exit }')
-ref=$(awk 'function q(H,   c, S, P, i, D, e45, s, C, eta, w) {
-		c = 4 / 3 - 0.5 - 1; S = 0; P = 0
-		for (i = 1; i <= 23; i++) {
-			D = 1000 * 2 ^ (-(i - 1) / 3)
-			e45 = 220 * exp(-1.3 * D) + 3.2 - 2.44 * exp(-0.06 * D ^ 0.645)
-			s = 1 / (1 + 1e-11 * D ^ 12)
-			C = (0.8 + exp(-0.075 * D)) * (-1 + s) + s
-			eta = 1 + (e45 - 1) * ((1 - H) ^ C - 1) / (0.55 ^ C - 1)
-			w = 2 ^ (c * (i - 1)); S += w * eta; P += w
-		}
-		return H * P / S }
+ref=$(awk "$TREE_Q"'
 	BEGIN { a = 0.05; b = 0.95; r = (sqrt(5) - 1) / 2
 		x1 = b - r * (b - a); x2 = a + r * (b - a); f1 = q(x1); f2 = q(x2)
 		while (b - a > 1e-12)
@@ -66,7 +58,7 @@ ref=$(awk 'function q(H,   c, S, P, i, D, e45, s, C, eta, w) {
 		printf "%.12f %.15g", (a + b) / 2, q((a + b) / 2) }')
 t_ok "vitro tree optimum: $got vs golden section $ref" awk -v g="$got" -v r="$ref" 'BEGIN { split(g, x, " "); split(r, y, " ")
 	dh = x[1] - y[1]; dq = x[2] - y[2]; if (dh < 0) dh = -dh; if (dq < 0) dq = -dq
-	exit !(x[1] != "" && dh <= 1e-8 && dq <= 5e-10 * y[2]) }'
+	exit !(x[1] != "" && y[2] != "" && dh <= 1e-8 && dq <= 5e-10 * y[2]) }'
 t_exit 0 $T -o --law vivo2005 -a 0.5 -b 0.17
 t_grep '^0.5 0.17 1 16 0.512090386 0.08595605187 0.1678532818 0 1$' "$T_OUT"
 
