@@ -3,7 +3,7 @@
  * runs with cells (their summary.tsv files, or a table of such rows),
  * weighted by the runs' error bars; a parameter file for hct-twofluid
  * and hct-network out.  Rows in, points made (lengths over the cell
- * radius R), fit (fit/calibrate.h), tables and the file out.
+ * radius R, fit/runs.h), fit (fit/calibrate.h), tables and the file out.
  * --extrapolate: the same rows at several R extrapolated to R -> infinity
  * (fit/extrapolate.h), out as a table of the same columns at R = 1 that
  * the fit reads back.
@@ -15,7 +15,7 @@
 #include "core/tabread.h"
 #include "fit/calibrate.h"
 #include "fit/extrapolate.h"
-#include "lbm/cells.h"
+#include "fit/runs.h"
 #include "tools/front.h"
 
 #include <errno.h>
@@ -30,11 +30,10 @@ static struct hct_front fe;
 
 static const char *const PNAME[HCT_CALIB_NPAR] = {"e0", "intrinsic", "hmax"};
 
-/* Where each point came from, and its R (lattice units): which run it is. */
+/* Where each run came from. */
 struct origin {
 	const char *file;
 	long line;
-	double r;
 };
 
 struct input {
@@ -120,16 +119,35 @@ static int name_value(const char *opt, const char *s, size_t len, bool need, int
 	return 0;
 }
 
-/* --extrapolate: the columns it needs beyond the fit's, and where the
- * asked H_t comes from. */
-struct xcols {
-	long ca, nu, eta, etae, asked, l, ncell;
+/* ---- the runs read ---- */
+
+/* The columns of a summary: those every row must have, then the ones
+ * read when present (Ca, nu2d, flags) and those of --extrapolate. */
+enum { C_HT, C_R, C_W, C_Q0, C_Q, C_QE, C_HR, C_HRE, C_E, C_EE, NNEED,
+       C_CA = NNEED, C_NU, C_FL, C_ETA, C_ETAE, C_ASKED, C_L, C_NCELL, NCOL };
+
+static const char *const COLUMN[NCOL] = {
+	"Ht", "R", "W", "Q_0", "Q_rbc", "Q_rbc_err", "H_r", "H_r_err", "e", "e_err",
+	"Ca", "nu2d", "flags", "eta_app", "eta_app_err", "cells_ht", "L", "N_cells"};
+
+/* The rows of every file: the fit's points (none with --extrapolate),
+ * the runs (for a fit their identity, which the checks compare; with
+ * --extrapolate what is extrapolated) and where each came from. */
+struct runs {
+	bool extrap;
+	struct hct_calib_point *pts;
+	struct hct_extrap_row *xr;
+	struct origin *org;
+	size_t n;
+	struct input *in;
+	size_t nin;
 };
 
-static int extrap_columns(struct input *in, const struct hct_tabread *t, struct xcols *x)
+/* --extrapolate: the columns it needs beyond the fit's (col, as
+ * find_columns() found them), and where the asked H_t comes from. */
+static int extrap_columns(struct input *in, const struct hct_tabread *t, const long *col)
 {
-	static const char *const need[] = {"Ca", "nu2d", "eta_app", "eta_app_err"};
-	long *at[] = {&x->ca, &x->nu, &x->eta, &x->etae};
+	static const int need[] = {C_CA, C_NU, C_ETA, C_ETAE};
 	/* its own output has every column of runs, at R = 1: read as runs,
 	 * its limits would be one more resolution */
 	const char *own = hct_tabread_col(t, "n_R") >= 0 ? "n_R"
@@ -140,214 +158,119 @@ static int extrap_columns(struct input *in, const struct hct_tabread *t, struct 
 				       "tables of runs at each R (the fit reads this one)",
 				       in->path, own);
 	for (size_t k = 0; k < sizeof need / sizeof *need; k++)
-		if ((*at[k] = hct_tabread_col(t, need[k])) < 0)
+		if (col[need[k]] < 0)
 			return hct_front_failf(&fe, 2, "%s: no column %s: --extrapolate needs the "
 					       "summaries of hct-lbm runs with cells", in->path,
-					       need[k]);
-	x->asked = hct_tabread_col(t, "cells_ht");
-	in->ht_rounded = x->asked < 0;
-	if (in->ht_rounded && ((x->l = hct_tabread_col(t, "L")) < 0 ||
-			       (x->ncell = hct_tabread_col(t, "N_cells")) < 0))
+					       COLUMN[need[k]]);
+	in->ht_rounded = col[C_ASKED] < 0;
+	if (in->ht_rounded && (col[C_L] < 0 || col[C_NCELL] < 0))
 		return hct_front_failf(&fe, 2, "%s: no column cells_ht (the asked H_t), nor L and "
 				       "N_cells to tell it from Ht", in->path);
 	return 0;
 }
 
-/* The asked H_t of a row without cells_ht: Ht rounded to a hundredth,
- * when that gives the run's number of cells as hct-lbm counts them from
- * an asked H_t (lbm/cells.h). */
-static int asked_ht(const struct input *in, long line, double ht, double l, double w, double r,
-		    double ncell, double *asked)
+/* col[k]: the index of column COLUMN[k] in t, or -1. */
+static int find_columns(struct input *in, const struct hct_tabread *t, bool extrap, long *col)
 {
-	*asked = round(100 * ht) / 100;
-	const char *bad = !(l >= 1 && l <= 1e9 && l == floor(l)) ? "L"
-			  : !(w <= 1e9 && w == floor(w))	   ? "W"
-								   : NULL;
-	if (bad)
-		return hct_front_failf(&fe, 2, "%s:%ld: %s = %.10g is not a whole number of lattice "
-				       "units", in->path, line, bad, bad[0] == 'L' ? l : w);
-	const long nn = hct_cells_count_for_ht(*asked, r, (long)l, (long)w);
-	if ((double)nn != ncell)
-		return hct_front_failf(&fe, 2, "%s:%ld: no column cells_ht, and Ht = %.10g rounded "
-				       "to %.2f gives N = round(H_t L W/(pi R^2)) = %ld cells, not "
-				       "N_cells = %.10g: give the asked H_t in a column cells_ht (as "
-				       "hct-lbm --collect writes for a sweep over cells.ht)", in->path,
-				       line, ht, *asked, nn, ncell);
-	return 0;
-}
-
-/* The values a run can have: lo .. hi, each end closed or open. */
-struct range {
-	double lo, hi;
-	bool lo_open, hi_open;
-	const char *what;   /* why, in the message */
-};
-
-static const struct range POSITIVE = {0, INFINITY, true, true, NULL};
-static const struct range ERROR_BAR = {0, INFINITY, true, true, "an error bar"};
-static const struct range FLUX = {0, INFINITY, false, true, "a flux down the channel"};
-static const struct range FRACTION = {0, 1, false, false, "a hematocrit"};
-static const struct range REDUCED_AREA = {0, 1, true, false, "a reduced area"};
-
-/* 0 when the value v of column key in the row at line lies in r, else
- * 2 with "FILE:LINE: KEY = V must be positive" or "... is outside [LO, HI]". */
-static int check_range(const struct input *in, long line, const char *key, double v,
-		       const struct range *r)
-{
-	if ((r->lo_open ? v > r->lo : v >= r->lo) && (r->hi_open ? v < r->hi : v <= r->hi))
-		return 0;
-	char why[80] = "";
-	if (r->what)
-		snprintf(why, sizeof why, " (%s)", r->what);
-	if (isinf(r->hi))
-		return hct_front_failf(&fe, 2, "%s:%ld: %s = %.10g must %s%s", in->path, line,
-				       key, v, r->lo_open ? "be positive" : "not be negative", why);
-	return hct_front_failf(&fe, 2, "%s:%ld: %s = %.10g is outside %c%.10g, %.10g%c%s",
-			       in->path, line, key, v, r->lo_open ? '(' : '[', r->lo, r->hi,
-			       r->hi_open ? ')' : ']', why);
-}
-
-/* The rows of one file as points (and, with xr, as runs to extrapolate:
- * the columns extrap_columns() names are then required). */
-static int read_input(struct input *in, struct hct_calib_point **pts, struct origin **org,
-		      double **ca, double **nu, size_t *n, struct hct_extrap_row **xr)
-{
-	static const char *const need[] = {"Ht", "R", "W", "Q_0", "Q_rbc", "Q_rbc_err",
-					   "H_r", "H_r_err", "e", "e_err"};
-	enum { HT, R, W, Q0, Q, QE, HR, HRE, E, EE, NNEED };
-	struct hct_tabread t;
-	long col[NNEED], cca, cnu, cfl;
-	int st;
-
-	if ((st = hct_sha256_file(in->path, in->sha)) || (st = hct_tabread_file(in->path, &t)))
-		return hct_front_fail(&fe, 2);
+	for (int k = 0; k < NCOL; k++)
+		col[k] = hct_tabread_col(t, COLUMN[k]);
 	for (int k = 0; k < NNEED; k++)
-		if ((col[k] = hct_tabread_col(&t, need[k])) < 0) {
-			hct_tabread_free(&t);
+		if (col[k] < 0)
 			return hct_front_failf(&fe, 2, "%s: no column %s: not a summary of an "
-					       "hct-lbm run with cells", in->path, need[k]);
-		}
-	cca = hct_tabread_col(&t, "Ca");
-	cnu = hct_tabread_col(&t, "nu2d");
-	cfl = hct_tabread_col(&t, "flags");
-	struct xcols xc;
-	if (xr && (st = extrap_columns(in, &t, &xc))) {
-		hct_tabread_free(&t);
-		return st;
-	}
-	size_t m = *n + t.nrow;
-	struct hct_calib_point *p = realloc(*pts, m * sizeof *p);
+					       "hct-lbm run with cells", in->path, COLUMN[k]);
+	return extrap ? extrap_columns(in, t, col) : 0;
+}
+
+/* Row i's numbers, NAN for a column the table does not have. */
+static struct hct_runs_row row_at(const struct hct_tabread *t, size_t i, const long *col)
+{
+	double v[NCOL];
+	for (int k = 0; k < NCOL; k++)
+		v[k] = col[k] >= 0 ? hct_tabread_at(t, i, (size_t)col[k]) : NAN;
+	return (struct hct_runs_row){
+		.ht = v[C_HT], .r = v[C_R], .w = v[C_W], .q0 = v[C_Q0], .q_rbc = v[C_Q],
+		.q_rbc_err = v[C_QE], .h_r = v[C_HR], .h_r_err = v[C_HRE], .e = v[C_E],
+		.e_err = v[C_EE], .ca = v[C_CA], .nu2d = v[C_NU], .flags = v[C_FL],
+		.eta_app = v[C_ETA], .eta_app_err = v[C_ETAE], .ht_asked = v[C_ASKED],
+		.l = v[C_L], .n_cells = v[C_NCELL]};
+}
+
+/* Room for add more runs in rs. */
+static int grow(struct runs *rs, size_t add, const char *path)
+{
+	const size_t m = rs->n + add;
+	struct hct_calib_point *p = rs->extrap ? NULL : realloc(rs->pts, m * sizeof *p);
 	if (p)
-		*pts = p;
-	struct origin *o = p ? realloc(*org, m * sizeof *o) : NULL;
-	if (o)
-		*org = o;
-	double *a = o ? realloc(*ca, m * sizeof *a) : NULL;
-	if (a)
-		*ca = a;
-	double *b = a ? realloc(*nu, m * sizeof *b) : NULL;
-	if (b)
-		*nu = b;
-	struct hct_extrap_row *x = b && xr ? realloc(*xr, m * sizeof *x) : NULL;
+		rs->pts = p;
+	struct hct_extrap_row *x = p || rs->extrap ? realloc(rs->xr, m * sizeof *x) : NULL;
 	if (x)
-		*xr = x;
-	if (!b || (xr && !x)) {
-		hct_tabread_free(&t);
-		return hct_front_failf(&fe, 1, "no memory for the rows of %s", in->path);
-	}
-	for (size_t i = 0; i < t.nrow; i++) {
-		const double r = hct_tabread_at(&t, i, (size_t)col[R]);
-		const double w = hct_tabread_at(&t, i, (size_t)col[W]);
-		const double q0 = hct_tabread_at(&t, i, (size_t)col[Q0]);
-		/* every column read, what a run can have measured (Ht: the fit's
-		 * own check, in [0, 1)); the layer is at each wall */
-		const struct range layer = {0, w / 2, false, false, "a layer at each wall, 0 to W/2"};
-		const struct {
-			long c;
-			const struct range *ok;
-		} chk[] = {{col[R], &POSITIVE}, {col[W], &POSITIVE},   {col[Q0], &POSITIVE},
-			   {col[Q], &FLUX},     {col[QE], &ERROR_BAR}, {col[HR], &FRACTION},
-			   {col[HRE], &ERROR_BAR}, {col[E], &layer},   {col[EE], &ERROR_BAR},
-			   {cca, &POSITIVE},    {cnu, &REDUCED_AREA},
-			   {xr ? xc.etae : -1, &ERROR_BAR}};
-		for (size_t k = 0; k < sizeof chk / sizeof *chk; k++)
-			if (chk[k].c >= 0 &&
-			    check_range(in, t.line[i], t.cols[chk[k].c],
-					hct_tabread_at(&t, i, (size_t)chk[k].c), chk[k].ok)) {
-				hct_tabread_free(&t);
-				return 2;
-			}
-#define AT(k) hct_tabread_at(&t, i, (size_t)col[k])
-		p[*n + i] = (struct hct_calib_point){AT(HT), AT(Q) / q0, AT(QE) / q0, AT(HR), AT(HRE),
-						     AT(E) / r, AT(EE) / r, w / r};
-#undef AT
-		o[*n + i] = (struct origin){in->path, t.line[i], r};
-		a[*n + i] = cca >= 0 ? hct_tabread_at(&t, i, (size_t)cca) : NAN;
-		b[*n + i] = cnu >= 0 ? hct_tabread_at(&t, i, (size_t)cnu) : NAN;
-		const double fl = cfl >= 0 ? hct_tabread_at(&t, i, (size_t)cfl) : 0.0;
-		if (!(fl >= 0 && fl <= 15 && fl == floor(fl))) {
-			hct_front_failf(&fe, 2, "%s:%ld: flags = %.10g is not a sum of hct-lbm's "
-					"flags 1, 2, 4 and 8 (an integer in 0..15)", in->path,
-					t.line[i], fl);
-			hct_tabread_free(&t);
-			return 2;
-		}
-		/* flags 1 and 8: the summary holds no statistic to fit (all 0) */
-		const unsigned ufl = (unsigned)fl;
-		if (ufl & 9u) {
-			hct_front_failf(&fe, 2, "%s:%ld: flags = %u: %s; run longer, or leave "
-					"this run out", in->path, t.line[i], ufl,
-					ufl & 1u ? "too few samples for a statistic (flag 1)"
-						 : "no mean flux above its error (flag 8)");
-			hct_tabread_free(&t);
-			return 2;
-		}
-		if (fl != 0)
-			in->flagged++;
-		if (!xr)
-			continue;
-#define AT(k) hct_tabread_at(&t, i, (size_t)(k))
-		double asked = xc.asked >= 0 ? AT(xc.asked) : NAN;
-		if (xc.asked < 0 && (st = asked_ht(in, t.line[i], AT(col[HT]), AT(xc.l), w, r,
-						   AT(xc.ncell), &asked))) {
-			hct_tabread_free(&t);
-			return st;
-		}
-		/* the total flux Q_T/Q_0 = 1/eta_app is what converges as 1/R
-		 * like the cells' (a viscosity that does would go negative:
-		 * eta_app 6.98, 4.71, 3.36 at R = 6, 8, 12) */
-		const double eta = AT(xc.eta), etae = AT(xc.etae);
-		if (!(eta > 0) || !isfinite(eta)) {
-			hct_front_failf(&fe, 2, "%s:%ld: eta_app = %.10g: a viscosity is finite "
-					"and positive", in->path, t.line[i], isfinite(eta) ? eta : -1);
-			hct_tabread_free(&t);
-			return 2;
-		}
-		const struct hct_calib_point *q = &p[*n + i];
-		x[*n + i] = (struct hct_extrap_row){
-			r, asked, q->ht, q->w_over_r, AT(xc.ca), AT(xc.nu), ufl,
-			{q->q_rbc, q->h_r, q->e, 1 / eta},
-			{q->q_rbc_err, q->h_r_err, q->e_err, etae / (eta * eta)}};
-#undef AT
-	}
-	in->rows = t.nrow;
-	*n = m;
-	hct_tabread_free(&t);
+		rs->xr = x;
+	struct origin *o = x ? realloc(rs->org, m * sizeof *o) : NULL;
+	if (o)
+		rs->org = o;
+	if (!o)
+		return hct_front_failf(&fe, 1, "no memory for the rows of %s", path);
 	return 0;
 }
 
-/* One fit is of one Ca and one nu2d, unless mixing is allowed. */
-static int check_same(const char *what, const double *v, const struct origin *org, size_t n)
+/* Row i of t as run rs->n + i (fit/runs.h), or 2 with the reason after
+ * the row's file and line. */
+static int add_row(struct input *in, const struct hct_tabread *t, size_t i, const long *col,
+		   struct runs *rs)
 {
-	for (size_t i = 1; i < n; i++)
-		if (!isnan(v[i]) && !isnan(v[0]) &&
-		    fabs(v[i] - v[0]) > hct_calib_opts_default().w_rtol * fabs(v[0]))
-			return hct_front_failf(&fe, 2, "%s:%ld: %s = %.10g differs from %s = %.10g "
-					       "of %s:%ld: one fit is of one W/R, Ca and nu2d "
-					       "(--allow-mixed fits them together)", org[i].file,
-					       org[i].line, what, v[i], what, v[0], org[0].file,
-					       org[0].line);
+	const struct hct_runs_row row = row_at(t, i, col);
+	const size_t k = rs->n + i;
+	const int st = rs->extrap ? hct_runs_to_extrap(&row, &rs->xr[k])
+				  : hct_runs_to_point(&row, &rs->pts[k], &rs->xr[k]);
+	if (st)
+		return hct_front_failf(&fe, 2, "%s:%ld: %s", in->path, t->line[i], hct_errmsg());
+	rs->org[k] = (struct origin){in->path, t->line[i]};
+	if (rs->xr[k].flags)
+		in->flagged++;
 	return 0;
+}
+
+/* The rows of one file appended to rs. */
+static int read_input(struct input *in, struct runs *rs)
+{
+	struct hct_tabread t;
+	long col[NCOL];
+	if (hct_sha256_file(in->path, in->sha) || hct_tabread_file(in->path, &t))
+		return hct_front_fail(&fe, 2);
+	int r = find_columns(in, &t, rs->extrap, col);
+	if (!r)
+		r = grow(rs, t.nrow, in->path);
+	for (size_t i = 0; i < t.nrow && !r; i++)
+		r = add_row(in, &t, i, col, rs);
+	if (!r) {
+		in->rows = t.nrow;
+		rs->n += t.nrow;
+	}
+	hct_tabread_free(&t);
+	return r;
+}
+
+/* The runs of the nin files (rs released by runs_free() in any case). */
+static int read_runs(char **files, size_t nin, bool extrap, struct runs *rs)
+{
+	int r;
+	*rs = (struct runs){.extrap = extrap, .nin = nin};
+	if (!(rs->in = calloc(nin, sizeof *rs->in)))
+		return hct_front_failf(&fe, 1, "no memory");
+	for (size_t k = 0; k < nin; k++) {
+		rs->in[k].path = files[k];
+		if ((r = read_input(&rs->in[k], rs)))
+			return r;
+	}
+	return 0;
+}
+
+static void runs_free(struct runs *rs)
+{
+	free(rs->pts);
+	free(rs->xr);
+	free(rs->org);
+	free(rs->in);
 }
 
 /* "FILE:LINE" of row i, or "" for none. */
@@ -360,33 +283,36 @@ static const char *where(const struct origin *org, long i, char *buf, size_t siz
 	return buf;
 }
 
+/* One fit is of one W/R, Ca and nu2d, unless mixing is allowed. */
+static int check_channel(const struct runs *rs, double rtol)
+{
+	struct hct_runs_mixed m;
+	if (!hct_runs_check_same(rs->xr, rs->n, rtol, &m))
+		return 0;
+	const char *what = hct_runs_channel_name[m.which];
+	const struct origin *a = &rs->org[m.row], *b = &rs->org[0];
+	return hct_front_failf(&fe, 2, "%s:%ld: %s = %.10g differs from %s = %.10g of %s:%ld: "
+			       "one fit is of one W/R, Ca and nu2d (--allow-mixed fits them "
+			       "together)", a->file, a->line, what, m.v, what, m.v0, b->file,
+			       b->line);
+}
+
 /* The same run twice (a file given twice, or a run in two tables) would
  * count twice: runs at one R and H_t of one channel are found as
  * --extrapolate finds two runs at one R and asked H_t. */
-static int check_twins(const struct hct_calib_point *pts, const struct origin *org,
-		       const double *ca, const double *nu, size_t n)
+static int check_twins(const struct runs *rs)
 {
-	struct hct_extrap_row *w = malloc((n ? n : 1) * sizeof *w);
 	const struct hct_extrap_opts o = hct_extrap_opts_default();
 	long a, b;
 	char x[600], y[600];
-	if (!w)
-		return hct_front_failf(&fe, 1, "no memory");
-	for (size_t i = 0; i < n; i++)
-		w[i] = (struct hct_extrap_row){.r = org[i].r, .ht_asked = pts[i].ht,
-					       .ht = pts[i].ht, .w_over_r = pts[i].w_over_r,
-					       .ca = ca[i], .nu2d = nu[i]};
-	int st = hct_extrap_twins(w, n, &o, &a, &b), r = 0;
+	const int st = hct_extrap_twins(rs->xr, rs->n, &o, &a, &b);
 	if (st && a >= 0)
-		r = hct_front_failf(&fe, 2, "%s and %s: two runs at R = %.10g and H_t = %.10g of "
-				    "one channel, counted twice (the same run given twice? to "
-				    "average repeated runs, join them into one first)",
-				    where(org, a, x, sizeof x), where(org, b, y, sizeof y), w[b].r,
-				    w[b].ht);
-	else if (st)
-		r = hct_front_fail(&fe, 1);
-	free(w);
-	return r;
+		return hct_front_failf(&fe, 2, "%s and %s: two runs at R = %.10g and H_t = %.10g "
+				       "of one channel, counted twice (the same run given twice? "
+				       "to average repeated runs, join them into one first)",
+				       where(rs->org, a, x, sizeof x), where(rs->org, b, y, sizeof y),
+				       rs->xr[b].r, rs->xr[b].ht);
+	return st ? hct_front_fail(&fe, 1) : 0;
 }
 
 struct report {
@@ -515,62 +441,72 @@ static int write_params(const char *path, const struct report *r, const char *op
 	return 0;
 }
 
-/* Each distinct width once: the model's H_o with its error beside the
- * data's.  The first line is also the parameter file's. */
+/* The optimum line of the m points grp of one width (that of the first):
+ * the model's H_o with its error beside the data's. */
+static int optimum_line(const struct hct_calib_point *grp, size_t m, const struct report *r,
+			char *line, size_t size)
+{
+	const double w = grp[0].w_over_r;
+	struct hct_calib_optimum mo;
+	struct hct_calib_data_optimum d;
+	char data[300];
+	int st;
+	if ((st = hct_calib_model_optimum(r->fit, r->opts, w, &mo)))
+		return st;
+	const double ho_err_scaled = r->fit->err_scale * mo.ho_err;
+	if (hct_calib_data_optimum(grp, m, r->opts->data_halfwidth, &d) == HCT_OK) {
+		const double s = hypot(mo.ho_err, d.ho_err);
+		const double ss = hypot(ho_err_scaled, d.ho_err);
+		int k = snprintf(data, sizeof data, "data %.6g +- %.3g (Q_rbc/Q_0 = %.6g, a "
+				 "quadratic through %zu points on H_t in [%.6g, %.6g])", d.ho,
+				 d.ho_err, d.q_max, d.npts, d.ht_lo, d.ht_hi);
+		if (s > 0 && k > 0 && (size_t)k < sizeof data)
+			snprintf(data + k, sizeof data - (size_t)k, ", model - data = %.3g "
+				 "sigma (%.3g with the model's scaled error)", (mo.ho - d.ho) / s,
+				 (mo.ho - d.ho) / ss);
+	}
+	else
+		snprintf(data, sizeof data, "data: none (%s)", hct_errmsg());
+	snprintf(line, size, "optimum at W/R = %.6g (W = %.6g um): H_o model %.6g +- "
+		 "%.3g (+- %.3g scaled%s; Q_rbc/Q_0 = %.6g%s), %s", w, w * r->radius, mo.ho,
+		 mo.ho_err, ho_err_scaled, r->fit->err_scale > 1 ? " by sqrt(chi2/dof)" :
+		 " by 1: chi2/dof <= 1", mo.q_opt, mo.edge ? ", on the end of the admissible "
+		 "H_t" : "", data);
+	return HCT_OK;
+}
+
+/* Each distinct width once (fit/runs.h), one line each.  The first line
+ * is also the parameter file's. */
 static int optima(struct hct_table *t, const struct hct_calib_point *pts, size_t n,
 		  const struct report *r, char *first, size_t size)
 {
 	struct hct_calib_point *grp = malloc(n * sizeof *grp);
-	bool *done = calloc(n, sizeof *done);
+	size_t *group = malloc(n * sizeof *group);
 	int st = HCT_OK;
 	first[0] = '\0';
-	if (!grp || !done) {
+	if (!grp || !group) {
 		free(grp);
-		free(done);
+		free(group);
 		return hct_error(HCT_ENOMEM, "no memory for the optima");
 	}
-	for (size_t i = 0; i < n && !st; i++) {
-		const double w = pts[i].w_over_r;
-		struct hct_calib_optimum mo;
-		struct hct_calib_data_optimum d;
-		char line[600], data[300];
+	const size_t ng = hct_runs_group_widths(pts, n, r->opts->w_rtol, group);
+	for (size_t g = 0; g < ng && !st; g++) {
+		char line[600];
 		size_t m = 0;
-		if (done[i])
-			continue;
-		for (size_t k = i; k < n; k++)
-			if (!done[k] && fabs(pts[k].w_over_r - w) <= r->opts->w_rtol * w) {
-				grp[m++] = pts[k];
-				done[k] = true;
-			}
-		if ((st = hct_calib_model_optimum(r->fit, r->opts, w, &mo)))
+		for (size_t i = 0; i < n; i++)
+			if (group[i] == g)
+				grp[m++] = pts[i];
+		if ((st = optimum_line(grp, m, r, line, sizeof line)))
 			break;
-		const double ho_err_scaled = r->fit->err_scale * mo.ho_err;
-		if (hct_calib_data_optimum(grp, m, r->opts->data_halfwidth, &d) == HCT_OK) {
-			const double s = hypot(mo.ho_err, d.ho_err);
-			const double ss = hypot(ho_err_scaled, d.ho_err);
-			int k = snprintf(data, sizeof data, "data %.6g +- %.3g (Q_rbc/Q_0 = %.6g, a "
-					 "quadratic through %zu points on H_t in [%.6g, %.6g])", d.ho,
-					 d.ho_err, d.q_max, d.npts, d.ht_lo, d.ht_hi);
-			if (s > 0 && k > 0 && (size_t)k < sizeof data)
-				snprintf(data + k, sizeof data - (size_t)k, ", model - data = %.3g "
-					 "sigma (%.3g with the model's scaled error)", (mo.ho - d.ho) / s,
-					 (mo.ho - d.ho) / ss);
-		}
-		else
-			snprintf(data, sizeof data, "data: none (%s)", hct_errmsg());
-		snprintf(line, sizeof line, "optimum at W/R = %.6g (W = %.6g um): H_o model %.6g +- "
-			 "%.3g (+- %.3g scaled%s; Q_rbc/Q_0 = %.6g%s), %s", w, w * r->radius, mo.ho,
-			 mo.ho_err, ho_err_scaled, r->fit->err_scale > 1 ? " by sqrt(chi2/dof)" :
-			 " by 1: chi2/dof <= 1", mo.q_opt, mo.edge ? ", on the end of the admissible "
-			 "H_t" : "", data);
 		if (!first[0])
 			snprintf(first, size, "%s", line);
 		st = hct_table_comment(t, "%s", line);
 	}
 	free(grp);
-	free(done);
+	free(group);
 	return st;
 }
+
 
 /* ---- --extrapolate ---- */
 
@@ -584,40 +520,31 @@ static int extrapolate(char **files, size_t nin, bool scale)
 		"eta_app", "eta_app_err", "Ca", "nu2d", "flags", "cells_ht", "n_R", "R_min",
 		"R_max", "Ht_spread", "Q_rbc_slope", "Q_rbc_chi2", "H_r_slope", "H_r_chi2",
 		"e_slope", "e_chi2", "Q_T", "Q_T_err", "Q_T_slope", "Q_T_chi2"};
-	enum { NCOL = sizeof cols / sizeof *cols };
+	enum { NOUT = sizeof cols / sizeof *cols };
 	const struct hct_extrap_opts o = hct_extrap_opts_default();
-	struct hct_calib_point *pts = NULL;
-	struct hct_extrap_row *xr = NULL;
 	struct hct_extrap_result res = {0};
-	struct origin *org = NULL;
-	double *ca = NULL, *nu = NULL;
-	struct input *in = calloc(nin, sizeof *in);
-	size_t n = 0;
-	int r = 0, st;
+	struct runs rs;
+	int r, st;
 
-	if (!in)
-		return hct_front_failf(&fe, 1, "no memory");
-	for (size_t k = 0; k < nin; k++) {
-		in[k].path = files[k];
-		if ((r = read_input(&in[k], &pts, &org, &ca, &nu, &n, &xr)))
-			goto out;
-	}
-	res.group = malloc((n ? n : 1) * sizeof *res.group);
-	res.dropped = malloc((n ? n : 1) * sizeof *res.dropped);
+	if ((r = read_runs(files, nin, true, &rs)))
+		goto out;
+	const size_t n = rs.n;
+	res.group = malloc(n * sizeof *res.group);
+	res.dropped = malloc(n * sizeof *res.dropped);
 	if (!res.group || !res.dropped) {
 		r = hct_front_failf(&fe, 1, "no memory");
 		goto out;
 	}
-	if ((st = hct_extrap_groups(xr, n, &o, &res))) {
+	if ((st = hct_extrap_groups(rs.xr, n, &o, &res))) {
 		char a[600], b[600];
 		const int code = st == HCT_EINVAL ? 2 : 1;
 		if (res.bad_row >= 0 && res.bad_row2 >= 0)
 			r = hct_front_failf(&fe, code, "%s and %s: %s",
-					    where(org, res.bad_row, a, sizeof a),
-					    where(org, res.bad_row2, b, sizeof b), hct_errmsg());
+					    where(rs.org, res.bad_row, a, sizeof a),
+					    where(rs.org, res.bad_row2, b, sizeof b), hct_errmsg());
 		else if (res.bad_row >= 0)
-			r = hct_front_failf(&fe, code, "%s: %s", where(org, res.bad_row, a, sizeof a),
-					    hct_errmsg());
+			r = hct_front_failf(&fe, code, "%s: %s",
+					    where(rs.org, res.bad_row, a, sizeof a), hct_errmsg());
 		else
 			r = hct_front_fail(&fe, code);
 		goto out;
@@ -633,7 +560,7 @@ static int extrapolate(char **files, size_t nin, bool scale)
 			goto out;
 		}
 
-	const struct report rep = {NULL, NULL, 0, in, nin};
+	const struct report rep = {NULL, NULL, 0, rs.in, rs.nin};
 	struct hct_table t;
 	struct hct_front_kind spread = {.what = "runs of one asked H_t whose actual H_t spread "
 						"by more than 0.01", .over = "asked H_t"};
@@ -711,7 +638,7 @@ static int extrapolate(char **files, size_t nin, bool scale)
 	}
 	hct_front_kind_report(&fe, &spread);
 	hct_front_kind_report(&fe, &law);
-	hct_table_columns(&t, NCOL, cols);
+	hct_table_columns(&t, NOUT, cols);
 	st = HCT_OK;
 	for (size_t g = 0; g < res.ngroup && !st; g++) {
 		const struct hct_extrap_group *gr = &res.group[g];
@@ -720,7 +647,7 @@ static int extrapolate(char **files, size_t nin, bool scale)
 		double err[HCT_EXTRAP_NOBS];
 		for (int j = 0; j < HCT_EXTRAP_NOBS; j++)
 			err[j] = f[j].y_inf_err * (scale ? hct_calib_err_scale(f[j].chi2, f[j].dof) : 1);
-		const double row[NCOL] = {
+		const double row[NOUT] = {
 			gr->ht, 1, res.w_over_r, 1,
 			f[HCT_EXTRAP_Q].y_inf, err[HCT_EXTRAP_Q],
 			f[HCT_EXTRAP_HR].y_inf, err[HCT_EXTRAP_HR],
@@ -735,12 +662,7 @@ static int extrapolate(char **files, size_t nin, bool scale)
 	}
 	r = hct_front_commit(&fe, &t, st, 1);
 out:
-	free(pts);
-	free(xr);
-	free(org);
-	free(ca);
-	free(nu);
-	free(in);
+	runs_free(&rs);
 	free(res.group);
 	free(res.dropped);
 	return r;
@@ -773,12 +695,8 @@ int main(int argc, char **argv)
 	double radius = 2.7, fixval[HCT_CALIB_NPAR] = {NAN, NAN, NAN};
 	const char *radius_arg = NULL, *output = NULL, *fit_opt = NULL;
 	bool extrap = false, scale = false;
-	struct hct_calib_point *pts = NULL;
 	struct hct_calib_resid *res = NULL;
-	struct origin *org = NULL;
-	double *ca = NULL, *nu = NULL, *wr = NULL;
-	struct input *in = NULL;
-	size_t n = 0, nin = 0;
+	struct runs rs = {0};
 	long l;
 	int c, r = 0;
 
@@ -864,25 +782,15 @@ int main(int argc, char **argv)
 											 : def[j];
 		}
 
-	nin = (size_t)(argc - optind);
-	if (!(in = calloc(nin, sizeof *in)))
-		return hct_front_failf(&fe, 1, "no memory");
-	for (size_t k = 0; k < nin; k++) {
-		in[k].path = argv[optind + (int)k];
-		if ((r = read_input(&in[k], &pts, &org, &ca, &nu, &n, NULL)))
-			goto out;
-	}
-	if (!(res = malloc(n * sizeof *res)) || !(wr = malloc(n * sizeof *wr))) {
+	if ((r = read_runs(argv + optind, (size_t)(argc - optind), false, &rs)))
+		goto out;
+	const struct hct_calib_point *pts = rs.pts;
+	const size_t n = rs.n;
+	if (!(res = malloc(n * sizeof *res))) {
 		r = hct_front_failf(&fe, 1, "no memory");
 		goto out;
 	}
-	for (size_t i = 0; i < n; i++)
-		wr[i] = pts[i].w_over_r;
-	if (!o.allow_mixed && ((r = check_same("W/R", wr, org, n)) ||
-			       (r = check_same("Ca", ca, org, n)) ||
-			       (r = check_same("nu2d", nu, org, n))))
-		goto out;
-	if ((r = check_twins(pts, org, ca, nu, n)))
+	if ((!o.allow_mixed && (r = check_channel(&rs, o.w_rtol))) || (r = check_twins(&rs)))
 		goto out;
 
 	struct hct_calib_fit fit;
@@ -890,14 +798,14 @@ int main(int argc, char **argv)
 	if (st) {
 		const int code = st == HCT_EINVAL || st == HCT_EDOMAIN ? 2 : 1;
 		if (fit.bad_point >= 0)
-			r = hct_front_failf(&fe, code, "%s:%ld: %s", org[fit.bad_point].file,
-					    org[fit.bad_point].line, hct_errmsg());
+			r = hct_front_failf(&fe, code, "%s:%ld: %s", rs.org[fit.bad_point].file,
+					    rs.org[fit.bad_point].line, hct_errmsg());
 		else
 			r = hct_front_fail(&fe, code);
 		goto out;
 	}
 
-	const struct report rep = {&fit, &o, radius, in, nin};
+	const struct report rep = {&fit, &o, radius, rs.in, rs.nin};
 	static const char *const cols[] = {"Ht", "W_R", "Q_rbc", "Q_rbc_err", "Q_model", "r_Q",
 					   "H_r", "H_r_err", "H_r_model", "r_Hr", "e", "e_err",
 					   "e_model", "r_e", "used"};
@@ -908,8 +816,8 @@ int main(int argc, char **argv)
 		r = hct_front_fail(&fe, 1);
 		goto out;
 	}
-	for (size_t k = 0; k < nin; k++)
-		flagged += in[k].flagged;
+	for (size_t k = 0; k < rs.nin; k++)
+		flagged += rs.in[k].flagged;
 	hct_table_comment(&t, "%s %s: the slit two-fluid model fitted to %zu %s", fe.prog,
 			  HCT_VERSION, fit.npoints, fit.npoints == 1 ? "run" : "runs");
 	comment_block(&t, &rep, provenance);
@@ -972,12 +880,7 @@ int main(int argc, char **argv)
 	}
 	r = hct_front_commit(&fe, &t, HCT_OK, 1);
 out:
-	free(pts);
 	free(res);
-	free(org);
-	free(ca);
-	free(nu);
-	free(wr);
-	free(in);
+	runs_free(&rs);
 	return r;
 }
