@@ -44,6 +44,23 @@ struct input {
 	bool ht_rounded;    /* --extrapolate: no cells_ht, the asked H_t from Ht */
 };
 
+/* parse_args(): go on with the run (any other value is the exit status). */
+#define GO_ON (-1)
+
+/* What the options ask. */
+struct args {
+	struct hct_calib_opts o;
+	double radius;          /* -R, um */
+	const char *output;     /* -o, or NULL */
+	bool extrap, scale;
+	char **files;
+	size_t nfiles;
+	/* as given, for finish_args() */
+	double fixval[HCT_CALIB_NPAR];   /* --fix NAME=VALUE, NAN without one */
+	const char *radius_arg;
+	const char *fit_opt;    /* the first of the fit's options, which --extrapolate refuses */
+};
+
 static void help(void)
 {
 	fputs("Usage: hct-calibrate [OPTION]... FILE...\n"
@@ -195,7 +212,7 @@ static struct hct_runs_row row_at(const struct hct_tabread *t, size_t i, const l
 		.l = v[C_L], .n_cells = v[C_NCELL]};
 }
 
-/* Room for add more runs in rs. */
+/* rs grown to hold add more runs. */
 static int grow(struct runs *rs, size_t add, const char *path)
 {
 	const size_t m = rs->n + add;
@@ -310,8 +327,8 @@ static int check_twins(const struct runs *rs)
 		return hct_front_failf(&fe, 2, "%s and %s: two runs at R = %.10g and H_t = %.10g "
 				       "of one channel, counted twice (the same run given twice? "
 				       "to average repeated runs, join them into one first)",
-				       where(rs->org, a, x, sizeof x), where(rs->org, b, y, sizeof y),
-				       rs->xr[b].r, rs->xr[b].ht);
+				       where(rs->org, a, x, sizeof x),
+				       where(rs->org, b, y, sizeof y), rs->xr[b].r, rs->xr[b].ht);
 	return st ? hct_front_fail(&fe, 1) : 0;
 }
 
@@ -508,379 +525,497 @@ static int optima(struct hct_table *t, const struct hct_calib_point *pts, size_t
 }
 
 
+/* ---- the fit ---- */
+
+/* The fit of the runs' points; a failure named by the run it is about:
+ * 2 for bad input (HCT_EINVAL, HCT_EDOMAIN), else 1. */
+static int fit_runs(const struct runs *rs, const struct hct_calib_opts *o,
+		    struct hct_calib_fit *fit, struct hct_calib_resid *res)
+{
+	const int st = hct_calib_fit(rs->pts, rs->n, o, fit, res);
+	if (!st)
+		return 0;
+	const int code = st == HCT_EINVAL || st == HCT_EDOMAIN ? 2 : 1;
+	if (fit->bad_point < 0)
+		return hct_front_fail(&fe, code);
+	const struct origin *at = &rs->org[fit->bad_point];
+	return hct_front_failf(&fe, code, "%s:%ld: %s", at->file, at->line, hct_errmsg());
+}
+
+/* The comments above the optima: what ran on what, the model, the
+ * method and the estimates. */
+static void fit_header(struct hct_table *t, const struct report *rep)
+{
+	const struct hct_calib_fit *fit = rep->fit;
+	hct_table_comment(t, "%s %s: the slit two-fluid model fitted to %zu %s", fe.prog,
+			  HCT_VERSION, fit->npoints, fit->npoints == 1 ? "run" : "runs");
+	comment_block(t, rep, provenance);
+	hct_table_comment(t, "model: slit of width W, layer e = e0 (1 - H_t/H_m) at each wall, "
+			  "core viscosity (1 - H/H_m)^(-[eta] H_m); lengths over the cells' radius "
+			  "R = %.10g um", rep->radius);
+	const char *stop = fit->nfree == 0 ? " (all held)"
+			   : fit->info == 1 ? ", stopped by the step test"
+			   : fit->info == 2 ? ", stopped by the gradient test"
+					    : ", stopped by the change of chi2";
+	hct_table_comment(t, "fit: weighted least squares of (model - data)/err over Q_rbc/Q_0, "
+			  "H_r and e/R (GSL trust region, Levenberg-Marquardt; central-difference "
+			  "Jacobian); %zu residuals, %zu free parameters, %d iterations%s",
+			  fit->nres, fit->nfree, fit->iterations, stop);
+	comment_block(t, rep, estimates);
+}
+
+/* The notes after the optima, and their warnings: runs with flags,
+ * estimates on their bounds, a chi2 that the errors do not explain. */
+static void fit_notes(struct hct_table *t, const struct report *rep)
+{
+	const struct hct_calib_fit *fit = rep->fit;
+	unsigned flagged = 0;
+	for (size_t k = 0; k < rep->nin; k++)
+		flagged += rep->in[k].flagged;
+	if (flagged) {
+		const char *v = flagged == 1 ? "run has" : "runs have";
+		hct_table_comment(t, "note: %u %s nonzero flags: their errors are conservative "
+				  "ones (run longer)", flagged, v);
+		hct_front_warn(&fe, "%u %s nonzero flags: their errors are conservative ones",
+			       flagged, v);
+	}
+	for (int j = 0; j < HCT_CALIB_NPAR; j++)
+		if (fit->at_bound[j])
+			hct_front_warn(&fe, "%s = %.10g%s is on its bound: its error is not a "
+				       "normal one", PNAME[j],
+				       fit->theta[j] * (j ? 1 : rep->radius), j ? "" : " um");
+	if (fit->p_value < 1e-3) {
+		hct_table_comment(t, "note: chi2/dof = %.4g (p = %.3g): the error bars or the "
+				  "model do not describe the data; the unscaled errors assume they "
+				  "do, the scaled ones measure the errors by the scatter",
+				  fit->chi2_dof, fit->p_value);
+		hct_front_warn(&fe, "chi2/dof = %.4g (p = %.3g): the error bars or the model do "
+			       "not describe the data", fit->chi2_dof, fit->p_value);
+	}
+}
+
+/* One row per run: its data, the model there, the residuals. */
+static int fit_rows(struct hct_table *t, const struct runs *rs, const struct hct_calib_resid *res)
+{
+	static const char *const cols[] = {"Ht", "W_R", "Q_rbc", "Q_rbc_err", "Q_model", "r_Q",
+					   "H_r", "H_r_err", "H_r_model", "r_Hr", "e", "e_err",
+					   "e_model", "r_e", "used"};
+	int st = HCT_OK;
+	hct_table_comment(t, "rows: one per run; r_* = (model - data)/err; e in units of R; "
+			  "used = 1 Q_rbc + 2 H_r + 4 e (the observables fitted; 0 for a missing "
+			  "one's value)");
+	hct_table_columns(t, sizeof cols / sizeof *cols, cols);
+	for (size_t i = 0; i < rs->n && !st; i++) {
+		const struct hct_calib_point *p = &rs->pts[i];
+		const struct hct_calib_resid *q = &res[i];
+		const unsigned u = q->used;
+#define OBS(bit, x) ((u & (bit)) ? (x) : 0.0)
+		double row[] = {p->ht, p->w_over_r, OBS(1, p->q_rbc), OBS(1, p->q_rbc_err),
+				q->q_rbc, q->r_q, OBS(2, p->h_r), OBS(2, p->h_r_err), q->h_r,
+				q->r_hr, OBS(4, p->e), OBS(4, p->e_err), q->e, q->r_e, (double)u};
+#undef OBS
+		st = hct_table_row(t, row);
+	}
+	return st;
+}
+
+/* The fit's table on stdout, and its parameter file when output is
+ * given: both or neither. */
+static int write_fit(const struct args *a, const struct runs *rs,
+		     const struct hct_calib_fit *fit, const struct hct_calib_resid *res)
+{
+	const struct report rep = {fit, &a->o, a->radius, rs->in, rs->nin};
+	struct hct_table t;
+	char first[600];
+	int st, r;
+	if (hct_front_table(&fe, &t, true))
+		return hct_front_fail(&fe, 1);
+	fit_header(&t, &rep);
+	if ((st = optima(&t, rs->pts, rs->n, &rep, first, sizeof first)))
+		return hct_front_commit(&fe, &t, st, 1);
+	fit_notes(&t, &rep);
+	if ((st = fit_rows(&t, rs, res)))
+		return hct_front_commit(&fe, &t, st, 1);
+	if (a->output && (r = write_params(a->output, &rep, first[0] ? first : NULL))) {
+		hct_table_discard(&t);
+		return r;
+	}
+	return hct_front_commit(&fe, &t, HCT_OK, 1);
+}
+
+/* The runs of the files fitted: one channel (unless mixing is allowed),
+ * no run twice. */
+static int calibrate(const struct args *a)
+{
+	struct runs rs;
+	struct hct_calib_resid *res = NULL;
+	struct hct_calib_fit fit;
+	int r = read_runs(a->files, a->nfiles, false, &rs);
+	if (!r && !(res = malloc(rs.n * sizeof *res)))
+		r = hct_front_failf(&fe, 1, "no memory");
+	if (!r && !a->o.allow_mixed)
+		r = check_channel(&rs, a->o.w_rtol);
+	if (!r)
+		r = check_twins(&rs);
+	if (!r)
+		r = fit_runs(&rs, &a->o, &fit, res);
+	if (!r)
+		r = write_fit(a, &rs, &fit, res);
+	free(res);
+	runs_free(&rs);
+	return r;
+}
+
 /* ---- --extrapolate ---- */
 
-/* The runs of the files at several R extrapolated per asked H_t to
- * R -> infinity, written as a table of rows at R = 1 that the fit mode
- * reads. */
-static int extrapolate(char **files, size_t nin, bool scale)
+/* The table's columns: those of runs (at R = 1), which the fit reads,
+ * then the extrapolation's own. */
+static const char *const XCOLS[] = {
+	"Ht", "R", "W", "Q_0", "Q_rbc", "Q_rbc_err", "H_r", "H_r_err", "e", "e_err",
+	"eta_app", "eta_app_err", "Ca", "nu2d", "flags", "cells_ht", "n_R", "R_min",
+	"R_max", "Ht_spread", "Q_rbc_slope", "Q_rbc_chi2", "H_r_slope", "H_r_chi2",
+	"e_slope", "e_chi2", "Q_T", "Q_T_err", "Q_T_slope", "Q_T_chi2"};
+enum { NXCOL = sizeof XCOLS / sizeof *XCOLS };
+
+/* hct_extrap_groups()'s failure st, named by the runs it is about: 2
+ * for bad input (HCT_EINVAL), else 1. */
+static int groups_failed(const struct runs *rs, const struct hct_extrap_result *res, int st)
 {
-	static const char *const cols[] = {
-		"Ht", "R", "W", "Q_0", "Q_rbc", "Q_rbc_err", "H_r", "H_r_err", "e", "e_err",
-		"eta_app", "eta_app_err", "Ca", "nu2d", "flags", "cells_ht", "n_R", "R_min",
-		"R_max", "Ht_spread", "Q_rbc_slope", "Q_rbc_chi2", "H_r_slope", "H_r_chi2",
-		"e_slope", "e_chi2", "Q_T", "Q_T_err", "Q_T_slope", "Q_T_chi2"};
-	enum { NOUT = sizeof cols / sizeof *cols };
-	const struct hct_extrap_opts o = hct_extrap_opts_default();
-	struct hct_extrap_result res = {0};
-	struct runs rs;
-	int r, st;
+	char a[600], b[600];
+	const int code = st == HCT_EINVAL ? 2 : 1;
+	if (res->bad_row >= 0 && res->bad_row2 >= 0)
+		return hct_front_failf(&fe, code, "%s and %s: %s",
+				       where(rs->org, res->bad_row, a, sizeof a),
+				       where(rs->org, res->bad_row2, b, sizeof b), hct_errmsg());
+	if (res->bad_row >= 0)
+		return hct_front_failf(&fe, code, "%s: %s",
+				       where(rs->org, res->bad_row, a, sizeof a), hct_errmsg());
+	return hct_front_fail(&fe, code);
+}
 
-	if ((r = read_runs(files, nin, true, &rs)))
-		goto out;
-	const size_t n = rs.n;
-	res.group = malloc(n * sizeof *res.group);
-	res.dropped = malloc(n * sizeof *res.dropped);
-	if (!res.group || !res.dropped) {
-		r = hct_front_failf(&fe, 1, "no memory");
-		goto out;
+/* A total flux Q_T/Q_0 extrapolated to 0 or below has no eta_app: a
+ * failed computation. */
+static int check_total_flux(const struct hct_extrap_result *res)
+{
+	for (size_t g = 0; g < res->ngroup; g++) {
+		const struct hct_extrap_fit *f = &res->group[g].fit[HCT_EXTRAP_QT];
+		if (!(f->y_inf > 0))
+			return hct_front_failf(&fe, 1, "asked H_t = %.10g: the total flux "
+					       "Q_T/Q_0 extrapolates to %.4g +- %.3g, not above 0: "
+					       "no eta_app there (the 1/R law fails; chi2 = %.4g "
+					       "with %zu dof)", res->group[g].ht, f->y_inf,
+					       f->y_inf_err, f->chi2, f->dof);
 	}
-	if ((st = hct_extrap_groups(rs.xr, n, &o, &res))) {
-		char a[600], b[600];
-		const int code = st == HCT_EINVAL ? 2 : 1;
-		if (res.bad_row >= 0 && res.bad_row2 >= 0)
-			r = hct_front_failf(&fe, code, "%s and %s: %s",
-					    where(rs.org, res.bad_row, a, sizeof a),
-					    where(rs.org, res.bad_row2, b, sizeof b), hct_errmsg());
-		else if (res.bad_row >= 0)
-			r = hct_front_failf(&fe, code, "%s: %s",
-					    where(rs.org, res.bad_row, a, sizeof a), hct_errmsg());
-		else
-			r = hct_front_fail(&fe, code);
-		goto out;
-	}
+	return 0;
+}
 
-	for (size_t g = 0; g < res.ngroup; g++)
-		if (!(res.group[g].fit[HCT_EXTRAP_QT].y_inf > 0)) {
-			const struct hct_extrap_fit *f = &res.group[g].fit[HCT_EXTRAP_QT];
-			r = hct_front_failf(&fe, 1, "asked H_t = %.10g: the total flux Q_T/Q_0 "
-					    "extrapolates to %.4g +- %.3g, not above 0: no eta_app "
-					    "there (the 1/R law fails; chi2 = %.4g with %zu dof)",
-					    res.group[g].ht, f->y_inf, f->y_inf_err, f->chi2, f->dof);
-			goto out;
-		}
-
-	const struct report rep = {NULL, NULL, 0, rs.in, rs.nin};
-	struct hct_table t;
-	struct hct_front_kind spread = {.what = "runs of one asked H_t whose actual H_t spread "
-						"by more than 0.01", .over = "asked H_t"};
-	char law_what[80];
-	snprintf(law_what, sizeof law_what, "the 1/R law fails (chi2 with p < %g)", o.p_min);
-	struct hct_front_kind law = {.what = law_what, .over = "asked H_t"};
-	if (hct_front_table(&fe, &t, true)) {
-		r = hct_front_fail(&fe, 1);
-		goto out;
-	}
-	hct_table_comment(&t, "%s %s: hct-lbm runs extrapolated to infinite resolution "
-			  "(--extrapolate), %zu runs, one row per asked H_t", fe.prog, HCT_VERSION, n);
-	comment_block(&t, &rep, provenance);
-	hct_table_comment(&t, "law: y = y_inf + a/R for y = Q_rbc/Q_0, H_r, e/R and Q_T/Q_0, "
+/* The comments above the extrapolated rows: what ran on what, the law,
+ * the channel, the columns' meaning. */
+static void extrap_header(struct hct_table *t, const struct runs *rs,
+			  const struct hct_extrap_result *res, bool scale)
+{
+	const struct report rep = {NULL, NULL, 0, rs->in, rs->nin};
+	hct_table_comment(t, "%s %s: hct-lbm runs extrapolated to infinite resolution "
+			  "(--extrapolate), %zu runs, one row per asked H_t", fe.prog, HCT_VERSION,
+			  rs->n);
+	comment_block(t, &rep, provenance);
+	hct_table_comment(t, "law: y = y_inf + a/R for y = Q_rbc/Q_0, H_r, e/R and Q_T/Q_0, "
 			  "fitted to the runs of each asked H_t at n_R resolutions R (lattice "
 			  "units) by least squares weighted by their errors; y_inf's error from the "
 			  "%s; chi2 with n_R - 2 dof (n_R = 2: 0 dof, the law not tested)",
 			  scale ? "covariance scaled by sqrt(max(1, chi2/dof)) of its observable "
 				  "and H_t (--scale-errors)"
 				: "unscaled covariance");
-	hct_table_comment(&t, "channel: W/R = %.10g of the finest R = %.10g (every run's W/R "
+	hct_table_comment(t, "channel: W/R = %.10g of the finest R = %.10g (every run's W/R "
 			  "within the rounding of W to whole lattice units, 0.5/R), Ca = %.10g, "
-			  "nu2d = %.10g", res.w_over_r, res.r_finest, res.ca, res.nu2d);
-	hct_table_comment(&t, "rows in units of R: R = 1, W = W/R, Q_0 = 1, Q_rbc = (Q_rbc/Q_0)_inf, "
+			  "nu2d = %.10g", res->w_over_r, res->r_finest, res->ca, res->nu2d);
+	hct_table_comment(t, "rows in units of R: R = 1, W = W/R, Q_0 = 1, Q_rbc = (Q_rbc/Q_0)_inf, "
 			  "e = (e/R)_inf, H_r its limit, Q_T = (Q_T/Q_0)_inf, eta_app = 1/Q_T with "
 			  "the error Q_T_err/Q_T^2; Ht = cells_ht = the asked "
 			  "H_t; flags = or of the runs' flags; n_R resolutions from R_min to R_max; "
 			  "Ht_spread = max - min of the runs' actual H_t; *_slope = a and *_chi2 = "
 			  "chi2 of each observable's law");
-	if (res.ndropped) {
-		char list[2000];
-		size_t len = 0;
-		list[0] = '\0';
-		for (size_t k = 0; k < res.ndropped; k++) {
-			if (len + 40 >= sizeof list) {   /* room for ", ..." left */
-				snprintf(list + len, sizeof list - len, ", ...");
-				break;
-			}
-			len += (size_t)snprintf(list + len, sizeof list - len, "%s%.10g",
-						k ? ", " : "", res.dropped[k]);
+}
+
+/* The asked H_t with runs at one R only, dropped: a comment and a
+ * warning. */
+static void extrap_dropped(struct hct_table *t, const struct hct_extrap_result *res)
+{
+	char list[2000];
+	size_t len = 0;
+	if (!res->ndropped)
+		return;
+	list[0] = '\0';
+	for (size_t k = 0; k < res->ndropped; k++) {
+		if (len + 40 >= sizeof list) {   /* room for ", ..." left */
+			snprintf(list + len, sizeof list - len, ", ...");
+			break;
 		}
-		hct_table_comment(&t, "dropped: %zu asked H_t with runs at one R only: %s",
-				  res.ndropped, list);
-		hct_front_warn(&fe, "%zu asked H_t dropped, with runs at one R only: %s",
-			       res.ndropped, list);
+		len += (size_t)snprintf(list + len, sizeof list - len, "%s%.10g", k ? ", " : "",
+					res->dropped[k]);
 	}
-	for (size_t g = 0; g < res.ngroup; g++) {
-		const struct hct_extrap_group *gr = &res.group[g];
+	hct_table_comment(t, "dropped: %zu asked H_t with runs at one R only: %s", res->ndropped,
+			  list);
+	hct_front_warn(&fe, "%zu asked H_t dropped, with runs at one R only: %s", res->ndropped,
+		       list);
+}
+
+/* "OBS at asked H_t = ...: chi2 = ..." for observable j of gr, whose law
+ * fails, and from which R on it holds. */
+static void law_note(char *msg, size_t size, const struct hct_extrap_group *gr, int j)
+{
+	const struct hct_extrap_fit *f = &gr->fit[j], *tl = &gr->tail[j];
+	int len = snprintf(msg, size, "%s at asked H_t = %.10g: chi2 = %.4g with %zu dof (p = "
+			   "%.3g)", hct_extrap_obs_name[j], gr->ht, f->chi2, f->dof, f->p_value);
+	if (gr->from_r[j] > 0)
+		snprintf(msg + len, size - (size_t)len, "; from R = %.10g on it holds (chi2 = %.4g "
+			 "with %zu dof, %zu resolutions)", gr->from_r[j], tl->chi2, tl->dof,
+			 tl->n_r);
+	else if (isnan(gr->from_r[j]))
+		snprintf(msg + len, size - (size_t)len, "; it fails from every R that leaves three "
+			 "resolutions too");
+}
+
+/* The notes of each asked H_t, as comments: its runs' H_t spread by
+ * more than 0.01, a law that fails (p < p_min); each kind warned once. */
+static void extrap_notes(struct hct_table *t, const struct hct_extrap_result *res, double p_min)
+{
+	struct hct_front_kind spread = {.what = "runs of one asked H_t whose actual H_t spread "
+						"by more than 0.01", .over = "asked H_t"};
+	char law_what[80];
+	snprintf(law_what, sizeof law_what, "the 1/R law fails (chi2 with p < %g)", p_min);
+	struct hct_front_kind law = {.what = law_what, .over = "asked H_t"};
+	for (size_t g = 0; g < res->ngroup; g++) {
+		const struct hct_extrap_group *gr = &res->group[g];
 		char msg[400];
 		if (gr->ht_spread > 0.01) {
 			snprintf(msg, sizeof msg, "asked H_t = %.10g: the runs' H_t spread by %.4g "
 				 "(the rounding of the number of cells differs with R)", gr->ht,
 				 gr->ht_spread);
-			hct_table_comment(&t, "note: %s", msg);
+			hct_table_comment(t, "note: %s", msg);
 			hct_front_kind_add(&spread, gr->ht, msg);
 		}
 		for (int j = 0; j < HCT_EXTRAP_NOBS; j++) {
-			const struct hct_extrap_fit *f = &gr->fit[j];
-			if (f->dof == 0 || !(f->p_value < o.p_min))
+			if (gr->fit[j].dof == 0 || !(gr->fit[j].p_value < p_min))
 				continue;
-			int len = snprintf(msg, sizeof msg, "%s at asked H_t = %.10g: chi2 = %.4g "
-					   "with %zu dof (p = %.3g)", hct_extrap_obs_name[j], gr->ht,
-					   f->chi2, f->dof, f->p_value);
-			const struct hct_extrap_fit *tl = &gr->tail[j];
-			if (gr->from_r[j] > 0)
-				snprintf(msg + len, sizeof msg - (size_t)len, "; from R = %.10g on it "
-					 "holds (chi2 = %.4g with %zu dof, %zu resolutions)",
-					 gr->from_r[j], tl->chi2, tl->dof, tl->n_r);
-			else if (isnan(gr->from_r[j]))
-				snprintf(msg + len, sizeof msg - (size_t)len, "; it fails from every "
-					 "R that leaves three resolutions too");
-			hct_table_comment(&t, "note: the 1/R law fails for %s", msg);
+			law_note(msg, sizeof msg, gr, j);
+			hct_table_comment(t, "note: the 1/R law fails for %s", msg);
 			hct_front_kind_add(&law, gr->ht, msg);
 		}
 	}
 	hct_front_kind_report(&fe, &spread);
 	hct_front_kind_report(&fe, &law);
-	hct_table_columns(&t, NOUT, cols);
-	st = HCT_OK;
-	for (size_t g = 0; g < res.ngroup && !st; g++) {
-		const struct hct_extrap_group *gr = &res.group[g];
-		const struct hct_extrap_fit *f = gr->fit;
-		const double qt = f[HCT_EXTRAP_QT].y_inf;
-		double err[HCT_EXTRAP_NOBS];
-		for (int j = 0; j < HCT_EXTRAP_NOBS; j++)
-			err[j] = f[j].y_inf_err * (scale ? hct_calib_err_scale(f[j].chi2, f[j].dof) : 1);
-		const double row[NOUT] = {
-			gr->ht, 1, res.w_over_r, 1,
-			f[HCT_EXTRAP_Q].y_inf, err[HCT_EXTRAP_Q],
-			f[HCT_EXTRAP_HR].y_inf, err[HCT_EXTRAP_HR],
-			f[HCT_EXTRAP_E].y_inf, err[HCT_EXTRAP_E],
-			1 / qt, err[HCT_EXTRAP_QT] / (qt * qt),
-			res.ca, res.nu2d, (double)gr->flags, gr->ht, (double)gr->nrows,
-			gr->r_min, gr->r_max, gr->ht_spread,
-			f[HCT_EXTRAP_Q].a, f[HCT_EXTRAP_Q].chi2, f[HCT_EXTRAP_HR].a,
-			f[HCT_EXTRAP_HR].chi2, f[HCT_EXTRAP_E].a, f[HCT_EXTRAP_E].chi2,
-			qt, err[HCT_EXTRAP_QT], f[HCT_EXTRAP_QT].a, f[HCT_EXTRAP_QT].chi2};
-		st = hct_table_row(&t, row);
+}
+
+/* The row of one asked H_t: the limits in units of R (each error scaled
+ * by its line's sqrt(max(1, chi2/dof)) with scale), eta_app = 1/Q_T. */
+static int extrap_row(struct hct_table *t, const struct hct_extrap_result *res,
+		      const struct hct_extrap_group *gr, bool scale)
+{
+	const struct hct_extrap_fit *f = gr->fit;
+	const double qt = f[HCT_EXTRAP_QT].y_inf;
+	double err[HCT_EXTRAP_NOBS];
+	for (int j = 0; j < HCT_EXTRAP_NOBS; j++)
+		err[j] = f[j].y_inf_err * (scale ? hct_calib_err_scale(f[j].chi2, f[j].dof) : 1);
+	const double row[NXCOL] = {
+		gr->ht, 1, res->w_over_r, 1,
+		f[HCT_EXTRAP_Q].y_inf, err[HCT_EXTRAP_Q],
+		f[HCT_EXTRAP_HR].y_inf, err[HCT_EXTRAP_HR],
+		f[HCT_EXTRAP_E].y_inf, err[HCT_EXTRAP_E],
+		1 / qt, err[HCT_EXTRAP_QT] / (qt * qt),
+		res->ca, res->nu2d, (double)gr->flags, gr->ht, (double)gr->nrows,
+		gr->r_min, gr->r_max, gr->ht_spread,
+		f[HCT_EXTRAP_Q].a, f[HCT_EXTRAP_Q].chi2, f[HCT_EXTRAP_HR].a,
+		f[HCT_EXTRAP_HR].chi2, f[HCT_EXTRAP_E].a, f[HCT_EXTRAP_E].chi2,
+		qt, err[HCT_EXTRAP_QT], f[HCT_EXTRAP_QT].a, f[HCT_EXTRAP_QT].chi2};
+	return hct_table_row(t, row);
+}
+
+/* The extrapolated table on stdout. */
+static int write_extrap(const struct runs *rs, const struct hct_extrap_result *res,
+			const struct hct_extrap_opts *o, bool scale)
+{
+	struct hct_table t;
+	int st = HCT_OK;
+	if (hct_front_table(&fe, &t, true))
+		return hct_front_fail(&fe, 1);
+	extrap_header(&t, rs, res, scale);
+	extrap_dropped(&t, res);
+	extrap_notes(&t, res, o->p_min);
+	hct_table_columns(&t, NXCOL, XCOLS);
+	for (size_t g = 0; g < res->ngroup && !st; g++)
+		st = extrap_row(&t, res, &res->group[g], scale);
+	return hct_front_commit(&fe, &t, st, 1);
+}
+
+/* The runs of the files at several R extrapolated per asked H_t to
+ * R -> infinity, written as a table of rows at R = 1 that the fit mode
+ * reads. */
+static int extrapolate(const struct args *a)
+{
+	const struct hct_extrap_opts o = hct_extrap_opts_default();
+	struct hct_extrap_result res = {0};
+	struct runs rs;
+	int st, r = read_runs(a->files, a->nfiles, true, &rs);
+	if (!r) {
+		res.group = malloc(rs.n * sizeof *res.group);
+		res.dropped = malloc(rs.n * sizeof *res.dropped);
+		if (!res.group || !res.dropped)
+			r = hct_front_failf(&fe, 1, "no memory");
 	}
-	r = hct_front_commit(&fe, &t, st, 1);
-out:
+	if (!r && (st = hct_extrap_groups(rs.xr, rs.n, &o, &res)))
+		r = groups_failed(&rs, &res, st);
+	if (!r)
+		r = check_total_flux(&res);
+	if (!r)
+		r = write_extrap(&rs, &res, &o, a->scale);
 	runs_free(&rs);
 	free(res.group);
 	free(res.dropped);
 	return r;
 }
 
-int main(int argc, char **argv)
-{
-	enum { OPT_WINDOW = 1000, OPT_TOL, OPT_MAXITER, OPT_FIX, OPT_START, OPT_MIXED, OPT_EXTRAP,
-	       OPT_SCALE };
-	static const struct option longopts[] = {
-		{"fix", required_argument, NULL, OPT_FIX},
-		{"start", required_argument, NULL, OPT_START},
-		{"radius-um", required_argument, NULL, 'R'},
-		{"allow-mixed", no_argument, NULL, OPT_MIXED},
-		{"output", required_argument, NULL, 'o'},
-		{"window", required_argument, NULL, OPT_WINDOW},
-		{"tol", required_argument, NULL, OPT_TOL},
-		{"maxiter", required_argument, NULL, OPT_MAXITER},
-		{"extrapolate", no_argument, NULL, OPT_EXTRAP},
-		{"scale-errors", no_argument, NULL, OPT_SCALE},
-		{"quiet", no_argument, NULL, 'q'},
-		{"help", no_argument, NULL, 'h'},
-		{"version", no_argument, NULL, 'V'},
-		{NULL, 0, NULL, 0},
-	};
-	static const char shortopts[] = "R:o:qhV";
-	static const struct hct_bounds radius_b = {"--radius-um", 0, NAN, true, false};
-	static const struct hct_bounds tol_b = {"--tol", 0, 1e-2, true, false};
-	struct hct_calib_opts o = hct_calib_opts_default();
-	double radius = 2.7, fixval[HCT_CALIB_NPAR] = {NAN, NAN, NAN};
-	const char *radius_arg = NULL, *output = NULL, *fit_opt = NULL;
-	bool extrap = false, scale = false;
-	struct hct_calib_resid *res = NULL;
-	struct runs rs = {0};
-	long l;
-	int c, r = 0;
+/* ---- the options ---- */
 
-	hct_front_init(&fe, "hct-calibrate");
-	opterr = 0;
-	while ((c = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1) {
-		int j;
-		double v;
-		/* the fit's own options, which --extrapolate refuses */
-		for (const struct option *lo = longopts; lo->name && !fit_opt; lo++)
-			if (lo->val == c && c != 'h' && c != 'V' && c != 'q' && c != OPT_EXTRAP &&
-			    c != OPT_SCALE)
-				fit_opt = lo->name;
-		switch (c) {
-		case 'h':
-			help();
-			return hct_front_written(&fe);
-		case 'V':
-			return hct_front_version(&fe);
-		case OPT_FIX:
-			if ((r = name_value("--fix", optarg, strlen(optarg), false, &j, &v)))
-				return r;
-			o.fixed[j] = true;
-			if (!isnan(v))
-				fixval[j] = v;
-			break;
-		case OPT_START:
-			for (const char *s = optarg;; ) {
-				size_t len = strcspn(s, ",");
-				if ((r = name_value("--start", s, len, true, &j, &v)))
-					return r;
-				o.start[j] = v;
-				if (!s[len])
-					break;
-				s += len + 1;
-			}
-			break;
-		case 'R': radius_arg = optarg; break;
-		case OPT_MIXED: o.allow_mixed = true; break;
-		case 'o': output = optarg; break;
-		case 'q': fe.quiet = true; break;
-		case OPT_EXTRAP: extrap = true; break;
-		case OPT_SCALE: scale = true; break;
-		case OPT_WINDOW:
-			if (hct_parse_long(optarg, &l) || l < 1 || l > 1000)
-				return hct_front_usage(&fe, "--window: '%s' is not an integer in 1..1000",
-						       optarg);
-			o.data_halfwidth = (int)l;
-			break;
-		case OPT_TOL:
-			if (hct_parse_bounded(optarg, &tol_b, &o.xtol))
-				return hct_front_usage(&fe, "%s", hct_errmsg());
-			o.gtol = o.xtol;
-			break;
-		case OPT_MAXITER:
-			if (hct_parse_long(optarg, &l) || l < 1 || l > 1000000)
-				return hct_front_usage(&fe, "--maxiter: '%s' is not an integer in "
-						       "1..1000000", optarg);
-			o.maxiter = (int)l;
-			break;
-		case '?':
-		default:
-			return hct_front_bad_option(&fe, argv[optind - 1], shortopts);
-		}
+enum { OPT_WINDOW = 1000, OPT_TOL, OPT_MAXITER, OPT_FIX, OPT_START, OPT_MIXED, OPT_EXTRAP,
+       OPT_SCALE };
+
+static const struct option LONGOPTS[] = {
+	{"fix", required_argument, NULL, OPT_FIX},
+	{"start", required_argument, NULL, OPT_START},
+	{"radius-um", required_argument, NULL, 'R'},
+	{"allow-mixed", no_argument, NULL, OPT_MIXED},
+	{"output", required_argument, NULL, 'o'},
+	{"window", required_argument, NULL, OPT_WINDOW},
+	{"tol", required_argument, NULL, OPT_TOL},
+	{"maxiter", required_argument, NULL, OPT_MAXITER},
+	{"extrapolate", no_argument, NULL, OPT_EXTRAP},
+	{"scale-errors", no_argument, NULL, OPT_SCALE},
+	{"quiet", no_argument, NULL, 'q'},
+	{"help", no_argument, NULL, 'h'},
+	{"version", no_argument, NULL, 'V'},
+	{NULL, 0, NULL, 0},
+};
+static const char SHORTOPTS[] = "R:o:qhV";
+
+/* --start NAME=VALUE[,NAME=VALUE]... */
+static int start_values(const char *arg, struct hct_calib_opts *o)
+{
+	int j, r;
+	double v;
+	for (const char *s = arg;; ) {
+		size_t len = strcspn(s, ",");
+		if ((r = name_value("--start", s, len, true, &j, &v)))
+			return r;
+		o->start[j] = v;
+		if (!s[len])
+			return GO_ON;
+		s += len + 1;
 	}
-	if (extrap && fit_opt)
+}
+
+/* Option c of getopt_long with its argument arg into a: GO_ON, or the
+ * exit status (--help, --version, a bad value). */
+static int one_option(int c, const char *arg, struct args *a)
+{
+	static const struct hct_bounds tol_b = {"--tol", 0, 1e-2, true, false};
+	int j, r;
+	double v;
+	long l;
+	switch (c) {
+	case 'h':
+		help();
+		return hct_front_written(&fe);
+	case 'V':
+		return hct_front_version(&fe);
+	case OPT_FIX:
+		if ((r = name_value("--fix", arg, strlen(arg), false, &j, &v)))
+			return r;
+		a->o.fixed[j] = true;
+		if (!isnan(v))
+			a->fixval[j] = v;
+		break;
+	case OPT_START: return start_values(arg, &a->o);
+	case 'R': a->radius_arg = arg; break;
+	case OPT_MIXED: a->o.allow_mixed = true; break;
+	case 'o': a->output = arg; break;
+	case 'q': fe.quiet = true; break;
+	case OPT_EXTRAP: a->extrap = true; break;
+	case OPT_SCALE: a->scale = true; break;
+	case OPT_WINDOW:
+		if (hct_parse_long(arg, &l) || l < 1 || l > 1000)
+			return hct_front_usage(&fe, "--window: '%s' is not an integer in 1..1000",
+					       arg);
+		a->o.data_halfwidth = (int)l;
+		break;
+	case OPT_TOL:
+		if (hct_parse_bounded(arg, &tol_b, &a->o.xtol))
+			return hct_front_usage(&fe, "%s", hct_errmsg());
+		a->o.gtol = a->o.xtol;
+		break;
+	case OPT_MAXITER:
+		if (hct_parse_long(arg, &l) || l < 1 || l > 1000000)
+			return hct_front_usage(&fe, "--maxiter: '%s' is not an integer in "
+					       "1..1000000", arg);
+		a->o.maxiter = (int)l;
+		break;
+	}
+	return GO_ON;
+}
+
+/* The options that need the others: the modes' exclusions, the files,
+ * the radius, the held values. */
+static int finish_args(int argc, char **argv, struct args *a)
+{
+	static const struct hct_bounds radius_b = {"--radius-um", 0, NAN, true, false};
+	if (a->extrap && a->fit_opt)
 		return hct_front_usage(&fe, "--extrapolate takes none of the fit's options "
-				       "(--%s): fit its table in a second run", fit_opt);
-	if (scale && !extrap)
+				       "(--%s): fit its table in a second run", a->fit_opt);
+	if (a->scale && !a->extrap)
 		return hct_front_usage(&fe, "--scale-errors is an option of --extrapolate (the "
 				       "fit prints its scaled errors beside the others)");
 	if (optind >= argc)
 		return hct_front_usage(&fe, "no input file (a summary.tsv of an hct-lbm run)");
-	if (extrap)
-		return extrapolate(argv + optind, (size_t)(argc - optind), scale);
-	if (radius_arg && hct_parse_bounded(radius_arg, &radius_b, &radius))
+	a->files = argv + optind;
+	a->nfiles = (size_t)(argc - optind);
+	if (a->radius_arg && hct_parse_bounded(a->radius_arg, &radius_b, &a->radius))
 		return hct_front_usage(&fe, "%s", hct_errmsg());
 	/* held values: given, else the start, else the two-fluid defaults */
 	for (int j = 0; j < HCT_CALIB_NPAR; j++)
-		if (o.fixed[j]) {
-			const double def[HCT_CALIB_NPAR] = {2.0 / radius, 2.5, 1.0};
-			o.start[j] = !isnan(fixval[j]) ? fixval[j] : !isnan(o.start[j]) ? o.start[j]
-											 : def[j];
+		if (a->o.fixed[j]) {
+			const double def[HCT_CALIB_NPAR] = {2.0 / a->radius, 2.5, 1.0};
+			const double v = a->fixval[j], s = a->o.start[j];
+			a->o.start[j] = !isnan(v) ? v : !isnan(s) ? s : def[j];
 		}
+	return GO_ON;
+}
 
-	if ((r = read_runs(argv + optind, (size_t)(argc - optind), false, &rs)))
-		goto out;
-	const struct hct_calib_point *pts = rs.pts;
-	const size_t n = rs.n;
-	if (!(res = malloc(n * sizeof *res))) {
-		r = hct_front_failf(&fe, 1, "no memory");
-		goto out;
+/* The command line into a: GO_ON, or the exit status. */
+static int parse_args(int argc, char **argv, struct args *a)
+{
+	int c, r;
+	*a = (struct args){.o = hct_calib_opts_default(), .radius = 2.7,
+			   .fixval = {NAN, NAN, NAN}};
+	opterr = 0;
+	while ((c = getopt_long(argc, argv, SHORTOPTS, LONGOPTS, NULL)) != -1) {
+		for (const struct option *lo = LONGOPTS; lo->name && !a->fit_opt; lo++)
+			if (lo->val == c && c != 'h' && c != 'V' && c != 'q' && c != OPT_EXTRAP &&
+			    c != OPT_SCALE)
+				a->fit_opt = lo->name;
+		if (c == '?')
+			return hct_front_bad_option(&fe, argv[optind - 1], SHORTOPTS);
+		if ((r = one_option(c, optarg, a)) != GO_ON)
+			return r;
 	}
-	if ((!o.allow_mixed && (r = check_channel(&rs, o.w_rtol))) || (r = check_twins(&rs)))
-		goto out;
+	return finish_args(argc, argv, a);
+}
 
-	struct hct_calib_fit fit;
-	int st = hct_calib_fit(pts, n, &o, &fit, res);
-	if (st) {
-		const int code = st == HCT_EINVAL || st == HCT_EDOMAIN ? 2 : 1;
-		if (fit.bad_point >= 0)
-			r = hct_front_failf(&fe, code, "%s:%ld: %s", rs.org[fit.bad_point].file,
-					    rs.org[fit.bad_point].line, hct_errmsg());
-		else
-			r = hct_front_fail(&fe, code);
-		goto out;
-	}
-
-	const struct report rep = {&fit, &o, radius, rs.in, rs.nin};
-	static const char *const cols[] = {"Ht", "W_R", "Q_rbc", "Q_rbc_err", "Q_model", "r_Q",
-					   "H_r", "H_r_err", "H_r_model", "r_Hr", "e", "e_err",
-					   "e_model", "r_e", "used"};
-	struct hct_table t;
-	char first[600];
-	unsigned flagged = 0;
-	if (hct_front_table(&fe, &t, true)) {
-		r = hct_front_fail(&fe, 1);
-		goto out;
-	}
-	for (size_t k = 0; k < rs.nin; k++)
-		flagged += rs.in[k].flagged;
-	hct_table_comment(&t, "%s %s: the slit two-fluid model fitted to %zu %s", fe.prog,
-			  HCT_VERSION, fit.npoints, fit.npoints == 1 ? "run" : "runs");
-	comment_block(&t, &rep, provenance);
-	hct_table_comment(&t, "model: slit of width W, layer e = e0 (1 - H_t/H_m) at each wall, "
-			  "core viscosity (1 - H/H_m)^(-[eta] H_m); lengths over the cells' radius "
-			  "R = %.10g um", radius);
-	hct_table_comment(&t, "fit: weighted least squares of (model - data)/err over Q_rbc/Q_0, "
-			  "H_r and e/R (GSL trust region, Levenberg-Marquardt; central-difference "
-			  "Jacobian); %zu residuals, %zu free parameters, %d iterations%s", fit.nres,
-			  fit.nfree, fit.iterations, fit.nfree == 0 ? " (all held)" : fit.info == 1 ?
-			  ", stopped by the step test" : fit.info == 2 ? ", stopped by the gradient "
-			  "test" : ", stopped by the change of chi2");
-	comment_block(&t, &rep, estimates);
-	if ((st = optima(&t, pts, n, &rep, first, sizeof first))) {
-		r = hct_front_commit(&fe, &t, st, 1);
-		goto out;
-	}
-	if (flagged) {
-		const char *v = flagged == 1 ? "run has" : "runs have";
-		hct_table_comment(&t, "note: %u %s nonzero flags: their errors are conservative "
-				  "ones (run longer)", flagged, v);
-		hct_front_warn(&fe, "%u %s nonzero flags: their errors are conservative ones",
-			       flagged, v);
-	}
-	for (int j = 0; j < HCT_CALIB_NPAR; j++)
-		if (fit.at_bound[j])
-			hct_front_warn(&fe, "%s = %.10g%s is on its bound: its error is not a "
-				       "normal one", PNAME[j], fit.theta[j] * (j ? 1 : radius),
-				       j ? "" : " um");
-	if (fit.p_value < 1e-3) {
-		hct_table_comment(&t, "note: chi2/dof = %.4g (p = %.3g): the error bars or the model "
-				  "do not describe the data; the unscaled errors assume they do, "
-				  "the scaled ones measure the errors by the scatter", fit.chi2_dof,
-				  fit.p_value);
-		hct_front_warn(&fe, "chi2/dof = %.4g (p = %.3g): the error bars or the model do "
-			       "not describe the data", fit.chi2_dof, fit.p_value);
-	}
-	hct_table_comment(&t, "rows: one per run; r_* = (model - data)/err; e in units of R; "
-			  "used = 1 Q_rbc + 2 H_r + 4 e (the observables fitted; 0 for a missing "
-			  "one's value)");
-	hct_table_columns(&t, sizeof cols / sizeof *cols, cols);
-	for (size_t i = 0; i < n && !st; i++) {
-		const struct hct_calib_point *p = &pts[i];
-		const struct hct_calib_resid *q = &res[i];
-		const unsigned u = q->used;
-#define OBS(bit, x) ((u & (bit)) ? (x) : 0.0)
-		double row[] = {p->ht, p->w_over_r, OBS(1, p->q_rbc), OBS(1, p->q_rbc_err), q->q_rbc,
-				q->r_q, OBS(2, p->h_r), OBS(2, p->h_r_err), q->h_r, q->r_hr,
-				OBS(4, p->e), OBS(4, p->e_err), q->e, q->r_e, (double)u};
-#undef OBS
-		st = hct_table_row(&t, row);
-	}
-	if (st) {
-		r = hct_front_commit(&fe, &t, st, 1);
-		goto out;
-	}
-	if (output && (r = write_params(output, &rep, first[0] ? first : NULL))) {
-		hct_table_discard(&t);
-		goto out;
-	}
-	r = hct_front_commit(&fe, &t, HCT_OK, 1);
-out:
-	free(res);
-	runs_free(&rs);
-	return r;
+int main(int argc, char **argv)
+{
+	struct args a;
+	hct_front_init(&fe, "hct-calibrate");
+	const int r = parse_args(argc, argv, &a);
+	if (r != GO_ON)
+		return r;
+	return a.extrap ? extrapolate(&a) : calibrate(&a);
 }
