@@ -64,6 +64,14 @@ static void test_point(void **state)
 	assert_int_equal(x.flags, 6);
 }
 
+/* row refused as a run to extrapolate, with the message msg. */
+static void refused(const struct hct_runs_row *row, const char *msg)
+{
+	struct hct_extrap_row x;
+	assert_int_equal(hct_runs_to_extrap(row, &x), HCT_EINVAL);
+	assert_string_equal(hct_errmsg(), msg);
+}
+
 /* The run to extrapolate: Q_T/Q_0 = 1/eta_app = 0.4, its error
  * eta_app_err/eta_app^2 = 0.05/6.25 = 0.008. */
 static void test_extrap(void **state)
@@ -89,29 +97,26 @@ static void test_extrap(void **state)
 	assert_ok(hct_runs_to_extrap(&row, &x));
 	assert_true(x.ht_asked == 0.24 && x.ht == 0.2385);
 	row.n_cells = 9;
-	assert_int_equal(hct_runs_to_extrap(&row, &x), HCT_EINVAL);
-	assert_non_null(strstr(hct_errmsg(), "= 8 cells, not N_cells = 9"));
+	refused(&row, "no column cells_ht, and Ht = 0.2385 rounded to 0.24 gives N = "
+		"round(H_t L W/(pi R^2)) = 8 cells, not N_cells = 9: give the asked H_t in a "
+		"column cells_ht (as hct-lbm --collect writes for a sweep over cells.ht)");
 	row.l = 80.5;
-	assert_int_equal(hct_runs_to_extrap(&row, &x), HCT_EINVAL);
-	assert_string_equal(hct_errmsg(), "L = 80.5 is not a whole number of lattice units");
+	refused(&row, "L = 80.5 is not a whole number of lattice units");
 	/* a viscosity is finite and positive; the other checks come first */
 	row = good();
-	const double bad[] = {0, -2.5, INFINITY, NAN};
-	const char *msg[] = {"eta_app = 0: a viscosity is finite and positive",
-			     "eta_app = -2.5: a viscosity is finite and positive",
-			     "eta_app is positive infinity: a viscosity is finite and positive",
-			     "eta_app is not a number: a viscosity is finite and positive"};
-	for (int k = 0; k < 4; k++) {
-		row.eta_app = bad[k];
-		assert_int_equal(hct_runs_to_extrap(&row, &x), HCT_EINVAL);
-		assert_string_equal(hct_errmsg(), msg[k]);
-	}
+	row.eta_app = 0;
+	refused(&row, "eta_app = 0: a viscosity is finite and positive");
+	row.eta_app = -2.5;
+	refused(&row, "eta_app = -2.5: a viscosity is finite and positive");
+	row.eta_app = INFINITY;
+	refused(&row, "eta_app is positive infinity: a viscosity is finite and positive");
+	row.eta_app = NAN;
+	refused(&row, "eta_app is not a number: a viscosity is finite and positive");
 	row.flags = 8;
-	assert_int_equal(hct_runs_to_extrap(&row, &x), HCT_EINVAL);
-	assert_non_null(strstr(hct_errmsg(), "flags = 8"));
+	refused(&row, "flags = 8: no mean flux above its error (flag 8); run longer, or leave "
+		"this run out");
 	row.eta_app_err = 0;
-	assert_int_equal(hct_runs_to_extrap(&row, &x), HCT_EINVAL);
-	assert_string_equal(hct_errmsg(), "eta_app_err = 0 must be positive (an error bar)");
+	refused(&row, "eta_app_err = 0 must be positive (an error bar)");
 	row.eta_app = 2.5;
 	row.eta_app_err = 1e-300;
 	row.flags = 0;
