@@ -253,9 +253,14 @@ while IFS=$'\t' read -r name wum ca W _; do
 	wact=$(awk -v w="$W" -v r="$R" -v u="$R_UM" 'BEGIN { printf "%.10g", w / r * u }')
 	hr=$("$bin/hct-twofluid" -q -p "$out/$name.params" -g slit -d "$wact" -o -r 0.45 \
 		2>>"$log" | awk '!/^#/ && NF { print $7; exit }') || hr=0
+	# (the rows by H_t first: a sweep's are in the order asked for)
 	hrd=$(awk '/^# / { for (i = 2; i <= NF; i++) col[$i] = i - 1; next }
 		!/^#/ && NF { n++; ht[n] = $col["Ht"]; hr[n] = $col["H_r"] }
 		END { x = 0
+			for (i = 2; i <= n; i++)
+				for (j = i; j > 1 && ht[j - 1] > ht[j]; j--) {
+					t = ht[j]; ht[j] = ht[j - 1]; ht[j - 1] = t
+					t = hr[j]; hr[j] = hr[j - 1]; hr[j - 1] = t }
 			for (i = 2; i <= n; i++)
 				if ((hr[i - 1] - 0.45) * (hr[i] - 0.45) <= 0 && hr[i] != hr[i - 1]) {
 					x = ht[i - 1] + (0.45 - hr[i - 1]) * (ht[i] - ht[i - 1]) / (hr[i] - hr[i - 1])

@@ -31,10 +31,13 @@ if (!exists("STATS_records")) {
 }
 # the width series, narrowest first
 files = system("ls " . dir . "/w*_ca0.9.tsv 2>/dev/null | sed 's,.*/w,,; s,_ca0.9.tsv,,' | sort -g")
-wfile(w) = dir . "/w" . w . "_ca0.9.tsv"
+# a table's rows by H_t (column 15): a sweep's runs are in the order
+# they were asked for (80 um: 0.3, 0.4, 0.2, ...)
+byht(f) = "< grep -v '^#' " . f . " | sort -g -k15,15"
+wfile(w) = byht(dir . "/w" . w . "_ca0.9.tsv")
 # the Ca series at 20 um, least deformable first
 cas = system("ls " . dir . "/w20_ca*.tsv 2>/dev/null | sed 's,.*/w20_ca,,; s,.tsv,,' | sort -g")
-cfile(ca) = dir . "/w20_ca" . ca . ".tsv"
+cfile(ca) = byht(dir . "/w20_ca" . ca . ".tsv")
 ok(x) = x > 0 ? x : NaN
 # the extrapolated series' optima (none: no points); column 25 n_R, the
 # fewest resolutions behind any point of a series; of a series in more
