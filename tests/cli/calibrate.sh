@@ -137,6 +137,18 @@ t_exit 0 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/stb" fit
 t_grep 'e0 = 10\.0125 .* \(on its bound' "$(cat "$D/stb/w20_ca90.fit")"
 t_ok "optima.tsv: e0_bound 1, intrinsic held" awk '!/^#/ { n++; if ($26 != 1 || $5 != "intrinsic") exit 1 } END { exit n != 1 }' \
 	"$D/stb/optima.tsv"
+# a sweep's rows in the order its runs were asked for (the 80 um series
+# of data/study: 0.3, 0.4, 0.2, 0.5, ...): the H_t at H_r = 0.45 is
+# interpolated between the neighbours in H_t, 0.4 and 0.45 (0.442366),
+# not between the first rows whose H_r straddle 0.45 (0.2 and 0.5,
+# 0.438633 before the rows were sorted)
+mkdir -p "$D/stu"
+cp "$(dirname "$0")/../../data/study/w80_ca0.9.tsv" "$D/stu/"
+grep -v '^w[0-9]' "$(dirname "$0")/../../data/study/series.tsv" >"$D/stu/series.tsv"
+grep '^w80_ca0.9' "$(dirname "$0")/../../data/study/series.tsv" >>"$D/stu/series.tsv"
+t_exit 0 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/stu" fit
+t_ok "optima.tsv: unsorted rows, Ht_Hr045_data 0.442366" awk '!/^#/ { n++; if ($18 != 0.442366) exit 1 } END { exit n != 1 }' \
+	"$D/stu/optima.tsv"
 # a plug core (the 40 um limit through R = 6, 8 of data/study): free,
 # [eta] has an error of 1e9 times its value, refused; held, the fit is made
 XT=$(dirname "$0")/../../data/study/extrapolated/w40_ca0.9.tsv
