@@ -36,7 +36,11 @@
 # STUDY_R,
 # STUDY_STRAIN override them (a larger STUDY_STRAIN over a study made
 # extends it: its unfinished runs go on from their checkpoints);
-# STUDY_REL_ERR the relative error of Q_rbc that stops a run (0.01);
+# STUDY_REL_ERR the relative error of Q_rbc that stops a run (0.01),
+# STUDY_MIN_STRAIN the strain before which it may not (the mode's strain:
+# the runs of a study cover it all, and a larger STUDY_STRAIN lets them
+# stop from there on; the stop after 1024 samples, 128 strain, gave
+# errors 3-20 times too small in crowded channels: data/study/README);
 # STUDY_GDOT the shear rate (faster drives make crowded cells diverge).
 #
 # OUT gets runs/SERIES/ (one sweep per series, resumable: run the same
@@ -139,6 +143,7 @@ CAS=${STUDY_CAS-$CAS}
 HTS=${STUDY_HTS:-$HTS}
 CA_HTS=${STUDY_CA_HTS:-$CA_HTS}
 REL_ERR=${STUDY_REL_ERR:-0.01}
+MIN_STRAIN=${STUDY_MIN_STRAIN:-$SAMPLE_STRAIN}
 GDOT=${STUDY_GDOT:-$GDOT}
 NMIN=8
 
@@ -166,7 +171,8 @@ series() {
 	[ ! -f "$out/runs/$name/sweep.tsv" ] || ext=--extend
 	"$bin/hct-lbm" --sweep "$base" -s lattice.W="$W" -s lattice.L="$L" -s drive.umax="$umax" \
 		-s cells.R="$R" -s run.steps="$steps" -s run.sample="$sample" \
-		-s run.rel_err="$REL_ERR" -s membrane.Ca="$ca" -s cells.ht="$hts" \
+		-s run.rel_err="$REL_ERR" -s run.min_strain="$MIN_STRAIN" -s membrane.Ca="$ca" \
+		-s cells.ht="$hts" \
 		-o "$out/runs/$name" $ext >>"$out/commands"
 	printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$wum" "$ca" "$W" "$L" "$umax" "$steps" \
 		"$hts" >>"$out/series.tsv"
@@ -175,8 +181,8 @@ series() {
 
 if [ "$mode" != fit ] && [ "$mode" != extrapolate ]; then  # plan and run (to the else below)
 : >"$out/commands"
-printf '# series W_um Ca W L umax steps Ht (R = %s, strain %s, rel_err %s)\n' "$R" "$STRAIN" \
-	"$REL_ERR" >"$out/series.tsv"
+printf '# series W_um Ca W L umax steps Ht (R = %s, strain %s, rel_err %s from strain %s)\n' \
+	"$R" "$STRAIN" "$REL_ERR" "$MIN_STRAIN" >"$out/series.tsv"
 # the plan, the tools (their directory: HCT_BIN may hold another build
 # than the scripts') and the scripts' commit
 wlist=$(printf '%s' "$WIDTHS" | xargs)

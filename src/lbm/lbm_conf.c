@@ -93,6 +93,7 @@ static int read_run(struct hct_ini *ini, const char *name, const struct hct_lbm_
 	    (st = hct_ini_get_long(ini, "run", "sample", 0, 1L << 50, &r->sample, &found)) ||
 	    (st = hct_ini_get_double(ini, "run", "tol", &tol_b, &r->tol, &found)) ||
 	    (st = hct_ini_get_double(ini, "run", "rel_err", &tol_b, &r->rel_err, &found)) ||
+	    (st = hct_ini_get_double(ini, "run", "min_strain", &tol_b, &r->min_strain, &found)) ||
 	    (st = hct_ini_get_long(ini, "run", "check", 1, 1L << 50, &r->check, &found)) ||
 	    (st = hct_ini_get_double(ini, "run", "umax_stop", &pos_b, &r->umax_stop, &found)) ||
 	    (st = hct_ini_get_double(ini, "run", "mass_tol", &pos_b, &r->mass_tol, &found)) ||
@@ -418,6 +419,9 @@ int hct_lbm_scene_from_ini(struct hct_ini *ini, const char *name, struct hct_lbm
 								    sizeof at) ? " at " : "",
 				     at, sc->lattice.ny);
 	}
+	if (sc->run.min_strain > 0.0 && sc->run.rel_err > 0.0 && !(sc->cells.gammadot > 0.0))
+		return hct_ini_error(ini, "run", "min_strain", HCT_EDOMAIN,
+				     "a strain gammadot t needs a drive with a nonzero shear rate");
 	const double work = (double)sc->run.steps * (double)sc->lattice.nx * (double)sc->lattice.ny;
 	if (sc->has_cells && sc->cells.lowered && work > HCT_LBM_MAX_UPDATES)
 		return hct_ini_error(ini, "run", "steps", HCT_EINVAL,

@@ -12,7 +12,8 @@
 struct hct_lbm_run_opts hct_lbm_run_opts_default(void)
 {
 	struct hct_lbm_run_opts o = {
-		.steps = 0, .warmup = 0, .sample = 0, .tol = 0.0, .check = 1000,
+		.steps = 0, .warmup = 0, .sample = 0, .tol = 0.0, .rel_err = 0.0,
+		.min_strain = 0.0, .check = 1000,
 		.umax_stop = 0.3, .mass_tol = 1e-8, .unsafe = false, .threads = 0,
 	};
 	return o;

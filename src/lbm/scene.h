@@ -58,6 +58,7 @@ struct hct_lbm_run_opts {
 	long sample;        /* sampling interval, 0 = no samples */
 	double tol;         /* stop when |dQ|/|Q| between samples <= tol, 0 = off */
 	double rel_err;     /* with cells: stop when the relative error of Q_rbc <= rel_err, 0 = off */
+	double min_strain;  /* the rel_err stop only from the strain gammadot t = min_strain on */
 	long check;         /* interval of the NaN / runaway / mass guards */
 	double umax_stop;   /* runaway: max |u| above this stops the run */
 	double mass_tol;    /* |mass drift| above this stops the run */
@@ -162,10 +163,13 @@ int hct_lbm_scene_check_ini(struct hct_ini *ini, const struct hct_lbm_scene *sc)
 int hct_lbm_scene_write(const struct hct_lbm_scene *sc, unsigned flags, FILE *f);
 /* The hex SHA-256 of the canonical (PHYSICS) rendering. */
 void hct_lbm_scene_sha256(const struct hct_lbm_scene *sc, char hex[65]);
-/* The [run] keys a continuation may change, steps, rel_err and tol: the
- * length of the "KEY = " a rendered line of one of them starts with,
- * else 0. */
+/* The [run] keys a continuation may change, steps, rel_err, min_strain
+ * and tol: the length of the "KEY = " a rendered line of one of them
+ * starts with, else 0. */
 size_t hct_lbm_scene_extensible(const char *line);
+/* Whether a rendered [run] line is of a key written only when given
+ * (min_strain: so that the scenes before it keep their hashes). */
+bool hct_lbm_scene_optional(const char *line);
 /* The rendering as a malloc'ed string in *text (HCT_ENOMEM). */
 int hct_lbm_scene_text(const struct hct_lbm_scene *sc, unsigned flags, char **text);
 /* Whether two renderings differ; if so what names the first line that

@@ -120,6 +120,8 @@ static void render(const struct hct_lbm_scene *sc, unsigned flags, struct sink *
 	    low ? c->sample_asked : r->sample);
 	put_num(k, "tol", r->tol);
 	put_num(k, "rel_err", r->rel_err);
+	if (r->min_strain > 0.0)   /* only when given: the hashes of scenes before it stay */
+		put_num(k, "min_strain", r->min_strain);
 	if (!phys) {
 		put(k, "check = %ld\n", r->check);
 		put_num(k, "umax_stop", r->umax_stop);
@@ -192,11 +194,17 @@ void hct_lbm_scene_sha256(const struct hct_lbm_scene *sc, char hex[65])
 /* Contract: see scene.h. */
 size_t hct_lbm_scene_extensible(const char *line)
 {
-	static const char *const keys[] = {"steps = ", "rel_err = ", "tol = "};
+	static const char *const keys[] = {"steps = ", "rel_err = ", "min_strain = ", "tol = "};
 	for (size_t k = 0; k < sizeof keys / sizeof *keys; k++)
 		if (strncmp(line, keys[k], strlen(keys[k])) == 0)
 			return strlen(keys[k]);
 	return 0;
+}
+
+/* Contract: see scene.h. */
+bool hct_lbm_scene_optional(const char *line)
+{
+	return strncmp(line, "min_strain = ", 13) == 0;
 }
 
 /* The [run] lines hct_lbm_scene_extensible() names taken out of the

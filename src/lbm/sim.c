@@ -384,7 +384,7 @@ int hct_lbm_sim_restart(struct hct_lbm_sim *s, const char *path)
 	if (!st && text && hct_lbm_scene_text_diff(text, s->text, what, sizeof what))
 		st = hct_error(HCT_EINVAL, "%s: written for another scene: %s (the checkpoint's, "
 			       "then this scene's): a restart continues the same run, in which only "
-			       "[run] steps, rel_err and tol may change", path, what);
+			       "[run] steps, rel_err, min_strain and tol may change", path, what);
 	free(text);
 	if (st)
 		return st;
@@ -442,6 +442,18 @@ static const char *coll_name(enum hct_lbm_collision c)
 	return c == HCT_LBM_BGK ? "bgk" : "trt";
 }
 
+/* The first step at which the strain gammadot t reaches [run]
+ * min_strain: the rel_err stop is not tested before it (0 without a
+ * minimum; LONG_MAX for one no run reaches). */
+static long min_strain_step(const struct hct_lbm_sim *s)
+{
+	const double m = s->sc.run.min_strain, gd = s->sc.cells.gammadot;
+	if (!(m > 0.0))
+		return 0;
+	const double t = ceil(m / gd);
+	return gd > 0.0 && t < 0x1p62 ? (long)t : LONG_MAX;
+}
+
 static void cells_comments(struct hct_table *t, const struct hct_lbm_sim *s)
 {
 	const struct hct_lbm_cells_opts *o = &s->sc.cells;
@@ -458,9 +470,14 @@ static void cells_comments(struct hct_table *t, const struct hct_lbm_sim *s)
 			  o->ca, p->membrane.kappa, o->ca_given ? "Ca" : "kappa", o->gammadot,
 			  p->membrane.ks, p->membrane.ka, (int)p->kernel);
 	hct_table_comment(t, "interaction: range = %.10g strength = %.10g", p->range, p->strength);
-	if (s->sc.run.rel_err > 0.0)
+	const struct hct_lbm_run_opts *r = &s->sc.run;
+	if (r->rel_err > 0.0 && r->min_strain > 0.0)
+		hct_table_comment(t, "stop: when the relative error of Q_rbc <= rel_err = %.10g, "
+				  "from the strain gammadot t = min_strain = %.10g on (step %ld)",
+				  r->rel_err, r->min_strain, min_strain_step(s));
+	else if (r->rel_err > 0.0)
 		hct_table_comment(t, "stop: when the relative error of Q_rbc <= rel_err = %.10g",
-				  s->sc.run.rel_err);
+				  r->rel_err);
 	if (o->lowered)
 		hct_table_comment(t, "drive lowered %.10g times for the bending stability at this Ca: "
 				  "U_max asked = %.10g, steps asked = %ld", o->factor, o->umax_asked,
@@ -1071,7 +1088,8 @@ static long next_sample(const struct hct_lbm_run_opts *r, long t)
 /* The [run] rel_err stop (hct_series_stop): the relative error of Q_rbc
  * at most rel_err, resting on at least 16 blocks of a stationary series,
  * or all the samples of Q_rbc within rel_err of their mean of each other,
- * on at least HCT_SERIES_STOP_MIN = 1024 samples.
+ * on at least HCT_SERIES_STOP_MIN = 1024 samples, and from the step
+ * min_strain_step() on.
  * A suspension's Q_rbc is correlated over a hundred samples and settles
  * over a long transient (the cell-free layer forming), so the first
  * takes long; the second stops a single settling cell, whose drift and
@@ -1081,7 +1099,7 @@ static long next_sample(const struct hct_lbm_run_opts *r, long t)
  * largest power of 2 not above 1/16 of it (every 6 to 12 % of growth, so
  * O(n log n) in all), which depends on the count alone: a restart tests
  * where the uninterrupted run did. */
-static int cells_precise(struct hct_lbm_sim *s, bool *converged)
+static int cells_precise(struct hct_lbm_sim *s, long step, bool *converged)
 {
 	struct cells_stage *cs = s->cells;
 	const struct hct_series_opts o = hct_series_opts_default();
@@ -1091,7 +1109,7 @@ static int cells_precise(struct hct_lbm_sim *s, bool *converged)
 	int st;
 	while (2 * p <= n / 16)
 		p *= 2;
-	if (n % p != 0 || n < HCT_SERIES_STOP_MIN)
+	if (n % p != 0 || n < HCT_SERIES_STOP_MIN || step < min_strain_step(s))
 		return HCT_OK;
 	if (!cs->sq && (st = hct_series_alloc(&cs->sq, n)))
 		return st;
@@ -1133,7 +1151,8 @@ static int sample(struct hct_lbm_sim *s, const struct hct_lbm_obs *o, bool *conv
 		double dq = fabs(o->flux - s->meta.flux_prev), q = fabs(o->flux);
 		*converged = dq <= s->sc.run.tol * q;
 	}
-	if (s->cells && s->sc.run.rel_err > 0.0 && !st && (st = cells_precise(s, converged)))
+	if (s->cells && s->sc.run.rel_err > 0.0 && !st &&
+	    (st = cells_precise(s, o->step, converged)))
 		return st;
 	s->meta.flux_prev = o->flux;
 	s->meta.sample_prev = o->step;

@@ -632,7 +632,8 @@ static void section_of(const char *a, size_t la, bool *in_run, bool *in_ckpt)
 
 /* The scene at path (a run's, written by an earlier sweep) against this
  * sweep's text for the run: HCT_OK, *changed when they differ, when they
- * differ at most in [run] steps (not fewer), rel_err and tol (and in the
+ * differ at most in [run] steps (not fewer), rel_err, min_strain and tol
+ * (min_strain added or dropped too; and in the
  * added [checkpoint]'s final, which alone changes nothing); else
  * HCT_EINVAL naming the file, its line and what may not change. */
 static int extension_of(const char *path, const char *text, bool *changed)
@@ -650,12 +651,26 @@ static int extension_of(const char *path, const char *text, bool *changed)
 	while (*a || *b) {
 		const size_t la = line_len(a), lb = line_len(b);
 		section_of(a, la, &in_run, &in_ckpt);
+		/* A key rendered only when given, on one side: added or dropped. */
+		const bool oa = in_run && hct_lbm_scene_optional(a);
+		const bool ob = in_run && hct_lbm_scene_optional(b);
+		if (oa != ob) {
+			*changed = true;
+			if (oa) {
+				a += la + (a[la] == '\n');
+				line++;
+			} else {
+				b += lb + (b[lb] == '\n');
+			}
+			continue;
+		}
 		if ((la != lb || strncmp(a, b, la) != 0) && !final_upgrade(in_ckpt, a, la, b, lb)) {
 			const size_t k = in_run ? hct_lbm_scene_extensible(a) : 0;
 			if (!k || k != hct_lbm_scene_extensible(b) || strncmp(a, b, k) != 0) {
 				st = hct_error(HCT_EINVAL, "%s:%ld: '%.*s' against this sweep's '%.*s': "
 					       "an extension changes only [run] steps (not fewer), "
-					       "rel_err and tol", path, line, (int)la, a, (int)lb, b);
+					       "rel_err, min_strain and tol", path, line, (int)la, a,
+					       (int)lb, b);
 				break;
 			}
 			if (k == strlen("steps = ") && strtoll(b + k, NULL, 10) <
@@ -747,8 +762,9 @@ int hct_lbm_sweep_write(const struct hct_lbm_sweep *sw, const char *dir, bool ex
 		if (strcmp(id, sw->id) != 0)
 			return hct_error(HCT_EINVAL, "%s: holds another sweep (%s: sweep sha256 %s, "
 					 "this one's %s): give another output directory, remove "
-					 "it, or --extend it when only [run] steps, rel_err or tol "
-					 "differ", dir, path, *id ? id : "missing", sw->id);
+					 "it, or --extend it when only [run] steps, rel_err, "
+					 "min_strain or tol differ", dir, path, *id ? id : "missing",
+					 sw->id);
 	} else {
 		if (extending)
 			return hct_error(HCT_EINVAL, "%s: no sweep to extend (no %s)", dir, path);

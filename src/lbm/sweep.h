@@ -74,7 +74,7 @@ const char *hct_lbm_sweep_id(const struct hct_lbm_sweep *sw);
  * (edited, or damaged by a crash while it was written); HCT_EIO.
  * With extending, DIR must hold a sweep, and when it is another one it
  * must have the same runs, each scene the same but for [run] steps (not
- * fewer), rel_err and tol: a run whose scene differs gets this sweep's
+ * fewer), rel_err, min_strain and tol: a run whose scene differs gets this sweep's
  * scene and loses its summary.tsv (its checkpoint stays, for --resume to
  * continue from; *extended counts them), the others are kept, and
  * sweep.tsv becomes this sweep's.  Every run is checked before any file

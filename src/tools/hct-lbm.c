@@ -80,8 +80,9 @@ static void help(void)
 	      "                               START:STOP:N[:log]) as RUNS/NAME/scene, and\n"
 	      "                               print one command per run (for parallel)\n"
 	      "      --extend                 over a sweep in RUNS that differs only in\n"
-	      "                               [run] steps (more), rel_err or tol: give\n"
-	      "                               the runs their new scenes, --resume goes on\n"
+	      "                               [run] steps (more), rel_err, min_strain or\n"
+	      "                               tol: give the runs their new scenes,\n"
+	      "                               --resume goes on\n"
 	      "      --collect                join the runs' summaries into one table\n"
 	      "      --canonical              print the scene's canonical rendering (its\n"
 	      "                               sha256 is the summary's scene hash)\n"
@@ -520,6 +521,10 @@ static int run(int argc, char **argv, const char **sets)
 			       "taken (series.tsv stays empty%s)", sc.run.warmup, sc.run.steps,
 			       sc.has_cells ? ", the cells' summary has flag 1" :
 			       sc.run.tol > 0.0 ? ", the steady-state test never runs" : "");
+	if (sc.run.rel_err > 0.0 && sc.run.min_strain > sc.cells.gammadot * (double)sc.run.steps)
+		hct_front_warn(&fe, "[run] min_strain = %.6g is beyond the strain of the run, "
+			       "gammadot steps = %.6g: the rel_err stop will not end it",
+			       sc.run.min_strain, sc.cells.gammadot * (double)sc.run.steps);
 
 	/* Without an explicit thread count, let the OpenMP runtime use fewer
 	 * threads when the machine is busy: a step synchronises every thread

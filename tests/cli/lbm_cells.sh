@@ -178,6 +178,28 @@ t_ok "rel_err: stopped early, converged" awk '!/^#/ && NF { k = 1; if (!($8 == 1
 t_grep '^# stop: when the relative error of Q_rbc <= rel_err = 0.01$' "$T_OUT"
 t_exit 0 $T -q -o "$T_TMP/relerr" "$S" -s run.rel_err=1e-9
 t_ok "rel_err 1e-9: all steps, not converged" awk '!/^#/ && NF { k = 1; if (!($8 == 20000 && $37 == 0)) bad = 1 } END { exit bad || !k }' "$T_TMP/relerr/summary.tsv"
+# [run] min_strain: no stop before the strain gammadot t = 6, step
+# 6/(2 U_max/W) = 14400; the next test, on 1664 samples, stops it; a run
+# the stop ended at 10164, restarted with the minimum, goes on to the same
+# step, bitwise; a minimum beyond the run is warned about
+t_exit 0 $T -q -o "$T_TMP/minstr" "$S" -s run.min_strain=6 -s checkpoint.file=m.ckpt
+t_ok "min_strain 6: stopped at the first test from step 14400" awk '!/^#/ && NF { k = 1; if (!($8 == 14644 && $37 == 1 && $34 == 1664)) bad = 1 } END { exit bad || !k }' "$T_TMP/minstr/summary.tsv"
+t_grep '^# stop: when the relative error of Q_rbc <= rel_err = 0.01, from the strain gammadot t = min_strain = 6 on \(step 14400\)$' "$T_OUT"
+t_grep '^min_strain = 6$' "$($T --canonical "$S" -s run.min_strain=6)"
+t_ok "no min_strain line when not given: the scene hashes before it stay" sh -c "! $T --canonical \"\$1\" | grep -q min_strain" _ "$S"
+mkdir "$T_TMP/minstr2"
+t_exit 0 $T -q -o "$T_TMP/minstr2" "$S" -s checkpoint.file=m.ckpt
+t_exit 0 $T -q -o "$T_TMP/minstr2" "$S" -s run.min_strain=6 -s checkpoint.file=m.ckpt --restart "$T_TMP/minstr2/m.ckpt"
+t_ok "stopped at 10164, restarted with min_strain 6: the same run, bitwise" cmp -s "$T_TMP/minstr/m.ckpt" "$T_TMP/minstr2/m.ckpt"
+t_ok "... and the same summary row" [ "$(grep -v '^#' "$T_TMP/minstr/summary.tsv" | cut -d' ' -f1-12,15-)" = "$(grep -v '^#' "$T_TMP/minstr2/summary.tsv" | cut -d' ' -f1-12,15-)" ]
+t_exit 0 $T -o "$T_TMP/minstr" "$S" -s run.min_strain=9 -s run.steps=12000
+t_grep "^hct-lbm: warning: \[run\] min_strain = 9 is beyond the strain of the run, gammadot steps = 5: the rel_err stop will not end it$" "$T_ERR"
+t_ok "min_strain 9 over 12000 steps: all steps, not converged" awk '!/^#/ && NF { k = 1; if (!($8 == 12000 && $37 == 0)) bad = 1 } END { exit bad || !k }' "$T_TMP/minstr/summary.tsv"
+t_usage $T -o "$T_TMP/minstr" "$S" -s run.min_strain=-1
+t_grep "run.min_strain: .*must be >= 0" "$T_ERR"
+printf '[lattice]\nW = 24\nL = 40\ntau = 1\n[drive]\ng = 0\n[run]\nsteps = 200\nsample = 7\nrel_err = 0.01\nmin_strain = 5\n[cells]\ncount = 1\nR = 4\n[membrane]\nkappa = 0.01\n' >"$S"
+t_usage $T -o "$T_TMP/minstr" "$S"
+t_grep "s.scene:11: \[run\] min_strain: a strain gammadot t needs a drive with a nonzero shear rate" "$T_ERR"
 
 # Hard cases: crowded, near contact, touching a wall: a result, no NaN,
 # and the membranes apart and off the walls at the end (gap.awk: the
@@ -219,7 +241,7 @@ t_grep '^HCTLBMCK' "$(head -c 8 "$C/c.ckpt")"
 # The checkpoint holds its scene: other physics is refused by --restart and
 # by --resume (which restarts from the checkpoint it finds), naming the key
 t_usage $T -q -o "$C" "$S" -s run.steps=300 -s run.sample=10 -s membrane.Ca=9 --restart "$C/full.ckpt"
-t_grep "full.ckpt: written for another scene: \[membrane\] 'Ca = 0.9' against 'Ca = 9' \(the checkpoint's, then this scene's\): a restart continues the same run, in which only \[run\] steps, rel_err and tol may change" "$T_ERR"
+t_grep "full.ckpt: written for another scene: \[membrane\] 'Ca = 0.9' against 'Ca = 9' \(the checkpoint's, then this scene's\): a restart continues the same run, in which only \[run\] steps, rel_err, min_strain and tol may change" "$T_ERR"
 R=$T_TMP/ck-resume; mkdir "$R"; cp "$C/full.ckpt" "$R/c.ckpt"
 t_usage $T -q -o "$R" "$S" -s run.steps=400 -s run.sample=10 -s cells.seed=6 --resume
 t_grep "ck-resume/c.ckpt: written for another scene: \[cells\] 'seed = 5' against 'seed = 6'" "$T_ERR"

@@ -151,7 +151,7 @@ t_exit 0 $T --sweep "$B" -s cells.ht=0.1,0.2 -o ext
 printf '%s\n' "$T_OUT" | sh >/dev/null 2>&1
 t_ok "ext: both finished" sh -c '[ -s "$1" ] && [ -s "$2" ]' _ ext/ht=0.1/summary.tsv ext/ht=0.2/summary.tsv
 t_usage $T --sweep "$B" -s cells.ht=0.1,0.2 -s run.steps=400 -o ext
-t_grep "holds another sweep .*or --extend it when only \[run\] steps, rel_err or tol differ" "$T_ERR"
+t_grep "holds another sweep .*or --extend it when only \[run\] steps, rel_err, min_strain or tol differ" "$T_ERR"
 t_exit 0 $T --sweep "$B" -s cells.ht=0.1,0.2 -s run.steps=400 -o ext --extend
 t_grep "warning: ext: extended: 2 of the 2 runs have their new scene and continue from their checkpoints, 0 are kept" "$T_ERR"
 t_ok "ext: the summaries gone" sh -c '[ ! -e "$1" ] && [ ! -e "$2" ]' _ ext/ht=0.1/summary.tsv ext/ht=0.2/summary.tsv
@@ -165,6 +165,14 @@ t_usage $T --sweep "$B" -s cells.ht=0.1,0.2 -s run.steps=300 -o ext --extend
 t_grep "error: --sweep: ext/ht=0.1/scene:[0-9]+: steps = 400, this sweep's 300: an extension runs longer, never shorter" "$T_ERR"
 t_usage $T --sweep "$B" -s cells.ht=0.1,0.2 -s run.steps=400 -s lattice.tau=1.1 -o ext --extend
 t_grep "ext/ht=0.1/scene:[0-9]+: 'tau = 1' against this sweep's 'tau = 1.1'" "$T_ERR"
+# [run] min_strain, a line only when given: added by an extension (and
+# the rel_err stop with it), then dropped again
+t_exit 0 $T --sweep "$B" -s cells.ht=0.1,0.2 -s run.steps=400 -s run.rel_err=0.5 -s run.min_strain=0.01 -o ext --extend
+t_grep "warning: ext: extended: 2 of the 2 runs have their new scene" "$T_ERR"
+t_grep "^min_strain = 0.01$" "$(cat ext/ht=0.1/scene)"
+t_exit 0 $T --sweep "$B" -s cells.ht=0.1,0.2 -s run.steps=400 -o ext --extend
+t_grep "warning: ext: extended: 2 of the 2 runs have their new scene" "$T_ERR"
+t_ok "min_strain dropped" sh -c '! grep -q min_strain "$1"' _ ext/ht=0.1/scene
 t_usage $T --sweep "$B" -s cells.ht=0.1 -o new --extend
 t_grep "new: no sweep to extend" "$T_ERR"
 t_usage $T --collect ext --extend
@@ -302,12 +310,15 @@ t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_STRAIN=200 bash "$MODELS/study
 t_grep "st/runs/w40_ca0.9: extended: 4 of the 4 runs have their new scene" "$T_ERR"
 t_grep "^steps = 2222223$" "$(cat st/runs/w40_ca0.9/ht=0.45/scene)"
 t_grep "^sample = 333$" "$(cat st/runs/w40_ca0.9/ht=0.45/scene)"
+t_grep "^min_strain = 60$" "$(cat st/runs/w40_ca0.9/ht=0.45/scene)"
 t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_WIDTHS=20 STUDY_CAS="0.9 90" \
 	STUDY_HTS=0.3,0.4 STUDY_CA_HTS=0.3,0.4 STUDY_R=6 bash "$MODELS/study.sh" st2
 t_ok "full, overridden: 2 series of 2 runs" [ "$(printf '%s\n' "$T_OUT" | grep -c -- '--resume')" -eq 4 ]
 t_grep "^w20_ca90	20	90	44	88	0.00198	2777778	0.3,0.4$" "$(cat st2/series.tsv)"
 t_grep "^umax = 0.00198$" "$(cat st2/runs/w20_ca90/ht=0.4/scene)"
 t_grep "^rel_err = 0.01$" "$(cat st2/runs/w20_ca90/ht=0.4/scene)"
+t_grep "^min_strain = 250$" "$(cat st2/runs/w20_ca90/ht=0.4/scene)"
+t_grep "rel_err 0.01 from strain 250\)$" "$(head -1 st2/series.tsv)"
 # the Ca series of the full plan: 6 H_t around the optimum, 8 cells at 0.2
 t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_WIDTHS=40 STUDY_CAS=9 bash "$MODELS/study.sh" st4
 t_grep "^w20_ca9	20	9	44	103	0.00198	2777778	0.2,0.3,0.35,0.4,0.45,0.5$" "$(cat st4/series.tsv)"

@@ -176,7 +176,7 @@ static const char *path(const char *name)
 }
 
 /* --extend: a sweep over the runs of another that differs from it only
- * in [run] steps (more), rel_err and tol. */
+ * in [run] steps (more), rel_err, min_strain and tol. */
 static void test_sweep_extend(void **state)
 {
 	(void)state;
@@ -229,7 +229,7 @@ static void test_sweep_extend(void **state)
 	} bad[] = {
 		{"run.steps=30", "run.tol=0", "scene:17: steps = 40, this sweep's 30: an extension runs longer"},
 		{"run.steps=40", "run.sample=2", "ht=0.1_Ca=0.9/scene:19: 'sample = 1' against this sweep's 'sample = 2'"},
-		{"run.steps=40", "cells.seed=3", "an extension changes only [run] steps (not fewer), rel_err and tol"},
+		{"run.steps=40", "cells.seed=3", "an extension changes only [run] steps (not fewer), rel_err, min_strain and tol"},
 		{"run.steps=40", "lattice.tau=1.2", "'tau = 1' against this sweep's 'tau = 1.2'"},
 	};
 	for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
