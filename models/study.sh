@@ -20,8 +20,8 @@
 #                               lists them at R = 1, W = W/R
 #
 # Widths are in um for cells of R = 2.7 um: W = W_um/2.7 R lattice units,
-# L = 2 W, or longer where that would hold fewer than NMIN = 8 cells at the
-# series' smallest H_t (narrow channels: a periodic box of a few cells
+# L = 2 W, or longer where that would hold fewer than NMIN = 8 cells at
+# the series' smallest H_t (narrow channels: a periodic box of a few cells
 # has H_t in coarse steps and correlations across its length).  Every run
 # has the shear rate gammadot = 2 U_max/W = GDOT (9e-5, lowered by
 # hct-lbm where Ca needs it) and covers the strain gammadot t = STRAIN,
@@ -41,7 +41,9 @@
 # the runs of a study cover it all, and a larger STUDY_STRAIN lets them
 # stop from there on; the stop after 1024 samples, 128 strain, gave
 # errors 3-20 times too small in crowded channels: data/study/README);
-# STUDY_GDOT the shear rate (faster drives make crowded cells diverge).
+# STUDY_GDOT the shear rate (faster drives make crowded cells diverge);
+# STUDY_LW the periodic length in W (2; wide channels hold hundreds of
+# cells in L = W).
 #
 # OUT gets runs/SERIES/ (one sweep per series, resumable: run the same
 # again after an interruption), SERIES.tsv (hct-lbm --collect),
@@ -145,6 +147,7 @@ CA_HTS=${STUDY_CA_HTS:-$CA_HTS}
 REL_ERR=${STUDY_REL_ERR:-0.01}
 MIN_STRAIN=${STUDY_MIN_STRAIN:-$SAMPLE_STRAIN}
 GDOT=${STUDY_GDOT:-$GDOT}
+LW=${STUDY_LW:-2}
 NMIN=8
 
 mkdir -p "$out"
@@ -160,8 +163,8 @@ series() {
 	htmin=$(printf '%s\n' "$hts" | tr , '\n' | sort -g | head -1)
 	W=$(awk -v w="$wum" -v r="$R" -v u="$R_UM" 'BEGIN { printf "%d", w / u * r + 0.5 }')
 	L=$(awk -v w="$W" -v r="$R" -v n="$NMIN" -v h="$htmin" \
-		'BEGIN { l = int(n * 3.141592653589793 * r * r / (h * w)) + 1
-			 printf "%d", (l > 2 * w ? l : 2 * w) }')
+		-v f="$LW" 'BEGIN { l = int(n * 3.141592653589793 * r * r / (h * w)) + 1
+			 m = int(f * w + 0.5); printf "%d", (l > m ? l : m) }')
 	umax=$(awk -v g="$GDOT" -v w="$W" 'BEGIN { printf "%.6g", g * w / 2 }')
 	steps=$(awk -v s="$STRAIN" -v g="$GDOT" 'BEGIN { printf "%d", s / g + 0.999999 }')
 	sample=$(awk -v s="$SAMPLE_STRAIN" -v g="$GDOT" \

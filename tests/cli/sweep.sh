@@ -322,6 +322,9 @@ t_grep "rel_err 0.01 from strain 250\)$" "$(head -1 st2/series.tsv)"
 # the Ca series of the full plan: 6 H_t around the optimum, 8 cells at 0.2
 t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_WIDTHS=40 STUDY_CAS=9 bash "$MODELS/study.sh" st4
 t_grep "^w20_ca9	20	9	44	103	0.00198	2777778	0.2,0.3,0.35,0.4,0.45,0.5$" "$(cat st4/series.tsv)"
+# STUDY_LW: the periodic length in W (wide channels)
+t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_WIDTHS=80 STUDY_CAS= STUDY_HTS=0.3 STUDY_LW=1 bash "$MODELS/study.sh" st6
+t_grep "^w80_ca0.9	80	0.9	178	178	0.00801	2777778	0.3$" "$(cat st6/series.tsv)"
 # no width series: Ca 0.9 at 20 um in the Ca series' box; the log names
 # the tools' directory beside the scripts' commit
 t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_WIDTHS=" " STUDY_CAS=0.9 bash "$MODELS/study.sh" st5
