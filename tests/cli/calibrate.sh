@@ -149,6 +149,21 @@ grep '^w80_ca0.9' "$(dirname "$0")/../../data/study/series.tsv" >>"$D/stu/series
 t_exit 0 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/stu" fit
 t_ok "optima.tsv: unsorted rows, Ht_Hr045_data 0.442366" awk '!/^#/ { n++; if ($18 != 0.442366) exit 1 } END { exit n != 1 }' \
 	"$D/stu/optima.tsv"
+# data/study/full-strain: its tables are what its commands make of the
+# study's (the runs the 2 % stop ended early replaced by their
+# continuations), and join.sh refuses a short run left without one
+FS=$(cd "$(dirname "$0")/../../data/study/full-strain" && pwd)
+mkdir -p "$D/fs/full-strain"
+cp -R "$FS/../"*.tsv "$FS/../stop-continued" "$FS/../w40-continued" "$FS/../w80-continued" "$D/fs/"
+cp "$FS/join.sh" "$FS/ca9-0.4.tsv" "$D/fs/full-strain/"
+t_exit 0 sh -c 'cd "$1" && sed -n "/^cp /,\$p" "$2" | bash' _ "$D/fs/full-strain" "$FS/commands"
+for f in "$FS"/w*.tsv; do
+	t_ok "full-strain/${f##*/}: made by its commands" cmp -s "$f" "$D/fs/full-strain/${f##*/}"
+done
+t_exit 2 bash "$FS/join.sh" "$FS/../w40_ca0.9.tsv" "$FS/../stop-continued/continued.tsv"
+t_grep "join.sh: .*w40_ca0.9.tsv: the run at H_t 0.299841 covered 167.8 strain, fewer than 240, and no continued table has it" "$T_ERR"
+t_exit 0 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/fs/full-strain" fit
+t_ok "full-strain: optima.tsv as shipped (the fits' numbers)" sh -c 'diff -q "$1" "$2" >/dev/null' _ "$FS/optima.tsv" "$D/fs/full-strain/optima.tsv"
 # a plug core (the 40 um limit through R = 6, 8 of data/study): free,
 # [eta] has an error of 1e9 times its value, refused; held, the fit is made
 XT=$(dirname "$0")/../../data/study/extrapolated/w40_ca0.9.tsv
