@@ -204,7 +204,8 @@ size_t hct_lbm_scene_extensible(const char *line)
 /* Contract: see scene.h. */
 bool hct_lbm_scene_optional(const char *line)
 {
-	return strncmp(line, "min_strain = ", 13) == 0;
+	static const char key[] = "min_strain = ";
+	return strncmp(line, key, sizeof key - 1) == 0;
 }
 
 /* The [run] lines hct_lbm_scene_extensible() names taken out of the

@@ -471,13 +471,13 @@ static void cells_comments(struct hct_table *t, const struct hct_lbm_sim *s)
 			  p->membrane.ks, p->membrane.ka, (int)p->kernel);
 	hct_table_comment(t, "interaction: range = %.10g strength = %.10g", p->range, p->strength);
 	const struct hct_lbm_run_opts *r = &s->sc.run;
-	if (r->rel_err > 0.0 && r->min_strain > 0.0)
-		hct_table_comment(t, "stop: when the relative error of Q_rbc <= rel_err = %.10g, "
-				  "from the strain gammadot t = min_strain = %.10g on (step %ld)",
-				  r->rel_err, r->min_strain, min_strain_step(s));
-	else if (r->rel_err > 0.0)
-		hct_table_comment(t, "stop: when the relative error of Q_rbc <= rel_err = %.10g",
-				  r->rel_err);
+	char from[128] = "";
+	if (r->min_strain > 0.0)
+		snprintf(from, sizeof from, ", from the strain gammadot t = min_strain = %.10g on "
+			 "(step %ld)", r->min_strain, min_strain_step(s));
+	if (r->rel_err > 0.0)
+		hct_table_comment(t, "stop: when the relative error of Q_rbc <= rel_err = %.10g%s",
+				  r->rel_err, from);
 	if (o->lowered)
 		hct_table_comment(t, "drive lowered %.10g times for the bending stability at this Ca: "
 				  "U_max asked = %.10g, steps asked = %ld", o->factor, o->umax_asked,

@@ -521,10 +521,11 @@ static int run(int argc, char **argv, const char **sets)
 			       "taken (series.tsv stays empty%s)", sc.run.warmup, sc.run.steps,
 			       sc.has_cells ? ", the cells' summary has flag 1" :
 			       sc.run.tol > 0.0 ? ", the steady-state test never runs" : "");
-	if (sc.run.rel_err > 0.0 && sc.run.min_strain > sc.cells.gammadot * (double)sc.run.steps)
+	const double strain = sc.cells.gammadot * (double)sc.run.steps;
+	if (sc.run.rel_err > 0.0 && sc.run.min_strain > strain)
 		hct_front_warn(&fe, "[run] min_strain = %.6g is beyond the strain of the run, "
 			       "gammadot steps = %.6g: the rel_err stop will not end it",
-			       sc.run.min_strain, sc.cells.gammadot * (double)sc.run.steps);
+			       sc.run.min_strain, strain);
 
 	/* Without an explicit thread count, let the OpenMP runtime use fewer
 	 * threads when the machine is busy: a step synchronises every thread
