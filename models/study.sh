@@ -20,13 +20,15 @@
 #                               lists them at R = 1, W = W/R
 #
 # Widths are in um for cells of R = 2.7 um: W = W_um/2.7 R lattice units,
-# L = 2 W, or longer where that would hold fewer than NMIN = 8 cells at
+# L = 2 W (L = W above 80 um: data/study/L-check found L = W within 0.7
+# sigma of 2 W at 80 um, and 160 um holds 112-673 cells in one width),
+# or longer where that would hold fewer than NMIN = 8 cells at
 # the series' smallest H_t (narrow channels: a periodic box of a few cells
 # has H_t in coarse steps and correlations across its length).  Every run
 # has the shear rate gammadot = 2 U_max/W = GDOT (9e-5, lowered by
 # hct-lbm where Ca needs it) and covers the strain gammadot t = STRAIN,
 # sampled every mode's strain/2000 (see models/study.scene).
-#   full:  R = 6, STRAIN 250, W = 10 20 40 80 um, Ca = 0.09 0.3 0.9 3 9 90,
+#   full:  R = 6, STRAIN 250, W = 10 20 40 80 160 um, Ca = 0.09 0.3 0.9 3 9 90,
 #          H_t = 0.1 0.2 0.3 0.35 0.4 0.45 0.5 0.6 (the widths),
 #          0.2 0.3 0.35 0.4 0.45 0.5 (the Ca series, around the optimum)
 #   quick: R = 4, STRAIN 60, W = 10 20 40 um, Ca = 0.09 0.9 9,
@@ -42,8 +44,8 @@
 # stop from there on; the stop after 1024 samples, 128 strain, gave
 # errors 3-20 times too small in crowded channels: data/study/README);
 # STUDY_GDOT the shear rate (faster drives make crowded cells diverge);
-# STUDY_LW the periodic length in W (2; wide channels hold hundreds of
-# cells in L = W).
+# STUDY_LW the periodic length in W at every width (default: 2, and 1
+# above 80 um).
 #
 # OUT gets runs/SERIES/ (one sweep per series, resumable: run the same
 # again after an interruption), SERIES.tsv (hct-lbm --collect),
@@ -77,7 +79,7 @@ GDOT=9e-5   # the shear rate of study.scene (lowered by hct-lbm per Ca)
 
 case $mode in
 full)
-	R=6 STRAIN=250 WIDTHS="10 20 40 80" CAS="0.09 0.3 0.9 3 9 90"
+	R=6 STRAIN=250 WIDTHS="10 20 40 80 160" CAS="0.09 0.3 0.9 3 9 90"
 	HTS=0.1,0.2,0.3,0.35,0.4,0.45,0.5,0.6 CA_HTS=0.2,0.3,0.35,0.4,0.45,0.5 ;;
 quick)
 	R=4 STRAIN=60 WIDTHS="10 20 40" CAS="0.09 9"
@@ -147,7 +149,7 @@ CA_HTS=${STUDY_CA_HTS:-$CA_HTS}
 REL_ERR=${STUDY_REL_ERR:-0.01}
 MIN_STRAIN=${STUDY_MIN_STRAIN:-$SAMPLE_STRAIN}
 GDOT=${STUDY_GDOT:-$GDOT}
-LW=${STUDY_LW:-2}
+LW=${STUDY_LW:-}   # empty: 2 W, and W above 80 um
 NMIN=8
 
 mkdir -p "$out"
@@ -159,11 +161,12 @@ say() { printf '%s %s\n' "$(date -u '+%Y-%m-%dT%H:%M:%SZ')" "$*" | tee -a "$log"
 # series NAME W_UM CA HTS: the sweep of H_t at one width and Ca
 series_names=()
 series() {
-	local name=$1 wum=$2 ca=$3 hts=$4 W L steps sample umax htmin
+	local name=$1 wum=$2 ca=$3 hts=$4 W L steps sample umax htmin lw
+	lw=${LW:-$(awk -v w="$wum" 'BEGIN { print (w > 80 ? 1 : 2) }')}
 	htmin=$(printf '%s\n' "$hts" | tr , '\n' | sort -g | head -1)
 	W=$(awk -v w="$wum" -v r="$R" -v u="$R_UM" 'BEGIN { printf "%d", w / u * r + 0.5 }')
 	L=$(awk -v w="$W" -v r="$R" -v n="$NMIN" -v h="$htmin" \
-		-v f="$LW" 'BEGIN { l = int(n * 3.141592653589793 * r * r / (h * w)) + 1
+		-v f="$lw" 'BEGIN { l = int(n * 3.141592653589793 * r * r / (h * w)) + 1
 			 m = int(f * w + 0.5); printf "%d", (l > m ? l : m) }')
 	umax=$(awk -v g="$GDOT" -v w="$W" 'BEGIN { printf "%.6g", g * w / 2 }')
 	steps=$(awk -v s="$STRAIN" -v g="$GDOT" 'BEGIN { printf "%d", s / g + 0.999999 }')

@@ -325,6 +325,11 @@ t_grep "^w20_ca9	20	9	44	103	0.00198	2777778	0.2,0.3,0.35,0.4,0.45,0.5$" "$(cat 
 # STUDY_LW: the periodic length in W (wide channels)
 t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_WIDTHS=80 STUDY_CAS= STUDY_HTS=0.3 STUDY_LW=1 bash "$MODELS/study.sh" st6
 t_grep "^w80_ca0.9	80	0.9	178	178	0.00801	2777778	0.3$" "$(cat st6/series.tsv)"
+# the full plan: 2 W up to 80 um, W above (160 um: 112 cells at H_t 0.1)
+t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_CAS= bash "$MODELS/study.sh" st7
+t_ok "full widths: 5 series of 8 runs" [ "$(printf '%s\n' "$T_OUT" | grep -c -- '--resume')" -eq 40 ]
+t_grep "^w80_ca0.9	80	0.9	178	356	0.00801	2777778	0.1,0.2,0.3,0.35,0.4,0.45,0.5,0.6$" "$(cat st7/series.tsv)"
+t_grep "^w160_ca0.9	160	0.9	356	356	0.01602	2777778	0.1,0.2,0.3,0.35,0.4,0.45,0.5,0.6$" "$(cat st7/series.tsv)"
 # no width series: Ca 0.9 at 20 um in the Ca series' box; the log names
 # the tools' directory beside the scripts' commit
 t_exit 0 env HCT_BIN="$BIN" STUDY_DRY_RUN=1 STUDY_WIDTHS=" " STUDY_CAS=0.9 bash "$MODELS/study.sh" st5
