@@ -245,7 +245,9 @@ while IFS=$'\t' read -r name wum ca W _; do
 			say "$name: collect failed"; fails=$((fails + 1)); continue; }
 	fi
 	held=
-	for fix in "" "--fix intrinsic" "--fix intrinsic --fix hmax"; do
+	tries=("" "--fix intrinsic" "--fix intrinsic --fix hmax")
+	for t in 0 1 2; do
+		fix=${tries[t]}
 		# shellcheck disable=SC2086  # $fix is a list of options
 		if "$bin/hct-calibrate" -q -R "$R_UM" $fix -o "$out/$name.params" "$out/$name.tsv" \
 			>"$out/$name.fit" 2>"$out/$name.fit.err"; then
@@ -254,7 +256,11 @@ while IFS=$'\t' read -r name wum ca W _; do
 			[ -s "$out/$name.fit.err" ] || rm -f "$out/$name.fit.err"
 			break
 		fi
-		say "$name: fit${fix:+ with $fix} failed: $(cat "$out/$name.fit.err")"
+		if [ "$t" -lt 2 ]; then
+			say "$name: fit${fix:+ with $fix} not made, so ${tries[t + 1]}: $(cat "$out/$name.fit.err")"
+		else
+			say "$name: fit failed, even with $fix: $(cat "$out/$name.fit.err")"
+		fi
 	done
 	if [ -z "$held" ]; then
 		fails=$((fails + 1))

@@ -137,6 +137,7 @@ t_exit 0 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/stb" fit
 t_grep 'e0 = 10\.0125 .* \(on its bound' "$(cat "$D/stb/w20_ca90.fit")"
 t_ok "optima.tsv: e0_bound 1, intrinsic held" awk '!/^#/ { n++; if ($26 != 1 || $5 != "intrinsic") exit 1 } END { exit n != 1 }' \
 	"$D/stb/optima.tsv"
+t_grep 'w20_ca90: fit not made, so --fix intrinsic: hct-calibrate: error: ' "$(cat "$D/stb/study.log")"
 # a sweep's rows in the order its runs were asked for (the 80 um series
 # of data/study: 0.3, 0.4, 0.2, 0.5, ...): the H_t at H_r = 0.45 is
 # interpolated between the neighbours in H_t, 0.4 and 0.45 (0.442366),
