@@ -149,7 +149,8 @@ CA_HTS=${STUDY_CA_HTS:-$CA_HTS}
 REL_ERR=${STUDY_REL_ERR:-0.01}
 MIN_STRAIN=${STUDY_MIN_STRAIN:-$SAMPLE_STRAIN}
 GDOT=${STUDY_GDOT:-$GDOT}
-LW=${STUDY_LW:-}   # empty: 2 W, and W above 80 um
+LW=${STUDY_LW:-}   # empty: 2 W, and W above WIDE_UM
+WIDE_UM=80
 NMIN=8
 
 mkdir -p "$out"
@@ -161,12 +162,12 @@ say() { printf '%s %s\n' "$(date -u '+%Y-%m-%dT%H:%M:%SZ')" "$*" | tee -a "$log"
 # series NAME W_UM CA HTS: the sweep of H_t at one width and Ca
 series_names=()
 series() {
-	local name=$1 wum=$2 ca=$3 hts=$4 W L steps sample umax htmin lw
-	lw=${LW:-$(awk -v w="$wum" 'BEGIN { print (w > 80 ? 1 : 2) }')}
+	local name=$1 wum=$2 ca=$3 hts=$4 W L steps sample umax htmin
 	htmin=$(printf '%s\n' "$hts" | tr , '\n' | sort -g | head -1)
 	W=$(awk -v w="$wum" -v r="$R" -v u="$R_UM" 'BEGIN { printf "%d", w / u * r + 0.5 }')
 	L=$(awk -v w="$W" -v r="$R" -v n="$NMIN" -v h="$htmin" \
-		-v f="$lw" 'BEGIN { l = int(n * 3.141592653589793 * r * r / (h * w)) + 1
+		-v f="$LW" -v wum="$wum" -v wide="$WIDE_UM" 'BEGIN { if (f == "") f = (wum > wide ? 1 : 2)
+			 l = int(n * 3.141592653589793 * r * r / (h * w)) + 1
 			 m = int(f * w + 0.5); printf "%d", (l > m ? l : m) }')
 	umax=$(awk -v g="$GDOT" -v w="$W" 'BEGIN { printf "%.6g", g * w / 2 }')
 	steps=$(awk -v s="$STRAIN" -v g="$GDOT" 'BEGIN { printf "%d", s / g + 0.999999 }')
