@@ -22,8 +22,9 @@
 # on the bound W/2.
 W = 1100; H = 1200
 load "doc/figures/setup.gnuplot"
-# dir: the R = 6 tables (the runs at their full strain); base: the study
-# with the other resolutions and the extrapolations
+# dir: the tables with every run at its full strain (R = 6 and the
+# other resolutions, and the extrapolations); base: the study as run
+# (resolution/R8/, which had no run to make again, is only there)
 if (!exists("dir")) dir = "data/study/full-strain"
 if (!exists("base")) base = "data/study"
 opt = dir . "/optima.tsv"
@@ -46,16 +47,16 @@ ok(x) = x > 0 ? x : NaN
 # the extrapolated series' optima (none: no points); column 25 n_R, the
 # fewest resolutions behind any point of a series; of a series in more
 # than one table the first with n_R >= 3, the finest resolutions first
-xopt = "< cat " . base . "/extrapolated-R8-16/optima.tsv " . base . "/resolution/extrapolated/optima.tsv " \
-       . base . "/extrapolated/optima.tsv 2>/dev/null | awk '!/^#/ && $25 >= 3 && !seen[$1]++'"
+xopt = "< cat " . dir . "/extrapolated-R8-16/optima.tsv " . dir . "/resolution/extrapolated/optima.tsv " \
+       . dir . "/extrapolated/optima.tsv 2>/dev/null | awk '!/^#/ && $25 >= 3 && !seen[$1]++'"
 x3(v) = column(25) >= 3 ? v : NaN
 # a fitted model with e0 on its bound W/2 (no core left: column 26
 # e0_bound 1) has no H_o to show; a table without that column has none
 core(v) = valid(26) ? (column(26) == 1 ? NaN : v) : v
 # and the optima of the series made again at R = 8 (R8/, resolution/R8/)
-r8 = "< cat " . base . "/R8/optima.tsv " . base . "/resolution/R8/optima.tsv 2>/dev/null"
-r12 = "< cat " . base . "/R12/optima.tsv " . base . "/resolution/R12/optima.tsv 2>/dev/null"
-r16 = "< cat " . base . "/R16/optima.tsv 2>/dev/null"
+r8 = "< cat " . dir . "/R8/optima.tsv " . base . "/resolution/R8/optima.tsv 2>/dev/null"
+r12 = "< cat " . dir . "/R12/optima.tsv " . dir . "/resolution/R12/optima.tsv 2>/dev/null"
+r16 = "< cat " . dir . "/R16/optima.tsv 2>/dev/null"
 # at R = 12 and 16 the 5 points around the largest flux may have no
 # maximum (Ca 90): there the 7-point optimum, drawn open
 wide(v5, v7) = v5 > 0 ? NaN : ok(v7)

@@ -161,6 +161,15 @@ t_exit 0 sh -c 'cd "$1" && sed -n "/^cp /,\$p" "$2" | bash' _ "$D/fs/full-strain
 for f in "$FS"/w*.tsv; do
 	t_ok "full-strain/${f##*/}: made by its commands" cmp -s "$f" "$D/fs/full-strain/${f##*/}"
 done
+# and the resolution study's (R8/, R12/, R16/, resolution/) with its
+# reruns at the full strain
+cp -R "$FS/../R8" "$FS/../R12" "$FS/../R16" "$FS/../resolution" "$D/fs/"
+cp "$FS/reruns.tsv" "$FS/reruns-ht0.6.tsv" "$D/fs/full-strain/"
+t_exit 0 sh -c 'cd "$1" && awk "/^for /{on=1} /^# fits/{exit} on" "$2" | bash' _ "$D/fs/full-strain" "$FS/commands.resolution"
+for f in "$FS"/R*/w*.tsv "$FS"/resolution/R*/w*.tsv "$FS"/resolution/ht0.6/w*.tsv; do
+	g=${f#"$FS"/}
+	t_ok "full-strain/$g: made by its commands" cmp -s "$f" "$D/fs/full-strain/$g"
+done
 t_exit 2 bash "$FS/join.sh" "$FS/../w40_ca0.9.tsv" "$FS/../stop-continued/continued.tsv"
 t_grep "join.sh: .*w40_ca0.9.tsv: the run at H_t 0.299841 covered 167.8 strain, fewer than 240, and no continued table has it" "$T_ERR"
 t_exit 0 env HCT_BIN="$BIN" bash "$MODELS/study.sh" "$D/fs/full-strain" fit
