@@ -155,7 +155,7 @@ t_ok "optima.tsv: unsorted rows, Ht_Hr045_data 0.442366" awk '!/^#/ { n++; if ($
 # continuations), and join.sh refuses a short run left without one
 FS=$(cd "$(dirname "$0")/../../data/study/full-strain" && pwd)
 mkdir -p "$D/fs/full-strain"
-cp -R "$FS/../"*.tsv "$FS/../stop-continued" "$FS/../w40-continued" "$FS/../w80-continued" "$D/fs/"
+cp -R "$FS/../"*.tsv "$FS/../stop-continued" "$FS/../w40-continued" "$FS/../w80-continued" "$FS/../w10-1000" "$D/fs/"
 cp "$FS/join.sh" "$FS/ca9-0.4.tsv" "$D/fs/full-strain/"
 t_exit 0 sh -c 'cd "$1" && sed -n "/^cp /,\$p" "$2" | bash' _ "$D/fs/full-strain" "$FS/commands"
 for f in "$FS"/w*.tsv; do
