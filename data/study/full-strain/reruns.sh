@@ -13,7 +13,8 @@ grep -v '^min_strain' $S >$O/base-nomin.scene
 while read -r f ht; do
 	sw=$(grep '^# sweep: ' "$D/$f" | sed 's/^# sweep: //; s/-s cells.ht=[^ ]*//')
 	name=$(echo "$f" | tr / _ | sed 's/\.tsv$//')_$ht
-	idx=$(awk -v h="$ht" '!/^#/ && NF > 40 { if ($NF + 0 == h + 0) print n + 0; n++ }' "$D/$f")
+	idx=$(awk -v h="$ht" '/^# W L / { for (i = 2; i <= NF; i++) if ($i == "cells_ht") c = i - 1; next }
+		!/^#/ && NF { if (c && $c + 0 == h + 0) print n + 0; n++ }' "$D/$f")
 	want=$(grep "^# run $idx: " "$D/$f" | sed 's/.*sha256 = //')
 	eval "\"$B/hct-lbm\" --sweep $O/base-nomin.scene $sw -s cells.ht=$ht -o $O/chk/$name" >/dev/null
 	got=$("$B/hct-lbm" --canonical "$O/chk/$name/run/scene" | sha256sum | cut -d' ' -f1)
